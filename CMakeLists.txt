@@ -1,0 +1,92 @@
+cmake_minimum_required(VERSION 3.25)
+project(floe VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+# --- CUDA backend: on when nvcc is found --------------------------------------
+include(CheckLanguage)
+check_language(CUDA)
+if(CMAKE_CUDA_COMPILER)
+  set(_floe_cuda_default ON)
+else()
+  set(_floe_cuda_default OFF)
+endif()
+option(FLOE_CUDA "Build the CUDA backend" ${_floe_cuda_default})
+if(FLOE_CUDA)
+  if(NOT DEFINED CMAKE_CUDA_ARCHITECTURES)
+    set(CMAKE_CUDA_ARCHITECTURES 90) # Hopper (H100, H200)
+  endif()
+  enable_language(CUDA)
+  set(CMAKE_CUDA_STANDARD 17)
+  find_package(CUDAToolkit REQUIRED)
+endif()
+
+# --- dependencies (Debian packages, see README.md) ----------------------------
+find_package(MPI REQUIRED COMPONENTS C CXX)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(PETSC REQUIRED IMPORTED_TARGET PETSc)
+set(HDF5_PREFER_PARALLEL TRUE)
+find_package(HDF5 REQUIRED COMPONENTS C)
+if(NOT HDF5_IS_PARALLEL)
+  message(FATAL_ERROR "floe needs a parallel HDF5 (Debian: libhdf5-openmpi-dev)")
+endif()
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(GTest REQUIRED)
+
+# --- the library --------------------------------------------------------------
+# Sources that launch kernels through parallel_for: compiled by nvcc when the
+# CUDA backend is on (the kernels are written once, see include/floe/exec.hpp).
+set(FLOE_KERNEL_SOURCES
+  src/memory.cpp
+  src/particles.cpp
+  src/grid.cpp
+  src/seed.cpp
+  src/p2g.cpp
+  src/apply_forces.cpp
+  src/build_level_set.cpp
+  src/project_pressure.cpp
+  src/extrapolate_velocity.cpp
+  src/g2p.cpp
+  src/advect.cpp
+  src/diagnostics.cpp
+  decomposition/halo.cpp
+  decomposition/migrate.cpp)
+set(FLOE_HOST_SOURCES
+  src/scene.cpp
+  src/pressure_solver.cpp
+  src/pipeline.cpp
+  src/migrate.cpp
+  src/simulation.cpp
+  src/output.cpp
+  src/run.cpp
+  decomposition/decomposition.cpp)
+
+add_library(floe_lib STATIC ${FLOE_KERNEL_SOURCES} ${FLOE_HOST_SOURCES})
+set_target_properties(floe_lib PROPERTIES OUTPUT_NAME floe)
+target_include_directories(floe_lib PUBLIC include ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(floe_lib PUBLIC ${HDF5_C_INCLUDE_DIRS})
+target_compile_definitions(floe_lib PUBLIC ${HDF5_C_DEFINITIONS})
+target_link_libraries(floe_lib PUBLIC MPI::MPI_CXX MPI::MPI_C OpenMP::OpenMP_CXX
+  PkgConfig::PETSC ${HDF5_C_LIBRARIES} Eigen3::Eigen yaml-cpp)
+target_compile_options(floe_lib PRIVATE
+  $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wno-unused-parameter>)
+if(FLOE_CUDA)
+  set_source_files_properties(${FLOE_KERNEL_SOURCES} PROPERTIES LANGUAGE CUDA)
+  target_compile_definitions(floe_lib PUBLIC FLOE_HAVE_CUDA=1)
+  target_compile_options(floe_lib PRIVATE
+    $<$<COMPILE_LANGUAGE:CUDA>:--extended-lambda --expt-relaxed-constexpr -Xcompiler=-fopenmp>)
+  target_link_libraries(floe_lib PUBLIC CUDA::cudart)
+endif()
+
+add_executable(floe src/main.cpp)
+target_link_libraries(floe PRIVATE floe_lib)
+
+# --- tests ----------------------------------------------------------------------
+enable_testing()
+add_subdirectory(tests)

@@ -1,0 +1,35 @@
+// The Cartesian rank grid: which box of cells each rank owns, and who its 26
+// neighbours are. Ranks are numbered x-fastest, as PETSc's DMDA numbers them,
+// so the pressure DMDA built from the same ranges needs no redistribution.
+#pragma once
+#include <mpi.h>
+
+#include <array>
+#include <vector>
+
+namespace floe {
+
+using Int3 = std::array<int, 3>;
+
+struct Decomposition {
+  MPI_Comm comm = MPI_COMM_NULL;
+  int rank = 0, size = 1;
+  Int3 dims{1, 1, 1};    // ranks per axis
+  Int3 coords{0, 0, 0};  // this rank's place in the rank grid
+  Int3 cells{0, 0, 0};   // global cells per axis
+  std::array<std::vector<int>, 3> counts;  // cells owned per rank coordinate, per axis
+  Int3 lo{0, 0, 0}, hi{0, 0, 0};           // owned cells [lo, hi)
+
+  /// \brief The rank at rank-grid coordinates c, or MPI_PROC_NULL outside the grid.
+  int rank_at(const Int3& c) const;
+  /// \brief The neighbour at offset (dx, dy, dz) in {-1, 0, 1}^3, or MPI_PROC_NULL.
+  int neighbour(int dx, int dy, int dz) const;
+  /// \brief Rank-grid coordinate along `axis` of the rank owning global cell `cell`.
+  int owner_coord(int axis, int cell) const;
+};
+
+/// \brief Splits `cells` over the ranks of comm; `want` fixes the rank grid where non-zero.
+/// Each rank must own at least `min_cells` cells per axis.
+Decomposition decompose(MPI_Comm comm, const Int3& cells, const Int3& want, int min_cells);
+
+}  // namespace floe

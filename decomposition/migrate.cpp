@@ -1,0 +1,132 @@
+#include "decomposition/migrate.hpp"
+
+#include <cstring>
+#include <type_traits>
+#include <vector>
+
+namespace floe {
+
+namespace {
+
+constexpr int kStay = 13;  // (0,0,0) in the code (dx+1) + 3 (dy+1) + 9 (dz+1)
+
+std::vector<char> serialise(HostParticles& h) {
+  std::vector<char> out;
+  h.for_each_column([&](auto& col) {
+    size_t bytes = sizeof(typename std::decay_t<decltype(col)>::value_type) * col.size();
+    size_t at = out.size();
+    out.resize(at + bytes);
+    if (bytes) std::memcpy(out.data() + at, col.data(), bytes);
+  });
+  return out;
+}
+
+HostParticles deserialise(const std::vector<char>& in, Index n) {
+  HostParticles h;
+  size_t at = 0;
+  h.for_each_column([&](auto& col) {
+    col.resize(n);
+    size_t bytes = sizeof(typename std::decay_t<decltype(col)>::value_type) * n;
+    if (bytes) std::memcpy(col.data(), in.data() + at, bytes);
+    at += bytes;
+  });
+  return h;
+}
+
+/// Per particle: which neighbour owns it now (kStay when this rank does, or when
+/// no rank lies that way, which the domain clamp in advect makes impossible).
+Array<int> destination_codes(const Exec& ex, const Decomposition& dec, const GridView& v,
+                             ParticleSet& p) {
+  Array<int> code(ex, p.size());
+  int* c = code.data();
+  const Vec3f* x = p.x.data();
+  int has_lo[3], has_hi[3];
+  for (int a = 0; a < 3; ++a) {
+    has_lo[a] = dec.coords[a] > 0;
+    has_hi[a] = dec.coords[a] < dec.dims[a] - 1;
+  }
+  double h = v.h;
+  int lo0 = v.lo[0], lo1 = v.lo[1], lo2 = v.lo[2], hi0 = v.hi[0], hi1 = v.hi[1], hi2 = v.hi[2];
+  int l0 = has_lo[0], l1 = has_lo[1], l2 = has_lo[2], u0 = has_hi[0], u1 = has_hi[1], u2 = has_hi[2];
+  parallel_for(ex, p.size(), FLOE_LAMBDA(Index i) {
+    double q[3] = {x[i].x / h, x[i].y / h, x[i].z / h};
+    int lo[3] = {lo0, lo1, lo2}, hi[3] = {hi0, hi1, hi2}, hl[3] = {l0, l1, l2}, hh[3] = {u0, u1, u2};
+    int d[3];
+    for (int a = 0; a < 3; ++a) d[a] = (q[a] < lo[a] && hl[a]) ? -1 : ((q[a] >= hi[a] && hh[a]) ? 1 : 0);
+    c[i] = (d[0] + 1) + 3 * (d[1] + 1) + 9 * (d[2] + 1);
+  });
+  return code;
+}
+
+}  // namespace
+
+Index migrate_particles(const Exec& ex, const Decomposition& dec, const GridView& v,
+                        ParticleSet& p) {
+  if (dec.size == 1) return 0;
+  Array<int> code = destination_codes(ex, dec, v, p);
+  const int* c = code.data();
+  double local = reduce_sum(ex, p.size(), FLOE_LAMBDA(Index i) { return c[i] != kStay ? 1.0 : 0.0; });
+  double total = 0;
+  MPI_Allreduce(&local, &total, 1, MPI_DOUBLE, MPI_SUM, dec.comm);
+  if (total == 0) return 0;
+
+  std::vector<int> hc = code.to_host();
+  std::vector<std::vector<Index>> out(27);
+  for (Index i = 0; i < Index(hc.size()); ++i) out[hc[i]].push_back(i);
+
+  // Counts first, then the packed particles, with every existing neighbour.
+  std::vector<int> peer(27, MPI_PROC_NULL);
+  std::vector<long long> nsend(27, 0), nrecv(27, 0);
+  for (int k = 0; k < 27; ++k) {
+    if (k == kStay) continue;
+    peer[k] = dec.neighbour(k % 3 - 1, (k / 3) % 3 - 1, k / 9 - 1);
+    nsend[k] = Index(out[k].size());
+  }
+  std::vector<MPI_Request> req;
+  for (int k = 0; k < 27; ++k) {
+    if (peer[k] == MPI_PROC_NULL) continue;
+    req.emplace_back();
+    MPI_Irecv(&nrecv[k], 1, MPI_LONG_LONG, peer[k], 200 + (26 - k), dec.comm, &req.back());
+    req.emplace_back();
+    MPI_Isend(&nsend[k], 1, MPI_LONG_LONG, peer[k], 200 + k, dec.comm, &req.back());
+  }
+  MPI_Waitall(int(req.size()), req.data(), MPI_STATUSES_IGNORE);
+
+  std::vector<std::vector<char>> sbuf(27), rbuf(27);
+  size_t per_particle = 0;
+  HostParticles().for_each_column([&](auto& col) {
+    per_particle += sizeof(typename std::decay_t<decltype(col)>::value_type);
+  });
+  req.clear();
+  for (int k = 0; k < 27; ++k) {
+    if (peer[k] == MPI_PROC_NULL) continue;
+    if (nsend[k] > 0) {
+      Array<Index> which(ex, 0);
+      which.from_host(out[k]);
+      HostParticles hp = gather_particles(ex, p, which);
+      sbuf[k] = serialise(hp);
+      req.emplace_back();
+      MPI_Isend(sbuf[k].data(), int(sbuf[k].size()), MPI_BYTE, peer[k], 300 + k, dec.comm,
+                &req.back());
+    }
+    if (nrecv[k] > 0) {
+      rbuf[k].resize(per_particle * nrecv[k]);
+      req.emplace_back();
+      MPI_Irecv(rbuf[k].data(), int(rbuf[k].size()), MPI_BYTE, peer[k], 300 + (26 - k), dec.comm,
+                &req.back());
+    }
+  }
+  MPI_Waitall(int(req.size()), req.data(), MPI_STATUSES_IGNORE);
+
+  Array<Index> keep(ex, 0);
+  keep.from_host(out[kStay]);
+  select_particles(ex, p, keep);
+  for (int k = 0; k < 27; ++k)
+    if (nrecv[k] > 0) {
+      HostParticles hp = deserialise(rbuf[k], nrecv[k]);
+      append_particles(p, hp);
+    }
+  return Index(total);
+}
+
+}  // namespace floe

@@ -1,0 +1,153 @@
+// Backends: kernels are written once as FLOE_HD functions and launched through
+// parallel_for, which is a CUDA grid on the cuda backend and an OpenMP loop on
+// the cpu backend. A source file that launches kernels is compiled by nvcc when
+// the CUDA backend is built, so the same text serves both.
+#pragma once
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+#if defined(__CUDACC__)
+#define FLOE_HD __host__ __device__
+#else
+#define FLOE_HD
+#endif
+/// A lambda usable as a kernel body on both backends.
+#define FLOE_LAMBDA [=] FLOE_HD
+
+namespace floe {
+
+using Index = std::int64_t;
+
+enum class Backend { cpu, cuda };
+
+/// \brief Where kernels run: the backend, and the device of this rank.
+struct Exec {
+  Backend backend = Backend::cpu;
+  int device = 0;
+  bool on_device() const { return backend == Backend::cuda; }
+};
+
+/// \brief True when this build has the CUDA backend and a GPU is visible.
+bool cuda_available();
+/// \brief Makes an Exec for a backend name ("cpu", "cuda", "auto"); binds the GPU by local rank.
+Exec make_exec(const std::string& name, int local_rank);
+/// \brief Waits for all queued device work (no-op on the cpu backend).
+void synchronize(const Exec& ex);
+/// \brief Throws with the CUDA error text if the last launch failed.
+void check_launch(const char* what);
+
+std::string backend_name(Backend b);
+
+#if defined(__CUDACC__)
+namespace detail {
+template <class F>
+__global__ void for_kernel(Index n, F f) {
+  Index i = Index(blockIdx.x) * blockDim.x + threadIdx.x;
+  if (i < n) f(i);
+}
+template <class F>
+__global__ void reduce_kernel(Index n, F f, int op, double* partial) {
+  __shared__ double s[256];
+  double v = op == 0 ? 0.0 : -1e300;
+  for (Index i = Index(blockIdx.x) * blockDim.x + threadIdx.x; i < n;
+       i += Index(gridDim.x) * blockDim.x) {
+    double x = f(i);
+    v = op == 0 ? v + x : (x > v ? x : v);
+  }
+  s[threadIdx.x] = v;
+  __syncthreads();
+  for (int w = blockDim.x / 2; w > 0; w /= 2) {
+    if (threadIdx.x < w) {
+      double o = s[threadIdx.x + w];
+      s[threadIdx.x] = op == 0 ? s[threadIdx.x] + o : (o > s[threadIdx.x] ? o : s[threadIdx.x]);
+    }
+    __syncthreads();
+  }
+  if (threadIdx.x == 0) partial[blockIdx.x] = s[0];
+}
+double finish_reduce(double* partial, int blocks, int op);
+double* reduce_scratch();
+}  // namespace detail
+#endif
+
+/// \brief Runs f(i) for i in [0, n) on the backend of ex.
+template <class F>
+void parallel_for(const Exec& ex, Index n, F f) {
+  if (n <= 0) return;
+#if defined(__CUDACC__)
+  if (ex.on_device()) {
+    const int block = 256;
+    detail::for_kernel<<<unsigned((n + block - 1) / block), block>>>(n, f);
+    check_launch("parallel_for");
+    return;
+  }
+#else
+  if (ex.on_device()) throw std::logic_error("parallel_for: cuda launch from a host-only file");
+#endif
+#pragma omp parallel for schedule(static)
+  for (Index i = 0; i < n; ++i) f(i);
+}
+
+namespace detail {
+template <class F>
+double reduce(const Exec& ex, Index n, F f, int op) {
+  if (n <= 0) return op == 0 ? 0.0 : -1e300;
+#if defined(__CUDACC__)
+  if (ex.on_device()) {
+    const int block = 256;
+    Index want = (n + block - 1) / block;
+    int blocks = int(want < 1024 ? want : 1024);
+    double* partial = reduce_scratch();
+    reduce_kernel<<<blocks, block>>>(n, f, op, partial);
+    check_launch("reduce");
+    return finish_reduce(partial, blocks, op);
+  }
+#else
+  if (ex.on_device()) throw std::logic_error("reduce: cuda launch from a host-only file");
+#endif
+  double v = op == 0 ? 0.0 : -1e300;
+  if (op == 0) {
+#pragma omp parallel for reduction(+ : v) schedule(static)
+    for (Index i = 0; i < n; ++i) v += f(i);
+  } else {
+#pragma omp parallel for reduction(max : v) schedule(static)
+    for (Index i = 0; i < n; ++i) {
+      double x = f(i);
+      v = x > v ? x : v;
+    }
+  }
+  return v;
+}
+}  // namespace detail
+
+/// \brief Sum of f(i) over [0, n), in double, on this rank only.
+template <class F>
+double reduce_sum(const Exec& ex, Index n, F f) {
+  return detail::reduce(ex, n, f, 0);
+}
+/// \brief Max of f(i) over [0, n) (-1e300 when n == 0), on this rank only.
+template <class F>
+double reduce_max(const Exec& ex, Index n, F f) {
+  return detail::reduce(ex, n, f, 1);
+}
+
+/// \brief Atomic a += v on either backend.
+FLOE_HD inline void atomic_add(double* a, double v) {
+#if defined(__CUDA_ARCH__)
+  atomicAdd(a, v);
+#else
+#pragma omp atomic
+  *a += v;
+#endif
+}
+FLOE_HD inline void atomic_add(int* a, int v) {
+#if defined(__CUDA_ARCH__)
+  atomicAdd(a, v);
+#else
+#pragma omp atomic
+  *a += v;
+#endif
+}
+
+}  // namespace floe

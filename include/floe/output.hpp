@@ -1,0 +1,59 @@
+// Output: one HDF5 file per frame written collectively by all ranks, an XDMF
+// index that ParaView and VisIt open as a time series, and the per-step
+// diagnostics CSV. Every file is written under a temporary name and renamed.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "floe/simulation.hpp"
+
+namespace floe {
+
+/// \brief Writes OUT/frames/frame_NNNNNN.h5 for the current state (collective)
+/// and rewrites OUT/floe.xdmf with every frame so far (rank 0).
+class FrameWriter {
+ public:
+  FrameWriter(const Simulation& sim, const std::string& dir);
+  void write(Simulation& sim, int frame);
+  std::string frame_path(int frame) const;
+
+ private:
+  void write_xdmf() const;
+  std::string dir_;
+  int rank_ = 0;
+  struct Entry {
+    int frame;
+    double time;
+    long long particles;
+  };
+  std::vector<Entry> written_;
+};
+
+/// \brief One row per step; rank 0 keeps the rows and rewrites the CSV on flush.
+class DiagnosticsLog {
+ public:
+  DiagnosticsLog(const std::string& path, int rank);
+  void add(const std::string& row);
+  void flush() const;
+  static const char* header();
+
+ private:
+  std::string path_;
+  int rank_;
+  std::vector<std::string> rows_;
+};
+
+/// \brief Writes text to path through path.tmp and a rename.
+void write_file_atomically(const std::string& path, const std::string& text);
+
+/// \brief Reads one frame back (all particles, on the calling rank alone).
+struct FrameData {
+  double time = 0;
+  long long step = 0;
+  std::vector<float> position, velocity;  // N x 3
+  std::vector<int> material;
+  std::vector<long long> id;
+};
+FrameData read_frame(const std::string& path);
+
+}  // namespace floe

@@ -1,0 +1,65 @@
+// Particles, structure of arrays, resident where the backend computes.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "floe/array.hpp"
+
+namespace floe {
+
+/// \brief The FLIP particles this rank owns.
+struct ParticleSet {
+  Array<Vec3f> x;               // position
+  Array<Vec3f> v;               // velocity
+  Array<int> material;          // index into Scene::materials
+  Array<std::int64_t> id;       // global, rank-independent identity
+
+  Index size() const { return x.size(); }
+  void bind(const Exec& ex);
+  void resize(Index n);
+  /// \brief Calls f(array) for every per-particle array, in a fixed order.
+  template <class F>
+  void for_each_column(F&& f) {
+    f(x);
+    f(v);
+    f(material);
+    f(id);
+  }
+};
+
+/// \brief Host copy of particles, for seeding, migration staging and I/O.
+struct HostParticles {
+  std::vector<Vec3f> x, v;
+  std::vector<int> material;
+  std::vector<std::int64_t> id;
+  Index size() const { return Index(x.size()); }
+  template <class F>
+  void for_each_column(F&& f) {
+    f(x);
+    f(v);
+    f(material);
+    f(id);
+  }
+};
+
+/// \brief Calls f(a_column, b_column) for each pair of matching columns of two
+/// particle stores (device or host), in the fixed column order.
+template <class A, class B, class F>
+void zip_columns(A& a, B& b, F&& f) {
+  f(a.x, b.x);
+  f(a.v, b.v);
+  f(a.material, b.material);
+  f(a.id, b.id);
+}
+
+/// \brief Keeps the particles listed in `keep` (a device/host index array of the
+/// particles' backend), in that order, dropping the rest.
+void select_particles(const Exec& ex, ParticleSet& p, const Array<Index>& keep);
+/// \brief Copies the particles listed in `which` to the host.
+HostParticles gather_particles(const Exec& ex, ParticleSet& p, const Array<Index>& which);
+/// \brief Appends host particles at the end.
+void append_particles(ParticleSet& p, HostParticles& h);
+/// \brief Copies all particles to the host.
+HostParticles to_host(ParticleSet& p);
+
+}  // namespace floe

@@ -1,0 +1,29 @@
+// The substep as an explicit, ordered list of stages built once from the scene.
+// A stage the scene does not call for is not in the list.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "floe/simulation.hpp"
+
+namespace floe {
+
+struct Stage {
+  const char* name;
+  const char* paper;  // where the method comes from
+  void (*run)(Simulation&, double);
+};
+
+/// \brief The stages of one substep, in order, for this scene on `ranks` ranks.
+std::vector<Stage> build_pipeline(const Scene& scene, int ranks);
+
+/// \brief Wall seconds spent in each stage, summed over steps (rank-local).
+struct StageClock {
+  std::vector<double> seconds;
+  double total() const;
+};
+
+/// \brief Runs every stage once with step dt, timing each (synchronising the device).
+void run_substep(Simulation& sim, const std::vector<Stage>& stages, double dt, StageClock& clock);
+
+}  // namespace floe

@@ -1,0 +1,43 @@
+// The pressure system on PETSc: a DMDA with the decomposition's ownership
+// ranges, a preallocated 7-point AIJ matrix refilled every step, KSPCG with a
+// multigrid preconditioner. Options carry the prefix given (pressure_ / heat_),
+// so `-pressure_ksp_rtol 1e-8` or `-pressure_pc_type hypre` work as PETSc users expect.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "decomposition/decomposition.hpp"
+#include "floe/grid.hpp"
+#include "floe/scene.hpp"
+
+namespace floe {
+
+struct SolveReport {
+  int iterations = 0;
+  double residual = 0;  // ||b - A x|| / ||b||
+  bool converged = false;
+  std::string reason;
+};
+
+class PressureSolver {
+ public:
+  PressureSolver(const Decomposition& dec, const PressureSettings& s, const std::string& prefix);
+  ~PressureSolver();
+  PressureSolver(const PressureSolver&) = delete;
+  PressureSolver& operator=(const PressureSolver&) = delete;
+
+  /// \brief Solves A P = rhs on the liquid cells. All arrays span the rank's grid
+  /// extent (host copies); `cell` marks the unknowns (kLiquid), `diag` their
+  /// diagonal; liquid neighbours couple with -1. P gets the owned values.
+  SolveReport solve(const GridView& v, const std::vector<int>& cell,
+                    const std::vector<double>& diag, const std::vector<double>& rhs,
+                    std::vector<double>& P);
+  /// \brief The preconditioner's name as PETSc reports it.
+  std::string preconditioner() const;
+
+ private:
+  struct Impl;
+  Impl* impl_;
+};
+
+}  // namespace floe

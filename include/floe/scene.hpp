@@ -1,0 +1,98 @@
+// The scene: everything a run is made of, read from one human-written YAML
+// file. Every value is checked where it is read; errors name file, line and key.
+#pragma once
+#include <array>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace floe {
+
+using Vec3 = std::array<double, 3>;
+
+/// \brief A scene error: file, line (1-based, 0 when unknown) and key path.
+class SceneError : public std::runtime_error {
+ public:
+  SceneError(const std::string& file, int line, const std::string& key, const std::string& msg);
+  std::string file, key;
+  int line;
+};
+
+struct Material {
+  std::string name;
+  double density = 1000.0;  // kg/m^3
+};
+
+enum class ShapeKind { box, sphere, cylinder };
+
+/// \brief A region of space: box (lo, hi), sphere (center, radius), cylinder
+/// (center of its axis, radius, height along `axis`).
+struct Shape {
+  ShapeKind kind = ShapeKind::box;
+  Vec3 lo{}, hi{};
+  Vec3 center{};
+  double radius = 0, height = 0;
+  int axis = 1;
+  bool contains(const Vec3& p) const;
+};
+
+/// \brief Particles seeded inside a shape, of one material, with a velocity.
+struct FluidBlock {
+  Shape shape;
+  int material = 0;
+  Vec3 velocity{};
+};
+
+struct TimeSettings {
+  int frames = 1;
+  double fps = 30;
+  double cfl = 1.0;
+  double max_dt = 0;  // 0: one frame
+  double fixed_dt = 0;  // > 0: use this dt (checked against the CFL limit)
+};
+
+struct FlipSettings {
+  double ratio = 0.95;  // a in Eq. 3
+  int particles_per_cell = 8;
+  double jitter = 1.0;  // fraction of the sub-cell a particle may move
+  unsigned seed = 1;
+};
+
+struct PressureSettings {
+  std::string solver = "gamg";  // gamg | hypre | jacobi
+  double rtol = 1e-6;
+  int max_iterations = 500;
+};
+
+struct OutputSettings {
+  std::string directory = "out";
+  int every = 1;  // write every N frames
+};
+
+struct Scene {
+  std::string file;  // where it came from, for messages
+  Vec3 size{1, 1, 1};
+  std::array<int, 3> cells{32, 32, 32};
+  double h = 1.0 / 32;
+  Vec3 gravity{0, -9.81, 0};
+  std::vector<Material> materials;
+  std::vector<FluidBlock> fluids;
+  std::vector<Shape> obstacles;  // static boxes
+  TimeSettings time;
+  FlipSettings flip;
+  PressureSettings pressure;
+  OutputSettings output;
+  std::array<int, 3> ranks{0, 0, 0};  // 0: chosen by MPI_Dims_create
+  std::string text_hash;  // hex hash of the file text and overrides
+
+  int material_index(const std::string& name) const;
+};
+
+/// \brief Parses a scene file; `overrides` are "key.path=value" strings (--set).
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
+/// \brief Parses scene text (for tests); `name` is used in messages.
+Scene parse_scene(const std::string& text, const std::string& name,
+                  const std::vector<std::string>& overrides = {});
+
+}  // namespace floe

@@ -1,0 +1,71 @@
+// The state of a run on one rank: scene, backend, decomposition, grid,
+// particles, and the clock. Stages (stages.hpp) read and change it.
+#pragma once
+#include <mpi.h>
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "decomposition/decomposition.hpp"
+#include "decomposition/halo.hpp"
+#include "floe/grid.hpp"
+#include "floe/particles.hpp"
+#include "floe/scene.hpp"
+
+namespace floe {
+
+class PressureSolver;
+
+/// \brief What the last step's stages did, for the diagnostics.
+struct StepReport {
+  int pressure_iterations = 0;
+  double pressure_residual = 0;  // relative, unpreconditioned
+  bool pressure_converged = true;
+  Index migrated = 0;
+};
+
+struct Simulation {
+  Scene scene;
+  Exec exec;
+  Decomposition dec;
+  MacGrid grid;
+  Halo halo;
+  ParticleSet particles;
+  std::unique_ptr<PressureSolver> pressure;
+  double time = 0;
+  std::int64_t step = 0;
+  int frame = 0;
+  StepReport report;
+
+  Simulation();
+  ~Simulation();
+  Simulation(Simulation&&) noexcept;
+  Simulation& operator=(Simulation&&) noexcept;
+};
+
+/// \brief Builds the state for a scene on the ranks of comm and seeds the particles.
+Simulation make_simulation(const Scene& scene, MPI_Comm comm, const Exec& ex);
+
+/// \brief Seeds this rank's particles: particles_per_cell jittered per cell of
+/// every fluid block, the same global set on any number of ranks (Sec. 3.1).
+void seed_particles(Simulation& sim);
+
+/// \brief Mass of one particle of material m [kg].
+double particle_mass(const Scene& scene, int m);
+
+/// \brief The time step: CFL on the largest particle speed (one allreduce),
+/// capped by max_dt and by the time left to `until`.
+double choose_dt(Simulation& sim, double until);
+
+/// \brief Global sums of the run's monitored quantities.
+struct Totals {
+  Index particles = 0;
+  double liquid_volume = 0;   // m^3, from the liquid fraction field
+  double kinetic_energy = 0;  // J
+  double max_speed = 0;       // m/s
+  bool finite = true;         // no NaN or Inf in positions and velocities
+};
+Totals measure(Simulation& sim);
+
+}  // namespace floe

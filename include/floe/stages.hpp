@@ -1,0 +1,31 @@
+// The stages of one substep. Each is a free function stage(sim, dt) in the file
+// of the same name; pipeline.cpp lists them in order (DESIGN.md, "The step").
+#pragma once
+#include "floe/simulation.hpp"
+
+namespace floe {
+
+/// \brief Sends particles that left this rank's box to their new owners.
+void migrate(Simulation& sim, double dt);
+/// \brief Particle → MAC faces: momentum and weights, normalised, extrapolated;
+/// keeps a copy as the FLIP base u_old (Alg. 1 line 4).
+void p2g(Simulation& sim, double dt);
+/// \brief Gravity on every face that is not a wall.
+void apply_forces(Simulation& sim, double dt);
+/// \brief Liquid fraction and cell kinds from the particles (Alg. 1 line 5).
+void build_level_set(Simulation& sim, double dt);
+/// \brief Makes the face velocities divergence-free on liquid cells; ghost-fluid
+/// free surface (p = 0 at the interface), solved by the pressure solver.
+void project_pressure(Simulation& sim, double dt);
+/// \brief Extends the velocity a few cells past the liquid, into air and walls.
+void extrapolate_velocity(Simulation& sim, double dt);
+/// \brief MAC faces → particles, PIC/FLIP blend (Eq. 3).
+void g2p(Simulation& sim, double dt);
+/// \brief Moves particles through the grid velocity, RK2 (Alg. 1 line 1, Eq. 12);
+/// keeps them in the domain and out of static obstacles.
+void advect(Simulation& sim, double dt);
+
+/// \brief Extrapolates the face velocities from valid faces, `layers` cells deep.
+void extrapolate_faces(Simulation& sim, int layers);
+
+}  // namespace floe

@@ -1,0 +1,88 @@
+// Trilinear transfer between particles and the MAC grid (the FLIP/PIC kernel).
+// Point functions only: no MPI, no allocation, no I/O.
+#pragma once
+#include <math.h>
+
+#include "floe/array.hpp"
+#include "floe/exec.hpp"
+#include "floe/grid.hpp"
+
+namespace floe {
+
+/// The 2x2x2 trilinear stencil of one sample point.
+struct Stencil {
+  Index base;     // linear index of the lowest corner
+  double f[3];    // fractional offsets in [0, 1] along x, y, z
+};
+
+/// \brief Stencil of position (x, y, z) [m] on the grid whose samples sit at
+/// (i + off) h per axis: off = 0 on the normal axis of a face grid, 1/2 elsewhere.
+FLOE_HD inline Stencil stencil(const GridView& v, double x, double y, double z, double ox,
+                               double oy, double oz) {
+  double g[3] = {x / v.h - ox, y / v.h - oy, z / v.h - oz};
+  int b[3];
+  Stencil s;
+  for (int a = 0; a < 3; ++a) {
+    int lo = v.lo[a] - kGhost, hi = v.lo[a] - kGhost + v.ex[a] - 2;  // keep base+1 in the extent
+    double fl = floor(g[a]);
+    int bi = int(fl);
+    double f = g[a] - fl;
+    if (bi < lo) bi = lo, f = 0;
+    if (bi > hi) bi = hi, f = 1;
+    b[a] = bi;
+    s.f[a] = f;
+  }
+  s.base = v.idx(b[0], b[1], b[2]);
+  return s;
+}
+
+/// \brief Offsets of the sample points of face grid `axis` (or cell centres for axis < 0).
+FLOE_HD inline void sample_offset(int axis, double& ox, double& oy, double& oz) {
+  ox = axis == 0 ? 0.0 : 0.5;
+  oy = axis == 1 ? 0.0 : 0.5;
+  oz = axis == 2 ? 0.0 : 0.5;
+}
+
+/// \brief Adds value * w and w at the 8 corners of s (p2g scatter).
+FLOE_HD inline void splat(const GridView& v, const Stencil& s, double value, double* sum,
+                          double* weight) {
+  for (int c = 0; c < 8; ++c) {
+    int dx = c & 1, dy = (c >> 1) & 1, dz = c >> 2;
+    double w = (dx ? s.f[0] : 1 - s.f[0]) * (dy ? s.f[1] : 1 - s.f[1]) * (dz ? s.f[2] : 1 - s.f[2]);
+    if (w == 0) continue;
+    Index l = s.base + dx * v.stride(0) + dy * v.stride(1) + dz * v.stride(2);
+    if (sum) atomic_add(sum + l, w * value);
+    if (weight) atomic_add(weight + l, w);
+  }
+}
+
+/// \brief Trilinear interpolation of field at s (g2p gather).
+FLOE_HD inline double interpolate(const GridView& v, const Stencil& s, const double* field) {
+  double r = 0;
+  for (int c = 0; c < 8; ++c) {
+    int dx = c & 1, dy = (c >> 1) & 1, dz = c >> 2;
+    double w = (dx ? s.f[0] : 1 - s.f[0]) * (dy ? s.f[1] : 1 - s.f[1]) * (dz ? s.f[2] : 1 - s.f[2]);
+    r += w * field[s.base + dx * v.stride(0) + dy * v.stride(1) + dz * v.stride(2)];
+  }
+  return r;
+}
+
+/// \brief Three face fields, passed to kernels by value.
+struct FaceFields {
+  double* c[3];
+};
+struct ConstFaceFields {
+  const double* c[3];
+};
+
+/// \brief The grid velocity at a point: each component from its own face grid.
+FLOE_HD inline void sample_velocity(const GridView& v, ConstFaceFields u, double x, double y,
+                                    double z, double out[3]) {
+  for (int a = 0; a < 3; ++a) {
+    double ox, oy, oz;
+    sample_offset(a, ox, oy, oz);
+    out[a] = interpolate(v, stencil(v, x, y, z, ox, oy, oz), u.c[a]);
+  }
+}
+
+}  // namespace floe

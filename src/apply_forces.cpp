@@ -1,0 +1,20 @@
+#include "floe/stages.hpp"
+#include "kernels/faces_k.hpp"
+
+namespace floe {
+
+void apply_forces(Simulation& sim, double dt) {
+  MacGrid& g = sim.grid;
+  GridView v = g.view;
+  const int* solid = g.solid.data();
+  for (int a = 0; a < 3; ++a) {
+    double dv = sim.scene.gravity[a] * dt;
+    if (dv == 0) continue;
+    double* u = g.u[a].data();
+    parallel_for(sim.exec, v.count(), FLOE_LAMBDA(Index l) {
+      if (has_low_cell(v, a, l) && !boundary_face(v, solid, a, l)) u[l] += dv;
+    });
+  }
+}
+
+}  // namespace floe

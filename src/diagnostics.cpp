@@ -1,0 +1,96 @@
+// Global measures of the state (one allreduce each) and the time step.
+#include <cmath>
+
+#include "floe/simulation.hpp"
+
+namespace floe {
+
+namespace {
+constexpr int kMaxMaterials = 32;
+struct MassTable {
+  double m[kMaxMaterials];
+};
+MassTable mass_table(const Scene& s) {
+  MassTable t{};
+  for (size_t i = 0; i < s.materials.size() && i < kMaxMaterials; ++i)
+    t.m[i] = particle_mass(s, int(i));
+  return t;
+}
+}  // namespace
+
+double particle_mass(const Scene& scene, int m) {
+  return scene.materials[m].density * scene.h * scene.h * scene.h / scene.flip.particles_per_cell;
+}
+
+Totals measure(Simulation& sim) {
+  const Exec& ex = sim.exec;
+  const Vec3f* v = sim.particles.v.data();
+  const Vec3f* x = sim.particles.x.data();
+  const int* mat = sim.particles.material.data();
+  MassTable mt = mass_table(sim.scene);
+  Index n = sim.particles.size();
+  double local[3];
+  local[0] = double(n);
+  local[1] = reduce_sum(ex, n, FLOE_LAMBDA(Index p) {
+    double s2 = double(v[p].x) * v[p].x + double(v[p].y) * v[p].y + double(v[p].z) * v[p].z;
+    return 0.5 * mt.m[mat[p]] * s2;
+  });
+  GridView gv = sim.grid.view;
+  const double* frac = sim.grid.fraction.data();
+  double cell_volume = gv.h * gv.h * gv.h;
+  local[2] = reduce_sum(ex, gv.count(), FLOE_LAMBDA(Index l) {
+    int i, j, k;
+    gv.ijk(l, i, j, k);
+    return gv.owned(i, j, k) ? (frac[l] < 1.0 ? frac[l] : 1.0) * cell_volume : 0.0;
+  });
+  double lmax[2];
+  lmax[0] = reduce_max(ex, n, FLOE_LAMBDA(Index p) {
+    return std::sqrt(double(v[p].x) * v[p].x + double(v[p].y) * v[p].y + double(v[p].z) * v[p].z);
+  });
+  // 1 where any coordinate or component is not finite (NaN compares false).
+  lmax[1] = reduce_max(ex, n, FLOE_LAMBDA(Index p) {
+    double s = double(x[p].x) + x[p].y + x[p].z + v[p].x + v[p].y + v[p].z;
+    return (s - s == 0.0) ? 0.0 : 1.0;
+  });
+  double global[3], gmax[2];
+  MPI_Allreduce(local, global, 3, MPI_DOUBLE, MPI_SUM, sim.dec.comm);
+  MPI_Allreduce(lmax, gmax, 2, MPI_DOUBLE, MPI_MAX, sim.dec.comm);
+  Totals t;
+  t.particles = Index(global[0]);
+  t.kinetic_energy = global[1];
+  t.liquid_volume = global[2];
+  t.max_speed = gmax[0] < 0 ? 0 : gmax[0];
+  t.finite = gmax[1] <= 0 && std::isfinite(t.max_speed);
+  return t;
+}
+
+double choose_dt(Simulation& sim, double until) {
+  const Vec3f* v = sim.particles.v.data();
+  double local = reduce_max(sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
+    return std::sqrt(double(v[p].x) * v[p].x + double(v[p].y) * v[p].y + double(v[p].z) * v[p].z);
+  });
+  double umax = 0;
+  MPI_Allreduce(&local, &umax, 1, MPI_DOUBLE, MPI_MAX, sim.dec.comm);
+  if (!std::isfinite(umax))
+    throw std::runtime_error("non-finite particle velocity at step " + std::to_string(sim.step));
+  const Scene& s = sim.scene;
+  double g = std::sqrt(s.gravity[0] * s.gravity[0] + s.gravity[1] * s.gravity[1] +
+                       s.gravity[2] * s.gravity[2]);
+  // The speed a particle can reach within the step adds sqrt(g h) (Bridson 2015).
+  double speed = std::max(umax, 0.0) + std::sqrt(g * s.h);
+  double dt = speed > 0 ? s.time.cfl * s.h / speed : 1.0 / s.time.fps;
+  if (s.time.fixed_dt > 0) {
+    // A fixed step is split into equal substeps that keep the CFL limit.
+    double parts = std::ceil(s.time.fixed_dt / dt - 1e-9);
+    dt = s.time.fixed_dt / std::max(parts, 1.0);
+  }
+  double cap = s.time.max_dt > 0 ? s.time.max_dt : 1.0 / s.time.fps;
+  dt = std::min(dt, cap);
+  double left = until - sim.time;
+  if (dt >= left) return left;
+  // Avoid a sliver of a step before the frame time.
+  if (dt > 0.5 * left) return 0.5 * left;
+  return dt;
+}
+
+}  // namespace floe

@@ -1,0 +1,48 @@
+#include "floe/stages.hpp"
+
+namespace floe {
+
+namespace {
+/// One sweep: an invalid face takes the mean of its valid neighbours (same component).
+void sweep(const Exec& ex, const GridView v, const double* u, const int* valid, double* out,
+           int* out_valid) {
+  parallel_for(ex, v.count(), FLOE_LAMBDA(Index l) {
+    int i, j, k;
+    v.ijk(l, i, j, k);
+    if (valid[l] || !v.interior(i, j, k)) {
+      out[l] = u[l];
+      out_valid[l] = valid[l];
+      return;
+    }
+    double sum = 0;
+    int n = 0;
+    for (int a = 0; a < 3; ++a)
+      for (int s = -1; s <= 1; s += 2) {
+        Index m = l + s * v.stride(a);
+        if (valid[m]) sum += u[m], ++n;
+      }
+    out[l] = n ? sum / n : u[l];
+    out_valid[l] = n > 0;
+  });
+}
+}  // namespace
+
+void extrapolate_faces(Simulation& sim, int layers) {
+  // Sweeps run over the whole extent without exchanges: a value `layers` deep
+  // depends only on data within `layers` faces, and owned faces are kGhost from
+  // the edge, so they come out exact; one gather then refreshes the ghosts.
+  MacGrid& g = sim.grid;
+  Array<int> scratch(sim.exec, g.view.count());
+  for (int a = 0; a < 3; ++a) {
+    for (int s = 0; s < layers; ++s) {
+      sweep(sim.exec, g.view, g.u[a].data(), g.valid[a].data(), g.weight[a].data(), scratch.data());
+      g.u[a].swap(g.weight[a]);
+      g.valid[a].swap(scratch);
+    }
+    sim.halo.gather(g.u[a]);
+  }
+}
+
+void extrapolate_velocity(Simulation& sim, double) { extrapolate_faces(sim, kGhost); }
+
+}  // namespace floe

@@ -1,0 +1,66 @@
+#include "floe/grid.hpp"
+
+#include <vector>
+
+#include "decomposition/decomposition.hpp"
+#include "floe/scene.hpp"
+#include "kernels/obstacles_k.hpp"
+
+namespace floe {
+
+ObstacleList obstacle_list(const Scene& scene) {
+  if (int(scene.obstacles.size()) > kMaxObstacles)
+    throw std::runtime_error("at most " + std::to_string(kMaxObstacles) + " static obstacles");
+  ObstacleList obs{};
+  obs.n = int(scene.obstacles.size());
+  for (int o = 0; o < obs.n; ++o)
+    for (int a = 0; a < 3; ++a) {
+      obs.lo[o][a] = scene.obstacles[o].lo[a];
+      obs.hi[o][a] = scene.obstacles[o].hi[a];
+    }
+  return obs;
+}
+
+MacGrid make_grid(const Exec& ex, const Scene& scene, const Decomposition& dec) {
+  MacGrid g;
+  GridView& v = g.view;
+  for (int a = 0; a < 3; ++a) {
+    v.lo[a] = dec.lo[a];
+    v.hi[a] = dec.hi[a];
+    v.n[a] = scene.cells[a];
+    v.ex[a] = dec.hi[a] - dec.lo[a] + 2 * kGhost + 1;
+  }
+  v.h = scene.h;
+  Index n = v.count();
+  for (int a = 0; a < 3; ++a) {
+    g.u[a] = Array<double>(ex, n);
+    g.u_old[a] = Array<double>(ex, n);
+    g.weight[a] = Array<double>(ex, n);
+    g.valid[a] = Array<int>(ex, n);
+    g.u[a].zero();
+  }
+  g.fraction = Array<double>(ex, n);
+  g.pressure = Array<double>(ex, n);
+  g.rhs = Array<double>(ex, n);
+  g.cell = Array<int>(ex, n);
+  g.solid = Array<int>(ex, n);
+  g.pressure.zero();
+
+  ObstacleList obs = obstacle_list(scene);
+  int* solid = g.solid.data();
+  // A cell is solid outside the domain, or when its centre lies in an obstacle.
+  parallel_for(ex, n, FLOE_LAMBDA(Index l) {
+    int c[3];
+    v.ijk(l, c[0], c[1], c[2]);
+    int s = 0;
+    for (int a = 0; a < 3; ++a)
+      if (c[a] < 0 || c[a] >= v.n[a]) s = 1;
+    double centre[3] = {(c[0] + 0.5) * v.h, (c[1] + 0.5) * v.h, (c[2] + 0.5) * v.h};
+    for (int o = 0; o < obs.n; ++o)
+      if (obs.inside(o, centre)) s = 1;
+    solid[l] = s;
+  });
+  return g;
+}
+
+}  // namespace floe

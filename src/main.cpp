@@ -1,0 +1,163 @@
+// floe: the command line.
+#include <petscsys.h>
+
+#include <cstdio>
+#include <cstring>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "floe/pipeline.hpp"
+#include "floe/run.hpp"
+#include "floe/scene.hpp"
+#include "floe/simulation.hpp"
+
+namespace {
+
+const char* kUsage =
+    "usage: floe run SCENE [options] [PETSc options]\n"
+    "\n"
+    "  --out DIR             output directory (default: the scene's output.directory)\n"
+    "  --set KEY.PATH=VALUE  override a scene value, e.g. --set time.frames=10 (repeatable)\n"
+    "  --backend NAME        cpu, cuda or auto (default auto: cuda when a GPU is visible)\n"
+    "  --dry-run             check the scene, print the stage list, run nothing\n"
+    "  --steps N             stop after N steps\n"
+    "  --quiet               no progress lines\n"
+    "  -pressure_...         any PETSc option for the pressure solver, e.g.\n"
+    "                        -pressure_ksp_monitor -pressure_pc_type hypre\n"
+    "\n"
+    "floe --help | --version\n";
+
+struct Args {
+  std::string command, scene, out, backend = "auto";
+  std::vector<std::string> sets;
+  bool dry_run = false, quiet = false;
+  long long steps = 0;
+};
+
+/// Splits argv into floe's arguments and PETSc's (single-dash options and their values).
+void split_args(int argc, char** argv, std::vector<char*>& ours, std::vector<char*>& petsc) {
+  petsc.push_back(argv[0]);
+  for (int i = 1; i < argc; ++i) {
+    bool single = argv[i][0] == '-' && argv[i][1] != '-' && argv[i][1] != '\0';
+    if (!single) {
+      ours.push_back(argv[i]);
+      continue;
+    }
+    petsc.push_back(argv[i]);
+    if (i + 1 < argc && argv[i + 1][0] != '-') petsc.push_back(argv[++i]);
+  }
+}
+
+Args parse_args(const std::vector<char*>& a) {
+  Args r;
+  auto need = [&](size_t& i) -> std::string {
+    if (i + 1 >= a.size()) throw std::invalid_argument(std::string(a[i]) + " needs a value");
+    return a[++i];
+  };
+  for (size_t i = 0; i < a.size(); ++i) {
+    std::string s = a[i];
+    if (s == "--out") r.out = need(i);
+    else if (s == "--set") r.sets.push_back(need(i));
+    else if (s == "--backend") r.backend = need(i);
+    else if (s == "--dry-run") r.dry_run = true;
+    else if (s == "--quiet") r.quiet = true;
+    else if (s == "--steps") r.steps = std::stoll(need(i));
+    else if (s.rfind("--", 0) == 0) throw std::invalid_argument("unknown option " + s);
+    else if (r.command.empty()) r.command = s;
+    else if (r.scene.empty()) r.scene = s;
+    else throw std::invalid_argument("unexpected argument " + s);
+  }
+  if (r.command != "run") throw std::invalid_argument("unknown command '" + r.command + "'");
+  if (r.scene.empty()) throw std::invalid_argument("floe run needs a scene file");
+  return r;
+}
+
+int local_rank() {
+  MPI_Comm node;
+  MPI_Comm_split_type(MPI_COMM_WORLD, MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &node);
+  int r = 0;
+  MPI_Comm_rank(node, &r);
+  MPI_Comm_free(&node);
+  return r;
+}
+
+int run_command(const Args& args, int rank) {
+  floe::Scene scene = floe::load_scene(args.scene, args.sets);
+  int size = 1;
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  if (args.dry_run) {
+    if (rank == 0) {
+      std::printf("scene %s: %d x %d x %d cells of %g m, %d material(s), %d fluid block(s)\n",
+                  scene.file.c_str(), scene.cells[0], scene.cells[1], scene.cells[2], scene.h,
+                  int(scene.materials.size()), int(scene.fluids.size()));
+      std::printf("stages of one substep on %d rank(s):\n", size);
+      int n = 1;
+      for (const floe::Stage& s : floe::build_pipeline(scene, size))
+        std::printf("  %2d  %-22s %s\n", n++, s.name, s.paper);
+    }
+    return 0;
+  }
+  floe::Exec ex = floe::make_exec(args.backend, local_rank());
+  floe::Simulation sim = floe::make_simulation(scene, MPI_COMM_WORLD, ex);
+  floe::Totals t0 = floe::measure(sim);
+  if (rank == 0)
+    std::printf("floe: %s, %lld particles, %d x %d x %d cells, %d rank(s) as %d x %d x %d, "
+                "backend %s, pressure CG + %s\n",
+                scene.file.c_str(), (long long)t0.particles, scene.cells[0], scene.cells[1],
+                scene.cells[2], size, sim.dec.dims[0], sim.dec.dims[1], sim.dec.dims[2],
+                floe::backend_name(ex.backend).c_str(), scene.pressure.solver.c_str());
+  floe::RunOptions opt;
+  opt.out = args.out;
+  opt.quiet = args.quiet;
+  opt.max_steps = args.steps;
+  floe::RunSummary s = floe::run(sim, opt);
+  std::string table = floe::stage_table(sim, s);
+  if (rank == 0) {
+    std::printf("done: %lld steps in %.2f s; liquid volume %.6g -> %.6g m^3 (%+.3f %%)\n",
+                (long long)s.steps, s.wall_seconds, s.start.liquid_volume, s.end.liquid_volume,
+                s.start.liquid_volume > 0
+                    ? 100 * (s.end.liquid_volume / s.start.liquid_volume - 1)
+                    : 0.0);
+    std::printf("%s", table.c_str());
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h")) {
+      std::fputs(kUsage, stdout);
+      return 0;
+    }
+    if (!std::strcmp(argv[i], "--version")) {
+      std::puts("floe 0.1.0");
+      return 0;
+    }
+  }
+  std::vector<char*> ours, petsc;
+  split_args(argc, argv, ours, petsc);
+  int pargc = int(petsc.size());
+  char** pargv = petsc.data();
+  if (PetscInitialize(&pargc, &pargv, nullptr, nullptr)) return 1;
+  int rank = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  int code = 0;
+  try {
+    code = run_command(parse_args(ours), rank);
+  } catch (const floe::SceneError& e) {
+    if (rank == 0) std::fprintf(stderr, "floe: scene error: %s\n", e.what());
+    code = 2;
+  } catch (const std::invalid_argument& e) {
+    if (rank == 0) std::fprintf(stderr, "floe: %s\n%s", e.what(), kUsage);
+    code = 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "floe: error on rank %d: %s\n", rank, e.what());
+    std::fflush(stderr);
+    MPI_Abort(MPI_COMM_WORLD, 1);
+  }
+  PetscFinalize();
+  return code;
+}

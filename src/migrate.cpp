@@ -1,0 +1,10 @@
+#include "decomposition/migrate.hpp"
+#include "floe/stages.hpp"
+
+namespace floe {
+
+void migrate(Simulation& sim, double) {
+  sim.report.migrated = migrate_particles(sim.exec, sim.dec, sim.grid.view, sim.particles);
+}
+
+}  // namespace floe

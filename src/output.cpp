@@ -1,0 +1,197 @@
+#include "floe/output.hpp"
+
+#include <hdf5.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace floe {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+void h5check(herr_t e, const char* what) {
+  if (e < 0) throw std::runtime_error(std::string("HDF5: ") + what + " failed");
+}
+
+/// Writes this rank's rows [offset, offset + n) of a global (total x cols) dataset.
+void write_rows(hid_t group, const char* name, hid_t type, const void* data, long long total,
+                long long offset, long long n, int cols, hid_t dxpl) {
+  hsize_t dims[2] = {hsize_t(total), hsize_t(cols)};
+  int rank = cols == 1 ? 1 : 2;
+  hid_t fspace = H5Screate_simple(rank, dims, nullptr);
+  hid_t dset = H5Dcreate2(group, name, type, fspace, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  if (dset < 0) throw std::runtime_error(std::string("HDF5: cannot create dataset ") + name);
+  hsize_t start[2] = {hsize_t(offset), 0}, count[2] = {hsize_t(n), hsize_t(cols)};
+  hid_t mspace = H5Screate_simple(rank, count, nullptr);
+  if (n > 0) {
+    H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start, nullptr, count, nullptr);
+  } else {
+    H5Sselect_none(fspace);
+    H5Sselect_none(mspace);
+  }
+  h5check(H5Dwrite(dset, type, mspace, fspace, dxpl, data), name);
+  H5Sclose(mspace);
+  H5Sclose(fspace);
+  H5Dclose(dset);
+}
+
+template <class T>
+void attribute(hid_t obj, const char* name, hid_t type, T value) {
+  hid_t sp = H5Screate(H5S_SCALAR);
+  hid_t at = H5Acreate2(obj, name, type, sp, H5P_DEFAULT, H5P_DEFAULT);
+  h5check(H5Awrite(at, type, &value), name);
+  H5Aclose(at);
+  H5Sclose(sp);
+}
+
+void string_attribute(hid_t obj, const char* name, const std::string& value) {
+  hid_t type = H5Tcopy(H5T_C_S1);
+  H5Tset_size(type, value.size() + 1);
+  hid_t sp = H5Screate(H5S_SCALAR);
+  hid_t at = H5Acreate2(obj, name, type, sp, H5P_DEFAULT, H5P_DEFAULT);
+  h5check(H5Awrite(at, type, value.c_str()), name);
+  H5Aclose(at);
+  H5Sclose(sp);
+  H5Tclose(type);
+}
+
+}  // namespace
+
+void write_file_atomically(const std::string& path, const std::string& text) {
+  std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    out << text;
+    if (!out) throw std::runtime_error("cannot write " + tmp);
+  }
+  fs::rename(tmp, path);
+}
+
+FrameWriter::FrameWriter(const Simulation& sim, const std::string& dir) : dir_(dir) {
+  rank_ = sim.dec.rank;
+  if (rank_ == 0) fs::create_directories(fs::path(dir) / "frames");
+  MPI_Barrier(sim.dec.comm);
+}
+
+std::string FrameWriter::frame_path(int frame) const {
+  char name[64];
+  std::snprintf(name, sizeof name, "frame_%06d.h5", frame);
+  return (fs::path(dir_) / "frames" / name).string();
+}
+
+void FrameWriter::write(Simulation& sim, int frame) {
+  MPI_Comm comm = sim.dec.comm;
+  HostParticles hp = to_host(sim.particles);
+  long long n = hp.size(), offset = 0, total = 0;
+  MPI_Exscan(&n, &offset, 1, MPI_LONG_LONG, MPI_SUM, comm);
+  if (sim.dec.rank == 0) offset = 0;
+  MPI_Allreduce(&n, &total, 1, MPI_LONG_LONG, MPI_SUM, comm);
+
+  std::string final_path = frame_path(frame), tmp = final_path + ".tmp";
+  hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+  H5Pset_fapl_mpio(fapl, comm, MPI_INFO_NULL);
+  hid_t file = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
+  H5Pclose(fapl);
+  if (file < 0) throw std::runtime_error("HDF5: cannot create " + tmp);
+  hid_t dxpl = H5Pcreate(H5P_DATASET_XFER);
+  H5Pset_dxpl_mpio(dxpl, H5FD_MPIO_COLLECTIVE);
+  hid_t g = H5Gcreate2(file, "particles", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  write_rows(g, "position", H5T_NATIVE_FLOAT, hp.x.data(), total, offset, n, 3, dxpl);
+  write_rows(g, "velocity", H5T_NATIVE_FLOAT, hp.v.data(), total, offset, n, 3, dxpl);
+  write_rows(g, "material", H5T_NATIVE_INT32, hp.material.data(), total, offset, n, 1, dxpl);
+  write_rows(g, "id", H5T_NATIVE_INT64, hp.id.data(), total, offset, n, 1, dxpl);
+  H5Gclose(g);
+  attribute(file, "time", H5T_NATIVE_DOUBLE, sim.time);
+  attribute(file, "step", H5T_NATIVE_INT64, static_cast<long long>(sim.step));
+  string_attribute(file, "scene_hash", sim.scene.text_hash);
+  string_attribute(file, "version", "floe 0.1.0");
+  H5Pclose(dxpl);
+  h5check(H5Fclose(file), "H5Fclose");
+  MPI_Barrier(comm);
+  if (rank_ == 0) {
+    fs::rename(tmp, final_path);
+    written_.push_back({frame, sim.time, total});
+    write_xdmf();
+  }
+  MPI_Barrier(comm);
+}
+
+void FrameWriter::write_xdmf() const {
+  std::ostringstream x;
+  x << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
+    << "  <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+  for (const Entry& e : written_) {
+    std::string h5 = fs::path(frame_path(e.frame)).lexically_relative(dir_).string();
+    x << "   <Grid Name=\"frame\" GridType=\"Uniform\">\n"
+      << "    <Time Value=\"" << e.time << "\"/>\n"
+      << "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << e.particles << "\"/>\n"
+      << "    <Geometry GeometryType=\"XYZ\">\n"
+      << "     <DataItem Dimensions=\"" << e.particles
+      << " 3\" NumberType=\"Float\" Precision=\"4\" Format=\"HDF\">" << h5
+      << ":/particles/position</DataItem>\n    </Geometry>\n"
+      << "    <Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Node\">\n"
+      << "     <DataItem Dimensions=\"" << e.particles
+      << " 3\" NumberType=\"Float\" Precision=\"4\" Format=\"HDF\">" << h5
+      << ":/particles/velocity</DataItem>\n    </Attribute>\n"
+      << "    <Attribute Name=\"material\" AttributeType=\"Scalar\" Center=\"Node\">\n"
+      << "     <DataItem Dimensions=\"" << e.particles
+      << "\" NumberType=\"Int\" Precision=\"4\" Format=\"HDF\">" << h5
+      << ":/particles/material</DataItem>\n    </Attribute>\n   </Grid>\n";
+  }
+  x << "  </Grid>\n </Domain>\n</Xdmf>\n";
+  write_file_atomically((fs::path(dir_) / "floe.xdmf").string(), x.str());
+}
+
+DiagnosticsLog::DiagnosticsLog(const std::string& path, int rank) : path_(path), rank_(rank) {}
+
+const char* DiagnosticsLog::header() {
+  return "step,time,dt,particles,liquid_volume,kinetic_energy,pressure_iterations,"
+         "pressure_residual,step_ms";
+}
+
+void DiagnosticsLog::add(const std::string& row) {
+  if (rank_ == 0) rows_.push_back(row);
+}
+
+void DiagnosticsLog::flush() const {
+  if (rank_ != 0) return;
+  std::string text = std::string(header()) + "\n";
+  for (const std::string& r : rows_) text += r + "\n";
+  write_file_atomically(path_, text);
+}
+
+FrameData read_frame(const std::string& path) {
+  FrameData d;
+  hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (file < 0) throw std::runtime_error("cannot open frame " + path);
+  auto read = [&](const char* name, hid_t type, auto& vec, int cols) {
+    hid_t ds = H5Dopen2(file, name, H5P_DEFAULT);
+    if (ds < 0) throw std::runtime_error(path + ": no dataset " + name);
+    hid_t sp = H5Dget_space(ds);
+    hsize_t dims[2] = {0, 0};
+    H5Sget_simple_extent_dims(sp, dims, nullptr);
+    vec.resize(dims[0] * cols);
+    if (dims[0] > 0) h5check(H5Dread(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, vec.data()), name);
+    H5Sclose(sp);
+    H5Dclose(ds);
+  };
+  read("/particles/position", H5T_NATIVE_FLOAT, d.position, 3);
+  read("/particles/velocity", H5T_NATIVE_FLOAT, d.velocity, 3);
+  read("/particles/material", H5T_NATIVE_INT32, d.material, 1);
+  read("/particles/id", H5T_NATIVE_INT64, d.id, 1);
+  hid_t at = H5Aopen(file, "time", H5P_DEFAULT);
+  H5Aread(at, H5T_NATIVE_DOUBLE, &d.time);
+  H5Aclose(at);
+  at = H5Aopen(file, "step", H5P_DEFAULT);
+  H5Aread(at, H5T_NATIVE_INT64, &d.step);
+  H5Aclose(at);
+  H5Fclose(file);
+  return d;
+}
+
+}  // namespace floe

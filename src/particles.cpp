@@ -1,0 +1,59 @@
+#include "floe/particles.hpp"
+
+#include <type_traits>
+
+namespace floe {
+
+void ParticleSet::bind(const Exec& ex) {
+  for_each_column([&](auto& a) { a.bind(ex); });
+}
+
+void ParticleSet::resize(Index n) {
+  for_each_column([&](auto& a) { a.resize(n); });
+}
+
+namespace {
+template <class T>
+void gather_column(const Exec& ex, Array<T>& dst, const Array<T>& src, const Array<Index>& which) {
+  dst.resize(which.size());
+  T* d = dst.data();
+  const T* s = src.data();
+  const Index* w = which.data();
+  parallel_for(ex, which.size(), FLOE_LAMBDA(Index i) { d[i] = s[w[i]]; });
+}
+
+ParticleSet gathered(const Exec& ex, ParticleSet& p, const Array<Index>& which) {
+  ParticleSet out;
+  out.bind(ex);
+  zip_columns(out, p, [&](auto& dst, auto& src) { gather_column(ex, dst, src, which); });
+  return out;
+}
+}  // namespace
+
+void select_particles(const Exec& ex, ParticleSet& p, const Array<Index>& keep) {
+  ParticleSet out = gathered(ex, p, keep);
+  zip_columns(p, out, [](auto& a, auto& b) { a.swap(b); });
+}
+
+HostParticles gather_particles(const Exec& ex, ParticleSet& p, const Array<Index>& which) {
+  ParticleSet packed = gathered(ex, p, which);
+  return to_host(packed);
+}
+
+void append_particles(ParticleSet& p, HostParticles& h) {
+  Index n0 = p.size(), n = h.size();
+  if (n == 0) return;
+  p.resize(n0 + n);
+  zip_columns(p, h, [&](auto& dst, auto& src) {
+    using T = typename std::decay_t<decltype(src)>::value_type;
+    memory::copy(dst.data() + n0, dst.on_device(), src.data(), false, sizeof(T) * n);
+  });
+}
+
+HostParticles to_host(ParticleSet& p) {
+  HostParticles h;
+  zip_columns(h, p, [](auto& dst, auto& src) { dst = src.to_host(); });
+  return h;
+}
+
+}  // namespace floe

@@ -1,0 +1,41 @@
+#include "floe/pipeline.hpp"
+
+#include <mpi.h>
+
+#include "floe/stages.hpp"
+
+namespace floe {
+
+std::vector<Stage> build_pipeline(const Scene& scene, int ranks) {
+  std::vector<Stage> s;
+  if (ranks > 1) s.push_back({"migrate", "-", migrate});
+  s.push_back({"p2g", "Alg. 1 l.4", p2g});
+  s.push_back({"apply_forces", "Sec. 7.2.3", apply_forces});
+  s.push_back({"build_level_set", "Alg. 1 l.5", build_level_set});
+  s.push_back({"project_pressure", "Sec. 3.1", project_pressure});
+  s.push_back({"extrapolate_velocity", "-", extrapolate_velocity});
+  s.push_back({"g2p", "Eq. 3", g2p});
+  s.push_back({"advect", "Alg. 1 l.1, Eq. 12", advect});
+  (void)scene;  // later stages (bodies, heat, phases) are added from the scene
+  return s;
+}
+
+double StageClock::total() const {
+  double t = 0;
+  for (double x : seconds) t += x;
+  return t;
+}
+
+void run_substep(Simulation& sim, const std::vector<Stage>& stages, double dt, StageClock& clock) {
+  clock.seconds.resize(stages.size(), 0.0);
+  for (size_t i = 0; i < stages.size(); ++i) {
+    double t0 = MPI_Wtime();
+    stages[i].run(sim, dt);
+    synchronize(sim.exec);
+    clock.seconds[i] += MPI_Wtime() - t0;
+  }
+  sim.time += dt;
+  ++sim.step;
+}
+
+}  // namespace floe

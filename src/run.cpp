@@ -1,0 +1,123 @@
+#include "floe/run.hpp"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include "floe/output.hpp"
+
+namespace floe {
+
+namespace {
+
+std::string csv_row(const Simulation& sim, double dt, const Totals& t, double ms) {
+  std::ostringstream r;
+  r << std::setprecision(9) << sim.step << ',' << sim.time << ',' << dt << ',' << t.particles << ','
+    << t.liquid_volume << ',' << t.kinetic_energy << ',' << sim.report.pressure_iterations << ','
+    << sim.report.pressure_residual << ',' << std::setprecision(4) << ms;
+  return r.str();
+}
+
+std::string clock_text(double s) {
+  if (!std::isfinite(s) || s < 0) return "--:--";
+  char b[32];
+  int t = int(s + 0.5);
+  std::snprintf(b, sizeof b, "%d:%02d:%02d", t / 3600, (t / 60) % 60, t % 60);
+  return b;
+}
+
+/// Progress: a rewritten line on a terminal, one line per frame in a log.
+void progress(const Simulation& sim, int frame, double t_total, double ms, double wall,
+              bool end_of_frame) {
+  if (sim.dec.rank != 0) return;
+  static const bool tty = isatty(STDERR_FILENO);
+  if (!tty && !end_of_frame) return;
+  double eta = sim.time > 0 ? wall * (t_total - sim.time) / sim.time : -1;
+  char line[200];
+  std::snprintf(line, sizeof line, "frame %d/%d  t = %.4f s  step %lld  %.1f ms/step  ETA %s",
+                frame, sim.scene.time.frames, sim.time, (long long)sim.step, ms,
+                clock_text(eta).c_str());
+  if (tty)
+    std::fprintf(stderr, "\r%-90s%s", line, end_of_frame ? "" : "");
+  else
+    std::fprintf(stdout, "%s\n", line);
+  std::fflush(tty ? stderr : stdout);
+}
+
+}  // namespace
+
+std::string stage_table(const Simulation& sim, const RunSummary& s) {
+  std::vector<double> mx(s.clock.seconds.size());
+  MPI_Reduce(s.clock.seconds.data(), mx.data(), int(mx.size()), MPI_DOUBLE, MPI_MAX, 0,
+             sim.dec.comm);
+  double total = 0;
+  for (double x : mx) total += x;
+  std::ostringstream t;
+  t << "stage                    paper                 ms/step      share\n";
+  for (size_t i = 0; i < s.stages.size(); ++i) {
+    char row[160];
+    std::snprintf(row, sizeof row, "%-24s %-20s %9.3f %9.1f %%\n", s.stages[i].name,
+                  s.stages[i].paper, s.steps ? 1e3 * mx[i] / s.steps : 0.0,
+                  total > 0 ? 100 * mx[i] / total : 0.0);
+    t << row;
+  }
+  char row[160];
+  std::snprintf(row, sizeof row, "%-24s %-20s %9.3f\n", "step (sum of stages)", "",
+                s.steps ? 1e3 * total / s.steps : 0.0);
+  t << row;
+  return t.str();
+}
+
+RunSummary run(Simulation& sim, const RunOptions& opt) {
+  RunSummary sum;
+  sum.stages = build_pipeline(sim.scene, sim.dec.size);
+  std::string dir = opt.out.empty() ? sim.scene.output.directory : opt.out;
+  std::unique_ptr<FrameWriter> writer;
+  DiagnosticsLog diag(dir + "/diagnostics.csv", sim.dec.rank);
+  if (opt.write) {
+    writer = std::make_unique<FrameWriter>(sim, dir);
+    if (sim.frame == 0) writer->write(sim, 0);
+  }
+  sum.start = measure(sim);
+  const double fps = sim.scene.time.fps;
+  const double t_total = sim.scene.time.frames / fps;
+  double wall0 = MPI_Wtime();
+  bool stop = false;
+  for (int frame = sim.frame + 1; frame <= sim.scene.time.frames && !stop; ++frame) {
+    const double t_end = frame / fps;
+    double ms = 0;
+    while (sim.time < t_end - 1e-12 * t_end) {
+      double dt = choose_dt(sim, t_end);
+      double t0 = MPI_Wtime();
+      run_substep(sim, sum.stages, dt, sum.clock);
+      ms = 1e3 * (MPI_Wtime() - t0);
+      ++sum.steps;
+      Totals t = measure(sim);
+      if (!t.finite)
+        throw std::runtime_error("NaN or Inf in the particles after step " +
+                                 std::to_string(sim.step));
+      diag.add(csv_row(sim, dt, t, ms));
+      if (!opt.quiet) progress(sim, frame, t_total, ms, MPI_Wtime() - wall0, false);
+      if (opt.max_steps > 0 && sum.steps >= opt.max_steps) {
+        stop = true;
+        break;
+      }
+    }
+    if (stop) break;
+    sim.frame = frame;
+    if (writer && frame % sim.scene.output.every == 0) writer->write(sim, frame);
+    if (opt.write) diag.flush();
+    if (!opt.quiet) progress(sim, frame, t_total, ms, MPI_Wtime() - wall0, true);
+  }
+  if (opt.write) diag.flush();
+  sum.wall_seconds = MPI_Wtime() - wall0;
+  sum.end = measure(sim);
+  if (sim.dec.rank == 0 && !opt.quiet && isatty(STDERR_FILENO)) std::fprintf(stderr, "\n");
+  return sum;
+}
+
+}  // namespace floe

@@ -1,0 +1,356 @@
+// Scene parsing (yaml-cpp). A Reader walks the tree with the key path it is at,
+// so every error can name file, line and key; each map's keys are checked
+// against the ones that place allows.
+#include "floe/scene.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <set>
+#include <sstream>
+
+namespace floe {
+
+SceneError::SceneError(const std::string& f, int l, const std::string& k, const std::string& m)
+    : std::runtime_error(f + ":" + std::to_string(l) + ": " + k + ": " + m),
+      file(f),
+      key(k),
+      line(l) {}
+
+int Scene::material_index(const std::string& name) const {
+  for (size_t i = 0; i < materials.size(); ++i)
+    if (materials[i].name == name) return int(i);
+  return -1;
+}
+
+bool Shape::contains(const Vec3& p) const {
+  switch (kind) {
+    case ShapeKind::box:
+      return p[0] >= lo[0] && p[0] <= hi[0] && p[1] >= lo[1] && p[1] <= hi[1] && p[2] >= lo[2] &&
+             p[2] <= hi[2];
+    case ShapeKind::sphere: {
+      double d2 = 0;
+      for (int a = 0; a < 3; ++a) d2 += (p[a] - center[a]) * (p[a] - center[a]);
+      return d2 <= radius * radius;
+    }
+    case ShapeKind::cylinder: {
+      double d2 = 0;
+      for (int a = 0; a < 3; ++a)
+        if (a != axis) d2 += (p[a] - center[a]) * (p[a] - center[a]);
+      return d2 <= radius * radius && std::abs(p[axis] - center[axis]) <= 0.5 * height;
+    }
+  }
+  return false;
+}
+
+namespace {
+
+/// A node with the file and key path it was found at.
+class Reader {
+ public:
+  Reader(YAML::Node n, std::string file, std::string key)
+      : node_(n), file_(std::move(file)), key_(std::move(key)) {}
+
+  int line() const { return node_.Mark().line >= 0 ? node_.Mark().line + 1 : 0; }
+  [[noreturn]] void fail(const std::string& msg) const { throw SceneError(file_, line(), key_, msg); }
+  bool has(const std::string& k) const { return node_.IsMap() && node_[k]; }
+  const std::string& key() const { return key_; }
+  const YAML::Node& node() const { return node_; }
+
+  Reader operator[](const std::string& k) const {
+    if (!node_.IsMap()) fail("expected a map");
+    if (!node_[k]) fail("missing key '" + k + "'");
+    return Reader(node_[k], file_, key_.empty() ? k : key_ + "." + k);
+  }
+  Reader at(size_t i) const { return Reader(node_[i], file_, key_ + "[" + std::to_string(i) + "]"); }
+  size_t size() const {
+    if (!node_.IsSequence()) fail("expected a list");
+    return node_.size();
+  }
+  /// Every key of this map must be one of `allowed`.
+  void allow(std::initializer_list<const char*> allowed) const {
+    if (!node_.IsMap()) fail("expected a map");
+    std::set<std::string> ok(allowed.begin(), allowed.end());
+    for (auto it = node_.begin(); it != node_.end(); ++it) {
+      std::string k = it->first.as<std::string>();
+      if (!ok.count(k)) {
+        std::string list;
+        for (auto& a : ok) list += (list.empty() ? "" : ", ") + a;
+        throw SceneError(file_, it->first.Mark().line + 1, key_.empty() ? k : key_ + "." + k,
+                         "unknown key (allowed here: " + list + ")");
+      }
+    }
+  }
+  template <class T>
+  T as(const char* what) const {
+    try {
+      return node_.as<T>();
+    } catch (const YAML::Exception&) {
+      fail(std::string("expected ") + what);
+    }
+  }
+  double number() const {
+    double v = as<double>("a number");
+    if (!std::isfinite(v)) fail("must be finite");
+    return v;
+  }
+  double number(double lo, double hi) const {
+    double v = number();
+    if (v < lo || v > hi)
+      fail("must be in [" + fmt(lo) + ", " + fmt(hi) + "], got " + fmt(v));
+    return v;
+  }
+  double positive() const {
+    double v = number();
+    if (!(v > 0)) fail("must be positive, got " + fmt(v));
+    return v;
+  }
+  int integer(int lo, int hi) const {
+    int v = as<int>("an integer");
+    if (v < lo || v > hi)
+      fail("must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    return v;
+  }
+  Vec3 vec3() const {
+    if (!node_.IsSequence() || node_.size() != 3) fail("expected a list of 3 numbers");
+    return {at(0).number(), at(1).number(), at(2).number()};
+  }
+  std::string text() const { return as<std::string>("a string"); }
+
+  static std::string fmt(double v) {
+    std::ostringstream s;
+    s << v;
+    return s.str();
+  }
+
+ private:
+  YAML::Node node_;
+  std::string file_, key_;
+};
+
+Shape read_shape(const Reader& r, bool allow_extra_fluid_keys) {
+  Shape s;
+  std::string kind = r["shape"].text();
+  if (kind == "box") {
+    if (allow_extra_fluid_keys)
+      r.allow({"shape", "min", "max", "material", "velocity"});
+    else
+      r.allow({"shape", "min", "max"});
+    s.kind = ShapeKind::box;
+    s.lo = r["min"].vec3();
+    s.hi = r["max"].vec3();
+    for (int a = 0; a < 3; ++a)
+      if (!(s.hi[a] > s.lo[a])) r["max"].fail("each component must exceed min's");
+  } else if (kind == "sphere") {
+    if (allow_extra_fluid_keys)
+      r.allow({"shape", "center", "radius", "material", "velocity"});
+    else
+      r.allow({"shape", "center", "radius"});
+    s.kind = ShapeKind::sphere;
+    s.center = r["center"].vec3();
+    s.radius = r["radius"].positive();
+  } else if (kind == "cylinder") {
+    if (allow_extra_fluid_keys)
+      r.allow({"shape", "center", "radius", "height", "axis", "material", "velocity"});
+    else
+      r.allow({"shape", "center", "radius", "height", "axis"});
+    s.kind = ShapeKind::cylinder;
+    s.center = r["center"].vec3();
+    s.radius = r["radius"].positive();
+    s.height = r["height"].positive();
+    if (r.has("axis")) {
+      std::string ax = r["axis"].text();
+      if (ax != "x" && ax != "y" && ax != "z") r["axis"].fail("must be x, y or z");
+      s.axis = ax[0] - 'x';
+    }
+  } else {
+    r["shape"].fail("unknown shape '" + kind + "' (expected box, sphere or cylinder)");
+  }
+  return s;
+}
+
+void read_domain(const Reader& r, Scene& s) {
+  r.allow({"size", "cell_size", "resolution", "ranks"});
+  s.size = r["size"].vec3();
+  for (int a = 0; a < 3; ++a)
+    if (!(s.size[a] > 0)) r["size"].fail("the domain is empty: every side must be positive");
+  if (r.has("cell_size") == r.has("resolution"))
+    r.fail("give exactly one of cell_size or resolution");
+  if (r.has("cell_size")) {
+    s.h = r["cell_size"].positive();
+  } else {
+    s.h = s.size[0] / r["resolution"].integer(1, 1 << 16);
+  }
+  for (int a = 0; a < 3; ++a) {
+    double n = s.size[a] / s.h;
+    s.cells[a] = int(std::lround(n));
+    if (s.cells[a] < 2 || std::abs(n - s.cells[a]) > 1e-6 * n)
+      r.fail("size must be a whole number (>= 2) of cells on every axis");
+  }
+  if (r.has("ranks")) {
+    Reader k = r["ranks"];
+    if (k.size() != 3) k.fail("expected a list of 3 rank counts");
+    for (int a = 0; a < 3; ++a) s.ranks[a] = k.at(a).integer(1, 1 << 20);
+  }
+}
+
+void read_materials(const Reader& r, Scene& s) {
+  if (!r.node().IsMap() || r.node().size() == 0) r.fail("expected a map of named materials");
+  for (auto it = r.node().begin(); it != r.node().end(); ++it) {
+    Material m;
+    m.name = it->first.as<std::string>();
+    Reader mr = r[m.name];
+    mr.allow({"density"});
+    m.density = mr["density"].positive();
+    s.materials.push_back(m);
+  }
+}
+
+void read_fluids(const Reader& r, Scene& s) {
+  for (size_t i = 0; i < r.size(); ++i) {
+    Reader f = r.at(i);
+    FluidBlock b;
+    b.shape = read_shape(f, true);
+    std::string name = f["material"].text();
+    b.material = s.material_index(name);
+    if (b.material < 0) f["material"].fail("no material named '" + name + "'");
+    if (f.has("velocity")) b.velocity = f["velocity"].vec3();
+    s.fluids.push_back(b);
+  }
+}
+
+void read_time(const Reader& r, Scene& s) {
+  r.allow({"frames", "fps", "cfl", "max_dt", "dt"});
+  s.time.frames = r["frames"].integer(1, 10000000);
+  s.time.fps = r["fps"].positive();
+  if (r.has("cfl")) s.time.cfl = r["cfl"].positive();
+  if (r.has("max_dt")) s.time.max_dt = r["max_dt"].positive();
+  if (r.has("dt")) s.time.fixed_dt = r["dt"].positive();
+}
+
+void read_flip(const Reader& r, Scene& s) {
+  r.allow({"ratio", "particles_per_cell", "jitter", "seed"});
+  if (r.has("ratio")) s.flip.ratio = r["ratio"].number(0, 1);
+  if (r.has("particles_per_cell")) {
+    int n = r["particles_per_cell"].integer(1, 64);
+    int k = int(std::lround(std::cbrt(double(n))));
+    if (k * k * k != n) r["particles_per_cell"].fail("must be a cube (1, 8, 27, 64)");
+    s.flip.particles_per_cell = n;
+  }
+  if (r.has("jitter")) s.flip.jitter = r["jitter"].number(0, 1);
+  if (r.has("seed")) s.flip.seed = unsigned(r["seed"].integer(0, 1 << 30));
+}
+
+void read_pressure(const Reader& r, Scene& s) {
+  r.allow({"solver", "rtol", "max_iterations"});
+  if (r.has("solver")) {
+    s.pressure.solver = r["solver"].text();
+    const std::set<std::string> ok{"gamg", "hypre", "jacobi"};
+    if (!ok.count(s.pressure.solver))
+      r["solver"].fail("unknown solver '" + s.pressure.solver + "' (gamg, hypre, jacobi)");
+  }
+  if (r.has("rtol")) s.pressure.rtol = r["rtol"].number(1e-14, 0.5);
+  if (r.has("max_iterations")) s.pressure.max_iterations = r["max_iterations"].integer(1, 100000);
+}
+
+void read_output(const Reader& r, Scene& s) {
+  r.allow({"directory", "every"});
+  if (r.has("directory")) s.output.directory = r["directory"].text();
+  if (r.has("every")) s.output.every = r["every"].integer(1, 1000000);
+}
+
+/// Applies one --set key.path=value to the tree.
+void apply_override(YAML::Node root, const std::string& spec, const std::string& file) {
+  auto eq = spec.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw SceneError(file, 0, "--set " + spec, "expected key.path=value");
+  std::string path = spec.substr(0, eq);
+  YAML::Node value;
+  try {
+    value = YAML::Load(spec.substr(eq + 1));
+  } catch (const YAML::Exception& e) {
+    throw SceneError(file, 0, "--set " + path, std::string("cannot parse value: ") + e.what());
+  }
+  std::vector<std::string> parts;
+  std::stringstream ss(path);
+  for (std::string p; std::getline(ss, p, '.');) parts.push_back(p);
+  std::vector<YAML::Node> chain{root};
+  for (size_t i = 0; i + 1 < parts.size(); ++i) {
+    YAML::Node cur = chain.back();
+    YAML::Node next;
+    if (cur.IsSequence()) {
+      size_t k = std::stoul(parts[i]);
+      if (k >= cur.size()) throw SceneError(file, 0, "--set " + path, "index out of range");
+      next = cur[k];
+    } else {
+      if (!cur[parts[i]]) cur[parts[i]] = YAML::Node(YAML::NodeType::Map);
+      next = cur[parts[i]];
+    }
+    chain.push_back(next);
+  }
+  YAML::Node parent = chain.back();
+  if (parent.IsSequence())
+    parent[std::stoul(parts.back())] = value;
+  else
+    parent[parts.back()] = value;
+}
+
+}  // namespace
+
+Scene parse_scene(const std::string& text, const std::string& name,
+                  const std::vector<std::string>& overrides) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw SceneError(name, e.mark.line + 1, "(syntax)", e.msg);
+  }
+  if (!root.IsMap()) throw SceneError(name, 1, "(top)", "a scene is a map of sections");
+  for (auto& o : overrides) apply_override(root, o, name);
+
+  Scene s;
+  s.file = name;
+  Reader r(root, name, "");
+  r.allow({"domain", "gravity", "materials", "fluids", "obstacles", "time", "flip", "pressure",
+           "output"});
+  read_domain(r["domain"], s);
+  if (r.has("gravity")) s.gravity = r["gravity"].vec3();
+  read_materials(r["materials"], s);
+  read_fluids(r["fluids"], s);
+  if (r.has("obstacles")) {
+    Reader o = r["obstacles"];
+    for (size_t i = 0; i < o.size(); ++i) {
+      Shape sh = read_shape(o.at(i), false);
+      if (sh.kind != ShapeKind::box) o.at(i)["shape"].fail("static obstacles are boxes");
+      s.obstacles.push_back(sh);
+    }
+  }
+  read_time(r["time"], s);
+  if (r.has("flip")) read_flip(r["flip"], s);
+  if (r.has("pressure")) read_pressure(r["pressure"], s);
+  if (r.has("output")) read_output(r["output"], s);
+  if (r["domain"].has("ranks")) {
+    // kept in Scene.ranks by read_domain
+  }
+
+  std::string all = text;
+  for (auto& o : overrides) all += "\n--set " + o;
+  std::uint64_t hsh = 1469598103934665603ull;  // FNV-1a
+  for (unsigned char c : all) hsh = (hsh ^ c) * 1099511628211ull;
+  std::ostringstream hx;
+  hx << std::hex << hsh;
+  s.text_hash = hx.str();
+  return s;
+}
+
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ifstream in(path);
+  if (!in) throw SceneError(path, 0, "(file)", "cannot open the scene file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse_scene(ss.str(), path, overrides);
+}
+
+}  // namespace floe

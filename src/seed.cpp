@@ -1,0 +1,60 @@
+// Particle seeding: k^3 particles per cell (k = cbrt(particles_per_cell)), one
+// per sub-cell, jittered by a hash of the global cell and sub-cell index and the
+// seed, so any rank count seeds the same global set.
+#include <cmath>
+#include <cstdint>
+
+#include "floe/simulation.hpp"
+#include "kernels/obstacles_k.hpp"
+
+namespace floe {
+
+namespace {
+/// splitmix64: a well-mixed hash of a 64-bit key.
+std::uint64_t mix(std::uint64_t z) {
+  z += 0x9e3779b97f4a7c15ull;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  return z ^ (z >> 31);
+}
+double unit(std::uint64_t key) { return double(mix(key) >> 11) * (1.0 / 9007199254740992.0); }
+}  // namespace
+
+void seed_particles(Simulation& sim) {
+  const Scene& s = sim.scene;
+  const Decomposition& d = sim.dec;
+  int k = int(std::lround(std::cbrt(double(s.flip.particles_per_cell))));
+  double sub = s.h / k;
+  ObstacleList obs = obstacle_list(s);
+  HostParticles hp;
+  for (int ck = d.lo[2]; ck < d.hi[2]; ++ck)
+    for (int cj = d.lo[1]; cj < d.hi[1]; ++cj)
+      for (int ci = d.lo[0]; ci < d.hi[0]; ++ci) {
+        std::int64_t cell = (std::int64_t(ck) * s.cells[1] + cj) * s.cells[0] + ci;
+        for (int q = 0; q < k * k * k; ++q) {
+          std::int64_t id = cell * s.flip.particles_per_cell + q;
+          int sq[3] = {q % k, (q / k) % k, q / (k * k)};
+          int c[3] = {ci, cj, ck};
+          double p[3];
+          for (int a = 0; a < 3; ++a) {
+            double j = (unit(std::uint64_t(id) * 3 + a + (std::uint64_t(s.flip.seed) << 40)) - 0.5);
+            p[a] = c[a] * s.h + (sq[a] + 0.5 + s.flip.jitter * j) * sub;
+          }
+          bool blocked = false;
+          for (int o = 0; o < obs.n; ++o) blocked = blocked || obs.inside(o, p);
+          if (blocked) continue;
+          for (const FluidBlock& b : s.fluids) {
+            if (!b.shape.contains({p[0], p[1], p[2]})) continue;
+            hp.x.push_back({float(p[0]), float(p[1]), float(p[2])});
+            hp.v.push_back({float(b.velocity[0]), float(b.velocity[1]), float(b.velocity[2])});
+            hp.material.push_back(b.material);
+            hp.id.push_back(id);
+            break;  // the first block that holds the point gives its material
+          }
+        }
+      }
+  sim.particles.resize(0);
+  append_particles(sim.particles, hp);
+}
+
+}  // namespace floe

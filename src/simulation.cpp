@@ -1,0 +1,28 @@
+#include "floe/simulation.hpp"
+
+#include "floe/pressure_solver.hpp"
+#include "floe/stages.hpp"
+
+namespace floe {
+
+Simulation::Simulation() = default;
+Simulation::~Simulation() = default;
+Simulation::Simulation(Simulation&&) noexcept = default;
+Simulation& Simulation::operator=(Simulation&&) noexcept = default;
+
+Simulation make_simulation(const Scene& scene, MPI_Comm comm, const Exec& ex) {
+  Simulation sim;
+  sim.scene = scene;
+  sim.exec = ex;
+  // Each rank's box must be deep enough to mirror a neighbour's ghost layers.
+  sim.dec = decompose(comm, scene.cells, scene.ranks, kGhost + 1);
+  sim.grid = make_grid(ex, scene, sim.dec);
+  sim.halo = Halo(ex, sim.dec, sim.grid.view);
+  sim.particles.bind(ex);
+  sim.pressure = std::make_unique<PressureSolver>(sim.dec, scene.pressure, "pressure_");
+  seed_particles(sim);
+  build_level_set(sim, 0.0);  // so the initial state is measured like every later one
+  return sim;
+}
+
+}  // namespace floe
