@@ -24,6 +24,7 @@ flip:
   ratio: 0.95                # a of Eq. 3: 0.95 FLIP, 0.05 PIC
   particles_per_cell: 8
   seed: 1
+  volume_correction: 0.02    # undo FLIP bunching: 2 % of a cell's excess per step
 
 pressure:
   solver: gamg

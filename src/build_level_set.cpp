@@ -18,8 +18,9 @@ void build_level_set(Simulation& sim, double) {
   double inv_ppc = 1.0 / sim.scene.flip.particles_per_cell;
   int* cell = g.cell.data();
   const int* solid = g.solid.data();
+  const double* fill = g.fill.data();
   parallel_for(sim.exec, v.count(), FLOE_LAMBDA(Index l) {
-    frac[l] = solid[l] ? 0.0 : frac[l] * inv_ppc;
+    frac[l] = solid[l] ? 0.0 : frac[l] * inv_ppc / fill[l];
   });
   sim.halo.gather(g.fraction);
   // The liquid surface is the 1/2 contour of the fraction.

@@ -20,7 +20,50 @@ struct PressureSolver::Impl {
   Mat A = nullptr;
   Vec b = nullptr, x = nullptr;
   KSP ksp = nullptr;
+  MPI_Comm comm;
+  PressureSettings settings;
+  std::string prefix;
+  int fresh_iterations = -1;  // iterations of the first solve after the last setup
+
+  void make_ksp();
 };
+
+namespace {
+/// Sets a PETSc option under the prefix unless the user gave it.
+void default_option(const std::string& prefix, const char* name, const char* value) {
+  PetscBool has = PETSC_FALSE;
+  PetscOptionsHasName(nullptr, prefix.c_str(), name, &has);
+  if (!has) PetscOptionsSetValue(nullptr, ("-" + prefix + (name + 1)).c_str(), value);
+}
+}  // namespace
+
+void PressureSolver::Impl::make_ksp() {
+  if (ksp) KSPDestroy(&ksp);
+  check(KSPCreate(comm, &ksp), "KSPCreate");
+  check(KSPSetOptionsPrefix(ksp, prefix.c_str()), "KSPSetOptionsPrefix");
+  check(KSPSetType(ksp, KSPCG), "KSPSetType");
+  check(KSPSetNormType(ksp, KSP_NORM_UNPRECONDITIONED), "KSPSetNormType");
+  check(KSPSetTolerances(ksp, settings.rtol, 1e-30, 1e10, settings.max_iterations),
+        "KSPSetTolerances");
+  check(KSPSetInitialGuessNonzero(ksp, PETSC_TRUE), "KSPSetInitialGuessNonzero");
+  PC pc;
+  check(KSPGetPC(ksp, &pc), "KSPGetPC");
+  if (settings.solver == "gamg") {
+    check(PCSetType(pc, PCGAMG), "PCSetType(gamg)");
+    // Measured on the dam break: smoothed aggregation with a reused hierarchy
+    // turns indefinite as the liquid moves; plain aggregation stays SPD, and
+    // reusing its interpolation avoids most of the setup cost.
+    default_option(prefix, "-pc_gamg_agg_nsmooths", "0");
+    default_option(prefix, "-pc_gamg_reuse_interpolation", "true");
+  } else if (settings.solver == "hypre") {
+    check(PCSetType(pc, PCHYPRE), "PCSetType(hypre)");
+    check(PCHYPRESetType(pc, "boomeramg"), "PCHYPRESetType");
+  } else {
+    check(PCSetType(pc, PCJACOBI), "PCSetType(jacobi)");
+  }
+  check(KSPSetFromOptions(ksp), "KSPSetFromOptions");
+  fresh_iterations = -1;
+}
 
 PressureSolver::PressureSolver(const Decomposition& dec, const PressureSettings& s,
                                const std::string& prefix)
@@ -44,24 +87,10 @@ PressureSolver::PressureSolver(const Decomposition& dec, const PressureSettings&
   check(VecDuplicate(impl_->b, &impl_->x), "VecDuplicate");
   check(VecSet(impl_->x, 0.0), "VecSet");
 
-  KSP& ksp = impl_->ksp;
-  check(KSPCreate(dec.comm, &ksp), "KSPCreate");
-  check(KSPSetOptionsPrefix(ksp, prefix.c_str()), "KSPSetOptionsPrefix");
-  check(KSPSetType(ksp, KSPCG), "KSPSetType");
-  check(KSPSetNormType(ksp, KSP_NORM_UNPRECONDITIONED), "KSPSetNormType");
-  check(KSPSetTolerances(ksp, s.rtol, 1e-30, 1e10, s.max_iterations), "KSPSetTolerances");
-  check(KSPSetInitialGuessNonzero(ksp, PETSC_TRUE), "KSPSetInitialGuessNonzero");
-  PC pc;
-  check(KSPGetPC(ksp, &pc), "KSPGetPC");
-  if (s.solver == "gamg") {
-    check(PCSetType(pc, PCGAMG), "PCSetType(gamg)");
-  } else if (s.solver == "hypre") {
-    check(PCSetType(pc, PCHYPRE), "PCSetType(hypre)");
-    check(PCHYPRESetType(pc, "boomeramg"), "PCHYPRESetType");
-  } else {
-    check(PCSetType(pc, PCJACOBI), "PCSetType(jacobi)");
-  }
-  check(KSPSetFromOptions(ksp), "KSPSetFromOptions");
+  impl_->comm = dec.comm;
+  impl_->settings = s;
+  impl_->prefix = prefix;
+  impl_->make_ksp();
 }
 
 PressureSolver::~PressureSolver() {
@@ -138,6 +167,21 @@ SolveReport PressureSolver::solve(const GridView& v, const std::vector<int>& cel
     r.iterations = int(its);
     r.converged = why > 0;
     r.reason = KSPConvergedReasons[why];
+    // A reused hierarchy ages as the liquid moves: set it up afresh once it
+    // needs twice the iterations it did when new (or it failed).
+    if (impl_->fresh_iterations < 0) impl_->fresh_iterations = r.iterations;
+    if (!r.converged || r.iterations > 2 * impl_->fresh_iterations + 4) {
+      impl_->make_ksp();
+      if (!r.converged) {
+        check(KSPSetOperators(impl_->ksp, A, A), "KSPSetOperators");
+        check(KSPSolve(impl_->ksp, impl_->b, impl_->x), "KSPSolve");
+        KSPGetIterationNumber(impl_->ksp, &its);
+        KSPGetConvergedReason(impl_->ksp, &why);
+        r.iterations += int(its);
+        r.converged = why > 0;
+        r.reason = KSPConvergedReasons[why];
+      }
+    }
     // The true relative residual, independent of the test KSP used.
     Vec res;
     VecDuplicate(impl_->b, &res);

@@ -10,7 +10,7 @@ namespace floe {
 namespace {
 
 /// rhs = -h div u and the diagonal of every liquid cell (both stored on the grid).
-void assemble_cells(const Exec& ex, MacGrid& g) {
+void assemble_cells(const Exec& ex, MacGrid& g, double expand) {
   GridView v = g.view;
   const double* u0 = g.u[0].data();
   const double* u1 = g.u[1].data();
@@ -24,7 +24,10 @@ void assemble_cells(const Exec& ex, MacGrid& g) {
     v.ijk(l, i, j, k);
     bool own = v.owned(i, j, k) && cell[l] == kLiquid;
     const double* uu[3] = {u0, u1, u2};
-    rhs[l] = own ? -cell_divergence(v, uu, l) : 0.0;
+    // Over-full cells (fraction > 1, particles bunched by FLIP drift) are given
+    // a small outflow so the liquid keeps its volume.
+    double target = frac[l] > 1.0 ? expand * (frac[l] - 1.0) : 0.0;
+    rhs[l] = own ? target - cell_divergence(v, uu, l) : 0.0;
     diag[l] = own ? pressure_diagonal(v, cell, frac, l) : 0.0;
   });
 }
@@ -61,9 +64,11 @@ void subtract_gradient(const Exec& ex, MacGrid& g) {
 
 }  // namespace
 
-void project_pressure(Simulation& sim, double) {
+void project_pressure(Simulation& sim, double dt) {
   MacGrid& g = sim.grid;
-  assemble_cells(sim.exec, g);
+  // The outflow that would undo the excess fraction over `volume_correction` steps' worth.
+  double expand = sim.scene.flip.volume_correction * g.view.h / dt;
+  assemble_cells(sim.exec, g, expand);
   // PETSc works on the host: the cell kinds, diagonal and rhs go over, P comes back.
   std::vector<int> cell = g.cell.to_host();
   std::vector<double> diag = g.weight[0].to_host();

@@ -231,7 +231,7 @@ void read_time(const Reader& r, Scene& s) {
 }
 
 void read_flip(const Reader& r, Scene& s) {
-  r.allow({"ratio", "particles_per_cell", "jitter", "seed"});
+  r.allow({"ratio", "particles_per_cell", "jitter", "seed", "volume_correction"});
   if (r.has("ratio")) s.flip.ratio = r["ratio"].number(0, 1);
   if (r.has("particles_per_cell")) {
     int n = r["particles_per_cell"].integer(1, 64);
@@ -240,6 +240,8 @@ void read_flip(const Reader& r, Scene& s) {
     s.flip.particles_per_cell = n;
   }
   if (r.has("jitter")) s.flip.jitter = r["jitter"].number(0, 1);
+  if (r.has("volume_correction"))
+    s.flip.volume_correction = r["volume_correction"].number(0, 1);
   if (r.has("seed")) s.flip.seed = unsigned(r["seed"].integer(0, 1 << 30));
 }
 

@@ -61,6 +61,7 @@ struct MacGrid {
   Array<double> rhs;                    // -h div u on liquid cells
   Array<int> cell;                      // CellKind
   Array<int> solid;                     // 1 where static solid (walls, obstacles)
+  Array<double> fill;                   // fraction a full cell's particles reach here past walls
 };
 
 struct ObstacleList;

@@ -57,6 +57,7 @@ struct FlipSettings {
   int particles_per_cell = 8;
   double jitter = 1.0;  // fraction of the sub-cell a particle may move
   unsigned seed = 1;
+  double volume_correction = 0.0;  // share of a cell's excess liquid fraction undone per step
 };
 
 struct PressureSettings {
