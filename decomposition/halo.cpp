@@ -46,7 +46,6 @@ void Halo::build(const Decomposition& dec) {
   const int G = kGhost;
   for (int a = 0; a < 3; ++a) {
     int n = view_.hi[a] - view_.lo[a];
-    Span full{0, view_.ex[a]}, own{G, G + n};
     // Along the exchange axis. Low ghost: [0, G); high ghost: [G+n, G+n+G+1).
     Span low_ghost{0, G}, high_ghost{G + n, view_.ex[a]};
     Span low_owned{G, 2 * G + 1}, high_owned{n, G + n};  // what the neighbours' ghosts mirror
@@ -57,6 +56,7 @@ void Halo::build(const Decomposition& dec) {
     for (int s = 0; s < 2; ++s) {
       LocalBox gs, gr, ss, sr;
       for (int b = 0; b < 3; ++b) {
+        Span full{0, view_.ex[b]};
         // gather: axes done before use their full range (ghosts filled), later ones owned.
         Span g = b < a ? full : (b > a ? Span{G, G + view_.hi[b] - view_.lo[b]} : Span{});
         // scatter: axes done before use the owned range (ghosts consumed), later ones full.
@@ -78,7 +78,6 @@ void Halo::build(const Decomposition& dec) {
       gx.send[s] = gs, gx.recv[s] = gr;
       sx.send[s] = ss, sx.recv[s] = sr;
     }
-    (void)own;
     gather_.push_back(gx);
     scatter_.push_back(sx);
   }

@@ -21,16 +21,22 @@ ObstacleList obstacle_list(const Scene& scene) {
   return obs;
 }
 
-MacGrid make_grid(const Exec& ex, const Scene& scene, const Decomposition& dec) {
-  MacGrid g;
-  GridView& v = g.view;
+GridView view_of(const Decomposition& dec, double h) {
+  GridView v;
   for (int a = 0; a < 3; ++a) {
     v.lo[a] = dec.lo[a];
     v.hi[a] = dec.hi[a];
-    v.n[a] = scene.cells[a];
+    v.n[a] = dec.cells[a];
     v.ex[a] = dec.hi[a] - dec.lo[a] + 2 * kGhost + 1;
   }
-  v.h = scene.h;
+  v.h = h;
+  return v;
+}
+
+MacGrid make_grid(const Exec& ex, const Scene& scene, const Decomposition& dec) {
+  MacGrid g;
+  g.view = view_of(dec, scene.h);
+  GridView& v = g.view;
   Index n = v.count();
   for (int a = 0; a < 3; ++a) {
     g.u[a] = Array<double>(ex, n);

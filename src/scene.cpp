@@ -47,14 +47,20 @@ bool Shape::contains(const Vec3& p) const {
 
 namespace {
 
+/// Key paths whose values came from --set, so their errors point there.
+using Overridden = std::set<std::string>;
+
 /// A node with the file and key path it was found at.
 class Reader {
  public:
-  Reader(YAML::Node n, std::string file, std::string key)
-      : node_(n), file_(std::move(file)), key_(std::move(key)) {}
+  Reader(YAML::Node n, std::string file, std::string key, const Overridden* set = nullptr)
+      : node_(n), file_(std::move(file)), key_(std::move(key)), set_(set) {}
 
   int line() const { return node_.Mark().line >= 0 ? node_.Mark().line + 1 : 0; }
-  [[noreturn]] void fail(const std::string& msg) const { throw SceneError(file_, line(), key_, msg); }
+  [[noreturn]] void fail(const std::string& msg) const {
+    if (set_ && set_->count(key_)) throw SceneError(file_, 0, "--set " + key_, msg);
+    throw SceneError(file_, line(), key_, msg);
+  }
   bool has(const std::string& k) const { return node_.IsMap() && node_[k]; }
   const std::string& key() const { return key_; }
   const YAML::Node& node() const { return node_; }
@@ -62,9 +68,11 @@ class Reader {
   Reader operator[](const std::string& k) const {
     if (!node_.IsMap()) fail("expected a map");
     if (!node_[k]) fail("missing key '" + k + "'");
-    return Reader(node_[k], file_, key_.empty() ? k : key_ + "." + k);
+    return Reader(node_[k], file_, key_.empty() ? k : key_ + "." + k, set_);
   }
-  Reader at(size_t i) const { return Reader(node_[i], file_, key_ + "[" + std::to_string(i) + "]"); }
+  Reader at(size_t i) const {
+    return Reader(node_[i], file_, key_ + "[" + std::to_string(i) + "]", set_);
+  }
   size_t size() const {
     if (!node_.IsSequence()) fail("expected a list");
     return node_.size();
@@ -128,6 +136,7 @@ class Reader {
  private:
   YAML::Node node_;
   std::string file_, key_;
+  const Overridden* set_;
 };
 
 Shape read_shape(const Reader& r, bool allow_extra_fluid_keys) {
@@ -263,8 +272,8 @@ void read_output(const Reader& r, Scene& s) {
   if (r.has("every")) s.output.every = r["every"].integer(1, 1000000);
 }
 
-/// Applies one --set key.path=value to the tree.
-void apply_override(YAML::Node root, const std::string& spec, const std::string& file) {
+/// Applies one --set key.path=value to the tree; returns the path as Reader spells it.
+std::string apply_override(YAML::Node root, const std::string& spec, const std::string& file) {
   auto eq = spec.find('=');
   if (eq == std::string::npos || eq == 0)
     throw SceneError(file, 0, "--set " + spec, "expected key.path=value");
@@ -297,6 +306,12 @@ void apply_override(YAML::Node root, const std::string& spec, const std::string&
     parent[std::stoul(parts.back())] = value;
   else
     parent[parts.back()] = value;
+  std::string key;
+  for (size_t i = 0; i < parts.size(); ++i) {
+    bool index = !parts[i].empty() && parts[i].find_first_not_of("0123456789") == std::string::npos;
+    key += index ? "[" + parts[i] + "]" : (i ? "." : "") + parts[i];
+  }
+  return key;
 }
 
 }  // namespace
@@ -310,11 +325,12 @@ Scene parse_scene(const std::string& text, const std::string& name,
     throw SceneError(name, e.mark.line + 1, "(syntax)", e.msg);
   }
   if (!root.IsMap()) throw SceneError(name, 1, "(top)", "a scene is a map of sections");
-  for (auto& o : overrides) apply_override(root, o, name);
+  Overridden overridden;
+  for (auto& o : overrides) overridden.insert(apply_override(root, o, name));
 
   Scene s;
   s.file = name;
-  Reader r(root, name, "");
+  Reader r(root, name, "", &overridden);
   r.allow({"domain", "gravity", "materials", "fluids", "obstacles", "time", "flip", "pressure",
            "output"});
   read_domain(r["domain"], s);
@@ -333,9 +349,6 @@ Scene parse_scene(const std::string& text, const std::string& name,
   if (r.has("flip")) read_flip(r["flip"], s);
   if (r.has("pressure")) read_pressure(r["pressure"], s);
   if (r.has("output")) read_output(r["output"], s);
-  if (r["domain"].has("ranks")) {
-    // kept in Scene.ranks by read_domain
-  }
 
   std::string all = text;
   for (auto& o : overrides) all += "\n--set " + o;

@@ -64,6 +64,9 @@ struct MacGrid {
   Array<double> fill;                   // fraction a full cell's particles reach here past walls
 };
 
+/// \brief The index space of this rank's box of cells of size h.
+GridView view_of(const Decomposition& dec, double h);
+
 struct ObstacleList;
 /// \brief The scene's static boxes in the form kernels take.
 ObstacleList obstacle_list(const Scene& scene);

@@ -1,0 +1,48 @@
+#include "helpers.hpp"
+
+#include <cstdlib>
+#include <sstream>
+
+namespace floe::test {
+
+bool backend_missing() {
+  const char* b = std::getenv("FLOE_TEST_BACKEND");
+  return b && std::string(b) == "cuda" && !cuda_available();
+}
+
+Exec backend() {
+  const char* b = std::getenv("FLOE_TEST_BACKEND");
+  if (!b || std::string(b) != "cuda" || !cuda_available()) return Exec{};
+  return make_exec("cuda", world_rank());
+}
+
+int world_rank() {
+  int r;
+  MPI_Comm_rank(MPI_COMM_WORLD, &r);
+  return r;
+}
+
+int world_size() {
+  int s;
+  MPI_Comm_size(MPI_COMM_WORLD, &s);
+  return s;
+}
+
+Scene scene_from(const std::string& yaml, const std::vector<std::string>& sets) {
+  return parse_scene(yaml, "test.yaml", sets);
+}
+
+std::string dam_break_yaml(int nx, int ny, int nz) {
+  std::ostringstream s;
+  double h = 1.0 / nx;
+  s << "domain: {size: [1.0, " << ny * h << ", " << nz * h << "], cell_size: " << h << "}\n"
+    << "materials: {water: {density: 1000}}\n"
+    << "fluids:\n  - {shape: box, material: water, min: [0, 0, 0], max: [0.4, "
+    << 0.75 * ny * h << ", " << nz * h << "]}\n"
+    << "time: {frames: 10, fps: 25, cfl: 1.0}\n"
+    << "flip: {ratio: 0.95, particles_per_cell: 8, seed: 3, volume_correction: 0.02}\n"
+    << "pressure: {solver: gamg, rtol: 1.0e-8}\n";
+  return s.str();
+}
+
+}  // namespace floe::test

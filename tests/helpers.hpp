@@ -1,0 +1,30 @@
+// Shared set-up of the tests: the backend under test and small scenes.
+#pragma once
+#include <gtest/gtest.h>
+#include <mpi.h>
+
+#include <string>
+
+#include "floe/scene.hpp"
+#include "floe/simulation.hpp"
+
+namespace floe::test {
+
+/// \brief The backend the suite runs on: FLOE_TEST_BACKEND (cpu, the default, or cuda).
+Exec backend();
+/// \brief True when the suite was asked for a backend this machine lacks (tests skip).
+bool backend_missing();
+
+int world_rank();
+int world_size();
+
+/// \brief A closed tank of `cells` cells per axis of size 1/cells... built from text.
+Scene scene_from(const std::string& yaml, const std::vector<std::string>& sets = {});
+
+/// \brief The small dam break the MPI and backend comparisons run.
+std::string dam_break_yaml(int nx, int ny, int nz);
+
+}  // namespace floe::test
+
+#define FLOE_REQUIRE_BACKEND() \
+  if (::floe::test::backend_missing()) GTEST_SKIP() << "backend not available here"

@@ -1,0 +1,115 @@
+// Decomposition: the halo round trip and particle migration, at any rank count.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "decomposition/halo.hpp"
+#include "decomposition/migrate.hpp"
+#include "floe/stages.hpp"
+#include "helpers.hpp"
+
+namespace {
+
+double field_value(int i, int j, int k) { return 1 + i + 100.0 * j + 10000.0 * k; }
+
+struct HaloFixture {
+  floe::Exec ex = floe::test::backend();
+  floe::Decomposition dec = floe::decompose(MPI_COMM_WORLD, {13, 9, 8}, {0, 0, 0}, floe::kGhost + 1);
+  floe::GridView v = floe::view_of(dec, 0.1);
+  floe::Halo halo{ex, dec, v};
+};
+
+}  // namespace
+
+TEST(Halo, GatherFillsGhostsWithOwnersValues) {
+  FLOE_REQUIRE_BACKEND();
+  HaloFixture f;
+  std::vector<double> h(f.v.count(), -1.0);
+  for (floe::Index l = 0; l < f.v.count(); ++l) {
+    int i, j, k;
+    f.v.ijk(l, i, j, k);
+    if (f.v.owned(i, j, k)) h[l] = field_value(i, j, k);
+  }
+  floe::Array<double> a(f.ex, 0);
+  a.from_host(h);
+  f.halo.gather(a);
+  h = a.to_host();
+  long bad = 0, checked = 0;
+  for (floe::Index l = 0; l < f.v.count(); ++l) {
+    int i, j, k;
+    f.v.ijk(l, i, j, k);
+    bool inside = i >= 0 && j >= 0 && k >= 0 && i < 13 && j < 9 && k < 8;
+    if (!inside) continue;  // outside the domain nobody owns the cell
+    ++checked;
+    if (h[l] != field_value(i, j, k)) ++bad;
+  }
+  EXPECT_EQ(bad, 0) << "of " << checked << " cells in the domain";
+}
+
+TEST(Halo, ScatterAddSumsEveryRanksContribution) {
+  FLOE_REQUIRE_BACKEND();
+  HaloFixture f;
+  // Every rank adds 1 over its whole extent; an owned cell then holds the number
+  // of ranks whose extent covers it.
+  floe::Array<double> a(f.ex, f.v.count());
+  std::vector<double> ones(f.v.count(), 1.0);
+  a.from_host(ones);
+  f.halo.scatter_add(a);
+  std::vector<double> h = a.to_host();
+  std::vector<int> lo(3 * f.dec.size), hi(3 * f.dec.size);
+  MPI_Allgather(f.v.lo, 3, MPI_INT, lo.data(), 3, MPI_INT, MPI_COMM_WORLD);
+  MPI_Allgather(f.v.hi, 3, MPI_INT, hi.data(), 3, MPI_INT, MPI_COMM_WORLD);
+  long bad = 0;
+  for (int k = f.v.lo[2]; k < f.v.hi[2]; ++k)
+    for (int j = f.v.lo[1]; j < f.v.hi[1]; ++j)
+      for (int i = f.v.lo[0]; i < f.v.hi[0]; ++i) {
+        int c[3] = {i, j, k}, cover = 0;
+        for (int r = 0; r < f.dec.size; ++r) {
+          bool in = true;
+          for (int a = 0; a < 3; ++a)
+            in = in && c[a] >= lo[3 * r + a] - floe::kGhost && c[a] <= hi[3 * r + a] + floe::kGhost;
+          cover += in;
+        }
+        if (h[f.v.idx(i, j, k)] != cover) ++bad;
+      }
+  EXPECT_EQ(bad, 0);
+}
+
+TEST(Migration, KeepsEveryParticleAndPutsItWithItsOwner) {
+  FLOE_REQUIRE_BACKEND();
+  floe::Scene s = floe::test::scene_from(R"(
+domain: {size: [1, 0.5, 0.5], cell_size: 0.0625}
+materials: {water: {density: 1000}}
+fluids: [{shape: box, material: water, min: [0, 0, 0], max: [1, 0.5, 0.5]}]
+time: {frames: 1, fps: 30}
+)");
+  floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
+  floe::HostParticles hp = floe::to_host(sim.particles);
+  long long n0 = hp.size(), ids0 = 0;
+  for (auto id : hp.id) ids0 += id;
+  // Kick every particle up to 1.5 cells in each direction, inside the domain.
+  std::mt19937 rng(11 + sim.dec.rank);
+  std::uniform_real_distribution<float> d(-1.5f * float(s.h), 1.5f * float(s.h));
+  for (auto& x : hp.x) {
+    x.x = std::clamp(x.x + d(rng), 0.001f, 0.999f);
+    x.y = std::clamp(x.y + d(rng), 0.001f, 0.499f);
+    x.z = std::clamp(x.z + d(rng), 0.001f, 0.499f);
+  }
+  sim.particles.x.from_host(hp.x);
+  floe::migrate_particles(sim.exec, sim.dec, sim.grid.view, sim.particles);
+  hp = floe::to_host(sim.particles);
+  long long n1 = hp.size(), ids1 = 0, outside = 0;
+  for (size_t p = 0; p < hp.x.size(); ++p) {
+    ids1 += hp.id[p];
+    int c[3] = {int(hp.x[p].x / s.h), int(hp.x[p].y / s.h), int(hp.x[p].z / s.h)};
+    if (!sim.grid.view.owned(c[0], c[1], c[2])) ++outside;
+  }
+  long long local[3] = {n0 - n1, ids0 - ids1, outside}, global[3];
+  MPI_Allreduce(local, global, 3, MPI_LONG_LONG, MPI_SUM, MPI_COMM_WORLD);
+  long long total = 0;
+  MPI_Allreduce(&n1, &total, 1, MPI_LONG_LONG, MPI_SUM, MPI_COMM_WORLD);
+  EXPECT_EQ(global[0], 0) << "particles lost or made";
+  EXPECT_EQ(global[1], 0) << "identities changed";
+  EXPECT_EQ(global[2], 0) << "particles left with a rank that does not own them";
+  EXPECT_EQ(total, 16 * 8 * 8 * 8);
+}

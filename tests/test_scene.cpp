@@ -1,0 +1,110 @@
+// Scene parsing: values land where they should; every error names line and key.
+#include <gtest/gtest.h>
+
+#include "floe/scene.hpp"
+#include "helpers.hpp"
+
+using floe::SceneError;
+using floe::test::scene_from;
+
+namespace {
+
+const char* kGood = R"(# a comment
+domain:
+  size: [1.0, 0.5, 0.25]
+  cell_size: 0.125
+materials:
+  water: {density: 1000}
+  oil: {density: 800}
+fluids:
+  - shape: box
+    material: water
+    min: [0, 0, 0]
+    max: [0.5, 0.25, 0.25]
+  - {shape: sphere, material: oil, center: [0.7, 0.3, 0.12], radius: 0.1, velocity: [0, -1, 0]}
+obstacles:
+  - {shape: box, min: [0.4, 0, 0], max: [0.6, 0.1, 0.25]}
+time: {frames: 3, fps: 30}
+)";
+
+/// Expects parsing to fail at this line with this key.
+void expect_error(const std::string& text, int line, const std::string& key,
+                  const std::vector<std::string>& sets = {}) {
+  try {
+    scene_from(text, sets);
+    FAIL() << "no error for key " << key;
+  } catch (const SceneError& e) {
+    EXPECT_EQ(e.line, line) << e.what();
+    EXPECT_EQ(e.key, key) << e.what();
+    EXPECT_EQ(e.file, "test.yaml");
+  }
+}
+
+std::string replace(std::string s, const std::string& from, const std::string& to) {
+  size_t at = s.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return s.replace(at, from.size(), to);
+}
+
+}  // namespace
+
+TEST(Scene, ReadsEverySection) {
+  floe::Scene s = scene_from(kGood);
+  EXPECT_EQ(s.cells[0], 8);
+  EXPECT_EQ(s.cells[1], 4);
+  EXPECT_EQ(s.cells[2], 2);
+  ASSERT_EQ(s.materials.size(), 2u);
+  EXPECT_EQ(s.materials[1].density, 800);
+  ASSERT_EQ(s.fluids.size(), 2u);
+  EXPECT_EQ(s.fluids[1].material, 1);
+  EXPECT_EQ(s.fluids[1].velocity[1], -1);
+  EXPECT_TRUE(s.fluids[1].shape.contains({0.7, 0.3, 0.12}));
+  EXPECT_FALSE(s.fluids[1].shape.contains({0.7, 0.41, 0.12}));
+  ASSERT_EQ(s.obstacles.size(), 1u);
+  EXPECT_EQ(s.time.frames, 3);
+  EXPECT_DOUBLE_EQ(s.flip.ratio, 0.95);
+}
+
+TEST(Scene, SetOverridesAValue) {
+  floe::Scene s = scene_from(kGood, {"time.frames=7", "flip.ratio=0.5", "fluids.1.radius=0.05"});
+  EXPECT_EQ(s.time.frames, 7);
+  EXPECT_DOUBLE_EQ(s.flip.ratio, 0.5);
+  EXPECT_DOUBLE_EQ(s.fluids[1].shape.radius, 0.05);
+}
+
+TEST(Scene, UnknownKeyNamesItsLine) {
+  expect_error(replace(kGood, "time: {frames: 3, fps: 30}", "time: {frames: 3, fps: 30, fsp: 2}"),
+               16, "time.fsp");
+  expect_error(replace(kGood, "  cell_size: 0.125", "  cell_size: 0.125\n  sise: 3"), 5,
+               "domain.sise");
+}
+
+TEST(Scene, ImpossibleValuesAreErrors) {
+  expect_error(replace(kGood, "water: {density: 1000}", "water: {density: -1000}"), 6,
+               "materials.water.density");
+  expect_error(replace(kGood, "time: {frames: 3, fps: 30}", "time: {frames: 3, fps: 30}\nflip: {ratio: 1.5}"),
+               17, "flip.ratio");
+  expect_error(replace(kGood, "size: [1.0, 0.5, 0.25]", "size: [1.0, 0.0, 0.25]"), 3,
+               "domain.size");
+  expect_error(replace(kGood, "material: water\n", "material: wter\n"), 10,
+               "fluids[0].material");
+  expect_error(replace(kGood, "time: {frames: 3, fps: 30}", "time: {frames: 3, fps: 30, dt: -0.1}"),
+               16, "time.dt");
+  expect_error(replace(kGood, "radius: 0.1", "radius: .nan"), 13, "fluids[1].radius");
+}
+
+TEST(Scene, BadOverrideAndSyntaxAreErrors) {
+  expect_error(kGood, 0, "--set time.frames", {"time.frames"});
+  expect_error(kGood, 0, "--set time.frames", {"time.frames=-3"});
+  expect_error(kGood, 0, "--set fluids[1].radius", {"fluids.1.radius=-3"});
+  expect_error("domain: [1, 2\n", 2, "(syntax)");
+}
+
+TEST(Scene, MissingFileIsAnError) {
+  try {
+    floe::load_scene("/nonexistent/scene.yaml");
+    FAIL();
+  } catch (const SceneError& e) {
+    EXPECT_EQ(e.file, "/nonexistent/scene.yaml");
+  }
+}
