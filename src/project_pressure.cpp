@@ -65,6 +65,7 @@ void subtract_gradient(const Exec& ex, MacGrid& g) {
 }  // namespace
 
 void project_pressure(Simulation& sim, double dt) {
+  if (!(dt > 0)) throw std::logic_error("project_pressure: the time step must be positive");
   MacGrid& g = sim.grid;
   // The outflow that would undo the excess fraction over `volume_correction` steps' worth.
   double expand = sim.scene.flip.volume_correction * g.view.h / dt;

@@ -3,6 +3,26 @@ add_executable(floe_tests
   helpers.cpp
   test_scene.cpp
   test_transfer.cpp
-  test_decomposition.cpp)
+  test_decomposition.cpp
+  test_pressure.cpp
+  test_dam_break.cpp)
 target_link_libraries(floe_tests PRIVATE floe_lib GTest::gtest)
 target_compile_definitions(floe_tests PRIVATE FLOE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Every test body runs on 1 rank (2 OpenMP threads) and on 2 ranks (1 thread
+# each): 2 cores in all, as on the CI machine. Tests that need 2 ranks skip on 1.
+set(FLOE_MPIEXEC ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG})
+set(FLOE_TEST_ENV "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+add_test(NAME floe_1rank COMMAND ${FLOE_MPIEXEC} 1 $<TARGET_FILE:floe_tests>)
+set_tests_properties(floe_1rank PROPERTIES ENVIRONMENT "${FLOE_TEST_ENV};OMP_NUM_THREADS=2")
+add_test(NAME floe_2ranks COMMAND ${FLOE_MPIEXEC} 2 $<TARGET_FILE:floe_tests>)
+set_tests_properties(floe_2ranks PROPERTIES ENVIRONMENT "${FLOE_TEST_ENV};OMP_NUM_THREADS=1")
+
+# The command line: a dry run lists the stages; a scene error exits 2 and names the line.
+add_test(NAME cli_dry_run COMMAND floe run ${PROJECT_SOURCE_DIR}/runs/default.yaml --dry-run)
+set_tests_properties(cli_dry_run PROPERTIES ENVIRONMENT "${FLOE_TEST_ENV}"
+  PASS_REGULAR_EXPRESSION "project_pressure")
+add_test(NAME cli_scene_error COMMAND ${CMAKE_COMMAND}
+  -DFLOE=$<TARGET_FILE:floe> -DSCENE=${PROJECT_SOURCE_DIR}/tests/data/typo.yaml
+  -P ${PROJECT_SOURCE_DIR}/tests/expect_scene_error.cmake)
+set_tests_properties(cli_scene_error PROPERTIES ENVIRONMENT "${FLOE_TEST_ENV}")

@@ -16,6 +16,11 @@ Exec backend() {
   return make_exec("cuda", world_rank());
 }
 
+std::string source_dir() {
+  const char* d = std::getenv("FLOE_SOURCE_DIR");
+  return d ? d : FLOE_SOURCE_DIR;
+}
+
 int world_rank() {
   int r;
   MPI_Comm_rank(MPI_COMM_WORLD, &r);
@@ -34,6 +39,7 @@ Scene scene_from(const std::string& yaml, const std::vector<std::string>& sets) 
 
 std::string dam_break_yaml(int nx, int ny, int nz) {
   std::ostringstream s;
+  s.precision(17);
   double h = 1.0 / nx;
   s << "domain: {size: [1.0, " << ny * h << ", " << nz * h << "], cell_size: " << h << "}\n"
     << "materials: {water: {density: 1000}}\n"

@@ -15,6 +15,9 @@ Exec backend();
 /// \brief True when the suite was asked for a backend this machine lacks (tests skip).
 bool backend_missing();
 
+/// \brief The project's root: $FLOE_SOURCE_DIR, else where it was built from.
+std::string source_dir();
+
 int world_rank();
 int world_size();
 

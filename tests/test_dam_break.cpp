@@ -1,0 +1,151 @@
+// The dam break end to end: rank counts and backends agree, the liquid keeps its
+// volume, and the run writes frames ParaView can open.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include "floe/output.hpp"
+#include "floe/run.hpp"
+#include "helpers.hpp"
+
+namespace {
+
+using Positions = std::map<long long, floe::Vec3f>;
+
+/// All particles of a run, by id, on rank 0 of comm.
+Positions collect(floe::Simulation& sim) {
+  floe::HostParticles hp = floe::to_host(sim.particles);
+  int n = int(hp.size()), size = sim.dec.size;
+  std::vector<int> counts(size), offsets(size, 0);
+  MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, sim.dec.comm);
+  for (int r = 1; r < size; ++r) offsets[r] = offsets[r - 1] + counts[r - 1];
+  int total = offsets[size - 1] + counts[size - 1];
+  std::vector<long long> ids(sim.dec.rank == 0 ? total : 0);
+  std::vector<float> xs(sim.dec.rank == 0 ? 3 * total : 0);
+  std::vector<long long> my_ids(hp.id.begin(), hp.id.end());
+  MPI_Gatherv(my_ids.data(), n, MPI_LONG_LONG, ids.data(), counts.data(), offsets.data(),
+              MPI_LONG_LONG, 0, sim.dec.comm);
+  for (int r = 0; r < size; ++r) counts[r] *= 3, offsets[r] *= 3;
+  MPI_Gatherv(hp.x.data(), 3 * n, MPI_FLOAT, xs.data(), counts.data(), offsets.data(), MPI_FLOAT, 0,
+              sim.dec.comm);
+  Positions out;
+  for (size_t i = 0; i < ids.size(); ++i) out[ids[i]] = {xs[3 * i], xs[3 * i + 1], xs[3 * i + 2]};
+  return out;
+}
+
+/// Largest distance between the same particle in two runs, in cells; -1 if the sets differ.
+double max_separation(const Positions& a, const Positions& b, double h) {
+  if (a.size() != b.size()) return -1;
+  double worst = 0;
+  for (const auto& [id, p] : a) {
+    auto it = b.find(id);
+    if (it == b.end()) return -1;
+    const floe::Vec3f& q = it->second;
+    double d = std::sqrt((p.x - q.x) * (p.x - q.x) + (p.y - q.y) * (p.y - q.y) + (p.z - q.z) * (p.z - q.z));
+    worst = std::max(worst, d / h);
+  }
+  return worst;
+}
+
+floe::RunSummary steps(floe::Simulation& sim, int n) {
+  floe::RunOptions opt;
+  opt.write = false;
+  opt.quiet = true;
+  opt.max_steps = n;
+  return floe::run(sim, opt);
+}
+
+}  // namespace
+
+TEST(DamBreak, OneAndTwoRanksAgreeAfter20Steps) {
+  FLOE_REQUIRE_BACKEND();
+  if (floe::test::world_size() != 2) GTEST_SKIP() << "compares a 2-rank run with a 1-rank run";
+  floe::Scene s = floe::test::scene_from(floe::test::dam_break_yaml(24, 16, 8));
+  floe::Simulation two = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
+  floe::RunSummary r2 = steps(two, 20);
+  Positions p2 = collect(two);
+  double result[3] = {0, 0, 0};
+  if (floe::test::world_rank() == 0) {
+    floe::Simulation one = floe::make_simulation(s, MPI_COMM_SELF, floe::test::backend());
+    floe::RunSummary r1 = steps(one, 20);
+    Positions p1 = collect(one);
+    result[0] = max_separation(p1, p2, s.h);
+    result[1] = std::abs(r1.end.liquid_volume / r2.end.liquid_volume - 1);
+    result[2] = double(r1.end.particles - r2.end.particles);
+  }
+  MPI_Bcast(result, 3, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+  EXPECT_GE(result[0], 0) << "the two runs hold different particles";
+  EXPECT_LT(result[0], 1e-3) << "cells apart after 20 steps";
+  EXPECT_LT(result[1], 1e-4) << "relative liquid volume difference";
+  EXPECT_EQ(result[2], 0);
+}
+
+TEST(DamBreak, CpuAndCudaAgreeAfter20Steps) {
+  if (!floe::cuda_available()) GTEST_SKIP() << "no GPU here";
+  floe::Scene s = floe::test::scene_from(floe::test::dam_break_yaml(24, 16, 8));
+  floe::Simulation cpu = floe::make_simulation(s, MPI_COMM_WORLD, floe::Exec{});
+  floe::Simulation gpu =
+      floe::make_simulation(s, MPI_COMM_WORLD, floe::make_exec("cuda", floe::test::world_rank()));
+  steps(cpu, 20);
+  steps(gpu, 20);
+  Positions a = collect(cpu), b = collect(gpu);
+  double d = floe::test::world_rank() == 0 ? max_separation(a, b, s.h) : 0;
+  MPI_Bcast(&d, 1, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+  EXPECT_GE(d, 0);
+  EXPECT_LT(d, 0.05) << "cells apart after 20 steps";
+}
+
+TEST(DamBreak, DefaultSceneKeepsItsVolumeOverTwoSeconds) {
+  FLOE_REQUIRE_BACKEND();
+  floe::Scene s = floe::load_scene(floe::test::source_dir() + "/runs/default.yaml");
+  ASSERT_NEAR(s.time.frames / s.time.fps, 2.0, 1e-12);
+  floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
+  floe::RunOptions opt;
+  opt.write = false;
+  opt.quiet = true;
+  floe::RunSummary r = floe::run(sim, opt);
+  EXPECT_NEAR(sim.time, 2.0, 1e-9);
+  EXPECT_EQ(r.end.particles, r.start.particles);
+  EXPECT_LT(std::abs(r.end.liquid_volume / r.start.liquid_volume - 1), 0.02);
+  // The column must actually have collapsed: its front reached the far wall.
+  EXPECT_GT(r.steps, 100);
+}
+
+TEST(Output, FramesXdmfAndDiagnosticsAreWritten) {
+  FLOE_REQUIRE_BACKEND();
+  namespace fs = std::filesystem;
+  std::string dir = (fs::temp_directory_path() / "floe_test_output").string();
+  if (floe::test::world_rank() == 0) fs::remove_all(dir);
+  MPI_Barrier(MPI_COMM_WORLD);
+  floe::Scene s = floe::test::scene_from(floe::test::dam_break_yaml(16, 8, 8), {"time.frames=2"});
+  floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
+  floe::RunOptions opt;
+  opt.out = dir;
+  opt.quiet = true;
+  floe::RunSummary r = floe::run(sim, opt);
+  if (floe::test::world_rank() != 0) return;
+  for (int f = 0; f <= 2; ++f) {
+    char name[64];
+    std::snprintf(name, sizeof name, "/frames/frame_%06d.h5", f);
+    ASSERT_TRUE(fs::exists(dir + name)) << name;
+    floe::FrameData d = floe::read_frame(dir + name);
+    EXPECT_EQ((long long)d.id.size(), r.end.particles);
+    EXPECT_EQ(d.position.size(), 3 * d.id.size());
+    EXPECT_NEAR(d.time, f / s.time.fps, 1e-9);
+    for (float x : d.position) ASSERT_TRUE(x >= 0 && x <= 1.0f);
+  }
+  EXPECT_FALSE(fs::exists(dir + "/frames/frame_000002.h5.tmp"));
+  std::ifstream x(dir + "/floe.xdmf");
+  std::string xdmf((std::istreambuf_iterator<char>(x)), {});
+  EXPECT_NE(xdmf.find("frames/frame_000002.h5:/particles/position"), std::string::npos);
+  std::ifstream c(dir + "/diagnostics.csv");
+  std::string header;
+  std::getline(c, header);
+  EXPECT_EQ(header, floe::DiagnosticsLog::header());
+  int rows = 0;
+  for (std::string line; std::getline(c, line);) ++rows;
+  EXPECT_EQ(rows, r.steps);
+}

@@ -1,0 +1,112 @@
+// The pressure projection: a divergence-free result to the solver's tolerance,
+// and a column of water at rest holding hydrostatic pressure.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "floe/pipeline.hpp"
+#include "floe/stages.hpp"
+#include "helpers.hpp"
+
+namespace {
+
+/// max |h div u| over owned liquid cells, and the 2-norm of rhs, on all ranks.
+void divergence_norms(floe::Simulation& sim, double& max_div, double& rhs_norm) {
+  const floe::MacGrid& g = sim.grid;
+  const floe::GridView& v = g.view;
+  std::vector<double> u[3] = {g.u[0].to_host(), g.u[1].to_host(), g.u[2].to_host()};
+  std::vector<int> cell = g.cell.to_host();
+  std::vector<double> rhs = g.rhs.to_host();
+  double local[2] = {0, 0};
+  for (int k = v.lo[2]; k < v.hi[2]; ++k)
+    for (int j = v.lo[1]; j < v.hi[1]; ++j)
+      for (int i = v.lo[0]; i < v.hi[0]; ++i) {
+        floe::Index l = v.idx(i, j, k);
+        if (cell[l] != floe::kLiquid) continue;
+        double d = 0;
+        for (int a = 0; a < 3; ++a) d += u[a][l + v.stride(a)] - u[a][l];
+        local[0] = std::max(local[0], std::abs(d));
+        local[1] += rhs[l] * rhs[l];
+      }
+  double mx = 0, sum = 0;
+  MPI_Allreduce(&local[0], &mx, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+  MPI_Allreduce(&local[1], &sum, 1, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
+  max_div = mx;
+  rhs_norm = std::sqrt(sum);
+}
+
+const char* kColumn = R"(
+domain: {size: [0.5, 1.0, 0.5], cell_size: 0.0625}
+materials: {water: {density: 1000}}
+fluids: [{shape: box, material: water, min: [0, 0, 0], max: [0.5, 0.5, 0.5]}]
+time: {frames: 1, fps: 10}
+pressure: {rtol: 1.0e-8}
+)";
+
+}  // namespace
+
+TEST(Pressure, ProjectionLeavesNoDivergenceAboveTheTolerance) {
+  FLOE_REQUIRE_BACKEND();
+  floe::Scene s = floe::test::scene_from(R"(
+domain: {size: [1, 0.5, 0.5], cell_size: 0.0625}
+materials: {water: {density: 1000}}
+fluids: [{shape: box, material: water, min: [0.1, 0, 0], max: [0.8, 0.3, 0.5]},
+         {shape: sphere, material: water, center: [0.5, 0.4, 0.25], radius: 0.08}]
+time: {frames: 1, fps: 30}
+)",
+                                         {"pressure.rtol=1.0e-7", "pressure.solver=gamg"});
+  floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
+  // A swirling, compressive velocity on every particle.
+  floe::HostParticles hp = floe::to_host(sim.particles);
+  for (size_t p = 0; p < hp.x.size(); ++p) {
+    float x = hp.x[p].x, y = hp.x[p].y, z = hp.x[p].z;
+    hp.v[p] = {std::sin(6 * y) - x, std::cos(5 * z) + 0.5f * y, std::sin(4 * x) * z};
+  }
+  sim.particles.v.from_host(hp.v);
+  const double dt = 0.01;
+  floe::p2g(sim, dt);
+  floe::apply_forces(sim, dt);
+  floe::build_level_set(sim, dt);
+  floe::project_pressure(sim, dt);
+  double max_div = 0, rhs_norm = 0;
+  divergence_norms(sim, max_div, rhs_norm);
+  ASSERT_GT(rhs_norm, 1.0) << "the test field must be far from divergence-free";
+  EXPECT_TRUE(sim.report.pressure_converged);
+  EXPECT_LE(sim.report.pressure_residual, 1e-7);
+  // |div after| is the solver's residual, whose 2-norm is at most rtol ||b||.
+  EXPECT_LE(max_div, 1e-7 * rhs_norm);
+}
+
+TEST(Pressure, HydrostaticColumnStaysAtRestWithPressureRhoGDepth) {
+  FLOE_REQUIRE_BACKEND();
+  floe::Scene s = floe::test::scene_from(kColumn);
+  floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
+  std::vector<floe::Stage> stages = floe::build_pipeline(s, sim.dec.size);
+  floe::StageClock clock;
+  double dt = 0;
+  for (int n = 0; n < 40; ++n) {
+    dt = floe::choose_dt(sim, 100.0);
+    floe::run_substep(sim, stages, dt, clock);
+  }
+  floe::Totals t = floe::measure(sim);
+  // Free fall over the same time would reach g t; at rest means far below it.
+  EXPECT_LT(t.max_speed, 0.01 * 9.81 * sim.time) << "after " << sim.time << " s";
+
+  const floe::GridView& v = sim.grid.view;
+  std::vector<double> P = sim.grid.pressure.to_host();
+  std::vector<int> cell = sim.grid.cell.to_host();
+  double worst = 0;
+  for (int k = v.lo[2]; k < v.hi[2]; ++k)
+    for (int j = v.lo[1]; j < v.hi[1]; ++j)
+      for (int i = v.lo[0]; i < v.hi[0]; ++i) {
+        double depth = 0.5 - (j + 0.5) * s.h;
+        if (depth < 1.5 * s.h) continue;  // the surface cell carries the interface
+        ASSERT_EQ(cell[v.idx(i, j, k)], floe::kLiquid);
+        double p = P[v.idx(i, j, k)] * 1000.0 * s.h / dt;  // P = p dt / (rho h)
+        worst = std::max(worst, std::abs(p / (1000.0 * 9.81 * depth) - 1));
+      }
+  double all = 0;
+  MPI_Allreduce(&worst, &all, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+  EXPECT_LT(all, 0.01);
+}
