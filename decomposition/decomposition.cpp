@@ -46,16 +46,17 @@ Decomposition decompose(MPI_Comm comm, const Int3& cells, const Int3& want, int 
     for (int i = 0; i < 3; ++i) dims[order[i]] = sorted[i];
   }
   for (int a = 0; a < 3; ++a) d.dims[a] = dims[a];
-  d.coords = {d.rank % d.dims[0], (d.rank / d.dims[0]) % d.dims[1], d.rank / (d.dims[0] * d.dims[1])};
+  d.coords = {d.rank % d.dims[0], (d.rank / d.dims[0]) % d.dims[1],
+              d.rank / (d.dims[0] * d.dims[1])};
   for (int a = 0; a < 3; ++a) {
     d.counts[a].resize(d.dims[a]);
     for (int r = 0; r < d.dims[a]; ++r) {
       d.counts[a][r] = cells[a] / d.dims[a] + (r < cells[a] % d.dims[a] ? 1 : 0);
       if (d.counts[a][r] < min_cells)
         throw std::runtime_error("the grid is too small for " + std::to_string(d.size) +
-                                 " ranks: axis " + std::string(1, char('x' + a)) + " gives a rank " +
-                                 std::to_string(d.counts[a][r]) + " cells, at least " +
-                                 std::to_string(min_cells) + " are needed");
+                                 " ranks: axis " + std::string(1, char('x' + a)) +
+                                 " gives a rank " + std::to_string(d.counts[a][r]) +
+                                 " cells, at least " + std::to_string(min_cells) + " are needed");
     }
     d.lo[a] = 0;
     for (int r = 0; r < d.coords[a]; ++r) d.lo[a] += d.counts[a][r];

@@ -14,9 +14,9 @@ using Int3 = std::array<int, 3>;
 struct Decomposition {
   MPI_Comm comm = MPI_COMM_NULL;
   int rank = 0, size = 1;
-  Int3 dims{1, 1, 1};    // ranks per axis
-  Int3 coords{0, 0, 0};  // this rank's place in the rank grid
-  Int3 cells{0, 0, 0};   // global cells per axis
+  Int3 dims{1, 1, 1};                      // ranks per axis
+  Int3 coords{0, 0, 0};                    // this rank's place in the rank grid
+  Int3 cells{0, 0, 0};                     // global cells per axis
   std::array<std::vector<int>, 3> counts;  // cells owned per rank coordinate, per axis
   Int3 lo{0, 0, 0}, hi{0, 0, 0};           // owned cells [lo, hi)
 

@@ -13,22 +13,16 @@ struct Span {
 
 template <class T>
 void pack_box(const Exec& ex, const GridView& v, const T* field, const LocalBox& b, T* buf) {
-  int nx = b.hi[0] - b.lo[0], ny = b.hi[1] - b.lo[1];
   LocalBox bb = b;
-  parallel_for(ex, b.count(), FLOE_LAMBDA(Index l) {
-    int i = bb.lo[0] + int(l % nx), j = bb.lo[1] + int((l / nx) % ny), k = bb.lo[2] + int(l / (Index(nx) * ny));
-    buf[l] = field[(Index(k) * v.ex[1] + j) * v.ex[0] + i];
-  });
+  parallel_for(ex, b.count(), FLOE_LAMBDA(Index l) { buf[l] = field[bb.field_index(v, l)]; });
 }
 
 template <class T>
 void unpack_box(const Exec& ex, const GridView& v, T* field, const LocalBox& b, const T* buf,
                 bool add) {
-  int nx = b.hi[0] - b.lo[0], ny = b.hi[1] - b.lo[1];
   LocalBox bb = b;
   parallel_for(ex, b.count(), FLOE_LAMBDA(Index l) {
-    int i = bb.lo[0] + int(l % nx), j = bb.lo[1] + int((l / nx) % ny), k = bb.lo[2] + int(l / (Index(nx) * ny));
-    Index f = (Index(k) * v.ex[1] + j) * v.ex[0] + i;
+    Index f = bb.field_index(v, l);
     field[f] = add ? field[f] + buf[l] : buf[l];
   });
 }
@@ -107,7 +101,8 @@ void Halo::exchange(Array<T>& field, const Exchange& e, bool add) {
     if (e.peer[s] == MPI_PROC_NULL) continue;
     size_t rbytes = host_recv_[s].size();
     dev_recv_[s].resize(Index(rbytes));
-    memory::copy(dev_recv_[s].data(), dev_recv_[s].on_device(), host_recv_[s].data(), false, rbytes);
+    memory::copy(dev_recv_[s].data(), dev_recv_[s].on_device(), host_recv_[s].data(), false,
+                 rbytes);
     unpack_box(ex_, view_, field.data(), e.recv[s], reinterpret_cast<const T*>(dev_recv_[s].data()),
                add);
   }
@@ -124,7 +119,8 @@ void Halo::scatter_add(Array<double>& field) {
 
 template void Halo::gather<double>(Array<double>&);
 template void Halo::gather<int>(Array<int>&);
-template void pack_box<double>(const Exec&, const GridView&, const double*, const LocalBox&, double*);
+template void pack_box<double>(const Exec&, const GridView&, const double*, const LocalBox&,
+                               double*);
 template void unpack_box<double>(const Exec&, const GridView&, double*, const LocalBox&,
                                  const double*, bool);
 

@@ -12,7 +12,7 @@ constexpr int kStay = 13;  // (0,0,0) in the code (dx+1) + 3 (dy+1) + 9 (dz+1)
 
 std::vector<char> serialise(HostParticles& h) {
   std::vector<char> out;
-  h.for_each_column([&](auto& col) {
+  for_each_column(h, [&](auto& col) {
     size_t bytes = sizeof(typename std::decay_t<decltype(col)>::value_type) * col.size();
     size_t at = out.size();
     out.resize(at + bytes);
@@ -24,7 +24,7 @@ std::vector<char> serialise(HostParticles& h) {
 HostParticles deserialise(const std::vector<char>& in, Index n) {
   HostParticles h;
   size_t at = 0;
-  h.for_each_column([&](auto& col) {
+  for_each_column(h, [&](auto& col) {
     col.resize(n);
     size_t bytes = sizeof(typename std::decay_t<decltype(col)>::value_type) * n;
     if (bytes) std::memcpy(col.data(), in.data() + at, bytes);
@@ -47,14 +47,18 @@ Array<int> destination_codes(const Exec& ex, const Decomposition& dec, const Gri
   }
   double h = v.h;
   int lo0 = v.lo[0], lo1 = v.lo[1], lo2 = v.lo[2], hi0 = v.hi[0], hi1 = v.hi[1], hi2 = v.hi[2];
-  int l0 = has_lo[0], l1 = has_lo[1], l2 = has_lo[2], u0 = has_hi[0], u1 = has_hi[1], u2 = has_hi[2];
-  parallel_for(ex, p.size(), FLOE_LAMBDA(Index i) {
-    double q[3] = {x[i].x / h, x[i].y / h, x[i].z / h};
-    int lo[3] = {lo0, lo1, lo2}, hi[3] = {hi0, hi1, hi2}, hl[3] = {l0, l1, l2}, hh[3] = {u0, u1, u2};
-    int d[3];
-    for (int a = 0; a < 3; ++a) d[a] = (q[a] < lo[a] && hl[a]) ? -1 : ((q[a] >= hi[a] && hh[a]) ? 1 : 0);
-    c[i] = (d[0] + 1) + 3 * (d[1] + 1) + 9 * (d[2] + 1);
-  });
+  int l0 = has_lo[0], l1 = has_lo[1], l2 = has_lo[2], u0 = has_hi[0], u1 = has_hi[1],
+      u2 = has_hi[2];
+  parallel_for(
+      ex, p.size(), FLOE_LAMBDA(Index i) {
+        double q[3] = {x[i].x / h, x[i].y / h, x[i].z / h};
+        int lo[3] = {lo0, lo1, lo2}, hi[3] = {hi0, hi1, hi2}, hl[3] = {l0, l1, l2},
+            hh[3] = {u0, u1, u2};
+        int d[3];
+        for (int a = 0; a < 3; ++a)
+          d[a] = (q[a] < lo[a] && hl[a]) ? -1 : ((q[a] >= hi[a] && hh[a]) ? 1 : 0);
+        c[i] = (d[0] + 1) + 3 * (d[1] + 1) + 9 * (d[2] + 1);
+      });
   return code;
 }
 
@@ -65,7 +69,8 @@ Index migrate_particles(const Exec& ex, const Decomposition& dec, const GridView
   if (dec.size == 1) return 0;
   Array<int> code = destination_codes(ex, dec, v, p);
   const int* c = code.data();
-  double local = reduce_sum(ex, p.size(), FLOE_LAMBDA(Index i) { return c[i] != kStay ? 1.0 : 0.0; });
+  double local = reduce_sum(
+      ex, p.size(), FLOE_LAMBDA(Index i) { return c[i] != kStay ? 1.0 : 0.0; });
   double total = 0;
   MPI_Allreduce(&local, &total, 1, MPI_DOUBLE, MPI_SUM, dec.comm);
   if (total == 0) return 0;
@@ -94,7 +99,8 @@ Index migrate_particles(const Exec& ex, const Decomposition& dec, const GridView
 
   std::vector<std::vector<char>> sbuf(27), rbuf(27);
   size_t per_particle = 0;
-  HostParticles().for_each_column([&](auto& col) {
+  HostParticles none;
+  for_each_column(none, [&](auto& col) {
     per_particle += sizeof(typename std::decay_t<decltype(col)>::value_type);
   });
   req.clear();

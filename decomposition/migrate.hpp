@@ -9,6 +9,7 @@ namespace floe {
 
 /// \brief Moves particles to their owning neighbours; returns how many moved on all ranks.
 /// Counts the leavers first (one allreduce) and returns at once when none leave.
-Index migrate_particles(const Exec& ex, const Decomposition& dec, const GridView& v, ParticleSet& p);
+Index migrate_particles(const Exec& ex, const Decomposition& dec, const GridView& v,
+                        ParticleSet& p);
 
 }  // namespace floe

@@ -11,8 +11,8 @@ namespace floe {
 
 /// The 2x2x2 trilinear stencil of one sample point.
 struct Stencil {
-  Index base;     // linear index of the lowest corner
-  double f[3];    // fractional offsets in [0, 1] along x, y, z
+  Index base;   // linear index of the lowest corner
+  double f[3];  // fractional offsets in [0, 1] along x, y, z
 };
 
 /// \brief Stencil of position (x, y, z) [m] on the grid whose samples sit at

@@ -14,19 +14,20 @@ void advect(Simulation& sim, double dt) {
   double eps = 1e-4 * v.h;
   double top[3] = {v.n[0] * v.h - eps, v.n[1] * v.h - eps, v.n[2] * v.h - eps};
   double t0 = top[0], t1 = top[1], t2 = top[2];
-  parallel_for(sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
-    double q[3] = {x[p].x, x[p].y, x[p].z}, k1[3], k2[3], mid[3];
-    sample_velocity(v, u, q[0], q[1], q[2], k1);
-    for (int c = 0; c < 3; ++c) mid[c] = q[c] + 0.5 * dt * k1[c];
-    sample_velocity(v, u, mid[0], mid[1], mid[2], k2);
-    double hi[3] = {t0, t1, t2};
-    for (int c = 0; c < 3; ++c) {
-      q[c] += dt * k2[c];
-      q[c] = q[c] < eps ? eps : (q[c] > hi[c] ? hi[c] : q[c]);
-    }
-    obs.push_out(q, eps);
-    x[p] = Vec3f{float(q[0]), float(q[1]), float(q[2])};
-  });
+  parallel_for(
+      sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
+        double q[3] = {x[p].x, x[p].y, x[p].z}, k1[3], k2[3], mid[3];
+        sample_velocity(v, u, q[0], q[1], q[2], k1);
+        for (int c = 0; c < 3; ++c) mid[c] = q[c] + 0.5 * dt * k1[c];
+        sample_velocity(v, u, mid[0], mid[1], mid[2], k2);
+        double hi[3] = {t0, t1, t2};
+        for (int c = 0; c < 3; ++c) {
+          q[c] += dt * k2[c];
+          q[c] = q[c] < eps ? eps : (q[c] > hi[c] ? hi[c] : q[c]);
+        }
+        obs.push_out(q, eps);
+        x[p] = Vec3f{float(q[0]), float(q[1]), float(q[2])};
+      });
 }
 
 }  // namespace floe

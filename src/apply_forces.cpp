@@ -11,9 +11,10 @@ void apply_forces(Simulation& sim, double dt) {
     double dv = sim.scene.gravity[a] * dt;
     if (dv == 0) continue;
     double* u = g.u[a].data();
-    parallel_for(sim.exec, v.count(), FLOE_LAMBDA(Index l) {
-      if (has_low_cell(v, a, l) && !boundary_face(v, solid, a, l)) u[l] += dv;
-    });
+    parallel_for(
+        sim.exec, v.count(), FLOE_LAMBDA(Index l) {
+          if (has_low_cell(v, a, l) && !boundary_face(v, solid, a, l)) u[l] += dv;
+        });
   }
 }
 

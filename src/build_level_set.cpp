@@ -11,22 +11,23 @@ void build_level_set(Simulation& sim, double) {
   const Vec3f* x = sim.particles.x.data();
   // Each particle spreads its share of a cell's volume over the 8 nearest cell
   // centres; a full cell holds particles_per_cell of them.
-  parallel_for(sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
-    splat(v, stencil(v, x[p].x, x[p].y, x[p].z, 0.5, 0.5, 0.5), 0.0, nullptr, frac);
-  });
+  parallel_for(
+      sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
+        splat(v, stencil(v, x[p].x, x[p].y, x[p].z, 0.5, 0.5, 0.5), 0.0, nullptr, frac);
+      });
   sim.halo.scatter_add(g.fraction);
   double inv_ppc = 1.0 / sim.scene.flip.particles_per_cell;
   int* cell = g.cell.data();
   const int* solid = g.solid.data();
   const double* fill = g.fill.data();
-  parallel_for(sim.exec, v.count(), FLOE_LAMBDA(Index l) {
-    frac[l] = solid[l] ? 0.0 : frac[l] * inv_ppc / fill[l];
-  });
+  parallel_for(
+      sim.exec, v.count(),
+      FLOE_LAMBDA(Index l) { frac[l] = solid[l] ? 0.0 : frac[l] * inv_ppc / fill[l]; });
   sim.halo.gather(g.fraction);
   // The liquid surface is the 1/2 contour of the fraction.
-  parallel_for(sim.exec, v.count(), FLOE_LAMBDA(Index l) {
-    cell[l] = solid[l] ? kSolid : (frac[l] > 0.5 ? kLiquid : kAir);
-  });
+  parallel_for(
+      sim.exec, v.count(),
+      FLOE_LAMBDA(Index l) { cell[l] = solid[l] ? kSolid : (frac[l] > 0.5 ? kLiquid : kAir); });
 }
 
 }  // namespace floe

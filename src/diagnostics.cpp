@@ -31,27 +31,32 @@ Totals measure(Simulation& sim) {
   Index n = sim.particles.size();
   double local[3];
   local[0] = double(n);
-  local[1] = reduce_sum(ex, n, FLOE_LAMBDA(Index p) {
-    double s2 = double(v[p].x) * v[p].x + double(v[p].y) * v[p].y + double(v[p].z) * v[p].z;
-    return 0.5 * mt.m[mat[p]] * s2;
-  });
+  local[1] = reduce_sum(
+      ex, n, FLOE_LAMBDA(Index p) {
+        double s2 = double(v[p].x) * v[p].x + double(v[p].y) * v[p].y + double(v[p].z) * v[p].z;
+        return 0.5 * mt.m[mat[p]] * s2;
+      });
   GridView gv = sim.grid.view;
   const double* frac = sim.grid.fraction.data();
   double cell_volume = gv.h * gv.h * gv.h;
-  local[2] = reduce_sum(ex, gv.count(), FLOE_LAMBDA(Index l) {
-    int i, j, k;
-    gv.ijk(l, i, j, k);
-    return gv.owned(i, j, k) ? (frac[l] < 1.0 ? frac[l] : 1.0) * cell_volume : 0.0;
-  });
+  local[2] = reduce_sum(
+      ex, gv.count(), FLOE_LAMBDA(Index l) {
+        int i, j, k;
+        gv.ijk(l, i, j, k);
+        return gv.owned(i, j, k) ? (frac[l] < 1.0 ? frac[l] : 1.0) * cell_volume : 0.0;
+      });
   double lmax[2];
-  lmax[0] = reduce_max(ex, n, FLOE_LAMBDA(Index p) {
-    return std::sqrt(double(v[p].x) * v[p].x + double(v[p].y) * v[p].y + double(v[p].z) * v[p].z);
-  });
+  lmax[0] = reduce_max(
+      ex, n, FLOE_LAMBDA(Index p) {
+        return std::sqrt(double(v[p].x) * v[p].x + double(v[p].y) * v[p].y +
+                         double(v[p].z) * v[p].z);
+      });
   // 1 where any coordinate or component is not finite (NaN compares false).
-  lmax[1] = reduce_max(ex, n, FLOE_LAMBDA(Index p) {
-    double s = double(x[p].x) + x[p].y + x[p].z + v[p].x + v[p].y + v[p].z;
-    return (s - s == 0.0) ? 0.0 : 1.0;
-  });
+  lmax[1] = reduce_max(
+      ex, n, FLOE_LAMBDA(Index p) {
+        double s = double(x[p].x) + x[p].y + x[p].z + v[p].x + v[p].y + v[p].z;
+        return (s - s == 0.0) ? 0.0 : 1.0;
+      });
   double global[3], gmax[2];
   MPI_Allreduce(local, global, 3, MPI_DOUBLE, MPI_SUM, sim.dec.comm);
   MPI_Allreduce(lmax, gmax, 2, MPI_DOUBLE, MPI_MAX, sim.dec.comm);
@@ -66,9 +71,11 @@ Totals measure(Simulation& sim) {
 
 double choose_dt(Simulation& sim, double until) {
   const Vec3f* v = sim.particles.v.data();
-  double local = reduce_max(sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
-    return std::sqrt(double(v[p].x) * v[p].x + double(v[p].y) * v[p].y + double(v[p].z) * v[p].z);
-  });
+  double local = reduce_max(
+      sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
+        return std::sqrt(double(v[p].x) * v[p].x + double(v[p].y) * v[p].y +
+                         double(v[p].z) * v[p].z);
+      });
   double umax = 0;
   MPI_Allreduce(&local, &umax, 1, MPI_DOUBLE, MPI_MAX, sim.dec.comm);
   if (!std::isfinite(umax))

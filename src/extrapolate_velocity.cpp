@@ -6,24 +6,25 @@ namespace {
 /// One sweep: an invalid face takes the mean of its valid neighbours (same component).
 void sweep(const Exec& ex, const GridView v, const double* u, const int* valid, double* out,
            int* out_valid) {
-  parallel_for(ex, v.count(), FLOE_LAMBDA(Index l) {
-    int i, j, k;
-    v.ijk(l, i, j, k);
-    if (valid[l] || !v.interior(i, j, k)) {
-      out[l] = u[l];
-      out_valid[l] = valid[l];
-      return;
-    }
-    double sum = 0;
-    int n = 0;
-    for (int a = 0; a < 3; ++a)
-      for (int s = -1; s <= 1; s += 2) {
-        Index m = l + s * v.stride(a);
-        if (valid[m]) sum += u[m], ++n;
-      }
-    out[l] = n ? sum / n : u[l];
-    out_valid[l] = n > 0;
-  });
+  parallel_for(
+      ex, v.count(), FLOE_LAMBDA(Index l) {
+        int i, j, k;
+        v.ijk(l, i, j, k);
+        if (valid[l] || !v.interior(i, j, k)) {
+          out[l] = u[l];
+          out_valid[l] = valid[l];
+          return;
+        }
+        double sum = 0;
+        int n = 0;
+        for (int a = 0; a < 3; ++a)
+          for (int s = -1; s <= 1; s += 2) {
+            Index m = l + s * v.stride(a);
+            if (valid[m]) sum += u[m], ++n;
+          }
+        out[l] = n ? sum / n : u[l];
+        out_valid[l] = n > 0;
+      });
 }
 }  // namespace
 
@@ -43,6 +44,8 @@ void extrapolate_faces(Simulation& sim, int layers) {
   }
 }
 
-void extrapolate_velocity(Simulation& sim, double) { extrapolate_faces(sim, kGhost); }
+void extrapolate_velocity(Simulation& sim, double) {
+  extrapolate_faces(sim, kGhost);
+}
 
 }  // namespace floe

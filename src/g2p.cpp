@@ -11,18 +11,19 @@ void g2p(Simulation& sim, double) {
   Vec3f* x = sim.particles.x.data();
   Vec3f* vel = sim.particles.v.data();
   double a = sim.scene.flip.ratio;
-  parallel_for(sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
-    double un[3], uo[3];
-    sample_velocity(v, u, x[p].x, x[p].y, x[p].z, un);
-    sample_velocity(v, u0, x[p].x, x[p].y, x[p].z, uo);
-    double vp[3] = {vel[p].x, vel[p].y, vel[p].z};
-    double out[3];
-    for (int c = 0; c < 3; ++c) {
-      double flip = vp[c] + (un[c] - uo[c]);
-      out[c] = a * flip + (1 - a) * un[c];  // Eq. 3
-    }
-    vel[p] = Vec3f{float(out[0]), float(out[1]), float(out[2])};
-  });
+  parallel_for(
+      sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
+        double un[3], uo[3];
+        sample_velocity(v, u, x[p].x, x[p].y, x[p].z, un);
+        sample_velocity(v, u0, x[p].x, x[p].y, x[p].z, uo);
+        double vp[3] = {vel[p].x, vel[p].y, vel[p].z};
+        double out[3];
+        for (int c = 0; c < 3; ++c) {
+          double flip = vp[c] + (un[c] - uo[c]);
+          out[c] = a * flip + (1 - a) * un[c];  // Eq. 3
+        }
+        vel[p] = Vec3f{float(out[0]), float(out[1]), float(out[2])};
+      });
 }
 
 }  // namespace floe

@@ -57,16 +57,26 @@ Args parse_args(const std::vector<char*>& a) {
   };
   for (size_t i = 0; i < a.size(); ++i) {
     std::string s = a[i];
-    if (s == "--out") r.out = need(i);
-    else if (s == "--set") r.sets.push_back(need(i));
-    else if (s == "--backend") r.backend = need(i);
-    else if (s == "--dry-run") r.dry_run = true;
-    else if (s == "--quiet") r.quiet = true;
-    else if (s == "--steps") r.steps = std::stoll(need(i));
-    else if (s.rfind("--", 0) == 0) throw std::invalid_argument("unknown option " + s);
-    else if (r.command.empty()) r.command = s;
-    else if (r.scene.empty()) r.scene = s;
-    else throw std::invalid_argument("unexpected argument " + s);
+    if (s == "--out")
+      r.out = need(i);
+    else if (s == "--set")
+      r.sets.push_back(need(i));
+    else if (s == "--backend")
+      r.backend = need(i);
+    else if (s == "--dry-run")
+      r.dry_run = true;
+    else if (s == "--quiet")
+      r.quiet = true;
+    else if (s == "--steps")
+      r.steps = std::stoll(need(i));
+    else if (s.rfind("--", 0) == 0)
+      throw std::invalid_argument("unknown option " + s);
+    else if (r.command.empty())
+      r.command = s;
+    else if (r.scene.empty())
+      r.scene = s;
+    else
+      throw std::invalid_argument("unexpected argument " + s);
   }
   if (r.command != "run") throw std::invalid_argument("unknown command '" + r.command + "'");
   if (r.scene.empty()) throw std::invalid_argument("floe run needs a scene file");
@@ -102,11 +112,12 @@ int run_command(const Args& args, int rank) {
   floe::Simulation sim = floe::make_simulation(scene, MPI_COMM_WORLD, ex);
   floe::Totals t0 = floe::measure(sim);
   if (rank == 0)
-    std::printf("floe: %s, %lld particles, %d x %d x %d cells, %d rank(s) as %d x %d x %d, "
-                "backend %s, pressure CG + %s\n",
-                scene.file.c_str(), (long long)t0.particles, scene.cells[0], scene.cells[1],
-                scene.cells[2], size, sim.dec.dims[0], sim.dec.dims[1], sim.dec.dims[2],
-                floe::backend_name(ex.backend).c_str(), scene.pressure.solver.c_str());
+    std::printf(
+        "floe: %s, %lld particles, %d x %d x %d cells, %d rank(s) as %d x %d x %d, "
+        "backend %s, pressure CG + %s\n",
+        scene.file.c_str(), (long long)t0.particles, scene.cells[0], scene.cells[1], scene.cells[2],
+        size, sim.dec.dims[0], sim.dec.dims[1], sim.dec.dims[2],
+        floe::backend_name(ex.backend).c_str(), scene.pressure.solver.c_str());
   floe::RunOptions opt;
   opt.out = args.out;
   opt.quiet = args.quiet;
@@ -114,11 +125,10 @@ int run_command(const Args& args, int rank) {
   floe::RunSummary s = floe::run(sim, opt);
   std::string table = floe::stage_table(sim, s);
   if (rank == 0) {
-    std::printf("done: %lld steps in %.2f s; liquid volume %.6g -> %.6g m^3 (%+.3f %%)\n",
-                (long long)s.steps, s.wall_seconds, s.start.liquid_volume, s.end.liquid_volume,
-                s.start.liquid_volume > 0
-                    ? 100 * (s.end.liquid_volume / s.start.liquid_volume - 1)
-                    : 0.0);
+    std::printf(
+        "done: %lld steps in %.2f s; liquid volume %.6g -> %.6g m^3 (%+.3f %%)\n",
+        (long long)s.steps, s.wall_seconds, s.start.liquid_volume, s.end.liquid_volume,
+        s.start.liquid_volume > 0 ? 100 * (s.end.liquid_volume / s.start.liquid_volume - 1) : 0.0);
     std::printf("%s", table.c_str());
   }
   return 0;

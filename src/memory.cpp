@@ -42,7 +42,8 @@ Exec make_exec(const std::string& name, int local_rank) {
     throw std::invalid_argument("unknown backend '" + name + "' (expected cpu, cuda or auto)");
   if (!cuda_available()) {
     if (name == "cuda")
-      throw std::runtime_error("--backend cuda: this build has no CUDA backend or no GPU is visible");
+      throw std::runtime_error(
+          "--backend cuda: this build has no CUDA backend or no GPU is visible");
     return ex;
   }
 #if defined(FLOE_HAVE_CUDA)
@@ -55,7 +56,9 @@ Exec make_exec(const std::string& name, int local_rank) {
   return ex;
 }
 
-std::string backend_name(Backend b) { return b == Backend::cuda ? "cuda" : "cpu"; }
+std::string backend_name(Backend b) {
+  return b == Backend::cuda ? "cuda" : "cpu";
+}
 
 void synchronize(const Exec& ex) {
 #if defined(FLOE_HAVE_CUDA)

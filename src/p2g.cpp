@@ -12,17 +12,18 @@ void normalise_faces(const Exec& ex, MacGrid& g, int a) {
   const double* w = g.weight[a].data();
   int* valid = g.valid[a].data();
   const int* solid = g.solid.data();
-  parallel_for(ex, v.count(), FLOE_LAMBDA(Index l) {
-    if (!has_low_cell(v, a, l)) {
-      u[l] = 0, valid[l] = 0;
-    } else if (boundary_face(v, solid, a, l)) {
-      u[l] = 0, valid[l] = 1;
-    } else {
-      bool ok = w[l] > 0 && !buried_face(v, solid, a, l);
-      u[l] = ok ? u[l] / w[l] : 0.0;
-      valid[l] = ok;
-    }
-  });
+  parallel_for(
+      ex, v.count(), FLOE_LAMBDA(Index l) {
+        if (!has_low_cell(v, a, l)) {
+          u[l] = 0, valid[l] = 0;
+        } else if (boundary_face(v, solid, a, l)) {
+          u[l] = 0, valid[l] = 1;
+        } else {
+          bool ok = w[l] > 0 && !buried_face(v, solid, a, l);
+          u[l] = ok ? u[l] / w[l] : 0.0;
+          valid[l] = ok;
+        }
+      });
 }
 }  // namespace
 
@@ -38,14 +39,15 @@ void p2g(Simulation& sim, double) {
   FaceFields wt{{g.weight[0].data(), g.weight[1].data(), g.weight[2].data()}};
   const Vec3f* x = sim.particles.x.data();
   const Vec3f* vel = sim.particles.v.data();
-  parallel_for(ex, sim.particles.size(), FLOE_LAMBDA(Index p) {
-    double vp[3] = {vel[p].x, vel[p].y, vel[p].z};
-    for (int a = 0; a < 3; ++a) {
-      double ox, oy, oz;
-      sample_offset(a, ox, oy, oz);
-      splat(v, stencil(v, x[p].x, x[p].y, x[p].z, ox, oy, oz), vp[a], mom.c[a], wt.c[a]);
-    }
-  });
+  parallel_for(
+      ex, sim.particles.size(), FLOE_LAMBDA(Index p) {
+        double vp[3] = {vel[p].x, vel[p].y, vel[p].z};
+        for (int a = 0; a < 3; ++a) {
+          double ox, oy, oz;
+          sample_offset(a, ox, oy, oz);
+          splat(v, stencil(v, x[p].x, x[p].y, x[p].z, ox, oy, oz), vp[a], mom.c[a], wt.c[a]);
+        }
+      });
   for (int a = 0; a < 3; ++a) {
     sim.halo.scatter_add(g.u[a]);
     sim.halo.scatter_add(g.weight[a]);

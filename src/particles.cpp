@@ -5,11 +5,11 @@
 namespace floe {
 
 void ParticleSet::bind(const Exec& ex) {
-  for_each_column([&](auto& a) { a.bind(ex); });
+  for_each_column(*this, [&](auto& a) { a.bind(ex); });
 }
 
 void ParticleSet::resize(Index n) {
-  for_each_column([&](auto& a) { a.resize(n); });
+  for_each_column(*this, [&](auto& a) { a.resize(n); });
 }
 
 namespace {
@@ -19,7 +19,8 @@ void gather_column(const Exec& ex, Array<T>& dst, const Array<T>& src, const Arr
   T* d = dst.data();
   const T* s = src.data();
   const Index* w = which.data();
-  parallel_for(ex, which.size(), FLOE_LAMBDA(Index i) { d[i] = s[w[i]]; });
+  parallel_for(
+      ex, which.size(), FLOE_LAMBDA(Index i) { d[i] = s[w[i]]; });
 }
 
 ParticleSet gathered(const Exec& ex, ParticleSet& p, const Array<Index>& which) {

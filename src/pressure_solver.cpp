@@ -10,8 +10,9 @@ namespace floe {
 
 namespace {
 void check(PetscErrorCode e, const char* what) {
-  if (e) throw std::runtime_error(std::string("PETSc: ") + what + " failed (error " +
-                                  std::to_string(int(e)) + ")");
+  if (e)
+    throw std::runtime_error(std::string("PETSc: ") + what + " failed (error " +
+                             std::to_string(int(e)) + ")");
 }
 }  // namespace
 
@@ -134,7 +135,8 @@ SolveReport PressureSolver::solve(const GridView& v, const std::vector<int>& cel
           x[k][j][i] = 0.0;
         } else {
           vals[n++] = diag[l];
-          const int off[6][3] = {{-1, 0, 0}, {1, 0, 0}, {0, -1, 0}, {0, 1, 0}, {0, 0, -1}, {0, 0, 1}};
+          const int off[6][3] = {{-1, 0, 0}, {1, 0, 0},  {0, -1, 0},
+                                 {0, 1, 0},  {0, 0, -1}, {0, 0, 1}};
           for (auto& o : off) {
             if (cell[v.idx(i + o[0], j + o[1], k + o[2])] != kLiquid) continue;
             cols[n] = MatStencil{k + o[2], j + o[1], i + o[0], 0};

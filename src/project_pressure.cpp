@@ -19,17 +19,18 @@ void assemble_cells(const Exec& ex, MacGrid& g, double expand) {
   const double* frac = g.fraction.data();
   double* rhs = g.rhs.data();
   double* diag = g.weight[0].data();  // scratch until the next p2g
-  parallel_for(ex, v.count(), FLOE_LAMBDA(Index l) {
-    int i, j, k;
-    v.ijk(l, i, j, k);
-    bool own = v.owned(i, j, k) && cell[l] == kLiquid;
-    const double* uu[3] = {u0, u1, u2};
-    // Over-full cells (fraction > 1, particles bunched by FLIP drift) are given
-    // a small outflow so the liquid keeps its volume.
-    double target = frac[l] > 1.0 ? expand * (frac[l] - 1.0) : 0.0;
-    rhs[l] = own ? target - cell_divergence(v, uu, l) : 0.0;
-    diag[l] = own ? pressure_diagonal(v, cell, frac, l) : 0.0;
-  });
+  parallel_for(
+      ex, v.count(), FLOE_LAMBDA(Index l) {
+        int i, j, k;
+        v.ijk(l, i, j, k);
+        bool own = v.owned(i, j, k) && cell[l] == kLiquid;
+        const double* uu[3] = {u0, u1, u2};
+        // Over-full cells (fraction > 1, particles bunched by FLIP drift) are given
+        // a small outflow so the liquid keeps its volume.
+        double target = frac[l] > 1.0 ? expand * (frac[l] - 1.0) : 0.0;
+        rhs[l] = own ? target - cell_divergence(v, uu, l) : 0.0;
+        diag[l] = own ? pressure_diagonal(v, cell, frac, l) : 0.0;
+      });
 }
 
 /// u -= grad P on faces next to liquid; marks which faces now hold a value.
@@ -42,23 +43,24 @@ void subtract_gradient(const Exec& ex, MacGrid& g) {
   for (int a = 0; a < 3; ++a) {
     double* u = g.u[a].data();
     int* valid = g.valid[a].data();
-    parallel_for(ex, v.count(), FLOE_LAMBDA(Index l) {
-      if (!has_low_cell(v, a, l)) {
-        valid[l] = 0;
-        return;
-      }
-      Index m = l - v.stride(a);
-      if (boundary_face(v, solid, a, l)) {
-        u[l] = 0, valid[l] = 1;
-      } else if (fluid_face(v, cell, a, l)) {
-        double p1 = cell[l] == kLiquid ? P[l] : side_pressure(cell, frac, P, l, m);
-        double p0 = cell[m] == kLiquid ? P[m] : side_pressure(cell, frac, P, m, l);
-        u[l] -= p1 - p0;
-        valid[l] = 1;
-      } else {
-        valid[l] = 0;
-      }
-    });
+    parallel_for(
+        ex, v.count(), FLOE_LAMBDA(Index l) {
+          if (!has_low_cell(v, a, l)) {
+            valid[l] = 0;
+            return;
+          }
+          Index m = l - v.stride(a);
+          if (boundary_face(v, solid, a, l)) {
+            u[l] = 0, valid[l] = 1;
+          } else if (fluid_face(v, cell, a, l)) {
+            double p1 = cell[l] == kLiquid ? P[l] : side_pressure(cell, frac, P, l, m);
+            double p0 = cell[m] == kLiquid ? P[m] : side_pressure(cell, frac, P, m, l);
+            u[l] -= p1 - p0;
+            valid[l] = 1;
+          } else {
+            valid[l] = 0;
+          }
+        });
   }
 }
 
@@ -80,10 +82,9 @@ void project_pressure(Simulation& sim, double dt) {
   sim.report.pressure_residual = r.residual;
   sim.report.pressure_converged = r.converged;
   if (!r.converged)
-    throw std::runtime_error("pressure solve did not converge at step " +
-                             std::to_string(sim.step) + " (" + r.reason + ", " +
-                             std::to_string(r.iterations) + " iterations, residual " +
-                             std::to_string(r.residual) + ")");
+    throw std::runtime_error("pressure solve did not converge at step " + std::to_string(sim.step) +
+                             " (" + r.reason + ", " + std::to_string(r.iterations) +
+                             " iterations, residual " + std::to_string(r.residual) + ")");
   g.pressure.from_host(P);
   sim.halo.gather(g.pressure);
   subtract_gradient(sim.exec, g);

@@ -78,7 +78,7 @@ class Reader {
     return node_.size();
   }
   /// Every key of this map must be one of `allowed`.
-  void allow(std::initializer_list<const char*> allowed) const {
+  void allow(const std::vector<std::string>& allowed) const {
     if (!node_.IsMap()) fail("expected a map");
     std::set<std::string> ok(allowed.begin(), allowed.end());
     for (auto it = node_.begin(); it != node_.end(); ++it) {
@@ -106,8 +106,7 @@ class Reader {
   }
   double number(double lo, double hi) const {
     double v = number();
-    if (v < lo || v > hi)
-      fail("must be in [" + fmt(lo) + ", " + fmt(hi) + "], got " + fmt(v));
+    if (v < lo || v > hi) fail("must be in [" + fmt(lo) + ", " + fmt(hi) + "], got " + fmt(v));
     return v;
   }
   double positive() const {
@@ -139,32 +138,28 @@ class Reader {
   const Overridden* set_;
 };
 
-Shape read_shape(const Reader& r, bool allow_extra_fluid_keys) {
+/// A shape; `extra` are the keys its section allows beside the shape's own.
+Shape read_shape(const Reader& r, const std::vector<std::string>& extra) {
+  auto allow = [&](std::vector<std::string> keys) {
+    keys.insert(keys.end(), extra.begin(), extra.end());
+    r.allow(keys);
+  };
   Shape s;
   std::string kind = r["shape"].text();
   if (kind == "box") {
-    if (allow_extra_fluid_keys)
-      r.allow({"shape", "min", "max", "material", "velocity"});
-    else
-      r.allow({"shape", "min", "max"});
+    allow({"shape", "min", "max"});
     s.kind = ShapeKind::box;
     s.lo = r["min"].vec3();
     s.hi = r["max"].vec3();
     for (int a = 0; a < 3; ++a)
       if (!(s.hi[a] > s.lo[a])) r["max"].fail("each component must exceed min's");
   } else if (kind == "sphere") {
-    if (allow_extra_fluid_keys)
-      r.allow({"shape", "center", "radius", "material", "velocity"});
-    else
-      r.allow({"shape", "center", "radius"});
+    allow({"shape", "center", "radius"});
     s.kind = ShapeKind::sphere;
     s.center = r["center"].vec3();
     s.radius = r["radius"].positive();
   } else if (kind == "cylinder") {
-    if (allow_extra_fluid_keys)
-      r.allow({"shape", "center", "radius", "height", "axis", "material", "velocity"});
-    else
-      r.allow({"shape", "center", "radius", "height", "axis"});
+    allow({"shape", "center", "radius", "height", "axis"});
     s.kind = ShapeKind::cylinder;
     s.center = r["center"].vec3();
     s.radius = r["radius"].positive();
@@ -221,7 +216,7 @@ void read_fluids(const Reader& r, Scene& s) {
   for (size_t i = 0; i < r.size(); ++i) {
     Reader f = r.at(i);
     FluidBlock b;
-    b.shape = read_shape(f, true);
+    b.shape = read_shape(f, {"material", "velocity"});
     std::string name = f["material"].text();
     b.material = s.material_index(name);
     if (b.material < 0) f["material"].fail("no material named '" + name + "'");
@@ -249,8 +244,7 @@ void read_flip(const Reader& r, Scene& s) {
     s.flip.particles_per_cell = n;
   }
   if (r.has("jitter")) s.flip.jitter = r["jitter"].number(0, 1);
-  if (r.has("volume_correction"))
-    s.flip.volume_correction = r["volume_correction"].number(0, 1);
+  if (r.has("volume_correction")) s.flip.volume_correction = r["volume_correction"].number(0, 1);
   if (r.has("seed")) s.flip.seed = unsigned(r["seed"].integer(0, 1 << 30));
 }
 
@@ -340,7 +334,7 @@ Scene parse_scene(const std::string& text, const std::string& name,
   if (r.has("obstacles")) {
     Reader o = r["obstacles"];
     for (size_t i = 0; i < o.size(); ++i) {
-      Shape sh = read_shape(o.at(i), false);
+      Shape sh = read_shape(o.at(i), {});
       if (sh.kind != ShapeKind::box) o.at(i)["shape"].fail("static obstacles are boxes");
       s.obstacles.push_back(sh);
     }

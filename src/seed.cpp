@@ -17,7 +17,9 @@ std::uint64_t mix(std::uint64_t z) {
   z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
   return z ^ (z >> 31);
 }
-double unit(std::uint64_t key) { return double(mix(key) >> 11) * (1.0 / 9007199254740992.0); }
+double unit(std::uint64_t key) {
+  return double(mix(key) >> 11) * (1.0 / 9007199254740992.0);
+}
 }  // namespace
 
 void seed_particles(Simulation& sim) {

@@ -44,7 +44,8 @@ double max_separation(const Positions& a, const Positions& b, double h) {
     auto it = b.find(id);
     if (it == b.end()) return -1;
     const floe::Vec3f& q = it->second;
-    double d = std::sqrt((p.x - q.x) * (p.x - q.x) + (p.y - q.y) * (p.y - q.y) + (p.z - q.z) * (p.z - q.z));
+    double d = std::sqrt((p.x - q.x) * (p.x - q.x) + (p.y - q.y) * (p.y - q.y) +
+                         (p.z - q.z) * (p.z - q.z));
     worst = std::max(worst, d / h);
   }
   return worst;

@@ -10,11 +10,14 @@
 
 namespace {
 
-double field_value(int i, int j, int k) { return 1 + i + 100.0 * j + 10000.0 * k; }
+double field_value(int i, int j, int k) {
+  return 1 + i + 100.0 * j + 10000.0 * k;
+}
 
 struct HaloFixture {
   floe::Exec ex = floe::test::backend();
-  floe::Decomposition dec = floe::decompose(MPI_COMM_WORLD, {13, 9, 8}, {0, 0, 0}, floe::kGhost + 1);
+  floe::Decomposition dec =
+      floe::decompose(MPI_COMM_WORLD, {13, 9, 8}, {0, 0, 0}, floe::kGhost + 1);
   floe::GridView v = floe::view_of(dec, 0.1);
   floe::Halo halo{ex, dec, v};
 };

@@ -82,12 +82,12 @@ TEST(Scene, UnknownKeyNamesItsLine) {
 TEST(Scene, ImpossibleValuesAreErrors) {
   expect_error(replace(kGood, "water: {density: 1000}", "water: {density: -1000}"), 6,
                "materials.water.density");
-  expect_error(replace(kGood, "time: {frames: 3, fps: 30}", "time: {frames: 3, fps: 30}\nflip: {ratio: 1.5}"),
+  expect_error(replace(kGood, "time: {frames: 3, fps: 30}",
+                       "time: {frames: 3, fps: 30}\nflip: {ratio: 1.5}"),
                17, "flip.ratio");
   expect_error(replace(kGood, "size: [1.0, 0.5, 0.25]", "size: [1.0, 0.0, 0.25]"), 3,
                "domain.size");
-  expect_error(replace(kGood, "material: water\n", "material: wter\n"), 10,
-               "fluids[0].material");
+  expect_error(replace(kGood, "material: water\n", "material: wter\n"), 10, "fluids[0].material");
   expect_error(replace(kGood, "time: {frames: 3, fps: 30}", "time: {frames: 3, fps: 30, dt: -0.1}"),
                16, "time.dt");
   expect_error(replace(kGood, "radius: 0.1", "radius: .nan"), 13, "fluids[1].radius");

@@ -12,7 +12,8 @@ namespace {
 
 floe::GridView single_box(int n, double h) {
   floe::GridView v;
-  for (int a = 0; a < 3; ++a) v.lo[a] = 0, v.hi[a] = n, v.n[a] = n, v.ex[a] = n + 2 * floe::kGhost + 1;
+  for (int a = 0; a < 3; ++a)
+    v.lo[a] = 0, v.hi[a] = n, v.n[a] = n, v.ex[a] = n + 2 * floe::kGhost + 1;
   v.h = h;
   return v;
 }

@@ -25,7 +25,8 @@ struct GridView {
   double h;
 
   FLOE_HD Index idx(int i, int j, int k) const {
-    return (Index(k - lo[2] + kGhost) * ex[1] + (j - lo[1] + kGhost)) * ex[0] + (i - lo[0] + kGhost);
+    return (Index(k - lo[2] + kGhost) * ex[1] + (j - lo[1] + kGhost)) * ex[0] +
+           (i - lo[0] + kGhost);
   }
   FLOE_HD Index count() const { return Index(ex[0]) * ex[1] * ex[2]; }
   /// Global (i,j,k) of local linear index l.

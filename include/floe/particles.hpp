@@ -9,22 +9,14 @@ namespace floe {
 
 /// \brief The FLIP particles this rank owns.
 struct ParticleSet {
-  Array<Vec3f> x;               // position
-  Array<Vec3f> v;               // velocity
-  Array<int> material;          // index into Scene::materials
-  Array<std::int64_t> id;       // global, rank-independent identity
+  Array<Vec3f> x;          // position
+  Array<Vec3f> v;          // velocity
+  Array<int> material;     // index into Scene::materials
+  Array<std::int64_t> id;  // global, rank-independent identity
 
   Index size() const { return x.size(); }
   void bind(const Exec& ex);
   void resize(Index n);
-  /// \brief Calls f(array) for every per-particle array, in a fixed order.
-  template <class F>
-  void for_each_column(F&& f) {
-    f(x);
-    f(v);
-    f(material);
-    f(id);
-  }
 };
 
 /// \brief Host copy of particles, for seeding, migration staging and I/O.
@@ -33,14 +25,17 @@ struct HostParticles {
   std::vector<int> material;
   std::vector<std::int64_t> id;
   Index size() const { return Index(x.size()); }
-  template <class F>
-  void for_each_column(F&& f) {
-    f(x);
-    f(v);
-    f(material);
-    f(id);
-  }
 };
+
+/// \brief Calls f(column) for every per-particle column of a particle store
+/// (device or host), in a fixed order: the one place that lists the columns.
+template <class P, class F>
+void for_each_column(P& p, F&& f) {
+  f(p.x);
+  f(p.v);
+  f(p.material);
+  f(p.id);
+}
 
 /// \brief Calls f(a_column, b_column) for each pair of matching columns of two
 /// particle stores (device or host), in the fixed column order.

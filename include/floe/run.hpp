@@ -8,10 +8,10 @@
 namespace floe {
 
 struct RunOptions {
-  std::string out;        // output directory ("" = the scene's)
-  bool quiet = false;     // no progress lines
-  bool write = true;      // frames and diagnostics files
-  Index max_steps = 0;    // stop after this many steps (0 = run every frame)
+  std::string out;      // output directory ("" = the scene's)
+  bool quiet = false;   // no progress lines
+  bool write = true;    // frames and diagnostics files
+  Index max_steps = 0;  // stop after this many steps (0 = run every frame)
 };
 
 struct RunSummary {

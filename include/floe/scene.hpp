@@ -48,7 +48,7 @@ struct TimeSettings {
   int frames = 1;
   double fps = 30;
   double cfl = 1.0;
-  double max_dt = 0;  // 0: one frame
+  double max_dt = 0;    // 0: one frame
   double fixed_dt = 0;  // > 0: use this dt (checked against the CFL limit)
 };
 
@@ -85,7 +85,7 @@ struct Scene {
   PressureSettings pressure;
   OutputSettings output;
   std::array<int, 3> ranks{0, 0, 0};  // 0: chosen by MPI_Dims_create
-  std::string text_hash;  // hex hash of the file text and overrides
+  std::string text_hash;              // hex hash of the file text and overrides
 
   int material_index(const std::string& name) const;
 };
