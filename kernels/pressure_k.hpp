@@ -14,16 +14,18 @@ FLOE_HD inline double ghost_theta(double f_liquid, double f_air) {
   return t < 0.01 ? 0.01 : (t > 1.0 ? 1.0 : t);
 }
 
-/// \brief Diagonal of the pressure row of liquid cell l: one per non-solid face,
-/// 1/theta where the neighbour is air (the ghost pressure is P (1 - 1/theta)).
+/// \brief Diagonal of the pressure row of liquid cell l: the face coefficient
+/// rho_ref / rho of every non-solid face, over theta where the neighbour is air
+/// (the ghost pressure is P (1 - 1/theta)).
 FLOE_HD inline double pressure_diagonal(const GridView& v, const int* cell, const double* frac,
-                                        Index l) {
+                                        const double* const coef[3], Index l) {
   double d = 0;
   for (int a = 0; a < 3; ++a)
     for (int s = -1; s <= 1; s += 2) {
       Index m = l + s * v.stride(a);
-      if (cell[m] == kLiquid) d += 1;
-      if (cell[m] == kAir) d += 1.0 / ghost_theta(frac[l], frac[m]);
+      double c = coef[a][s < 0 ? l : m];
+      if (cell[m] == kLiquid) d += c;
+      if (cell[m] == kAir) d += c / ghost_theta(frac[l], frac[m]);
     }
   return d;
 }

@@ -5,21 +5,18 @@
 
 namespace floe {
 
-namespace {
-constexpr int kMaxMaterials = 32;
-struct MassTable {
-  double m[kMaxMaterials];
-};
-MassTable mass_table(const Scene& s) {
-  MassTable t{};
-  for (size_t i = 0; i < s.materials.size() && i < kMaxMaterials; ++i)
-    t.m[i] = particle_mass(s, int(i));
-  return t;
-}
-}  // namespace
-
 double particle_mass(const Scene& scene, int m) {
   return scene.materials[m].density * scene.h * scene.h * scene.h / scene.flip.particles_per_cell;
+}
+
+MaterialTable material_table(const Scene& s) {
+  MaterialTable t{};
+  for (size_t i = 0; i < s.materials.size() && i < size_t(kMaxMaterials); ++i) {
+    t.density[i] = s.materials[i].density;
+    t.mass[i] = particle_mass(s, int(i));
+  }
+  t.reference = s.materials.empty() ? 1000.0 : s.materials[0].density;
+  return t;
 }
 
 Totals measure(Simulation& sim) {
@@ -27,14 +24,14 @@ Totals measure(Simulation& sim) {
   const Vec3f* v = sim.particles.v.data();
   const Vec3f* x = sim.particles.x.data();
   const int* mat = sim.particles.material.data();
-  MassTable mt = mass_table(sim.scene);
+  MaterialTable mt = material_table(sim.scene);
   Index n = sim.particles.size();
   double local[3];
   local[0] = double(n);
   local[1] = reduce_sum(
       ex, n, FLOE_LAMBDA(Index p) {
         double s2 = double(v[p].x) * v[p].x + double(v[p].y) * v[p].y + double(v[p].z) * v[p].z;
-        return 0.5 * mt.m[mat[p]] * s2;
+        return 0.5 * mt.mass[mat[p]] * s2;
       });
   GridView gv = sim.grid.view;
   const double* frac = sim.grid.fraction.data();

@@ -42,6 +42,7 @@ MacGrid make_grid(const Exec& ex, const Scene& scene, const Decomposition& dec) 
     g.u[a] = Array<double>(ex, n);
     g.u_old[a] = Array<double>(ex, n);
     g.weight[a] = Array<double>(ex, n);
+    g.coef[a] = Array<double>(ex, n);
     g.valid[a] = Array<int>(ex, n);
     g.u[a].zero();
   }

@@ -112,8 +112,9 @@ std::string PressureSolver::preconditioner() const {
 }
 
 SolveReport PressureSolver::solve(const GridView& v, const std::vector<int>& cell,
-                                  const std::vector<double>& diag, const std::vector<double>& rhs,
-                                  std::vector<double>& P) {
+                                  const std::vector<double>& diag,
+                                  const std::array<std::vector<double>, 3>& coef,
+                                  const std::vector<double>& rhs, std::vector<double>& P) {
   Mat A = impl_->A;
   check(MatZeroEntries(A), "MatZeroEntries");
   PetscScalar*** b;
@@ -137,10 +138,13 @@ SolveReport PressureSolver::solve(const GridView& v, const std::vector<int>& cel
           vals[n++] = diag[l];
           const int off[6][3] = {{-1, 0, 0}, {1, 0, 0},  {0, -1, 0},
                                  {0, 1, 0},  {0, 0, -1}, {0, 0, 1}};
-          for (auto& o : off) {
-            if (cell[v.idx(i + o[0], j + o[1], k + o[2])] != kLiquid) continue;
+          for (int f = 0; f < 6; ++f) {
+            const int* o = off[f];
+            Index m = v.idx(i + o[0], j + o[1], k + o[2]);
+            if (cell[m] != kLiquid) continue;
+            int a = f / 2;
             cols[n] = MatStencil{k + o[2], j + o[1], i + o[0], 0};
-            vals[n++] = -1.0;
+            vals[n++] = -coef[a][f % 2 == 0 ? l : m];  // the face between l and m
           }
           b[k][j][i] = rhs[l];
           x[k][j][i] = P[l];

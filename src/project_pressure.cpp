@@ -1,3 +1,4 @@
+#include <array>
 #include <stdexcept>
 
 #include "floe/pressure_solver.hpp"
@@ -15,6 +16,9 @@ void assemble_cells(const Exec& ex, MacGrid& g, double expand) {
   const double* u0 = g.u[0].data();
   const double* u1 = g.u[1].data();
   const double* u2 = g.u[2].data();
+  const double* c0 = g.coef[0].data();
+  const double* c1 = g.coef[1].data();
+  const double* c2 = g.coef[2].data();
   const int* cell = g.cell.data();
   const double* frac = g.fraction.data();
   double* rhs = g.rhs.data();
@@ -25,11 +29,12 @@ void assemble_cells(const Exec& ex, MacGrid& g, double expand) {
         v.ijk(l, i, j, k);
         bool own = v.owned(i, j, k) && cell[l] == kLiquid;
         const double* uu[3] = {u0, u1, u2};
+    const double* cc[3] = {c0, c1, c2};
         // Over-full cells (fraction > 1, particles bunched by FLIP drift) are given
         // a small outflow so the liquid keeps its volume.
         double target = frac[l] > 1.0 ? expand * (frac[l] - 1.0) : 0.0;
         rhs[l] = own ? target - cell_divergence(v, uu, l) : 0.0;
-        diag[l] = own ? pressure_diagonal(v, cell, frac, l) : 0.0;
+        diag[l] = own ? pressure_diagonal(v, cell, frac, cc, l) : 0.0;
       });
 }
 
@@ -42,6 +47,7 @@ void subtract_gradient(const Exec& ex, MacGrid& g) {
   const double* P = g.pressure.data();
   for (int a = 0; a < 3; ++a) {
     double* u = g.u[a].data();
+    const double* coef = g.coef[a].data();
     int* valid = g.valid[a].data();
     parallel_for(
         ex, v.count(), FLOE_LAMBDA(Index l) {
@@ -55,7 +61,7 @@ void subtract_gradient(const Exec& ex, MacGrid& g) {
           } else if (fluid_face(v, cell, a, l)) {
             double p1 = cell[l] == kLiquid ? P[l] : side_pressure(cell, frac, P, l, m);
             double p0 = cell[m] == kLiquid ? P[m] : side_pressure(cell, frac, P, m, l);
-            u[l] -= p1 - p0;
+            u[l] -= coef[l] * (p1 - p0);
             valid[l] = 1;
           } else {
             valid[l] = 0;
@@ -75,9 +81,11 @@ void project_pressure(Simulation& sim, double dt) {
   // PETSc works on the host: the cell kinds, diagonal and rhs go over, P comes back.
   std::vector<int> cell = g.cell.to_host();
   std::vector<double> diag = g.weight[0].to_host();
+  std::array<std::vector<double>, 3> coef = {g.coef[0].to_host(), g.coef[1].to_host(),
+                                             g.coef[2].to_host()};
   std::vector<double> rhs = g.rhs.to_host();
   std::vector<double> P = g.pressure.to_host();
-  SolveReport r = sim.pressure->solve(g.view, cell, diag, rhs, P);
+  SolveReport r = sim.pressure->solve(g.view, cell, diag, coef, rhs, P);
   sim.report.pressure_iterations = r.iterations;
   sim.report.pressure_residual = r.residual;
   sim.report.pressure_converged = r.converged;

@@ -210,6 +210,7 @@ void read_materials(const Reader& r, Scene& s) {
     m.density = mr["density"].positive();
     s.materials.push_back(m);
   }
+  if (s.materials.size() > 32) r.fail("at most 32 materials");
 }
 
 void read_fluids(const Reader& r, Scene& s) {

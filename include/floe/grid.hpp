@@ -55,7 +55,8 @@ struct MacGrid {
   GridView view;
   std::array<Array<double>, 3> u;       // face velocities
   std::array<Array<double>, 3> u_old;   // face velocities after p2g (FLIP delta base)
-  std::array<Array<double>, 3> weight;  // p2g weights; reused as scratch
+  std::array<Array<double>, 3> weight;  // p2g mass weights; reused as scratch
+  std::array<Array<double>, 3> coef;    // rho_ref / rho at the face (variable-density solve)
   std::array<Array<int>, 3> valid;      // face has a value (for extrapolation)
   Array<double> fraction;               // liquid volume fraction at cells (level set)
   Array<double> pressure;               // P = p dt / (rho h), scaled pressure

@@ -3,6 +3,7 @@
 // multigrid preconditioner. Options carry the prefix given (pressure_ / heat_),
 // so `-pressure_ksp_rtol 1e-8` or `-pressure_pc_type hypre` work as PETSc users expect.
 #pragma once
+#include <array>
 #include <string>
 #include <vector>
 
@@ -28,10 +29,12 @@ class PressureSolver {
 
   /// \brief Solves A P = rhs on the liquid cells. All arrays span the rank's grid
   /// extent (host copies); `cell` marks the unknowns (kLiquid), `diag` their
-  /// diagonal; liquid neighbours couple with -1. P gets the owned values.
+  /// diagonal; liquid neighbours couple with -coef of the face between them.
+  /// P gets the owned values.
   SolveReport solve(const GridView& v, const std::vector<int>& cell,
-                    const std::vector<double>& diag, const std::vector<double>& rhs,
-                    std::vector<double>& P);
+                    const std::vector<double>& diag,
+                    const std::array<std::vector<double>, 3>& coef,
+                    const std::vector<double>& rhs, std::vector<double>& P);
   /// \brief The preconditioner's name as PETSc reports it.
   std::string preconditioner() const;
 

@@ -12,6 +12,7 @@
 #include "floe/grid.hpp"
 #include "floe/particles.hpp"
 #include "floe/scene.hpp"
+#include "kernels/materials_k.hpp"
 
 namespace floe {
 
@@ -53,6 +54,9 @@ void seed_particles(Simulation& sim);
 
 /// \brief Mass of one particle of material m [kg].
 double particle_mass(const Scene& scene, int m);
+/// \brief Densities and particle masses of the scene's materials, for kernels;
+/// the reference density is the first material's.
+MaterialTable material_table(const Scene& scene);
 
 /// \brief The time step: CFL on the largest particle speed (one allreduce),
 /// capped by max_dt and by the time left to `until`.

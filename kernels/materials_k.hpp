@@ -1,0 +1,15 @@
+// Per-material constants, passed to kernels by value.
+#pragma once
+#include "floe/exec.hpp"
+
+namespace floe {
+
+constexpr int kMaxMaterials = 32;
+
+struct MaterialTable {
+  double density[kMaxMaterials];  // kg/m^3
+  double mass[kMaxMaterials];     // kg per particle
+  double reference;               // density the scaled pressure is taken with
+};
+
+}  // namespace floe
