@@ -55,6 +55,10 @@ set(FLOE_KERNEL_SOURCES
   src/g2p.cpp
   src/advect.cpp
   src/diagnostics.cpp
+  src/body_sums.cpp
+  src/shape_match.cpp
+  src/virtual_boundary.cpp
+  src/prevent_penetration.cpp
   decomposition/halo.cpp
   decomposition/migrate.cpp)
 set(FLOE_HOST_SOURCES
@@ -63,6 +67,7 @@ set(FLOE_HOST_SOURCES
   src/pipeline.cpp
   src/migrate.cpp
   src/simulation.cpp
+  src/bodies.cpp
   src/output.cpp
   src/run.cpp
   decomposition/decomposition.cpp)

@@ -64,21 +64,9 @@ Array<int> destination_codes(const Exec& ex, const Decomposition& dec, const Gri
 
 }  // namespace
 
-Index migrate_particles(const Exec& ex, const Decomposition& dec, const GridView& v,
-                        ParticleSet& p) {
-  if (dec.size == 1) return 0;
-  Array<int> code = destination_codes(ex, dec, v, p);
-  const int* c = code.data();
-  double local = reduce_sum(
-      ex, p.size(), FLOE_LAMBDA(Index i) { return c[i] != kStay ? 1.0 : 0.0; });
-  double total = 0;
-  MPI_Allreduce(&local, &total, 1, MPI_DOUBLE, MPI_SUM, dec.comm);
-  if (total == 0) return 0;
-
-  std::vector<int> hc = code.to_host();
-  std::vector<std::vector<Index>> out(27);
-  for (Index i = 0; i < Index(hc.size()); ++i) out[hc[i]].push_back(i);
-
+std::vector<HostParticles> exchange_particles(const Exec& ex, const Decomposition& dec,
+                                              ParticleSet& p,
+                                              const std::vector<std::vector<Index>>& out) {
   // Counts first, then the packed particles, with every existing neighbour.
   std::vector<int> peer(27, MPI_PROC_NULL);
   std::vector<long long> nsend(27, 0), nrecv(27, 0);
@@ -123,15 +111,65 @@ Index migrate_particles(const Exec& ex, const Decomposition& dec, const GridView
     }
   }
   MPI_Waitall(int(req.size()), req.data(), MPI_STATUSES_IGNORE);
+  std::vector<HostParticles> in;
+  for (int k = 0; k < 27; ++k)
+    if (nrecv[k] > 0) in.push_back(deserialise(rbuf[k], nrecv[k]));
+  return in;
+}
 
+ParticleSet ghost_copies(const Exec& ex, const Decomposition& dec, const GridView& v,
+                         ParticleSet& p, double margin, bool bodies_only) {
+  ParticleSet ghosts;
+  ghosts.bind(ex);
+  if (dec.size == 1) return ghosts;
+  // A particle within `margin` of a face, edge or corner of the box goes to the
+  // neighbour on that side: one bit per direction.
+  Array<int> mask(ex, p.size());
+  int* m = mask.data();
+  const Vec3f* x = p.x.data();
+  const int* body = p.body.data();
+  double h = v.h;
+  double lo[3] = {v.lo[0] * h + margin, v.lo[1] * h + margin, v.lo[2] * h + margin};
+  double hi[3] = {v.hi[0] * h - margin, v.hi[1] * h - margin, v.hi[2] * h - margin};
+  double l0 = lo[0], l1 = lo[1], l2 = lo[2], u0 = hi[0], u1 = hi[1], u2 = hi[2];
+  parallel_for(ex, p.size(), FLOE_LAMBDA(Index i) {
+    m[i] = 0;
+    if (bodies_only && body[i] < 0) return;
+    double q[3] = {x[i].x, x[i].y, x[i].z}, L[3] = {l0, l1, l2}, U[3] = {u0, u1, u2};
+    int side[3][3];  // side[a][d + 1]: near the low (d = -1) / high (d = 1) face, or always (d = 0)
+    for (int a = 0; a < 3; ++a) side[a][0] = q[a] < L[a], side[a][1] = 1, side[a][2] = q[a] >= U[a];
+    for (int k = 0; k < 27; ++k)
+      if (k != kStay && side[0][k % 3] && side[1][(k / 3) % 3] && side[2][k / 9]) m[i] |= 1 << k;
+  });
+  std::vector<int> hm = mask.to_host();
+  std::vector<std::vector<Index>> out(27);
+  for (Index i = 0; i < Index(hm.size()); ++i)
+    for (int k = 0; k < 27; ++k)
+      if (hm[i] >> k & 1) out[k].push_back(i);
+  for (HostParticles& hp : exchange_particles(ex, dec, p, out)) append_particles(ghosts, hp);
+  return ghosts;
+}
+
+Index migrate_particles(const Exec& ex, const Decomposition& dec, const GridView& v,
+                        ParticleSet& p) {
+  if (dec.size == 1) return 0;
+  Array<int> code = destination_codes(ex, dec, v, p);
+  const int* c = code.data();
+  double local = reduce_sum(
+      ex, p.size(), FLOE_LAMBDA(Index i) { return c[i] != kStay ? 1.0 : 0.0; });
+  double total = 0;
+  MPI_Allreduce(&local, &total, 1, MPI_DOUBLE, MPI_SUM, dec.comm);
+  if (total == 0) return 0;
+
+  std::vector<int> hc = code.to_host();
+  std::vector<std::vector<Index>> out(27);
+  for (Index i = 0; i < Index(hc.size()); ++i) out[hc[i]].push_back(i);
+
+  std::vector<HostParticles> in = exchange_particles(ex, dec, p, out);
   Array<Index> keep(ex, 0);
   keep.from_host(out[kStay]);
   select_particles(ex, p, keep);
-  for (int k = 0; k < 27; ++k)
-    if (nrecv[k] > 0) {
-      HostParticles hp = deserialise(rbuf[k], nrecv[k]);
-      append_particles(p, hp);
-    }
+  for (HostParticles& hp : in) append_particles(p, hp);
   return Index(total);
 }
 

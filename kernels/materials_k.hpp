@@ -9,6 +9,7 @@ constexpr int kMaxMaterials = 32;
 struct MaterialTable {
   double density[kMaxMaterials];  // kg/m^3
   double mass[kMaxMaterials];     // kg per particle
+  double buoyancy[kMaxMaterials]; // upward force on solid particles, fraction of gravity
   double reference;               // density the scaled pressure is taken with
 };
 

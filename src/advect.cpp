@@ -9,6 +9,7 @@ void advect(Simulation& sim, double dt) {
   GridView v = g.view;
   ConstFaceFields u{{g.u[0].data(), g.u[1].data(), g.u[2].data()}};
   Vec3f* x = sim.particles.x.data();
+  Vec3f* x0 = sim.particles.x0.data();
   ObstacleList obs = obstacle_list(sim.scene);
   // Particles stay a hair inside the walls so every stencil stays in the grid.
   double eps = 1e-4 * v.h;
@@ -16,7 +17,8 @@ void advect(Simulation& sim, double dt) {
   double t0 = top[0], t1 = top[1], t2 = top[2];
   parallel_for(
       sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
-        double q[3] = {x[p].x, x[p].y, x[p].z}, k1[3], k2[3], mid[3];
+        x0[p] = x[p];  // start of the step: the shape-matching velocity (Eq. 16) needs it
+    double q[3] = {x[p].x, x[p].y, x[p].z}, k1[3], k2[3], mid[3];
         sample_velocity(v, u, q[0], q[1], q[2], k1);
         for (int c = 0; c < 3; ++c) mid[c] = q[c] + 0.5 * dt * k1[c];
         sample_velocity(v, u, mid[0], mid[1], mid[2], k2);

@@ -14,6 +14,7 @@ MaterialTable material_table(const Scene& s) {
   for (size_t i = 0; i < s.materials.size() && i < size_t(kMaxMaterials); ++i) {
     t.density[i] = s.materials[i].density;
     t.mass[i] = particle_mass(s, int(i));
+    t.buoyancy[i] = s.materials[i].buoyancy;
   }
   t.reference = s.materials.empty() ? 1000.0 : s.materials[0].density;
   return t;

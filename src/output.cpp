@@ -147,7 +147,10 @@ void FrameWriter::write_xdmf() const {
   write_file_atomically((fs::path(dir_) / "floe.xdmf").string(), x.str());
 }
 
-DiagnosticsLog::DiagnosticsLog(const std::string& path, int rank) : path_(path), rank_(rank) {}
+DiagnosticsLog::DiagnosticsLog(const std::string& path, int rank, std::string columns)
+    : path_(path), rank_(rank), header_(std::move(columns)) {}
+
+const char* DiagnosticsLog::body_header() { return "step,time,body,members,cx,cy,cz"; }
 
 const char* DiagnosticsLog::header() {
   return "step,time,dt,particles,liquid_volume,kinetic_energy,pressure_iterations,"
@@ -160,7 +163,7 @@ void DiagnosticsLog::add(const std::string& row) {
 
 void DiagnosticsLog::flush() const {
   if (rank_ != 0) return;
-  std::string text = std::string(header()) + "\n";
+  std::string text = header_ + "\n";
   for (const std::string& r : rows_) text += r + "\n";
   write_file_atomically(path_, text);
 }

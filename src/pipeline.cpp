@@ -16,7 +16,11 @@ std::vector<Stage> build_pipeline(const Scene& scene, int ranks) {
   s.push_back({"extrapolate_velocity", "-", extrapolate_velocity});
   s.push_back({"g2p", "Eq. 3", g2p});
   s.push_back({"advect", "Alg. 1 l.1, Eq. 12", advect});
-  (void)scene;  // later stages (bodies, heat, phases) are added from the scene
+  if (!scene.bodies.empty()) {
+    s.push_back({"shape_match", "Eqs. 8-16", shape_match});
+    s.push_back({"virtual_boundary", "Eqs. 17-18", virtual_boundary});
+    if (!scene.fluids.empty()) s.push_back({"prevent_penetration", "Eqs. 19-20", prevent_penetration});
+  }
   return s;
 }
 

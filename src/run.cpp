@@ -78,6 +78,7 @@ RunSummary run(Simulation& sim, const RunOptions& opt) {
   std::string dir = opt.out.empty() ? sim.scene.output.directory : opt.out;
   std::unique_ptr<FrameWriter> writer;
   DiagnosticsLog diag(dir + "/diagnostics.csv", sim.dec.rank);
+  DiagnosticsLog body_log(dir + "/bodies.csv", sim.dec.rank, DiagnosticsLog::body_header());
   if (opt.write) {
     writer = std::make_unique<FrameWriter>(sim, dir);
     if (sim.frame == 0) writer->write(sim, 0);
@@ -101,6 +102,13 @@ RunSummary run(Simulation& sim, const RunOptions& opt) {
         throw std::runtime_error("NaN or Inf in the particles after step " +
                                  std::to_string(sim.step));
       diag.add(csv_row(sim, dt, t, ms));
+      for (size_t b = 0; b < sim.bodies.size(); ++b) {
+        std::ostringstream r;
+        const Body& body = sim.bodies[b];
+        r << std::setprecision(9) << sim.step << ',' << sim.time << ',' << b << ',' << body.members
+          << ',' << body.com[0] << ',' << body.com[1] << ',' << body.com[2];
+        body_log.add(r.str());
+      }
       if (!opt.quiet) progress(sim, frame, t_total, ms, MPI_Wtime() - wall0, false);
       if (opt.max_steps > 0 && sum.steps >= opt.max_steps) {
         stop = true;
@@ -111,9 +119,11 @@ RunSummary run(Simulation& sim, const RunOptions& opt) {
     sim.frame = frame;
     if (writer && frame % sim.scene.output.every == 0) writer->write(sim, frame);
     if (opt.write) diag.flush();
+    if (opt.write && !sim.bodies.empty()) body_log.flush();
     if (!opt.quiet) progress(sim, frame, t_total, ms, MPI_Wtime() - wall0, true);
   }
   if (opt.write) diag.flush();
+  if (opt.write && !sim.bodies.empty()) body_log.flush();
   sum.wall_seconds = MPI_Wtime() - wall0;
   sum.end = measure(sim);
   if (sim.dec.rank == 0 && !opt.quiet && isatty(STDERR_FILENO)) std::fprintf(stderr, "\n");

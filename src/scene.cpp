@@ -206,23 +206,44 @@ void read_materials(const Reader& r, Scene& s) {
     Material m;
     m.name = it->first.as<std::string>();
     Reader mr = r[m.name];
-    mr.allow({"density"});
+    mr.allow({"density", "mode", "alpha", "beta", "damping", "bounce", "shrink", "buoyancy"});
     m.density = mr["density"].positive();
+    if (mr.has("mode")) {
+      m.solid = true;
+      std::string mode = mr["mode"].text();
+      if (mode == "rigid") m.mode = MatchMode::rigid;
+      else if (mode == "linear") m.mode = MatchMode::linear;
+      else if (mode == "quadratic") m.mode = MatchMode::quadratic;
+      else mr["mode"].fail("unknown mode '" + mode + "' (rigid, linear or quadratic)");
+    }
+    for (const char* k : {"alpha", "beta", "damping", "bounce", "shrink", "buoyancy"})
+      if (mr.has(k) && !m.solid) mr[k].fail("only solid materials (with a mode) take this key");
+    if (mr.has("alpha")) m.alpha = mr["alpha"].number(0, 1);
+    if (mr.has("beta")) m.beta = mr["beta"].number(0, 1);
+    if (mr.has("damping")) m.damping = mr["damping"].number(0, 1);
+    if (mr.has("bounce")) m.bounce = mr["bounce"].number(0, 1);
+    if (mr.has("shrink")) m.shrink = mr["shrink"].number(0, 1);
+    if (mr.has("buoyancy")) m.buoyancy = mr["buoyancy"].number(0, 1);
     s.materials.push_back(m);
   }
   if (s.materials.size() > 32) r.fail("at most 32 materials");
 }
 
-void read_fluids(const Reader& r, Scene& s) {
+/// Shapes with a material and a velocity: fluid blocks, or bodies (solid materials).
+template <class Block>
+void read_blocks(const Reader& r, Scene& s, bool solid, std::vector<Block>& out) {
   for (size_t i = 0; i < r.size(); ++i) {
     Reader f = r.at(i);
-    FluidBlock b;
+    Block b;
     b.shape = read_shape(f, {"material", "velocity"});
     std::string name = f["material"].text();
     b.material = s.material_index(name);
     if (b.material < 0) f["material"].fail("no material named '" + name + "'");
+    if (s.materials[b.material].solid != solid)
+      f["material"].fail(solid ? "a body needs a solid material (one with a mode)"
+                               : "fluids take fluid materials; put solids under bodies");
     if (f.has("velocity")) b.velocity = f["velocity"].vec3();
-    s.fluids.push_back(b);
+    out.push_back(b);
   }
 }
 
@@ -326,12 +347,14 @@ Scene parse_scene(const std::string& text, const std::string& name,
   Scene s;
   s.file = name;
   Reader r(root, name, "", &overridden);
-  r.allow({"domain", "gravity", "materials", "fluids", "obstacles", "time", "flip", "pressure",
-           "output"});
+  r.allow({"domain", "gravity", "materials", "fluids", "bodies", "obstacles", "time", "flip",
+           "pressure", "output"});
   read_domain(r["domain"], s);
   if (r.has("gravity")) s.gravity = r["gravity"].vec3();
   read_materials(r["materials"], s);
-  read_fluids(r["fluids"], s);
+  if (r.has("fluids")) read_blocks(r["fluids"], s, false, s.fluids);
+  if (r.has("bodies")) read_blocks(r["bodies"], s, true, s.bodies);
+  if (s.fluids.empty() && s.bodies.empty()) r.fail("the scene has no fluids and no bodies");
   if (r.has("obstacles")) {
     Reader o = r["obstacles"];
     for (size_t i = 0; i < o.size(); ++i) {

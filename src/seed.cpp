@@ -45,14 +45,27 @@ void seed_particles(Simulation& sim) {
           bool blocked = false;
           for (int o = 0; o < obs.n; ++o) blocked = blocked || obs.inside(o, p);
           if (blocked) continue;
-          for (const FluidBlock& b : s.fluids) {
-            if (!b.shape.contains({p[0], p[1], p[2]})) continue;
+          // Bodies come first; then the first fluid block that holds the point.
+          auto add = [&](const Vec3& vel, int material, int body) {
             hp.x.push_back({float(p[0]), float(p[1]), float(p[2])});
-            hp.v.push_back({float(b.velocity[0]), float(b.velocity[1]), float(b.velocity[2])});
-            hp.material.push_back(b.material);
+            hp.v.push_back({float(vel[0]), float(vel[1]), float(vel[2])});
+            hp.material.push_back(material);
             hp.id.push_back(id);
-            break;  // the first block that holds the point gives its material
-          }
+            hp.body.push_back(body);
+            hp.rest.push_back({0, 0, 0});
+            hp.x0.push_back(hp.x.back());
+          };
+          bool placed = false;
+          for (size_t b = 0; b < s.bodies.size() && !placed; ++b)
+            if (s.bodies[b].shape.contains({p[0], p[1], p[2]})) {
+              add(s.bodies[b].velocity, s.bodies[b].material, int(b));
+              placed = true;
+            }
+          for (size_t b = 0; b < s.fluids.size() && !placed; ++b)
+            if (s.fluids[b].shape.contains({p[0], p[1], p[2]})) {
+              add(s.fluids[b].velocity, s.fluids[b].material, -1);
+              placed = true;
+            }
         }
       }
   sim.particles.resize(0);

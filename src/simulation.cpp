@@ -1,6 +1,7 @@
 #include "floe/simulation.hpp"
 
 #include "floe/pressure_solver.hpp"
+#include "floe/body_sums.hpp"
 #include "floe/stages.hpp"
 
 namespace floe {
@@ -20,7 +21,17 @@ Simulation make_simulation(const Scene& scene, MPI_Comm comm, const Exec& ex) {
   sim.halo = Halo(ex, sim.dec, sim.grid.view);
   sim.particles.bind(ex);
   sim.pressure = std::make_unique<PressureSolver>(sim.dec, scene.pressure, "pressure_");
+  for (const BodySpec& b : scene.bodies) {
+    Body body;
+    const Material& m = scene.materials[b.material];
+    body.material = b.material;
+    body.mode = m.mode;
+    body.alpha = m.alpha;
+    body.beta = m.beta;
+    sim.bodies.push_back(body);
+  }
   seed_particles(sim);
+  build_body_rest(sim);
   build_level_set(sim, 0.0);  // so the initial state is measured like every later one
   return sim;
 }

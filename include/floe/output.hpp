@@ -29,17 +29,22 @@ class FrameWriter {
   std::vector<Entry> written_;
 };
 
-/// \brief One row per step; rank 0 keeps the rows and rewrites the CSV on flush.
+/// \brief A CSV of rows added as the run goes; rank 0 keeps the rows and
+/// rewrites the file (through a temporary name) on flush.
 class DiagnosticsLog {
  public:
-  DiagnosticsLog(const std::string& path, int rank);
+  DiagnosticsLog(const std::string& path, int rank, std::string columns = header());
   void add(const std::string& row);
   void flush() const;
+  /// The columns of diagnostics.csv.
   static const char* header();
+  /// The columns of bodies.csv: one row per body per step.
+  static const char* body_header();
 
  private:
   std::string path_;
   int rank_;
+  std::string header_;
   std::vector<std::string> rows_;
 };
 

@@ -13,6 +13,9 @@ struct ParticleSet {
   Array<Vec3f> v;          // velocity
   Array<int> material;     // index into Scene::materials
   Array<std::int64_t> id;  // global, rank-independent identity
+  Array<int> body;         // index into Simulation::bodies, -1 for free fluid
+  Array<Vec3f> rest;       // q: offset from the body's rest centre of mass (Eq. 9)
+  Array<Vec3f> x0;         // position at the start of the step (Eq. 12)
 
   Index size() const { return x.size(); }
   void bind(const Exec& ex);
@@ -24,6 +27,8 @@ struct HostParticles {
   std::vector<Vec3f> x, v;
   std::vector<int> material;
   std::vector<std::int64_t> id;
+  std::vector<int> body;
+  std::vector<Vec3f> rest, x0;
   Index size() const { return Index(x.size()); }
 };
 
@@ -35,6 +40,9 @@ void for_each_column(P& p, F&& f) {
   f(p.v);
   f(p.material);
   f(p.id);
+  f(p.body);
+  f(p.rest);
+  f(p.x0);
 }
 
 /// \brief Calls f(a_column, b_column) for each pair of matching columns of two
@@ -45,6 +53,9 @@ void zip_columns(A& a, B& b, F&& f) {
   f(a.v, b.v);
   f(a.material, b.material);
   f(a.id, b.id);
+  f(a.body, b.body);
+  f(a.rest, b.rest);
+  f(a.x0, b.x0);
 }
 
 /// \brief Keeps the particles listed in `keep` (a device/host index array of the

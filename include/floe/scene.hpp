@@ -19,9 +19,21 @@ class SceneError : public std::runtime_error {
   int line;
 };
 
+enum class MatchMode { rigid = 0, linear = 1, quadratic = 2 };
+
+/// \brief A material; it is a solid when `solid` is set, and its particles are
+/// then held in shape by shape matching (Sec. 3.3, Sec. 4).
 struct Material {
   std::string name;
   double density = 1000.0;  // kg/m^3
+  bool solid = false;
+  MatchMode mode = MatchMode::rigid;
+  double alpha = 1.0;       // stiffness, Eq. 15
+  double beta = 0.0;        // elasticity, Eq. 14
+  double damping = 0.0;     // tangential damping d at the virtual boundary (Sec. 5.1)
+  double bounce = 0.5;      // gamma of Eq. 18
+  double shrink = 0.3;      // lambda of Eq. 17
+  double buoyancy = 0.0;    // upward force per particle, as a fraction of gravity (Sec. 7.2.3)
 };
 
 enum class ShapeKind { box, sphere, cylinder };
@@ -39,6 +51,13 @@ struct Shape {
 
 /// \brief Particles seeded inside a shape, of one material, with a velocity.
 struct FluidBlock {
+  Shape shape;
+  int material = 0;
+  Vec3 velocity{};
+};
+
+/// \brief One body: particles seeded in a shape, held together by shape matching.
+struct BodySpec {
   Shape shape;
   int material = 0;
   Vec3 velocity{};
@@ -79,6 +98,7 @@ struct Scene {
   Vec3 gravity{0, -9.81, 0};
   std::vector<Material> materials;
   std::vector<FluidBlock> fluids;
+  std::vector<BodySpec> bodies;
   std::vector<Shape> obstacles;  // static boxes
   TimeSettings time;
   FlipSettings flip;

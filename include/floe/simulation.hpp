@@ -9,6 +9,7 @@
 
 #include "decomposition/decomposition.hpp"
 #include "decomposition/halo.hpp"
+#include "floe/bodies.hpp"
 #include "floe/grid.hpp"
 #include "floe/particles.hpp"
 #include "floe/scene.hpp"
@@ -33,6 +34,7 @@ struct Simulation {
   MacGrid grid;
   Halo halo;
   ParticleSet particles;
+  std::vector<Body> bodies;  // every body of the scene, on every rank
   std::unique_ptr<PressureSolver> pressure;
   double time = 0;
   std::int64_t step = 0;

@@ -25,6 +25,14 @@ void g2p(Simulation& sim, double dt);
 /// keeps them in the domain and out of static obstacles.
 void advect(Simulation& sim, double dt);
 
+/// \brief Shape matching of every body: sums, one allreduce, R and goals, then
+/// x* = x + alpha (g - x) and the velocity blend (Alg. 1 l.7-11, Eqs. 8-16).
+void shape_match(Simulation& sim, double dt);
+/// \brief Keeps bodies inside walls shrunk by lambda h and bounces them (Eqs. 17-18).
+void virtual_boundary(Simulation& sim, double dt);
+/// \brief Fluid particles stop moving into bodies; bodies take the impulse (Eqs. 19-20).
+void prevent_penetration(Simulation& sim, double dt);
+
 /// \brief Extrapolates the face velocities from valid faces, `layers` cells deep.
 void extrapolate_faces(Simulation& sim, int layers);
 

@@ -1,0 +1,47 @@
+// Bodies: the rest data of each shape-matched body and the host-side solve of
+// Eqs. 8-14 (centre of mass, polar decomposition, linear and quadratic fits).
+// Every rank holds every body and computes the same result from the same
+// reduced sums. Plain arrays here, so kernel files need no Eigen; the algebra
+// lives in src/bodies.cpp (include/floe/shape_math.hpp).
+#pragma once
+#include "floe/scene.hpp"
+
+namespace floe {
+
+/// Doubles per body in the per-step sums: mass, sum m (x - r), sum m (x - r) q~^T.
+constexpr int kBodySums = 1 + 3 + 27;
+/// Doubles per body in the rest sums: mass, sum m q~, sum m q~ q~^T.
+constexpr int kRestSums = 1 + 9 + 81;
+/// Doubles per body in the goal table the kernels read: C (3 x 9, row-major),
+/// centre of mass c, stiffness alpha.
+constexpr int kBodyGoal = 27 + 3 + 1;
+
+/// \brief Rest data and state of one body (identical on every rank).
+struct Body {
+  int material = 0;
+  MatchMode mode = MatchMode::rigid;
+  double alpha = 1, beta = 0;
+  long long members = 0;
+  double mass = 0;
+  double rest_com[3] = {0, 0, 0};  // x_cm^0, Eq. 8
+  double com[3] = {0, 0, 0};       // current x_cm; reference point of the sums
+  double aqq_inv[9] = {};          // (sum m q q^T)^+, Eq. 9
+  double aqq9_inv[81] = {};        // (sum m q~ q~^T)^+, Eq. 11
+  double sum_mq9[9] = {};          // sum m q~
+  double rotation[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};  // R of the last match, row-major
+};
+
+/// \brief The goal transform of one body: g = C q~ + c (Eq. 13), C row-major 3 x 9.
+struct BodyGoal {
+  double C[27] = {};
+  double c[3] = {0, 0, 0};
+};
+
+/// \brief Rest data of one body from its reduced rest sums (kRestSums doubles).
+void set_rest(Body& body, const double* sums);
+
+/// \brief Eqs. 9-14 for one body from its reduced sums (kBodySums doubles taken
+/// about the body's reference point `com`). Updates body.com and body.rotation.
+BodyGoal match_body(Body& body, const double* sums);
+
+}  // namespace floe

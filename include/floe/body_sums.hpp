@@ -1,0 +1,23 @@
+// Per-body reductions over all ranks (see src/body_sums.cpp).
+#pragma once
+#include <vector>
+
+#include "floe/simulation.hpp"
+
+namespace floe {
+
+/// \brief Rest centre of mass, offsets q, Aqq and Aqq~ of every body, from the
+/// particles as they are now; call after seeding and when members change.
+void build_body_rest(Simulation& sim);
+
+/// \brief The shape-matching sums of every body (kBodySums doubles each, about
+/// body.com), reduced over all ranks.
+std::vector<double> body_step_sums(Simulation& sim);
+
+/// \brief The element-wise sum of a backend array over all ranks, on the host.
+std::vector<double> sum_over_ranks(const Simulation& sim, const Array<double>& local);
+
+/// \brief Adds dv[3 b .. 3 b + 2] to the velocity of every particle of body b.
+void add_body_velocity(Simulation& sim, const std::vector<double>& dv);
+
+}  // namespace floe

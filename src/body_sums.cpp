@@ -1,0 +1,133 @@
+// Per-body sums over the particles each rank holds, reduced over all ranks in
+// one MPI_Allreduce: the rest data at creation and the shape-matching sums of
+// every step (Eqs. 8, 9, 11), in double, about a reference point near the body.
+#include <mpi.h>
+
+#include <vector>
+
+#include "floe/bodies.hpp"
+#include "floe/body_sums.hpp"
+#include "kernels/materials_k.hpp"
+
+namespace floe {
+
+namespace {
+
+/// Adds f(p, out[K]) of every body particle into acc[body * K + k], then
+/// reduces over the ranks. f fills K doubles for its particle.
+template <int K, class F>
+std::vector<double> sum_over_bodies(Simulation& sim, F f) {
+  int nb = int(sim.bodies.size());
+  Array<double> acc(sim.exec, Index(nb) * K);
+  acc.zero();
+  double* a = acc.data();
+  const int* body = sim.particles.body.data();
+  parallel_for(sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
+    int b = body[p];
+    if (b < 0) return;
+    double out[K];
+    f(p, out);
+    for (int k = 0; k < K; ++k) atomic_add(a + Index(b) * K + k, out[k]);
+  });
+  return sum_over_ranks(sim, acc);
+}
+
+FLOE_HD inline void quadratic_terms(double qx, double qy, double qz, double t[9]) {
+  t[0] = qx, t[1] = qy, t[2] = qz, t[3] = qx * qx, t[4] = qy * qy, t[5] = qz * qz;
+  t[6] = qx * qy, t[7] = qy * qz, t[8] = qz * qx;
+}
+
+}  // namespace
+
+std::vector<double> sum_over_ranks(const Simulation& sim, const Array<double>& local) {
+  std::vector<double> l = local.to_host(), g(l.size());
+  MPI_Allreduce(l.data(), g.data(), int(l.size()), MPI_DOUBLE, MPI_SUM, sim.dec.comm);
+  return g;
+}
+
+void add_body_velocity(Simulation& sim, const std::vector<double>& dv) {
+  Array<double> d(sim.exec, 0);
+  d.from_host(dv);
+  const double* k = d.data();
+  Vec3f* v = sim.particles.v.data();
+  const int* body = sim.particles.body.data();
+  parallel_for(sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
+    int b = body[p];
+    if (b < 0) return;
+    v[p] = Vec3f{float(v[p].x + k[3 * b]), float(v[p].y + k[3 * b + 1]),
+                 float(v[p].z + k[3 * b + 2])};
+  });
+}
+
+void build_body_rest(Simulation& sim) {
+  int nb = int(sim.bodies.size());
+  if (nb == 0) return;
+  MaterialTable mt = material_table(sim.scene);
+  const Vec3f* x = sim.particles.x.data();
+  const int* mat = sim.particles.material.data();
+  // Rest centre of mass (Eq. 8), then the offsets q from it.
+  std::vector<double> com = sum_over_bodies<4>(sim, FLOE_LAMBDA(Index p, double* o) {
+    double m = mt.mass[mat[p]];
+    o[0] = m, o[1] = m * x[p].x, o[2] = m * x[p].y, o[3] = m * x[p].z;
+  });
+  Array<double> rc(sim.exec, 3 * nb);
+  std::vector<double> h(3 * nb);
+  for (int b = 0; b < nb; ++b) {
+    Body& body = sim.bodies[b];
+    body.members = 0;
+    for (int a = 0; a < 3; ++a) {
+      body.rest_com[a] = com[4 * b] > 0 ? com[4 * b + 1 + a] / com[4 * b] : 0.0;
+      body.com[a] = h[3 * b + a] = body.rest_com[a];
+    }
+  }
+  rc.from_host(h);
+  const double* c = rc.data();
+  Vec3f* rest = sim.particles.rest.data();
+  const int* body = sim.particles.body.data();
+  parallel_for(sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
+    int b = body[p];
+    if (b < 0) return;
+    rest[p] = Vec3f{float(x[p].x - c[3 * b]), float(x[p].y - c[3 * b + 1]),
+                    float(x[p].z - c[3 * b + 2])};
+  });
+  std::vector<double> rs = sum_over_bodies<kRestSums>(sim, FLOE_LAMBDA(Index p, double* o) {
+    double m = mt.mass[mat[p]], t[9];
+    quadratic_terms(rest[p].x, rest[p].y, rest[p].z, t);
+    o[0] = m;
+    for (int i = 0; i < 9; ++i) o[1 + i] = m * t[i];
+    for (int i = 0; i < 9; ++i)
+      for (int j = 0; j < 9; ++j) o[10 + 9 * i + j] = m * t[i] * t[j];
+  });
+  std::vector<double> counts = sum_over_bodies<1>(sim, FLOE_LAMBDA(Index, double* o) { o[0] = 1; });
+  for (int b = 0; b < nb; ++b) {
+    set_rest(sim.bodies[b], rs.data() + Index(b) * kRestSums);
+    sim.bodies[b].members = (long long)(counts[b] + 0.5);
+  }
+}
+
+std::vector<double> body_step_sums(Simulation& sim) {
+  int nb = int(sim.bodies.size());
+  MaterialTable mt = material_table(sim.scene);
+  std::vector<double> ref(3 * nb);
+  for (int b = 0; b < nb; ++b)
+    for (int a = 0; a < 3; ++a) ref[3 * b + a] = sim.bodies[b].com[a];
+  Array<double> r(sim.exec, 0);
+  r.from_host(ref);
+  const double* rp = r.data();
+  const Vec3f* x = sim.particles.x.data();
+  const Vec3f* rest = sim.particles.rest.data();
+  const int* mat = sim.particles.material.data();
+  const int* body = sim.particles.body.data();
+  return sum_over_bodies<kBodySums>(sim, FLOE_LAMBDA(Index p, double* o) {
+    int b = body[p];
+    double m = mt.mass[mat[p]], t[9];
+    double d[3] = {x[p].x - rp[3 * b], x[p].y - rp[3 * b + 1], x[p].z - rp[3 * b + 2]};
+    quadratic_terms(rest[p].x, rest[p].y, rest[p].z, t);
+    o[0] = m;
+    for (int a = 0; a < 3; ++a) o[1 + a] = m * d[a];
+    for (int a = 0; a < 3; ++a)
+      for (int i = 0; i < 9; ++i) o[4 + 9 * a + i] = m * d[a] * t[i];  // Eq. 11
+  });
+}
+
+}  // namespace floe

@@ -1,0 +1,145 @@
+// Eqs. 19-20: fluid particles next to a body lose the part of their velocity
+// that points into it, and the body takes the impulse back.
+#include <cmath>
+
+#include "decomposition/migrate.hpp"
+#include "floe/body_sums.hpp"
+#include "floe/stages.hpp"
+
+namespace floe {
+
+namespace {
+
+/// Body particles (this rank's and the neighbours' ghost copies) binned by cell
+/// of the local extent: the ones in cell c are slot[start[c] .. start[c + 1]);
+/// a slot below n_local is a local particle, above it a ghost.
+struct SolidBins {
+  Array<int> start, slot;
+  Index n_local = 0;
+};
+
+SolidBins bin_solids(Simulation& sim, ParticleSet& ghosts) {
+  const Exec& ex = sim.exec;
+  GridView v = sim.grid.view;
+  SolidBins bins;
+  bins.n_local = sim.particles.size();
+  Array<int> count(ex, v.count() + 1);
+  count.zero();
+  int* cnt = count.data();
+  const Vec3f* xl = sim.particles.x.data();
+  const Vec3f* xg = ghosts.x.data();
+  const int* bl = sim.particles.body.data();
+  const int* bg = ghosts.body.data();
+  Index nl = bins.n_local, n = nl + ghosts.size();
+  auto cell_of = [=] FLOE_HD(const Vec3f& x) {
+    int c[3] = {int(floor(x.x / v.h)), int(floor(x.y / v.h)), int(floor(x.z / v.h))};
+    for (int a = 0; a < 3; ++a) {
+      int lo = v.lo[a] - kGhost, hi = v.lo[a] - kGhost + v.ex[a] - 1;
+      c[a] = c[a] < lo ? lo : (c[a] > hi ? hi : c[a]);
+    }
+    return v.idx(c[0], c[1], c[2]);
+  };
+  parallel_for(ex, n, FLOE_LAMBDA(Index i) {
+    bool local = i < nl;
+    if ((local ? bl[i] : bg[i - nl]) < 0) return;
+    atomic_add(cnt + cell_of(local ? xl[i] : xg[i - nl]), 1);
+  });
+  // Exclusive scan on the host: one grid-sized copy each way.
+  std::vector<int> h = count.to_host();
+  int run = 0;
+  for (int& c : h) {
+    int k = c;
+    c = run;
+    run += k;
+  }
+  bins.start.bind(ex);
+  bins.start.from_host(h);
+  bins.slot = Array<int>(ex, run);
+  Array<int> cursor(ex, 0);
+  cursor.from_host(h);
+  int* cur = cursor.data();
+  int* slot = bins.slot.data();
+  parallel_for(ex, n, FLOE_LAMBDA(Index i) {
+    bool local = i < nl;
+    if ((local ? bl[i] : bg[i - nl]) < 0) return;
+    int at;
+#if defined(__CUDA_ARCH__)
+    at = atomicAdd(cur + cell_of(local ? xl[i] : xg[i - nl]), 1);
+#else
+#pragma omp atomic capture
+    at = cur[cell_of(local ? xl[i] : xg[i - nl])]++;
+#endif
+    slot[at] = int(i);
+  });
+  return bins;
+}
+
+}  // namespace
+
+void prevent_penetration(Simulation& sim, double dt) {
+  int nb = int(sim.bodies.size());
+  if (nb == 0) return;
+  const Scene& s = sim.scene;
+  double spacing = s.h / std::cbrt(double(s.flip.particles_per_cell));
+  // Contact: a fluid particle within one particle spacing of a body particle.
+  ParticleSet ghosts = ghost_copies(sim.exec, sim.dec, sim.grid.view, sim.particles, s.h, true);
+  SolidBins bins = bin_solids(sim, ghosts);
+  GridView v = sim.grid.view;
+  Array<double> impulse(sim.exec, 3 * nb);
+  impulse.zero();
+  double* J = impulse.data();
+  const int* start = bins.start.data();
+  const int* slot = bins.slot.data();
+  Index nl = bins.n_local;
+  Vec3f* x = sim.particles.x.data();
+  Vec3f* vel = sim.particles.v.data();
+  const Vec3f* xg = ghosts.x.data();
+  const Vec3f* vg = ghosts.v.data();
+  const int* body = sim.particles.body.data();
+  const int* bg = ghosts.body.data();
+  const int* mat = sim.particles.material.data();
+  MaterialTable mt = material_table(s);
+  double r2 = spacing * spacing;
+  parallel_for(sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
+    if (body[p] >= 0) return;
+    int c[3] = {int(floor(x[p].x / v.h)), int(floor(x[p].y / v.h)), int(floor(x[p].z / v.h))};
+    double best = r2;
+    Index hit = -1;
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          int i = c[0] + dx, j = c[1] + dy, k = c[2] + dz;
+          if (!v.interior(i, j, k)) continue;
+          Index cell = v.idx(i, j, k);
+          for (int s2 = start[cell]; s2 < start[cell + 1]; ++s2) {
+            Index q = slot[s2];
+            const Vec3f& xs = q < nl ? x[q] : xg[q - nl];
+            double d2 = (x[p].x - xs.x) * (x[p].x - xs.x) + (x[p].y - xs.y) * (x[p].y - xs.y) +
+                        (x[p].z - xs.z) * (x[p].z - xs.z);
+            if (d2 < best && d2 > 0) best = d2, hit = q;
+          }
+        }
+    if (hit < 0) return;
+    const Vec3f& xs = hit < nl ? x[hit] : xg[hit - nl];
+    const Vec3f& vs = hit < nl ? vel[hit] : vg[hit - nl];
+    int b = hit < nl ? body[hit] : bg[hit - nl];
+    double len = sqrt(best);
+    double n[3] = {(x[p].x - xs.x) / len, (x[p].y - xs.y) / len, (x[p].z - xs.z) / len};
+    double rel[3] = {double(vel[p].x) - vs.x, double(vel[p].y) - vs.y, double(vel[p].z) - vs.z};
+    double vn = rel[0] * n[0] + rel[1] * n[1] + rel[2] * n[2];
+    if (vn >= 0) return;  // separating: no penetration
+    double m = mt.mass[mat[p]];
+    vel[p] = Vec3f{float(vel[p].x - vn * n[0]), float(vel[p].y - vn * n[1]),
+                   float(vel[p].z - vn * n[2])};  // Eq. 19
+    for (int a = 0; a < 3; ++a) atomic_add(J + 3 * b + a, m * vn * n[a]);  // Eq. 20, f dt
+  });
+  // The body takes the impulse the fluid lost, spread over its mass.
+  std::vector<double> total = sum_over_ranks(sim, impulse), dv(3 * nb, 0.0);
+  for (int b = 0; b < nb; ++b)
+    for (int a = 0; a < 3; ++a)
+      dv[3 * b + a] = sim.bodies[b].mass > 0 ? total[3 * b + a] / sim.bodies[b].mass : 0.0;
+  add_body_velocity(sim, dv);
+  (void)dt;
+}
+
+}  // namespace floe
