@@ -14,17 +14,19 @@ struct Span {
 template <class T>
 void pack_box(const Exec& ex, const GridView& v, const T* field, const LocalBox& b, T* buf) {
   LocalBox bb = b;
-  parallel_for(ex, b.count(), FLOE_LAMBDA(Index l) { buf[l] = field[bb.field_index(v, l)]; });
+  parallel_for(
+      ex, b.count(), FLOE_LAMBDA(Index l) { buf[l] = field[bb.field_index(v, l)]; });
 }
 
 template <class T>
 void unpack_box(const Exec& ex, const GridView& v, T* field, const LocalBox& b, const T* buf,
                 bool add) {
   LocalBox bb = b;
-  parallel_for(ex, b.count(), FLOE_LAMBDA(Index l) {
-    Index f = bb.field_index(v, l);
-    field[f] = add ? field[f] + buf[l] : buf[l];
-  });
+  parallel_for(
+      ex, b.count(), FLOE_LAMBDA(Index l) {
+        Index f = bb.field_index(v, l);
+        field[f] = add ? field[f] + buf[l] : buf[l];
+      });
 }
 
 Halo::Halo(const Exec& ex, const Decomposition& dec, const GridView& view)

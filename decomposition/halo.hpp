@@ -22,7 +22,8 @@ struct LocalBox {
   /// \brief The field index of element l of the box packed x-fastest.
   FLOE_HD Index field_index(const GridView& v, Index l) const {
     int nx = hi[0] - lo[0], ny = hi[1] - lo[1];
-    int i = lo[0] + int(l % nx), j = lo[1] + int((l / nx) % ny), k = lo[2] + int(l / (Index(nx) * ny));
+    int i = lo[0] + int(l % nx), j = lo[1] + int((l / nx) % ny),
+        k = lo[2] + int(l / (Index(nx) * ny));
     return (Index(k) * v.ex[1] + j) * v.ex[0] + i;
   }
 };

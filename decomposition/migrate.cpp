@@ -132,15 +132,19 @@ ParticleSet ghost_copies(const Exec& ex, const Decomposition& dec, const GridVie
   double lo[3] = {v.lo[0] * h + margin, v.lo[1] * h + margin, v.lo[2] * h + margin};
   double hi[3] = {v.hi[0] * h - margin, v.hi[1] * h - margin, v.hi[2] * h - margin};
   double l0 = lo[0], l1 = lo[1], l2 = lo[2], u0 = hi[0], u1 = hi[1], u2 = hi[2];
-  parallel_for(ex, p.size(), FLOE_LAMBDA(Index i) {
-    m[i] = 0;
-    if (bodies_only && body[i] < 0) return;
-    double q[3] = {x[i].x, x[i].y, x[i].z}, L[3] = {l0, l1, l2}, U[3] = {u0, u1, u2};
-    int side[3][3];  // side[a][d + 1]: near the low (d = -1) / high (d = 1) face, or always (d = 0)
-    for (int a = 0; a < 3; ++a) side[a][0] = q[a] < L[a], side[a][1] = 1, side[a][2] = q[a] >= U[a];
-    for (int k = 0; k < 27; ++k)
-      if (k != kStay && side[0][k % 3] && side[1][(k / 3) % 3] && side[2][k / 9]) m[i] |= 1 << k;
-  });
+  parallel_for(
+      ex, p.size(), FLOE_LAMBDA(Index i) {
+        m[i] = 0;
+        if (bodies_only && body[i] < 0) return;
+        double q[3] = {x[i].x, x[i].y, x[i].z}, L[3] = {l0, l1, l2}, U[3] = {u0, u1, u2};
+        int side[3][3];  // side[a][d + 1]: near the low (d = -1) / high (d = 1) face, or always (d
+                         // = 0)
+        for (int a = 0; a < 3; ++a)
+          side[a][0] = q[a] < L[a], side[a][1] = 1, side[a][2] = q[a] >= U[a];
+        for (int k = 0; k < 27; ++k)
+          if (k != kStay && side[0][k % 3] && side[1][(k / 3) % 3] && side[2][k / 9])
+            m[i] |= 1 << k;
+      });
   std::vector<int> hm = mask.to_host();
   std::vector<std::vector<Index>> out(27);
   for (Index i = 0; i < Index(hm.size()); ++i)

@@ -7,10 +7,10 @@ namespace floe {
 constexpr int kMaxMaterials = 32;
 
 struct MaterialTable {
-  double density[kMaxMaterials];  // kg/m^3
-  double mass[kMaxMaterials];     // kg per particle
-  double buoyancy[kMaxMaterials]; // upward force on solid particles, fraction of gravity
-  double reference;               // density the scaled pressure is taken with
+  double density[kMaxMaterials];   // kg/m^3
+  double mass[kMaxMaterials];      // kg per particle
+  double buoyancy[kMaxMaterials];  // upward force on solid particles, fraction of gravity
+  double reference;                // density the scaled pressure is taken with
 };
 
 }  // namespace floe

@@ -18,7 +18,7 @@ void advect(Simulation& sim, double dt) {
   parallel_for(
       sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
         x0[p] = x[p];  // start of the step: the shape-matching velocity (Eq. 16) needs it
-    double q[3] = {x[p].x, x[p].y, x[p].z}, k1[3], k2[3], mid[3];
+        double q[3] = {x[p].x, x[p].y, x[p].z}, k1[3], k2[3], mid[3];
         sample_velocity(v, u, q[0], q[1], q[2], k1);
         for (int c = 0; c < 3; ++c) mid[c] = q[c] + 0.5 * dt * k1[c];
         sample_velocity(v, u, mid[0], mid[1], mid[2], k2);

@@ -65,10 +65,18 @@ void set_rest(Body& body, const double* sums) {
   body.mass = sums[0];
   for (int i = 0; i < 9; ++i) body.sum_mq9[i] = sums[1 + i];
   Mat9 aqq9 = Eigen::Map<const Mat9>(sums + 10);
+  // The quadratic terms are fitted about their mean (q~ - mean q~), the least-
+  // squares fit with a free translation, so a quadratic deformation is
+  // reproduced exactly; the linear terms already have mean zero.
+  if (body.mass > 0) {
+    Eigen::Map<const Eigen::Matrix<double, 9, 1>> mq(body.sum_mq9);
+    aqq9 -= mq * mq.transpose() / body.mass;
+  }
   // Relative cut-offs: a flat or thin body has a near-singular Aqq, and the
   // quadratic Aqq~ is ill-conditioned for any small body; directions below the
   // cut-off are left out of the fit instead of amplifying noise.
-  Eigen::Map<Mat3>(body.aqq_inv) = pseudo_inverse<3>(Eigen::Matrix3d(aqq9.topLeftCorner<3, 3>()), 1e-8);
+  Eigen::Map<Mat3>(body.aqq_inv) =
+      pseudo_inverse<3>(Eigen::Matrix3d(aqq9.topLeftCorner<3, 3>()), 1e-8);
   Eigen::Map<Mat9>(body.aqq9_inv) = pseudo_inverse<9>(Eigen::Matrix<double, 9, 9>(aqq9), 1e-8);
 }
 
@@ -97,8 +105,10 @@ BodyGoal match_body(Body& body, const double* sums) {
     Eigen::Matrix3d A = Apq * Eigen::Map<const Mat3>(body.aqq_inv);
     double det = A.determinant();
     // Volume-preserving, as Mueller et al. 2005: A / cbrt(det A).
-    if (det > 1e-12) A /= std::cbrt(det);
-    else A = R;
+    if (det > 1e-12)
+      A /= std::cbrt(det);
+    else
+      A = R;
     C.leftCols<3>() = body.beta * A + (1 - body.beta) * R;  // linear form of C_sm
   } else if (body.mode == MatchMode::quadratic) {
     Mat39 A = Apq9 * Eigen::Map<const Mat9>(body.aqq9_inv);  // Eq. 11
@@ -106,6 +116,9 @@ BodyGoal match_body(Body& body, const double* sums) {
     Rt.leftCols<3>() = R;
     C = body.beta * A + (1 - body.beta) * Rt;  // Eq. 14
   }
+  // g = C (q~ - mean q~) + c: fold the mean into the translation the kernel adds.
+  if (body.mass > 0)
+    c -= C * Eigen::Map<const Eigen::Matrix<double, 9, 1>>(body.sum_mq9) / body.mass;
   return g;
 }
 

@@ -22,13 +22,14 @@ std::vector<double> sum_over_bodies(Simulation& sim, F f) {
   acc.zero();
   double* a = acc.data();
   const int* body = sim.particles.body.data();
-  parallel_for(sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
-    int b = body[p];
-    if (b < 0) return;
-    double out[K];
-    f(p, out);
-    for (int k = 0; k < K; ++k) atomic_add(a + Index(b) * K + k, out[k]);
-  });
+  parallel_for(
+      sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
+        int b = body[p];
+        if (b < 0) return;
+        double out[K];
+        f(p, out);
+        for (int k = 0; k < K; ++k) atomic_add(a + Index(b) * K + k, out[k]);
+      });
   return sum_over_ranks(sim, acc);
 }
 
@@ -51,12 +52,13 @@ void add_body_velocity(Simulation& sim, const std::vector<double>& dv) {
   const double* k = d.data();
   Vec3f* v = sim.particles.v.data();
   const int* body = sim.particles.body.data();
-  parallel_for(sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
-    int b = body[p];
-    if (b < 0) return;
-    v[p] = Vec3f{float(v[p].x + k[3 * b]), float(v[p].y + k[3 * b + 1]),
-                 float(v[p].z + k[3 * b + 2])};
-  });
+  parallel_for(
+      sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
+        int b = body[p];
+        if (b < 0) return;
+        v[p] = Vec3f{float(v[p].x + k[3 * b]), float(v[p].y + k[3 * b + 1]),
+                     float(v[p].z + k[3 * b + 2])};
+      });
 }
 
 void build_body_rest(Simulation& sim) {
@@ -66,10 +68,11 @@ void build_body_rest(Simulation& sim) {
   const Vec3f* x = sim.particles.x.data();
   const int* mat = sim.particles.material.data();
   // Rest centre of mass (Eq. 8), then the offsets q from it.
-  std::vector<double> com = sum_over_bodies<4>(sim, FLOE_LAMBDA(Index p, double* o) {
-    double m = mt.mass[mat[p]];
-    o[0] = m, o[1] = m * x[p].x, o[2] = m * x[p].y, o[3] = m * x[p].z;
-  });
+  std::vector<double> com = sum_over_bodies<4>(
+      sim, FLOE_LAMBDA(Index p, double* o) {
+        double m = mt.mass[mat[p]];
+        o[0] = m, o[1] = m * x[p].x, o[2] = m * x[p].y, o[3] = m * x[p].z;
+      });
   Array<double> rc(sim.exec, 3 * nb);
   std::vector<double> h(3 * nb);
   for (int b = 0; b < nb; ++b) {
@@ -84,21 +87,24 @@ void build_body_rest(Simulation& sim) {
   const double* c = rc.data();
   Vec3f* rest = sim.particles.rest.data();
   const int* body = sim.particles.body.data();
-  parallel_for(sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
-    int b = body[p];
-    if (b < 0) return;
-    rest[p] = Vec3f{float(x[p].x - c[3 * b]), float(x[p].y - c[3 * b + 1]),
-                    float(x[p].z - c[3 * b + 2])};
-  });
-  std::vector<double> rs = sum_over_bodies<kRestSums>(sim, FLOE_LAMBDA(Index p, double* o) {
-    double m = mt.mass[mat[p]], t[9];
-    quadratic_terms(rest[p].x, rest[p].y, rest[p].z, t);
-    o[0] = m;
-    for (int i = 0; i < 9; ++i) o[1 + i] = m * t[i];
-    for (int i = 0; i < 9; ++i)
-      for (int j = 0; j < 9; ++j) o[10 + 9 * i + j] = m * t[i] * t[j];
-  });
-  std::vector<double> counts = sum_over_bodies<1>(sim, FLOE_LAMBDA(Index, double* o) { o[0] = 1; });
+  parallel_for(
+      sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
+        int b = body[p];
+        if (b < 0) return;
+        rest[p] = Vec3f{float(x[p].x - c[3 * b]), float(x[p].y - c[3 * b + 1]),
+                        float(x[p].z - c[3 * b + 2])};
+      });
+  std::vector<double> rs = sum_over_bodies<kRestSums>(
+      sim, FLOE_LAMBDA(Index p, double* o) {
+        double m = mt.mass[mat[p]], t[9];
+        quadratic_terms(rest[p].x, rest[p].y, rest[p].z, t);
+        o[0] = m;
+        for (int i = 0; i < 9; ++i) o[1 + i] = m * t[i];
+        for (int i = 0; i < 9; ++i)
+          for (int j = 0; j < 9; ++j) o[10 + 9 * i + j] = m * t[i] * t[j];
+      });
+  std::vector<double> counts = sum_over_bodies<1>(
+      sim, FLOE_LAMBDA(Index, double* o) { o[0] = 1; });
   for (int b = 0; b < nb; ++b) {
     set_rest(sim.bodies[b], rs.data() + Index(b) * kRestSums);
     sim.bodies[b].members = (long long)(counts[b] + 0.5);
@@ -118,16 +124,17 @@ std::vector<double> body_step_sums(Simulation& sim) {
   const Vec3f* rest = sim.particles.rest.data();
   const int* mat = sim.particles.material.data();
   const int* body = sim.particles.body.data();
-  return sum_over_bodies<kBodySums>(sim, FLOE_LAMBDA(Index p, double* o) {
-    int b = body[p];
-    double m = mt.mass[mat[p]], t[9];
-    double d[3] = {x[p].x - rp[3 * b], x[p].y - rp[3 * b + 1], x[p].z - rp[3 * b + 2]};
-    quadratic_terms(rest[p].x, rest[p].y, rest[p].z, t);
-    o[0] = m;
-    for (int a = 0; a < 3; ++a) o[1 + a] = m * d[a];
-    for (int a = 0; a < 3; ++a)
-      for (int i = 0; i < 9; ++i) o[4 + 9 * a + i] = m * d[a] * t[i];  // Eq. 11
-  });
+  return sum_over_bodies<kBodySums>(
+      sim, FLOE_LAMBDA(Index p, double* o) {
+        int b = body[p];
+        double m = mt.mass[mat[p]], t[9];
+        double d[3] = {x[p].x - rp[3 * b], x[p].y - rp[3 * b + 1], x[p].z - rp[3 * b + 2]};
+        quadratic_terms(rest[p].x, rest[p].y, rest[p].z, t);
+        o[0] = m;
+        for (int a = 0; a < 3; ++a) o[1 + a] = m * d[a];
+        for (int a = 0; a < 3; ++a)
+          for (int i = 0; i < 9; ++i) o[4 + 9 * a + i] = m * d[a] * t[i];  // Eq. 11
+      });
 }
 
 }  // namespace floe

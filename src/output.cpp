@@ -150,7 +150,9 @@ void FrameWriter::write_xdmf() const {
 DiagnosticsLog::DiagnosticsLog(const std::string& path, int rank, std::string columns)
     : path_(path), rank_(rank), header_(std::move(columns)) {}
 
-const char* DiagnosticsLog::body_header() { return "step,time,body,members,cx,cy,cz"; }
+const char* DiagnosticsLog::body_header() {
+  return "step,time,body,members,cx,cy,cz";
+}
 
 const char* DiagnosticsLog::header() {
   return "step,time,dt,particles,liquid_volume,kinetic_energy,pressure_iterations,"

@@ -19,7 +19,8 @@ std::vector<Stage> build_pipeline(const Scene& scene, int ranks) {
   if (!scene.bodies.empty()) {
     s.push_back({"shape_match", "Eqs. 8-16", shape_match});
     s.push_back({"virtual_boundary", "Eqs. 17-18", virtual_boundary});
-    if (!scene.fluids.empty()) s.push_back({"prevent_penetration", "Eqs. 19-20", prevent_penetration});
+    if (!scene.fluids.empty())
+      s.push_back({"prevent_penetration", "Eqs. 19-20", prevent_penetration});
   }
   return s;
 }

@@ -5,6 +5,7 @@
 #include "decomposition/migrate.hpp"
 #include "floe/body_sums.hpp"
 #include "floe/stages.hpp"
+#include "kernels/body_frame_k.hpp"
 
 namespace floe {
 
@@ -39,11 +40,12 @@ SolidBins bin_solids(Simulation& sim, ParticleSet& ghosts) {
     }
     return v.idx(c[0], c[1], c[2]);
   };
-  parallel_for(ex, n, FLOE_LAMBDA(Index i) {
-    bool local = i < nl;
-    if ((local ? bl[i] : bg[i - nl]) < 0) return;
-    atomic_add(cnt + cell_of(local ? xl[i] : xg[i - nl]), 1);
-  });
+  parallel_for(
+      ex, n, FLOE_LAMBDA(Index i) {
+        bool local = i < nl;
+        if ((local ? bl[i] : bg[i - nl]) < 0) return;
+        atomic_add(cnt + cell_of(local ? xl[i] : xg[i - nl]), 1);
+      });
   // Exclusive scan on the host: one grid-sized copy each way.
   std::vector<int> h = count.to_host();
   int run = 0;
@@ -59,19 +61,80 @@ SolidBins bin_solids(Simulation& sim, ParticleSet& ghosts) {
   cursor.from_host(h);
   int* cur = cursor.data();
   int* slot = bins.slot.data();
-  parallel_for(ex, n, FLOE_LAMBDA(Index i) {
-    bool local = i < nl;
-    if ((local ? bl[i] : bg[i - nl]) < 0) return;
-    int at;
+  parallel_for(
+      ex, n, FLOE_LAMBDA(Index i) {
+        bool local = i < nl;
+        if ((local ? bl[i] : bg[i - nl]) < 0) return;
+        int at;
 #if defined(__CUDA_ARCH__)
-    at = atomicAdd(cur + cell_of(local ? xl[i] : xg[i - nl]), 1);
+        at = atomicAdd(cur + cell_of(local ? xl[i] : xg[i - nl]), 1);
 #else
 #pragma omp atomic capture
     at = cur[cell_of(local ? xl[i] : xg[i - nl])]++;
 #endif
-    slot[at] = int(i);
-  });
+        slot[at] = int(i);
+      });
   return bins;
+}
+
+Array<BodyFrame> body_frames(Simulation& sim) {
+  std::vector<BodyFrame> f(sim.bodies.size());
+  for (size_t b = 0; b < f.size(); ++b) {
+    const Body& body = sim.bodies[b];
+    BodyFrame& k = f[b];
+    k.kind = int(body.shape.kind);
+    k.axis = body.shape.axis;
+    for (int a = 0; a < 3; ++a) {
+      k.lo[a] = body.shape.lo[a], k.hi[a] = body.shape.hi[a], k.center[a] = body.shape.center[a];
+      k.c[a] = body.com[a], k.rest_com[a] = body.rest_com[a], k.v[a] = body.velocity[a];
+    }
+    k.radius = body.shape.radius, k.height = body.shape.height;
+    for (int i = 0; i < 9; ++i) k.R[i] = body.rotation[i];
+  }
+  Array<BodyFrame> out(sim.exec, 0);
+  out.from_host(f);
+  return out;
+}
+
+/// Fluid particles found inside a body's volume (the bodies' rest shapes carried
+/// by their last match) go back to its surface, and lose the velocity that
+/// points into it; the body takes that impulse (the position correction Sec.
+/// 5.2 starts from, with Eqs. 19-20 for the velocity).
+void expel_fluid(Simulation& sim, double margin, double* J) {
+  Array<BodyFrame> frames = body_frames(sim);
+  const BodyFrame* F = frames.data();
+  int nb = int(sim.bodies.size());
+  Vec3f* x = sim.particles.x.data();
+  Vec3f* vel = sim.particles.v.data();
+  const int* body = sim.particles.body.data();
+  const int* mat = sim.particles.material.data();
+  MaterialTable mt = material_table(sim.scene);
+  parallel_for(
+      sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
+        if (body[p] >= 0) return;
+        for (int b = 0; b < nb; ++b) {
+          const BodyFrame& f = F[b];
+          double d[3] = {x[p].x - f.c[0], x[p].y - f.c[1], x[p].z - f.c[2]}, q[3], n[3];
+          for (int r = 0; r < 3; ++r)  // rest space: q = R^T (x - c) + x_cm^0
+            q[r] = f.R[r] * d[0] + f.R[3 + r] * d[1] + f.R[6 + r] * d[2] + f.rest_com[r];
+          if (!push_to_surface(f, q, margin, n)) continue;
+          double xn[3], nw[3];
+          for (int r = 0; r < 3; ++r) {
+            double qr[3] = {q[0] - f.rest_com[0], q[1] - f.rest_com[1], q[2] - f.rest_com[2]};
+            xn[r] = f.c[r] + f.R[3 * r] * qr[0] + f.R[3 * r + 1] * qr[1] + f.R[3 * r + 2] * qr[2];
+            nw[r] = f.R[3 * r] * n[0] + f.R[3 * r + 1] * n[1] + f.R[3 * r + 2] * n[2];
+          }
+          x[p] = Vec3f{float(xn[0]), float(xn[1]), float(xn[2])};
+          double rel[3] = {vel[p].x - f.v[0], vel[p].y - f.v[1], vel[p].z - f.v[2]};
+          double vn = rel[0] * nw[0] + rel[1] * nw[1] + rel[2] * nw[2];
+          if (vn < 0) {
+            double m = mt.mass[mat[p]];
+            vel[p] = Vec3f{float(vel[p].x - vn * nw[0]), float(vel[p].y - vn * nw[1]),
+                           float(vel[p].z - vn * nw[2])};
+            for (int a = 0; a < 3; ++a) atomic_add(J + 3 * b + a, m * vn * nw[a]);
+          }
+        }
+      });
 }
 
 }  // namespace
@@ -100,39 +163,41 @@ void prevent_penetration(Simulation& sim, double dt) {
   const int* mat = sim.particles.material.data();
   MaterialTable mt = material_table(s);
   double r2 = spacing * spacing;
-  parallel_for(sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
-    if (body[p] >= 0) return;
-    int c[3] = {int(floor(x[p].x / v.h)), int(floor(x[p].y / v.h)), int(floor(x[p].z / v.h))};
-    double best = r2;
-    Index hit = -1;
-    for (int dz = -1; dz <= 1; ++dz)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          int i = c[0] + dx, j = c[1] + dy, k = c[2] + dz;
-          if (!v.interior(i, j, k)) continue;
-          Index cell = v.idx(i, j, k);
-          for (int s2 = start[cell]; s2 < start[cell + 1]; ++s2) {
-            Index q = slot[s2];
-            const Vec3f& xs = q < nl ? x[q] : xg[q - nl];
-            double d2 = (x[p].x - xs.x) * (x[p].x - xs.x) + (x[p].y - xs.y) * (x[p].y - xs.y) +
-                        (x[p].z - xs.z) * (x[p].z - xs.z);
-            if (d2 < best && d2 > 0) best = d2, hit = q;
-          }
-        }
-    if (hit < 0) return;
-    const Vec3f& xs = hit < nl ? x[hit] : xg[hit - nl];
-    const Vec3f& vs = hit < nl ? vel[hit] : vg[hit - nl];
-    int b = hit < nl ? body[hit] : bg[hit - nl];
-    double len = sqrt(best);
-    double n[3] = {(x[p].x - xs.x) / len, (x[p].y - xs.y) / len, (x[p].z - xs.z) / len};
-    double rel[3] = {double(vel[p].x) - vs.x, double(vel[p].y) - vs.y, double(vel[p].z) - vs.z};
-    double vn = rel[0] * n[0] + rel[1] * n[1] + rel[2] * n[2];
-    if (vn >= 0) return;  // separating: no penetration
-    double m = mt.mass[mat[p]];
-    vel[p] = Vec3f{float(vel[p].x - vn * n[0]), float(vel[p].y - vn * n[1]),
-                   float(vel[p].z - vn * n[2])};  // Eq. 19
-    for (int a = 0; a < 3; ++a) atomic_add(J + 3 * b + a, m * vn * n[a]);  // Eq. 20, f dt
-  });
+  parallel_for(
+      sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
+        if (body[p] >= 0) return;
+        int c[3] = {int(floor(x[p].x / v.h)), int(floor(x[p].y / v.h)), int(floor(x[p].z / v.h))};
+        double best = r2;
+        Index hit = -1;
+        for (int dz = -1; dz <= 1; ++dz)
+          for (int dy = -1; dy <= 1; ++dy)
+            for (int dx = -1; dx <= 1; ++dx) {
+              int i = c[0] + dx, j = c[1] + dy, k = c[2] + dz;
+              if (!v.interior(i, j, k)) continue;
+              Index cell = v.idx(i, j, k);
+              for (int s2 = start[cell]; s2 < start[cell + 1]; ++s2) {
+                Index q = slot[s2];
+                const Vec3f& xs = q < nl ? x[q] : xg[q - nl];
+                double d2 = (x[p].x - xs.x) * (x[p].x - xs.x) + (x[p].y - xs.y) * (x[p].y - xs.y) +
+                            (x[p].z - xs.z) * (x[p].z - xs.z);
+                if (d2 < best && d2 > 0) best = d2, hit = q;
+              }
+            }
+        if (hit < 0) return;
+        const Vec3f& xs = hit < nl ? x[hit] : xg[hit - nl];
+        const Vec3f& vs = hit < nl ? vel[hit] : vg[hit - nl];
+        int b = hit < nl ? body[hit] : bg[hit - nl];
+        double len = sqrt(best);
+        double n[3] = {(x[p].x - xs.x) / len, (x[p].y - xs.y) / len, (x[p].z - xs.z) / len};
+        double rel[3] = {double(vel[p].x) - vs.x, double(vel[p].y) - vs.y, double(vel[p].z) - vs.z};
+        double vn = rel[0] * n[0] + rel[1] * n[1] + rel[2] * n[2];
+        if (vn >= 0) return;  // separating: no penetration
+        double m = mt.mass[mat[p]];
+        vel[p] = Vec3f{float(vel[p].x - vn * n[0]), float(vel[p].y - vn * n[1]),
+                       float(vel[p].z - vn * n[2])};                           // Eq. 19
+        for (int a = 0; a < 3; ++a) atomic_add(J + 3 * b + a, m * vn * n[a]);  // Eq. 20, f dt
+      });
+  expel_fluid(sim, 0.5 * spacing, J);
   // The body takes the impulse the fluid lost, spread over its mass.
   std::vector<double> total = sum_over_ranks(sim, impulse), dv(3 * nb, 0.0);
   for (int b = 0; b < nb; ++b)

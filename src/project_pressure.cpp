@@ -29,7 +29,7 @@ void assemble_cells(const Exec& ex, MacGrid& g, double expand) {
         v.ijk(l, i, j, k);
         bool own = v.owned(i, j, k) && cell[l] == kLiquid;
         const double* uu[3] = {u0, u1, u2};
-    const double* cc[3] = {c0, c1, c2};
+        const double* cc[3] = {c0, c1, c2};
         // Over-full cells (fraction > 1, particles bunched by FLIP drift) are given
         // a small outflow so the liquid keeps its volume.
         double target = frac[l] > 1.0 ? expand * (frac[l] - 1.0) : 0.0;

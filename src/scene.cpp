@@ -211,10 +211,14 @@ void read_materials(const Reader& r, Scene& s) {
     if (mr.has("mode")) {
       m.solid = true;
       std::string mode = mr["mode"].text();
-      if (mode == "rigid") m.mode = MatchMode::rigid;
-      else if (mode == "linear") m.mode = MatchMode::linear;
-      else if (mode == "quadratic") m.mode = MatchMode::quadratic;
-      else mr["mode"].fail("unknown mode '" + mode + "' (rigid, linear or quadratic)");
+      if (mode == "rigid")
+        m.mode = MatchMode::rigid;
+      else if (mode == "linear")
+        m.mode = MatchMode::linear;
+      else if (mode == "quadratic")
+        m.mode = MatchMode::quadratic;
+      else
+        mr["mode"].fail("unknown mode '" + mode + "' (rigid, linear or quadratic)");
     }
     for (const char* k : {"alpha", "beta", "damping", "bounce", "shrink", "buoyancy"})
       if (mr.has(k) && !m.solid) mr[k].fail("only solid materials (with a mode) take this key");

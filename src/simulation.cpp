@@ -28,6 +28,7 @@ Simulation make_simulation(const Scene& scene, MPI_Comm comm, const Exec& ex) {
     body.mode = m.mode;
     body.alpha = m.alpha;
     body.beta = m.beta;
+    body.shape = b.shape;
     sim.bodies.push_back(body);
   }
   seed_particles(sim);

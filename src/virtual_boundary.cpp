@@ -3,14 +3,18 @@
 
 namespace floe {
 
+namespace {
+/// Per material: the shrunk walls P_min, P_max (Eq. 17) and the damping d.
+struct Walls {
+  double lo[kMaxMaterials], hi[kMaxMaterials][3], d[kMaxMaterials];
+};
+}  // namespace
+
 void virtual_boundary(Simulation& sim, double dt) {
   int nb = int(sim.bodies.size());
   if (nb == 0) return;
   const Scene& s = sim.scene;
-  // Per material: the shrunk walls P_min, P_max (Eq. 17) and the damping d.
-  struct Walls {
-    double lo[kMaxMaterials], hi[kMaxMaterials][3], d[kMaxMaterials];
-  } w{};
+  Walls w{};
   for (size_t m = 0; m < s.materials.size(); ++m) {
     w.lo[m] = s.materials[m].shrink * s.h;
     for (int a = 0; a < 3; ++a) w.hi[m][a] = s.size[a] - s.materials[m].shrink * s.h;
@@ -23,26 +27,27 @@ void virtual_boundary(Simulation& sim, double dt) {
   Vec3f* v = sim.particles.v.data();
   const int* body = sim.particles.body.data();
   const int* mat = sim.particles.material.data();
-  parallel_for(sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
-    int b = body[p];
-    if (b < 0) return;
-    int m = mat[p];
-    double q[3] = {x[p].x, x[p].y, x[p].z}, u[3] = {v[p].x, v[p].y, v[p].z};
-    bool hit[3] = {false, false, false};
-    for (int a = 0; a < 3; ++a) {
-      double to = q[a] < w.lo[m] ? w.lo[m] : (q[a] > w.hi[m][a] ? w.hi[m][a] : q[a]);
-      if (to == q[a]) continue;
-      atomic_add(P + 3 * b + a, to - q[a]);  // P_0 - P, summed over the body
-      q[a] = to;
-      hit[a] = true;
-    }
-    if (!(hit[0] || hit[1] || hit[2])) return;
-    // Friction: the velocity along the wall loses the share d (Fig. 4a).
-    for (int a = 0; a < 3; ++a)
-      if (!hit[a]) u[a] *= 1.0 - w.d[m];
-    x[p] = Vec3f{float(q[0]), float(q[1]), float(q[2])};
-    v[p] = Vec3f{float(u[0]), float(u[1]), float(u[2])};
-  });
+  parallel_for(
+      sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
+        int b = body[p];
+        if (b < 0) return;
+        int m = mat[p];
+        double q[3] = {x[p].x, x[p].y, x[p].z}, u[3] = {v[p].x, v[p].y, v[p].z};
+        bool hit[3] = {false, false, false};
+        for (int a = 0; a < 3; ++a) {
+          double to = q[a] < w.lo[m] ? w.lo[m] : (q[a] > w.hi[m][a] ? w.hi[m][a] : q[a]);
+          if (to == q[a]) continue;
+          atomic_add(P + 3 * b + a, to - q[a]);  // P_0 - P, summed over the body
+          q[a] = to;
+          hit[a] = true;
+        }
+        if (!(hit[0] || hit[1] || hit[2])) return;
+        // Friction: the velocity along the wall loses the share d (Fig. 4a).
+        for (int a = 0; a < 3; ++a)
+          if (!hit[a]) u[a] *= 1.0 - w.d[m];
+        x[p] = Vec3f{float(q[0]), float(q[1]), float(q[2])};
+        v[p] = Vec3f{float(u[0]), float(u[1]), float(u[2])};
+      });
   // Eq. 18: the whole body takes the velocity change gamma (P_0 - P), summed
   // over its penetrating particles and spread over its N particles per step.
   std::vector<double> total = sum_over_ranks(sim, pen), kick(3 * nb, 0.0);

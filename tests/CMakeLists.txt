@@ -5,7 +5,9 @@ add_executable(floe_tests
   test_transfer.cpp
   test_decomposition.cpp
   test_pressure.cpp
-  test_dam_break.cpp)
+  test_dam_break.cpp
+  test_shape_matching.cpp
+  test_bodies.cpp)
 target_link_libraries(floe_tests PRIVATE floe_lib GTest::gtest)
 target_compile_definitions(floe_tests PRIVATE FLOE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

@@ -23,12 +23,14 @@ struct Body {
   double alpha = 1, beta = 0;
   long long members = 0;
   double mass = 0;
-  double rest_com[3] = {0, 0, 0};  // x_cm^0, Eq. 8
-  double com[3] = {0, 0, 0};       // current x_cm; reference point of the sums
-  double aqq_inv[9] = {};          // (sum m q q^T)^+, Eq. 9
-  double aqq9_inv[81] = {};        // (sum m q~ q~^T)^+, Eq. 11
-  double sum_mq9[9] = {};          // sum m q~
+  double rest_com[3] = {0, 0, 0};                    // x_cm^0, Eq. 8
+  double com[3] = {0, 0, 0};                         // current x_cm; reference point of the sums
+  double aqq_inv[9] = {};                            // (sum m q q^T)^+, Eq. 9
+  double aqq9_inv[81] = {};                          // (sum m q~ q~^T)^+, Eq. 11
+  double sum_mq9[9] = {};                            // sum m q~
   double rotation[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};  // R of the last match, row-major
+  double velocity[3] = {0, 0, 0};                    // of the centre of mass, over the last step
+  Shape shape;                                       // the seeding shape, at rest
 };
 
 /// \brief The goal transform of one body: g = C q~ + c (Eq. 13), C row-major 3 x 9.

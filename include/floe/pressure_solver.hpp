@@ -32,8 +32,7 @@ class PressureSolver {
   /// diagonal; liquid neighbours couple with -coef of the face between them.
   /// P gets the owned values.
   SolveReport solve(const GridView& v, const std::vector<int>& cell,
-                    const std::vector<double>& diag,
-                    const std::array<std::vector<double>, 3>& coef,
+                    const std::vector<double>& diag, const std::array<std::vector<double>, 3>& coef,
                     const std::vector<double>& rhs, std::vector<double>& P);
   /// \brief The preconditioner's name as PETSc reports it.
   std::string preconditioner() const;

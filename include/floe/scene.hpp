@@ -28,12 +28,12 @@ struct Material {
   double density = 1000.0;  // kg/m^3
   bool solid = false;
   MatchMode mode = MatchMode::rigid;
-  double alpha = 1.0;       // stiffness, Eq. 15
-  double beta = 0.0;        // elasticity, Eq. 14
-  double damping = 0.0;     // tangential damping d at the virtual boundary (Sec. 5.1)
-  double bounce = 0.5;      // gamma of Eq. 18
-  double shrink = 0.3;      // lambda of Eq. 17
-  double buoyancy = 0.0;    // upward force per particle, as a fraction of gravity (Sec. 7.2.3)
+  double alpha = 1.0;     // stiffness, Eq. 15
+  double beta = 0.0;      // elasticity, Eq. 14
+  double damping = 0.0;   // tangential damping d at the virtual boundary (Sec. 5.1)
+  double bounce = 0.5;    // gamma of Eq. 18
+  double shrink = 0.3;    // lambda of Eq. 17
+  double buoyancy = 0.0;  // upward force per particle, as a fraction of gravity (Sec. 7.2.3)
 };
 
 enum class ShapeKind { box, sphere, cylinder };

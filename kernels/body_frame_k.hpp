@@ -1,0 +1,64 @@
+// Where a body is now: its rest shape carried by the last match (R, c), so a
+// fluid particle can be tested against the body's volume in rest space.
+#pragma once
+#include <math.h>
+
+#include "floe/exec.hpp"
+
+namespace floe {
+
+struct BodyFrame {
+  int kind;                          // ShapeKind of the seeding shape: 0 box, 1 sphere, 2 cylinder
+  int axis;                          // cylinder axis
+  double lo[3], hi[3];               // box
+  double center[3], radius, height;  // sphere, cylinder
+  double R[9];                       // rotation of the last match, row-major
+  double c[3];                       // centre of mass now
+  double rest_com[3];                // centre of mass at rest
+  double v[3];                       // velocity of the centre of mass
+};
+
+/// \brief If rest-space point q lies inside the frame's shape, moves it onto the
+/// surface plus `margin`, sets the outward rest-space normal n and returns true.
+FLOE_HD inline bool push_to_surface(const BodyFrame& f, double q[3], double margin, double n[3]) {
+  n[0] = n[1] = n[2] = 0;
+  if (f.kind == 0) {
+    int best = -1;
+    double d = 1e300, to = 0, sign = 0;
+    for (int a = 0; a < 3; ++a) {
+      if (!(q[a] > f.lo[a] && q[a] < f.hi[a])) return false;
+      if (q[a] - f.lo[a] < d) d = q[a] - f.lo[a], best = a, to = f.lo[a] - margin, sign = -1;
+      if (f.hi[a] - q[a] < d) d = f.hi[a] - q[a], best = a, to = f.hi[a] + margin, sign = 1;
+    }
+    q[best] = to;
+    n[best] = sign;
+    return true;
+  }
+  double r[3] = {q[0] - f.center[0], q[1] - f.center[1], q[2] - f.center[2]};
+  if (f.kind == 1) {
+    double len = sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
+    if (len >= f.radius) return false;
+    if (len == 0) r[0] = 1, len = 1;
+    for (int a = 0; a < 3; ++a) {
+      n[a] = r[a] / len;
+      q[a] = f.center[a] + n[a] * (f.radius + margin);
+    }
+    return true;
+  }
+  double radial2 = 0;
+  for (int a = 0; a < 3; ++a)
+    if (a != f.axis) radial2 += r[a] * r[a];
+  double rad = sqrt(radial2), half = 0.5 * f.height;
+  if (rad >= f.radius || fabs(r[f.axis]) >= half) return false;
+  if (f.radius - rad < half - fabs(r[f.axis])) {
+    if (rad == 0) r[f.axis == 0 ? 1 : 0] = 1, rad = 1;
+    for (int a = 0; a < 3; ++a)
+      if (a != f.axis) n[a] = r[a] / rad, q[a] = f.center[a] + n[a] * (f.radius + margin);
+  } else {
+    n[f.axis] = r[f.axis] < 0 ? -1 : 1;
+    q[f.axis] = f.center[f.axis] + n[f.axis] * (half + margin);
+  }
+  return true;
+}
+
+}  // namespace floe
