@@ -8,6 +8,7 @@
 #include "floe/bodies.hpp"
 #include "floe/body_sums.hpp"
 #include "kernels/materials_k.hpp"
+#include "kernels/shape_match_k.hpp"
 
 namespace floe {
 
@@ -31,11 +32,6 @@ std::vector<double> sum_over_bodies(Simulation& sim, F f) {
         for (int k = 0; k < K; ++k) atomic_add(a + Index(b) * K + k, out[k]);
       });
   return sum_over_ranks(sim, acc);
-}
-
-FLOE_HD inline void quadratic_terms(double qx, double qy, double qz, double t[9]) {
-  t[0] = qx, t[1] = qy, t[2] = qz, t[3] = qx * qx, t[4] = qy * qy, t[5] = qz * qz;
-  t[6] = qx * qy, t[7] = qy * qz, t[8] = qz * qx;
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "floe/body_sums.hpp"
 #include "floe/stages.hpp"
+#include "kernels/shape_match_k.hpp"
 
 namespace floe {
 
@@ -34,9 +35,8 @@ void shape_match(Simulation& sim, double dt) {
         int b = body[p];
         if (b < 0) return;
         const double* t = G + Index(b) * kBodyGoal;
-        double q[3] = {rest[p].x, rest[p].y, rest[p].z};
-        double qt[9] = {q[0],        q[1],        q[2],        q[0] * q[0], q[1] * q[1],
-                        q[2] * q[2], q[0] * q[1], q[1] * q[2], q[2] * q[0]};
+        double qt[9];
+        quadratic_terms(rest[p].x, rest[p].y, rest[p].z, qt);
         double xp[3] = {x[p].x, x[p].y, x[p].z}, xs[3], vs[3];
         double start[3] = {x0[p].x, x0[p].y, x0[p].z}, vp[3] = {v[p].x, v[p].y, v[p].z};
         double alpha = t[30], grav[3] = {g0, g1, g2}, buoy = mt.buoyancy[mat[p]];
