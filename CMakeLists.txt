@@ -63,6 +63,7 @@ set(FLOE_KERNEL_SOURCES
   decomposition/migrate.cpp)
 set(FLOE_HOST_SOURCES
   src/scene.cpp
+  src/mesh.cpp
   src/pressure_solver.cpp
   src/pipeline.cpp
   src/migrate.cpp

@@ -3,6 +3,8 @@
 // against the ones that place allows.
 #include "floe/scene.hpp"
 
+#include "floe/mesh.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -41,6 +43,8 @@ bool Shape::contains(const Vec3& p) const {
         if (a != axis) d2 += (p[a] - center[a]) * (p[a] - center[a]);
       return d2 <= radius * radius && std::abs(p[axis] - center[axis]) <= 0.5 * height;
     }
+    case ShapeKind::mesh:
+      return mesh->contains(p);
   }
   return false;
 }
@@ -63,6 +67,7 @@ class Reader {
   }
   bool has(const std::string& k) const { return node_.IsMap() && node_[k]; }
   const std::string& key() const { return key_; }
+  const std::string& file() const { return file_; }
   const YAML::Node& node() const { return node_; }
 
   Reader operator[](const std::string& k) const {
@@ -169,8 +174,25 @@ Shape read_shape(const Reader& r, const std::vector<std::string>& extra) {
       if (ax != "x" && ax != "y" && ax != "z") r["axis"].fail("must be x, y or z");
       s.axis = ax[0] - 'x';
     }
+  } else if (kind == "mesh") {
+    allow({"shape", "file", "center", "size"});
+    s.kind = ShapeKind::mesh;
+    std::string file = r["file"].text();
+    std::string dir = r.file().substr(0, r.file().find_last_of('/') + 1);
+    std::string path = file.empty() || file[0] == '/' ? file : dir + file;
+    TriangleMesh m;
+    try {
+      m = read_mesh(path);
+    } catch (const std::runtime_error& e) {
+      r["file"].fail(e.what());
+    }
+    s.center = r["center"].vec3();
+    s.height = r["size"].positive();
+    m.place(s.center, s.height);
+    for (int a = 0; a < 3; ++a) s.lo[a] = m.lo[a], s.hi[a] = m.hi[a];
+    s.mesh = std::make_shared<const TriangleMesh>(std::move(m));
   } else {
-    r["shape"].fail("unknown shape '" + kind + "' (expected box, sphere or cylinder)");
+    r["shape"].fail("unknown shape '" + kind + "' (expected box, sphere, cylinder or mesh)");
   }
   return s;
 }

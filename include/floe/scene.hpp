@@ -3,6 +3,7 @@
 #pragma once
 #include <array>
 #include <map>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -36,16 +37,20 @@ struct Material {
   double buoyancy = 0.0;  // upward force per particle, as a fraction of gravity (Sec. 7.2.3)
 };
 
-enum class ShapeKind { box, sphere, cylinder };
+enum class ShapeKind { box, sphere, cylinder, mesh };
+
+struct TriangleMesh;
 
 /// \brief A region of space: box (lo, hi), sphere (center, radius), cylinder
-/// (center of its axis, radius, height along `axis`).
+/// (center of its axis, radius, height along `axis`), or a closed triangle mesh
+/// (its bounding box centred at `center`, its largest side `height` long).
 struct Shape {
   ShapeKind kind = ShapeKind::box;
   Vec3 lo{}, hi{};
   Vec3 center{};
   double radius = 0, height = 0;
   int axis = 1;
+  std::shared_ptr<const TriangleMesh> mesh;
   bool contains(const Vec3& p) const;
 };
 
