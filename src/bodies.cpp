@@ -2,6 +2,7 @@
 
 #include "floe/shape_math.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace floe {
@@ -81,6 +82,16 @@ void set_rest(Body& body, const double* sums) {
 }
 
 BodyGoal match_body(Body& body, const double* sums) {
+  if (body.constraint == Constraint::macklin) {
+    // Macklin et al. 2014 hold bodies by rigid shape matching at full stiffness.
+    Body rigid = body;
+    rigid.mode = MatchMode::rigid;
+    rigid.constraint = Constraint::shape_matching;
+    BodyGoal g = match_body(rigid, sums);
+    std::copy(rigid.com, rigid.com + 3, body.com);
+    std::copy(rigid.rotation, rigid.rotation + 9, body.rotation);
+    return g;
+  }
   BodyGoal g;
   Eigen::Map<Eigen::Vector3d> com(body.com);
   Eigen::Map<Eigen::Vector3d> c(g.c);
@@ -119,6 +130,29 @@ BodyGoal match_body(Body& body, const double* sums) {
   // g = C (q~ - mean q~) + c: fold the mean into the translation the kernel adds.
   if (body.mass > 0)
     c -= C * Eigen::Map<const Eigen::Matrix<double, 9, 1>>(body.sum_mq9) / body.mass;
+  return g;
+}
+
+BodyGoal rigid_fluid_step(Body& body, const double* sums, double dt, double v_out[3],
+                          double w_out[3]) {
+  BodyGoal g;
+  double M = sums[0];
+  Eigen::Vector3d V = Eigen::Vector3d::Zero();
+  if (M > 0) V = Eigen::Vector3d(sums[1], sums[2], sums[3]) / M;
+  Eigen::Vector3d L(sums[4], sums[5], sums[6]);
+  Mat3 I = Eigen::Map<const Mat3>(sums + 7);
+  // A body of one particle or a line has a singular inertia: the pseudo-inverse
+  // leaves the rotation about the unresolved axes at zero.
+  Eigen::Vector3d w = pseudo_inverse<3>(Eigen::Matrix3d(I), 1e-10) * L;
+  Eigen::Map<Eigen::Vector3d> com(body.com);
+  com += V * dt;
+  Eigen::Map<Mat3> R(body.rotation);
+  double angle = w.norm() * dt;
+  if (angle > 0) R = Eigen::AngleAxisd(angle, w.normalized()).toRotationMatrix() * Eigen::Matrix3d(R);
+  Eigen::Map<Mat39> C(g.C);
+  C.leftCols<3>() = R;
+  Eigen::Map<Eigen::Vector3d>(g.c) = com;
+  for (int a = 0; a < 3; ++a) v_out[a] = V(a), w_out[a] = w(a);
   return g;
 }
 

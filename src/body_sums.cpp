@@ -133,4 +133,32 @@ std::vector<double> body_step_sums(Simulation& sim) {
       });
 }
 
+std::vector<double> body_momentum_sums(Simulation& sim) {
+  int nb = int(sim.bodies.size());
+  MaterialTable mt = material_table(sim.scene);
+  std::vector<double> ref(3 * nb);
+  for (int b = 0; b < nb; ++b)
+    for (int a = 0; a < 3; ++a) ref[3 * b + a] = sim.bodies[b].com[a];
+  Array<double> r(sim.exec, 0);
+  r.from_host(ref);
+  const double* rp = r.data();
+  const Vec3f* x0 = sim.particles.x0.data();
+  const Vec3f* v = sim.particles.v.data();
+  const int* mat = sim.particles.material.data();
+  const int* body = sim.particles.body.data();
+  return sum_over_bodies<kMomentumSums>(sim, FLOE_LAMBDA(Index p, double* o) {
+    int b = body[p];
+    double m = mt.mass[mat[p]];
+    double d[3] = {x0[p].x - rp[3 * b], x0[p].y - rp[3 * b + 1], x0[p].z - rp[3 * b + 2]};
+    double u[3] = {v[p].x, v[p].y, v[p].z}, rr = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+    o[0] = m;
+    for (int a = 0; a < 3; ++a) o[1 + a] = m * u[a];
+    o[4] = m * (d[1] * u[2] - d[2] * u[1]);
+    o[5] = m * (d[2] * u[0] - d[0] * u[2]);
+    o[6] = m * (d[0] * u[1] - d[1] * u[0]);
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) o[7 + 3 * i + j] = m * ((i == j ? rr : 0.0) - d[i] * d[j]);
+  });
+}
+
 }  // namespace floe

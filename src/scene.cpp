@@ -228,7 +228,8 @@ void read_materials(const Reader& r, Scene& s) {
     Material m;
     m.name = it->first.as<std::string>();
     Reader mr = r[m.name];
-    mr.allow({"density", "mode", "alpha", "beta", "damping", "bounce", "shrink", "buoyancy"});
+    mr.allow({"density", "mode", "constraint", "alpha", "beta", "damping", "bounce", "shrink",
+              "buoyancy"});
     m.density = mr["density"].positive();
     if (mr.has("mode")) {
       m.solid = true;
@@ -242,7 +243,14 @@ void read_materials(const Reader& r, Scene& s) {
       else
         mr["mode"].fail("unknown mode '" + mode + "' (rigid, linear or quadratic)");
     }
-    for (const char* k : {"alpha", "beta", "damping", "bounce", "shrink", "buoyancy"})
+    if (mr.has("constraint")) {
+      std::string c = mr["constraint"].text();
+      if (c == "shape_matching") m.constraint = Constraint::shape_matching;
+      else if (c == "macklin") m.constraint = Constraint::macklin;
+      else if (c == "rigid_fluid") m.constraint = Constraint::rigid_fluid;
+      else mr["constraint"].fail("unknown constraint '" + c + "' (shape_matching, macklin, rigid_fluid)");
+    }
+    for (const char* k : {"constraint", "alpha", "beta", "damping", "bounce", "shrink", "buoyancy"})
       if (mr.has(k) && !m.solid) mr[k].fail("only solid materials (with a mode) take this key");
     if (mr.has("alpha")) m.alpha = mr["alpha"].number(0, 1);
     if (mr.has("beta")) m.beta = mr["beta"].number(0, 1);

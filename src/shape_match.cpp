@@ -7,17 +7,26 @@ namespace floe {
 void shape_match(Simulation& sim, double dt) {
   int nb = int(sim.bodies.size());
   if (nb == 0) return;
+  bool any_rigid_fluid = false;
+  for (const Body& b : sim.bodies) any_rigid_fluid |= b.constraint == Constraint::rigid_fluid;
   std::vector<double> sums = body_step_sums(sim);
-  std::vector<double> table(Index(nb) * kBodyGoal);
+  std::vector<double> momentum;
+  if (any_rigid_fluid) momentum = body_momentum_sums(sim);
+  std::vector<double> table(Index(nb) * kBodyGoal, 0.0);
   for (int b = 0; b < nb; ++b) {
     Body& body = sim.bodies[b];
     double before[3] = {body.com[0], body.com[1], body.com[2]};
-    BodyGoal g = match_body(body, sums.data() + Index(b) * kBodySums);
-    for (int a = 0; a < 3; ++a) body.velocity[a] = (body.com[a] - before[a]) / dt;
     double* t = table.data() + Index(b) * kBodyGoal;
+    BodyGoal g = body.constraint == Constraint::rigid_fluid
+                     ? rigid_fluid_step(body, momentum.data() + Index(b) * kMomentumSums, dt,
+                                        t + 32, t + 35)
+                     : match_body(body, sums.data() + Index(b) * kBodySums);
+    for (int a = 0; a < 3; ++a) body.velocity[a] = (body.com[a] - before[a]) / dt;
     for (int i = 0; i < 27; ++i) t[i] = g.C[i];
     for (int a = 0; a < 3; ++a) t[27 + a] = g.c[a];
-    t[30] = sim.bodies[b].members > 0 ? sim.bodies[b].alpha : 0.0;
+    bool ours = body.constraint == Constraint::shape_matching;
+    t[30] = body.members > 0 ? (ours ? body.alpha : 1.0) : 0.0;
+    t[31] = double(int(body.constraint));
   }
   Array<double> goals(sim.exec, 0);
   goals.from_host(table);
@@ -43,10 +52,21 @@ void shape_match(Simulation& sim, double dt) {
         for (int r = 0; r < 3; ++r) {
           double goal = t[27 + r];  // Eq. 13: g = C q~ + x_cm
           for (int c = 0; c < 9; ++c) goal += t[9 * r + c] * qt[c];
-          xs[r] = xp[r] + alpha * (goal - xp[r]);           // Eq. 15
-          vs[r] = 0.5 * (vp[r] + (xs[r] - start[r]) / dt);  // Eq. 16
-          vs[r] -= buoy * grav[r] * dt;                     // Sec. 7.2.3: buoyancy force
+          xs[r] = xp[r] + alpha * (goal - xp[r]);  // Eq. 15
         }
+        int rule = int(t[31]);
+        for (int r = 0; r < 3; ++r) {
+          if (rule == 0) vs[r] = 0.5 * (vp[r] + (xs[r] - start[r]) / dt);  // Eq. 16
+          if (rule == 1) vs[r] = (xs[r] - start[r]) / dt;                  // PBD velocity
+        }
+        if (rule == 2) {  // rigid motion V + omega x (x - c)
+          const double *V = t + 32, *w = t + 35, *c = t + 27;
+          double d[3] = {xs[0] - c[0], xs[1] - c[1], xs[2] - c[2]};
+          vs[0] = V[0] + w[1] * d[2] - w[2] * d[1];
+          vs[1] = V[1] + w[2] * d[0] - w[0] * d[2];
+          vs[2] = V[2] + w[0] * d[1] - w[1] * d[0];
+        }
+        for (int r = 0; r < 3; ++r) vs[r] -= buoy * grav[r] * dt;  // Sec. 7.2.3: buoyancy
         x[p] = Vec3f{float(xs[0]), float(xs[1]), float(xs[2])};
         v[p] = Vec3f{float(vs[0]), float(vs[1]), float(vs[2])};
       });

@@ -26,6 +26,7 @@ Simulation make_simulation(const Scene& scene, MPI_Comm comm, const Exec& ex) {
     const Material& m = scene.materials[b.material];
     body.material = b.material;
     body.mode = m.mode;
+    body.constraint = m.constraint;
     body.alpha = m.alpha;
     body.beta = m.beta;
     body.shape = b.shape;

@@ -7,6 +7,7 @@
 #include "floe/bodies.hpp"
 #include "floe/body_sums.hpp"
 #include "floe/pipeline.hpp"
+#include "floe/run.hpp"
 #include "floe/shape_math.hpp"
 #include "floe/stages.hpp"
 #include "helpers.hpp"
@@ -191,4 +192,64 @@ TEST(ShapeMatching, DryRunListsSolidStagesOnlyForSolidScenes) {
   EXPECT_NE(names(solid).find("shape_match"), std::string::npos);
   EXPECT_NE(names(solid).find("virtual_boundary"), std::string::npos);
   EXPECT_NE(names(solid).find("prevent_penetration"), std::string::npos);
+}
+
+TEST(ShapeMatching, RigidFluidRecoversTheRigidMotionOfItsParticles) {
+  // Particles moving as V + w x r: the momentum sums must give back V and w.
+  Cloud c = random_block(50, 3);
+  Vector3d V(0.3, -1.2, 0.5), w(0.4, 2.0, -0.7), com = Vector3d::Zero();
+  for (const Vector3d& p : c.rest) com += p;
+  com /= double(c.rest.size());
+  std::vector<double> s(floe::kMomentumSums, 0.0);
+  for (const Vector3d& p : c.rest) {
+    Vector3d r = p - com, u = V + w.cross(r), L = r.cross(u);
+    s[0] += 1;
+    for (int a = 0; a < 3; ++a) s[1 + a] += u(a), s[4 + a] += L(a);
+    Matrix3d I = r.squaredNorm() * Matrix3d::Identity() - r * r.transpose();
+    for (int i = 0; i < 9; ++i) s[7 + i] += I(i / 3, i % 3);
+  }
+  floe::Body b;
+  for (int a = 0; a < 3; ++a) b.com[a] = com(a);
+  double v_out[3], w_out[3];
+  floe::BodyGoal g = floe::rigid_fluid_step(b, s.data(), 0.01, v_out, w_out);
+  EXPECT_LT((Vector3d(v_out[0], v_out[1], v_out[2]) - V).norm(), 1e-12);
+  EXPECT_LT((Vector3d(w_out[0], w_out[1], w_out[2]) - w).norm(), 1e-10);
+  EXPECT_LT((Vector3d(g.c[0], g.c[1], g.c[2]) - (com + 0.01 * V)).norm(), 1e-12);
+}
+
+TEST(ShapeMatching, EveryConstraintKeepsARigidBodyRigid) {
+  FLOE_REQUIRE_BACKEND();
+  for (const char* c : {"shape_matching", "macklin", "rigid_fluid"}) {
+    floe::Scene s = floe::test::scene_from(R"(
+domain: {size: [0.5, 0.5, 0.5], cell_size: 0.0625}
+materials:
+  water: {density: 1000}
+  wood: {density: 700, mode: rigid}
+fluids: [{shape: box, material: water, min: [0, 0, 0], max: [0.5, 0.15, 0.5]}]
+bodies: [{shape: box, material: wood, min: [0.15, 0.25, 0.15], max: [0.35, 0.4, 0.35], velocity: [0.3, -1, 0]}]
+time: {frames: 1, fps: 10}
+)",
+                                           {std::string("materials.wood.constraint=") + c});
+    floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
+    floe::RunOptions opt;
+    opt.write = false;
+    opt.quiet = true;
+    opt.max_steps = 15;
+    floe::run(sim, opt);
+    // RMS distance of the body particles from the best rigid motion of the rest shape.
+    floe::HostParticles hp = floe::to_host(sim.particles);
+    const floe::Body& b = sim.bodies[0];
+    Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R(b.rotation);
+    double local[2] = {0, 0}, global[2];
+    for (size_t p = 0; p < hp.x.size(); ++p) {
+      if (hp.body[p] != 0) continue;
+      Vector3d q(hp.rest[p].x, hp.rest[p].y, hp.rest[p].z), x(hp.x[p].x, hp.x[p].y, hp.x[p].z);
+      local[0] += (x - (R * q + Vector3d(b.com))).squaredNorm();
+      local[1] += 1;
+    }
+    MPI_Allreduce(local, global, 2, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
+    double rms = std::sqrt(global[0] / global[1]);
+    EXPECT_LT(rms, 1e-3 * 0.2) << c << ": RMS deviation from a rigid motion, m";
+    EXPECT_GT(sim.bodies[0].com[1], 0.0) << c;
+  }
 }

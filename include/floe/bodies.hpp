@@ -12,14 +12,19 @@ namespace floe {
 constexpr int kBodySums = 1 + 3 + 27;
 /// Doubles per body in the rest sums: mass, sum m q~, sum m q~ q~^T.
 constexpr int kRestSums = 1 + 9 + 81;
+/// Doubles per body in the momentum sums of the rigid-fluid constraint: mass,
+/// sum m v, sum m r x v, sum m (r.r I - r r^T) (r = x0 - com).
+constexpr int kMomentumSums = 1 + 3 + 3 + 9;
 /// Doubles per body in the goal table the kernels read: C (3 x 9, row-major),
-/// centre of mass c, stiffness alpha.
-constexpr int kBodyGoal = 27 + 3 + 1;
+/// centre of mass c, stiffness alpha, the velocity rule (a Constraint), and the
+/// rigid velocity V, omega of the rigid-fluid constraint.
+constexpr int kBodyGoal = 27 + 3 + 1 + 1 + 3 + 3;
 
 /// \brief Rest data and state of one body (identical on every rank).
 struct Body {
   int material = 0;
   MatchMode mode = MatchMode::rigid;
+  Constraint constraint = Constraint::shape_matching;
   double alpha = 1, beta = 0;
   long long members = 0;
   double mass = 0;
@@ -38,6 +43,12 @@ struct BodyGoal {
   double C[27] = {};
   double c[3] = {0, 0, 0};
 };
+
+/// \brief The rigid-fluid step (Carlson et al. 2004) of one body from its
+/// momentum sums: V = P / M, omega = I^-1 L; advances com and rotation by dt
+/// and returns the goal (c, C = [R 0 0]); V and omega go to v_out, w_out.
+BodyGoal rigid_fluid_step(Body& body, const double* sums, double dt, double v_out[3],
+                          double w_out[3]);
 
 /// \brief Rest data of one body from its reduced rest sums (kRestSums doubles).
 void set_rest(Body& body, const double* sums);

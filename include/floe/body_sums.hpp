@@ -14,6 +14,10 @@ void build_body_rest(Simulation& sim);
 /// body.com), reduced over all ranks.
 std::vector<double> body_step_sums(Simulation& sim);
 
+/// \brief Mass, momentum, angular momentum and inertia of every body about its
+/// com (kMomentumSums doubles each), from the start-of-step positions.
+std::vector<double> body_momentum_sums(Simulation& sim);
+
 /// \brief The element-wise sum of a backend array over all ranks, on the host.
 std::vector<double> sum_over_ranks(const Simulation& sim, const Array<double>& local);
 

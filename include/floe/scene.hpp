@@ -22,6 +22,14 @@ class SceneError : public std::runtime_error {
 
 enum class MatchMode { rigid = 0, linear = 1, quadratic = 2 };
 
+/// \brief How a body is held together: the paper's shape matching coupled into
+/// FLIP (Eqs. 15-16), or one of the two it is compared with in Table 2.
+enum class Constraint {
+  shape_matching = 0,  // x* = x + alpha (g - x), u* = (u + (x* - x0)/dt) / 2
+  macklin = 1,         // Macklin et al. 2014: rigid goals, u* = (x* - x0)/dt
+  rigid_fluid = 2,     // Carlson et al. 2004: velocities projected to a rigid motion
+};
+
 /// \brief A material; it is a solid when `solid` is set, and its particles are
 /// then held in shape by shape matching (Sec. 3.3, Sec. 4).
 struct Material {
@@ -29,6 +37,7 @@ struct Material {
   double density = 1000.0;  // kg/m^3
   bool solid = false;
   MatchMode mode = MatchMode::rigid;
+  Constraint constraint = Constraint::shape_matching;
   double alpha = 1.0;     // stiffness, Eq. 15
   double beta = 0.0;      // elasticity, Eq. 14
   double damping = 0.0;   // tangential damping d at the virtual boundary (Sec. 5.1)
