@@ -56,6 +56,8 @@ set(FLOE_KERNEL_SOURCES
   src/advect.cpp
   src/diagnostics.cpp
   src/body_sums.cpp
+  src/diffuse_heat.cpp
+  src/melt.cpp
   src/shape_match.cpp
   src/virtual_boundary.cpp
   src/prevent_penetration.cpp
@@ -64,7 +66,7 @@ set(FLOE_KERNEL_SOURCES
 set(FLOE_HOST_SOURCES
   src/scene.cpp
   src/mesh.cpp
-  src/pressure_solver.cpp
+  src/cell_solver.cpp
   src/pipeline.cpp
   src/migrate.cpp
   src/simulation.cpp

@@ -53,10 +53,17 @@ void Halo::build(const Decomposition& dec) {
       LocalBox gs, gr, ss, sr;
       for (int b = 0; b < 3; ++b) {
         Span full{0, view_.ex[b]};
+        // Owned along b; at the domain's edge (no neighbour that way) the ghost
+        // layers outside the domain count as this rank's too, so cells there
+        // are summed and mirrored like any other.
+        int nbl = dec.neighbour(b == 0 ? -1 : 0, b == 1 ? -1 : 0, b == 2 ? -1 : 0);
+        int nbh = dec.neighbour(b == 0 ? 1 : 0, b == 1 ? 1 : 0, b == 2 ? 1 : 0);
+        Span own{nbl == MPI_PROC_NULL ? 0 : G,
+                 nbh == MPI_PROC_NULL ? view_.ex[b] : G + view_.hi[b] - view_.lo[b]};
         // gather: axes done before use their full range (ghosts filled), later ones owned.
-        Span g = b < a ? full : (b > a ? Span{G, G + view_.hi[b] - view_.lo[b]} : Span{});
+        Span g = b < a ? full : (b > a ? own : Span{});
         // scatter: axes done before use the owned range (ghosts consumed), later ones full.
-        Span c = b < a ? Span{G, G + view_.hi[b] - view_.lo[b]} : (b > a ? full : Span{});
+        Span c = b < a ? own : (b > a ? full : Span{});
         if (b == a) {
           g = s == 0 ? low_owned : high_owned;
           gs.lo[b] = g.lo, gs.hi[b] = g.hi;

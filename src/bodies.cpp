@@ -148,7 +148,8 @@ BodyGoal rigid_fluid_step(Body& body, const double* sums, double dt, double v_ou
   com += V * dt;
   Eigen::Map<Mat3> R(body.rotation);
   double angle = w.norm() * dt;
-  if (angle > 0) R = Eigen::AngleAxisd(angle, w.normalized()).toRotationMatrix() * Eigen::Matrix3d(R);
+  if (angle > 0)
+    R = Eigen::AngleAxisd(angle, w.normalized()).toRotationMatrix() * Eigen::Matrix3d(R);
   Eigen::Map<Mat39> C(g.C);
   C.leftCols<3>() = R;
   Eigen::Map<Eigen::Vector3d>(g.c) = com;

@@ -34,6 +34,29 @@ std::vector<double> sum_over_bodies(Simulation& sim, F f) {
   return sum_over_ranks(sim, acc);
 }
 
+/// Aqq, Aqq~, sum m q~ and the member count of every body from the offsets q.
+void rest_data(Simulation& sim) {
+  MaterialTable mt = material_table(sim.scene);
+  const Vec3f* rest = sim.particles.rest.data();
+  const int* mat = sim.particles.material.data();
+  int nb = int(sim.bodies.size());
+  std::vector<double> rs = sum_over_bodies<kRestSums>(
+      sim, FLOE_LAMBDA(Index p, double* o) {
+        double m = mt.mass[mat[p]], t[9];
+        quadratic_terms(rest[p].x, rest[p].y, rest[p].z, t);
+        o[0] = m;
+        for (int i = 0; i < 9; ++i) o[1 + i] = m * t[i];
+        for (int i = 0; i < 9; ++i)
+          for (int j = 0; j < 9; ++j) o[10 + 9 * i + j] = m * t[i] * t[j];
+      });
+  std::vector<double> counts = sum_over_bodies<1>(
+      sim, FLOE_LAMBDA(Index, double* o) { o[0] = 1; });
+  for (int b = 0; b < nb; ++b) {
+    set_rest(sim.bodies[b], rs.data() + Index(b) * kRestSums);
+    sim.bodies[b].members = (long long)(counts[b] + 0.5);
+  }
+}
+
 }  // namespace
 
 std::vector<double> sum_over_ranks(const Simulation& sim, const Array<double>& local) {
@@ -90,21 +113,7 @@ void build_body_rest(Simulation& sim) {
         rest[p] = Vec3f{float(x[p].x - c[3 * b]), float(x[p].y - c[3 * b + 1]),
                         float(x[p].z - c[3 * b + 2])};
       });
-  std::vector<double> rs = sum_over_bodies<kRestSums>(
-      sim, FLOE_LAMBDA(Index p, double* o) {
-        double m = mt.mass[mat[p]], t[9];
-        quadratic_terms(rest[p].x, rest[p].y, rest[p].z, t);
-        o[0] = m;
-        for (int i = 0; i < 9; ++i) o[1 + i] = m * t[i];
-        for (int i = 0; i < 9; ++i)
-          for (int j = 0; j < 9; ++j) o[10 + 9 * i + j] = m * t[i] * t[j];
-      });
-  std::vector<double> counts = sum_over_bodies<1>(
-      sim, FLOE_LAMBDA(Index, double* o) { o[0] = 1; });
-  for (int b = 0; b < nb; ++b) {
-    set_rest(sim.bodies[b], rs.data() + Index(b) * kRestSums);
-    sim.bodies[b].members = (long long)(counts[b] + 0.5);
-  }
+  rest_data(sim);
 }
 
 std::vector<double> body_step_sums(Simulation& sim) {
@@ -133,6 +142,43 @@ std::vector<double> body_step_sums(Simulation& sim) {
       });
 }
 
+void rebuild_body_rest(Simulation& sim) {
+  int nb = int(sim.bodies.size());
+  if (nb == 0) return;
+  MaterialTable mt = material_table(sim.scene);
+  const Vec3f* x = sim.particles.x.data();
+  Vec3f* rest = sim.particles.rest.data();
+  const int* mat = sim.particles.material.data();
+  const int* body = sim.particles.body.data();
+  std::vector<double> s = sum_over_bodies<7>(
+      sim, FLOE_LAMBDA(Index p, double* o) {
+        double m = mt.mass[mat[p]];
+        o[0] = m, o[1] = m * rest[p].x, o[2] = m * rest[p].y, o[3] = m * rest[p].z;
+        o[4] = m * x[p].x, o[5] = m * x[p].y, o[6] = m * x[p].z;
+      });
+  std::vector<double> shift(3 * nb, 0.0);
+  for (int b = 0; b < nb; ++b) {
+    Body& body_b = sim.bodies[b];
+    double M = s[7 * b];
+    for (int a = 0; a < 3; ++a) {
+      shift[3 * b + a] = M > 0 ? s[7 * b + 1 + a] / M : 0.0;
+      body_b.rest_com[a] += shift[3 * b + a];
+      if (M > 0) body_b.com[a] = s[7 * b + 4 + a] / M;
+    }
+  }
+  Array<double> sh(sim.exec, 0);
+  sh.from_host(shift);
+  const double* d = sh.data();
+  parallel_for(
+      sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
+        int b = body[p];
+        if (b < 0) return;
+        rest[p] = Vec3f{float(rest[p].x - d[3 * b]), float(rest[p].y - d[3 * b + 1]),
+                        float(rest[p].z - d[3 * b + 2])};
+      });
+  rest_data(sim);
+}
+
 std::vector<double> body_momentum_sums(Simulation& sim) {
   int nb = int(sim.bodies.size());
   MaterialTable mt = material_table(sim.scene);
@@ -146,19 +192,20 @@ std::vector<double> body_momentum_sums(Simulation& sim) {
   const Vec3f* v = sim.particles.v.data();
   const int* mat = sim.particles.material.data();
   const int* body = sim.particles.body.data();
-  return sum_over_bodies<kMomentumSums>(sim, FLOE_LAMBDA(Index p, double* o) {
-    int b = body[p];
-    double m = mt.mass[mat[p]];
-    double d[3] = {x0[p].x - rp[3 * b], x0[p].y - rp[3 * b + 1], x0[p].z - rp[3 * b + 2]};
-    double u[3] = {v[p].x, v[p].y, v[p].z}, rr = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-    o[0] = m;
-    for (int a = 0; a < 3; ++a) o[1 + a] = m * u[a];
-    o[4] = m * (d[1] * u[2] - d[2] * u[1]);
-    o[5] = m * (d[2] * u[0] - d[0] * u[2]);
-    o[6] = m * (d[0] * u[1] - d[1] * u[0]);
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) o[7 + 3 * i + j] = m * ((i == j ? rr : 0.0) - d[i] * d[j]);
-  });
+  return sum_over_bodies<kMomentumSums>(
+      sim, FLOE_LAMBDA(Index p, double* o) {
+        int b = body[p];
+        double m = mt.mass[mat[p]];
+        double d[3] = {x0[p].x - rp[3 * b], x0[p].y - rp[3 * b + 1], x0[p].z - rp[3 * b + 2]};
+        double u[3] = {v[p].x, v[p].y, v[p].z}, rr = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+        o[0] = m;
+        for (int a = 0; a < 3; ++a) o[1 + a] = m * u[a];
+        o[4] = m * (d[1] * u[2] - d[2] * u[1]);
+        o[5] = m * (d[2] * u[0] - d[0] * u[2]);
+        o[6] = m * (d[0] * u[1] - d[1] * u[0]);
+        for (int i = 0; i < 3; ++i)
+          for (int j = 0; j < 3; ++j) o[7 + 3 * i + j] = m * ((i == j ? rr : 0.0) - d[i] * d[j]);
+      });
 }
 
 }  // namespace floe

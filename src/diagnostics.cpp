@@ -27,8 +27,11 @@ Totals measure(Simulation& sim) {
   const int* mat = sim.particles.material.data();
   MaterialTable mt = material_table(sim.scene);
   Index n = sim.particles.size();
-  double local[3];
+  double local[4];
   local[0] = double(n);
+  const float* tp = sim.particles.temperature.data();
+  local[3] = reduce_sum(
+      ex, n, FLOE_LAMBDA(Index p) { return double(tp[p]); });
   local[1] = reduce_sum(
       ex, n, FLOE_LAMBDA(Index p) {
         double s2 = double(v[p].x) * v[p].x + double(v[p].y) * v[p].y + double(v[p].z) * v[p].z;
@@ -55,13 +58,14 @@ Totals measure(Simulation& sim) {
         double s = double(x[p].x) + x[p].y + x[p].z + v[p].x + v[p].y + v[p].z;
         return (s - s == 0.0) ? 0.0 : 1.0;
       });
-  double global[3], gmax[2];
-  MPI_Allreduce(local, global, 3, MPI_DOUBLE, MPI_SUM, sim.dec.comm);
+  double global[4], gmax[2];
+  MPI_Allreduce(local, global, 4, MPI_DOUBLE, MPI_SUM, sim.dec.comm);
   MPI_Allreduce(lmax, gmax, 2, MPI_DOUBLE, MPI_MAX, sim.dec.comm);
   Totals t;
   t.particles = Index(global[0]);
   t.kinetic_energy = global[1];
   t.liquid_volume = global[2];
+  t.heat = global[3];
   t.max_speed = gmax[0] < 0 ? 0 : gmax[0];
   t.finite = gmax[1] <= 0 && std::isfinite(t.max_speed);
   return t;

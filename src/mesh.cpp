@@ -16,7 +16,8 @@ void bound(TriangleMesh& m) {
   m.lo = {1e300, 1e300, 1e300};
   m.hi = {-1e300, -1e300, -1e300};
   for (auto& v : m.vertices)
-    for (int a = 0; a < 3; ++a) m.lo[a] = std::min(m.lo[a], v[a]), m.hi[a] = std::max(m.hi[a], v[a]);
+    for (int a = 0; a < 3; ++a)
+      m.lo[a] = std::min(m.lo[a], v[a]), m.hi[a] = std::max(m.hi[a], v[a]);
 }
 
 TriangleMesh read_obj(std::istream& in, const std::string& path) {
@@ -39,7 +40,8 @@ TriangleMesh read_obj(std::istream& in, const std::string& path) {
       }
       if (idx.size() < 3)
         throw std::runtime_error(path + ":" + std::to_string(n) + ": a face needs 3 vertices");
-      for (size_t k = 1; k + 1 < idx.size(); ++k) m.triangles.push_back({idx[0], idx[k], idx[k + 1]});
+      for (size_t k = 1; k + 1 < idx.size(); ++k)
+        m.triangles.push_back({idx[0], idx[k], idx[k + 1]});
     }
   }
   for (auto& t : m.triangles)

@@ -105,6 +105,11 @@ void FrameWriter::write(Simulation& sim, int frame) {
   write_rows(g, "velocity", H5T_NATIVE_FLOAT, hp.v.data(), total, offset, n, 3, dxpl);
   write_rows(g, "material", H5T_NATIVE_INT32, hp.material.data(), total, offset, n, 1, dxpl);
   write_rows(g, "id", H5T_NATIVE_INT64, hp.id.data(), total, offset, n, 1, dxpl);
+  if (!sim.bodies.empty())
+    write_rows(g, "body", H5T_NATIVE_INT32, hp.body.data(), total, offset, n, 1, dxpl);
+  if (sim.scene.heat.on)
+    write_rows(g, "temperature", H5T_NATIVE_FLOAT, hp.temperature.data(), total, offset, n, 1,
+               dxpl);
   H5Gclose(g);
   attribute(file, "time", H5T_NATIVE_DOUBLE, sim.time);
   attribute(file, "step", H5T_NATIVE_INT64, static_cast<long long>(sim.step));
@@ -156,7 +161,7 @@ const char* DiagnosticsLog::body_header() {
 
 const char* DiagnosticsLog::header() {
   return "step,time,dt,particles,liquid_volume,kinetic_energy,pressure_iterations,"
-         "pressure_residual,step_ms";
+         "pressure_residual,step_ms,melted,heat";
 }
 
 void DiagnosticsLog::add(const std::string& row) {

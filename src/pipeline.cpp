@@ -22,6 +22,10 @@ std::vector<Stage> build_pipeline(const Scene& scene, int ranks) {
     if (!scene.fluids.empty())
       s.push_back({"prevent_penetration", "Eqs. 19-20", prevent_penetration});
   }
+  if (scene.heat.on) s.push_back({"diffuse_heat", "Eq. 21", diffuse_heat});
+  bool melts = false;
+  for (const Material& m : scene.materials) melts = melts || m.melts;
+  if (melts && !scene.bodies.empty()) s.push_back({"melt", "Sec. 5.3", melt});
   return s;
 }
 

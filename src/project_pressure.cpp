@@ -1,7 +1,7 @@
 #include <array>
 #include <stdexcept>
 
-#include "floe/pressure_solver.hpp"
+#include "floe/cell_solver.hpp"
 #include "floe/stages.hpp"
 #include "kernels/faces_k.hpp"
 #include "kernels/pressure_k.hpp"

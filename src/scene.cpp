@@ -229,8 +229,9 @@ void read_materials(const Reader& r, Scene& s) {
     m.name = it->first.as<std::string>();
     Reader mr = r[m.name];
     mr.allow({"density", "mode", "constraint", "alpha", "beta", "damping", "bounce", "shrink",
-              "buoyancy"});
+              "buoyancy", "diffusivity", "melting_point", "melts_into"});
     m.density = mr["density"].positive();
+    if (mr.has("diffusivity")) m.diffusivity = mr["diffusivity"].number(0, 1e3);
     if (mr.has("mode")) {
       m.solid = true;
       std::string mode = mr["mode"].text();
@@ -245,10 +246,15 @@ void read_materials(const Reader& r, Scene& s) {
     }
     if (mr.has("constraint")) {
       std::string c = mr["constraint"].text();
-      if (c == "shape_matching") m.constraint = Constraint::shape_matching;
-      else if (c == "macklin") m.constraint = Constraint::macklin;
-      else if (c == "rigid_fluid") m.constraint = Constraint::rigid_fluid;
-      else mr["constraint"].fail("unknown constraint '" + c + "' (shape_matching, macklin, rigid_fluid)");
+      if (c == "shape_matching")
+        m.constraint = Constraint::shape_matching;
+      else if (c == "macklin")
+        m.constraint = Constraint::macklin;
+      else if (c == "rigid_fluid")
+        m.constraint = Constraint::rigid_fluid;
+      else
+        mr["constraint"].fail("unknown constraint '" + c +
+                              "' (shape_matching, macklin, rigid_fluid)");
     }
     for (const char* k : {"constraint", "alpha", "beta", "damping", "bounce", "shrink", "buoyancy"})
       if (mr.has(k) && !m.solid) mr[k].fail("only solid materials (with a mode) take this key");
@@ -258,9 +264,27 @@ void read_materials(const Reader& r, Scene& s) {
     if (mr.has("bounce")) m.bounce = mr["bounce"].number(0, 1);
     if (mr.has("shrink")) m.shrink = mr["shrink"].number(0, 1);
     if (mr.has("buoyancy")) m.buoyancy = mr["buoyancy"].number(0, 1);
+    if (mr.has("melting_point") != mr.has("melts_into"))
+      mr.fail("a melting solid needs both melting_point and melts_into");
+    if (mr.has("melting_point")) {
+      if (!m.solid) mr["melting_point"].fail("only solid materials (with a mode) melt");
+      m.melts = true;
+      m.melting_point = mr["melting_point"].number();
+    }
     s.materials.push_back(m);
   }
   if (s.materials.size() > 32) r.fail("at most 32 materials");
+  // melts_into names a fluid material, which may come later in the map.
+  for (auto it = r.node().begin(); it != r.node().end(); ++it) {
+    Reader mr = r[it->first.as<std::string>()];
+    if (!mr.has("melts_into")) continue;
+    Material& m = s.materials[s.material_index(it->first.as<std::string>())];
+    std::string into = mr["melts_into"].text();
+    m.melts_into = s.material_index(into);
+    if (m.melts_into < 0) mr["melts_into"].fail("no material named '" + into + "'");
+    if (s.materials[m.melts_into].solid)
+      mr["melts_into"].fail("a solid melts into a fluid material");
+  }
 }
 
 /// Shapes with a material and a velocity: fluid blocks, or bodies (solid materials).
@@ -269,7 +293,7 @@ void read_blocks(const Reader& r, Scene& s, bool solid, std::vector<Block>& out)
   for (size_t i = 0; i < r.size(); ++i) {
     Reader f = r.at(i);
     Block b;
-    b.shape = read_shape(f, {"material", "velocity"});
+    b.shape = read_shape(f, {"material", "velocity", "temperature"});
     std::string name = f["material"].text();
     b.material = s.material_index(name);
     if (b.material < 0) f["material"].fail("no material named '" + name + "'");
@@ -277,6 +301,7 @@ void read_blocks(const Reader& r, Scene& s, bool solid, std::vector<Block>& out)
       f["material"].fail(solid ? "a body needs a solid material (one with a mode)"
                                : "fluids take fluid materials; put solids under bodies");
     if (f.has("velocity")) b.velocity = f["velocity"].vec3();
+    if (f.has("temperature")) b.temperature = f["temperature"].number();
     out.push_back(b);
   }
 }
@@ -304,16 +329,34 @@ void read_flip(const Reader& r, Scene& s) {
   if (r.has("seed")) s.flip.seed = unsigned(r["seed"].integer(0, 1 << 30));
 }
 
-void read_pressure(const Reader& r, Scene& s) {
+void read_solver(const Reader& r, SolverSettings& out) {
   r.allow({"solver", "rtol", "max_iterations"});
   if (r.has("solver")) {
-    s.pressure.solver = r["solver"].text();
+    out.solver = r["solver"].text();
     const std::set<std::string> ok{"gamg", "hypre", "jacobi"};
-    if (!ok.count(s.pressure.solver))
-      r["solver"].fail("unknown solver '" + s.pressure.solver + "' (gamg, hypre, jacobi)");
+    if (!ok.count(out.solver))
+      r["solver"].fail("unknown solver '" + out.solver + "' (gamg, hypre, jacobi)");
   }
-  if (r.has("rtol")) s.pressure.rtol = r["rtol"].number(1e-14, 0.5);
-  if (r.has("max_iterations")) s.pressure.max_iterations = r["max_iterations"].integer(1, 100000);
+  if (r.has("rtol")) out.rtol = r["rtol"].number(1e-14, 0.5);
+  if (r.has("max_iterations")) out.max_iterations = r["max_iterations"].integer(1, 100000);
+}
+
+void read_heat(const Reader& r, Scene& s) {
+  r.allow({"sources", "solver"});
+  if (r.has("sources")) {
+    Reader src = r["sources"];
+    for (size_t i = 0; i < src.size(); ++i) {
+      HeatSource h;
+      h.shape = read_shape(src.at(i), {"temperature"});
+      h.temperature = src.at(i)["temperature"].number();
+      s.heat.sources.push_back(h);
+    }
+  }
+  if (r.has("solver")) read_solver(r["solver"], s.heat.solver);
+}
+
+void read_pressure(const Reader& r, Scene& s) {
+  read_solver(r, s.pressure);
 }
 
 void read_output(const Reader& r, Scene& s) {
@@ -382,7 +425,7 @@ Scene parse_scene(const std::string& text, const std::string& name,
   s.file = name;
   Reader r(root, name, "", &overridden);
   r.allow({"domain", "gravity", "materials", "fluids", "bodies", "obstacles", "time", "flip",
-           "pressure", "output"});
+           "pressure", "heat", "output"});
   read_domain(r["domain"], s);
   if (r.has("gravity")) s.gravity = r["gravity"].vec3();
   read_materials(r["materials"], s);
@@ -400,6 +443,9 @@ Scene parse_scene(const std::string& text, const std::string& name,
   read_time(r["time"], s);
   if (r.has("flip")) read_flip(r["flip"], s);
   if (r.has("pressure")) read_pressure(r["pressure"], s);
+  if (r.has("heat")) read_heat(r["heat"], s);
+  for (const Material& m : s.materials) s.heat.on = s.heat.on || m.diffusivity > 0 || m.melts;
+  s.heat.on = s.heat.on || !s.heat.sources.empty();
   if (r.has("output")) read_output(r["output"], s);
 
   std::string all = text;

@@ -46,7 +46,7 @@ void seed_particles(Simulation& sim) {
           for (int o = 0; o < obs.n; ++o) blocked = blocked || obs.inside(o, p);
           if (blocked) continue;
           // Bodies come first; then the first fluid block that holds the point.
-          auto add = [&](const Vec3& vel, int material, int body) {
+          auto add = [&](const Vec3& vel, int material, int body, double temperature) {
             hp.x.push_back({float(p[0]), float(p[1]), float(p[2])});
             hp.v.push_back({float(vel[0]), float(vel[1]), float(vel[2])});
             hp.material.push_back(material);
@@ -54,16 +54,17 @@ void seed_particles(Simulation& sim) {
             hp.body.push_back(body);
             hp.rest.push_back({0, 0, 0});
             hp.x0.push_back(hp.x.back());
+            hp.temperature.push_back(float(temperature));
           };
           bool placed = false;
           for (size_t b = 0; b < s.bodies.size() && !placed; ++b)
             if (s.bodies[b].shape.contains({p[0], p[1], p[2]})) {
-              add(s.bodies[b].velocity, s.bodies[b].material, int(b));
+              add(s.bodies[b].velocity, s.bodies[b].material, int(b), s.bodies[b].temperature);
               placed = true;
             }
           for (size_t b = 0; b < s.fluids.size() && !placed; ++b)
             if (s.fluids[b].shape.contains({p[0], p[1], p[2]})) {
-              add(s.fluids[b].velocity, s.fluids[b].material, -1);
+              add(s.fluids[b].velocity, s.fluids[b].material, -1, s.fluids[b].temperature);
               placed = true;
             }
         }

@@ -17,10 +17,10 @@ void shape_match(Simulation& sim, double dt) {
     Body& body = sim.bodies[b];
     double before[3] = {body.com[0], body.com[1], body.com[2]};
     double* t = table.data() + Index(b) * kBodyGoal;
-    BodyGoal g = body.constraint == Constraint::rigid_fluid
-                     ? rigid_fluid_step(body, momentum.data() + Index(b) * kMomentumSums, dt,
-                                        t + 32, t + 35)
-                     : match_body(body, sums.data() + Index(b) * kBodySums);
+    BodyGoal g =
+        body.constraint == Constraint::rigid_fluid
+            ? rigid_fluid_step(body, momentum.data() + Index(b) * kMomentumSums, dt, t + 32, t + 35)
+            : match_body(body, sums.data() + Index(b) * kBodySums);
     for (int a = 0; a < 3; ++a) body.velocity[a] = (body.com[a] - before[a]) / dt;
     for (int i = 0; i < 27; ++i) t[i] = g.C[i];
     for (int a = 0; a < 3; ++a) t[27 + a] = g.c[a];

@@ -1,6 +1,6 @@
 #include "floe/simulation.hpp"
 
-#include "floe/pressure_solver.hpp"
+#include "floe/cell_solver.hpp"
 #include "floe/body_sums.hpp"
 #include "floe/stages.hpp"
 
@@ -20,7 +20,8 @@ Simulation make_simulation(const Scene& scene, MPI_Comm comm, const Exec& ex) {
   sim.grid = make_grid(ex, scene, sim.dec);
   sim.halo = Halo(ex, sim.dec, sim.grid.view);
   sim.particles.bind(ex);
-  sim.pressure = std::make_unique<PressureSolver>(sim.dec, scene.pressure, "pressure_");
+  sim.pressure = std::make_unique<CellSolver>(sim.dec, scene.pressure, "pressure_");
+  if (scene.heat.on) sim.heat = std::make_unique<CellSolver>(sim.dec, scene.heat.solver, "heat_");
   for (const BodySpec& b : scene.bodies) {
     Body body;
     const Material& m = scene.materials[b.material];

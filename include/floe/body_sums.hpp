@@ -10,6 +10,12 @@ namespace floe {
 /// particles as they are now; call after seeding and when members change.
 void build_body_rest(Simulation& sim);
 
+/// \brief After members left (melting), re-centres the rest offsets on the
+/// remaining members' rest centre of mass and rebuilds Aqq, Aqq~ from them;
+/// the rest shape of what remains is unchanged. A body left empty is retired
+/// (no members, no goals).
+void rebuild_body_rest(Simulation& sim);
+
 /// \brief The shape-matching sums of every body (kBodySums doubles each, about
 /// body.com), reduced over all ranks.
 std::vector<double> body_step_sums(Simulation& sim);

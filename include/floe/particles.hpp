@@ -9,13 +9,14 @@ namespace floe {
 
 /// \brief The FLIP particles this rank owns.
 struct ParticleSet {
-  Array<Vec3f> x;          // position
-  Array<Vec3f> v;          // velocity
-  Array<int> material;     // index into Scene::materials
-  Array<std::int64_t> id;  // global, rank-independent identity
-  Array<int> body;         // index into Simulation::bodies, -1 for free fluid
-  Array<Vec3f> rest;       // q: offset from the body's rest centre of mass (Eq. 9)
-  Array<Vec3f> x0;         // position at the start of the step (Eq. 12)
+  Array<Vec3f> x;            // position
+  Array<Vec3f> v;            // velocity
+  Array<int> material;       // index into Scene::materials
+  Array<std::int64_t> id;    // global, rank-independent identity
+  Array<int> body;           // index into Simulation::bodies, -1 for free fluid
+  Array<Vec3f> rest;         // q: offset from the body's rest centre of mass (Eq. 9)
+  Array<Vec3f> x0;           // position at the start of the step (Eq. 12)
+  Array<float> temperature;  // Sec. 5.3; constant when the scene has no heat
 
   Index size() const { return x.size(); }
   void bind(const Exec& ex);
@@ -29,6 +30,7 @@ struct HostParticles {
   std::vector<std::int64_t> id;
   std::vector<int> body;
   std::vector<Vec3f> rest, x0;
+  std::vector<float> temperature;
   Index size() const { return Index(x.size()); }
 };
 
@@ -43,6 +45,7 @@ void for_each_column(P& p, F&& f) {
   f(p.body);
   f(p.rest);
   f(p.x0);
+  f(p.temperature);
 }
 
 /// \brief Calls f(a_column, b_column) for each pair of matching columns of two
@@ -56,6 +59,7 @@ void zip_columns(A& a, B& b, F&& f) {
   f(a.body, b.body);
   f(a.rest, b.rest);
   f(a.x0, b.x0);
+  f(a.temperature, b.temperature);
 }
 
 /// \brief Keeps the particles listed in `keep` (a device/host index array of the

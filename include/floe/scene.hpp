@@ -38,12 +38,16 @@ struct Material {
   bool solid = false;
   MatchMode mode = MatchMode::rigid;
   Constraint constraint = Constraint::shape_matching;
-  double alpha = 1.0;     // stiffness, Eq. 15
-  double beta = 0.0;      // elasticity, Eq. 14
-  double damping = 0.0;   // tangential damping d at the virtual boundary (Sec. 5.1)
-  double bounce = 0.5;    // gamma of Eq. 18
-  double shrink = 0.3;    // lambda of Eq. 17
-  double buoyancy = 0.0;  // upward force per particle, as a fraction of gravity (Sec. 7.2.3)
+  double alpha = 1.0;        // stiffness, Eq. 15
+  double beta = 0.0;         // elasticity, Eq. 14
+  double damping = 0.0;      // tangential damping d at the virtual boundary (Sec. 5.1)
+  double bounce = 0.5;       // gamma of Eq. 18
+  double shrink = 0.3;       // lambda of Eq. 17
+  double buoyancy = 0.0;     // upward force per particle, as a fraction of gravity (Sec. 7.2.3)
+  double diffusivity = 0.0;  // thermal diffusivity b of Eq. 21, m^2/s
+  bool melts = false;        // a solid with a melting point (Sec. 5.3)
+  double melting_point = 0;  // temperature at which a solid particle turns fluid
+  int melts_into = -1;       // the fluid material it becomes
 };
 
 enum class ShapeKind { box, sphere, cylinder, mesh };
@@ -63,11 +67,13 @@ struct Shape {
   bool contains(const Vec3& p) const;
 };
 
-/// \brief Particles seeded inside a shape, of one material, with a velocity.
+/// \brief Particles seeded inside a shape, of one material, with a velocity
+/// and a temperature.
 struct FluidBlock {
   Shape shape;
   int material = 0;
   Vec3 velocity{};
+  double temperature = 0;
 };
 
 /// \brief One body: particles seeded in a shape, held together by shape matching.
@@ -75,6 +81,26 @@ struct BodySpec {
   Shape shape;
   int material = 0;
   Vec3 velocity{};
+  double temperature = 0;
+};
+
+struct SolverSettings {
+  std::string solver = "gamg";  // gamg | hypre | jacobi
+  double rtol = 1e-6;
+  int max_iterations = 500;
+};
+
+/// \brief A region held at a fixed temperature (a hot wall, a heater).
+struct HeatSource {
+  Shape shape;
+  double temperature = 0;
+};
+
+/// \brief Heat transfer (Eq. 21): on when a material diffuses heat or melts.
+struct HeatSettings {
+  bool on = false;
+  std::vector<HeatSource> sources;
+  SolverSettings solver{"jacobi", 1e-8, 1000};
 };
 
 struct TimeSettings {
@@ -91,12 +117,6 @@ struct FlipSettings {
   double jitter = 1.0;  // fraction of the sub-cell a particle may move
   unsigned seed = 1;
   double volume_correction = 0.0;  // share of a cell's excess liquid fraction undone per step
-};
-
-struct PressureSettings {
-  std::string solver = "gamg";  // gamg | hypre | jacobi
-  double rtol = 1e-6;
-  int max_iterations = 500;
 };
 
 struct OutputSettings {
@@ -116,7 +136,8 @@ struct Scene {
   std::vector<Shape> obstacles;  // static boxes
   TimeSettings time;
   FlipSettings flip;
-  PressureSettings pressure;
+  SolverSettings pressure;
+  HeatSettings heat;
   OutputSettings output;
   std::array<int, 3> ranks{0, 0, 0};  // 0: chosen by MPI_Dims_create
   std::string text_hash;              // hex hash of the file text and overrides

@@ -17,7 +17,7 @@
 
 namespace floe {
 
-class PressureSolver;
+class CellSolver;
 
 /// \brief What the last step's stages did, for the diagnostics.
 struct StepReport {
@@ -25,6 +25,7 @@ struct StepReport {
   double pressure_residual = 0;  // relative, unpreconditioned
   bool pressure_converged = true;
   Index migrated = 0;
+  long long melted = 0;  // particles melted so far (Sec. 5.3)
 };
 
 struct Simulation {
@@ -35,7 +36,8 @@ struct Simulation {
   Halo halo;
   ParticleSet particles;
   std::vector<Body> bodies;  // every body of the scene, on every rank
-  std::unique_ptr<PressureSolver> pressure;
+  std::unique_ptr<CellSolver> pressure;
+  std::unique_ptr<CellSolver> heat;  // when the scene has heat
   double time = 0;
   std::int64_t step = 0;
   int frame = 0;
@@ -70,6 +72,7 @@ struct Totals {
   double liquid_volume = 0;   // m^3, from the liquid fraction field
   double kinetic_energy = 0;  // J
   double max_speed = 0;       // m/s
+  double heat = 0;            // sum of particle temperatures (equal heat capacities)
   bool finite = true;         // no NaN or Inf in positions and velocities
 };
 Totals measure(Simulation& sim);

@@ -33,6 +33,13 @@ void virtual_boundary(Simulation& sim, double dt);
 /// \brief Fluid particles stop moving into bodies; bodies take the impulse (Eqs. 19-20).
 void prevent_penetration(Simulation& sim, double dt);
 
+/// \brief Heat: particle temperatures to the grid, one implicit diffusion step
+/// (Eq. 21), the change back to the particles.
+void diffuse_heat(Simulation& sim, double dt);
+/// \brief Solid particles at their melting point become fluid; bodies rebuild
+/// their rest data from what remains (Sec. 5.3).
+void melt(Simulation& sim, double dt);
+
 /// \brief Extrapolates the face velocities from valid faces, `layers` cells deep.
 void extrapolate_faces(Simulation& sim, int layers);
 

@@ -1,7 +1,8 @@
-// The pressure system on PETSc: a DMDA with the decomposition's ownership
-// ranges, a preallocated 7-point AIJ matrix refilled every step, KSPCG with a
-// multigrid preconditioner. Options carry the prefix given (pressure_ / heat_),
-// so `-pressure_ksp_rtol 1e-8` or `-pressure_pc_type hypre` work as PETSc users expect.
+// A symmetric 7-point system on the cells (the pressure Poisson problem, the
+// implicit heat step) on PETSc: a DMDA with the decomposition's ownership
+// ranges, a preallocated AIJ matrix refilled every step, KSPCG with a multigrid
+// or Jacobi preconditioner. Options carry the prefix given (pressure_ / heat_),
+// so `-pressure_ksp_rtol 1e-8` or `-heat_pc_type gamg` work as PETSc users expect.
 #pragma once
 #include <array>
 #include <string>
@@ -20,16 +21,16 @@ struct SolveReport {
   std::string reason;
 };
 
-class PressureSolver {
+class CellSolver {
  public:
-  PressureSolver(const Decomposition& dec, const PressureSettings& s, const std::string& prefix);
-  ~PressureSolver();
-  PressureSolver(const PressureSolver&) = delete;
-  PressureSolver& operator=(const PressureSolver&) = delete;
+  CellSolver(const Decomposition& dec, const SolverSettings& s, const std::string& prefix);
+  ~CellSolver();
+  CellSolver(const CellSolver&) = delete;
+  CellSolver& operator=(const CellSolver&) = delete;
 
-  /// \brief Solves A P = rhs on the liquid cells. All arrays span the rank's grid
+  /// \brief Solves A P = rhs on the unknown cells. All arrays span the rank's grid
   /// extent (host copies); `cell` marks the unknowns (kLiquid), `diag` their
-  /// diagonal; liquid neighbours couple with -coef of the face between them.
+  /// diagonal; unknown neighbours couple with -coef of the face between them.
   /// P gets the owned values.
   SolveReport solve(const GridView& v, const std::vector<int>& cell,
                     const std::vector<double>& diag, const std::array<std::vector<double>, 3>& coef,

@@ -1,4 +1,4 @@
-#include "floe/pressure_solver.hpp"
+#include "floe/cell_solver.hpp"
 
 #include <petscdmda.h>
 #include <petscksp.h>
@@ -16,13 +16,13 @@ void check(PetscErrorCode e, const char* what) {
 }
 }  // namespace
 
-struct PressureSolver::Impl {
+struct CellSolver::Impl {
   DM da = nullptr;
   Mat A = nullptr;
   Vec b = nullptr, x = nullptr;
   KSP ksp = nullptr;
   MPI_Comm comm;
-  PressureSettings settings;
+  SolverSettings settings;
   std::string prefix;
   int fresh_iterations = -1;  // iterations of the first solve after the last setup
 
@@ -38,7 +38,7 @@ void default_option(const std::string& prefix, const char* name, const char* val
 }
 }  // namespace
 
-void PressureSolver::Impl::make_ksp() {
+void CellSolver::Impl::make_ksp() {
   if (ksp) KSPDestroy(&ksp);
   check(KSPCreate(comm, &ksp), "KSPCreate");
   check(KSPSetOptionsPrefix(ksp, prefix.c_str()), "KSPSetOptionsPrefix");
@@ -66,8 +66,7 @@ void PressureSolver::Impl::make_ksp() {
   fresh_iterations = -1;
 }
 
-PressureSolver::PressureSolver(const Decomposition& dec, const PressureSettings& s,
-                               const std::string& prefix)
+CellSolver::CellSolver(const Decomposition& dec, const SolverSettings& s, const std::string& prefix)
     : impl_(new Impl) {
   std::vector<PetscInt> l[3];
   for (int a = 0; a < 3; ++a) l[a].assign(dec.counts[a].begin(), dec.counts[a].end());
@@ -94,7 +93,7 @@ PressureSolver::PressureSolver(const Decomposition& dec, const PressureSettings&
   impl_->make_ksp();
 }
 
-PressureSolver::~PressureSolver() {
+CellSolver::~CellSolver() {
   KSPDestroy(&impl_->ksp);
   VecDestroy(&impl_->x);
   VecDestroy(&impl_->b);
@@ -103,7 +102,7 @@ PressureSolver::~PressureSolver() {
   delete impl_;
 }
 
-std::string PressureSolver::preconditioner() const {
+std::string CellSolver::preconditioner() const {
   PC pc;
   KSPGetPC(impl_->ksp, &pc);
   PCType t;
@@ -111,10 +110,10 @@ std::string PressureSolver::preconditioner() const {
   return t ? t : "none";
 }
 
-SolveReport PressureSolver::solve(const GridView& v, const std::vector<int>& cell,
-                                  const std::vector<double>& diag,
-                                  const std::array<std::vector<double>, 3>& coef,
-                                  const std::vector<double>& rhs, std::vector<double>& P) {
+SolveReport CellSolver::solve(const GridView& v, const std::vector<int>& cell,
+                              const std::vector<double>& diag,
+                              const std::array<std::vector<double>, 3>& coef,
+                              const std::vector<double>& rhs, std::vector<double>& P) {
   Mat A = impl_->A;
   check(MatZeroEntries(A), "MatZeroEntries");
   PetscScalar*** b;

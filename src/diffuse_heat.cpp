@@ -1,0 +1,194 @@
+// Eq. 21: particle temperatures to the cells, one backward-Euler diffusion step
+// on the grid (PETSc, options prefix heat_), and the change back to the
+// particles, T_p += dT (Sec. 5.3), blended PIC/FLIP as Eq. 3. Each cell's heat capacity is the
+// particle weight it holds, the same weights that carry the change back, so with insulated walls
+// the total heat of the particles is kept to the solver's tolerance.
+#include <array>
+#include <stdexcept>
+
+#include "floe/cell_solver.hpp"
+#include "floe/stages.hpp"
+#include "kernels/faces_k.hpp"
+#include "kernels/transfer_k.hpp"
+
+namespace floe {
+
+namespace {
+
+constexpr int kMaxSources = 8;
+struct SourceList {
+  int n;
+  int kind[kMaxSources];
+  double lo[kMaxSources][3], hi[kMaxSources][3], center[kMaxSources][3], radius[kMaxSources];
+  double temperature[kMaxSources];
+  /// The fixed temperature at point p, or false when no source holds it.
+  FLOE_HD bool at(const double p[3], double& t) const {
+    for (int s = 0; s < n; ++s) {
+      bool in = true;
+      if (kind[s] == 0) {
+        for (int a = 0; a < 3; ++a) in = in && p[a] >= lo[s][a] && p[a] <= hi[s][a];
+      } else {
+        double d2 = 0;
+        for (int a = 0; a < 3; ++a) d2 += (p[a] - center[s][a]) * (p[a] - center[s][a]);
+        in = d2 <= radius[s] * radius[s];
+      }
+      if (in) {
+        t = temperature[s];
+        return true;
+      }
+    }
+    return false;
+  }
+};
+
+SourceList source_list(const Scene& scene) {
+  SourceList l{};
+  if (scene.heat.sources.size() > size_t(kMaxSources))
+    throw std::runtime_error("at most 8 heat sources");
+  l.n = int(scene.heat.sources.size());
+  for (int s = 0; s < l.n; ++s) {
+    const HeatSource& h = scene.heat.sources[s];
+    if (h.shape.kind != ShapeKind::box && h.shape.kind != ShapeKind::sphere)
+      throw std::runtime_error("heat sources are boxes or spheres");
+    l.kind[s] = h.shape.kind == ShapeKind::box ? 0 : 1;
+    for (int a = 0; a < 3; ++a)
+      l.lo[s][a] = h.shape.lo[a], l.hi[s][a] = h.shape.hi[a], l.center[s][a] = h.shape.center[a];
+    l.radius[s] = h.shape.radius;
+    l.temperature[s] = h.temperature;
+  }
+  return l;
+}
+
+/// Per cell: heat capacity m (particle weight / ppc), temperature T and diffusivity b.
+struct CellHeat {
+  Array<double> m, T, b;
+};
+
+CellHeat particles_to_cells(Simulation& sim) {
+  const Exec& ex = sim.exec;
+  GridView v = sim.grid.view;
+  CellHeat c{Array<double>(ex, v.count()), Array<double>(ex, v.count()),
+             Array<double>(ex, v.count())};
+  c.m.zero(), c.T.zero(), c.b.zero();
+  double *m = c.m.data(), *T = c.T.data(), *b = c.b.data();
+  const Vec3f* x = sim.particles.x.data();
+  const float* tp = sim.particles.temperature.data();
+  const int* mat = sim.particles.material.data();
+  struct Diffusivity {
+    double b[kMaxMaterials];
+  } d{};
+  for (size_t i = 0; i < sim.scene.materials.size(); ++i)
+    d.b[i] = sim.scene.materials[i].diffusivity;
+  parallel_for(
+      ex, sim.particles.size(), FLOE_LAMBDA(Index p) {
+        Stencil s = stencil(v, x[p].x, x[p].y, x[p].z, 0.5, 0.5, 0.5);
+        splat(v, s, tp[p], T, m);
+        splat(v, s, d.b[mat[p]], b, nullptr);
+      });
+  for (Array<double>* a : {&c.m, &c.T, &c.b}) sim.halo.scatter_add(*a);
+  double inv_ppc = 1.0 / sim.scene.flip.particles_per_cell;
+  parallel_for(
+      ex, v.count(), FLOE_LAMBDA(Index l) {
+        double w = m[l];
+        T[l] = w > 0 ? T[l] / w : 0.0;
+        b[l] = w > 0 ? b[l] / w : 0.0;
+        m[l] = w * inv_ppc;
+      });
+  for (Array<double>* a : {&c.m, &c.T, &c.b}) sim.halo.gather(*a);
+  return c;
+}
+
+}  // namespace
+
+void diffuse_heat(Simulation& sim, double dt) {
+  const Exec& ex = sim.exec;
+  MacGrid& g = sim.grid;
+  GridView v = g.view;
+  CellHeat c = particles_to_cells(sim);
+  SourceList src = source_list(sim.scene);
+  Index n = v.count();
+  Array<int> kind(ex, n);
+  Array<double> diag(ex, n), rhs(ex, n), fixed(ex, n);
+  int* K = kind.data();
+  double *D = diag.data(), *B = rhs.data(), *F = fixed.data();
+  const double *m = c.m.data(), *T = c.T.data(), *b = c.b.data();
+  const int* solid = g.solid.data();
+  double *k0 = g.coef[0].data(), *k1 = g.coef[1].data(), *k2 = g.coef[2].data();
+  double scale = dt / (v.h * v.h);
+  // Cells: unknown (holds particles), fixed (in a source), or out of the system.
+  parallel_for(
+      ex, n, FLOE_LAMBDA(Index l) {
+        int i, j, k;
+        v.ijk(l, i, j, k);
+        double p[3] = {(i + 0.5) * v.h, (j + 0.5) * v.h, (k + 0.5) * v.h}, t = 0;
+        bool is_fixed = !solid[l] && src.at(p, t);
+        F[l] = is_fixed ? t : 0.0;
+        K[l] = is_fixed ? 2 : (m[l] > 0 && !solid[l] ? kLiquid : kAir);
+      });
+  // Faces: conductance dt b_f / h^2 with the mean diffusivity of the two cells.
+  parallel_for(
+      ex, n, FLOE_LAMBDA(Index l) {
+        double* kf[3] = {k0, k1, k2};
+        for (int a = 0; a < 3; ++a) {
+          Index o = l - v.stride(a);
+          bool ok = has_low_cell(v, a, l) && K[l] != kAir && K[o] != kAir;
+          double bf = K[l] == 2 ? b[o] : (K[o] == 2 ? b[l] : 0.5 * (b[l] + b[o]));
+          kf[a][l] = ok ? scale * bf : 0.0;
+        }
+      });
+  parallel_for(
+      ex, n, FLOE_LAMBDA(Index l) {
+        int i, j, k;
+        v.ijk(l, i, j, k);
+        if (K[l] != kLiquid || !v.interior(i, j, k)) {
+          D[l] = 1, B[l] = 0;
+          return;
+        }
+        const double* kf[3] = {k0, k1, k2};
+        double d = m[l], r = m[l] * T[l];
+        for (int a = 0; a < 3; ++a)
+          for (int s = -1; s <= 1; s += 2) {
+            Index o = l + s * v.stride(a);
+            double kk = kf[a][s < 0 ? l : o];
+            d += kk;
+            if (K[o] == 2) r += kk * F[o];  // a source's known temperature goes to the rhs
+          }
+        D[l] = d, B[l] = r;
+      });
+  std::vector<int> hk = kind.to_host();
+  std::vector<double> hT = c.T.to_host();
+  std::array<std::vector<double>, 3> hc = {g.coef[0].to_host(), g.coef[1].to_host(),
+                                           g.coef[2].to_host()};
+  SolveReport r = sim.heat->solve(v, hk, diag.to_host(), hc, rhs.to_host(), hT);
+  if (!r.converged)
+    throw std::runtime_error("heat solve did not converge at step " + std::to_string(sim.step) +
+                             " (" + r.reason + ")");
+  Array<double> Tn(ex, 0);
+  Tn.from_host(hT);
+  sim.halo.gather(Tn);
+  // dT on the cells; source cells pull their particles to the source temperature.
+  double* dT = diag.data();
+  const double* tn = Tn.data();
+  parallel_for(
+      ex, n, FLOE_LAMBDA(Index l) {
+        dT[l] = K[l] == kLiquid ? tn[l] - T[l] : (K[l] == 2 && m[l] > 0 ? F[l] - T[l] : 0.0);
+      });
+  // T_p + dT (Sec. 5.3), blended with the new grid temperature as Eq. 3 blends
+  // velocities, so a particle's offset from its neighbours (a sharp initial
+  // front) fades instead of staying forever. Both parts carry the same total
+  // heat: sum_p w_pc T_p = W_c T_c, so the blend keeps it.
+  double* Tgrid = rhs.data();
+  parallel_for(
+      ex, n, FLOE_LAMBDA(Index l) { Tgrid[l] = T[l] + dT[l]; });
+  float* tp = sim.particles.temperature.data();
+  const Vec3f* x = sim.particles.x.data();
+  double a = sim.scene.flip.ratio;
+  parallel_for(
+      ex, sim.particles.size(), FLOE_LAMBDA(Index p) {
+        Stencil st = stencil(v, x[p].x, x[p].y, x[p].z, 0.5, 0.5, 0.5);
+        double flip = tp[p] + interpolate(v, st, dT), pic = interpolate(v, st, Tgrid);
+        tp[p] = float(a * flip + (1 - a) * pic);
+      });
+}
+
+}  // namespace floe

@@ -1,0 +1,41 @@
+// Sec. 5.3: a solid particle at or above its melting point leaves its body and
+// becomes fluid of the melt material; the bodies' rest data are rebuilt from
+// the members that remain, the same on every rank.
+#include "floe/body_sums.hpp"
+#include "floe/stages.hpp"
+
+namespace floe {
+
+void melt(Simulation& sim, double) {
+  struct Melting {
+    float point[kMaxMaterials];
+    int into[kMaxMaterials];
+  } t{};
+  for (size_t m = 0; m < sim.scene.materials.size(); ++m) {
+    const Material& mat = sim.scene.materials[m];
+    t.point[m] = mat.melts ? float(mat.melting_point) : 3.4e38f;
+    t.into[m] = mat.melts ? mat.melts_into : int(m);
+  }
+  int* body = sim.particles.body.data();
+  int* material = sim.particles.material.data();
+  const float* temp = sim.particles.temperature.data();
+  Array<int> changed(sim.exec, sim.particles.size());
+  int* ch = changed.data();
+  parallel_for(
+      sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
+        ch[p] = 0;
+        if (body[p] < 0 || temp[p] < t.point[material[p]]) return;
+        body[p] = -1;
+        material[p] = t.into[material[p]];
+        ch[p] = 1;
+      });
+  double local = reduce_sum(
+      sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) { return double(ch[p]); });
+  double total = 0;
+  MPI_Allreduce(&local, &total, 1, MPI_DOUBLE, MPI_SUM, sim.dec.comm);
+  if (total == 0) return;
+  sim.report.melted += (long long)total;
+  rebuild_body_rest(sim);
+}
+
+}  // namespace floe
