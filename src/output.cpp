@@ -74,6 +74,8 @@ void write_file_atomically(const std::string& path, const std::string& text) {
 
 FrameWriter::FrameWriter(const Simulation& sim, const std::string& dir) : dir_(dir) {
   rank_ = sim.dec.rank;
+  has_bodies_ = !sim.bodies.empty();
+  has_heat_ = sim.scene.heat.on;
   if (rank_ == 0) fs::create_directories(fs::path(dir) / "frames");
   MPI_Barrier(sim.dec.comm);
 }
@@ -146,7 +148,16 @@ void FrameWriter::write_xdmf() const {
       << "    <Attribute Name=\"material\" AttributeType=\"Scalar\" Center=\"Node\">\n"
       << "     <DataItem Dimensions=\"" << e.particles
       << "\" NumberType=\"Int\" Precision=\"4\" Format=\"HDF\">" << h5
-      << ":/particles/material</DataItem>\n    </Attribute>\n   </Grid>\n";
+      << ":/particles/material</DataItem>\n    </Attribute>\n";
+    for (const char* extra : {"body", "temperature"}) {
+      bool present = std::string(extra) == "body" ? has_bodies_ : has_heat_;
+      if (!present) continue;
+      x << "    <Attribute Name=\"" << extra << "\" AttributeType=\"Scalar\" Center=\"Node\">\n"
+        << "     <DataItem Dimensions=\"" << e.particles << "\" NumberType=\""
+        << (std::string(extra) == "body" ? "Int" : "Float") << "\" Precision=\"4\" Format=\"HDF\">"
+        << h5 << ":/particles/" << extra << "</DataItem>\n    </Attribute>\n";
+    }
+    x << "   </Grid>\n";
   }
   x << "  </Grid>\n </Domain>\n</Xdmf>\n";
   write_file_atomically((fs::path(dir_) / "floe.xdmf").string(), x.str());

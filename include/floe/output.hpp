@@ -21,6 +21,7 @@ class FrameWriter {
   void write_xdmf() const;
   std::string dir_;
   int rank_ = 0;
+  bool has_bodies_ = false, has_heat_ = false;
   struct Entry {
     int frame;
     double time;
