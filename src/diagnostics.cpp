@@ -15,6 +15,9 @@ MaterialTable material_table(const Scene& s) {
     t.density[i] = s.materials[i].density;
     t.mass[i] = particle_mass(s, int(i));
     t.buoyancy[i] = s.materials[i].buoyancy;
+    t.diffusivity[i] = s.materials[i].diffusivity;
+    t.melting_point[i] = s.materials[i].melts ? float(s.materials[i].melting_point) : 3.4e38f;
+    t.melts_into[i] = s.materials[i].melts ? s.materials[i].melts_into : int(i);
   }
   t.reference = s.materials.empty() ? 1000.0 : s.materials[0].density;
   return t;

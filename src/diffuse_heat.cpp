@@ -74,16 +74,12 @@ CellHeat particles_to_cells(Simulation& sim) {
   const Vec3f* x = sim.particles.x.data();
   const float* tp = sim.particles.temperature.data();
   const int* mat = sim.particles.material.data();
-  struct Diffusivity {
-    double b[kMaxMaterials];
-  } d{};
-  for (size_t i = 0; i < sim.scene.materials.size(); ++i)
-    d.b[i] = sim.scene.materials[i].diffusivity;
+  MaterialTable mt = material_table(sim.scene);
   parallel_for(
       ex, sim.particles.size(), FLOE_LAMBDA(Index p) {
         Stencil s = stencil(v, x[p].x, x[p].y, x[p].z, 0.5, 0.5, 0.5);
         splat(v, s, tp[p], T, m);
-        splat(v, s, d.b[mat[p]], b, nullptr);
+        splat(v, s, mt.diffusivity[mat[p]], b, nullptr);
       });
   for (Array<double>* a : {&c.m, &c.T, &c.b}) sim.halo.scatter_add(*a);
   double inv_ppc = 1.0 / sim.scene.flip.particles_per_cell;

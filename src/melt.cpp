@@ -7,15 +7,7 @@
 namespace floe {
 
 void melt(Simulation& sim, double) {
-  struct Melting {
-    float point[kMaxMaterials];
-    int into[kMaxMaterials];
-  } t{};
-  for (size_t m = 0; m < sim.scene.materials.size(); ++m) {
-    const Material& mat = sim.scene.materials[m];
-    t.point[m] = mat.melts ? float(mat.melting_point) : 3.4e38f;
-    t.into[m] = mat.melts ? mat.melts_into : int(m);
-  }
+  MaterialTable t = material_table(sim.scene);
   int* body = sim.particles.body.data();
   int* material = sim.particles.material.data();
   const float* temp = sim.particles.temperature.data();
@@ -24,9 +16,9 @@ void melt(Simulation& sim, double) {
   parallel_for(
       sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
         ch[p] = 0;
-        if (body[p] < 0 || temp[p] < t.point[material[p]]) return;
+        if (body[p] < 0 || temp[p] < t.melting_point[material[p]]) return;
         body[p] = -1;
-        material[p] = t.into[material[p]];
+        material[p] = t.melts_into[material[p]];
         ch[p] = 1;
       });
   double local = reduce_sum(
