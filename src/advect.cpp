@@ -10,6 +10,8 @@ void advect(Simulation& sim, double dt) {
   ConstFaceFields u{{g.u[0].data(), g.u[1].data(), g.u[2].data()}};
   Vec3f* x = sim.particles.x.data();
   Vec3f* x0 = sim.particles.x0.data();
+  const Vec3f* vel = sim.particles.v.data();
+  const int* body = sim.particles.body.data();
   ObstacleList obs = obstacle_list(sim.scene);
   // Particles stay a hair inside the walls so every stencil stays in the grid.
   double eps = 1e-4 * v.h;
@@ -19,9 +21,16 @@ void advect(Simulation& sim, double dt) {
       sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
         x0[p] = x[p];  // start of the step: the shape-matching velocity (Eq. 16) needs it
         double q[3] = {x[p].x, x[p].y, x[p].z}, k1[3], k2[3], mid[3];
-        sample_velocity(v, u, q[0], q[1], q[2], k1);
-        for (int c = 0; c < 3; ++c) mid[c] = q[c] + 0.5 * dt * k1[c];
-        sample_velocity(v, u, mid[0], mid[1], mid[2], k2);
+        if (body[p] >= 0) {
+          // Eq. 12: a solid particle predicts x0 + u_p dt with its own velocity,
+          // so shape matching (Eqs. 15-16) moves the body without changing its
+          // momentum: the goals are centred on its centre of mass.
+          k2[0] = vel[p].x, k2[1] = vel[p].y, k2[2] = vel[p].z;
+        } else {
+          sample_velocity(v, u, q[0], q[1], q[2], k1);
+          for (int c = 0; c < 3; ++c) mid[c] = q[c] + 0.5 * dt * k1[c];
+          sample_velocity(v, u, mid[0], mid[1], mid[2], k2);
+        }
         double hi[3] = {t0, t1, t2};
         for (int c = 0; c < 3; ++c) {
           q[c] += dt * k2[c];

@@ -1,12 +1,15 @@
 // Bodies in water: Archimedes' draft of a floating block.
 #include <gtest/gtest.h>
 
+#include "floe/pipeline.hpp"
 #include "floe/run.hpp"
 #include "helpers.hpp"
 
 namespace {
 
-/// Mean height of the liquid over the columns with x < x_max, from the liquid fraction.
+/// Mean height of the liquid over the columns with x < x_max: the particles'
+/// volume per column (the liquid fraction, not clipped at 1, so water that
+/// FLIP bunches up still counts once).
 double surface_height(floe::Simulation& sim, double x_max) {
   const floe::GridView& v = sim.grid.view;
   std::vector<double> f = sim.grid.fraction.to_host();
@@ -15,7 +18,7 @@ double surface_height(floe::Simulation& sim, double x_max) {
     for (int i = v.lo[0]; i < v.hi[0]; ++i) {
       if ((i + 0.5) * v.h > x_max) continue;
       double column = 0;
-      for (int j = v.lo[1]; j < v.hi[1]; ++j) column += std::min(f[v.idx(i, j, k)], 1.0) * v.h;
+      for (int j = v.lo[1]; j < v.hi[1]; ++j) column += f[v.idx(i, j, k)] * v.h;
       local[0] += column;
       local[1] += v.lo[1] == 0 ? 1 : 0;  // count each column once (on the rank at its bottom)
     }
@@ -31,18 +34,87 @@ TEST(Bodies, RigidBlockOfHalfDensityFloatsHalfSubmerged) {
   floe::Scene s =
       floe::load_scene(floe::test::source_dir() + "/runs/validation/floating_block.yaml");
   floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
-  floe::RunOptions opt;
-  opt.write = false;
-  opt.quiet = true;
-  floe::run(sim, opt);
+  // Settle for two seconds, then average the draft over the third: the block
+  // bobs a little on the waves it makes.
+  std::vector<floe::Stage> stages = floe::build_pipeline(s, sim.dec.size);
+  floe::StageClock clock;
   const double height = 0.25;  // the block's, along y
-  double bottom = sim.bodies[0].com[1] - 0.5 * height;
-  double draft = surface_height(sim, 0.125) - bottom;
+  double sum = 0;
+  int samples = 0;
+  while (sim.time < 3.0) {
+    floe::run_substep(sim, stages, floe::choose_dt(sim, 3.0), clock);
+    if (sim.time < 2.0) continue;
+    double bottom = sim.bodies[0].com[1] - 0.5 * height;
+    sum += surface_height(sim, 0.125) - bottom;
+    ++samples;
+  }
+  double draft = sum / samples;
   // Archimedes: density 500 in water 1000 floats with half its height under water.
-  EXPECT_NEAR(draft / (0.5 * height), 1.0, 0.05) << "draft " << draft << " m";
+  EXPECT_NEAR(draft / (0.5 * height), 1.0, 0.05) << "mean draft " << draft << " m";
   // It keeps its shape: a rigid body's rotation stays a rotation.
   const double* R = sim.bodies[0].rotation;
   double det = R[0] * (R[4] * R[8] - R[5] * R[7]) - R[1] * (R[3] * R[8] - R[5] * R[6]) +
                R[2] * (R[3] * R[7] - R[4] * R[6]);
   EXPECT_NEAR(det, 1.0, 1e-9);
+}
+
+namespace {
+
+const char* kThrow = R"(
+domain: {size: [1.5, 0.5, 0.5], cell_size: 0.03125}
+materials:
+  water: {density: 1000}
+  rubber: {density: 800, mode: quadratic, alpha: 0.5, beta: 0.5}
+fluids: [{shape: box, material: water, min: [0, 0, 0], max: [1.5, 0.2, 0.5]}]
+bodies: [{shape: sphere, material: rubber, center: [0.7, 0.3, 0.25], radius: 0.08, velocity: [1.0, -0.5, 0]}]
+time: {frames: 4, fps: 20}
+flip: {ratio: 0.95}
+)";
+
+/// Total momentum of all particles, x component, on all ranks.
+double momentum_x(floe::Simulation& sim) {
+  floe::HostParticles hp = floe::to_host(sim.particles);
+  double local = 0, global = 0;
+  for (size_t p = 0; p < hp.v.size(); ++p)
+    local += floe::particle_mass(sim.scene, hp.material[p]) * hp.v[p].x;
+  MPI_Allreduce(&local, &global, 1, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
+  return global;
+}
+
+}  // namespace
+
+TEST(Bodies, SphereThrownIntoAPoolKeepsTheHorizontalMomentum) {
+  FLOE_REQUIRE_BACKEND();
+  // Gravity and the floor act vertically; the side walls are out of reach in
+  // 0.2 s. So the x momentum of water and body together is conserved.
+  floe::Scene s = floe::test::scene_from(kThrow);
+  floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
+  double p0 = momentum_x(sim);
+  floe::RunOptions opt;
+  opt.write = false;
+  opt.quiet = true;
+  floe::run(sim, opt);
+  double p1 = momentum_x(sim);
+  EXPECT_GT(p0, 1.0);
+  EXPECT_NEAR(p1 / p0, 1.0, 0.01) << "x momentum " << p0 << " -> " << p1 << " kg m/s";
+}
+
+TEST(Bodies, ABodyAcrossTheRankBoundaryMovesTheSameOnOneAndTwoRanks) {
+  FLOE_REQUIRE_BACKEND();
+  if (floe::test::world_size() != 2) GTEST_SKIP() << "compares a 2-rank run with a 1-rank run";
+  floe::Scene s = floe::test::scene_from(kThrow);
+  floe::RunOptions opt;
+  opt.write = false;
+  opt.quiet = true;
+  opt.max_steps = 20;
+  floe::Simulation two = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
+  floe::run(two, opt);
+  double c[3] = {0, 0, 0};
+  if (floe::test::world_rank() == 0) {
+    floe::Simulation one = floe::make_simulation(s, MPI_COMM_SELF, floe::test::backend());
+    floe::run(one, opt);
+    for (int a = 0; a < 3; ++a) c[a] = one.bodies[0].com[a];
+  }
+  MPI_Bcast(c, 3, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+  for (int a = 0; a < 3; ++a) EXPECT_NEAR(two.bodies[0].com[a], c[a], 1e-3 * s.h) << "axis " << a;
 }
