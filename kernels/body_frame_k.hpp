@@ -8,14 +8,14 @@
 namespace floe {
 
 struct BodyFrame {
-  int kind;                          // ShapeKind of the seeding shape: 0 box, 1 sphere, 2 cylinder
-  int axis;                          // cylinder axis
-  double lo[3], hi[3];               // box
-  double center[3], radius, height;  // sphere, cylinder
-  double R[9];                       // rotation of the last match, row-major
-  double c[3];                       // centre of mass now
-  double rest_com[3];                // centre of mass at rest
-  double v[3];                       // velocity of the centre of mass
+  int kind;             // ShapeKind of the seeding shape: 0 box, 1 sphere, 2 cylinder
+  int axis;             // cylinder axis
+  double lo[3], hi[3];  // box
+  double center[3], radius, height, inner;  // sphere, cylinder (a tube when inner > 0)
+  double R[9];                              // rotation of the last match, row-major
+  double c[3];                              // centre of mass now
+  double rest_com[3];                       // centre of mass at rest
+  double v[3];                              // velocity of the centre of mass
 };
 
 /// \brief If rest-space point q lies inside the frame's shape, moves it onto the
@@ -50,8 +50,12 @@ FLOE_HD inline bool push_to_surface(const BodyFrame& f, double q[3], double marg
   for (int a = 0; a < 3; ++a)
     if (a != f.axis) radial2 += r[a] * r[a];
   double rad = sqrt(radial2), half = 0.5 * f.height;
-  if (rad >= f.radius || fabs(r[f.axis]) >= half) return false;
-  if (f.radius - rad < half - fabs(r[f.axis])) {
+  if (rad >= f.radius || rad <= f.inner || fabs(r[f.axis]) >= half) return false;
+  if (f.inner > 0 && rad - f.inner < f.radius - rad && rad - f.inner < half - fabs(r[f.axis])) {
+    // Inside a tube's wall, nearer its inner face: back into the bore.
+    for (int a = 0; a < 3; ++a)
+      if (a != f.axis) n[a] = -r[a] / rad, q[a] = f.center[a] - n[a] * (f.inner - margin);
+  } else if (f.radius - rad < half - fabs(r[f.axis])) {
     if (rad == 0) r[f.axis == 0 ? 1 : 0] = 1, rad = 1;
     for (int a = 0; a < 3; ++a)
       if (a != f.axis) n[a] = r[a] / rad, q[a] = f.center[a] + n[a] * (f.radius + margin);

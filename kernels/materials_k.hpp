@@ -7,9 +7,9 @@ namespace floe {
 constexpr int kMaxMaterials = 32;
 
 struct MaterialTable {
-  double density[kMaxMaterials];   // kg/m^3
-  double mass[kMaxMaterials];      // kg per particle
-  double buoyancy[kMaxMaterials];  // upward force on solid particles, fraction of gravity
+  double density[kMaxMaterials];       // kg/m^3
+  double mass[kMaxMaterials];          // kg per particle
+  double buoyancy[kMaxMaterials];      // upward force on solid particles, fraction of gravity
   double diffusivity[kMaxMaterials];   // b of Eq. 21, m^2/s
   float melting_point[kMaxMaterials];  // +inf for what does not melt
   int melts_into[kMaxMaterials];       // itself for what does not melt

@@ -88,7 +88,7 @@ Array<BodyFrame> body_frames(Simulation& sim) {
       k.lo[a] = body.shape.lo[a], k.hi[a] = body.shape.hi[a], k.center[a] = body.shape.center[a];
       k.c[a] = body.com[a], k.rest_com[a] = body.rest_com[a], k.v[a] = body.velocity[a];
     }
-    k.radius = body.shape.radius, k.height = body.shape.height;
+    k.radius = body.shape.radius, k.height = body.shape.height, k.inner = body.shape.inner_radius;
     for (int i = 0; i < 9; ++i) k.R[i] = body.rotation[i];
   }
   Array<BodyFrame> out(sim.exec, 0);

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <functional>
 #include <set>
+#include <type_traits>
 #include <sstream>
 
 namespace floe {
@@ -41,7 +42,8 @@ bool Shape::contains(const Vec3& p) const {
       double d2 = 0;
       for (int a = 0; a < 3; ++a)
         if (a != axis) d2 += (p[a] - center[a]) * (p[a] - center[a]);
-      return d2 <= radius * radius && std::abs(p[axis] - center[axis]) <= 0.5 * height;
+      return d2 <= radius * radius && d2 >= inner_radius * inner_radius &&
+             std::abs(p[axis] - center[axis]) <= 0.5 * height;
     }
     case ShapeKind::mesh:
       return mesh->contains(p);
@@ -164,11 +166,15 @@ Shape read_shape(const Reader& r, const std::vector<std::string>& extra) {
     s.center = r["center"].vec3();
     s.radius = r["radius"].positive();
   } else if (kind == "cylinder") {
-    allow({"shape", "center", "radius", "height", "axis"});
+    allow({"shape", "center", "radius", "height", "axis", "inner_radius"});
     s.kind = ShapeKind::cylinder;
     s.center = r["center"].vec3();
     s.radius = r["radius"].positive();
     s.height = r["height"].positive();
+    if (r.has("inner_radius")) {
+      s.inner_radius = r["inner_radius"].number(0, s.radius);
+      if (!(s.inner_radius < s.radius)) r["inner_radius"].fail("must be below radius (a tube)");
+    }
     if (r.has("axis")) {
       std::string ax = r["axis"].text();
       if (ax != "x" && ax != "y" && ax != "z") r["axis"].fail("must be x, y or z");
@@ -293,7 +299,9 @@ void read_blocks(const Reader& r, Scene& s, bool solid, std::vector<Block>& out)
   for (size_t i = 0; i < r.size(); ++i) {
     Reader f = r.at(i);
     Block b;
-    b.shape = read_shape(f, {"material", "velocity", "temperature"});
+    std::vector<std::string> extra{"material", "velocity", "temperature"};
+    if (solid) extra.push_back("clamp");
+    b.shape = read_shape(f, extra);
     std::string name = f["material"].text();
     b.material = s.material_index(name);
     if (b.material < 0) f["material"].fail("no material named '" + name + "'");
@@ -302,6 +310,15 @@ void read_blocks(const Reader& r, Scene& s, bool solid, std::vector<Block>& out)
                                : "fluids take fluid materials; put solids under bodies");
     if (f.has("velocity")) b.velocity = f["velocity"].vec3();
     if (f.has("temperature")) b.temperature = f["temperature"].number();
+    if constexpr (std::is_same_v<Block, BodySpec>) {
+      if (f.has("clamp")) {
+        Reader c = f["clamp"];
+        c.allow({"min", "max"});
+        b.clamped = true;
+        b.clamp_lo = c["min"].vec3();
+        b.clamp_hi = c["max"].vec3();
+      }
+    }
     out.push_back(b);
   }
 }

@@ -27,6 +27,10 @@ void shape_match(Simulation& sim, double dt) {
     bool ours = body.constraint == Constraint::shape_matching;
     t[30] = body.members > 0 ? (ours ? body.alpha : 1.0) : 0.0;
     t[31] = double(int(body.constraint));
+    t[38] = body.clamped ? 1.0 : 0.0;
+    for (int a = 0; a < 3; ++a) {
+      t[39 + a] = body.clamp_lo[a], t[42 + a] = body.clamp_hi[a], t[45 + a] = body.rest_com[a];
+    }
   }
   Array<double> goals(sim.exec, 0);
   goals.from_host(table);
@@ -67,6 +71,13 @@ void shape_match(Simulation& sim, double dt) {
           vs[2] = V[2] + w[0] * d[1] - w[1] * d[0];
         }
         for (int r = 0; r < 3; ++r) vs[r] -= buoy * grav[r] * dt;  // Sec. 7.2.3: buoyancy
+        if (t[38] != 0) {  // a clamped end (Fig. 9): held at its rest position
+          double at[3] = {t[45] + rest[p].x, t[46] + rest[p].y, t[47] + rest[p].z};
+          bool in = true;
+          for (int r = 0; r < 3; ++r) in = in && at[r] >= t[39 + r] && at[r] <= t[42 + r];
+          if (in)
+            for (int r = 0; r < 3; ++r) xs[r] = at[r], vs[r] = 0;
+        }
         x[p] = Vec3f{float(xs[0]), float(xs[1]), float(xs[2])};
         v[p] = Vec3f{float(vs[0]), float(vs[1]), float(vs[2])};
       });

@@ -118,3 +118,34 @@ TEST(Bodies, ABodyAcrossTheRankBoundaryMovesTheSameOnOneAndTwoRanks) {
   MPI_Bcast(c, 3, MPI_DOUBLE, 0, MPI_COMM_WORLD);
   for (int a = 0; a < 3; ++a) EXPECT_NEAR(two.bodies[0].com[a], c[a], 1e-3 * s.h) << "axis " << a;
 }
+
+TEST(Bodies, NoWaterEndsInsideTheWallOfTheThinPipe) {
+  FLOE_REQUIRE_BACKEND();
+  // Fig. 9 at CI size: the pipe wall is two particle layers thick.
+  floe::Scene s =
+      floe::load_scene(floe::test::source_dir() + "/runs/fig09_pipe.yaml", {"time.frames=15"});
+  floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
+  floe::RunOptions opt;
+  opt.write = false;
+  opt.quiet = true;
+  floe::run(sim, opt);
+  const floe::Body& b = sim.bodies[0];
+  const floe::Shape& tube = b.shape;
+  floe::HostParticles hp = floe::to_host(sim.particles);
+  long long inside = 0, fluid = 0;
+  for (size_t p = 0; p < hp.x.size(); ++p) {
+    if (hp.body[p] >= 0) continue;
+    ++fluid;
+    // Into the pipe's rest frame: q = R^T (x - c) + x_cm^0.
+    double d[3] = {hp.x[p].x - b.com[0], hp.x[p].y - b.com[1], hp.x[p].z - b.com[2]}, q[3];
+    for (int r = 0; r < 3; ++r)
+      q[r] = b.rotation[r] * d[0] + b.rotation[3 + r] * d[1] + b.rotation[6 + r] * d[2] +
+             b.rest_com[r];
+    inside += tube.contains({q[0], q[1], q[2]});
+  }
+  long long local[2] = {inside, fluid}, global[2];
+  MPI_Allreduce(local, global, 2, MPI_LONG_LONG, MPI_SUM, MPI_COMM_WORLD);
+  EXPECT_GT(global[1], 100);
+  EXPECT_EQ(global[0], 0) << "fluid particles inside the pipe wall";
+  EXPECT_GT(sim.time, 0.49);
+}

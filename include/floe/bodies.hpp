@@ -18,7 +18,8 @@ constexpr int kMomentumSums = 1 + 3 + 3 + 9;
 /// Doubles per body in the goal table the kernels read: C (3 x 9, row-major),
 /// centre of mass c, stiffness alpha, the velocity rule (a Constraint), and the
 /// rigid velocity V, omega of the rigid-fluid constraint.
-constexpr int kBodyGoal = 27 + 3 + 1 + 1 + 3 + 3;
+/// Then the clamp: flag, box lo, box hi, and the rest centre of mass.
+constexpr int kBodyGoal = 27 + 3 + 1 + 1 + 3 + 3 + 1 + 3 + 3 + 3;
 
 /// \brief Rest data and state of one body (identical on every rank).
 struct Body {
@@ -36,6 +37,8 @@ struct Body {
   double rotation[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};  // R of the last match, row-major
   double velocity[3] = {0, 0, 0};                    // of the centre of mass, over the last step
   Shape shape;                                       // the seeding shape, at rest
+  bool clamped = false;  // particles resting in [clamp_lo, clamp_hi] are held there
+  double clamp_lo[3] = {0, 0, 0}, clamp_hi[3] = {0, 0, 0};
 };
 
 /// \brief The goal transform of one body: g = C q~ + c (Eq. 13), C row-major 3 x 9.

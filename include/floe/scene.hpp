@@ -62,6 +62,7 @@ struct Shape {
   Vec3 lo{}, hi{};
   Vec3 center{};
   double radius = 0, height = 0;
+  double inner_radius = 0;  // a cylinder with inner_radius > 0 is a tube
   int axis = 1;
   std::shared_ptr<const TriangleMesh> mesh;
   bool contains(const Vec3& p) const;
@@ -82,6 +83,8 @@ struct BodySpec {
   int material = 0;
   Vec3 velocity{};
   double temperature = 0;
+  bool clamped = false;  // particles whose rest position is in clamp stay there
+  Vec3 clamp_lo{}, clamp_hi{};
 };
 
 struct SolverSettings {
