@@ -1,6 +1,8 @@
 // Scene parsing: values land where they should; every error names line and key.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include "floe/scene.hpp"
 #include "helpers.hpp"
 
@@ -107,4 +109,16 @@ TEST(Scene, MissingFileIsAnError) {
   } catch (const SceneError& e) {
     EXPECT_EQ(e.file, "/nonexistent/scene.yaml");
   }
+}
+
+TEST(Scene, EveryShippedSceneParses) {
+  namespace fs = std::filesystem;
+  int n = 0;
+  for (const char* dir : {"/runs", "/runs/validation"})
+    for (const auto& e : fs::directory_iterator(floe::test::source_dir() + dir)) {
+      if (e.path().extension() != ".yaml") continue;
+      EXPECT_NO_THROW(floe::load_scene(e.path().string())) << e.path();
+      ++n;
+    }
+  EXPECT_GE(n, 10);
 }
