@@ -1,9 +1,10 @@
 # An ice block floats in hot water and melts particle by particle; what is left
-# keeps its shape and keeps floating. Temperatures in degrees Celsius.
+# keeps its shape. Temperatures in degrees Celsius. Ice and water share a
+# density here: a particle's mass follows its material, and melting keeps mass.
 domain: {size: [0.75, 0.5, 0.5], cell_size: 0.03125}   # 24 x 16 x 16 cells
 materials:
   water: {density: 1000, diffusivity: 2.0e-4}
-  ice: {density: 917, mode: rigid, diffusivity: 2.0e-4, melting_point: 0, melts_into: water}
+  ice: {density: 1000, mode: rigid, diffusivity: 2.0e-4, melting_point: 0, melts_into: water}
 fluids:
   - {shape: box, material: water, min: [0, 0, 0], max: [0.75, 0.22, 0.5], temperature: 60}
 bodies:

@@ -33,8 +33,9 @@ Totals measure(Simulation& sim) {
   double local[4];
   local[0] = double(n);
   const float* tp = sim.particles.temperature.data();
-  local[3] = reduce_sum(
-      ex, n, FLOE_LAMBDA(Index p) { return double(tp[p]); });
+  local[3] = sim.particles.thermal ? reduce_sum(
+                                         ex, n, FLOE_LAMBDA(Index p) { return double(tp[p]); })
+                                   : 0.0;
   local[1] = reduce_sum(
       ex, n, FLOE_LAMBDA(Index p) {
         double s2 = double(v[p].x) * v[p].x + double(v[p].y) * v[p].y + double(v[p].z) * v[p].z;

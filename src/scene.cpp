@@ -290,6 +290,11 @@ void read_materials(const Reader& r, Scene& s) {
     if (m.melts_into < 0) mr["melts_into"].fail("no material named '" + into + "'");
     if (s.materials[m.melts_into].solid)
       mr["melts_into"].fail("a solid melts into a fluid material");
+    // A particle's mass follows its material's density: equal densities keep
+    // the mass of what melts.
+    if (s.materials[m.melts_into].density != m.density)
+      mr["melts_into"].fail("'" + into + "' must have the density of the melting solid (" +
+                            Reader::fmt(m.density) + " kg/m^3), so melting keeps the mass");
   }
 }
 

@@ -19,6 +19,7 @@ Simulation make_simulation(const Scene& scene, MPI_Comm comm, const Exec& ex) {
   sim.dec = decompose(comm, scene.cells, scene.ranks, kGhost + 1);
   sim.grid = make_grid(ex, scene, sim.dec);
   sim.halo = Halo(ex, sim.dec, sim.grid.view);
+  sim.particles.thermal = scene.heat.on;
   sim.particles.bind(ex);
   sim.pressure = std::make_unique<CellSolver>(sim.dec, scene.pressure, "pressure_");
   if (scene.heat.on) sim.heat = std::make_unique<CellSolver>(sim.dec, scene.heat.solver, "heat_");

@@ -5,6 +5,7 @@
 #include <Eigen/Dense>
 #include <sstream>
 
+#include "floe/pipeline.hpp"
 #include "floe/run.hpp"
 #include "helpers.hpp"
 
@@ -144,4 +145,18 @@ time: {frames: 3, fps: 10}
   MPI_Bcast(&one_melted, 1, MPI_LONG_LONG, 0, MPI_COMM_WORLD);
   EXPECT_GT(two.report.melted, 0);
   EXPECT_EQ(two.report.melted, one_melted);
+}
+
+TEST(Heat, AColdSceneHasNoHeatStageAndNoTemperatures) {
+  FLOE_REQUIRE_BACKEND();
+  floe::Scene s = floe::test::scene_from(floe::test::dam_break_yaml(16, 8, 8));
+  EXPECT_FALSE(s.heat.on);
+  for (const floe::Stage& st : floe::build_pipeline(s, 1))
+    EXPECT_NE(std::string(st.name), "diffuse_heat");
+  floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
+  EXPECT_EQ(sim.particles.temperature.size(), 0);
+  EXPECT_FALSE(sim.heat);
+  floe::Scene hot = floe::test::scene_from(slab(16));
+  floe::Simulation warm = floe::make_simulation(hot, MPI_COMM_WORLD, floe::test::backend());
+  EXPECT_EQ(warm.particles.temperature.size(), warm.particles.size());
 }

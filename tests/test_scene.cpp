@@ -122,3 +122,14 @@ TEST(Scene, EveryShippedSceneParses) {
     }
   EXPECT_GE(n, 10);
 }
+
+TEST(Scene, MeltingIntoADifferentDensityIsRefused) {
+  expect_error(R"(domain: {size: [1, 1, 1], cell_size: 0.125}
+materials:
+  water: {density: 1000}
+  ice: {density: 917, mode: rigid, melting_point: 0, melts_into: water}
+bodies: [{shape: box, material: ice, min: [0, 0, 0], max: [0.5, 0.5, 0.5]}]
+time: {frames: 1, fps: 30}
+)",
+               4, "materials.ice.melts_into");
+}

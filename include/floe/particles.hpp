@@ -16,7 +16,8 @@ struct ParticleSet {
   Array<int> body;           // index into Simulation::bodies, -1 for free fluid
   Array<Vec3f> rest;         // q: offset from the body's rest centre of mass (Eq. 9)
   Array<Vec3f> x0;           // position at the start of the step (Eq. 12)
-  Array<float> temperature;  // Sec. 5.3; constant when the scene has no heat
+  Array<float> temperature;  // Sec. 5.3; a column only when `thermal`
+  bool thermal = false;      // the scene has heat: particles carry a temperature
 
   Index size() const { return x.size(); }
   void bind(const Exec& ex);
@@ -31,6 +32,7 @@ struct HostParticles {
   std::vector<int> body;
   std::vector<Vec3f> rest, x0;
   std::vector<float> temperature;
+  bool thermal = false;
   Index size() const { return Index(x.size()); }
 };
 
@@ -45,7 +47,7 @@ void for_each_column(P& p, F&& f) {
   f(p.body);
   f(p.rest);
   f(p.x0);
-  f(p.temperature);
+  if (p.thermal) f(p.temperature);
 }
 
 /// \brief Calls f(a_column, b_column) for each pair of matching columns of two
@@ -59,7 +61,7 @@ void zip_columns(A& a, B& b, F&& f) {
   f(a.body, b.body);
   f(a.rest, b.rest);
   f(a.x0, b.x0);
-  f(a.temperature, b.temperature);
+  if (a.thermal && b.thermal) f(a.temperature, b.temperature);
 }
 
 /// \brief Keeps the particles listed in `keep` (a device/host index array of the
