@@ -22,7 +22,7 @@ struct BodyFrame {
 /// surface plus `margin`, sets the outward rest-space normal n and returns true.
 FLOE_HD inline bool push_to_surface(const BodyFrame& f, double q[3], double margin, double n[3]) {
   n[0] = n[1] = n[2] = 0;
-  if (f.kind > 2) return false;  // meshes: contact by Eqs. 19-20 only
+  if (f.kind > 2) return false;  // meshes, melting bodies: contact by Eqs. 19-20 only
   if (f.kind == 0) {
     int best = -1;
     double d = 1e300, to = 0, sign = 0;

@@ -114,6 +114,7 @@ void build_body_rest(Simulation& sim) {
                         float(x[p].z - c[3 * b + 2])};
       });
   rest_data(sim);
+  for (Body& b : sim.bodies) b.seeded = b.members;
 }
 
 std::vector<double> body_step_sums(Simulation& sim) {

@@ -82,7 +82,9 @@ Array<BodyFrame> body_frames(Simulation& sim) {
   for (size_t b = 0; b < f.size(); ++b) {
     const Body& body = sim.bodies[b];
     BodyFrame& k = f[b];
-    k.kind = int(body.shape.kind);
+    // The seeding shape is the body's volume only while it has all its
+    // members; a melting body keeps contact (Eqs. 19-20) but no volume.
+    k.kind = body.members == body.seeded ? int(body.shape.kind) : 3;
     k.axis = body.shape.axis;
     for (int a = 0; a < 3; ++a) {
       k.lo[a] = body.shape.lo[a], k.hi[a] = body.shape.hi[a], k.center[a] = body.shape.center[a];

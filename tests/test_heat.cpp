@@ -160,3 +160,24 @@ TEST(Heat, AColdSceneHasNoHeatStageAndNoTemperatures) {
   floe::Simulation warm = floe::make_simulation(hot, MPI_COMM_WORLD, floe::test::backend());
   EXPECT_EQ(warm.particles.temperature.size(), warm.particles.size());
 }
+
+TEST(Heat, IceMeltingInHotWaterStaysBounded) {
+  FLOE_REQUIRE_BACKEND();
+  // Once a body has lost members its seeding shape is no longer its volume;
+  // treating it so pushed the melt water around until the run blew up.
+  floe::Scene s = floe::load_scene(floe::test::source_dir() + "/runs/ice_in_hot_water.yaml",
+                                   {"time.frames=40"});
+  floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
+  floe::RunOptions opt;
+  opt.write = false;
+  opt.quiet = true;
+  floe::RunSummary r = floe::run(sim, opt);  // throws on NaN or Inf
+  EXPECT_GT(sim.report.melted, sim.bodies[0].seeded / 4);
+  // Velocities that run away show first as a collapsing CFL step (about 90
+  // steps with the fix; thousands without).
+  EXPECT_LT(r.steps, 400);
+  // Kinetic energy stays below the potential energy of lifting all the mass
+  // through the whole domain height: nothing in the scene can supply more.
+  double mass = r.end.particles * floe::particle_mass(s, 0);
+  EXPECT_LT(r.end.kinetic_energy, mass * 9.81 * s.size[1]);
+}

@@ -28,6 +28,7 @@ struct Body {
   Constraint constraint = Constraint::shape_matching;
   double alpha = 1, beta = 0;
   long long members = 0;
+  long long seeded = 0;  // members at creation; fewer once it melts
   double mass = 0;
   double rest_com[3] = {0, 0, 0};                    // x_cm^0, Eq. 8
   double com[3] = {0, 0, 0};                         // current x_cm; reference point of the sums
