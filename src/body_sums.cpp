@@ -57,6 +57,16 @@ void rest_data(Simulation& sim) {
   }
 }
 
+/// The bodies' current centres of mass (the sums' reference points), on the backend.
+Array<double> body_centres(const Simulation& sim) {
+  std::vector<double> ref(3 * sim.bodies.size());
+  for (size_t b = 0; b < sim.bodies.size(); ++b)
+    for (int a = 0; a < 3; ++a) ref[3 * b + a] = sim.bodies[b].com[a];
+  Array<double> r(sim.exec, 0);
+  r.from_host(ref);
+  return r;
+}
+
 }  // namespace
 
 std::vector<double> sum_over_ranks(const Simulation& sim, const Array<double>& local) {
@@ -118,13 +128,8 @@ void build_body_rest(Simulation& sim) {
 }
 
 std::vector<double> body_step_sums(Simulation& sim) {
-  int nb = int(sim.bodies.size());
   MaterialTable mt = material_table(sim.scene);
-  std::vector<double> ref(3 * nb);
-  for (int b = 0; b < nb; ++b)
-    for (int a = 0; a < 3; ++a) ref[3 * b + a] = sim.bodies[b].com[a];
-  Array<double> r(sim.exec, 0);
-  r.from_host(ref);
+  Array<double> r = body_centres(sim);
   const double* rp = r.data();
   const Vec3f* x = sim.particles.x.data();
   const Vec3f* rest = sim.particles.rest.data();
@@ -181,13 +186,8 @@ void rebuild_body_rest(Simulation& sim) {
 }
 
 std::vector<double> body_momentum_sums(Simulation& sim) {
-  int nb = int(sim.bodies.size());
   MaterialTable mt = material_table(sim.scene);
-  std::vector<double> ref(3 * nb);
-  for (int b = 0; b < nb; ++b)
-    for (int a = 0; a < 3; ++a) ref[3 * b + a] = sim.bodies[b].com[a];
-  Array<double> r(sim.exec, 0);
-  r.from_host(ref);
+  Array<double> r = body_centres(sim);
   const double* rp = r.data();
   const Vec3f* x0 = sim.particles.x0.data();
   const Vec3f* v = sim.particles.v.data();
