@@ -157,7 +157,7 @@ void diffuse_heat(Simulation& sim, double dt) {
                                            g.coef[2].to_host()};
   SolveReport r = sim.heat->solve(v, hk, diag.to_host(), hc, rhs.to_host(), hT);
   if (!r.converged)
-    throw std::runtime_error("heat solve did not converge at step " + std::to_string(sim.step) +
+    throw std::runtime_error("heat solve did not converge at step " + std::to_string(sim.step + 1) +
                              " (" + r.reason + ")");
   Array<double> Tn(ex, 0);
   Tn.from_host(hT);

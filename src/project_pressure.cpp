@@ -90,9 +90,9 @@ void project_pressure(Simulation& sim, double dt) {
   sim.report.pressure_residual = r.residual;
   sim.report.pressure_converged = r.converged;
   if (!r.converged)
-    throw std::runtime_error("pressure solve did not converge at step " + std::to_string(sim.step) +
-                             " (" + r.reason + ", " + std::to_string(r.iterations) +
-                             " iterations, residual " + std::to_string(r.residual) + ")");
+    throw SolveFailure("pressure solve did not converge at step " + std::to_string(sim.step + 1) +
+                       " (" + r.reason + ", " + std::to_string(r.iterations) +
+                       " iterations, residual " + std::to_string(r.residual) + ")");
   g.pressure.from_host(P);
   sim.halo.gather(g.pressure);
   subtract_gradient(sim.exec, g);

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "floe/output.hpp"
+#include "floe/stages.hpp"
 
 namespace floe {
 
@@ -47,6 +48,28 @@ void progress(const Simulation& sim, int frame, double t_total, double ms, doubl
   else
     std::fprintf(stdout, "%s\n", line);
   std::fflush(tty ? stderr : stdout);
+}
+
+/// One substep; when the pressure solve fails (before any particle has moved),
+/// the step is tried again with half the time step, up to three times, and
+/// each retry is logged. The clock only advances by the step that succeeded.
+void substep_with_retries(Simulation& sim, const std::vector<Stage>& stages, double& dt,
+                          StageClock& clock) {
+  for (int attempt = 0;; ++attempt) {
+    try {
+      run_substep(sim, stages, dt, clock);
+      return;
+    } catch (const SolveFailure& e) {
+      if (attempt == 3)
+        throw std::runtime_error(std::string(e.what()) +
+                                 "; still failing after 3 retries with dt " + "halved down to " +
+                                 std::to_string(dt) + " s");
+      if (sim.dec.rank == 0)
+        std::fprintf(stderr, "floe: %s; retrying step %lld with dt %.3g s\n", e.what(),
+                     (long long)sim.step + 1, 0.5 * dt);
+      dt *= 0.5;
+    }
+  }
 }
 
 }  // namespace
@@ -95,7 +118,7 @@ RunSummary run(Simulation& sim, const RunOptions& opt) {
     while (sim.time < t_end - 1e-12 * t_end) {
       double dt = choose_dt(sim, t_end);
       double t0 = MPI_Wtime();
-      run_substep(sim, sum.stages, dt, sum.clock);
+      substep_with_retries(sim, sum.stages, dt, sum.clock);
       ms = 1e3 * (MPI_Wtime() - t0);
       ++sum.steps;
       Totals t = measure(sim);

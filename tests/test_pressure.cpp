@@ -6,6 +6,7 @@
 #include <random>
 
 #include "floe/pipeline.hpp"
+#include "floe/run.hpp"
 #include "floe/stages.hpp"
 #include "helpers.hpp"
 
@@ -109,4 +110,24 @@ TEST(Pressure, HydrostaticColumnStaysAtRestWithPressureRhoGDepth) {
   double all = 0;
   MPI_Allreduce(&worst, &all, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
   EXPECT_LT(all, 0.01);
+}
+
+TEST(Pressure, AFailingSolveIsRetriedWithSmallerStepsThenReported) {
+  FLOE_REQUIRE_BACKEND();
+  // Two Jacobi-CG iterations cannot reach 1e-6: every attempt fails.
+  floe::Scene s = floe::test::scene_from(floe::test::dam_break_yaml(16, 8, 8),
+                                         {"pressure.solver=jacobi", "pressure.max_iterations=2"});
+  floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
+  floe::RunOptions opt;
+  opt.write = false;
+  opt.quiet = true;
+  try {
+    floe::run(sim, opt);
+    FAIL() << "a solve that cannot converge was not reported";
+  } catch (const std::runtime_error& e) {
+    std::string m = e.what();
+    EXPECT_NE(m.find("pressure solve did not converge at step 1"), std::string::npos) << m;
+    EXPECT_NE(m.find("after 3 retries"), std::string::npos) << m;
+  }
+  EXPECT_EQ(sim.step, 0);  // no step was taken on an unconverged pressure
 }

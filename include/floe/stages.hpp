@@ -1,9 +1,18 @@
 // The stages of one substep. Each is a free function stage(sim, dt) in the file
 // of the same name; pipeline.cpp lists them in order (DESIGN.md, "The step").
 #pragma once
+#include <stdexcept>
+
 #include "floe/simulation.hpp"
 
 namespace floe {
+
+/// \brief A linear solve that did not converge. Thrown before any particle has
+/// moved in the step, so the driver can retry the step with a smaller dt.
+class SolveFailure : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 /// \brief Sends particles that left this rank's box to their new owners.
 void migrate(Simulation& sim, double dt);
