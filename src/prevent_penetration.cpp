@@ -141,7 +141,7 @@ void expel_fluid(Simulation& sim, double margin, double* J) {
 
 }  // namespace
 
-void prevent_penetration(Simulation& sim, double dt) {
+void prevent_penetration(Simulation& sim, double) {
   int nb = int(sim.bodies.size());
   if (nb == 0) return;
   const Scene& s = sim.scene;
@@ -206,7 +206,6 @@ void prevent_penetration(Simulation& sim, double dt) {
     for (int a = 0; a < 3; ++a)
       dv[3 * b + a] = sim.bodies[b].mass > 0 ? total[3 * b + a] / sim.bodies[b].mass : 0.0;
   add_body_velocity(sim, dv);
-  (void)dt;
 }
 
 }  // namespace floe
