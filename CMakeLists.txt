@@ -61,6 +61,7 @@ set(FLOE_KERNEL_SOURCES
   src/shape_match.cpp
   src/virtual_boundary.cpp
   src/prevent_penetration.cpp
+  src/release_immiscible.cpp
   decomposition/halo.cpp
   decomposition/migrate.cpp)
 set(FLOE_HOST_SOURCES

@@ -45,4 +45,24 @@ FLOE_HD inline double side_pressure(const int* cell, const double* frac, const d
   return P[l] * (1.0 - 1.0 / ghost_theta(frac[l], frac[m]));
 }
 
+// The combined solve of the two-phase (MultiFLIP) run: every open cell is an
+// unknown; the density jumps at the liquid surface (ghost fluid, Kang, Fedkiw
+// & Liu 2000).
+
+/// \brief Share of the span between the centres of cells m and l (neighbours
+/// across one face) that lies in liquid: 1 or 0 away from the surface, theta
+/// across it.
+FLOE_HD inline double liquid_share(const int* cell, const double* frac, Index m, Index l) {
+  bool lm = cell[m] == kLiquid, ll = cell[l] == kLiquid;
+  if (lm == ll) return lm ? 1.0 : 0.0;
+  return lm ? ghost_theta(frac[m], frac[l]) : ghost_theta(frac[l], frac[m]);
+}
+
+/// \brief rho_ref / rho of the face between m and l: the liquid's own face
+/// density (liquid_coef = rho_ref / rho_liquid) blended with the air's by the
+/// liquid share of the span.
+FLOE_HD inline double two_phase_coef(double share, double liquid_coef, double air_coef) {
+  return 1.0 / (share / liquid_coef + (1.0 - share) / air_coef);
+}
+
 }  // namespace floe

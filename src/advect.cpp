@@ -8,6 +8,9 @@ void advect(Simulation& sim, double dt) {
   MacGrid& g = sim.grid;
   GridView v = g.view;
   ConstFaceFields u{{g.u[0].data(), g.u[1].data(), g.u[2].data()}};
+  ConstFaceFields ua{{g.ua[0].data(), g.ua[1].data(), g.ua[2].data()}};  // air, MultiFLIP
+  const int* mat = sim.particles.material.data();
+  MaterialTable mt = material_table(sim.scene);
   Vec3f* x = sim.particles.x.data();
   Vec3f* x0 = sim.particles.x0.data();
   const Vec3f* vel = sim.particles.v.data();
@@ -27,9 +30,10 @@ void advect(Simulation& sim, double dt) {
           // momentum: the goals are centred on its centre of mass.
           k2[0] = vel[p].x, k2[1] = vel[p].y, k2[2] = vel[p].z;
         } else {
-          sample_velocity(v, u, q[0], q[1], q[2], k1);
+          ConstFaceFields f = mt.air[mat[p]] ? ua : u;
+          sample_velocity(v, f, q[0], q[1], q[2], k1);
           for (int c = 0; c < 3; ++c) mid[c] = q[c] + 0.5 * dt * k1[c];
-          sample_velocity(v, u, mid[0], mid[1], mid[2], k2);
+          sample_velocity(v, f, mid[0], mid[1], mid[2], k2);
         }
         double hi[3] = {t0, t1, t2};
         for (int c = 0; c < 3; ++c) {

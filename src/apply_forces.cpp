@@ -10,11 +10,15 @@ void apply_forces(Simulation& sim, double dt) {
   for (int a = 0; a < 3; ++a) {
     double dv = sim.scene.gravity[a] * dt;
     if (dv == 0) continue;
-    double* u = g.u[a].data();
-    parallel_for(
-        sim.exec, v.count(), FLOE_LAMBDA(Index l) {
-          if (has_low_cell(v, a, l) && !boundary_face(v, solid, a, l)) u[l] += dv;
-        });
+    // Both phases' fields fall; the combined solve gives each its buoyancy.
+    for (Array<double>* field : {&g.u[a], &g.ua[a]}) {
+      if (field->size() == 0) continue;
+      double* u = field->data();
+      parallel_for(
+          sim.exec, v.count(), FLOE_LAMBDA(Index l) {
+            if (has_low_cell(v, a, l) && !boundary_face(v, solid, a, l)) u[l] += dv;
+          });
+    }
   }
 }
 

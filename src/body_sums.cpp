@@ -14,26 +14,6 @@ namespace floe {
 
 namespace {
 
-/// Adds f(p, out[K]) of every body particle into acc[body * K + k], then
-/// reduces over the ranks. f fills K doubles for its particle.
-template <int K, class F>
-std::vector<double> sum_over_bodies(Simulation& sim, F f) {
-  int nb = int(sim.bodies.size());
-  Array<double> acc(sim.exec, Index(nb) * K);
-  acc.zero();
-  double* a = acc.data();
-  const int* body = sim.particles.body.data();
-  parallel_for(
-      sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
-        int b = body[p];
-        if (b < 0) return;
-        double out[K];
-        f(p, out);
-        for (int k = 0; k < K; ++k) atomic_add(a + Index(b) * K + k, out[k]);
-      });
-  return sum_over_ranks(sim, acc);
-}
-
 /// Aqq, Aqq~, sum m q~ and the member count of every body from the offsets q.
 void rest_data(Simulation& sim) {
   MaterialTable mt = material_table(sim.scene);

@@ -9,10 +9,14 @@ void build_level_set(Simulation& sim, double) {
   g.fraction.zero();
   double* frac = g.fraction.data();
   const Vec3f* x = sim.particles.x.data();
-  // Each particle spreads its share of a cell's volume over the 8 nearest cell
-  // centres; a full cell holds particles_per_cell of them.
+  const int* mat = sim.particles.material.data();
+  MaterialTable mt = material_table(sim.scene);
+  // Each liquid (or solid) particle spreads its share of a cell's volume over
+  // the 8 nearest cell centres; a full cell holds particles_per_cell of them.
+  // Air particles do not count: the level set is the liquid's.
   parallel_for(
       sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
+        if (mt.air[mat[p]]) return;
         splat(v, stencil(v, x[p].x, x[p].y, x[p].z, 0.5, 0.5, 0.5), 0.0, nullptr, frac);
       });
   sim.halo.scatter_add(g.fraction);

@@ -27,7 +27,32 @@ struct CellSolver::Impl {
   int fresh_iterations = -1;  // iterations of the first solve after the last setup
 
   void make_ksp();
+  void set_null_space(const GridView& v, const std::vector<int>& cell, bool closed);
 };
+
+void CellSolver::Impl::set_null_space(const GridView& v, const std::vector<int>& cell,
+                                      bool closed) {
+  if (!closed) {
+    check(MatSetNullSpace(A, nullptr), "MatSetNullSpace");
+    return;
+  }
+  // The constant over the unknowns (the identity rows of other cells are not in it).
+  Vec n;
+  check(VecDuplicate(b, &n), "VecDuplicate");
+  PetscScalar*** a;
+  check(DMDAVecGetArray(da, n, &a), "DMDAVecGetArray");
+  for (int k = v.lo[2]; k < v.hi[2]; ++k)
+    for (int j = v.lo[1]; j < v.hi[1]; ++j)
+      for (int i = v.lo[0]; i < v.hi[0]; ++i) a[k][j][i] = cell[v.idx(i, j, k)] == kLiquid;
+  check(DMDAVecRestoreArray(da, n, &a), "DMDAVecRestoreArray");
+  check(VecNormalize(n, nullptr), "VecNormalize");
+  MatNullSpace ns;
+  check(MatNullSpaceCreate(comm, PETSC_FALSE, 1, &n, &ns), "MatNullSpaceCreate");
+  check(MatSetNullSpace(A, ns), "MatSetNullSpace");
+  check(MatNullSpaceRemove(ns, b), "MatNullSpaceRemove");  // a consistent right-hand side
+  MatNullSpaceDestroy(&ns);
+  VecDestroy(&n);
+}
 
 namespace {
 /// Sets a PETSc option under the prefix unless the user gave it.
@@ -113,7 +138,8 @@ std::string CellSolver::preconditioner() const {
 SolveReport CellSolver::solve(const GridView& v, const std::vector<int>& cell,
                               const std::vector<double>& diag,
                               const std::array<std::vector<double>, 3>& coef,
-                              const std::vector<double>& rhs, std::vector<double>& P) {
+                              const std::vector<double>& rhs, std::vector<double>& P,
+                              bool closed) {
   Mat A = impl_->A;
   check(MatZeroEntries(A), "MatZeroEntries");
   PetscScalar*** b;
@@ -154,6 +180,7 @@ SolveReport CellSolver::solve(const GridView& v, const std::vector<int>& cell,
   check(DMDAVecRestoreArray(impl_->da, impl_->x, &x), "DMDAVecRestoreArray");
   check(MatAssemblyBegin(A, MAT_FINAL_ASSEMBLY), "MatAssemblyBegin");
   check(MatAssemblyEnd(A, MAT_FINAL_ASSEMBLY), "MatAssemblyEnd");
+  impl_->set_null_space(v, cell, closed);
 
   SolveReport r;
   PetscReal bnorm;

@@ -18,6 +18,8 @@ MaterialTable material_table(const Scene& s) {
     t.diffusivity[i] = s.materials[i].diffusivity;
     t.melting_point[i] = s.materials[i].melts ? float(s.materials[i].melting_point) : 3.4e38f;
     t.melts_into[i] = s.materials[i].melts ? s.materials[i].melts_into : int(i);
+    t.air[i] = s.materials[i].air ? 1 : 0;
+    t.solid[i] = s.materials[i].solid ? 1 : 0;
   }
   t.reference = s.materials.empty() ? 1000.0 : s.materials[0].density;
   return t;

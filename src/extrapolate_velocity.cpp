@@ -28,7 +28,8 @@ void sweep(const Exec& ex, const GridView v, const double* u, const int* valid, 
 }
 }  // namespace
 
-void extrapolate_faces(Simulation& sim, int layers) {
+void extrapolate_faces(Simulation& sim, std::array<Array<double>, 3>& u,
+                       std::array<Array<int>, 3>& valid, int layers) {
   // Sweeps run over the whole extent without exchanges: a value `layers` deep
   // depends only on data within `layers` faces, and owned faces are kGhost from
   // the edge, so they come out exact; one gather then refreshes the ghosts.
@@ -36,16 +37,18 @@ void extrapolate_faces(Simulation& sim, int layers) {
   Array<int> scratch(sim.exec, g.view.count());
   for (int a = 0; a < 3; ++a) {
     for (int s = 0; s < layers; ++s) {
-      sweep(sim.exec, g.view, g.u[a].data(), g.valid[a].data(), g.weight[a].data(), scratch.data());
-      g.u[a].swap(g.weight[a]);
-      g.valid[a].swap(scratch);
+      sweep(sim.exec, g.view, u[a].data(), valid[a].data(), g.weight[a].data(), scratch.data());
+      u[a].swap(g.weight[a]);
+      valid[a].swap(scratch);
     }
-    sim.halo.gather(g.u[a]);
+    sim.halo.gather(u[a]);
   }
 }
 
 void extrapolate_velocity(Simulation& sim, double) {
-  extrapolate_faces(sim, kGhost);
+  MacGrid& g = sim.grid;
+  extrapolate_faces(sim, g.u, g.valid, kGhost);
+  if (g.has_air()) extrapolate_faces(sim, g.ua, g.valid_a, kGhost);
 }
 
 }  // namespace floe

@@ -8,14 +8,20 @@ void g2p(Simulation& sim, double) {
   GridView v = g.view;
   ConstFaceFields u{{g.u[0].data(), g.u[1].data(), g.u[2].data()}};
   ConstFaceFields u0{{g.u_old[0].data(), g.u_old[1].data(), g.u_old[2].data()}};
+  // Air particles (MultiFLIP) read their own field.
+  ConstFaceFields ua{{g.ua[0].data(), g.ua[1].data(), g.ua[2].data()}};
+  ConstFaceFields ua0{{g.ua_old[0].data(), g.ua_old[1].data(), g.ua_old[2].data()}};
   Vec3f* x = sim.particles.x.data();
   Vec3f* vel = sim.particles.v.data();
+  const int* mat = sim.particles.material.data();
+  MaterialTable mt = material_table(sim.scene);
   double a = sim.scene.flip.ratio;
   parallel_for(
       sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
+        bool air = mt.air[mat[p]] != 0;
         double un[3], uo[3];
-        sample_velocity(v, u, x[p].x, x[p].y, x[p].z, un);
-        sample_velocity(v, u0, x[p].x, x[p].y, x[p].z, uo);
+        sample_velocity(v, air ? ua : u, x[p].x, x[p].y, x[p].z, un);
+        sample_velocity(v, air ? ua0 : u0, x[p].x, x[p].y, x[p].z, uo);
         double vp[3] = {vel[p].x, vel[p].y, vel[p].z};
         double out[3];
         for (int c = 0; c < 3; ++c) {

@@ -45,6 +45,13 @@ MacGrid make_grid(const Exec& ex, const Scene& scene, const Decomposition& dec) 
     g.coef[a] = Array<double>(ex, n);
     g.valid[a] = Array<int>(ex, n);
     g.u[a].zero();
+    if (scene.air >= 0) {
+      g.ua[a] = Array<double>(ex, n);
+      g.ua_old[a] = Array<double>(ex, n);
+      g.mix[a] = Array<double>(ex, n);
+      g.valid_a[a] = Array<int>(ex, n);
+      g.ua[a].zero();
+    }
   }
   g.fraction = Array<double>(ex, n);
   g.pressure = Array<double>(ex, n);

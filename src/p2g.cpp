@@ -5,14 +5,12 @@
 namespace floe {
 
 namespace {
-/// u = momentum / mass where a particle reached the face; walls zero. The face
-/// density is mass / weight; coef = rho_ref / rho enters the pressure solve.
-void normalise_faces(const Exec& ex, MacGrid& g, int a, double rho_ref) {
+/// u = momentum / mass where a particle reached the face; walls zero. With a
+/// `coef` (the liquid field), the face density is mass / count and coef =
+/// rho_ref / rho enters the pressure solve.
+void normalise_faces(const Exec& ex, const MacGrid& g, int a, double* u, const double* w,
+                     double* coef, int* valid, double rho_ref) {
   GridView v = g.view;
-  double* u = g.u[a].data();
-  const double* w = g.weight[a].data();
-  double* coef = g.coef[a].data();
-  int* valid = g.valid[a].data();
   const int* solid = g.solid.data();
   parallel_for(
       ex, v.count(), FLOE_LAMBDA(Index l) {
@@ -23,7 +21,7 @@ void normalise_faces(const Exec& ex, MacGrid& g, int a, double rho_ref) {
         } else {
           bool ok = w[l] > 0 && !buried_face(v, solid, a, l);
           u[l] = ok ? u[l] / w[l] : 0.0;
-          coef[l] = ok && coef[l] > 0 ? rho_ref * coef[l] / w[l] : 1.0;
+          if (coef) coef[l] = ok && coef[l] > 0 ? rho_ref * coef[l] / w[l] : 1.0;
           valid[l] = ok;
         }
       });
@@ -34,15 +32,20 @@ void p2g(Simulation& sim, double) {
   MacGrid& g = sim.grid;
   const Exec& ex = sim.exec;
   GridView v = g.view;
+  bool air = g.has_air();
   for (int a = 0; a < 3; ++a) {
     g.u[a].zero();
     g.weight[a].zero();
     g.coef[a].zero();
+    if (air) g.ua[a].zero(), g.mix[a].zero();
   }
-  // Mass-weighted: momentum rho v, mass rho and plain weight per face.
+  // Mass-weighted: momentum rho v, mass rho and plain weight per face. With
+  // air (MultiFLIP), the air particles go to their own field (mass into `mix`).
   FaceFields mom{{g.u[0].data(), g.u[1].data(), g.u[2].data()}};
   FaceFields mass{{g.weight[0].data(), g.weight[1].data(), g.weight[2].data()}};
   FaceFields count{{g.coef[0].data(), g.coef[1].data(), g.coef[2].data()}};
+  FaceFields amom{{g.ua[0].data(), g.ua[1].data(), g.ua[2].data()}};
+  FaceFields amass{{g.mix[0].data(), g.mix[1].data(), g.mix[2].data()}};
   const Vec3f* x = sim.particles.x.data();
   const Vec3f* vel = sim.particles.v.data();
   const int* mat = sim.particles.material.data();
@@ -50,26 +53,37 @@ void p2g(Simulation& sim, double) {
   parallel_for(
       ex, sim.particles.size(), FLOE_LAMBDA(Index p) {
         double rho = mt.density[mat[p]];
+        bool in_air = mt.air[mat[p]] != 0;
         double vp[3] = {vel[p].x, vel[p].y, vel[p].z};
         for (int a = 0; a < 3; ++a) {
           double ox, oy, oz;
           sample_offset(a, ox, oy, oz);
           Stencil st = stencil(v, x[p].x, x[p].y, x[p].z, ox, oy, oz);
-          splat(v, st, rho * vp[a], mom.c[a], nullptr);
-          splat(v, st, rho, mass.c[a], count.c[a]);
+          splat(v, st, rho * vp[a], in_air ? amom.c[a] : mom.c[a], nullptr);
+          splat(v, st, rho, in_air ? amass.c[a] : mass.c[a], in_air ? nullptr : count.c[a]);
         }
       });
   for (int a = 0; a < 3; ++a) {
     sim.halo.scatter_add(g.u[a]);
     sim.halo.scatter_add(g.weight[a]);
     sim.halo.scatter_add(g.coef[a]);
-    normalise_faces(ex, g, a, mt.reference);
+    normalise_faces(ex, g, a, g.u[a].data(), g.weight[a].data(), g.coef[a].data(),
+                    g.valid[a].data(), mt.reference);
     sim.halo.gather(g.coef[a]);
     sim.halo.gather(g.u[a]);
     sim.halo.gather(g.valid[a]);
+    if (!air) continue;
+    sim.halo.scatter_add(g.ua[a]);
+    sim.halo.scatter_add(g.mix[a]);
+    normalise_faces(ex, g, a, g.ua[a].data(), g.mix[a].data(), nullptr, g.valid_a[a].data(), 0);
+    sim.halo.gather(g.ua[a]);
+    sim.halo.gather(g.valid_a[a]);
   }
-  extrapolate_faces(sim, kGhost);
+  extrapolate_faces(sim, g.u, g.valid, kGhost);
+  if (air) extrapolate_faces(sim, g.ua, g.valid_a, kGhost);
   for (int a = 0; a < 3; ++a) g.u_old[a].assign(g.u[a]);
+  if (air)
+    for (int a = 0; a < 3; ++a) g.ua_old[a].assign(g.ua[a]);
 }
 
 }  // namespace floe

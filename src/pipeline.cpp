@@ -16,16 +16,23 @@ std::vector<Stage> build_pipeline(const Scene& scene, int ranks) {
   s.push_back({"extrapolate_velocity", "-", extrapolate_velocity});
   s.push_back({"g2p", "Eq. 3", g2p});
   s.push_back({"advect", "Alg. 1 l.1, Eq. 12", advect});
-  if (!scene.bodies.empty()) {
-    s.push_back({"shape_match", "Eqs. 8-16", shape_match});
+  bool solids = false, immiscible = false;
+  for (const BodySpec& b : scene.bodies) {
+    solids = solids || scene.materials[b.material].solid;
+    immiscible = immiscible || scene.materials[b.material].immiscible;
+  }
+  if (!scene.bodies.empty()) s.push_back({"shape_match", "Eqs. 8-16", shape_match});
+  if (solids) {
     s.push_back({"virtual_boundary", "Eqs. 17-18", virtual_boundary});
-    if (!scene.fluids.empty())
+    // Contact needs something that flows: free fluid, air or an immiscible liquid.
+    if (!scene.fluids.empty() || immiscible || scene.air >= 0)
       s.push_back({"prevent_penetration", "Eqs. 19-20", prevent_penetration});
   }
   if (scene.heat.on) s.push_back({"diffuse_heat", "Eq. 21", diffuse_heat});
   bool melts = false;
   for (const Material& m : scene.materials) melts = melts || m.melts;
   if (melts && !scene.bodies.empty()) s.push_back({"melt", "Sec. 5.3", melt});
+  if (immiscible) s.push_back({"release_immiscible", "Sec. 6, Alg. 2", release_immiscible});
   return s;
 }
 

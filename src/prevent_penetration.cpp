@@ -31,7 +31,14 @@ SolidBins bin_solids(Simulation& sim, ParticleSet& ghosts) {
   const Vec3f* xg = ghosts.x.data();
   const int* bl = sim.particles.body.data();
   const int* bg = ghosts.body.data();
+  const int* ml = sim.particles.material.data();
+  const int* mg = ghosts.material.data();
+  MaterialTable mt = material_table(sim.scene);
   Index nl = bins.n_local, n = nl + ghosts.size();
+  // Only solids are obstacles; an immiscible liquid's particles are fluid here.
+  auto is_solid = [=] FLOE_HD(Index i) {
+    return i < nl ? bl[i] >= 0 && mt.solid[ml[i]] : bg[i - nl] >= 0 && mt.solid[mg[i - nl]];
+  };
   auto cell_of = [=] FLOE_HD(const Vec3f& x) {
     int c[3] = {int(floor(x.x / v.h)), int(floor(x.y / v.h)), int(floor(x.z / v.h))};
     for (int a = 0; a < 3; ++a) {
@@ -42,9 +49,8 @@ SolidBins bin_solids(Simulation& sim, ParticleSet& ghosts) {
   };
   parallel_for(
       ex, n, FLOE_LAMBDA(Index i) {
-        bool local = i < nl;
-        if ((local ? bl[i] : bg[i - nl]) < 0) return;
-        atomic_add(cnt + cell_of(local ? xl[i] : xg[i - nl]), 1);
+        if (!is_solid(i)) return;
+        atomic_add(cnt + cell_of(i < nl ? xl[i] : xg[i - nl]), 1);
       });
   // Exclusive scan on the host: one grid-sized copy each way.
   std::vector<int> h = count.to_host();
@@ -63,8 +69,8 @@ SolidBins bin_solids(Simulation& sim, ParticleSet& ghosts) {
   int* slot = bins.slot.data();
   parallel_for(
       ex, n, FLOE_LAMBDA(Index i) {
+        if (!is_solid(i)) return;
         bool local = i < nl;
-        if ((local ? bl[i] : bg[i - nl]) < 0) return;
         int at;
 #if defined(__CUDA_ARCH__)
         at = atomicAdd(cur + cell_of(local ? xl[i] : xg[i - nl]), 1);
@@ -83,8 +89,10 @@ Array<BodyFrame> body_frames(Simulation& sim) {
     const Body& body = sim.bodies[b];
     BodyFrame& k = f[b];
     // The seeding shape is the body's volume only while it has all its
-    // members; a melting body keeps contact (Eqs. 19-20) but no volume.
-    k.kind = body.members == body.seeded ? int(body.shape.kind) : 3;
+    // members; a melting body keeps contact (Eqs. 19-20) but no volume. An
+    // immiscible liquid has neither.
+    bool volume = body.members == body.seeded && !body.immiscible;
+    k.kind = volume ? int(body.shape.kind) : 3;
     k.axis = body.shape.axis;
     for (int a = 0; a < 3; ++a) {
       k.lo[a] = body.shape.lo[a], k.hi[a] = body.shape.hi[a], k.center[a] = body.shape.center[a];
@@ -113,8 +121,9 @@ void expel_fluid(Simulation& sim, double margin, double* J) {
   MaterialTable mt = material_table(sim.scene);
   parallel_for(
       sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
-        if (body[p] >= 0) return;
+        if (body[p] >= 0 && mt.solid[mat[p]]) return;
         for (int b = 0; b < nb; ++b) {
+          if (b == body[p]) continue;
           const BodyFrame& f = F[b];
           double d[3] = {x[p].x - f.c[0], x[p].y - f.c[1], x[p].z - f.c[2]}, q[3], n[3];
           for (int r = 0; r < 3; ++r)  // rest space: q = R^T (x - c) + x_cm^0
@@ -167,7 +176,7 @@ void prevent_penetration(Simulation& sim, double) {
   double r2 = spacing * spacing;
   parallel_for(
       sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
-        if (body[p] >= 0) return;
+        if (body[p] >= 0 && mt.solid[mat[p]]) return;
         int c[3] = {int(floor(x[p].x / v.h)), int(floor(x[p].y / v.h)), int(floor(x[p].z / v.h))};
         double best = r2;
         Index hit = -1;

@@ -10,6 +10,13 @@ namespace floe {
 
 namespace {
 
+/// Share of a cell's excess liquid fraction given back as outflow per step.
+FLOE_HD inline double expansion(double frac, double expand) {
+  // Over-full cells (fraction > 1, particles bunched by FLIP drift) get a
+  // small outflow so the liquid keeps its volume.
+  return frac > 1.0 ? expand * (frac - 1.0) : 0.0;
+}
+
 /// rhs = -h div u and the diagonal of every liquid cell (both stored on the grid).
 void assemble_cells(const Exec& ex, MacGrid& g, double expand) {
   GridView v = g.view;
@@ -30,10 +37,7 @@ void assemble_cells(const Exec& ex, MacGrid& g, double expand) {
         bool own = v.owned(i, j, k) && cell[l] == kLiquid;
         const double* uu[3] = {u0, u1, u2};
         const double* cc[3] = {c0, c1, c2};
-        // Over-full cells (fraction > 1, particles bunched by FLIP drift) are given
-        // a small outflow so the liquid keeps its volume.
-        double target = frac[l] > 1.0 ? expand * (frac[l] - 1.0) : 0.0;
-        rhs[l] = own ? target - cell_divergence(v, uu, l) : 0.0;
+        rhs[l] = own ? expansion(frac[l], expand) - cell_divergence(v, uu, l) : 0.0;
         diag[l] = own ? pressure_diagonal(v, cell, frac, cc, l) : 0.0;
       });
 }
@@ -70,22 +74,108 @@ void subtract_gradient(const Exec& ex, MacGrid& g) {
   }
 }
 
-}  // namespace
+/// Two-phase faces: the combined coefficient into g.mix, and the velocity the
+/// solve sees, that of the phase the face lies in (liquid where the liquid
+/// share of its span is at least 1/2), into um.
+void two_phase_faces(const Exec& ex, MacGrid& g, double air_coef,
+                     std::array<Array<double>, 3>& um) {
+  GridView v = g.view;
+  const int* cell = g.cell.data();
+  const int* solid = g.solid.data();
+  const double* frac = g.fraction.data();
+  for (int a = 0; a < 3; ++a) {
+    const double* ul = g.u[a].data();
+    const double* ua = g.ua[a].data();
+    const double* coef = g.coef[a].data();
+    double* mix = g.mix[a].data();
+    double* out = um[a].data();
+    parallel_for(
+        ex, v.count(), FLOE_LAMBDA(Index l) {
+          mix[l] = 0, out[l] = 0;
+          if (!has_low_cell(v, a, l) || solid[l] || solid[l - v.stride(a)]) return;
+          double share = liquid_share(cell, frac, l - v.stride(a), l);
+          mix[l] = two_phase_coef(share, coef[l], air_coef);
+          out[l] = share >= 0.5 ? ul[l] : ua[l];
+        });
+  }
+}
 
-void project_pressure(Simulation& sim, double dt) {
-  if (!(dt > 0)) throw std::logic_error("project_pressure: the time step must be positive");
+/// rhs and diagonal of every open cell of the two-phase solve.
+void assemble_two_phase(const Exec& ex, MacGrid& g, const std::array<Array<double>, 3>& um,
+                        double expand) {
+  GridView v = g.view;
+  const double* u0 = um[0].data();
+  const double* u1 = um[1].data();
+  const double* u2 = um[2].data();
+  const double* c0 = g.mix[0].data();
+  const double* c1 = g.mix[1].data();
+  const double* c2 = g.mix[2].data();
+  const int* cell = g.cell.data();
+  const double* frac = g.fraction.data();
+  double* rhs = g.rhs.data();
+  double* diag = g.weight[0].data();  // scratch until the next p2g
+  parallel_for(
+      ex, v.count(), FLOE_LAMBDA(Index l) {
+        int i, j, k;
+        v.ijk(l, i, j, k);
+        bool own = v.owned(i, j, k) && cell[l] != kSolid;
+        const double* uu[3] = {u0, u1, u2};
+        const double* cc[3] = {c0, c1, c2};
+        double d = 0;
+        for (int a = 0; a < 3; ++a) d += cc[a][l] + cc[a][l + v.stride(a)];  // 0 at walls
+        double target = cell[l] == kLiquid ? expansion(frac[l], expand) : 0.0;
+        rhs[l] = own ? target - cell_divergence(v, uu, l) : 0.0;
+        diag[l] = own ? d : 0.0;
+      });
+}
+
+/// Both fields take the projected velocity on the faces their phase touches
+/// (so the normal velocity is shared at the surface, the tangential ones are
+/// free: free slip between the phases); elsewhere they are extrapolated later.
+void subtract_two_phase(const Exec& ex, MacGrid& g, const std::array<Array<double>, 3>& um) {
+  GridView v = g.view;
+  const int* cell = g.cell.data();
+  const int* solid = g.solid.data();
+  const double* P = g.pressure.data();
+  for (int a = 0; a < 3; ++a) {
+    double* ul = g.u[a].data();
+    double* ua = g.ua[a].data();
+    int* vl = g.valid[a].data();
+    int* va = g.valid_a[a].data();
+    const double* mix = g.mix[a].data();
+    const double* sel = um[a].data();
+    parallel_for(
+        ex, v.count(), FLOE_LAMBDA(Index l) {
+          vl[l] = 0, va[l] = 0;
+          if (!has_low_cell(v, a, l)) return;
+          Index m = l - v.stride(a);
+          if (boundary_face(v, solid, a, l)) {
+            ul[l] = 0, ua[l] = 0, vl[l] = 1, va[l] = 1;
+            return;
+          }
+          if (solid[l]) return;  // buried
+          double u = sel[l] - mix[l] * (P[l] - P[m]);
+          bool liquid = cell[l] == kLiquid || cell[m] == kLiquid;
+          bool air = cell[l] == kAir || cell[m] == kAir;
+          if (liquid) ul[l] = u, vl[l] = 1;
+          if (air) ua[l] = u, va[l] = 1;
+        });
+  }
+}
+
+/// The host side: PETSc gets the system, P comes back and is exchanged.
+void solve_on_host(Simulation& sim, const std::array<Array<double>, 3>& coef, bool closed) {
   MacGrid& g = sim.grid;
-  // The outflow that would undo the excess fraction over `volume_correction` steps' worth.
-  double expand = sim.scene.flip.volume_correction * g.view.h / dt;
-  assemble_cells(sim.exec, g, expand);
-  // PETSc works on the host: the cell kinds, diagonal and rhs go over, P comes back.
   std::vector<int> cell = g.cell.to_host();
+  // In the closed two-phase box every open cell is an unknown.
+  if (closed)
+    for (int& c : cell) c = c == kSolid ? kSolid : kLiquid;
   std::vector<double> diag = g.weight[0].to_host();
-  std::array<std::vector<double>, 3> coef = {g.coef[0].to_host(), g.coef[1].to_host(),
-                                             g.coef[2].to_host()};
+  std::array<std::vector<double>, 3> c = {coef[0].to_host(), coef[1].to_host(),
+                                          coef[2].to_host()};
   std::vector<double> rhs = g.rhs.to_host();
   std::vector<double> P = g.pressure.to_host();
-  SolveReport r = sim.pressure->solve(g.view, cell, diag, coef, rhs, P);
+  SolveReport r = sim.pressure->solve(g.view, cell, diag, c, rhs, P, closed);
   sim.report.pressure_iterations = r.iterations;
   sim.report.pressure_residual = r.residual;
   sim.report.pressure_converged = r.converged;
@@ -95,7 +185,29 @@ void project_pressure(Simulation& sim, double dt) {
                        " iterations, residual " + std::to_string(r.residual) + ")");
   g.pressure.from_host(P);
   sim.halo.gather(g.pressure);
-  subtract_gradient(sim.exec, g);
+}
+
+}  // namespace
+
+void project_pressure(Simulation& sim, double dt) {
+  if (!(dt > 0)) throw std::logic_error("project_pressure: the time step must be positive");
+  MacGrid& g = sim.grid;
+  // The outflow that would undo the excess fraction over `volume_correction` steps' worth.
+  double expand = sim.scene.flip.volume_correction * g.view.h / dt;
+  if (!g.has_air()) {
+    assemble_cells(sim.exec, g, expand);
+    solve_on_host(sim, g.coef, false);
+    subtract_gradient(sim.exec, g);
+    return;
+  }
+  MaterialTable mt = material_table(sim.scene);
+  double air_coef = mt.reference / mt.density[sim.scene.air];
+  std::array<Array<double>, 3> um;
+  for (int a = 0; a < 3; ++a) um[a] = Array<double>(sim.exec, g.view.count());
+  two_phase_faces(sim.exec, g, air_coef, um);
+  assemble_two_phase(sim.exec, g, um, expand);
+  solve_on_host(sim, g.mix, true);
+  subtract_two_phase(sim.exec, g, um);
 }
 
 }  // namespace floe

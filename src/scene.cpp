@@ -132,6 +132,7 @@ class Reader {
     return {at(0).number(), at(1).number(), at(2).number()};
   }
   std::string text() const { return as<std::string>("a string"); }
+  bool boolean() const { return as<bool>("true or false"); }
 
   static std::string fmt(double v) {
     std::ostringstream s;
@@ -235,10 +236,14 @@ void read_materials(const Reader& r, Scene& s) {
     m.name = it->first.as<std::string>();
     Reader mr = r[m.name];
     mr.allow({"density", "mode", "constraint", "alpha", "beta", "damping", "bounce", "shrink",
-              "buoyancy", "diffusivity", "melting_point", "melts_into"});
+              "buoyancy", "diffusivity", "melting_point", "melts_into", "immiscible",
+              "release_distance", "release"});
     m.density = mr["density"].positive();
+    if (m.name == "air") mr.fail("'air' is the air phase's name; give it under the key air");
     if (mr.has("diffusivity")) m.diffusivity = mr["diffusivity"].number(0, 1e3);
+    if (mr.has("immiscible")) m.immiscible = mr["immiscible"].boolean();
     if (mr.has("mode")) {
+      if (m.immiscible) mr["mode"].fail("an immiscible liquid is matched linearly (Sec. 6)");
       m.solid = true;
       std::string mode = mr["mode"].text();
       if (mode == "rigid")
@@ -249,6 +254,11 @@ void read_materials(const Reader& r, Scene& s) {
         m.mode = MatchMode::quadratic;
       else
         mr["mode"].fail("unknown mode '" + mode + "' (rigid, linear or quadratic)");
+    }
+    if (m.immiscible) {  // Sec. 6: soft (alpha 0.05) and mostly linear (beta 0.8)
+      m.mode = MatchMode::linear;
+      m.alpha = 0.05;
+      m.beta = 0.8;
     }
     if (mr.has("constraint")) {
       std::string c = mr["constraint"].text();
@@ -262,14 +272,26 @@ void read_materials(const Reader& r, Scene& s) {
         mr["constraint"].fail("unknown constraint '" + c +
                               "' (shape_matching, macklin, rigid_fluid)");
     }
-    for (const char* k : {"constraint", "alpha", "beta", "damping", "bounce", "shrink", "buoyancy"})
+    for (const char* k : {"constraint", "damping", "bounce", "shrink", "buoyancy"})
       if (mr.has(k) && !m.solid) mr[k].fail("only solid materials (with a mode) take this key");
+    for (const char* k : {"alpha", "beta"})
+      if (mr.has(k) && !m.matched())
+        mr[k].fail("only solids (with a mode) and immiscible liquids take this key");
+    for (const char* k : {"release_distance", "release"})
+      if (mr.has(k) && !m.immiscible) mr[k].fail("only immiscible liquids take this key");
     if (mr.has("alpha")) m.alpha = mr["alpha"].number(0, 1);
     if (mr.has("beta")) m.beta = mr["beta"].number(0, 1);
     if (mr.has("damping")) m.damping = mr["damping"].number(0, 1);
     if (mr.has("bounce")) m.bounce = mr["bounce"].number(0, 1);
     if (mr.has("shrink")) m.shrink = mr["shrink"].number(0, 1);
     if (mr.has("buoyancy")) m.buoyancy = mr["buoyancy"].number(0, 1);
+    if (mr.has("release_distance")) m.release_distance = mr["release_distance"].number(1, 3);
+    if (mr.has("release")) {
+      std::string rule = mr["release"].text();
+      if (rule != "paper" && rule != "conservative")
+        mr["release"].fail("unknown release rule '" + rule + "' (paper or conservative)");
+      m.conservative_release = rule == "conservative";
+    }
     if (mr.has("melting_point") != mr.has("melts_into"))
       mr.fail("a melting solid needs both melting_point and melts_into");
     if (mr.has("melting_point")) {
@@ -299,6 +321,7 @@ void read_materials(const Reader& r, Scene& s) {
 }
 
 /// Shapes with a material and a velocity: fluid blocks, or bodies (solid materials).
+/// A fluid block of an immiscible liquid is a body too (Sec. 6); it goes to s.bodies.
 template <class Block>
 void read_blocks(const Reader& r, Scene& s, bool solid, std::vector<Block>& out) {
   for (size_t i = 0; i < r.size(); ++i) {
@@ -310,7 +333,9 @@ void read_blocks(const Reader& r, Scene& s, bool solid, std::vector<Block>& out)
     std::string name = f["material"].text();
     b.material = s.material_index(name);
     if (b.material < 0) f["material"].fail("no material named '" + name + "'");
-    if (s.materials[b.material].solid != solid)
+    const Material& m = s.materials[b.material];
+    if (m.air) f["material"].fail("air is not placed: it fills whatever the scene leaves empty");
+    if (m.solid != solid)
       f["material"].fail(solid ? "a body needs a solid material (one with a mode)"
                                : "fluids take fluid materials; put solids under bodies");
     if (f.has("velocity")) b.velocity = f["velocity"].vec3();
@@ -324,8 +349,26 @@ void read_blocks(const Reader& r, Scene& s, bool solid, std::vector<Block>& out)
         b.clamp_hi = c["max"].vec3();
       }
     }
+    if constexpr (std::is_same_v<Block, FluidBlock>) {
+      if (m.immiscible) {
+        s.bodies.push_back(BodySpec{b.shape, b.material, b.velocity, b.temperature});
+        continue;
+      }
+    }
     out.push_back(b);
   }
+}
+
+/// The air phase (MultiFLIP): a material named air, seeded wherever nothing else is.
+void read_air(const Reader& r, Scene& s) {
+  r.allow({"density"});
+  Material m;
+  m.name = "air";
+  m.air = true;
+  m.density = r.has("density") ? r["density"].positive() : 1.2;
+  if (s.materials.size() >= 32) r.fail("at most 32 materials, air included");
+  s.air = int(s.materials.size());
+  s.materials.push_back(m);
 }
 
 void read_time(const Reader& r, Scene& s) {
@@ -447,10 +490,11 @@ Scene parse_scene(const std::string& text, const std::string& name,
   s.file = name;
   Reader r(root, name, "", &overridden);
   r.allow({"domain", "gravity", "materials", "fluids", "bodies", "obstacles", "time", "flip",
-           "pressure", "heat", "output"});
+           "pressure", "heat", "output", "air"});
   read_domain(r["domain"], s);
   if (r.has("gravity")) s.gravity = r["gravity"].vec3();
   read_materials(r["materials"], s);
+  if (r.has("air")) read_air(r["air"], s);
   if (r.has("fluids")) read_blocks(r["fluids"], s, false, s.fluids);
   if (r.has("bodies")) read_blocks(r["bodies"], s, true, s.bodies);
   if (s.fluids.empty() && s.bodies.empty()) r.fail("the scene has no fluids and no bodies");

@@ -5,22 +5,11 @@
 #include <cstdint>
 
 #include "floe/simulation.hpp"
+#include "kernels/hash_k.hpp"
 #include "kernels/obstacles_k.hpp"
 
 namespace floe {
 
-namespace {
-/// splitmix64: a well-mixed hash of a 64-bit key.
-std::uint64_t mix(std::uint64_t z) {
-  z += 0x9e3779b97f4a7c15ull;
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-  return z ^ (z >> 31);
-}
-double unit(std::uint64_t key) {
-  return double(mix(key) >> 11) * (1.0 / 9007199254740992.0);
-}
-}  // namespace
 
 void seed_particles(Simulation& sim) {
   const Scene& s = sim.scene;
@@ -40,7 +29,7 @@ void seed_particles(Simulation& sim) {
           int c[3] = {ci, cj, ck};
           double p[3];
           for (int a = 0; a < 3; ++a) {
-            double j = (unit(std::uint64_t(id) * 3 + a + (std::uint64_t(s.flip.seed) << 40)) - 0.5);
+            double j = (unit_random(std::uint64_t(id) * 3 + a + (std::uint64_t(s.flip.seed) << 40)) - 0.5);
             p[a] = c[a] * s.h + (sq[a] + 0.5 + s.flip.jitter * j) * sub;
           }
           bool blocked = false;
@@ -68,6 +57,8 @@ void seed_particles(Simulation& sim) {
               add(s.fluids[b].velocity, s.fluids[b].material, -1, s.fluids[b].temperature);
               placed = true;
             }
+          // MultiFLIP: air fills whatever is left, at rest.
+          if (!placed && s.air >= 0) add({0, 0, 0}, s.air, -1, 0.0);
         }
       }
   sim.particles.resize(0);

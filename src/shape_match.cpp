@@ -50,7 +50,7 @@ void shape_match(Simulation& sim, double dt) {
         const double* t = G + Index(b) * kBodyGoal;
         double qt[9];
         quadratic_terms(rest[p].x, rest[p].y, rest[p].z, qt);
-        double xp[3] = {x[p].x, x[p].y, x[p].z}, xs[3], vs[3];
+        double xp[3] = {x[p].x, x[p].y, x[p].z}, xs[3], vs[3] = {0, 0, 0};
         double start[3] = {x0[p].x, x0[p].y, x0[p].z}, vp[3] = {v[p].x, v[p].y, v[p].z};
         double alpha = t[30], grav[3] = {g0, g1, g2}, buoy = mt.buoyancy[mat[p]];
         for (int r = 0; r < 3; ++r) {

@@ -31,6 +31,7 @@ Simulation make_simulation(const Scene& scene, MPI_Comm comm, const Exec& ex) {
     body.constraint = m.constraint;
     body.alpha = m.alpha;
     body.beta = m.beta;
+    body.immiscible = m.immiscible;
     body.shape = b.shape;
     body.clamped = b.clamped;
     for (int a = 0; a < 3; ++a) body.clamp_lo[a] = b.clamp_lo[a], body.clamp_hi[a] = b.clamp_hi[a];

@@ -7,6 +7,7 @@ namespace {
 /// Per material: the shrunk walls P_min, P_max (Eq. 17) and the damping d.
 struct Walls {
   double lo[kMaxMaterials], hi[kMaxMaterials][3], d[kMaxMaterials];
+  int solid[kMaxMaterials];  // an immiscible liquid meets the walls as fluid does
 };
 }  // namespace
 
@@ -19,6 +20,7 @@ void virtual_boundary(Simulation& sim, double dt) {
     w.lo[m] = s.materials[m].shrink * s.h;
     for (int a = 0; a < 3; ++a) w.hi[m][a] = s.size[a] - s.materials[m].shrink * s.h;
     w.d[m] = s.materials[m].damping;
+    w.solid[m] = s.materials[m].solid;
   }
   Array<double> pen(sim.exec, 3 * nb);
   pen.zero();
@@ -32,6 +34,7 @@ void virtual_boundary(Simulation& sim, double dt) {
         int b = body[p];
         if (b < 0) return;
         int m = mat[p];
+        if (!w.solid[m]) return;
         double q[3] = {x[p].x, x[p].y, x[p].z}, u[3] = {v[p].x, v[p].y, v[p].z};
         bool hit[3] = {false, false, false};
         for (int a = 0; a < 3; ++a) {

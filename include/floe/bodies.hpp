@@ -27,6 +27,7 @@ struct Body {
   MatchMode mode = MatchMode::rigid;
   Constraint constraint = Constraint::shape_matching;
   double alpha = 1, beta = 0;
+  bool immiscible = false;  // a liquid held by the sparse constraint of Sec. 6
   long long members = 0;
   long long seeded = 0;  // members at creation; fewer once it melts
   double mass = 0;

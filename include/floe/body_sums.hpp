@@ -27,6 +27,26 @@ std::vector<double> body_momentum_sums(Simulation& sim);
 /// \brief The element-wise sum of a backend array over all ranks, on the host.
 std::vector<double> sum_over_ranks(const Simulation& sim, const Array<double>& local);
 
+/// Adds f(p, out[K]) of every body particle into acc[body * K + k], then
+/// reduces over the ranks. f fills K doubles for its particle.
+template <int K, class F>
+std::vector<double> sum_over_bodies(Simulation& sim, F f) {
+  int nb = int(sim.bodies.size());
+  Array<double> acc(sim.exec, Index(nb) * K);
+  acc.zero();
+  double* a = acc.data();
+  const int* body = sim.particles.body.data();
+  parallel_for(
+      sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
+        int b = body[p];
+        if (b < 0) return;
+        double out[K];
+        f(p, out);
+        for (int k = 0; k < K; ++k) atomic_add(a + Index(b) * K + k, out[k]);
+      });
+  return sum_over_ranks(sim, acc);
+}
+
 /// \brief Adds dv[3 b .. 3 b + 2] to the velocity of every particle of body b.
 void add_body_velocity(Simulation& sim, const std::vector<double>& dv);
 

@@ -31,10 +31,12 @@ class CellSolver {
   /// \brief Solves A P = rhs on the unknown cells. All arrays span the rank's grid
   /// extent (host copies); `cell` marks the unknowns (kLiquid), `diag` their
   /// diagonal; unknown neighbours couple with -coef of the face between them.
-  /// P gets the owned values.
+  /// P gets the owned values. `closed`: no cell holds a fixed value (the
+  /// two-phase box), so P is defined up to a constant over the unknowns; that
+  /// null space is given to PETSc and removed from the rhs.
   SolveReport solve(const GridView& v, const std::vector<int>& cell,
                     const std::vector<double>& diag, const std::array<std::vector<double>, 3>& coef,
-                    const std::vector<double>& rhs, std::vector<double>& P);
+                    const std::vector<double>& rhs, std::vector<double>& P, bool closed = false);
   /// \brief The preconditioner's name as PETSc reports it.
   std::string preconditioner() const;
 

@@ -64,6 +64,12 @@ struct MacGrid {
   Array<int> cell;                      // CellKind
   Array<int> solid;                     // 1 where static solid (walls, obstacles)
   Array<double> fill;                   // fraction a full cell's particles reach here past walls
+  // The air phase of MultiFLIP (empty without air): its own face velocities,
+  // their FLIP base and valid marks, and the face coefficient of the combined
+  // two-phase solve (the air weights during p2g).
+  std::array<Array<double>, 3> ua, ua_old, mix;
+  std::array<Array<int>, 3> valid_a;
+  bool has_air() const { return ua[0].size() > 0; }
 };
 
 /// \brief The index space of this rank's box of cells of size h.

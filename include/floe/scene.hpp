@@ -48,6 +48,14 @@ struct Material {
   bool melts = false;        // a solid with a melting point (Sec. 5.3)
   double melting_point = 0;  // temperature at which a solid particle turns fluid
   int melts_into = -1;       // the fluid material it becomes
+  // Sec. 6: an immiscible liquid is a fluid held by a sparse shape-matching
+  // constraint (alpha 0.05, beta 0.8, linear) with the release rule of Alg. 2.
+  bool immiscible = false;
+  double release_distance = 2.0;  // c of Alg. 2, in [1, 3]
+  bool conservative_release = false;  // released particles keep place and velocity
+  bool air = false;                   // the air phase of MultiFLIP (scene key `air`)
+  /// \brief Held together by shape matching: a solid or an immiscible liquid.
+  bool matched() const { return solid || immiscible; }
 };
 
 enum class ShapeKind { box, sphere, cylinder, mesh };
@@ -135,7 +143,8 @@ struct Scene {
   Vec3 gravity{0, -9.81, 0};
   std::vector<Material> materials;
   std::vector<FluidBlock> fluids;
-  std::vector<BodySpec> bodies;
+  std::vector<BodySpec> bodies;  // solids and blocks of immiscible liquid
+  int air = -1;                  // the air material, when the scene has an air phase
   std::vector<Shape> obstacles;  // static boxes
   TimeSettings time;
   FlipSettings flip;

@@ -25,7 +25,8 @@ struct StepReport {
   double pressure_residual = 0;  // relative, unpreconditioned
   bool pressure_converged = true;
   Index migrated = 0;
-  long long melted = 0;  // particles melted so far (Sec. 5.3)
+  long long melted = 0;    // particles melted so far (Sec. 5.3)
+  long long released = 0;  // immiscible particles released so far (Sec. 6, Alg. 2)
 };
 
 struct Simulation {

@@ -49,7 +49,13 @@ void diffuse_heat(Simulation& sim, double dt);
 /// their rest data from what remains (Sec. 5.3).
 void melt(Simulation& sim, double dt);
 
-/// \brief Extrapolates the face velocities from valid faces, `layers` cells deep.
-void extrapolate_faces(Simulation& sim, int layers);
+/// \brief Alg. 2: particles of an immiscible liquid that strayed too far from
+/// their body leave its constraint as free fluid (Sec. 6).
+void release_immiscible(Simulation& sim, double dt);
+
+/// \brief Extrapolates face velocities u from their valid faces, `layers` cells
+/// deep (the grid's weights are the scratch).
+void extrapolate_faces(Simulation& sim, std::array<Array<double>, 3>& u,
+                       std::array<Array<int>, 3>& valid, int layers);
 
 }  // namespace floe
