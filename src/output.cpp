@@ -172,7 +172,7 @@ const char* DiagnosticsLog::body_header() {
 
 const char* DiagnosticsLog::header() {
   return "step,time,dt,particles,liquid_volume,kinetic_energy,pressure_iterations,"
-         "pressure_residual,step_ms,melted,heat,released";
+         "pressure_residual,step_ms,melted,heat,released,max_speed";
 }
 
 void DiagnosticsLog::add(const std::string& row) {

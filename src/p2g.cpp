@@ -26,64 +26,80 @@ void normalise_faces(const Exec& ex, const MacGrid& g, int a, double* u, const d
         }
       });
 }
-}  // namespace
 
-void p2g(Simulation& sim, double) {
-  MacGrid& g = sim.grid;
-  const Exec& ex = sim.exec;
-  GridView v = g.view;
-  bool air = g.has_air();
-  for (int a = 0; a < 3; ++a) {
-    g.u[a].zero();
-    g.weight[a].zero();
-    g.coef[a].zero();
-    if (air) g.ua[a].zero(), g.mix[a].zero();
-  }
-  // Mass-weighted: momentum rho v, mass rho and plain weight per face. With
-  // air (MultiFLIP), the air particles go to their own field (mass into `mix`).
-  FaceFields mom{{g.u[0].data(), g.u[1].data(), g.u[2].data()}};
-  FaceFields mass{{g.weight[0].data(), g.weight[1].data(), g.weight[2].data()}};
-  FaceFields count{{g.coef[0].data(), g.coef[1].data(), g.coef[2].data()}};
-  FaceFields amom{{g.ua[0].data(), g.ua[1].data(), g.ua[2].data()}};
-  FaceFields amass{{g.mix[0].data(), g.mix[1].data(), g.mix[2].data()}};
+/// Splats the momentum and mass of one phase's particles (air or not) to faces:
+/// momentum rho v into mom, rho into mass and, when given, 1 into count.
+void splat_phase(Simulation& sim, bool air, FaceFields mom, FaceFields mass, double* const count[3]) {
+  GridView v = sim.grid.view;
   const Vec3f* x = sim.particles.x.data();
   const Vec3f* vel = sim.particles.v.data();
   const int* mat = sim.particles.material.data();
   MaterialTable mt = material_table(sim.scene);
+  double* c0 = count[0];
+  double* c1 = count[1];
+  double* c2 = count[2];
   parallel_for(
-      ex, sim.particles.size(), FLOE_LAMBDA(Index p) {
+      sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
+        if ((mt.air[mat[p]] != 0) != air) return;
         double rho = mt.density[mat[p]];
-        bool in_air = mt.air[mat[p]] != 0;
         double vp[3] = {vel[p].x, vel[p].y, vel[p].z};
+        double* cnt[3] = {c0, c1, c2};
         for (int a = 0; a < 3; ++a) {
           double ox, oy, oz;
           sample_offset(a, ox, oy, oz);
           Stencil st = stencil(v, x[p].x, x[p].y, x[p].z, ox, oy, oz);
-          splat(v, st, rho * vp[a], in_air ? amom.c[a] : mom.c[a], nullptr);
-          splat(v, st, rho, in_air ? amass.c[a] : mass.c[a], in_air ? nullptr : count.c[a]);
+          splat(v, st, rho * vp[a], mom.c[a], nullptr);
+          splat(v, st, rho, mass.c[a], cnt[a]);
         }
       });
+}
+}  // namespace
+
+void p2g(Simulation& sim, double) {
+  MacGrid& g = sim.grid;
+  for (int a = 0; a < 3; ++a) {
+    g.u[a].zero();
+    g.weight[a].zero();
+    g.coef[a].zero();
+  }
+  // Mass-weighted: momentum rho v, mass rho and plain weight per face.
+  FaceFields mom{{g.u[0].data(), g.u[1].data(), g.u[2].data()}};
+  FaceFields mass{{g.weight[0].data(), g.weight[1].data(), g.weight[2].data()}};
+  double* const count[3] = {g.coef[0].data(), g.coef[1].data(), g.coef[2].data()};
+  splat_phase(sim, false, mom, mass, count);
+  double rho_ref = material_table(sim.scene).reference;
   for (int a = 0; a < 3; ++a) {
     sim.halo.scatter_add(g.u[a]);
     sim.halo.scatter_add(g.weight[a]);
     sim.halo.scatter_add(g.coef[a]);
-    normalise_faces(ex, g, a, g.u[a].data(), g.weight[a].data(), g.coef[a].data(),
-                    g.valid[a].data(), mt.reference);
+    normalise_faces(sim.exec, g, a, g.u[a].data(), g.weight[a].data(), g.coef[a].data(),
+                    g.valid[a].data(), rho_ref);
     sim.halo.gather(g.coef[a]);
     sim.halo.gather(g.u[a]);
     sim.halo.gather(g.valid[a]);
-    if (!air) continue;
+  }
+  extrapolate_faces(sim, g.u, g.valid, kGhost);
+  for (int a = 0; a < 3; ++a) g.u_old[a].assign(g.u[a]);
+}
+
+void p2g_air(Simulation& sim, double) {
+  MacGrid& g = sim.grid;
+  for (int a = 0; a < 3; ++a) g.ua[a].zero(), g.mix[a].zero();
+  // The air's mass goes to `mix` until the solve needs it for its coefficients.
+  FaceFields mom{{g.ua[0].data(), g.ua[1].data(), g.ua[2].data()}};
+  FaceFields mass{{g.mix[0].data(), g.mix[1].data(), g.mix[2].data()}};
+  double* const none[3] = {nullptr, nullptr, nullptr};
+  splat_phase(sim, true, mom, mass, none);
+  for (int a = 0; a < 3; ++a) {
     sim.halo.scatter_add(g.ua[a]);
     sim.halo.scatter_add(g.mix[a]);
-    normalise_faces(ex, g, a, g.ua[a].data(), g.mix[a].data(), nullptr, g.valid_a[a].data(), 0);
+    normalise_faces(sim.exec, g, a, g.ua[a].data(), g.mix[a].data(), nullptr,
+                    g.valid_a[a].data(), 0);
     sim.halo.gather(g.ua[a]);
     sim.halo.gather(g.valid_a[a]);
   }
-  extrapolate_faces(sim, g.u, g.valid, kGhost);
-  if (air) extrapolate_faces(sim, g.ua, g.valid_a, kGhost);
-  for (int a = 0; a < 3; ++a) g.u_old[a].assign(g.u[a]);
-  if (air)
-    for (int a = 0; a < 3; ++a) g.ua_old[a].assign(g.ua[a]);
+  extrapolate_faces(sim, g.ua, g.valid_a, kGhost);
+  for (int a = 0; a < 3; ++a) g.ua_old[a].assign(g.ua[a]);
 }
 
 }  // namespace floe

@@ -361,7 +361,7 @@ void read_blocks(const Reader& r, Scene& s, bool solid, std::vector<Block>& out)
 
 /// The air phase (MultiFLIP): a material named air, seeded wherever nothing else is.
 void read_air(const Reader& r, Scene& s) {
-  r.allow({"density"});
+  r.allow({"density", "bubbles"});
   Material m;
   m.name = "air";
   m.air = true;
@@ -369,6 +369,10 @@ void read_air(const Reader& r, Scene& s) {
   if (s.materials.size() >= 32) r.fail("at most 32 materials, air included");
   s.air = int(s.materials.size());
   s.materials.push_back(m);
+  if (r.has("bubbles")) {
+    Reader b = r["bubbles"];
+    for (size_t i = 0; i < b.size(); ++i) s.bubbles.push_back(read_shape(b.at(i), {}));
+  }
 }
 
 void read_time(const Reader& r, Scene& s) {

@@ -35,7 +35,8 @@ void seed_particles(Simulation& sim) {
           bool blocked = false;
           for (int o = 0; o < obs.n; ++o) blocked = blocked || obs.inside(o, p);
           if (blocked) continue;
-          // Bodies come first; then the first fluid block that holds the point.
+          // Air bubbles come first, then bodies, then the first fluid block that
+          // holds the point; with an air phase, air fills the rest.
           auto add = [&](const Vec3& vel, int material, int body, double temperature) {
             hp.x.push_back({float(p[0]), float(p[1]), float(p[2])});
             hp.v.push_back({float(vel[0]), float(vel[1]), float(vel[2])});
@@ -47,6 +48,11 @@ void seed_particles(Simulation& sim) {
             if (hp.thermal) hp.temperature.push_back(float(temperature));
           };
           bool placed = false;
+          for (size_t b = 0; b < s.bubbles.size() && !placed; ++b)
+            if (s.bubbles[b].contains({p[0], p[1], p[2]})) {
+              add({0, 0, 0}, s.air, -1, 0.0);
+              placed = true;
+            }
           for (size_t b = 0; b < s.bodies.size() && !placed; ++b)
             if (s.bodies[b].shape.contains({p[0], p[1], p[2]})) {
               add(s.bodies[b].velocity, s.bodies[b].material, int(b), s.bodies[b].temperature);

@@ -145,6 +145,7 @@ struct Scene {
   std::vector<FluidBlock> fluids;
   std::vector<BodySpec> bodies;  // solids and blocks of immiscible liquid
   int air = -1;                  // the air material, when the scene has an air phase
+  std::vector<Shape> bubbles;    // air seeded here even inside fluid blocks
   std::vector<Shape> obstacles;  // static boxes
   TimeSettings time;
   FlipSettings flip;

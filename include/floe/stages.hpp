@@ -19,6 +19,8 @@ void migrate(Simulation& sim, double dt);
 /// \brief Particle → MAC faces: momentum and weights, normalised, extrapolated;
 /// keeps a copy as the FLIP base u_old (Alg. 1 line 4).
 void p2g(Simulation& sim, double dt);
+/// \brief MultiFLIP: the air particles to the air's own face velocities (with air only).
+void p2g_air(Simulation& sim, double dt);
 /// \brief Gravity on every face that is not a wall.
 void apply_forces(Simulation& sim, double dt);
 /// \brief Liquid fraction and cell kinds from the particles (Alg. 1 line 5).
