@@ -3,7 +3,7 @@
 
 namespace floe {
 
-void g2p(Simulation& sim, double) {
+void g2p(Simulation& sim, double dt) {
   MacGrid& g = sim.grid;
   GridView v = g.view;
   ConstFaceFields u{{g.u[0].data(), g.u[1].data(), g.u[2].data()}};
@@ -16,6 +16,8 @@ void g2p(Simulation& sim, double) {
   const int* mat = sim.particles.material.data();
   MaterialTable mt = material_table(sim.scene);
   double a = sim.scene.flip.ratio;
+  const int* body = sim.particles.body.data();
+  double g0 = sim.scene.gravity[0], g1 = sim.scene.gravity[1], g2 = sim.scene.gravity[2];
   parallel_for(
       sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
         bool air = mt.air[mat[p]] != 0;
@@ -23,10 +25,13 @@ void g2p(Simulation& sim, double) {
         sample_velocity(v, air ? ua : u, x[p].x, x[p].y, x[p].z, un);
         sample_velocity(v, air ? ua0 : u0, x[p].x, x[p].y, x[p].z, uo);
         double vp[3] = {vel[p].x, vel[p].y, vel[p].z};
-        double out[3];
+        double out[3], grav[3] = {g0, g1, g2};
+        // Sec. 7.2.5: free particles of an immiscible liquid feel its buoyancy
+        // force too (body members get it from the constraint, shape_match).
+        double lift = body[p] < 0 ? mt.buoyancy[mat[p]] * dt : 0.0;
         for (int c = 0; c < 3; ++c) {
           double flip = vp[c] + (un[c] - uo[c]);
-          out[c] = a * flip + (1 - a) * un[c];  // Eq. 3
+          out[c] = a * flip + (1 - a) * un[c] - lift * grav[c];  // Eq. 3
         }
         vel[p] = Vec3f{float(out[0]), float(out[1]), float(out[2])};
       });

@@ -272,9 +272,9 @@ void read_materials(const Reader& r, Scene& s) {
         mr["constraint"].fail("unknown constraint '" + c +
                               "' (shape_matching, macklin, rigid_fluid)");
     }
-    for (const char* k : {"constraint", "damping", "bounce", "shrink", "buoyancy"})
+    for (const char* k : {"constraint", "damping", "bounce", "shrink"})
       if (mr.has(k) && !m.solid) mr[k].fail("only solid materials (with a mode) take this key");
-    for (const char* k : {"alpha", "beta"})
+    for (const char* k : {"alpha", "beta", "buoyancy"})
       if (mr.has(k) && !m.matched())
         mr[k].fail("only solids (with a mode) and immiscible liquids take this key");
     for (const char* k : {"release_distance", "release"})

@@ -9,7 +9,8 @@ add_executable(floe_tests
   test_shape_matching.cpp
   test_bodies.cpp
   test_mesh.cpp
-  test_heat.cpp)
+  test_heat.cpp
+  test_two_phase.cpp)
 target_link_libraries(floe_tests PRIVATE floe_lib GTest::gtest)
 target_compile_definitions(floe_tests PRIVATE FLOE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
@@ -25,7 +26,12 @@ set_tests_properties(floe_2ranks PROPERTIES ENVIRONMENT "${FLOE_TEST_ENV};OMP_NU
 # The command line: a dry run lists the stages; a scene error exits 2 and names the line.
 add_test(NAME cli_dry_run COMMAND floe run ${PROJECT_SOURCE_DIR}/runs/default.yaml --dry-run)
 set_tests_properties(cli_dry_run PROPERTIES ENVIRONMENT "${FLOE_TEST_ENV}"
-  PASS_REGULAR_EXPRESSION "project_pressure")
+  PASS_REGULAR_EXPRESSION "project_pressure" FAIL_REGULAR_EXPRESSION "p2g_air|release_immiscible")
+# Only a scene with air and an immiscible liquid has their stages.
+add_test(NAME cli_dry_run_two_phase COMMAND floe run
+  ${PROJECT_SOURCE_DIR}/runs/validation/oil_drop.yaml --set air.density=1.2 --dry-run)
+set_tests_properties(cli_dry_run_two_phase PROPERTIES ENVIRONMENT "${FLOE_TEST_ENV}"
+  PASS_REGULAR_EXPRESSION "p2g_air.*release_immiscible")
 add_test(NAME cli_scene_error COMMAND ${CMAKE_COMMAND}
   -DFLOE=$<TARGET_FILE:floe> -DSCENE=${PROJECT_SOURCE_DIR}/tests/data/typo.yaml
   -P ${PROJECT_SOURCE_DIR}/tests/expect_scene_error.cmake)

@@ -133,3 +133,36 @@ time: {frames: 1, fps: 30}
 )",
                4, "materials.ice.melts_into");
 }
+
+TEST(Scene, ImmiscibleLiquidsBecomeBodiesWithTheirConstraint) {
+  floe::Scene s = scene_from(replace(kGood, "oil: {density: 800}",
+                                     "oil: {density: 800, immiscible: true, release_distance: 1.5}"));
+  ASSERT_EQ(s.fluids.size(), 1u);  // the oil sphere is a body now
+  ASSERT_EQ(s.bodies.size(), 1u);
+  const floe::Material& oil = s.materials[s.bodies[0].material];
+  EXPECT_EQ(oil.name, "oil");
+  EXPECT_FALSE(oil.solid);
+  EXPECT_DOUBLE_EQ(oil.alpha, 0.05);  // Sec. 6
+  EXPECT_DOUBLE_EQ(oil.beta, 0.8);
+  EXPECT_EQ(oil.mode, floe::MatchMode::linear);
+  EXPECT_DOUBLE_EQ(oil.release_distance, 1.5);
+  EXPECT_FALSE(oil.conservative_release);
+  expect_error(replace(kGood, "oil: {density: 800}", "oil: {density: 800, release: kind}"), 7,
+               "materials.oil.release");
+  expect_error(replace(kGood, "oil: {density: 800}",
+                       "oil: {density: 800, immiscible: true, release_distance: 5}"),
+               7, "materials.oil.release_distance");
+  expect_error(replace(kGood, "oil: {density: 800}", "oil: {density: 800, immiscible: true, "
+                                                     "mode: rigid}"),
+               7, "materials.oil.mode");
+}
+
+TEST(Scene, AirIsAPhaseNotAFluidBlock) {
+  floe::Scene s = scene_from(kGood + std::string("air: {density: 1.2}\n"));
+  ASSERT_GE(s.air, 0);
+  EXPECT_TRUE(s.materials[s.air].air);
+  EXPECT_DOUBLE_EQ(s.materials[s.air].density, 1.2);
+  expect_error(replace(kGood, "material: water\n", "material: air\n") + "air: {density: 1.2}\n",
+               10, "fluids[0].material");
+  expect_error(replace(kGood, "oil: {density: 800}", "air: {density: 1.2}"), 7, "materials.air");
+}
