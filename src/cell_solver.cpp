@@ -138,8 +138,7 @@ std::string CellSolver::preconditioner() const {
 SolveReport CellSolver::solve(const GridView& v, const std::vector<int>& cell,
                               const std::vector<double>& diag,
                               const std::array<std::vector<double>, 3>& coef,
-                              const std::vector<double>& rhs, std::vector<double>& P,
-                              bool closed) {
+                              const std::vector<double>& rhs, std::vector<double>& P, bool closed) {
   Mat A = impl_->A;
   check(MatZeroEntries(A), "MatZeroEntries");
   PetscScalar*** b;

@@ -29,7 +29,8 @@ void normalise_faces(const Exec& ex, const MacGrid& g, int a, double* u, const d
 
 /// Splats the momentum and mass of one phase's particles (air or not) to faces:
 /// momentum rho v into mom, rho into mass and, when given, 1 into count.
-void splat_phase(Simulation& sim, bool air, FaceFields mom, FaceFields mass, double* const count[3]) {
+void splat_phase(Simulation& sim, bool air, FaceFields mom, FaceFields mass,
+                 double* const count[3]) {
   GridView v = sim.grid.view;
   const Vec3f* x = sim.particles.x.data();
   const Vec3f* vel = sim.particles.v.data();
@@ -93,8 +94,8 @@ void p2g_air(Simulation& sim, double) {
   for (int a = 0; a < 3; ++a) {
     sim.halo.scatter_add(g.ua[a]);
     sim.halo.scatter_add(g.mix[a]);
-    normalise_faces(sim.exec, g, a, g.ua[a].data(), g.mix[a].data(), nullptr,
-                    g.valid_a[a].data(), 0);
+    normalise_faces(sim.exec, g, a, g.ua[a].data(), g.mix[a].data(), nullptr, g.valid_a[a].data(),
+                    0);
     sim.halo.gather(g.ua[a]);
     sim.halo.gather(g.valid_a[a]);
   }

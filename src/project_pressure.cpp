@@ -171,8 +171,7 @@ void solve_on_host(Simulation& sim, const std::array<Array<double>, 3>& coef, bo
   if (closed)
     for (int& c : cell) c = c == kSolid ? kSolid : kLiquid;
   std::vector<double> diag = g.weight[0].to_host();
-  std::array<std::vector<double>, 3> c = {coef[0].to_host(), coef[1].to_host(),
-                                          coef[2].to_host()};
+  std::array<std::vector<double>, 3> c = {coef[0].to_host(), coef[1].to_host(), coef[2].to_host()};
   std::vector<double> rhs = g.rhs.to_host();
   std::vector<double> P = g.pressure.to_host();
   SolveReport r = sim.pressure->solve(g.view, cell, diag, c, rhs, P, closed);

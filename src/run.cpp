@@ -20,7 +20,8 @@ std::string csv_row(const Simulation& sim, double dt, const Totals& t, double ms
   r << std::setprecision(9) << sim.step << ',' << sim.time << ',' << dt << ',' << t.particles << ','
     << t.liquid_volume << ',' << t.kinetic_energy << ',' << sim.report.pressure_iterations << ','
     << sim.report.pressure_residual << ',' << std::setprecision(4) << ms << ',' << sim.report.melted
-    << ',' << std::setprecision(12) << t.heat << ',' << sim.report.released << ',' << std::setprecision(6) << t.max_speed;
+    << ',' << std::setprecision(12) << t.heat << ',' << sim.report.released << ','
+    << std::setprecision(6) << t.max_speed;
   return r.str();
 }
 

@@ -10,7 +10,6 @@
 
 namespace floe {
 
-
 void seed_particles(Simulation& sim) {
   const Scene& s = sim.scene;
   const Decomposition& d = sim.dec;
@@ -29,7 +28,8 @@ void seed_particles(Simulation& sim) {
           int c[3] = {ci, cj, ck};
           double p[3];
           for (int a = 0; a < 3; ++a) {
-            double j = (unit_random(std::uint64_t(id) * 3 + a + (std::uint64_t(s.flip.seed) << 40)) - 0.5);
+            double j =
+                (unit_random(std::uint64_t(id) * 3 + a + (std::uint64_t(s.flip.seed) << 40)) - 0.5);
             p[a] = c[a] * s.h + (sq[a] + 0.5 + s.flip.jitter * j) * sub;
           }
           bool blocked = false;

@@ -135,8 +135,9 @@ time: {frames: 1, fps: 30}
 }
 
 TEST(Scene, ImmiscibleLiquidsBecomeBodiesWithTheirConstraint) {
-  floe::Scene s = scene_from(replace(kGood, "oil: {density: 800}",
-                                     "oil: {density: 800, immiscible: true, release_distance: 1.5}"));
+  floe::Scene s =
+      scene_from(replace(kGood, "oil: {density: 800}",
+                         "oil: {density: 800, immiscible: true, release_distance: 1.5}"));
   ASSERT_EQ(s.fluids.size(), 1u);  // the oil sphere is a body now
   ASSERT_EQ(s.bodies.size(), 1u);
   const floe::Material& oil = s.materials[s.bodies[0].material];
@@ -152,8 +153,9 @@ TEST(Scene, ImmiscibleLiquidsBecomeBodiesWithTheirConstraint) {
   expect_error(replace(kGood, "oil: {density: 800}",
                        "oil: {density: 800, immiscible: true, release_distance: 5}"),
                7, "materials.oil.release_distance");
-  expect_error(replace(kGood, "oil: {density: 800}", "oil: {density: 800, immiscible: true, "
-                                                     "mode: rigid}"),
+  expect_error(replace(kGood, "oil: {density: 800}",
+                       "oil: {density: 800, immiscible: true, "
+                       "mode: rigid}"),
                7, "materials.oil.mode");
 }
 
@@ -162,7 +164,7 @@ TEST(Scene, AirIsAPhaseNotAFluidBlock) {
   ASSERT_GE(s.air, 0);
   EXPECT_TRUE(s.materials[s.air].air);
   EXPECT_DOUBLE_EQ(s.materials[s.air].density, 1.2);
-  expect_error(replace(kGood, "material: water\n", "material: air\n") + "air: {density: 1.2}\n",
-               10, "fluids[0].material");
+  expect_error(replace(kGood, "material: water\n", "material: air\n") + "air: {density: 1.2}\n", 10,
+               "fluids[0].material");
   expect_error(replace(kGood, "oil: {density: 800}", "air: {density: 1.2}"), 7, "materials.air");
 }

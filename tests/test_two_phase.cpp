@@ -87,15 +87,14 @@ TEST(TwoPhase, StackOfTwoDensitiesStaysAtRest) {
   // (1000:1). Particles on a regular lattice: the stack is exactly
   // hydrostatic, so any motion is the solve's error.
   const std::vector<std::vector<std::string>> cases = {
-      {"flip.jitter=0"},
-      {"flip.jitter=0", "fluids.1.material=water", "air.density=1.2"}};
+      {"flip.jitter=0"}, {"flip.jitter=0", "fluids.1.material=water", "air.density=1.2"}};
   for (const auto& c : cases) EXPECT_LT(max_speed_over(validation("stack.yaml", c), 0.5), 1e-6);
   // Jittered particles move a little as they settle; two densities must not
   // move more than one liquid does.
   double one = max_speed_over(validation("stack.yaml", {"materials.oil.density=1000"}), 0.5);
   double oil = max_speed_over(validation("stack.yaml"), 0.5);
-  double air = max_speed_over(validation("stack.yaml", {"fluids.1.material=water",
-                                                        "air.density=1.2"}), 0.5);
+  double air =
+      max_speed_over(validation("stack.yaml", {"fluids.1.material=water", "air.density=1.2"}), 0.5);
   EXPECT_LT(oil, 1.25 * one) << "one liquid " << one << " m/s";
   EXPECT_LT(air, 1.25 * one) << "one liquid " << one << " m/s";
 }
@@ -155,7 +154,7 @@ TEST(TwoPhase, OilDropFloatsAndSeparatesFromWater) {
   EXPECT_LT(under, 0.05);
   if (floe::test::world_rank() == 0)
     std::printf("oil centre %.4f m, water %.4f m, oil under water %.4f, released %lld\n", oil_y,
-              water_y, under, sim.report.released);
+                water_y, under, sim.report.released);
   EXPECT_GT(sim.report.released, 0);
   // Alg. 2 moves particles but never creates or removes them.
   EXPECT_EQ(end.count, start.count);

@@ -51,7 +51,7 @@ struct Material {
   // Sec. 6: an immiscible liquid is a fluid held by a sparse shape-matching
   // constraint (alpha 0.05, beta 0.8, linear) with the release rule of Alg. 2.
   bool immiscible = false;
-  double release_distance = 2.0;  // c of Alg. 2, in [1, 3]
+  double release_distance = 2.0;      // c of Alg. 2, in [1, 3]
   bool conservative_release = false;  // released particles keep place and velocity
   bool air = false;                   // the air phase of MultiFLIP (scene key `air`)
   /// \brief Held together by shape matching: a solid or an immiscible liquid.

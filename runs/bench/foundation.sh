@@ -8,15 +8,7 @@ floe=${1:-build/floe}
 backends=${2:-cpu cuda}
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
-export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
-if command -v nvidia-smi >/dev/null && nvidia-smi -L >/dev/null 2>&1; then
-  device=$(nvidia-smi --query-gpu=name --format=csv,noheader | head -n 1)
-else
-  device="CPU $(nproc) cores"
-fi
-cpu=$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//')
-tag=$(echo "$device" | tr -c 'A-Za-z0-9\n' '_')
-mkdir -p "$here/results"
+source "$here/common.sh"
 out="$here/results/foundation_${tag}.md"
 tmp=$(mktemp -d)
 {

@@ -9,14 +9,7 @@ steps=${2:-60}
 backend=${3:-auto}
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
-export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
-if command -v nvidia-smi >/dev/null && nvidia-smi -L >/dev/null 2>&1; then
-  device=$(nvidia-smi --query-gpu=name --format=csv,noheader | head -n 1)
-else
-  device="CPU $(nproc) cores"
-fi
-tag=$(echo "$device" | tr -c 'A-Za-z0-9\n' '_')
-mkdir -p "$here/results"
+source "$here/common.sh"
 out="$here/results/table2_${tag}.md"
 tmp=$(mktemp -d)
 warm=10
@@ -34,8 +27,7 @@ declare -A paper=([shape_matching]=102.51 [macklin]=104.47 [rigid_fluid]=87.67)
     "$floe" run "$root/runs/fig10_rigid_models.yaml" --backend "$backend" --quiet \
       --set "materials.wood.constraint=$c" --steps "$steps" --out "$tmp/$c" > "$log"
     n=$(awk -F, 'NR==2{print $4}' "$tmp/$c/diagnostics.csv")
-    med() { awk -F, -v w=$warm -v col="$1" 'NR>1+w{print $col}' "$tmp/$c/diagnostics.csv" | sort -g |
-            awk '{a[NR]=$1} END{print (NR%2 ? a[(NR+1)/2] : (a[NR/2]+a[NR/2+1])/2)}'; }
+    med() { median "$tmp/$c/diagnostics.csv" "$1" $warm; }
     echo "| $c | $n | $(med 9) | ${paper[$c]} | $(med 7) |"
   done
   echo
