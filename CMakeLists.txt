@@ -66,6 +66,7 @@ set(FLOE_KERNEL_SOURCES
   decomposition/migrate.cpp)
 set(FLOE_HOST_SOURCES
   src/scene.cpp
+  src/invariants.cpp
   src/mesh.cpp
   src/cell_solver.cpp
   src/pipeline.cpp

@@ -15,11 +15,7 @@ void advect(Simulation& sim, double dt) {
   Vec3f* x0 = sim.particles.x0.data();
   const Vec3f* vel = sim.particles.v.data();
   const int* body = sim.particles.body.data();
-  ObstacleList obs = obstacle_list(sim.scene);
-  // Particles stay a hair inside the walls so every stencil stays in the grid.
-  double eps = 1e-4 * v.h;
-  double top[3] = {v.n[0] * v.h - eps, v.n[1] * v.h - eps, v.n[2] * v.h - eps};
-  double t0 = top[0], t1 = top[1], t2 = top[2];
+  DomainBox box = domain_box(sim.scene);
   parallel_for(
       sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
         x0[p] = x[p];  // start of the step: the shape-matching velocity (Eq. 16) needs it
@@ -35,12 +31,8 @@ void advect(Simulation& sim, double dt) {
           for (int c = 0; c < 3; ++c) mid[c] = q[c] + 0.5 * dt * k1[c];
           sample_velocity(v, f, mid[0], mid[1], mid[2], k2);
         }
-        double hi[3] = {t0, t1, t2};
-        for (int c = 0; c < 3; ++c) {
-          q[c] += dt * k2[c];
-          q[c] = q[c] < eps ? eps : (q[c] > hi[c] ? hi[c] : q[c]);
-        }
-        obs.push_out(q, eps);
+        for (int c = 0; c < 3; ++c) q[c] += dt * k2[c];
+        box.keep(q);
         x[p] = Vec3f{float(q[0]), float(q[1]), float(q[2])};
       });
 }

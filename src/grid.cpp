@@ -21,6 +21,14 @@ ObstacleList obstacle_list(const Scene& scene) {
   return obs;
 }
 
+DomainBox domain_box(const Scene& scene) {
+  DomainBox box;
+  for (int a = 0; a < 3; ++a) box.hi[a] = scene.cells[a] * scene.h;
+  box.eps = 1e-4 * scene.h;
+  box.obs = obstacle_list(scene);
+  return box;
+}
+
 GridView view_of(const Decomposition& dec, double h) {
   GridView v;
   for (int a = 0; a < 3; ++a) {

@@ -23,6 +23,7 @@ const char* kUsage =
     "  --dry-run             check the scene, print the stage list, run nothing\n"
     "  --steps N             stop after N steps\n"
     "  --quiet               no progress lines\n"
+    "  --check               check the invariants after every step (slow; stops at the first break)\n"
     "  -pressure_...         any PETSc option for the pressure solver, e.g.\n"
     "                        -pressure_ksp_monitor -pressure_pc_type hypre\n"
     "\n"
@@ -31,7 +32,7 @@ const char* kUsage =
 struct Args {
   std::string command, scene, out, backend = "auto";
   std::vector<std::string> sets;
-  bool dry_run = false, quiet = false;
+  bool dry_run = false, quiet = false, check = false;
   long long steps = 0;
 };
 
@@ -67,6 +68,8 @@ Args parse_args(const std::vector<char*>& a) {
       r.dry_run = true;
     else if (s == "--quiet")
       r.quiet = true;
+    else if (s == "--check")
+      r.check = true;
     else if (s == "--steps")
       r.steps = std::stoll(need(i));
     else if (s.rfind("--", 0) == 0)
@@ -121,6 +124,7 @@ int run_command(const Args& args, int rank) {
   floe::RunOptions opt;
   opt.out = args.out;
   opt.quiet = args.quiet;
+  opt.check = args.check;
   opt.max_steps = args.steps;
   floe::RunSummary s = floe::run(sim, opt);
   std::string table = floe::stage_table(sim, s);

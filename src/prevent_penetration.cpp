@@ -6,6 +6,7 @@
 #include "floe/body_sums.hpp"
 #include "floe/stages.hpp"
 #include "kernels/body_frame_k.hpp"
+#include "kernels/obstacles_k.hpp"
 
 namespace floe {
 
@@ -119,6 +120,7 @@ void expel_fluid(Simulation& sim, double margin, double* J) {
   const int* body = sim.particles.body.data();
   const int* mat = sim.particles.material.data();
   MaterialTable mt = material_table(sim.scene);
+  DomainBox box = domain_box(sim.scene);
   parallel_for(
       sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
         if (body[p] >= 0 && mt.solid[mat[p]]) return;
@@ -135,6 +137,7 @@ void expel_fluid(Simulation& sim, double margin, double* J) {
             xn[r] = f.c[r] + f.R[3 * r] * qr[0] + f.R[3 * r + 1] * qr[1] + f.R[3 * r + 2] * qr[2];
             nw[r] = f.R[3 * r] * n[0] + f.R[3 * r + 1] * n[1] + f.R[3 * r + 2] * n[2];
           }
+          box.keep(xn);  // a body beside a wall has its surface past the wall
           x[p] = Vec3f{float(xn[0]), float(xn[1]), float(xn[2])};
           double rel[3] = {vel[p].x - f.v[0], vel[p].y - f.v[1], vel[p].z - f.v[2]};
           double vn = rel[0] * nw[0] + rel[1] * nw[1] + rel[2] * nw[2];

@@ -10,6 +10,7 @@
 #include "floe/body_sums.hpp"
 #include "floe/stages.hpp"
 #include "kernels/hash_k.hpp"
+#include "kernels/obstacles_k.hpp"
 
 namespace floe {
 
@@ -75,6 +76,7 @@ void release_immiscible(Simulation& sim, double) {
   int* body = sim.particles.body.data();
   const std::int64_t* id = sim.particles.id.data();
   double h = sim.scene.h;
+  DomainBox box = domain_box(sim.scene);
   std::uint64_t step = std::uint64_t(sim.step);
   parallel_for(
       sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
@@ -94,6 +96,7 @@ void release_immiscible(Simulation& sim, double) {
           std::uint64_t key = (std::uint64_t(id[p]) * 3 + a) ^ (step << 44);
           q[a] = t[3 + a] + (unit_random(key) - 0.5) * h;
         }
+        box.keep(q);
         x[p] = Vec3f{float(q[0]), float(q[1]), float(q[2])};
         x0[p] = x[p];
       });

@@ -8,6 +8,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "floe/invariants.hpp"
 #include "floe/output.hpp"
 #include "floe/stages.hpp"
 
@@ -109,6 +110,8 @@ RunSummary run(Simulation& sim, const RunOptions& opt) {
     if (sim.frame == 0) writer->write(sim, 0);
   }
   sum.start = measure(sim);
+  Baseline base;
+  if (opt.check) base = take_baseline(sim);
   const double fps = sim.scene.time.fps;
   const double t_total = sim.scene.time.frames / fps;
   double wall0 = MPI_Wtime();
@@ -127,6 +130,15 @@ RunSummary run(Simulation& sim, const RunOptions& opt) {
         throw std::runtime_error("NaN or Inf in the particles after step " +
                                  std::to_string(sim.step));
       diag.add(csv_row(sim, dt, t, ms));
+      if (opt.check) {
+        std::vector<Violation> broken = check_invariants(sim, base);
+        if (!broken.empty()) {
+          diag.flush();
+          std::string text;
+          for (const Violation& v : broken) text += (text.empty() ? "" : "; ") + v.message();
+          throw std::runtime_error(text);
+        }
+      }
       for (size_t b = 0; b < sim.bodies.size(); ++b) {
         std::ostringstream r;
         const Body& body = sim.bodies[b];

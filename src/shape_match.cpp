@@ -1,5 +1,6 @@
 #include "floe/body_sums.hpp"
 #include "floe/stages.hpp"
+#include "kernels/obstacles_k.hpp"
 #include "kernels/shape_match_k.hpp"
 
 namespace floe {
@@ -36,6 +37,7 @@ void shape_match(Simulation& sim, double dt) {
   goals.from_host(table);
   const double* G = goals.data();
   MaterialTable mt = material_table(sim.scene);
+  DomainBox box = domain_box(sim.scene);
   double g0 = sim.scene.gravity[0], g1 = sim.scene.gravity[1], g2 = sim.scene.gravity[2];
   Vec3f* x = sim.particles.x.data();
   Vec3f* v = sim.particles.v.data();
@@ -78,6 +80,9 @@ void shape_match(Simulation& sim, double dt) {
           if (in)
             for (int r = 0; r < 3; ++r) xs[r] = at[r], vs[r] = 0;
         }
+        // Solids meet the walls in virtual_boundary (Eqs. 17-18); an immiscible
+        // liquid meets them as fluid does, here.
+        if (!mt.solid[mat[p]]) box.keep(xs);
         x[p] = Vec3f{float(xs[0]), float(xs[1]), float(xs[2])};
         v[p] = Vec3f{float(vs[0]), float(vs[1]), float(vs[2])};
       });

@@ -78,6 +78,9 @@ GridView view_of(const Decomposition& dec, double h);
 struct ObstacleList;
 /// \brief The scene's static boxes in the form kernels take.
 ObstacleList obstacle_list(const Scene& scene);
+struct DomainBox;
+/// \brief Walls and obstacles in the form kernels take (particles kept 1e-4 h inside).
+DomainBox domain_box(const Scene& scene);
 
 /// \brief Builds the grid of this rank's box; marks walls and static obstacles solid.
 MacGrid make_grid(const Exec& ex, const Scene& scene, const Decomposition& dec);

@@ -12,6 +12,7 @@ struct RunOptions {
   bool quiet = false;   // no progress lines
   bool write = true;    // frames and diagnostics files
   Index max_steps = 0;  // stop after this many steps (0 = run every frame)
+  bool check = false;   // check the invariants (invariants.hpp) after every step
 };
 
 struct RunSummary {

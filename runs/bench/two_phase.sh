@@ -10,7 +10,7 @@ backend=${3:-auto}
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 source "$here/common.sh"
-out="$here/results/two_phase_${tag}.md"
+out="$here/results/two_phase_${tag}_${backend}.md"
 tmp=$(mktemp -d)
 warm=10
 {
