@@ -67,6 +67,8 @@ set(FLOE_KERNEL_SOURCES
 set(FLOE_HOST_SOURCES
   src/scene.cpp
   src/invariants.cpp
+  src/hdf5_io.cpp
+  src/checkpoint.cpp
   src/mesh.cpp
   src/cell_solver.cpp
   src/pipeline.cpp

@@ -127,6 +127,8 @@ CellSolver::~CellSolver() {
   delete impl_;
 }
 
+void CellSolver::reset() { impl_->make_ksp(); }
+
 std::string CellSolver::preconditioner() const {
   PC pc;
   KSPGetPC(impl_->ksp, &pc);

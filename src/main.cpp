@@ -1,12 +1,15 @@
 // floe: the command line.
 #include <petscsys.h>
 
+#include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <cstring>
 #include <iostream>
 #include <string>
 #include <vector>
 
+#include "floe/checkpoint.hpp"
 #include "floe/pipeline.hpp"
 #include "floe/run.hpp"
 #include "floe/scene.hpp"
@@ -24,13 +27,23 @@ const char* kUsage =
     "  --steps N             stop after N steps\n"
     "  --quiet               no progress lines\n"
     "  --check               check the invariants after every step (slow; stops at the first break)\n"
+    "  --restart CKPT        continue from a checkpoint file, or from the newest one in a\n"
+    "                        directory's checkpoints/ (e.g. --restart out/scene)\n"
+    "\n"
+    "SIGTERM or SIGINT: the step finishes, a checkpoint is written, floe exits with 75.\n"
     "  -pressure_...         any PETSc option for the pressure solver, e.g.\n"
     "                        -pressure_ksp_monitor -pressure_pc_type hypre\n"
     "\n"
     "floe --help | --version\n";
 
+/// The exit code of a run stopped by a signal after writing its checkpoint
+/// (EX_TEMPFAIL: a job chain requeues on it).
+constexpr int kStoppedWithCheckpoint = 75;
+
+void on_signal(int sig) { floe::request_stop(sig); }
+
 struct Args {
-  std::string command, scene, out, backend = "auto";
+  std::string command, scene, out, backend = "auto", restart;
   std::vector<std::string> sets;
   bool dry_run = false, quiet = false, check = false;
   long long steps = 0;
@@ -70,6 +83,8 @@ Args parse_args(const std::vector<char*>& a) {
       r.quiet = true;
     else if (s == "--check")
       r.check = true;
+    else if (s == "--restart")
+      r.restart = need(i);
     else if (s == "--steps")
       r.steps = std::stoll(need(i));
     else if (s.rfind("--", 0) == 0)
@@ -113,6 +128,19 @@ int run_command(const Args& args, int rank) {
   }
   floe::Exec ex = floe::make_exec(args.backend, local_rank());
   floe::Simulation sim = floe::make_simulation(scene, MPI_COMM_WORLD, ex);
+  std::string dir = args.out.empty() ? scene.output.directory : args.out;
+  if (!args.restart.empty()) {
+    std::string path = args.restart;
+    if (std::filesystem::is_directory(path)) {
+      path = floe::latest_checkpoint(path);
+      if (path.empty())
+        throw floe::CheckpointError("no checkpoint in " + args.restart + "/checkpoints");
+    }
+    floe::read_checkpoint(sim, path);
+    if (rank == 0)
+      std::printf("floe: restarting from %s at step %lld, t = %g s\n", path.c_str(),
+                  (long long)sim.step, sim.time);
+  }
   floe::Totals t0 = floe::measure(sim);
   if (rank == 0)
     std::printf(
@@ -126,7 +154,14 @@ int run_command(const Args& args, int rank) {
   opt.quiet = args.quiet;
   opt.check = args.check;
   opt.max_steps = args.steps;
+  opt.resumed = !args.restart.empty();
   floe::RunSummary s = floe::run(sim, opt);
+  if (s.stopped_by) {
+    if (rank == 0)
+      std::printf("floe: stopped by signal %d after step %lld; checkpoint %s\n", s.stopped_by,
+                  (long long)sim.step, s.checkpoint.c_str());
+    return kStoppedWithCheckpoint;
+  }
   std::string table = floe::stage_table(sim, s);
   if (rank == 0) {
     std::printf(
@@ -158,9 +193,15 @@ int main(int argc, char** argv) {
   if (PetscInitialize(&pargc, &pargv, nullptr, nullptr)) return 1;
   int rank = 0;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  // After PETSc, whose own handlers would abort: a stop request finishes the step.
+  std::signal(SIGTERM, on_signal);
+  std::signal(SIGINT, on_signal);
   int code = 0;
   try {
     code = run_command(parse_args(ours), rank);
+  } catch (const floe::CheckpointError& e) {
+    if (rank == 0) std::fprintf(stderr, "floe: %s\n", e.what());
+    code = 2;
   } catch (const floe::SceneError& e) {
     if (rank == 0) std::fprintf(stderr, "floe: scene error: %s\n", e.what());
     code = 2;

@@ -1,5 +1,7 @@
 #include "floe/output.hpp"
 
+#include "floe/hdf5_io.hpp"
+
 #include <hdf5.h>
 
 #include <cstdio>
@@ -12,55 +14,6 @@ namespace floe {
 
 namespace fs = std::filesystem;
 
-namespace {
-
-void h5check(herr_t e, const char* what) {
-  if (e < 0) throw std::runtime_error(std::string("HDF5: ") + what + " failed");
-}
-
-/// Writes this rank's rows [offset, offset + n) of a global (total x cols) dataset.
-void write_rows(hid_t group, const char* name, hid_t type, const void* data, long long total,
-                long long offset, long long n, int cols, hid_t dxpl) {
-  hsize_t dims[2] = {hsize_t(total), hsize_t(cols)};
-  int rank = cols == 1 ? 1 : 2;
-  hid_t fspace = H5Screate_simple(rank, dims, nullptr);
-  hid_t dset = H5Dcreate2(group, name, type, fspace, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  if (dset < 0) throw std::runtime_error(std::string("HDF5: cannot create dataset ") + name);
-  hsize_t start[2] = {hsize_t(offset), 0}, count[2] = {hsize_t(n), hsize_t(cols)};
-  hid_t mspace = H5Screate_simple(rank, count, nullptr);
-  if (n > 0) {
-    H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start, nullptr, count, nullptr);
-  } else {
-    H5Sselect_none(fspace);
-    H5Sselect_none(mspace);
-  }
-  h5check(H5Dwrite(dset, type, mspace, fspace, dxpl, data), name);
-  H5Sclose(mspace);
-  H5Sclose(fspace);
-  H5Dclose(dset);
-}
-
-template <class T>
-void attribute(hid_t obj, const char* name, hid_t type, T value) {
-  hid_t sp = H5Screate(H5S_SCALAR);
-  hid_t at = H5Acreate2(obj, name, type, sp, H5P_DEFAULT, H5P_DEFAULT);
-  h5check(H5Awrite(at, type, &value), name);
-  H5Aclose(at);
-  H5Sclose(sp);
-}
-
-void string_attribute(hid_t obj, const char* name, const std::string& value) {
-  hid_t type = H5Tcopy(H5T_C_S1);
-  H5Tset_size(type, value.size() + 1);
-  hid_t sp = H5Screate(H5S_SCALAR);
-  hid_t at = H5Acreate2(obj, name, type, sp, H5P_DEFAULT, H5P_DEFAULT);
-  h5check(H5Awrite(at, type, value.c_str()), name);
-  H5Aclose(at);
-  H5Sclose(sp);
-  H5Tclose(type);
-}
-
-}  // namespace
 
 void write_file_atomically(const std::string& path, const std::string& text) {
   std::string tmp = path + ".tmp";
@@ -95,30 +48,28 @@ void FrameWriter::write(Simulation& sim, int frame) {
   MPI_Allreduce(&n, &total, 1, MPI_LONG_LONG, MPI_SUM, comm);
 
   std::string final_path = frame_path(frame), tmp = final_path + ".tmp";
-  hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
-  H5Pset_fapl_mpio(fapl, comm, MPI_INFO_NULL);
-  hid_t file = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
-  H5Pclose(fapl);
+  hid_t file = h5::open_parallel(tmp, comm, true);
   if (file < 0) throw std::runtime_error("HDF5: cannot create " + tmp);
   hid_t dxpl = H5Pcreate(H5P_DATASET_XFER);
   H5Pset_dxpl_mpio(dxpl, H5FD_MPIO_COLLECTIVE);
   hid_t g = H5Gcreate2(file, "particles", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  write_rows(g, "position", H5T_NATIVE_FLOAT, hp.x.data(), total, offset, n, 3, dxpl);
-  write_rows(g, "velocity", H5T_NATIVE_FLOAT, hp.v.data(), total, offset, n, 3, dxpl);
-  write_rows(g, "material", H5T_NATIVE_INT32, hp.material.data(), total, offset, n, 1, dxpl);
-  write_rows(g, "id", H5T_NATIVE_INT64, hp.id.data(), total, offset, n, 1, dxpl);
+  h5::write_rows(g, "position", H5T_NATIVE_FLOAT, hp.x.data(), total, offset, n, 3, dxpl);
+  h5::write_rows(g, "velocity", H5T_NATIVE_FLOAT, hp.v.data(), total, offset, n, 3, dxpl);
+  h5::write_rows(g, "material", H5T_NATIVE_INT32, hp.material.data(), total, offset, n, 1, dxpl);
+  h5::write_rows(g, "id", H5T_NATIVE_INT64, hp.id.data(), total, offset, n, 1, dxpl);
   if (!sim.bodies.empty())
-    write_rows(g, "body", H5T_NATIVE_INT32, hp.body.data(), total, offset, n, 1, dxpl);
+    h5::write_rows(g, "body", H5T_NATIVE_INT32, hp.body.data(), total, offset, n, 1, dxpl);
   if (sim.scene.heat.on)
-    write_rows(g, "temperature", H5T_NATIVE_FLOAT, hp.temperature.data(), total, offset, n, 1,
+    h5::write_rows(g, "temperature", H5T_NATIVE_FLOAT, hp.temperature.data(), total, offset, n, 1,
                dxpl);
   H5Gclose(g);
-  attribute(file, "time", H5T_NATIVE_DOUBLE, sim.time);
-  attribute(file, "step", H5T_NATIVE_INT64, static_cast<long long>(sim.step));
-  string_attribute(file, "scene_hash", sim.scene.text_hash);
-  string_attribute(file, "version", "floe 0.1.0");
+  long long step = sim.step;
+  h5::write_attribute(file, "time", H5T_NATIVE_DOUBLE, &sim.time);
+  h5::write_attribute(file, "step", H5T_NATIVE_INT64, &step);
+  h5::write_string(file, "scene_hash", sim.scene.text_hash);
+  h5::write_string(file, "version", "floe 0.1.0");
   H5Pclose(dxpl);
-  h5check(H5Fclose(file), "H5Fclose");
+  h5::check(H5Fclose(file), "H5Fclose");
   MPI_Barrier(comm);
   if (rank_ == 0) {
     fs::rename(tmp, final_path);
@@ -126,6 +77,20 @@ void FrameWriter::write(Simulation& sim, int frame) {
     write_xdmf();
   }
   MPI_Barrier(comm);
+}
+
+void FrameWriter::resume(int last) {
+  if (rank_ != 0) return;
+  for (int f = 0; f <= last; ++f) {
+    std::string path = frame_path(f);
+    if (!fs::exists(path)) continue;
+    hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (file < 0) continue;
+    double time = 0;
+    h5::read_attribute(file, "time", H5T_NATIVE_DOUBLE, &time);
+    written_.push_back({f, time, h5::rows(file, "/particles/position")});
+    H5Fclose(file);
+  }
 }
 
 void FrameWriter::write_xdmf() const {
@@ -175,6 +140,15 @@ const char* DiagnosticsLog::header() {
          "pressure_residual,step_ms,melted,heat,released,max_speed";
 }
 
+void DiagnosticsLog::resume(long long step) {
+  if (rank_ != 0) return;
+  std::ifstream in(path_);
+  std::string line;
+  std::getline(in, line);  // the header
+  while (std::getline(in, line))
+    if (!line.empty() && std::stoll(line.substr(0, line.find(','))) <= step) rows_.push_back(line);
+}
+
 void DiagnosticsLog::add(const std::string& row) {
   if (rank_ == 0) rows_.push_back(row);
 }
@@ -197,7 +171,7 @@ FrameData read_frame(const std::string& path) {
     hsize_t dims[2] = {0, 0};
     H5Sget_simple_extent_dims(sp, dims, nullptr);
     vec.resize(dims[0] * cols);
-    if (dims[0] > 0) h5check(H5Dread(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, vec.data()), name);
+    if (dims[0] > 0) h5::check(H5Dread(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, vec.data()), name);
     H5Sclose(sp);
     H5Dclose(ds);
   };

@@ -2,12 +2,15 @@
 
 #include <unistd.h>
 
+#include <array>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
 
+#include "floe/checkpoint.hpp"
 #include "floe/invariants.hpp"
 #include "floe/output.hpp"
 #include "floe/stages.hpp"
@@ -98,6 +101,33 @@ std::string stage_table(const Simulation& sim, const RunSummary& s) {
   return t.str();
 }
 
+namespace {
+
+volatile std::sig_atomic_t g_stop_signal = 0;
+
+/// When checkpoints fall due: every N frames, every T minutes of wall time
+/// (rank 0's clock decides), on a signal; all ranks agree in one allreduce.
+struct CheckpointClock {
+  const OutputSettings& out;
+  double last = MPI_Wtime();
+
+  /// {signal, time is up} agreed over the ranks.
+  std::array<int, 2> poll(const Simulation& sim) {
+    int local[2] = {int(g_stop_signal), 0}, global[2];
+    if (sim.dec.rank == 0 && out.checkpoint_minutes > 0)
+      local[1] = MPI_Wtime() - last > 60.0 * out.checkpoint_minutes;
+    MPI_Allreduce(local, global, 2, MPI_INT, MPI_MAX, sim.dec.comm);
+    return {global[0], global[1]};
+  }
+  bool frame_due(int frame) const {
+    return out.checkpoint_every > 0 && frame % out.checkpoint_every == 0;
+  }
+};
+
+}  // namespace
+
+void request_stop(int signal) { g_stop_signal = signal; }
+
 RunSummary run(Simulation& sim, const RunOptions& opt) {
   RunSummary sum;
   sum.stages = build_pipeline(sim.scene, sim.dec.size);
@@ -107,8 +137,24 @@ RunSummary run(Simulation& sim, const RunOptions& opt) {
   DiagnosticsLog body_log(dir + "/bodies.csv", sim.dec.rank, DiagnosticsLog::body_header());
   if (opt.write) {
     writer = std::make_unique<FrameWriter>(sim, dir);
-    if (sim.frame == 0) writer->write(sim, 0);
+    if (opt.resumed) {
+      writer->resume(sim.frame);
+      diag.resume(sim.step);
+      body_log.resume(sim.step);
+    }
+    if (sim.frame == 0 && !opt.resumed) writer->write(sim, 0);
   }
+  auto flush_logs = [&] {
+    if (!opt.write) return;
+    diag.flush();
+    if (!sim.bodies.empty()) body_log.flush();
+  };
+  CheckpointClock ckpt{sim.scene.output};
+  auto checkpoint = [&] {
+    write_checkpoint(sim, dir, sim.scene.output.checkpoint_keep);
+    sum.checkpoint = checkpoint_path(dir, sim.step);
+    ckpt.last = MPI_Wtime();
+  };
   sum.start = measure(sim);
   Baseline base;
   if (opt.check) base = take_baseline(sim);
@@ -122,7 +168,15 @@ RunSummary run(Simulation& sim, const RunOptions& opt) {
     while (sim.time < t_end - 1e-12 * t_end) {
       double dt = choose_dt(sim, t_end);
       double t0 = MPI_Wtime();
-      substep_with_retries(sim, sum.stages, dt, sum.clock);
+      try {
+        substep_with_retries(sim, sum.stages, dt, sum.clock);
+      } catch (const SolveFailure& e) {
+        // The failed step moved no particle: the state is the last good one.
+        flush_logs();
+        if (opt.write) checkpoint();
+        throw std::runtime_error(std::string(e.what()) +
+                                 (opt.write ? "; the state before it is in " + sum.checkpoint : ""));
+      }
       ms = 1e3 * (MPI_Wtime() - t0);
       ++sum.steps;
       Totals t = measure(sim);
@@ -147,6 +201,16 @@ RunSummary run(Simulation& sim, const RunOptions& opt) {
         body_log.add(r.str());
       }
       if (!opt.quiet) progress(sim, frame, t_total, ms, MPI_Wtime() - wall0, false);
+      std::array<int, 2> due = opt.write ? ckpt.poll(sim) : std::array<int, 2>{0, 0};
+      if (due[0] || due[1]) {
+        flush_logs();
+        checkpoint();
+      }
+      if (due[0]) {
+        sum.stopped_by = due[0];
+        stop = true;
+        break;
+      }
       if (opt.max_steps > 0 && sum.steps >= opt.max_steps) {
         stop = true;
         break;
@@ -155,12 +219,11 @@ RunSummary run(Simulation& sim, const RunOptions& opt) {
     if (stop) break;
     sim.frame = frame;
     if (writer && frame % sim.scene.output.every == 0) writer->write(sim, frame);
-    if (opt.write) diag.flush();
-    if (opt.write && !sim.bodies.empty()) body_log.flush();
+    flush_logs();
+    if (opt.write && ckpt.frame_due(frame)) checkpoint();
     if (!opt.quiet) progress(sim, frame, t_total, ms, MPI_Wtime() - wall0, true);
   }
-  if (opt.write) diag.flush();
-  if (opt.write && !sim.bodies.empty()) body_log.flush();
+  flush_logs();
   sum.wall_seconds = MPI_Wtime() - wall0;
   sum.end = measure(sim);
   if (sim.dec.rank == 0 && !opt.quiet && isatty(STDERR_FILENO)) std::fprintf(stderr, "\n");

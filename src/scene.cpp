@@ -429,9 +429,13 @@ void read_pressure(const Reader& r, Scene& s) {
 }
 
 void read_output(const Reader& r, Scene& s) {
-  r.allow({"directory", "every"});
+  r.allow({"directory", "every", "checkpoint_every", "checkpoint_minutes", "checkpoint_keep"});
   if (r.has("directory")) s.output.directory = r["directory"].text();
   if (r.has("every")) s.output.every = r["every"].integer(1, 1000000);
+  if (r.has("checkpoint_every")) s.output.checkpoint_every = r["checkpoint_every"].integer(0, 1000000);
+  if (r.has("checkpoint_minutes"))
+    s.output.checkpoint_minutes = r["checkpoint_minutes"].number(0, 1e6);
+  if (r.has("checkpoint_keep")) s.output.checkpoint_keep = r["checkpoint_keep"].integer(1, 1000);
 }
 
 /// Applies one --set key.path=value to the tree; returns the path as Reader spells it.

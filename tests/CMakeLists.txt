@@ -11,7 +11,8 @@ add_executable(floe_tests
   test_mesh.cpp
   test_heat.cpp
   test_two_phase.cpp
-  test_stability.cpp)
+  test_stability.cpp
+  test_checkpoint.cpp)
 target_link_libraries(floe_tests PRIVATE floe_lib GTest::gtest)
 target_compile_definitions(floe_tests PRIVATE FLOE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
@@ -37,3 +38,11 @@ add_test(NAME cli_scene_error COMMAND ${CMAKE_COMMAND}
   -DFLOE=$<TARGET_FILE:floe> -DSCENE=${PROJECT_SOURCE_DIR}/tests/data/typo.yaml
   -P ${PROJECT_SOURCE_DIR}/tests/expect_scene_error.cmake)
 set_tests_properties(cli_scene_error PROPERTIES ENVIRONMENT "${FLOE_TEST_ENV}")
+
+# Faults: SIGTERM checkpoints and exits 75, SIGKILL leaves a readable checkpoint.
+add_test(NAME signals_1rank COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/signals.sh
+  $<TARGET_FILE:floe> ${PROJECT_SOURCE_DIR}/runs/default.yaml)
+add_test(NAME signals_2ranks COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/signals.sh
+  $<TARGET_FILE:floe> ${PROJECT_SOURCE_DIR}/runs/default.yaml ${FLOE_MPIEXEC} 2)
+set_tests_properties(signals_1rank signals_2ranks PROPERTIES
+  ENVIRONMENT "${FLOE_TEST_ENV};OMP_NUM_THREADS=1" PASS_REGULAR_EXPRESSION "signals: ok")

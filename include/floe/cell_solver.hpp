@@ -37,6 +37,8 @@ class CellSolver {
   SolveReport solve(const GridView& v, const std::vector<int>& cell,
                     const std::vector<double>& diag, const std::array<std::vector<double>, 3>& coef,
                     const std::vector<double>& rhs, std::vector<double>& P, bool closed = false);
+  /// \brief Drops the reused preconditioner: the next solve sets it up afresh.
+  void reset();
   /// \brief The preconditioner's name as PETSc reports it.
   std::string preconditioner() const;
 

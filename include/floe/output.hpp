@@ -16,6 +16,8 @@ class FrameWriter {
   FrameWriter(const Simulation& sim, const std::string& dir);
   void write(Simulation& sim, int frame);
   std::string frame_path(int frame) const;
+  /// \brief A restarted run: frames 0..last already on disk join the index.
+  void resume(int last);
 
  private:
   void write_xdmf() const;
@@ -37,6 +39,8 @@ class DiagnosticsLog {
   DiagnosticsLog(const std::string& path, int rank, std::string columns = header());
   void add(const std::string& row);
   void flush() const;
+  /// \brief A restarted run: keeps the file's rows of steps up to `step`.
+  void resume(long long step);
   /// The columns of diagnostics.csv.
   static const char* header();
   /// The columns of bodies.csv: one row per body per step.

@@ -13,6 +13,7 @@ struct RunOptions {
   bool write = true;    // frames and diagnostics files
   Index max_steps = 0;  // stop after this many steps (0 = run every frame)
   bool check = false;   // check the invariants (invariants.hpp) after every step
+  bool resumed = false;  // the state came from a checkpoint: keep the logs and frames so far
 };
 
 struct RunSummary {
@@ -21,7 +22,13 @@ struct RunSummary {
   Totals start, end;
   StageClock clock;
   std::vector<Stage> stages;
+  int stopped_by = 0;      // the signal that stopped the run (a checkpoint was written)
+  std::string checkpoint;  // the last checkpoint written, if any
 };
+
+/// \brief Asks a running run() to finish its step, write a checkpoint and
+/// return (safe to call from a signal handler; SIGTERM and SIGINT in main).
+void request_stop(int signal);
 
 /// \brief Runs the scene's frames (or max_steps steps) from the current state.
 RunSummary run(Simulation& sim, const RunOptions& opt);

@@ -1,0 +1,36 @@
+// Small helpers over the HDF5 C API shared by frames and checkpoints: row
+// blocks of a global dataset written and read collectively, and attributes.
+#pragma once
+#include <hdf5.h>
+
+#include <string>
+#include <vector>
+
+namespace floe::h5 {
+
+/// \brief Throws with `what` when an HDF5 call failed.
+void check(herr_t e, const std::string& what);
+
+/// \brief Writes this rank's rows [offset, offset + n) of a global (total x cols)
+/// dataset `name` under `group` (collective through dxpl).
+void write_rows(hid_t group, const char* name, hid_t type, const void* data, long long total,
+                long long offset, long long n, int cols, hid_t dxpl);
+
+/// \brief Rows [offset, offset + n) of dataset `name` (cols values each) into data.
+/// Throws when the dataset is missing or shorter.
+void read_rows(hid_t file, const std::string& name, hid_t type, void* data, long long offset,
+               long long n, int cols);
+
+/// \brief Number of rows of dataset `name`, or -1 when it is missing.
+long long rows(hid_t file, const std::string& name);
+
+void write_attribute(hid_t obj, const char* name, hid_t type, const void* value);
+void write_string(hid_t obj, const char* name, const std::string& value);
+/// \brief False when the attribute is missing.
+bool read_attribute(hid_t obj, const char* name, hid_t type, void* value);
+bool read_string(hid_t obj, const char* name, std::string& value);
+
+/// \brief Opens a file for parallel access on comm (create: truncate).
+hid_t open_parallel(const std::string& path, MPI_Comm comm, bool create);
+
+}  // namespace floe::h5

@@ -1,0 +1,312 @@
+#include "floe/checkpoint.hpp"
+
+#include <algorithm>
+#include <filesystem>
+
+#include "floe/cell_solver.hpp"
+#include "floe/hdf5_io.hpp"
+#include "floe/stages.hpp"
+
+namespace floe {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const char* kFormat = "floe checkpoint";
+constexpr int kFormatVersion = 1;
+/// Doubles per body: members, seeded, mass, rest_com, com, aqq_inv, aqq9_inv,
+/// sum_mq9, rotation, velocity.
+constexpr int kBodyState = 3 + 3 + 3 + 9 + 81 + 9 + 9 + 3;
+
+std::vector<double> pack_bodies(const std::vector<Body>& bodies) {
+  std::vector<double> out;
+  for (const Body& b : bodies) {
+    out.push_back(double(b.members));
+    out.push_back(double(b.seeded));
+    out.push_back(b.mass);
+    for (const double* f : {b.rest_com, b.com}) out.insert(out.end(), f, f + 3);
+    out.insert(out.end(), b.aqq_inv, b.aqq_inv + 9);
+    out.insert(out.end(), b.aqq9_inv, b.aqq9_inv + 81);
+    out.insert(out.end(), b.sum_mq9, b.sum_mq9 + 9);
+    out.insert(out.end(), b.rotation, b.rotation + 9);
+    out.insert(out.end(), b.velocity, b.velocity + 3);
+  }
+  return out;
+}
+
+void unpack_bodies(const std::vector<double>& in, std::vector<Body>& bodies) {
+  const double* s = in.data();
+  for (Body& b : bodies) {
+    b.members = (long long)s[0], b.seeded = (long long)s[1], b.mass = s[2];
+    s += 3;
+    for (double* f : {b.rest_com, b.com}) std::copy(s, s + 3, f), s += 3;
+    std::copy(s, s + 9, b.aqq_inv), s += 9;
+    std::copy(s, s + 81, b.aqq9_inv), s += 81;
+    std::copy(s, s + 9, b.sum_mq9), s += 9;
+    std::copy(s, s + 9, b.rotation), s += 9;
+    std::copy(s, s + 3, b.velocity), s += 3;
+  }
+}
+
+/// The particle columns with their HDF5 type and width, in one list.
+template <class P, class F>
+void for_each_stored_column(P& p, F&& f) {
+  f("x", H5T_NATIVE_FLOAT, 3, p.x);
+  f("v", H5T_NATIVE_FLOAT, 3, p.v);
+  f("material", H5T_NATIVE_INT32, 1, p.material);
+  f("id", H5T_NATIVE_INT64, 1, p.id);
+  f("body", H5T_NATIVE_INT32, 1, p.body);
+  f("rest", H5T_NATIVE_FLOAT, 3, p.rest);
+  f("x0", H5T_NATIVE_FLOAT, 3, p.x0);
+  if (p.thermal) f("temperature", H5T_NATIVE_FLOAT, 1, p.temperature);
+}
+
+/// The pressure of the owned cells, as the global (z, y, x) field's hyperslab.
+void pressure_io(Simulation& sim, hid_t file, hid_t dxpl, bool write) {
+  const GridView& v = sim.grid.view;
+  hsize_t dims[3] = {hsize_t(v.n[2]), hsize_t(v.n[1]), hsize_t(v.n[0])};
+  hsize_t start[3] = {hsize_t(v.lo[2]), hsize_t(v.lo[1]), hsize_t(v.lo[0])};
+  hsize_t count[3] = {hsize_t(v.hi[2] - v.lo[2]), hsize_t(v.hi[1] - v.lo[1]),
+                      hsize_t(v.hi[0] - v.lo[0])};
+  std::vector<double> P = sim.grid.pressure.to_host(), box(count[0] * count[1] * count[2]);
+  hid_t fspace = H5Screate_simple(3, dims, nullptr);
+  hid_t ds = write ? H5Dcreate2(file, "/grid/pressure", H5T_NATIVE_DOUBLE, fspace, H5P_DEFAULT,
+                                H5P_DEFAULT, H5P_DEFAULT)
+                   : H5Dopen2(file, "/grid/pressure", H5P_DEFAULT);
+  if (ds < 0) throw std::runtime_error("no /grid/pressure");
+  H5Sclose(fspace);
+  fspace = H5Dget_space(ds);
+  hsize_t have[3] = {0, 0, 0};
+  H5Sget_simple_extent_dims(fspace, have, nullptr);
+  if (!std::equal(have, have + 3, dims)) throw std::runtime_error("/grid/pressure has another grid");
+  H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start, nullptr, count, nullptr);
+  hid_t mspace = H5Screate_simple(3, count, nullptr);
+  size_t n = 0;
+  if (write)
+    for (int k = v.lo[2]; k < v.hi[2]; ++k)
+      for (int j = v.lo[1]; j < v.hi[1]; ++j)
+        for (int i = v.lo[0]; i < v.hi[0]; ++i) box[n++] = P[v.idx(i, j, k)];
+  herr_t e = write ? H5Dwrite(ds, H5T_NATIVE_DOUBLE, mspace, fspace, dxpl, box.data())
+                   : H5Dread(ds, H5T_NATIVE_DOUBLE, mspace, fspace, dxpl, box.data());
+  H5Sclose(mspace);
+  H5Sclose(fspace);
+  H5Dclose(ds);
+  h5::check(e, "the pressure field");
+  if (write) return;
+  n = 0;
+  for (int k = v.lo[2]; k < v.hi[2]; ++k)
+    for (int j = v.lo[1]; j < v.hi[1]; ++j)
+      for (int i = v.lo[0]; i < v.hi[0]; ++i) P[v.idx(i, j, k)] = box[n++];
+  sim.grid.pressure.from_host(P);
+  sim.halo.gather(sim.grid.pressure);
+}
+
+void reset_solvers(Simulation& sim) {
+  sim.pressure->reset();
+  if (sim.heat) sim.heat->reset();
+}
+
+/// This rank's particles from rows [offset, offset + n) of the file.
+HostParticles read_slice(hid_t file, bool thermal, long long offset, long long n) {
+  HostParticles hp;
+  hp.thermal = thermal;
+  for_each_stored_column(hp, [&](const char* name, hid_t type, int cols, auto& col) {
+    col.resize(n);
+    h5::read_rows(file, std::string("/particles/") + name, type, col.data(), offset, n, cols);
+  });
+  return hp;
+}
+
+/// Keeps the particles whose cell this rank owns.
+HostParticles keep_owned(const Simulation& sim, const HostParticles& all) {
+  HostParticles mine;
+  mine.thermal = all.thermal;
+  const GridView& v = sim.grid.view;
+  for (Index p = 0; p < all.size(); ++p) {
+    const Vec3f& x = all.x[p];
+    int c[3] = {int(x.x / v.h), int(x.y / v.h), int(x.z / v.h)};
+    bool in = true;
+    for (int a = 0; a < 3; ++a) {
+      c[a] = std::min(std::max(c[a], 0), v.n[a] - 1);
+      in = in && c[a] >= v.lo[a] && c[a] < v.hi[a];
+    }
+    if (!in) continue;
+    for_each_stored_column(mine, [&](const char* name, hid_t, int, auto& col) {
+      // The same column of `all`, found by name through a second walk.
+      for_each_stored_column(all, [&](const char* other, hid_t, int, const auto& src) {
+        if constexpr (std::is_same_v<std::decay_t<decltype(col)>, std::decay_t<decltype(src)>>)
+          if (std::string(name) == other) col.push_back(src[p]);
+      });
+    });
+  }
+  return mine;
+}
+
+}  // namespace
+
+std::string checkpoint_path(const std::string& out, std::int64_t step) {
+  char name[64];
+  std::snprintf(name, sizeof name, "ckpt_%09lld.h5", (long long)step);
+  return (fs::path(out) / "checkpoints" / name).string();
+}
+
+std::string latest_checkpoint(const std::string& out) {
+  fs::path dir = fs::path(out) / "checkpoints";
+  std::vector<std::string> found;
+  if (fs::is_directory(dir))
+    for (const auto& e : fs::directory_iterator(dir))
+      if (e.path().extension() == ".h5" && e.path().filename().string().rfind("ckpt_", 0) == 0)
+        found.push_back(e.path().string());
+  std::sort(found.begin(), found.end());
+  return found.empty() ? "" : found.back();
+}
+
+void write_checkpoint(Simulation& sim, const std::string& out, int keep) {
+  MPI_Comm comm = sim.dec.comm;
+  std::string path = checkpoint_path(out, sim.step), tmp = path + ".tmp";
+  if (sim.dec.rank == 0) fs::create_directories(fs::path(path).parent_path());
+  MPI_Barrier(comm);
+  HostParticles hp = to_host(sim.particles);
+  long long n = hp.size(), offset = 0, total = 0;
+  MPI_Exscan(&n, &offset, 1, MPI_LONG_LONG, MPI_SUM, comm);
+  if (sim.dec.rank == 0) offset = 0;
+  MPI_Allreduce(&n, &total, 1, MPI_LONG_LONG, MPI_SUM, comm);
+  std::vector<long long> counts(sim.dec.size);
+  MPI_Allgather(&n, 1, MPI_LONG_LONG, counts.data(), 1, MPI_LONG_LONG, comm);
+
+  hid_t file = h5::open_parallel(tmp, comm, true);
+  if (file < 0) throw std::runtime_error("HDF5: cannot create " + tmp);
+  hid_t dxpl = H5Pcreate(H5P_DATASET_XFER);
+  H5Pset_dxpl_mpio(dxpl, H5FD_MPIO_COLLECTIVE);
+  hid_t g = H5Gcreate2(file, "particles", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  for_each_stored_column(hp, [&](const char* name, hid_t type, int cols, auto& col) {
+    h5::write_rows(g, name, type, col.data(), total, offset, n, cols, dxpl);
+  });
+  // Every rank writes the same small tables; rank 0's rows are the ones kept.
+  bool first = sim.dec.rank == 0;
+  h5::write_rows(g, "rank_counts", H5T_NATIVE_INT64, counts.data(), sim.dec.size, 0,
+                 first ? sim.dec.size : 0, 1, dxpl);
+  H5Gclose(g);
+  g = H5Gcreate2(file, "grid", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  H5Gclose(g);
+  pressure_io(sim, file, dxpl, true);
+  std::vector<double> bodies = pack_bodies(sim.bodies);
+  long long nb = (long long)sim.bodies.size();
+  h5::write_rows(file, "bodies", H5T_NATIVE_DOUBLE, bodies.data(), nb, 0, first ? nb : 0,
+                 kBodyState, dxpl);
+  long long step = sim.step, melted = sim.report.melted, released = sim.report.released;
+  int frame = sim.frame, version = kFormatVersion, ranks = sim.dec.size;
+  h5::write_string(file, "format", kFormat);
+  h5::write_attribute(file, "format_version", H5T_NATIVE_INT, &version);
+  h5::write_string(file, "scene_hash", sim.scene.text_hash);
+  h5::write_attribute(file, "time", H5T_NATIVE_DOUBLE, &sim.time);
+  h5::write_attribute(file, "step", H5T_NATIVE_INT64, &step);
+  h5::write_attribute(file, "frame", H5T_NATIVE_INT, &frame);
+  h5::write_attribute(file, "ranks", H5T_NATIVE_INT, &ranks);
+  h5::write_attribute(file, "melted", H5T_NATIVE_INT64, &melted);
+  h5::write_attribute(file, "released", H5T_NATIVE_INT64, &released);
+  H5Pclose(dxpl);
+  h5::check(H5Fclose(file), "closing " + tmp);
+  MPI_Barrier(comm);
+  if (sim.dec.rank == 0) {
+    fs::rename(tmp, path);
+    std::vector<std::string> all;
+    for (const auto& e : fs::directory_iterator(fs::path(path).parent_path()))
+      if (e.path().extension() == ".h5") all.push_back(e.path().string());
+    std::sort(all.begin(), all.end());
+    for (size_t i = 0; i + keep < all.size(); ++i) fs::remove(all[i]);
+  }
+  MPI_Barrier(comm);
+  reset_solvers(sim);
+}
+
+void read_checkpoint(Simulation& sim, const std::string& path) {
+  MPI_Comm comm = sim.dec.comm;
+  auto fail = [&](const std::string& why) {
+    throw CheckpointError("checkpoint " + path + ": " + why);
+  };
+  if (!fs::is_regular_file(path)) fail("no such file");
+  // The HDF5 library prints its own error stack on a bad file; ours says it better.
+  H5E_auto2_t old_func;
+  void* old_data;
+  H5Eget_auto2(H5E_DEFAULT, &old_func, &old_data);
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  hid_t file = h5::open_parallel(path, comm, false);
+  H5Eset_auto2(H5E_DEFAULT, old_func, old_data);
+  if (file < 0) fail("not a readable HDF5 file (truncated or foreign)");
+  struct Closer {
+    hid_t f;
+    ~Closer() { H5Fclose(f); }
+  } closer{file};
+  std::string format, hash;
+  int version = 0, frame = 0, ranks = 0;
+  long long step = 0, melted = 0, released = 0;
+  if (!h5::read_string(file, "format", format) || format != kFormat)
+    fail("not a floe checkpoint");
+  if (!h5::read_attribute(file, "format_version", H5T_NATIVE_INT, &version) ||
+      version != kFormatVersion)
+    fail("format version " + std::to_string(version) + ", this floe reads " +
+         std::to_string(kFormatVersion));
+  if (!h5::read_string(file, "scene_hash", hash) || hash != sim.scene.text_hash)
+    fail("written for another scene (hash " + hash + ", this scene and its --set " +
+         sim.scene.text_hash + ")");
+  bool ok = h5::read_attribute(file, "time", H5T_NATIVE_DOUBLE, &sim.time) &&
+            h5::read_attribute(file, "step", H5T_NATIVE_INT64, &step) &&
+            h5::read_attribute(file, "frame", H5T_NATIVE_INT, &frame) &&
+            h5::read_attribute(file, "ranks", H5T_NATIVE_INT, &ranks) &&
+            h5::read_attribute(file, "melted", H5T_NATIVE_INT64, &melted) &&
+            h5::read_attribute(file, "released", H5T_NATIVE_INT64, &released);
+  if (!ok) fail("an attribute is missing");
+  try {
+    long long total = h5::rows(file, "/particles/x");
+    HostParticles mine;
+    if (ranks == sim.dec.size) {
+      std::vector<long long> counts(ranks);
+      h5::read_rows(file, "/particles/rank_counts", H5T_NATIVE_INT64, counts.data(), 0, ranks, 1);
+      long long offset = 0;
+      for (int r = 0; r < sim.dec.rank; ++r) offset += counts[r];
+      mine = read_slice(file, sim.particles.thermal, offset, counts[sim.dec.rank]);
+    } else {
+      // Another rank count: every rank reads all rows, a block at a time, and keeps its own.
+      mine.thermal = sim.particles.thermal;
+      const long long block = 1 << 20;
+      for (long long at = 0; at < total; at += block) {
+        HostParticles part = keep_owned(
+            sim, read_slice(file, sim.particles.thermal, at, std::min(block, total - at)));
+        for_each_stored_column(mine, [&](const char* name, hid_t, int, auto& col) {
+          for_each_stored_column(part, [&](const char* other, hid_t, int, const auto& src) {
+            if constexpr (std::is_same_v<std::decay_t<decltype(col)>, std::decay_t<decltype(src)>>)
+              if (std::string(name) == other) col.insert(col.end(), src.begin(), src.end());
+          });
+        });
+      }
+    }
+    long long n = mine.size(), sum = 0;
+    MPI_Allreduce(&n, &sum, 1, MPI_LONG_LONG, MPI_SUM, comm);
+    if (sum != total) fail("its particles do not add up (" + std::to_string(sum) + " of " +
+                           std::to_string(total) + ")");
+    long long nb = h5::rows(file, "/bodies");
+    if (nb != (long long)sim.bodies.size()) fail("it has another number of bodies");
+    std::vector<double> bodies(nb * kBodyState);
+    h5::read_rows(file, "/bodies", H5T_NATIVE_DOUBLE, bodies.data(), 0, nb, kBodyState);
+    hid_t dxpl = H5Pcreate(H5P_DATASET_XFER);
+    pressure_io(sim, file, dxpl, false);
+    H5Pclose(dxpl);
+    sim.particles.resize(0);
+    append_particles(sim.particles, mine);
+    unpack_bodies(bodies, sim.bodies);
+  } catch (const CheckpointError&) {
+    throw;
+  } catch (const std::exception& e) {
+    fail(e.what());
+  }
+  sim.step = step;
+  sim.frame = frame;
+  sim.report.melted = melted;
+  sim.report.released = released;
+  reset_solvers(sim);
+  build_level_set(sim, 0.0);
+}
+
+}  // namespace floe

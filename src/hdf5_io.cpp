@@ -1,0 +1,120 @@
+#include "floe/hdf5_io.hpp"
+
+#include <stdexcept>
+
+namespace floe::h5 {
+
+void check(herr_t e, const std::string& what) {
+  if (e < 0) throw std::runtime_error("HDF5: " + what + " failed");
+}
+
+void write_rows(hid_t group, const char* name, hid_t type, const void* data, long long total,
+                long long offset, long long n, int cols, hid_t dxpl) {
+  hsize_t dims[2] = {hsize_t(total), hsize_t(cols)};
+  int rank = cols == 1 ? 1 : 2;
+  hid_t fspace = H5Screate_simple(rank, dims, nullptr);
+  hid_t dset = H5Dcreate2(group, name, type, fspace, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  if (dset < 0) throw std::runtime_error(std::string("HDF5: cannot create dataset ") + name);
+  if (total == 0) {  // nothing to write (MPI-IO refuses an empty collective write)
+    H5Sclose(fspace);
+    H5Dclose(dset);
+    return;
+  }
+  hsize_t start[2] = {hsize_t(offset), 0}, count[2] = {hsize_t(n), hsize_t(cols)};
+  hid_t mspace = H5Screate_simple(rank, count, nullptr);
+  if (n > 0) {
+    H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start, nullptr, count, nullptr);
+  } else {
+    H5Sselect_none(fspace);
+    H5Sselect_none(mspace);
+  }
+  check(H5Dwrite(dset, type, mspace, fspace, dxpl, data), name);
+  H5Sclose(mspace);
+  H5Sclose(fspace);
+  H5Dclose(dset);
+}
+
+long long rows(hid_t file, const std::string& name) {
+  if (H5Lexists(file, name.c_str(), H5P_DEFAULT) <= 0) return -1;
+  hid_t ds = H5Dopen2(file, name.c_str(), H5P_DEFAULT);
+  if (ds < 0) return -1;
+  hid_t sp = H5Dget_space(ds);
+  hsize_t dims[3] = {0, 0, 0};
+  H5Sget_simple_extent_dims(sp, dims, nullptr);
+  H5Sclose(sp);
+  H5Dclose(ds);
+  return (long long)dims[0];
+}
+
+void read_rows(hid_t file, const std::string& name, hid_t type, void* data, long long offset,
+               long long n, int cols) {
+  long long have = rows(file, name);
+  if (have < offset + n)
+    throw std::runtime_error("dataset " + name + (have < 0 ? " is missing" : " is too short"));
+  hid_t ds = H5Dopen2(file, name.c_str(), H5P_DEFAULT);
+  hid_t fspace = H5Dget_space(ds);
+  int rank = H5Sget_simple_extent_ndims(fspace);
+  hsize_t start[2] = {hsize_t(offset), 0}, count[2] = {hsize_t(n), hsize_t(cols)};
+  hid_t mspace = H5Screate_simple(rank, count, nullptr);
+  if (n > 0) {
+    H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start, nullptr, count, nullptr);
+  } else {
+    H5Sselect_none(fspace);
+    H5Sselect_none(mspace);
+  }
+  herr_t e = H5Dread(ds, type, mspace, fspace, H5P_DEFAULT, data);
+  H5Sclose(mspace);
+  H5Sclose(fspace);
+  H5Dclose(ds);
+  check(e, "reading " + name);
+}
+
+void write_attribute(hid_t obj, const char* name, hid_t type, const void* value) {
+  hid_t sp = H5Screate(H5S_SCALAR);
+  hid_t at = H5Acreate2(obj, name, type, sp, H5P_DEFAULT, H5P_DEFAULT);
+  check(H5Awrite(at, type, value), name);
+  H5Aclose(at);
+  H5Sclose(sp);
+}
+
+void write_string(hid_t obj, const char* name, const std::string& value) {
+  hid_t type = H5Tcopy(H5T_C_S1);
+  H5Tset_size(type, value.size() + 1);
+  write_attribute(obj, name, type, value.c_str());
+  H5Tclose(type);
+}
+
+bool read_attribute(hid_t obj, const char* name, hid_t type, void* value) {
+  if (H5Aexists(obj, name) <= 0) return false;
+  hid_t at = H5Aopen(obj, name, H5P_DEFAULT);
+  herr_t e = H5Aread(at, type, value);
+  H5Aclose(at);
+  return e >= 0;
+}
+
+bool read_string(hid_t obj, const char* name, std::string& value) {
+  if (H5Aexists(obj, name) <= 0) return false;
+  hid_t at = H5Aopen(obj, name, H5P_DEFAULT);
+  hid_t ft = H5Aget_type(at);
+  size_t n = H5Tget_size(ft);
+  hid_t type = H5Tcopy(H5T_C_S1);
+  H5Tset_size(type, n);
+  std::string buf(n, '\0');
+  herr_t e = H5Aread(at, type, &buf[0]);
+  H5Tclose(type);
+  H5Tclose(ft);
+  H5Aclose(at);
+  value = buf.c_str();
+  return e >= 0;
+}
+
+hid_t open_parallel(const std::string& path, MPI_Comm comm, bool create) {
+  hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+  H5Pset_fapl_mpio(fapl, comm, MPI_INFO_NULL);
+  hid_t f = create ? H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl)
+                   : H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl);
+  H5Pclose(fapl);
+  return f;
+}
+
+}  // namespace floe::h5

@@ -1,0 +1,149 @@
+// Checkpoints: a restart continues the run exactly; it works on another rank
+// count; bad files are refused with a clear error.
+#include <gtest/gtest.h>
+#include <omp.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include "floe/checkpoint.hpp"
+#include "floe/run.hpp"
+#include "helpers.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+/// A fresh directory with the same name on every rank.
+std::string shared_dir(const std::string& name) {
+  long long pid = getpid();
+  MPI_Bcast(&pid, 1, MPI_LONG_LONG, 0, MPI_COMM_WORLD);
+  std::string d = (fs::temp_directory_path() / ("floe_" + name + "_" + std::to_string(pid))).string();
+  if (floe::test::world_rank() == 0) fs::remove_all(d);
+  MPI_Barrier(MPI_COMM_WORLD);
+  return d;
+}
+
+floe::Scene oil_drop(int frames) {
+  return floe::load_scene(floe::test::source_dir() + "/runs/validation/oil_drop.yaml",
+                          {"time.frames=" + std::to_string(frames), "output.checkpoint_every=3",
+                           "output.checkpoint_minutes=0", "output.checkpoint_keep=5"});
+}
+
+floe::RunOptions quiet_to(const std::string& dir) {
+  floe::RunOptions opt;
+  opt.out = dir;
+  opt.quiet = true;
+  return opt;
+}
+
+/// Everything of the particles, sorted by id, on the calling rank's share.
+std::vector<std::array<float, 6>> state(floe::Simulation& sim) {
+  floe::HostParticles hp = floe::to_host(sim.particles);
+  std::vector<std::pair<std::int64_t, std::array<float, 6>>> rows;
+  for (size_t p = 0; p < hp.x.size(); ++p)
+    rows.push_back({hp.id[p], {hp.x[p].x, hp.x[p].y, hp.x[p].z, hp.v[p].x, hp.v[p].y, hp.v[p].z}});
+  std::sort(rows.begin(), rows.end(), [](auto& a, auto& b) { return a.first < b.first; });
+  std::vector<std::array<float, 6>> out;
+  for (auto& r : rows) out.push_back(r.second);
+  return out;
+}
+
+}  // namespace
+
+TEST(Checkpoint, RestartContinuesBitForBit) {
+  FLOE_REQUIRE_BACKEND();
+  if (floe::test::backend().backend != floe::Backend::cpu)
+    GTEST_SKIP() << "GPU atomics add in no fixed order: bit-identity holds on the CPU backend";
+  // OpenMP atomics add in no fixed order either: one thread per rank.
+  int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  std::string dir = shared_dir("restart");
+  floe::Scene s = oil_drop(6);  // checkpoints after frames 3 and 6
+  floe::Simulation a = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
+  floe::run(a, quiet_to(dir + "/a"));
+  std::string at3;
+  for (const auto& e : fs::directory_iterator(dir + "/a/checkpoints"))  // the older of the two
+    at3 = at3.empty() ? e.path().string() : std::min(at3, e.path().string());
+  floe::Simulation b = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
+  floe::read_checkpoint(b, at3);
+  EXPECT_EQ(b.frame, 3);
+  floe::RunOptions opt = quiet_to(dir + "/b");
+  opt.resumed = true;
+  floe::run(b, opt);
+  omp_set_num_threads(threads);
+  EXPECT_EQ(b.step, a.step);
+  EXPECT_EQ(b.time, a.time);
+  EXPECT_EQ(b.report.released, a.report.released);
+  std::vector<std::array<float, 6>> sa = state(a), sb = state(b);
+  ASSERT_EQ(sa.size(), sb.size());
+  EXPECT_EQ(std::memcmp(sa.data(), sb.data(), sa.size() * sizeof(sa[0])), 0);
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(a.bodies[0].com[k], b.bodies[0].com[k]);
+}
+
+TEST(Checkpoint, ARunOnTwoRanksRestartsOnOne) {
+  FLOE_REQUIRE_BACKEND();
+  if (floe::test::world_size() != 2) GTEST_SKIP() << "needs 2 ranks";
+  std::string dir = shared_dir("ranks");
+  floe::Scene s = oil_drop(3);
+  floe::Simulation two = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
+  floe::run(two, quiet_to(dir));
+  floe::Totals t2 = floe::measure(two);
+  std::string ckpt = floe::latest_checkpoint(dir);
+  ASSERT_FALSE(ckpt.empty());
+  if (floe::test::world_rank() != 0) return;
+  floe::Simulation one = floe::make_simulation(s, MPI_COMM_SELF, floe::test::backend());
+  floe::read_checkpoint(one, ckpt);
+  floe::Totals t1 = floe::measure(one);
+  EXPECT_EQ(t1.particles, t2.particles);
+  EXPECT_NEAR(t1.kinetic_energy, t2.kinetic_energy, 1e-12 * t2.kinetic_energy);  // sum order
+  EXPECT_EQ(one.step, two.step);
+  EXPECT_EQ(one.bodies[0].members, two.bodies[0].members);
+  // It goes on from there.
+  one.scene.time.frames = 5;
+  floe::RunOptions opt;
+  opt.write = false;
+  opt.quiet = true;
+  opt.max_steps = 5;
+  floe::RunSummary r = floe::run(one, opt);
+  EXPECT_EQ(r.steps, 5);
+  EXPECT_TRUE(floe::measure(one).finite);
+}
+
+TEST(Checkpoint, BadFilesAreRefusedWithTheReason) {
+  FLOE_REQUIRE_BACKEND();
+  std::string dir = shared_dir("bad");
+  floe::Scene s = oil_drop(3);
+  floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
+  floe::run(sim, quiet_to(dir));
+  std::string good = floe::latest_checkpoint(dir);
+  std::string truncated = dir + "/truncated.h5", text = dir + "/text.h5";
+  if (floe::test::world_rank() == 0) {
+    std::ifstream in(good, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::ofstream(truncated, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+    std::ofstream(text) << "not a checkpoint\n";
+  }
+  MPI_Barrier(MPI_COMM_WORLD);
+  auto refused = [&](const floe::Scene& scene, const std::string& path, const std::string& why) {
+    floe::Simulation fresh = floe::make_simulation(scene, MPI_COMM_WORLD, floe::test::backend());
+    try {
+      floe::read_checkpoint(fresh, path);
+      ADD_FAILURE() << path << " was accepted";
+    } catch (const floe::CheckpointError& e) {
+      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    }
+  };
+  refused(s, dir + "/missing.h5", "no such file");
+  refused(s, text, "not a readable HDF5 file");
+  refused(s, truncated, "");
+  refused(s, dir + "/frames/frame_000001.h5", "not a floe checkpoint");
+  floe::Scene other = oil_drop(4);
+  refused(other, good, "written for another scene");
+  floe::Simulation ok = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
+  EXPECT_NO_THROW(floe::read_checkpoint(ok, good));
+}
