@@ -127,7 +127,9 @@ CellSolver::~CellSolver() {
   delete impl_;
 }
 
-void CellSolver::reset() { impl_->make_ksp(); }
+void CellSolver::reset() {
+  impl_->make_ksp();
+}
 
 std::string CellSolver::preconditioner() const {
   PC pc;

@@ -79,7 +79,8 @@ void pressure_io(Simulation& sim, hid_t file, hid_t dxpl, bool write) {
   fspace = H5Dget_space(ds);
   hsize_t have[3] = {0, 0, 0};
   H5Sget_simple_extent_dims(fspace, have, nullptr);
-  if (!std::equal(have, have + 3, dims)) throw std::runtime_error("/grid/pressure has another grid");
+  if (!std::equal(have, have + 3, dims))
+    throw std::runtime_error("/grid/pressure has another grid");
   H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start, nullptr, count, nullptr);
   hid_t mspace = H5Screate_simple(3, count, nullptr);
   size_t n = 0;
@@ -242,8 +243,7 @@ void read_checkpoint(Simulation& sim, const std::string& path) {
   std::string format, hash;
   int version = 0, frame = 0, ranks = 0;
   long long step = 0, melted = 0, released = 0;
-  if (!h5::read_string(file, "format", format) || format != kFormat)
-    fail("not a floe checkpoint");
+  if (!h5::read_string(file, "format", format) || format != kFormat) fail("not a floe checkpoint");
   if (!h5::read_attribute(file, "format_version", H5T_NATIVE_INT, &version) ||
       version != kFormatVersion)
     fail("format version " + std::to_string(version) + ", this floe reads " +
@@ -284,8 +284,9 @@ void read_checkpoint(Simulation& sim, const std::string& path) {
     }
     long long n = mine.size(), sum = 0;
     MPI_Allreduce(&n, &sum, 1, MPI_LONG_LONG, MPI_SUM, comm);
-    if (sum != total) fail("its particles do not add up (" + std::to_string(sum) + " of " +
-                           std::to_string(total) + ")");
+    if (sum != total)
+      fail("its particles do not add up (" + std::to_string(sum) + " of " + std::to_string(total) +
+           ")");
     long long nb = h5::rows(file, "/bodies");
     if (nb != (long long)sim.bodies.size()) fail("it has another number of bodies");
     std::vector<double> bodies(nb * kBodyState);

@@ -207,17 +207,19 @@ std::vector<Violation> check_invariants(Simulation& sim, const Baseline& base, c
     long long change = now[m] - base.count[m];
     if (mat.melts) lost -= change;
     bool target = false;
-    for (const Material& o : sim.scene.materials) target = target || (o.melts && o.melts_into == int(m));
+    for (const Material& o : sim.scene.materials)
+      target = target || (o.melts && o.melts_into == int(m));
     if (!mat.melts && !target && change != 0)
-      where += " " + mat.name + " " + std::to_string(base.count[m]) + " -> " + std::to_string(now[m]);
+      where +=
+          " " + mat.name + " " + std::to_string(base.count[m]) + " -> " + std::to_string(now[m]);
   }
   long long total0 = 0, total = 0;
   for (size_t m = 0; m < now.size(); ++m) total0 += base.count[m], total += now[m];
   if (total != total0 || lost != melted || !where.empty())
     all.push_back({"particles and mass kept", sim.step, -1,
                    "particles " + std::to_string(total0) + " -> " + std::to_string(total) +
-                       ", melted " + std::to_string(melted) + " (by material: " +
-                       std::to_string(lost) + ")" + where});
+                       ", melted " + std::to_string(melted) +
+                       " (by material: " + std::to_string(lost) + ")" + where});
   double e = mechanical_energy(sim);
   if (e > base.energy * (1.0 + mg.energy))
     all.push_back({"energy bounded by the work of the forces", sim.step, -1,

@@ -26,7 +26,8 @@ const char* kUsage =
     "  --dry-run             check the scene, print the stage list, run nothing\n"
     "  --steps N             stop after N steps\n"
     "  --quiet               no progress lines\n"
-    "  --check               check the invariants after every step (slow; stops at the first break)\n"
+    "  --check               check the invariants after every step (slow; stops at the first "
+    "break)\n"
     "  --restart CKPT        continue from a checkpoint file, or from the newest one in a\n"
     "                        directory's checkpoints/ (e.g. --restart out/scene)\n"
     "\n"
@@ -40,7 +41,9 @@ const char* kUsage =
 /// (EX_TEMPFAIL: a job chain requeues on it).
 constexpr int kStoppedWithCheckpoint = 75;
 
-void on_signal(int sig) { floe::request_stop(sig); }
+void on_signal(int sig) {
+  floe::request_stop(sig);
+}
 
 struct Args {
   std::string command, scene, out, backend = "auto", restart;

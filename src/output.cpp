@@ -14,7 +14,6 @@ namespace floe {
 
 namespace fs = std::filesystem;
 
-
 void write_file_atomically(const std::string& path, const std::string& text) {
   std::string tmp = path + ".tmp";
   {
@@ -61,7 +60,7 @@ void FrameWriter::write(Simulation& sim, int frame) {
     h5::write_rows(g, "body", H5T_NATIVE_INT32, hp.body.data(), total, offset, n, 1, dxpl);
   if (sim.scene.heat.on)
     h5::write_rows(g, "temperature", H5T_NATIVE_FLOAT, hp.temperature.data(), total, offset, n, 1,
-               dxpl);
+                   dxpl);
   H5Gclose(g);
   long long step = sim.step;
   h5::write_attribute(file, "time", H5T_NATIVE_DOUBLE, &sim.time);

@@ -126,7 +126,9 @@ struct CheckpointClock {
 
 }  // namespace
 
-void request_stop(int signal) { g_stop_signal = signal; }
+void request_stop(int signal) {
+  g_stop_signal = signal;
+}
 
 RunSummary run(Simulation& sim, const RunOptions& opt) {
   RunSummary sum;
@@ -174,8 +176,9 @@ RunSummary run(Simulation& sim, const RunOptions& opt) {
         // The failed step moved no particle: the state is the last good one.
         flush_logs();
         if (opt.write) checkpoint();
-        throw std::runtime_error(std::string(e.what()) +
-                                 (opt.write ? "; the state before it is in " + sum.checkpoint : ""));
+        throw std::runtime_error(
+            std::string(e.what()) +
+            (opt.write ? "; the state before it is in " + sum.checkpoint : ""));
       }
       ms = 1e3 * (MPI_Wtime() - t0);
       ++sum.steps;

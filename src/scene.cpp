@@ -68,6 +68,13 @@ class Reader {
     throw SceneError(file_, line(), key_, msg);
   }
   bool has(const std::string& k) const { return node_.IsMap() && node_[k]; }
+  /// The text of a map key; a key that is not plain text (a list, a map) is an error.
+  std::string key_name(const YAML::Node& k) const {
+    if (!k.IsScalar())
+      throw SceneError(file_, k.Mark().line + 1, key_.empty() ? "(top)" : key_,
+                       "a key must be a plain name");
+    return k.Scalar();
+  }
   const std::string& key() const { return key_; }
   const std::string& file() const { return file_; }
   const YAML::Node& node() const { return node_; }
@@ -89,7 +96,7 @@ class Reader {
     if (!node_.IsMap()) fail("expected a map");
     std::set<std::string> ok(allowed.begin(), allowed.end());
     for (auto it = node_.begin(); it != node_.end(); ++it) {
-      std::string k = it->first.as<std::string>();
+      std::string k = key_name(it->first);
       if (!ok.count(k)) {
         std::string list;
         for (auto& a : ok) list += (list.empty() ? "" : ", ") + a;
@@ -233,7 +240,7 @@ void read_materials(const Reader& r, Scene& s) {
   if (!r.node().IsMap() || r.node().size() == 0) r.fail("expected a map of named materials");
   for (auto it = r.node().begin(); it != r.node().end(); ++it) {
     Material m;
-    m.name = it->first.as<std::string>();
+    m.name = r.key_name(it->first);
     Reader mr = r[m.name];
     mr.allow({"density", "mode", "constraint", "alpha", "beta", "damping", "bounce", "shrink",
               "buoyancy", "diffusivity", "melting_point", "melts_into", "immiscible",
@@ -304,9 +311,10 @@ void read_materials(const Reader& r, Scene& s) {
   if (s.materials.size() > 32) r.fail("at most 32 materials");
   // melts_into names a fluid material, which may come later in the map.
   for (auto it = r.node().begin(); it != r.node().end(); ++it) {
-    Reader mr = r[it->first.as<std::string>()];
+    std::string name = r.key_name(it->first);
+    Reader mr = r[name];
     if (!mr.has("melts_into")) continue;
-    Material& m = s.materials[s.material_index(it->first.as<std::string>())];
+    Material& m = s.materials[s.material_index(name)];
     std::string into = mr["melts_into"].text();
     m.melts_into = s.material_index(into);
     if (m.melts_into < 0) mr["melts_into"].fail("no material named '" + into + "'");
@@ -432,7 +440,8 @@ void read_output(const Reader& r, Scene& s) {
   r.allow({"directory", "every", "checkpoint_every", "checkpoint_minutes", "checkpoint_keep"});
   if (r.has("directory")) s.output.directory = r["directory"].text();
   if (r.has("every")) s.output.every = r["every"].integer(1, 1000000);
-  if (r.has("checkpoint_every")) s.output.checkpoint_every = r["checkpoint_every"].integer(0, 1000000);
+  if (r.has("checkpoint_every"))
+    s.output.checkpoint_every = r["checkpoint_every"].integer(0, 1000000);
   if (r.has("checkpoint_minutes"))
     s.output.checkpoint_minutes = r["checkpoint_minutes"].number(0, 1e6);
   if (r.has("checkpoint_keep")) s.output.checkpoint_keep = r["checkpoint_keep"].integer(1, 1000);

@@ -46,3 +46,23 @@ add_test(NAME signals_2ranks COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/signals.sh
   $<TARGET_FILE:floe> ${PROJECT_SOURCE_DIR}/runs/default.yaml ${FLOE_MPIEXEC} 2)
 set_tests_properties(signals_1rank signals_2ranks PROPERTIES
   ENVIRONMENT "${FLOE_TEST_ENV};OMP_NUM_THREADS=1" PASS_REGULAR_EXPRESSION "signals: ok")
+
+# The scene parser under libFuzzer for a bounded time (when clang is present).
+find_program(FLOE_CLANGXX clang++)
+if(FLOE_CLANGXX)
+  add_test(NAME fuzz_scene COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_scene.sh
+    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/fuzz 60)
+  set_tests_properties(fuzz_scene PROPERTIES PASS_REGULAR_EXPRESSION "fuzz: ok" TIMEOUT 600)
+endif()
+
+# The batch scripts of runs/slurm against a Slurm started here (needs root and
+# Debian's slurm-wlm and munge: scripts/setup.sh --tests installs them).
+find_program(FLOE_SLURMCTLD slurmctld PATHS /usr/sbin)
+find_program(FLOE_MUNGED munged PATHS /usr/sbin)
+if(FLOE_SLURMCTLD AND FLOE_MUNGED)
+  add_test(NAME slurm_jobs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/test_slurm.sh
+    ${PROJECT_SOURCE_DIR} $<TARGET_FILE:floe>)
+  set_tests_properties(slurm_jobs PROPERTIES PASS_REGULAR_EXPRESSION "slurm: ok" TIMEOUT 900
+    SKIP_RETURN_CODE 77
+    ENVIRONMENT "${FLOE_TEST_ENV}")
+endif()

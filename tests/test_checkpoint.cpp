@@ -21,7 +21,8 @@ namespace {
 std::string shared_dir(const std::string& name) {
   long long pid = getpid();
   MPI_Bcast(&pid, 1, MPI_LONG_LONG, 0, MPI_COMM_WORLD);
-  std::string d = (fs::temp_directory_path() / ("floe_" + name + "_" + std::to_string(pid))).string();
+  std::string d =
+      (fs::temp_directory_path() / ("floe_" + name + "_" + std::to_string(pid))).string();
   if (floe::test::world_rank() == 0) fs::remove_all(d);
   MPI_Barrier(MPI_COMM_WORLD);
   return d;

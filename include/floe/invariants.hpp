@@ -31,10 +31,10 @@ struct Violation {
 
 /// \brief Tolerances of the checks, in one place so they are stated, not buried.
 struct Margins {
-  double energy = 0.05;   // share of the start's energy the total may rise above it
-  double rigid = 1e-3;    // RMS distance from the last rigid match, in cells, of the
-                          // particles Eq. 17 did not clamp to a wall after it
-  double inside = 0.5;    // depth in a rigid body's volume that counts, in particle spacings
+  double energy = 0.05;    // share of the start's energy the total may rise above it
+  double rigid = 1e-3;     // RMS distance from the last rigid match, in cells, of the
+                           // particles Eq. 17 did not clamp to a wall after it
+  double inside = 0.5;     // depth in a rigid body's volume that counts, in particle spacings
   double obstacle = 1e-3;  // depth inside an obstacle counted as inside, in cells
 };
 

@@ -132,10 +132,10 @@ struct FlipSettings {
 
 struct OutputSettings {
   std::string directory = "out";
-  int every = 1;                    // write every N frames
-  int checkpoint_every = 0;         // a checkpoint every N frames (0: none by frame count)
-  double checkpoint_minutes = 30;   // and one every T minutes of wall time (0: none)
-  int checkpoint_keep = 2;          // the newest K checkpoints are kept
+  int every = 1;                   // write every N frames
+  int checkpoint_every = 0;        // a checkpoint every N frames (0: none by frame count)
+  double checkpoint_minutes = 30;  // and one every T minutes of wall time (0: none)
+  int checkpoint_keep = 2;         // the newest K checkpoints are kept
 };
 
 struct Scene {
