@@ -66,9 +66,8 @@ void substep_with_retries(Simulation& sim, const std::vector<Stage>& stages, dou
       return;
     } catch (const SolveFailure& e) {
       if (attempt == 3)
-        throw std::runtime_error(std::string(e.what()) +
-                                 "; still failing after 3 retries with dt " + "halved down to " +
-                                 std::to_string(dt) + " s");
+        throw SolveFailure(std::string(e.what()) + "; still failing after 3 retries with dt " +
+                           "halved down to " + std::to_string(dt) + " s");
       if (sim.dec.rank == 0)
         std::fprintf(stderr, "floe: %s; retrying step %lld with dt %.3g s\n", e.what(),
                      (long long)sim.step + 1, 0.5 * dt);

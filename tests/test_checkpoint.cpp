@@ -148,3 +148,25 @@ TEST(Checkpoint, BadFilesAreRefusedWithTheReason) {
   floe::Simulation ok = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
   EXPECT_NO_THROW(floe::read_checkpoint(ok, good));
 }
+
+TEST(Checkpoint, AFailedSolveLeavesTheLastGoodStateInACheckpoint) {
+  FLOE_REQUIRE_BACKEND();
+  // Two Jacobi-CG iterations cannot reach 1e-6: the first step fails after its retries.
+  std::string dir = shared_dir("failure");
+  floe::Scene s = floe::test::scene_from(floe::test::dam_break_yaml(16, 8, 8),
+                                         {"pressure.solver=jacobi", "pressure.max_iterations=2"});
+  floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
+  std::string message;
+  try {
+    floe::run(sim, quiet_to(dir));
+  } catch (const std::runtime_error& e) {
+    message = e.what();
+  }
+  std::string path = floe::latest_checkpoint(dir);
+  ASSERT_FALSE(path.empty()) << message;
+  EXPECT_NE(message.find("the state before it is in " + path), std::string::npos) << message;
+  floe::Simulation back = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
+  floe::read_checkpoint(back, path);
+  EXPECT_EQ(back.step, 0);
+  EXPECT_EQ(state(back), state(sim));  // the particles as they were before the failed step
+}
