@@ -69,6 +69,8 @@ set(FLOE_HOST_SOURCES
   src/invariants.cpp
   src/hdf5_io.cpp
   src/checkpoint.cpp
+  src/metrics.cpp
+  src/study.cpp
   src/mesh.cpp
   src/cell_solver.cpp
   src/pipeline.cpp
@@ -84,6 +86,8 @@ set_target_properties(floe_lib PROPERTIES OUTPUT_NAME floe)
 target_include_directories(floe_lib PUBLIC include ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(floe_lib PUBLIC ${HDF5_C_INCLUDE_DIRS})
 target_compile_definitions(floe_lib PUBLIC ${HDF5_C_DEFINITIONS})
+# Where floe study finds scripts/plot_study.py (FLOE_SOURCE_DIR overrides it).
+target_compile_definitions(floe_lib PRIVATE FLOE_SOURCE_ROOT="${PROJECT_SOURCE_DIR}")
 target_link_libraries(floe_lib PUBLIC MPI::MPI_CXX MPI::MPI_C OpenMP::OpenMP_CXX
   PkgConfig::PETSC ${HDF5_C_LIBRARIES} Eigen3::Eigen yaml-cpp)
 target_compile_options(floe_lib PRIVATE

@@ -2,14 +2,15 @@
 # Installs floe's dependencies from Debian's packages (as root, or through sudo)
 # and builds it into build/. The CUDA backend is built when nvcc is found.
 #   scripts/setup.sh [--tests]   --tests: also what the test suite uses (clang for
-#                                the fuzzer, Slurm and munge for the job tests)
+#                                the fuzzer, Slurm and munge for the job tests,
+#                                matplotlib for the study plots)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO=sudo; fi
 packages="cmake g++ make pkg-config libopenmpi-dev openmpi-bin petsc-dev libhdf5-openmpi-dev
           libeigen3-dev libgtest-dev libyaml-cpp-dev"
-if [ "${1:-}" = "--tests" ]; then packages="$packages clang slurm-wlm munge"; fi
+if [ "${1:-}" = "--tests" ]; then packages="$packages clang slurm-wlm munge python3-matplotlib"; fi
 # shellcheck disable=SC2086
 if ! dpkg -s $packages >/dev/null 2>&1; then
   $SUDO apt-get update -q

@@ -94,10 +94,16 @@ bool deep_inside(const Shape& s, const Vec3& q, double d) {
   return true;
 }
 
-/// Rigid bodies: no fluid inside their volume, and their particles on the best
-/// rigid motion (RMS, Eq. 9's R and centre of mass).
-void check_rigid(Simulation& sim, const HostParticles& hp, const Margins& mg,
-                 std::vector<Violation>& out) {
+/// A rigid body: rigid mode, matched fully (alpha 1) or by a rigid constraint.
+bool is_rigid(const Body& body, const Material& m) {
+  return m.solid && body.mode == MatchMode::rigid &&
+         (body.alpha == 1 || body.constraint != Constraint::shape_matching);
+}
+
+}  // namespace
+
+RigidState rigid_state(Simulation& sim, bool skip_wall_band, double inside_spacings) {
+  HostParticles hp = to_host(sim.particles);
   int nb = int(sim.bodies.size());
   std::vector<double> local(3 * nb, 0.0), global(3 * nb);
   double spacing = sim.scene.h / std::cbrt(double(sim.scene.flip.particles_per_cell));
@@ -105,9 +111,7 @@ void check_rigid(Simulation& sim, const HostParticles& hp, const Margins& mg,
     for (int b = 0; b < nb; ++b) {
       const Body& body = sim.bodies[b];
       const Material& m = sim.scene.materials[body.material];
-      bool rigid = m.solid && body.mode == MatchMode::rigid &&
-                   (body.alpha == 1 || body.constraint != Constraint::shape_matching);
-      if (!rigid || body.members == 0) continue;
+      if (!is_rigid(body, m) || body.members == 0) continue;
       double d[3] = {hp.x[p].x - body.com[0], hp.x[p].y - body.com[1], hp.x[p].z - body.com[2]};
       const double* R = body.rotation;
       // Eq. 17 clamps particles to the walls shrunk by lambda h after the
@@ -115,7 +119,7 @@ void check_rigid(Simulation& sim, const HostParticles& hp, const Margins& mg,
       // it. In that band the body may overlap the wall, and fluid there with it.
       double band = m.shrink * sim.scene.h * (1 + 1e-6);
       bool at_wall = false;
-      for (int a = 0; a < 3; ++a) {
+      for (int a = 0; a < 3 && skip_wall_band; ++a) {
         double c = (&hp.x[p].x)[a];
         at_wall = at_wall || c <= band || c >= sim.scene.size[a] - band;
       }
@@ -132,21 +136,34 @@ void check_rigid(Simulation& sim, const HostParticles& hp, const Margins& mg,
         Vec3 rest;  // into the rest frame: q = R^T (x - c) + x_cm^0
         for (int r = 0; r < 3; ++r)
           rest[r] = R[r] * d[0] + R[3 + r] * d[1] + R[6 + r] * d[2] + body.rest_com[r];
-        local[3 * b + 2] += deep_inside(body.shape, rest, mg.inside * spacing) ? 1 : 0;
+        local[3 * b + 2] += deep_inside(body.shape, rest, inside_spacings * spacing) ? 1 : 0;
       }
     }
   }
   MPI_Allreduce(local.data(), global.data(), 3 * nb, MPI_DOUBLE, MPI_SUM, sim.dec.comm);
+  RigidState st;
   for (int b = 0; b < nb; ++b) {
     double n = global[3 * b + 1];
-    double rms = n > 0 ? std::sqrt(global[3 * b] / n) / sim.scene.h : 0.0;
-    if (rms > mg.rigid)
+    st.rms_cells.push_back(n > 0 ? std::sqrt(global[3 * b] / n) / sim.scene.h : 0.0);
+    st.fluid_inside.push_back((long long)global[3 * b + 2]);
+  }
+  return st;
+}
+
+namespace {
+
+/// Rigid bodies: on their rigid motion, and no fluid inside.
+void check_rigid(Simulation& sim, const Margins& mg, std::vector<Violation>& out) {
+  RigidState st = rigid_state(sim, true, mg.inside);
+  for (size_t b = 0; b < st.rms_cells.size(); ++b) {
+    if (st.rms_cells[b] > mg.rigid)
       out.push_back({"rigid bodies keep their shape", sim.step, -1,
-                     "body " + std::to_string(b) + " is " + fmt(rms) +
+                     "body " + std::to_string(b) + " is " + fmt(st.rms_cells[b]) +
                          " cells (RMS) off its best rigid motion"});
-    if (global[3 * b + 2] > 0)
+    if (st.fluid_inside[b] > 0)
       out.push_back({"no fluid inside a rigid body", sim.step, -1,
-                     fmt(global[3 * b + 2]) + " fluid particles inside body " + std::to_string(b)});
+                     std::to_string(st.fluid_inside[b]) + " fluid particles inside body " +
+                         std::to_string(b)});
   }
 }
 
@@ -225,7 +242,7 @@ std::vector<Violation> check_invariants(Simulation& sim, const Baseline& base, c
     all.push_back({"energy bounded by the work of the forces", sim.step, -1,
                    "mechanical energy " + fmt(e) + " J, start " + fmt(base.energy) + " J (margin " +
                        fmt(100 * mg.energy) + " %)"});
-  check_rigid(sim, hp, mg, all);
+  check_rigid(sim, mg, all);
   return all;
 }
 

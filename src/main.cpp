@@ -14,11 +14,13 @@
 #include "floe/run.hpp"
 #include "floe/scene.hpp"
 #include "floe/simulation.hpp"
+#include "floe/study.hpp"
 
 namespace {
 
 const char* kUsage =
     "usage: floe run SCENE [options] [PETSc options]\n"
+    "       floe study STUDY [--out DIR] [--backend NAME]\n"
     "\n"
     "  --out DIR             output directory (default: the scene's output.directory)\n"
     "  --set KEY.PATH=VALUE  override a scene value, e.g. --set time.frames=10 (repeatable)\n"
@@ -30,10 +32,11 @@ const char* kUsage =
     "break)\n"
     "  --restart CKPT        continue from a checkpoint file, or from the newest one in a\n"
     "                        directory's checkpoints/ (e.g. --restart out/scene)\n"
-    "\n"
-    "SIGTERM or SIGINT: the step finishes, a checkpoint is written, floe exits with 75.\n"
+
     "  -pressure_...         any PETSc option for the pressure solver, e.g.\n"
     "                        -pressure_ksp_monitor -pressure_pc_type hypre\n"
+    "\n"
+    "SIGTERM or SIGINT: the step finishes, a checkpoint is written, floe exits with 75.\n"
     "\n"
     "floe --help | --version\n";
 
@@ -99,8 +102,9 @@ Args parse_args(const std::vector<char*>& a) {
     else
       throw std::invalid_argument("unexpected argument " + s);
   }
-  if (r.command != "run") throw std::invalid_argument("unknown command '" + r.command + "'");
-  if (r.scene.empty()) throw std::invalid_argument("floe run needs a scene file");
+  if (r.command != "run" && r.command != "study")
+    throw std::invalid_argument("unknown command '" + r.command + "' (run or study)");
+  if (r.scene.empty()) throw std::invalid_argument("floe " + r.command + " needs a file");
   return r;
 }
 
@@ -113,7 +117,19 @@ int local_rank() {
   return r;
 }
 
+int study_command(const Args& args, int rank) {
+  floe::StudySpec spec = floe::load_study(args.scene);
+  std::string out = args.out.empty() ? "out/study" : args.out;
+  if (rank == 0)
+    std::printf("floe study: %s, %zu points of %s\n", spec.file.c_str(),
+                floe::study_points(spec).size(), spec.scene.c_str());
+  std::string csv = floe::run_study(spec, out, MPI_COMM_WORLD, args.backend);
+  if (rank == 0) std::printf("floe study: wrote %s and %s/study.md\n", csv.c_str(), out.c_str());
+  return 0;
+}
+
 int run_command(const Args& args, int rank) {
+  if (args.command == "study") return study_command(args, rank);
   floe::Scene scene = floe::load_scene(args.scene, args.sets);
   int size = 1;
   MPI_Comm_size(MPI_COMM_WORLD, &size);

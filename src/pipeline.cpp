@@ -52,6 +52,7 @@ void run_substep(Simulation& sim, const std::vector<Stage>& stages, double dt, S
     clock.seconds[i] += MPI_Wtime() - t0;
   }
   sim.time += dt;
+  sim.report.dt = dt;
   ++sim.step;
 }
 

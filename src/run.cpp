@@ -202,6 +202,7 @@ RunSummary run(Simulation& sim, const RunOptions& opt) {
           << ',' << body.com[0] << ',' << body.com[1] << ',' << body.com[2];
         body_log.add(r.str());
       }
+      if (opt.after_step) opt.after_step(sim);
       if (!opt.quiet) progress(sim, frame, t_total, ms, MPI_Wtime() - wall0, false);
       std::array<int, 2> due = opt.write ? ckpt.poll(sim) : std::array<int, 2>{0, 0};
       if (due[0] || due[1]) {

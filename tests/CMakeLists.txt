@@ -12,7 +12,8 @@ add_executable(floe_tests
   test_heat.cpp
   test_two_phase.cpp
   test_stability.cpp
-  test_checkpoint.cpp)
+  test_checkpoint.cpp
+  test_study.cpp)
 target_link_libraries(floe_tests PRIVATE floe_lib GTest::gtest)
 target_compile_definitions(floe_tests PRIVATE FLOE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

@@ -44,6 +44,15 @@ Baseline take_baseline(Simulation& sim);
 std::vector<Violation> check_invariants(Simulation& sim, const Baseline& base,
                                         const Margins& m = {});
 
+/// \brief Per rigid body: RMS distance of its particles from its last rigid
+/// match (in cells; without the ones in the wall band Eq. 17 clamps, if asked),
+/// and the fluid particles deeper than `inside_spacings` in its volume.
+struct RigidState {
+  std::vector<double> rms_cells;
+  std::vector<long long> fluid_inside;
+};
+RigidState rigid_state(Simulation& sim, bool skip_wall_band, double inside_spacings);
+
 /// \brief Kinetic plus potential energy of all particles, the potential taken
 /// with gravity less each material's buoyancy (Sec. 7.2.3), above the floor.
 double mechanical_energy(Simulation& sim);

@@ -1,5 +1,6 @@
 // The driver: frames, adaptive substeps, diagnostics, output, progress.
 #pragma once
+#include <functional>
 #include <string>
 
 #include "floe/pipeline.hpp"
@@ -14,6 +15,7 @@ struct RunOptions {
   Index max_steps = 0;   // stop after this many steps (0 = run every frame)
   bool check = false;    // check the invariants (invariants.hpp) after every step
   bool resumed = false;  // the state came from a checkpoint: keep the logs and frames so far
+  std::function<void(Simulation&)> after_step;  // called after every step (studies, tests)
 };
 
 struct RunSummary {

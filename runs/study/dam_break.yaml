@@ -1,0 +1,13 @@
+# What accuracy costs on the default dam break: cell size, particles per cell,
+# the PIC/FLIP ratio, the CFL number, the pressure tolerance and solver, one
+# at a time from the first values. front_error is against the finest point.
+scene: ../default.yaml
+set: [time.frames=25]
+sweep:
+  domain.cell_size: [0.025, 0.05, 0.0125]
+  flip.particles_per_cell: [8, 1, 27]
+  flip.ratio: [0.95, 0.99, 0.8]
+  time.cfl: [1.0, 0.5, 2.0]
+  pressure.rtol: [1.0e-6, 1.0e-3, 1.0e-9]
+  pressure.solver: [gamg, hypre, jacobi]
+metrics: [front_error, volume_drift, energy_drift]
