@@ -1,5 +1,5 @@
-# Shared by the benchmark scripts (source it): the device's name and file tag,
-# the results folder, and the median of a diagnostics.csv column.
+# Shared by the benchmark and study scripts (source it): the device's name and
+# file tag, and the median of a diagnostics.csv column.
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
 if command -v nvidia-smi >/dev/null && nvidia-smi -L >/dev/null 2>&1; then
   device=$(nvidia-smi --query-gpu=name --format=csv,noheader | head -n 1)
@@ -8,7 +8,6 @@ else
 fi
 cpu=$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//')
 tag=$(echo "$device" | tr -c 'A-Za-z0-9\n' '_')
-mkdir -p "$here/results"
 
 # median CSV COLUMN WARMUP: median of a column over the rows after the warm-up.
 median() {

@@ -9,6 +9,7 @@ backends=${2:-cpu cuda}
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 source "$here/common.sh"
+mkdir -p "$here/results"
 out="$here/results/foundation_${tag}.md"
 tmp=$(mktemp -d)
 {

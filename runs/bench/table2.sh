@@ -10,6 +10,7 @@ backend=${3:-auto}
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 source "$here/common.sh"
+mkdir -p "$here/results"
 out="$here/results/table2_${tag}.md"
 tmp=$(mktemp -d)
 warm=10
