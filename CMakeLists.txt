@@ -38,6 +38,12 @@ endif()
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(GTest REQUIRED)
+# Surfaces from particles (floe mesh): OpenVDB (its Find module wants Boost's
+# iostreams development files, which floe does not use, so the library directly).
+find_library(FLOE_OPENVDB openvdb REQUIRED)
+find_package(TBB REQUIRED)
+find_package(Imath REQUIRED)
+find_package(PNG REQUIRED)
 
 # --- the library --------------------------------------------------------------
 # Sources that launch kernels through parallel_for: compiled by nvcc when the
@@ -71,6 +77,7 @@ set(FLOE_HOST_SOURCES
   src/checkpoint.cpp
   src/metrics.cpp
   src/study.cpp
+  src/surface.cpp
   src/mesh.cpp
   src/cell_solver.cpp
   src/pipeline.cpp
@@ -89,7 +96,7 @@ target_compile_definitions(floe_lib PUBLIC ${HDF5_C_DEFINITIONS})
 # Where floe study finds scripts/plot_study.py (FLOE_SOURCE_DIR overrides it).
 target_compile_definitions(floe_lib PRIVATE FLOE_SOURCE_ROOT="${PROJECT_SOURCE_DIR}")
 target_link_libraries(floe_lib PUBLIC MPI::MPI_CXX MPI::MPI_C OpenMP::OpenMP_CXX
-  PkgConfig::PETSC ${HDF5_C_LIBRARIES} Eigen3::Eigen yaml-cpp)
+  PkgConfig::PETSC ${HDF5_C_LIBRARIES} Eigen3::Eigen yaml-cpp ${FLOE_OPENVDB} TBB::tbb Imath::Imath PNG::PNG)
 target_compile_options(floe_lib PRIVATE
   $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wno-unused-parameter>)
 if(FLOE_CUDA)

@@ -9,7 +9,7 @@ cd "$(dirname "$0")/.."
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO=sudo; fi
 packages="cmake g++ make pkg-config libopenmpi-dev openmpi-bin petsc-dev libhdf5-openmpi-dev
-          libeigen3-dev libgtest-dev libyaml-cpp-dev"
+          libeigen3-dev libgtest-dev libyaml-cpp-dev libopenvdb-dev libpng-dev"
 if [ "${1:-}" = "--tests" ]; then packages="$packages clang slurm-wlm munge python3-matplotlib"; fi
 # shellcheck disable=SC2086
 if ! dpkg -s $packages >/dev/null 2>&1; then

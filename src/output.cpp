@@ -4,6 +4,7 @@
 
 #include <hdf5.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -38,6 +39,28 @@ std::string FrameWriter::frame_path(int frame) const {
   return (fs::path(dir_) / "frames" / name).string();
 }
 
+namespace {
+/// What readers of a frame need of the scene: domain, particle spacing, material kinds.
+void write_scene_facts(hid_t file, const Scene& s) {
+  double spacing = s.h / std::cbrt(double(s.flip.particles_per_cell));
+  hsize_t three = 3, nm = s.materials.size();
+  hid_t sp = H5Screate_simple(1, &three, nullptr);
+  hid_t at = H5Acreate2(file, "domain_size", H5T_NATIVE_DOUBLE, sp, H5P_DEFAULT, H5P_DEFAULT);
+  h5::check(H5Awrite(at, H5T_NATIVE_DOUBLE, s.size.data()), "domain_size");
+  H5Aclose(at);
+  H5Sclose(sp);
+  h5::write_attribute(file, "particle_spacing", H5T_NATIVE_DOUBLE, &spacing);
+  std::vector<int> kind;
+  for (const Material& m : s.materials)
+    kind.push_back(m.air ? kKindAir : m.solid ? kKindSolid : m.immiscible ? kKindImmiscible : kKindLiquid);
+  sp = H5Screate_simple(1, &nm, nullptr);
+  at = H5Acreate2(file, "material_kind", H5T_NATIVE_INT, sp, H5P_DEFAULT, H5P_DEFAULT);
+  h5::check(H5Awrite(at, H5T_NATIVE_INT, kind.data()), "material_kind");
+  H5Aclose(at);
+  H5Sclose(sp);
+}
+}  // namespace
+
 void FrameWriter::write(Simulation& sim, int frame) {
   MPI_Comm comm = sim.dec.comm;
   HostParticles hp = to_host(sim.particles);
@@ -67,6 +90,7 @@ void FrameWriter::write(Simulation& sim, int frame) {
   h5::write_attribute(file, "step", H5T_NATIVE_INT64, &step);
   h5::write_string(file, "scene_hash", sim.scene.text_hash);
   h5::write_string(file, "version", "floe 0.1.0");
+  write_scene_facts(file, sim.scene);
   H5Pclose(dxpl);
   h5::check(H5Fclose(file), "H5Fclose");
   MPI_Barrier(comm);
@@ -178,6 +202,19 @@ FrameData read_frame(const std::string& path) {
   read("/particles/velocity", H5T_NATIVE_FLOAT, d.velocity, 3);
   read("/particles/material", H5T_NATIVE_INT32, d.material, 1);
   read("/particles/id", H5T_NATIVE_INT64, d.id, 1);
+  if (h5::rows(file, "/particles/body") >= 0) read("/particles/body", H5T_NATIVE_INT32, d.body, 1);
+  if (h5::rows(file, "/particles/temperature") >= 0)
+    read("/particles/temperature", H5T_NATIVE_FLOAT, d.temperature, 1);
+  h5::read_attribute(file, "domain_size", H5T_NATIVE_DOUBLE, d.domain);
+  h5::read_attribute(file, "particle_spacing", H5T_NATIVE_DOUBLE, &d.spacing);
+  if (H5Aexists(file, "material_kind") > 0) {
+    hid_t a = H5Aopen(file, "material_kind", H5P_DEFAULT);
+    hid_t sp = H5Aget_space(a);
+    d.material_kind.resize(H5Sget_simple_extent_npoints(sp));
+    H5Aread(a, H5T_NATIVE_INT, d.material_kind.data());
+    H5Sclose(sp);
+    H5Aclose(a);
+  }
   hid_t at = H5Aopen(file, "time", H5P_DEFAULT);
   H5Aread(at, H5T_NATIVE_DOUBLE, &d.time);
   H5Aclose(at);

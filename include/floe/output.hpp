@@ -57,12 +57,20 @@ class DiagnosticsLog {
 void write_file_atomically(const std::string& path, const std::string& text);
 
 /// \brief Reads one frame back (all particles, on the calling rank alone).
+/// Material kinds in frames, so tools that read them tell the phases apart.
+enum MaterialKind : int { kKindLiquid = 0, kKindSolid = 1, kKindImmiscible = 2, kKindAir = 3 };
+
 struct FrameData {
   double time = 0;
   long long step = 0;
   std::vector<float> position, velocity;  // N x 3
   std::vector<int> material;
   std::vector<long long> id;
+  std::vector<int> body;            // empty without bodies
+  std::vector<float> temperature;   // empty without heat
+  std::vector<int> material_kind;   // MaterialKind per material
+  double domain[3] = {0, 0, 0};     // m
+  double spacing = 0;               // particle spacing h / cbrt(particles per cell), m
 };
 FrameData read_frame(const std::string& path);
 
