@@ -78,6 +78,7 @@ set(FLOE_HOST_SOURCES
   src/metrics.cpp
   src/study.cpp
   src/surface.cpp
+  src/render.cpp
   src/mesh.cpp
   src/cell_solver.cpp
   src/pipeline.cpp

@@ -14,13 +14,18 @@
 #include "floe/run.hpp"
 #include "floe/scene.hpp"
 #include "floe/simulation.hpp"
+#include "floe/render.hpp"
 #include "floe/study.hpp"
+#include "floe/surface.hpp"
 
 namespace {
 
 const char* kUsage =
     "usage: floe run SCENE [options] [PETSc options]\n"
     "       floe study STUDY [--out DIR] [--backend NAME]\n"
+    "       floe mesh OUT                 surfaces of every frame, fluid and solid apart\n"
+    "       floe render OUT [--color material|body|temperature|speed] [--surface]\n"
+    "                       [--size WxH] [--camera EX,EY,EZ,TX,TY,TZ]\n"
     "\n"
     "  --out DIR             output directory (default: the scene's output.directory)\n"
     "  --set KEY.PATH=VALUE  override a scene value, e.g. --set time.frames=10 (repeatable)\n"
@@ -49,7 +54,8 @@ void on_signal(int sig) {
 }
 
 struct Args {
-  std::string command, scene, out, backend = "auto", restart;
+  std::string command, scene, out, backend = "auto", restart, color = "material", size, camera;
+  bool surface = false;
   std::vector<std::string> sets;
   bool dry_run = false, quiet = false, check = false;
   long long steps = 0;
@@ -91,6 +97,14 @@ Args parse_args(const std::vector<char*>& a) {
       r.check = true;
     else if (s == "--restart")
       r.restart = need(i);
+    else if (s == "--color")
+      r.color = need(i);
+    else if (s == "--surface")
+      r.surface = true;
+    else if (s == "--size")
+      r.size = need(i);
+    else if (s == "--camera")
+      r.camera = need(i);
     else if (s == "--steps")
       r.steps = std::stoll(need(i));
     else if (s.rfind("--", 0) == 0)
@@ -102,8 +116,8 @@ Args parse_args(const std::vector<char*>& a) {
     else
       throw std::invalid_argument("unexpected argument " + s);
   }
-  if (r.command != "run" && r.command != "study")
-    throw std::invalid_argument("unknown command '" + r.command + "' (run or study)");
+  if (r.command != "run" && r.command != "study" && r.command != "mesh" && r.command != "render")
+    throw std::invalid_argument("unknown command '" + r.command + "' (run, study, mesh, render)");
   if (r.scene.empty()) throw std::invalid_argument("floe " + r.command + " needs a file");
   return r;
 }
@@ -128,8 +142,38 @@ int study_command(const Args& args, int rank) {
   return 0;
 }
 
+/// floe render's options from the command line.
+floe::RenderOptions render_options(const Args& a) {
+  floe::RenderOptions o;
+  o.color = a.color;
+  if (o.color != "material" && o.color != "body" && o.color != "temperature" && o.color != "speed")
+    throw std::invalid_argument("--color takes material, body, temperature or speed");
+  o.surface = a.surface;
+  if (!a.size.empty() && std::sscanf(a.size.c_str(), "%dx%d", &o.width, &o.height) != 2)
+    throw std::invalid_argument("--size takes WxH, e.g. 1280x720");
+  if (!a.camera.empty()) {
+    floe::Camera& c = o.camera;
+    if (std::sscanf(a.camera.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf", &c.eye[0], &c.eye[1], &c.eye[2],
+                    &c.target[0], &c.target[1], &c.target[2]) != 6)
+      throw std::invalid_argument("--camera takes EX,EY,EZ,TX,TY,TZ (eye, then target, m)");
+    c.width = o.width, c.height = o.height;
+    o.has_camera = true;
+  }
+  return o;
+}
+
 int run_command(const Args& args, int rank) {
   if (args.command == "study") return study_command(args, rank);
+  if (args.command == "mesh") {
+    int n = floe::mesh_frames(args.scene, MPI_COMM_WORLD);
+    if (rank == 0) std::printf("floe mesh: %d surfaces in %s/meshes\n", n, args.scene.c_str());
+    return 0;
+  }
+  if (args.command == "render") {
+    int n = floe::render_frames(args.scene, render_options(args), MPI_COMM_WORLD);
+    if (rank == 0) std::printf("floe render: %d pictures in %s/render\n", n, args.scene.c_str());
+    return 0;
+  }
   floe::Scene scene = floe::load_scene(args.scene, args.sets);
   int size = 1;
   MPI_Comm_size(MPI_COMM_WORLD, &size);

@@ -52,7 +52,10 @@ void write_scene_facts(hid_t file, const Scene& s) {
   h5::write_attribute(file, "particle_spacing", H5T_NATIVE_DOUBLE, &spacing);
   std::vector<int> kind;
   for (const Material& m : s.materials)
-    kind.push_back(m.air ? kKindAir : m.solid ? kKindSolid : m.immiscible ? kKindImmiscible : kKindLiquid);
+    kind.push_back(m.air          ? kKindAir
+                   : m.solid      ? kKindSolid
+                   : m.immiscible ? kKindImmiscible
+                                  : kKindLiquid);
   sp = H5Screate_simple(1, &nm, nullptr);
   at = H5Acreate2(file, "material_kind", H5T_NATIVE_INT, sp, H5P_DEFAULT, H5P_DEFAULT);
   h5::check(H5Awrite(at, H5T_NATIVE_INT, kind.data()), "material_kind");

@@ -25,7 +25,9 @@ struct Particles {
   const std::vector<float>& xyz;
   double radius;
   size_t size() const { return xyz.size() / 3; }
-  void getPos(size_t n, openvdb::Vec3R& p) const { p = {xyz[3 * n], xyz[3 * n + 1], xyz[3 * n + 2]}; }
+  void getPos(size_t n, openvdb::Vec3R& p) const {
+    p = {xyz[3 * n], xyz[3 * n + 1], xyz[3 * n + 2]};
+  }
   void getPosRad(size_t n, openvdb::Vec3R& p, openvdb::Real& r) const {
     getPos(n, p);
     r = radius;

@@ -66,11 +66,11 @@ struct FrameData {
   std::vector<float> position, velocity;  // N x 3
   std::vector<int> material;
   std::vector<long long> id;
-  std::vector<int> body;            // empty without bodies
-  std::vector<float> temperature;   // empty without heat
-  std::vector<int> material_kind;   // MaterialKind per material
-  double domain[3] = {0, 0, 0};     // m
-  double spacing = 0;               // particle spacing h / cbrt(particles per cell), m
+  std::vector<int> body;           // empty without bodies
+  std::vector<float> temperature;  // empty without heat
+  std::vector<int> material_kind;  // MaterialKind per material
+  double domain[3] = {0, 0, 0};    // m
+  double spacing = 0;              // particle spacing h / cbrt(particles per cell), m
 };
 FrameData read_frame(const std::string& path);
 
