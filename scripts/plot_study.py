@@ -13,9 +13,6 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-NOT_METRICS = {"point", "particles", "steps", "ms_per_step"}
-
-
 def pareto(points):
     """Indices of the points no other point beats on both time and error."""
     front = []
@@ -30,7 +27,8 @@ def main(out):
     with open(f"{out}/study.csv") as f:
         rows = list(csv.DictReader(f))
     header = list(rows[0].keys())
-    knobs = header[1:header.index("particles")]
+    knobs = header[1:header.index("status")]
+    rows = [r for r in rows if r["status"] == "ok"]  # failed points have no errors to plot
     metrics = header[header.index("ms_per_step") + 1:]
     for m in metrics:
         pts = [(float(r["ms_per_step"]), float(r[m])) for r in rows]

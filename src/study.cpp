@@ -47,6 +47,7 @@ std::vector<std::string> text_list(const std::string& file, const YAML::Node& n,
 
 /// What one point measured; `front` is its front position at every frame.
 struct PointResult {
+  bool failed = false;  // the run stopped with an error (printed); no metrics
   long long particles = 0, steps = 0;
   double ms = 0, h = 0;
   std::map<std::string, double> metric;
@@ -91,14 +92,18 @@ PointResult run_point(const StudySpec& spec, const std::vector<std::string>& set
 /// The finest point: smallest cell, then most particles (the reference of front_error).
 size_t finest(const std::vector<PointResult>& r) {
   size_t best = 0;
-  for (size_t i = 1; i < r.size(); ++i)
-    if (r[i].h < r[best].h || (r[i].h == r[best].h && r[i].particles > r[best].particles)) best = i;
+  while (best + 1 < r.size() && r[best].failed) ++best;
+  for (size_t i = best + 1; i < r.size(); ++i)
+    if (!r[i].failed &&
+        (r[i].h < r[best].h || (r[i].h == r[best].h && r[i].particles > r[best].particles)))
+      best = i;
   return best;
 }
 
 void front_errors(std::vector<PointResult>& r, double length) {
   const std::vector<double>& ref = r[finest(r)].front;
   for (PointResult& p : r) {
+    if (p.failed) continue;
     double s = 0;
     size_t n = std::min(ref.size(), p.front.size());
     for (size_t k = 0; k < n; ++k) s += (p.front[k] - ref[k]) * (p.front[k] - ref[k]);
@@ -108,7 +113,7 @@ void front_errors(std::vector<PointResult>& r, double length) {
 
 /// One row of numbers per point, packed for the gather to rank 0.
 std::vector<double> pack(const PointResult& r, size_t frames) {
-  std::vector<double> v = {double(r.particles), double(r.steps), r.ms, r.h};
+  std::vector<double> v = {double(r.failed), double(r.particles), double(r.steps), r.ms, r.h};
   for (const std::string& m : study_metrics()) v.push_back(r.metric.count(m) ? r.metric.at(m) : 0);
   for (size_t k = 0; k < frames; ++k) v.push_back(k < r.front.size() ? r.front[k] : 0.0);
   return v;
@@ -116,8 +121,9 @@ std::vector<double> pack(const PointResult& r, size_t frames) {
 
 PointResult unpack(const double* v, size_t frames) {
   PointResult r;
-  r.particles = (long long)v[0], r.steps = (long long)v[1], r.ms = v[2], r.h = v[3];
-  size_t at = 4;
+  r.failed = v[0] != 0;
+  r.particles = (long long)v[1], r.steps = (long long)v[2], r.ms = v[3], r.h = v[4];
+  size_t at = 5;
   for (const std::string& m : study_metrics()) r.metric[m] = v[at++];
   r.front.assign(v + at, v + at + frames);
   return r;
@@ -129,12 +135,12 @@ void write_tables(const StudySpec& spec, const std::vector<std::vector<std::stri
   csv << "point";
   md << "| point";
   for (auto& k : spec.knobs) csv << ',' << k.first, md << " | " << k.first;
-  csv << ",particles,steps,ms_per_step";
-  md << " | particles | ms/step";
+  csv << ",status,particles,steps,ms_per_step";
+  md << " | status | particles | ms/step";
   for (const std::string& m : spec.metrics) csv << ',' << m, md << " | " << m;
   csv << '\n';
   md << " |\n|";
-  for (size_t c = 0; c < spec.knobs.size() + 3 + spec.metrics.size(); ++c) md << "---|";
+  for (size_t c = 0; c < spec.knobs.size() + 4 + spec.metrics.size(); ++c) md << "---|";
   md << '\n';
   for (size_t p = 0; p < res.size(); ++p) {
     csv << p;
@@ -147,11 +153,12 @@ void write_tables(const StudySpec& spec, const std::vector<std::vector<std::stri
     }
     char ms[32];
     std::snprintf(ms, sizeof ms, "%.3f", res[p].ms);
-    csv << ',' << res[p].particles << ',' << res[p].steps << ',' << ms;
-    md << " | " << res[p].particles << " | " << ms;
+    const char* status = res[p].failed ? "failed" : "ok";
+    csv << ',' << status << ',' << res[p].particles << ',' << res[p].steps << ',' << ms;
+    md << " | " << status << " | " << res[p].particles << " | " << ms;
     for (const std::string& m : spec.metrics) {
       char v[32];
-      std::snprintf(v, sizeof v, "%.4g", res[p].metric.at(m));
+      std::snprintf(v, sizeof v, "%.4g", res[p].failed ? NAN : res[p].metric.at(m));
       csv << ',' << v, md << " | " << v;
     }
     csv << '\n';
@@ -244,11 +251,19 @@ std::string run_study(const StudySpec& spec, const std::string& out, MPI_Comm co
   Exec ex = make_exec(backend, rank);
   Scene first = load_scene(spec.scene, points[0]);
   size_t frames = size_t(first.time.frames);
-  size_t width = 4 + study_metrics().size() + frames;
+  size_t width = 5 + study_metrics().size() + frames;
   std::vector<double> mine(points.size() * width, 0.0), all(mine.size());
   for (size_t p = 0; p < points.size(); ++p) {
     if (int(p % groups) != group) continue;
-    PointResult r = run_point(spec, points[p], gc, ex);
+    PointResult r;
+    try {
+      r = run_point(spec, points[p], gc, ex);
+    } catch (const std::exception& e) {
+      // A point that blows up is a result too: recorded, and the study goes on.
+      r.failed = true;
+      r.h = load_scene(spec.scene, points[p]).h;
+      if (grank == 0) std::fprintf(stderr, "study: point %zu failed: %s\n", p + 1, e.what());
+    }
     if (grank == 0) {
       std::vector<double> v = pack(r, frames);
       std::copy(v.begin(), v.end(), mine.begin() + p * width);

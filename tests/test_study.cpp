@@ -62,7 +62,7 @@ TEST(Study, TinyStudyWritesItsPointsAndErrorsShrinkWithTheCells) {
   std::string header, line;
   std::getline(in, header);
   EXPECT_EQ(header,
-            "point,domain.cell_size,particles,steps,ms_per_step,hydrostatic_error,"
+            "point,domain.cell_size,status,particles,steps,ms_per_step,hydrostatic_error,"
             "volume_drift,energy_drift");
   std::vector<double> h, error;
   while (std::getline(in, line)) {
@@ -70,7 +70,8 @@ TEST(Study, TinyStudyWritesItsPointsAndErrorsShrinkWithTheCells) {
     std::stringstream ss(line);
     for (std::string x; std::getline(ss, x, ',');) c.push_back(x);
     h.push_back(std::stod(c[1]));
-    error.push_back(std::stod(c[5]));
+    EXPECT_EQ(c[2], "ok");
+    error.push_back(std::stod(c[6]));
   }
   ASSERT_EQ(h, (std::vector<double>{0.125, 0.0625, 0.03125}));
   // Halving the cell makes the pressure of water at rest closer to rho g (H - y).
