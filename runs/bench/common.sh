@@ -4,7 +4,7 @@ export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_
 if command -v nvidia-smi >/dev/null && nvidia-smi -L >/dev/null 2>&1; then
   device=$(nvidia-smi --query-gpu=name --format=csv,noheader | head -n 1)
 else
-  device="CPU $(nproc) cores"
+  device="CPU $(nproc --all) cores"
 fi
 cpu=$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//')
 tag=$(echo "$device" | tr -c 'A-Za-z0-9\n' '_')
