@@ -35,6 +35,7 @@ const char* kUsage =
     "  --quiet               no progress lines\n"
     "  --check               check the invariants after every step (slow; stops at the first "
     "break)\n"
+    "  --preview N           every N written frames, OUT/preview.png shows the newest\n"
     "  --restart CKPT        continue from a checkpoint file, or from the newest one in a\n"
     "                        directory's checkpoints/ (e.g. --restart out/scene)\n"
 
@@ -56,6 +57,7 @@ void on_signal(int sig) {
 struct Args {
   std::string command, scene, out, backend = "auto", restart, color = "material", size, camera;
   bool surface = false;
+  int preview = 0;
   std::vector<std::string> sets;
   bool dry_run = false, quiet = false, check = false;
   long long steps = 0;
@@ -101,6 +103,8 @@ Args parse_args(const std::vector<char*>& a) {
       r.color = need(i);
     else if (s == "--surface")
       r.surface = true;
+    else if (s == "--preview")
+      r.preview = std::stoi(need(i));
     else if (s == "--size")
       r.size = need(i);
     else if (s == "--camera")
@@ -218,6 +222,7 @@ int run_command(const Args& args, int rank) {
   opt.check = args.check;
   opt.max_steps = args.steps;
   opt.resumed = !args.restart.empty();
+  opt.preview = args.preview;
   floe::RunSummary s = floe::run(sim, opt);
   if (s.stopped_by) {
     if (rank == 0)

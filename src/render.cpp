@@ -230,6 +230,33 @@ void write_png(const std::string& path, const Image& img) {
   fs::rename(tmp, path);
 }
 
+Image render_frame(const std::string& frame, const std::string& out, const RenderOptions& opt) {
+  FrameData d = read_frame(frame);
+  Camera cam = opt.has_camera ? opt.camera : default_camera(d.domain, opt.width, opt.height);
+  std::string stem = fs::path(frame).stem().string(), number = stem.substr(stem.find('_') + 1);
+  Image img(cam.width, cam.height);
+  if (opt.surface) {
+    for (const char* phase : {"fluid", "solid"}) {
+      fs::path ply = fs::path(out) / "meshes" / (std::string(phase) + "_" + number + ".ply");
+      if (!fs::exists(ply)) continue;
+      std::vector<float> pts;
+      std::vector<int> tri;
+      read_ply(ply.string(), pts, tri);
+      draw_mesh(cam, pts, tri, std::string(phase) == "fluid" ? palette(0) : palette(1), img);
+    }
+    return img;
+  }
+  // Air is not drawn: it fills the box.
+  std::vector<float> xyz;
+  std::vector<std::array<std::uint8_t, 3>> c = colours(d, opt.color), shown;
+  for (size_t p = 0; p < d.material.size(); ++p) {
+    if (!d.material_kind.empty() && d.material_kind[d.material[p]] == kKindAir) continue;
+    xyz.insert(xyz.end(), &d.position[3 * p], &d.position[3 * p] + 3);
+    shown.push_back(c[p]);
+  }
+  return render_particles(cam, xyz, shown, 0.5 * d.spacing);
+}
+
 int render_frames(const std::string& out, const RenderOptions& opt, MPI_Comm comm) {
   int rank = 0, size = 1;
   MPI_Comm_rank(comm, &rank);
@@ -245,31 +272,9 @@ int render_frames(const std::string& out, const RenderOptions& opt, MPI_Comm com
   const std::string prefix = opt.surface ? "surface_" : "frame_";
   int drawn = 0;
   for (size_t i = rank; i < frames.size(); i += size) {
-    FrameData d = read_frame(frames[i]);
-    Camera cam = opt.has_camera ? opt.camera : default_camera(d.domain, opt.width, opt.height);
     std::string stem = fs::path(frames[i]).stem().string(),
                 number = stem.substr(stem.find('_') + 1);
-    Image img(cam.width, cam.height);
-    if (opt.surface) {
-      for (const char* phase : {"fluid", "solid"}) {
-        fs::path ply = fs::path(out) / "meshes" / (std::string(phase) + "_" + number + ".ply");
-        if (!fs::exists(ply)) continue;
-        std::vector<float> pts;
-        std::vector<int> tri;
-        read_ply(ply.string(), pts, tri);
-        draw_mesh(cam, pts, tri, std::string(phase) == "fluid" ? palette(0) : palette(1), img);
-      }
-    } else {
-      // Air is not drawn: it fills the box.
-      std::vector<float> xyz;
-      std::vector<std::array<std::uint8_t, 3>> c = colours(d, opt.color), shown;
-      for (size_t p = 0; p < d.material.size(); ++p) {
-        if (!d.material_kind.empty() && d.material_kind[d.material[p]] == kKindAir) continue;
-        xyz.insert(xyz.end(), &d.position[3 * p], &d.position[3 * p] + 3);
-        shown.push_back(c[p]);
-      }
-      img = render_particles(cam, xyz, shown, 0.5 * d.spacing);
-    }
+    Image img = render_frame(frames[i], out, opt);
     write_png((pics / (prefix + number + ".png")).string(), img);
     ++drawn;
   }

@@ -13,6 +13,7 @@
 #include "floe/checkpoint.hpp"
 #include "floe/invariants.hpp"
 #include "floe/output.hpp"
+#include "floe/render.hpp"
 #include "floe/stages.hpp"
 
 namespace floe {
@@ -221,7 +222,13 @@ RunSummary run(Simulation& sim, const RunOptions& opt) {
     }
     if (stop) break;
     sim.frame = frame;
-    if (writer && frame % sim.scene.output.every == 0) writer->write(sim, frame);
+    if (writer && frame % sim.scene.output.every == 0) {
+      writer->write(sim, frame);
+      if (opt.preview > 0 && sim.dec.rank == 0 &&
+          (frame / sim.scene.output.every) % opt.preview == 0)
+        write_png(dir + "/preview.png",
+                  render_frame(writer->frame_path(frame), dir, RenderOptions{}));
+    }
     flush_logs();
     if (opt.write && ckpt.frame_due(frame)) checkpoint();
     if (!opt.quiet) progress(sim, frame, t_total, ms, MPI_Wtime() - wall0, true);

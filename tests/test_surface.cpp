@@ -92,7 +92,9 @@ TEST(Render, FramesBecomePictures) {
   floe::RunOptions opt;
   opt.out = out;
   opt.quiet = true;
+  opt.preview = 1;  // floe run --preview 1: the newest frame as OUT/preview.png
   floe::run(sim, opt);
+  if (floe::test::world_rank() == 0) EXPECT_TRUE(fs::exists(out + "/preview.png"));
   floe::RenderOptions ro;
   ro.width = 160, ro.height = 90;
   EXPECT_EQ(floe::render_frames(out, ro, MPI_COMM_WORLD), 2);

@@ -48,6 +48,9 @@ struct RenderOptions {
   int width = 960, height = 540;
 };
 
+/// \brief One frame file to a picture (OUT: where its meshes are, for `surface`).
+Image render_frame(const std::string& frame, const std::string& out, const RenderOptions& opt);
+
 /// \brief floe render: every frame under OUT/frames to OUT/render/frame_NNNNNN.png
 /// (surface_NNNNNN.png with `surface`)
 /// (frames shared among the ranks), then OUT/render/movie.mp4 if ffmpeg is on

@@ -16,6 +16,7 @@ struct RunOptions {
   bool check = false;    // check the invariants (invariants.hpp) after every step
   bool resumed = false;  // the state came from a checkpoint: keep the logs and frames so far
   std::function<void(Simulation&)> after_step;  // called after every step (studies, tests)
+  int preview = 0;  // every N written frames, OUT/preview.png shows the newest (0: none)
 };
 
 struct RunSummary {
