@@ -53,7 +53,11 @@ for _ in $(seq 600); do [ -f "$work/chain/diagnostics.csv" ] && break; sleep 0.1
 scancel --signal=TERM "$job" || fail "cannot signal the chain"
 # Slurm holds a requeued job back for a while; the test need not wait for that.
 for _ in $(seq 600); do grep -q requeueing "$work/chain.log" 2>/dev/null && break; sleep 0.1; done
-for _ in $(seq 50); do scontrol update JobId="$job" StartTime=now 2>/dev/null && break; sleep 0.2; done
+for _ in $(seq 300); do  # once requeued (pending again), let it start now
+  if [ "$(squeue -h -j "$job" -o %T 2>/dev/null)" = PENDING ] &&
+    scontrol update JobId="$job" StartTime=now 2>/dev/null; then break; fi
+  sleep 0.2
+done
 for _ in $(seq 1200); do
   [ -z "$(squeue -h -j "$job" 2>/dev/null)" ] && break
   sleep 0.2
