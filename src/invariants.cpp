@@ -117,7 +117,8 @@ RigidState rigid_state(Simulation& sim, bool skip_wall_band, double inside_spaci
       // Eq. 17 clamps particles to the walls shrunk by lambda h after the
       // match: those are off the rigid motion by design; all others must be on
       // it. In that band the body may overlap the wall, and fluid there with it.
-      double band = m.shrink * sim.scene.h * (1 + 1e-6);
+      // (a slack above float rounding: clamped coordinates are stored in float)
+      double band = (m.shrink + 1e-4) * sim.scene.h;
       bool at_wall = false;
       for (int a = 0; a < 3 && skip_wall_band; ++a) {
         double c = (&hp.x[p].x)[a];
