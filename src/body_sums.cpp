@@ -128,6 +128,15 @@ std::vector<double> body_step_sums(Simulation& sim) {
       });
 }
 
+long long members_left(Simulation& sim, const Array<int>& left) {
+  const int* l = left.data();
+  double local = reduce_sum(
+      sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) { return double(l[p]); });
+  double total = 0;
+  MPI_Allreduce(&local, &total, 1, MPI_DOUBLE, MPI_SUM, sim.dec.comm);
+  return (long long)total;
+}
+
 void rebuild_body_rest(Simulation& sim) {
   int nb = int(sim.bodies.size());
   if (nb == 0) return;

@@ -4,6 +4,21 @@
 
 namespace floe::h5 {
 
+namespace {
+/// Rows [offset, offset + n) of a dataset's file space, and a memory space of n rows.
+hid_t select_rows(hid_t fspace, int rank, long long offset, long long n, int cols) {
+  hsize_t start[2] = {hsize_t(offset), 0}, count[2] = {hsize_t(n), hsize_t(cols)};
+  hid_t mspace = H5Screate_simple(rank, count, nullptr);
+  if (n > 0) {
+    H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start, nullptr, count, nullptr);
+  } else {
+    H5Sselect_none(fspace);
+    H5Sselect_none(mspace);
+  }
+  return mspace;
+}
+}  // namespace
+
 void check(herr_t e, const std::string& what) {
   if (e < 0) throw std::runtime_error("HDF5: " + what + " failed");
 }
@@ -20,14 +35,7 @@ void write_rows(hid_t group, const char* name, hid_t type, const void* data, lon
     H5Dclose(dset);
     return;
   }
-  hsize_t start[2] = {hsize_t(offset), 0}, count[2] = {hsize_t(n), hsize_t(cols)};
-  hid_t mspace = H5Screate_simple(rank, count, nullptr);
-  if (n > 0) {
-    H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start, nullptr, count, nullptr);
-  } else {
-    H5Sselect_none(fspace);
-    H5Sselect_none(mspace);
-  }
+  hid_t mspace = select_rows(fspace, rank, offset, n, cols);
   check(H5Dwrite(dset, type, mspace, fspace, dxpl, data), name);
   H5Sclose(mspace);
   H5Sclose(fspace);
@@ -54,14 +62,7 @@ void read_rows(hid_t file, const std::string& name, hid_t type, void* data, long
   hid_t ds = H5Dopen2(file, name.c_str(), H5P_DEFAULT);
   hid_t fspace = H5Dget_space(ds);
   int rank = H5Sget_simple_extent_ndims(fspace);
-  hsize_t start[2] = {hsize_t(offset), 0}, count[2] = {hsize_t(n), hsize_t(cols)};
-  hid_t mspace = H5Screate_simple(rank, count, nullptr);
-  if (n > 0) {
-    H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start, nullptr, count, nullptr);
-  } else {
-    H5Sselect_none(fspace);
-    H5Sselect_none(mspace);
-  }
+  hid_t mspace = select_rows(fspace, rank, offset, n, cols);
   herr_t e = H5Dread(ds, type, mspace, fspace, H5P_DEFAULT, data);
   H5Sclose(mspace);
   H5Sclose(fspace);

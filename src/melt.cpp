@@ -21,12 +21,9 @@ void melt(Simulation& sim, double) {
         material[p] = t.melts_into[material[p]];
         ch[p] = 1;
       });
-  double local = reduce_sum(
-      sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) { return double(ch[p]); });
-  double total = 0;
-  MPI_Allreduce(&local, &total, 1, MPI_DOUBLE, MPI_SUM, sim.dec.comm);
+  long long total = members_left(sim, changed);
   if (total == 0) return;
-  sim.report.melted += (long long)total;
+  sim.report.melted += total;
   rebuild_body_rest(sim);
 }
 

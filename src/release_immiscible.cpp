@@ -100,12 +100,9 @@ void release_immiscible(Simulation& sim, double) {
         x[p] = Vec3f{float(q[0]), float(q[1]), float(q[2])};
         x0[p] = x[p];
       });
-  double local = reduce_sum(
-      sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) { return double(rel[p]); });
-  double total = 0;
-  MPI_Allreduce(&local, &total, 1, MPI_DOUBLE, MPI_SUM, sim.dec.comm);
+  long long total = members_left(sim, released);
   if (total == 0) return;
-  sim.report.released += (long long)total;
+  sim.report.released += total;
   rebuild_body_rest(sim);
 }
 

@@ -41,6 +41,10 @@ void virtual_boundary(Simulation& sim, double dt) {
           double to = q[a] < w.lo[m] ? w.lo[m] : (q[a] > w.hi[m][a] ? w.hi[m][a] : q[a]);
           if (to == q[a]) continue;
           atomic_add(P + 3 * b + a, to - q[a]);  // P_0 - P, summed over the body
+          // The particle stops moving into the wall: a goal past the wall (a
+          // rotated body's corner) would otherwise feed Eq. 16 a velocity
+          // that grows every step; the bounce is the body's, Eq. 18.
+          if ((to - q[a]) * u[a] < 0) u[a] = 0;
           q[a] = to;
           hit[a] = true;
         }

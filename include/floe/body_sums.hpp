@@ -10,6 +10,10 @@ namespace floe {
 /// particles as they are now; call after seeding and when members change.
 void build_body_rest(Simulation& sim);
 
+/// \brief How many particles over all ranks have left[p] set (the members that
+/// left their bodies this step, by melting or release).
+long long members_left(Simulation& sim, const Array<int>& left);
+
 /// \brief After members left (melting), re-centres the rest offsets on the
 /// remaining members' rest centre of mass and rebuilds Aqq, Aqq~ from them;
 /// the rest shape of what remains is unchanged. A body left empty is retired
