@@ -6,6 +6,7 @@ more accurate) joined and marked. Writes OUT/<metric>.png.
     python3 scripts/plot_study.py OUT
 """
 import csv
+import math
 import sys
 
 import matplotlib
@@ -31,10 +32,13 @@ def main(out):
     rows = [r for r in rows if r["status"] == "ok"]  # failed points have no errors to plot
     metrics = header[header.index("ms_per_step") + 1:]
     for m in metrics:
-        pts = [(float(r["ms_per_step"]), float(r[m])) for r in rows]
+        taken = [r for r in rows if not math.isnan(float(r[m]))]  # nan: not taken there
+        if not taken:
+            continue
+        pts = [(float(r["ms_per_step"]), float(r[m])) for r in taken]
         fig, ax = plt.subplots(figsize=(6.4, 4.4), dpi=120)
         ax.scatter([p[0] for p in pts], [p[1] for p in pts], color="tab:blue", zorder=3)
-        for r, (t, e) in zip(rows, pts):
+        for r, (t, e) in zip(taken, pts):
             label = ", ".join(f"{k.split('.')[-1]}={r[k]}" for k in knobs)
             ax.annotate(label, (t, e), fontsize=6, xytext=(3, 3), textcoords="offset points")
         front = pareto(pts)

@@ -83,8 +83,12 @@ PointResult run_point(const StudySpec& spec, const std::vector<std::string>& set
   r.ms = sum.steps ? 1e3 * sum.wall_seconds / sum.steps : 0.0;
   r.metric["volume_drift"] = std::fabs(t1.liquid_volume / t0.liquid_volume - 1);
   r.metric["hydrostatic_error"] = hydrostatic_error(sim);
-  r.metric["rigid_error"] = rigid;
-  r.metric["penetration"] = inside;
+  // Measured only where there is a rigid body; elsewhere not a number, not 0.
+  bool has_rigid = false;
+  for (const Body& b : sim.bodies)
+    has_rigid = has_rigid || (scene.materials[b.material].solid && b.mode == MatchMode::rigid);
+  r.metric["rigid_error"] = has_rigid ? rigid : NAN;
+  r.metric["penetration"] = has_rigid ? inside : NAN;
   r.metric["energy_drift"] = e0 > 0 ? std::fabs(mechanical_energy(sim) / e0 - 1) : 0.0;
   return r;
 }
@@ -158,7 +162,8 @@ void write_tables(const StudySpec& spec, const std::vector<std::vector<std::stri
     md << " | " << status << " | " << res[p].particles << " | " << ms;
     for (const std::string& m : spec.metrics) {
       char v[32];
-      std::snprintf(v, sizeof v, "%.4g", res[p].failed ? NAN : res[p].metric.at(m));
+      std::snprintf(v, sizeof v, "%.4g",
+                    res[p].failed ? NAN : res[p].metric.at(m));  // nan: not taken
       csv << ',' << v, md << " | " << v;
     }
     csv << '\n';
