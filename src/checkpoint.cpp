@@ -133,13 +133,7 @@ HostParticles keep_owned(const Simulation& sim, const HostParticles& all) {
       in = in && c[a] >= v.lo[a] && c[a] < v.hi[a];
     }
     if (!in) continue;
-    for_each_stored_column(mine, [&](const char* name, hid_t, int, auto& col) {
-      // The same column of `all`, found by name through a second walk.
-      for_each_stored_column(all, [&](const char* other, hid_t, int, const auto& src) {
-        if constexpr (std::is_same_v<std::decay_t<decltype(col)>, std::decay_t<decltype(src)>>)
-          if (std::string(name) == other) col.push_back(src[p]);
-      });
-    });
+    zip_columns(mine, all, [&](auto& col, const auto& src) { col.push_back(src[p]); });
   }
   return mine;
 }
@@ -274,11 +268,8 @@ void read_checkpoint(Simulation& sim, const std::string& path) {
       for (long long at = 0; at < total; at += block) {
         HostParticles part = keep_owned(
             sim, read_slice(file, sim.particles.thermal, at, std::min(block, total - at)));
-        for_each_stored_column(mine, [&](const char* name, hid_t, int, auto& col) {
-          for_each_stored_column(part, [&](const char* other, hid_t, int, const auto& src) {
-            if constexpr (std::is_same_v<std::decay_t<decltype(col)>, std::decay_t<decltype(src)>>)
-              if (std::string(name) == other) col.insert(col.end(), src.begin(), src.end());
-          });
+        zip_columns(mine, part, [](auto& col, const auto& src) {
+          col.insert(col.end(), src.begin(), src.end());
         });
       }
     }
