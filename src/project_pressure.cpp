@@ -17,15 +17,20 @@ FLOE_HD inline double expansion(double frac, double expand) {
   return frac > 1.0 ? expand * (frac - 1.0) : 0.0;
 }
 
-/// rhs = -h div u and the diagonal of every liquid cell (both stored on the grid).
-void assemble_cells(const Exec& ex, MacGrid& g, double expand) {
+/// rhs = -h div u and the diagonal of every unknown cell (both stored on the
+/// grid), from face velocities u and coefficients coef. Free surface: the
+/// liquid cells are the unknowns, ghost fluid at the surface. Closed
+/// (two-phase): every open cell is, its diagonal the sum of its faces'
+/// coefficients (0 at walls).
+void assemble_cells(const Exec& ex, MacGrid& g, const std::array<Array<double>, 3>& u,
+                    const std::array<Array<double>, 3>& coef, double expand, bool closed) {
   GridView v = g.view;
-  const double* u0 = g.u[0].data();
-  const double* u1 = g.u[1].data();
-  const double* u2 = g.u[2].data();
-  const double* c0 = g.coef[0].data();
-  const double* c1 = g.coef[1].data();
-  const double* c2 = g.coef[2].data();
+  const double* u0 = u[0].data();
+  const double* u1 = u[1].data();
+  const double* u2 = u[2].data();
+  const double* c0 = coef[0].data();
+  const double* c1 = coef[1].data();
+  const double* c2 = coef[2].data();
   const int* cell = g.cell.data();
   const double* frac = g.fraction.data();
   double* rhs = g.rhs.data();
@@ -34,11 +39,17 @@ void assemble_cells(const Exec& ex, MacGrid& g, double expand) {
       ex, v.count(), FLOE_LAMBDA(Index l) {
         int i, j, k;
         v.ijk(l, i, j, k);
-        bool own = v.owned(i, j, k) && cell[l] == kLiquid;
+        bool own = v.owned(i, j, k) && (closed ? cell[l] != kSolid : cell[l] == kLiquid);
         const double* uu[3] = {u0, u1, u2};
         const double* cc[3] = {c0, c1, c2};
-        rhs[l] = own ? expansion(frac[l], expand) - cell_divergence(v, uu, l) : 0.0;
-        diag[l] = own ? pressure_diagonal(v, cell, frac, cc, l) : 0.0;
+        double target = cell[l] == kLiquid ? expansion(frac[l], expand) : 0.0;
+        double d = 0;
+        if (closed)
+          for (int a = 0; a < 3; ++a) d += cc[a][l] + cc[a][l + v.stride(a)];
+        else if (own)
+          d = pressure_diagonal(v, cell, frac, cc, l);
+        rhs[l] = own ? target - cell_divergence(v, uu, l) : 0.0;
+        diag[l] = own ? d : 0.0;
       });
 }
 
@@ -98,35 +109,6 @@ void two_phase_faces(const Exec& ex, MacGrid& g, double air_coef,
           out[l] = share >= 0.5 ? ul[l] : ua[l];
         });
   }
-}
-
-/// rhs and diagonal of every open cell of the two-phase solve.
-void assemble_two_phase(const Exec& ex, MacGrid& g, const std::array<Array<double>, 3>& um,
-                        double expand) {
-  GridView v = g.view;
-  const double* u0 = um[0].data();
-  const double* u1 = um[1].data();
-  const double* u2 = um[2].data();
-  const double* c0 = g.mix[0].data();
-  const double* c1 = g.mix[1].data();
-  const double* c2 = g.mix[2].data();
-  const int* cell = g.cell.data();
-  const double* frac = g.fraction.data();
-  double* rhs = g.rhs.data();
-  double* diag = g.weight[0].data();  // scratch until the next p2g
-  parallel_for(
-      ex, v.count(), FLOE_LAMBDA(Index l) {
-        int i, j, k;
-        v.ijk(l, i, j, k);
-        bool own = v.owned(i, j, k) && cell[l] != kSolid;
-        const double* uu[3] = {u0, u1, u2};
-        const double* cc[3] = {c0, c1, c2};
-        double d = 0;
-        for (int a = 0; a < 3; ++a) d += cc[a][l] + cc[a][l + v.stride(a)];  // 0 at walls
-        double target = cell[l] == kLiquid ? expansion(frac[l], expand) : 0.0;
-        rhs[l] = own ? target - cell_divergence(v, uu, l) : 0.0;
-        diag[l] = own ? d : 0.0;
-      });
 }
 
 /// Both fields take the projected velocity on the faces their phase touches
@@ -194,7 +176,7 @@ void project_pressure(Simulation& sim, double dt) {
   // The outflow that would undo the excess fraction over `volume_correction` steps' worth.
   double expand = sim.scene.flip.volume_correction * g.view.h / dt;
   if (!g.has_air()) {
-    assemble_cells(sim.exec, g, expand);
+    assemble_cells(sim.exec, g, g.u, g.coef, expand, false);
     solve_on_host(sim, g.coef, false);
     subtract_gradient(sim.exec, g);
     return;
@@ -204,7 +186,7 @@ void project_pressure(Simulation& sim, double dt) {
   std::array<Array<double>, 3> um;
   for (int a = 0; a < 3; ++a) um[a] = Array<double>(sim.exec, g.view.count());
   two_phase_faces(sim.exec, g, air_coef, um);
-  assemble_two_phase(sim.exec, g, um, expand);
+  assemble_cells(sim.exec, g, um, g.mix, expand, true);
   solve_on_host(sim, g.mix, true);
   subtract_two_phase(sim.exec, g, um);
 }
