@@ -57,6 +57,7 @@ set(FLOE_KERNEL_SOURCES
   src/apply_forces.cpp
   src/build_level_set.cpp
   src/project_pressure.cpp
+  src/multigrid.cpp
   src/extrapolate_velocity.cpp
   src/g2p.cpp
   src/advect.cpp

@@ -104,7 +104,7 @@ void pressure_io(Simulation& sim, hid_t file, hid_t dxpl, bool write) {
 }
 
 void reset_solvers(Simulation& sim) {
-  sim.pressure->reset();
+  if (sim.pressure) sim.pressure->reset();
   if (sim.heat) sim.heat->reset();
 }
 

@@ -2,6 +2,7 @@
 #include <stdexcept>
 
 #include "floe/cell_solver.hpp"
+#include "floe/multigrid.hpp"
 #include "floe/stages.hpp"
 #include "kernels/faces_k.hpp"
 #include "kernels/pressure_k.hpp"
@@ -145,8 +146,8 @@ void subtract_two_phase(const Exec& ex, MacGrid& g, const std::array<Array<doubl
   }
 }
 
-/// The host side: PETSc gets the system, P comes back and is exchanged.
-void solve_on_host(Simulation& sim, const std::array<Array<double>, 3>& coef, bool closed) {
+/// PETSc on the host: the system goes over, P comes back and is exchanged.
+SolveReport solve_on_host(Simulation& sim, const std::array<Array<double>, 3>& coef, bool closed) {
   MacGrid& g = sim.grid;
   std::vector<int> cell = g.cell.to_host();
   // In the closed two-phase box every open cell is an unknown.
@@ -157,6 +158,18 @@ void solve_on_host(Simulation& sim, const std::array<Array<double>, 3>& coef, bo
   std::vector<double> rhs = g.rhs.to_host();
   std::vector<double> P = g.pressure.to_host();
   SolveReport r = sim.pressure->solve(g.view, cell, diag, c, rhs, P, closed);
+  g.pressure.from_host(P);
+  sim.halo.gather(g.pressure);
+  return r;
+}
+
+/// Solves for P with the scene's solver (the system: rhs, and the diagonal in
+/// weight[0], from assemble_cells) and reports; throws if it did not converge.
+void solve(Simulation& sim, const std::array<Array<double>, 3>& coef, bool closed) {
+  MacGrid& g = sim.grid;
+  SolveReport r = sim.multigrid ? sim.multigrid->solve({&g.cell, &g.weight[0], &coef, closed},
+                                                       g.rhs, g.pressure, sim.halo)
+                                : solve_on_host(sim, coef, closed);
   sim.report.pressure_iterations = r.iterations;
   sim.report.pressure_residual = r.residual;
   sim.report.pressure_converged = r.converged;
@@ -164,8 +177,6 @@ void solve_on_host(Simulation& sim, const std::array<Array<double>, 3>& coef, bo
     throw SolveFailure("pressure solve did not converge at step " + std::to_string(sim.step + 1) +
                        " (" + r.reason + ", " + std::to_string(r.iterations) +
                        " iterations, residual " + std::to_string(r.residual) + ")");
-  g.pressure.from_host(P);
-  sim.halo.gather(g.pressure);
 }
 
 }  // namespace
@@ -177,7 +188,7 @@ void project_pressure(Simulation& sim, double dt) {
   double expand = sim.scene.flip.volume_correction * g.view.h / dt;
   if (!g.has_air()) {
     assemble_cells(sim.exec, g, g.u, g.coef, expand, false);
-    solve_on_host(sim, g.coef, false);
+    solve(sim, g.coef, false);
     subtract_gradient(sim.exec, g);
     return;
   }
@@ -187,7 +198,7 @@ void project_pressure(Simulation& sim, double dt) {
   for (int a = 0; a < 3; ++a) um[a] = Array<double>(sim.exec, g.view.count());
   two_phase_faces(sim.exec, g, air_coef, um);
   assemble_cells(sim.exec, g, um, g.mix, expand, true);
-  solve_on_host(sim, g.mix, true);
+  solve(sim, g.mix, true);
   subtract_two_phase(sim.exec, g, um);
 }
 

@@ -410,9 +410,9 @@ void read_solver(const Reader& r, SolverSettings& out) {
   r.allow({"solver", "rtol", "max_iterations"});
   if (r.has("solver")) {
     out.solver = r["solver"].text();
-    const std::set<std::string> ok{"gamg", "hypre", "jacobi"};
+    const std::set<std::string> ok{"gamg", "hypre", "jacobi", "mgpcg"};
     if (!ok.count(out.solver))
-      r["solver"].fail("unknown solver '" + out.solver + "' (gamg, hypre, jacobi)");
+      r["solver"].fail("unknown solver '" + out.solver + "' (gamg, hypre, jacobi, mgpcg)");
   }
   if (r.has("rtol")) out.rtol = r["rtol"].number(1e-14, 0.5);
   if (r.has("max_iterations")) out.max_iterations = r["max_iterations"].integer(1, 100000);
@@ -429,7 +429,11 @@ void read_heat(const Reader& r, Scene& s) {
       s.heat.sources.push_back(h);
     }
   }
-  if (r.has("solver")) read_solver(r["solver"], s.heat.solver);
+  if (r.has("solver")) {
+    read_solver(r["solver"], s.heat.solver);
+    if (s.heat.solver.solver == "mgpcg")
+      r["solver"]["solver"].fail("the heat solve runs on PETSc: gamg, hypre or jacobi");
+  }
 }
 
 void read_pressure(const Reader& r, Scene& s) {

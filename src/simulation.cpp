@@ -1,6 +1,7 @@
 #include "floe/simulation.hpp"
 
 #include "floe/cell_solver.hpp"
+#include "floe/multigrid.hpp"
 #include "floe/body_sums.hpp"
 #include "floe/stages.hpp"
 
@@ -21,7 +22,10 @@ Simulation make_simulation(const Scene& scene, MPI_Comm comm, const Exec& ex) {
   sim.halo = Halo(ex, sim.dec, sim.grid.view);
   sim.particles.thermal = scene.heat.on;
   sim.particles.bind(ex);
-  sim.pressure = std::make_unique<CellSolver>(sim.dec, scene.pressure, "pressure_");
+  if (scene.pressure.solver == "mgpcg")
+    sim.multigrid = std::make_unique<MultigridSolver>(ex, sim.grid.view, scene.pressure, sim.dec.comm);
+  else
+    sim.pressure = std::make_unique<CellSolver>(sim.dec, scene.pressure, "pressure_");
   if (scene.heat.on) sim.heat = std::make_unique<CellSolver>(sim.dec, scene.heat.solver, "heat_");
   for (const BodySpec& b : scene.bodies) {
     Body body;

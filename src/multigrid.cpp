@@ -1,0 +1,348 @@
+#include "floe/multigrid.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "decomposition/halo.hpp"
+#include "kernels/multigrid_k.hpp"
+
+namespace floe {
+
+namespace {
+
+// Piecewise-constant aggregation makes a coarse operator twice as stiff as the
+// rediscretised one in 3-D, so its correction comes out half as large; halving
+// the coarse operator restores it (Vanek's over-correction; any factor in (0, 2]
+// keeps the V-cycle symmetric positive definite). Measured on the dam break at
+// 64^3: 1/2 takes the fewest CG iterations.
+constexpr double kCoarseScale = 0.5;
+// Red-black sweeps before and after the coarse correction, and on the coarsest
+// level (a few hundred cells), symmetric pairs of sweeps.
+constexpr int kSmooth = 2;
+constexpr int kCoarsest = 16;
+// Coarsen while a level has more than this many cells along some axis.
+constexpr int kCoarsestSide = 4;
+
+}  // namespace
+
+struct Level {
+  LevelView lv;
+  Array<int> unk;
+  Array<double> diag, c[3];  // coarse levels only: level 0 reads the grid's
+  Array<double> x_store, b_store, r;
+  LevelSystem sys{};
+  double* x = nullptr;
+  const double* b = nullptr;
+};
+
+struct MultigridSolver::Impl {
+  Exec ex;
+  GridView v;
+  SolverSettings settings;
+  MPI_Comm comm;
+  std::vector<Level> levels;
+  Array<int> unk;  // the unknowns, ghost cells included
+  Array<double> r, z, p, q;
+
+  Impl(const Exec& e, const GridView& view, const SolverSettings& s, MPI_Comm c);
+  void vcycle();
+  void smooth(Level& L, int first, int sweeps);
+  void residual(Level& L);
+  void restrict_to(const Level& fine, Level& coarse);
+  void prolong_add(const Level& coarse, Level& fine);
+  void coarsen(const Level& fine, Level& coarse);
+  double dot(const double* a, const double* b);
+  void remove_mean(double* x);
+  void apply(const LevelSystem& all, Array<double>& x, double* y, Halo& halo);
+};
+
+MultigridSolver::Impl::Impl(const Exec& e, const GridView& view, const SolverSettings& s,
+                            MPI_Comm c)
+    : ex(e), v(view), settings(s), comm(c) {
+  Index count = v.count();
+  for (Array<double>* a : {&r, &z, &p, &q}) *a = Array<double>(ex, count);
+  unk = Array<int>(ex, count);
+  Level L0;
+  L0.lv = LevelView{{v.hi[0] - v.lo[0], v.hi[1] - v.lo[1], v.hi[2] - v.lo[2]},
+                    kGhost,
+                    Index(v.ex[0]),
+                    Index(v.ex[0]) * v.ex[1]};
+  L0.unk = Array<int>(ex, count);
+  L0.r = Array<double>(ex, count);
+  levels.push_back(std::move(L0));
+  for (;;) {
+    const LevelView& f = levels.back().lv;
+    if (std::max({f.n[0], f.n[1], f.n[2]}) <= kCoarsestSide) break;
+    Level L;
+    int n[3] = {(f.n[0] + 1) / 2, (f.n[1] + 1) / 2, (f.n[2] + 1) / 2};
+    L.lv = LevelView{{n[0], n[1], n[2]}, 1, Index(n[0] + 2), Index(n[0] + 2) * (n[1] + 2)};
+    Index size = Index(n[0] + 2) * (n[1] + 2) * (n[2] + 2);
+    L.unk = Array<int>(ex, size);
+    L.unk.zero();  // ghost cells stay outside
+    for (Array<double>* a : {&L.diag, &L.c[0], &L.c[1], &L.c[2], &L.x_store, &L.b_store, &L.r}) {
+      *a = Array<double>(ex, size);
+      a->zero();
+    }
+    L.x = L.x_store.data();
+    L.b = L.b_store.data();
+    L.sys = LevelSystem{L.lv, L.unk.data(), L.diag.data(),
+                        {L.c[0].data(), L.c[1].data(), L.c[2].data()}};
+    levels.push_back(std::move(L));
+  }
+}
+
+/// Red-black Gauss-Seidel: `sweeps` pairs of half-sweeps, colour `first` first.
+void MultigridSolver::Impl::smooth(Level& L, int first, int sweeps) {
+  LevelSystem s = L.sys;
+  double* x = L.x;
+  const double* b = L.b;
+  for (int it = 0; it < 2 * sweeps; ++it) {
+    int colour = (first + it) & 1;
+    parallel_for(
+        ex, s.lv.cells(), FLOE_LAMBDA(Index c) {
+          int i, j, k;
+          Index l = s.lv.at(c, i, j, k);
+          if (((i + j + k) & 1) == colour && s.unk[l]) x[l] = relaxed(s, x, b, l);
+        });
+  }
+}
+
+void MultigridSolver::Impl::residual(Level& L) {
+  LevelSystem s = L.sys;
+  const double* x = L.x;
+  const double* b = L.b;
+  double* r = L.r.data();
+  parallel_for(
+      ex, s.lv.cells(), FLOE_LAMBDA(Index c) {
+        int i, j, k;
+        Index l = s.lv.at(c, i, j, k);
+        r[l] = s.unk[l] ? b[l] - apply_row(s, x, l) : 0.0;
+      });
+}
+
+/// b of the coarse level = P^T r of the fine (the sum over unknown children).
+void MultigridSolver::Impl::restrict_to(const Level& fine, Level& coarse) {
+  LevelView f = fine.lv, cv = coarse.lv;
+  const double* r = fine.r.data();
+  double* b = coarse.b_store.data();
+  parallel_for(
+      ex, cv.cells(), FLOE_LAMBDA(Index c) {
+        int I, J, K;
+        Index L = cv.at(c, I, J, K);
+        double sum = 0;
+        for (int d = 0; d < 8; ++d) {
+          Index l = child(f, I, J, K, d & 1, (d >> 1) & 1, d >> 2);
+          if (l >= 0) sum += r[l];  // r is 0 off the unknowns
+        }
+        b[L] = sum;
+      });
+}
+
+/// x of the fine level += P x of the coarse.
+void MultigridSolver::Impl::prolong_add(const Level& coarse, Level& fine) {
+  LevelView f = fine.lv, cv = coarse.lv;
+  const int* unk = fine.sys.unk;
+  const double* xc = coarse.x;
+  double* x = fine.x;
+  parallel_for(
+      ex, f.cells(), FLOE_LAMBDA(Index c) {
+        int i, j, k;
+        Index l = f.at(c, i, j, k);
+        if (unk[l]) x[l] += xc[cv.idx(i / 2, j / 2, k / 2)];
+      });
+}
+
+void MultigridSolver::Impl::coarsen(const Level& fine, Level& coarse) {
+  LevelSystem f = fine.sys;
+  LevelView cv = coarse.lv;
+  int* unk = coarse.unk.data();
+  double* diag = coarse.diag.data();
+  double* c0 = coarse.c[0].data();
+  double* c1 = coarse.c[1].data();
+  double* c2 = coarse.c[2].data();
+  parallel_for(
+      ex, cv.cells(), FLOE_LAMBDA(Index c) {
+        int I, J, K;
+        Index L = cv.at(c, I, J, K);
+        double cc[3];
+        coarse_row(f, I, J, K, kCoarseScale, unk[L], diag[L], cc);
+        c0[L] = cc[0], c1[L] = cc[1], c2[L] = cc[2];
+      });
+}
+
+/// One symmetric V-cycle from x = 0: z = M^-1 r on the finest level.
+void MultigridSolver::Impl::vcycle() {
+  size_t n = levels.size();
+  for (size_t l = 0; l + 1 < n; ++l) {
+    Level& L = levels[l];
+    if (l == 0) z.zero();  // level 0 smooths into z
+    else L.x_store.zero();
+    smooth(L, 0, kSmooth);
+    residual(L);
+    restrict_to(L, levels[l + 1]);
+  }
+  Level& C = levels.back();
+  C.x_store.zero();
+  for (int s = 0; s < kCoarsest; ++s) {
+    smooth(C, 0, 1);
+    smooth(C, 1, 1);
+  }
+  for (size_t l = n - 1; l-- > 0;) {
+    prolong_add(levels[l + 1], levels[l]);
+    smooth(levels[l], 1, kSmooth);  // the pre-smoothing's mirror: M stays symmetric
+  }
+}
+
+double MultigridSolver::Impl::dot(const double* a, const double* b) {
+  LevelView lv = levels[0].lv;
+  const int* unk = levels[0].sys.unk;
+  double local = reduce_sum(
+      ex, lv.cells(), FLOE_LAMBDA(Index c) {
+        int i, j, k;
+        Index l = lv.at(c, i, j, k);
+        return unk[l] ? a[l] * b[l] : 0.0;
+      });
+  double global = 0;
+  MPI_Allreduce(&local, &global, 1, MPI_DOUBLE, MPI_SUM, comm);
+  return global;
+}
+
+/// Takes the mean over the unknowns out of x (the closed system's null space).
+void MultigridSolver::Impl::remove_mean(double* x) {
+  LevelView lv = levels[0].lv;
+  const int* unk = levels[0].sys.unk;
+  double local[2] = {reduce_sum(
+                         ex, lv.cells(),
+                         FLOE_LAMBDA(Index c) {
+                           int i, j, k;
+                           Index l = lv.at(c, i, j, k);
+                           return unk[l] ? x[l] : 0.0;
+                         }),
+                     reduce_sum(ex, lv.cells(), FLOE_LAMBDA(Index c) {
+                       int i, j, k;
+                       return double(unk[lv.at(c, i, j, k)]);
+                     })};
+  double global[2];
+  MPI_Allreduce(local, global, 2, MPI_DOUBLE, MPI_SUM, comm);
+  double mean = global[1] > 0 ? global[0] / global[1] : 0.0;
+  parallel_for(
+      ex, lv.cells(), FLOE_LAMBDA(Index c) {
+        int i, j, k;
+        Index l = lv.at(c, i, j, k);
+        if (unk[l]) x[l] -= mean;
+      });
+}
+
+/// y = A x on the owned unknowns; x's ghost cells are filled first.
+void MultigridSolver::Impl::apply(const LevelSystem& all, Array<double>& xa, double* y,
+                                  Halo& halo) {
+  halo.gather(xa);
+  const double* x = xa.data();
+  const int* own = levels[0].sys.unk;
+  parallel_for(
+      ex, all.lv.cells(), FLOE_LAMBDA(Index c) {
+        int i, j, k;
+        Index l = all.lv.at(c, i, j, k);
+        y[l] = own[l] ? apply_row(all, x, l) : 0.0;
+      });
+}
+
+MultigridSolver::MultigridSolver(const Exec& ex, const GridView& v, const SolverSettings& s,
+                                 MPI_Comm comm)
+    : impl_(std::make_unique<Impl>(ex, v, s, comm)) {}
+
+MultigridSolver::~MultigridSolver() = default;
+
+int MultigridSolver::levels() const {
+  return int(impl_->levels.size());
+}
+
+SolveReport MultigridSolver::solve(const CellSystem& sys, const Array<double>& rhs,
+                                   Array<double>& P, Halo& halo) {
+  Impl& m = *impl_;
+  const Exec& ex = m.ex;
+  GridView v = m.v;
+  Level& L0 = m.levels[0];
+  // Level 0 of the V-cycle sees the owned unknowns only (the Schwarz block);
+  // the matrix-vector product sees the neighbours' unknowns too.
+  const int* cell = sys.cell->data();
+  int* unk_all = m.unk.data();
+  int* own = L0.unk.data();
+  double* x = P.data();
+  bool closed = sys.closed;
+  parallel_for(
+      ex, v.count(), FLOE_LAMBDA(Index l) {
+        int i, j, k;
+        v.ijk(l, i, j, k);
+        unk_all[l] = closed ? cell[l] != kSolid : cell[l] == kLiquid;
+        own[l] = v.owned(i, j, k) && unk_all[l];
+        if (!own[l] && v.owned(i, j, k)) x[l] = 0;
+      });
+  const double* c[3] = {(*sys.coef)[0].data(), (*sys.coef)[1].data(), (*sys.coef)[2].data()};
+  L0.sys = LevelSystem{L0.lv, own, sys.diag->data(), {c[0], c[1], c[2]}};
+  LevelSystem all{L0.lv, unk_all, sys.diag->data(), {c[0], c[1], c[2]}};
+  for (size_t l = 1; l < m.levels.size(); ++l) m.coarsen(m.levels[l - 1], m.levels[l]);
+
+  double* r = m.r.data();
+  double* z = m.z.data();
+  double* p = m.p.data();
+  double* q = m.q.data();
+  const double* b = rhs.data();
+  m.apply(all, P, q, halo);
+  parallel_for(ex, v.count(), FLOE_LAMBDA(Index l) { r[l] = own[l] ? b[l] - q[l] : 0.0; });
+  // The closed box: A's columns sum to zero, so projecting r projects b.
+  if (sys.closed) m.remove_mean(r);
+  parallel_for(ex, v.count(), FLOE_LAMBDA(Index l) { z[l] = own[l] ? b[l] : 0.0; });
+  if (sys.closed) m.remove_mean(z);
+  double bnorm = std::sqrt(m.dot(z, z));
+
+  SolveReport rep;
+  if (bnorm == 0) {
+    parallel_for(ex, v.count(), FLOE_LAMBDA(Index l) { x[l] = own[l] ? 0.0 : x[l]; });
+    halo.gather(P);
+    rep.converged = true;
+    rep.reason = "zero right-hand side";
+    return rep;
+  }
+  double goal = m.settings.rtol * bnorm;
+  double rnorm = std::sqrt(m.dot(r, r));
+  L0.x = z;
+  L0.b = r;
+  double rz = 0;
+  int it = 0;
+  for (; rnorm > goal && it < m.settings.max_iterations; ++it) {
+    m.vcycle();
+    if (sys.closed) m.remove_mean(z);
+    double rz_new = m.dot(r, z);
+    double beta = it == 0 ? 0.0 : rz_new / rz;
+    rz = rz_new;
+    parallel_for(ex, v.count(), FLOE_LAMBDA(Index l) { p[l] = z[l] + beta * p[l]; });
+    m.apply(all, m.p, q, halo);
+    double alpha = rz / m.dot(p, q);
+    LevelView lv = L0.lv;
+    double local = reduce_sum(
+        ex, lv.cells(), FLOE_LAMBDA(Index cc) {
+          int i, j, k;
+          Index l = lv.at(cc, i, j, k);
+          if (!own[l]) return 0.0;
+          x[l] += alpha * p[l];
+          r[l] -= alpha * q[l];
+          return r[l] * r[l];
+        });
+    double global = 0;
+    MPI_Allreduce(&local, &global, 1, MPI_DOUBLE, MPI_SUM, m.comm);
+    rnorm = std::sqrt(global);
+  }
+  if (sys.closed) m.remove_mean(x);
+  // The true residual, as the PETSc path reports it.
+  m.apply(all, P, q, halo);
+  parallel_for(ex, v.count(), FLOE_LAMBDA(Index l) { r[l] = own[l] ? b[l] - q[l] : 0.0; });
+  if (sys.closed) m.remove_mean(r);
+  rep.iterations = it;
+  rep.residual = std::sqrt(m.dot(r, r)) / bnorm;
+  rep.converged = rnorm <= goal;
+  rep.reason = rep.converged ? "CONVERGED_RTOL" : "DIVERGED_ITS";
+  return rep;  // apply() left P's ghost cells filled
+}
+
+}  // namespace floe
