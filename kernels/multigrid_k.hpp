@@ -31,7 +31,8 @@ struct LevelView {
   FLOE_HD Index stride(int a) const { return a == 0 ? 1 : (a == 1 ? s1 : s2); }
 };
 
-/// \brief One level's system as kernels read it.
+/// \brief One level's system as kernels read it. `unk` is 0 off the unknowns
+/// and 1 + the red-black colour (i + j + k) mod 2 on them.
 struct LevelSystem {
   LevelView lv;
   const int* unk;
@@ -81,7 +82,7 @@ FLOE_HD inline void coarse_row(const LevelSystem& f, int I, int J, int K, double
       for (int di = 0; di < 2; ++di) {
         Index l = child(f.lv, I, J, K, di, dj, dk);
         if (l < 0 || !f.unk[l]) continue;
-        unk = 1;
+        unk = 1 + ((I + J + K) & 1);
         diag += f.diag[l];
         const int d[3] = {di, dj, dk};
         for (int a = 0; a < 3; ++a) {

@@ -96,13 +96,13 @@ void MultigridSolver::Impl::smooth(Level& L, int first, int sweeps) {
   LevelSystem s = L.sys;
   double* x = L.x;
   const double* b = L.b;
+  // Over the whole storage (ghost cells are never unknowns): the colour is in
+  // the mask, so no index arithmetic per cell.
   for (int it = 0; it < 2 * sweeps; ++it) {
-    int colour = (first + it) & 1;
+    int mark = 1 + ((first + it) & 1);
     parallel_for(
-        ex, s.lv.cells(), FLOE_LAMBDA(Index c) {
-          int i, j, k;
-          Index l = s.lv.at(c, i, j, k);
-          if (((i + j + k) & 1) == colour && s.unk[l]) x[l] = relaxed(s, x, b, l);
+        ex, L.unk.size(), FLOE_LAMBDA(Index l) {
+          if (s.unk[l] == mark) x[l] = relaxed(s, x, b, l);
         });
   }
 }
@@ -113,11 +113,8 @@ void MultigridSolver::Impl::residual(Level& L) {
   const double* b = L.b;
   double* r = L.r.data();
   parallel_for(
-      ex, s.lv.cells(), FLOE_LAMBDA(Index c) {
-        int i, j, k;
-        Index l = s.lv.at(c, i, j, k);
-        r[l] = s.unk[l] ? b[l] - apply_row(s, x, l) : 0.0;
-      });
+      ex, L.unk.size(),
+      FLOE_LAMBDA(Index l) { r[l] = s.unk[l] ? b[l] - apply_row(s, x, l) : 0.0; });
 }
 
 /// b of the coarse level = P^T r of the fine (the sum over unknown children).
@@ -194,14 +191,9 @@ void MultigridSolver::Impl::vcycle() {
 }
 
 double MultigridSolver::Impl::dot(const double* a, const double* b) {
-  LevelView lv = levels[0].lv;
   const int* unk = levels[0].sys.unk;
-  double local = reduce_sum(
-      ex, lv.cells(), FLOE_LAMBDA(Index c) {
-        int i, j, k;
-        Index l = lv.at(c, i, j, k);
-        return unk[l] ? a[l] * b[l] : 0.0;
-      });
+  double local =
+      reduce_sum(ex, v.count(), FLOE_LAMBDA(Index l) { return unk[l] ? a[l] * b[l] : 0.0; });
   double global = 0;
   MPI_Allreduce(&local, &global, 1, MPI_DOUBLE, MPI_SUM, comm);
   return global;
@@ -209,26 +201,15 @@ double MultigridSolver::Impl::dot(const double* a, const double* b) {
 
 /// Takes the mean over the unknowns out of x (the closed system's null space).
 void MultigridSolver::Impl::remove_mean(double* x) {
-  LevelView lv = levels[0].lv;
   const int* unk = levels[0].sys.unk;
-  double local[2] = {reduce_sum(
-                         ex, lv.cells(),
-                         FLOE_LAMBDA(Index c) {
-                           int i, j, k;
-                           Index l = lv.at(c, i, j, k);
-                           return unk[l] ? x[l] : 0.0;
-                         }),
-                     reduce_sum(ex, lv.cells(), FLOE_LAMBDA(Index c) {
-                       int i, j, k;
-                       return double(unk[lv.at(c, i, j, k)]);
-                     })};
+  double local[2] = {
+      reduce_sum(ex, v.count(), FLOE_LAMBDA(Index l) { return unk[l] ? x[l] : 0.0; }),
+      reduce_sum(ex, v.count(), FLOE_LAMBDA(Index l) { return unk[l] ? 1.0 : 0.0; })};
   double global[2];
   MPI_Allreduce(local, global, 2, MPI_DOUBLE, MPI_SUM, comm);
   double mean = global[1] > 0 ? global[0] / global[1] : 0.0;
   parallel_for(
-      ex, lv.cells(), FLOE_LAMBDA(Index c) {
-        int i, j, k;
-        Index l = lv.at(c, i, j, k);
+      ex, v.count(), FLOE_LAMBDA(Index l) {
         if (unk[l]) x[l] -= mean;
       });
 }
@@ -240,11 +221,7 @@ void MultigridSolver::Impl::apply(const LevelSystem& all, Array<double>& xa, dou
   const double* x = xa.data();
   const int* own = levels[0].sys.unk;
   parallel_for(
-      ex, all.lv.cells(), FLOE_LAMBDA(Index c) {
-        int i, j, k;
-        Index l = all.lv.at(c, i, j, k);
-        y[l] = own[l] ? apply_row(all, x, l) : 0.0;
-      });
+      ex, v.count(), FLOE_LAMBDA(Index l) { y[l] = own[l] ? apply_row(all, x, l) : 0.0; });
 }
 
 MultigridSolver::MultigridSolver(const Exec& ex, const GridView& v, const SolverSettings& s,
@@ -275,7 +252,7 @@ SolveReport MultigridSolver::solve(const CellSystem& sys, const Array<double>& r
         int i, j, k;
         v.ijk(l, i, j, k);
         unk_all[l] = closed ? cell[l] != kSolid : cell[l] == kLiquid;
-        own[l] = v.owned(i, j, k) && unk_all[l];
+        own[l] = v.owned(i, j, k) && unk_all[l] ? 1 + ((i + j + k) & 1) : 0;
         if (!own[l] && v.owned(i, j, k)) x[l] = 0;
       });
   const double* c[3] = {(*sys.coef)[0].data(), (*sys.coef)[1].data(), (*sys.coef)[2].data()};
@@ -319,11 +296,8 @@ SolveReport MultigridSolver::solve(const CellSystem& sys, const Array<double>& r
     parallel_for(ex, v.count(), FLOE_LAMBDA(Index l) { p[l] = z[l] + beta * p[l]; });
     m.apply(all, m.p, q, halo);
     double alpha = rz / m.dot(p, q);
-    LevelView lv = L0.lv;
     double local = reduce_sum(
-        ex, lv.cells(), FLOE_LAMBDA(Index cc) {
-          int i, j, k;
-          Index l = lv.at(cc, i, j, k);
+        ex, v.count(), FLOE_LAMBDA(Index l) {
           if (!own[l]) return 0.0;
           x[l] += alpha * p[l];
           r[l] -= alpha * q[l];

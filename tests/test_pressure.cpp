@@ -47,7 +47,9 @@ pressure: {rtol: 1.0e-8}
 
 }  // namespace
 
-TEST(Pressure, ProjectionLeavesNoDivergenceAboveTheTolerance) {
+class PressureSolvers : public testing::TestWithParam<std::string> {};
+
+TEST_P(PressureSolvers, ProjectionLeavesNoDivergenceAboveTheTolerance) {
   FLOE_REQUIRE_BACKEND();
   floe::Scene s = floe::test::scene_from(R"(
 domain: {size: [1, 0.5, 0.5], cell_size: 0.0625}
@@ -56,7 +58,7 @@ fluids: [{shape: box, material: water, min: [0.1, 0, 0], max: [0.8, 0.3, 0.5]},
          {shape: sphere, material: water, center: [0.5, 0.4, 0.25], radius: 0.08}]
 time: {frames: 1, fps: 30}
 )",
-                                         {"pressure.rtol=1.0e-7", "pressure.solver=gamg"});
+                                         {"pressure.rtol=1.0e-7", "pressure.solver=" + GetParam()});
   floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
   // A swirling, compressive velocity on every particle.
   floe::HostParticles hp = floe::to_host(sim.particles);
@@ -78,6 +80,8 @@ time: {frames: 1, fps: 30}
   // |div after| is the solver's residual, whose 2-norm is at most rtol ||b||.
   EXPECT_LE(max_div, 1e-7 * rhs_norm);
 }
+
+INSTANTIATE_TEST_SUITE_P(Pressure, PressureSolvers, testing::Values("gamg", "mgpcg"));
 
 TEST(Pressure, HydrostaticColumnStaysAtRestWithPressureRhoGDepth) {
   FLOE_REQUIRE_BACKEND();

@@ -1,0 +1,106 @@
+// floe's own pressure solver (mgpcg) against PETSc on the same systems: the
+// free surface, liquids of two densities, and the closed two-phase box, on
+// this run's ranks (1 and 2 in CI).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "floe/multigrid.hpp"
+#include "floe/stages.hpp"
+#include "helpers.hpp"
+
+namespace {
+
+struct Projected {
+  std::vector<double> u[3];
+  std::vector<int> valid[3];
+  floe::StepReport report;
+};
+
+/// The face velocities after one projection of a swirling, compressive field.
+Projected project_with(const std::string& yaml, const std::string& solver) {
+  floe::Scene s = floe::test::scene_from(yaml, {"pressure.solver=" + solver,
+                                                "pressure.rtol=1.0e-10"});
+  floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
+  floe::HostParticles hp = floe::to_host(sim.particles);
+  for (size_t p = 0; p < hp.x.size(); ++p) {
+    float x = hp.x[p].x, y = hp.x[p].y, z = hp.x[p].z;
+    hp.v[p] = {std::sin(6 * y) - x, std::cos(5 * z) + 0.5f * y, std::sin(4 * x) * z};
+  }
+  sim.particles.v.from_host(hp.v);
+  const double dt = 0.01;
+  floe::p2g(sim, dt);
+  if (sim.grid.has_air()) floe::p2g_air(sim, dt);
+  floe::apply_forces(sim, dt);
+  floe::build_level_set(sim, dt);
+  floe::project_pressure(sim, dt);
+  Projected r;
+  for (int a = 0; a < 3; ++a) {
+    r.u[a] = sim.grid.u[a].to_host();
+    r.valid[a] = sim.grid.valid[a].to_host();
+  }
+  r.report = sim.report;
+  return r;
+}
+
+struct Case {
+  const char* name;
+  const char* yaml;
+};
+
+const Case kCases[] = {
+    {"free_surface", R"(
+domain: {size: [1, 0.5, 0.5], cell_size: 0.03125}
+materials: {water: {density: 1000}}
+fluids: [{shape: box, material: water, min: [0.1, 0, 0], max: [0.8, 0.3, 0.5]},
+         {shape: sphere, material: water, center: [0.5, 0.4, 0.25], radius: 0.08}]
+time: {frames: 1, fps: 30}
+)"},
+    {"oil_on_water", R"(
+domain: {size: [0.5, 0.75, 0.5], cell_size: 0.03125}
+materials: {water: {density: 1000}, oil: {density: 800}}
+fluids: [{shape: box, material: water, min: [0, 0, 0], max: [0.5, 0.25, 0.5]},
+         {shape: box, material: oil, min: [0, 0.25, 0], max: [0.5, 0.5, 0.5]}]
+time: {frames: 1, fps: 30}
+)"},
+    {"water_under_air", R"(
+domain: {size: [0.5, 0.75, 0.5], cell_size: 0.03125}
+materials: {water: {density: 1000}}
+fluids: [{shape: box, material: water, min: [0, 0, 0], max: [0.5, 0.3, 0.5]}]
+air: {density: 1.2}
+time: {frames: 1, fps: 30}
+)"},
+};
+
+class MultigridAgainstPetsc : public testing::TestWithParam<Case> {};
+
+}  // namespace
+
+TEST_P(MultigridAgainstPetsc, GivesTheSameProjectedVelocities) {
+  FLOE_REQUIRE_BACKEND();
+  Projected ref = project_with(GetParam().yaml, "gamg");
+  Projected mg = project_with(GetParam().yaml, "mgpcg");
+  ASSERT_TRUE(ref.report.pressure_converged);
+  ASSERT_TRUE(mg.report.pressure_converged);
+  EXPECT_LE(mg.report.pressure_residual, 1e-10);
+  double scale = 0, diff = 0;
+  for (int a = 0; a < 3; ++a) {
+    ASSERT_EQ(ref.valid[a], mg.valid[a]);
+    for (size_t l = 0; l < ref.u[a].size(); ++l) {
+      if (!ref.valid[a][l]) continue;
+      scale = std::max(scale, std::abs(ref.u[a][l]));
+      diff = std::max(diff, std::abs(ref.u[a][l] - mg.u[a][l]));
+    }
+  }
+  double all[2] = {0, 0}, local[2] = {scale, diff};
+  MPI_Allreduce(local, all, 2, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+  ASSERT_GT(all[0], 0.1);
+  // Both solves reach 1e-10 of ||rhs||: the fields may differ by about that.
+  EXPECT_LT(all[1], 1e-7 * all[0]) << "largest face speed " << all[0] << " m/s";
+  // The V-cycle is a preconditioner far beyond the Jacobi scale: on these
+  // 16^3-32^3 boxes 1e-10 takes a few tens of iterations, not hundreds.
+  EXPECT_LT(mg.report.pressure_iterations, 40);
+}
+
+INSTANTIATE_TEST_SUITE_P(Systems, MultigridAgainstPetsc, testing::ValuesIn(kCases),
+                         [](const testing::TestParamInfo<Case>& i) { return i.param.name; });
