@@ -45,22 +45,16 @@ struct MultigridSolver::Impl {
   Array<double> r, z, p, q;
 
   Impl(const Exec& e, const GridView& view, const SolverSettings& s, MPI_Comm c);
-  void vcycle();
-  void smooth(Level& L, int first, int sweeps);
-  void residual(Level& L);
-  void restrict_to(const Level& fine, Level& coarse);
-  void prolong_add(const Level& coarse, Level& fine);
-  void coarsen(const Level& fine, Level& coarse);
-  double dot(const double* a, const double* b);
-  void remove_mean(double* x);
-  void apply(const LevelSystem& all, Array<double>& x, double* y, Halo& halo);
 };
 
 MultigridSolver::Impl::Impl(const Exec& e, const GridView& view, const SolverSettings& s,
                             MPI_Comm c)
     : ex(e), v(view), settings(s), comm(c) {
   Index count = v.count();
-  for (Array<double>* a : {&r, &z, &p, &q}) *a = Array<double>(ex, count);
+  for (Array<double>* a : {&r, &z, &p, &q}) {
+    *a = Array<double>(ex, count);
+    a->zero();
+  }
   unk = Array<int>(ex, count);
   Level L0;
   L0.lv = LevelView{{v.hi[0] - v.lo[0], v.hi[1] - v.lo[1], v.hi[2] - v.lo[2]},
@@ -92,7 +86,7 @@ MultigridSolver::Impl::Impl(const Exec& e, const GridView& view, const SolverSet
 }
 
 /// Red-black Gauss-Seidel: `sweeps` pairs of half-sweeps, colour `first` first.
-void MultigridSolver::Impl::smooth(Level& L, int first, int sweeps) {
+void smooth(const Exec& ex, Level& L, int first, int sweeps) {
   LevelSystem s = L.sys;
   double* x = L.x;
   const double* b = L.b;
@@ -107,7 +101,7 @@ void MultigridSolver::Impl::smooth(Level& L, int first, int sweeps) {
   }
 }
 
-void MultigridSolver::Impl::residual(Level& L) {
+void residual(const Exec& ex, Level& L) {
   LevelSystem s = L.sys;
   const double* x = L.x;
   const double* b = L.b;
@@ -118,7 +112,7 @@ void MultigridSolver::Impl::residual(Level& L) {
 }
 
 /// b of the coarse level = P^T r of the fine (the sum over unknown children).
-void MultigridSolver::Impl::restrict_to(const Level& fine, Level& coarse) {
+void restrict_to(const Exec& ex, const Level& fine, Level& coarse) {
   LevelView f = fine.lv, cv = coarse.lv;
   const double* r = fine.r.data();
   double* b = coarse.b_store.data();
@@ -136,7 +130,7 @@ void MultigridSolver::Impl::restrict_to(const Level& fine, Level& coarse) {
 }
 
 /// x of the fine level += P x of the coarse.
-void MultigridSolver::Impl::prolong_add(const Level& coarse, Level& fine) {
+void prolong_add(const Exec& ex, const Level& coarse, Level& fine) {
   LevelView f = fine.lv, cv = coarse.lv;
   const int* unk = fine.sys.unk;
   const double* xc = coarse.x;
@@ -149,7 +143,7 @@ void MultigridSolver::Impl::prolong_add(const Level& coarse, Level& fine) {
       });
 }
 
-void MultigridSolver::Impl::coarsen(const Level& fine, Level& coarse) {
+void coarsen(const Exec& ex, const Level& fine, Level& coarse) {
   LevelSystem f = fine.sys;
   LevelView cv = coarse.lv;
   int* unk = coarse.unk.data();
@@ -168,60 +162,72 @@ void MultigridSolver::Impl::coarsen(const Level& fine, Level& coarse) {
 }
 
 /// One symmetric V-cycle from x = 0: z = M^-1 r on the finest level.
-void MultigridSolver::Impl::vcycle() {
+void vcycle(const Exec& ex, std::vector<Level>& levels) {
   size_t n = levels.size();
+  double* x0 = levels[0].x;
   for (size_t l = 0; l + 1 < n; ++l) {
     Level& L = levels[l];
-    if (l == 0) z.zero();  // level 0 smooths into z
-    else L.x_store.zero();
-    smooth(L, 0, kSmooth);
-    residual(L);
-    restrict_to(L, levels[l + 1]);
+    if (l == 0)
+      parallel_for(ex, L.unk.size(), FLOE_LAMBDA(Index i) { x0[i] = 0; });
+    else
+      L.x_store.zero();
+    smooth(ex, L, 0, kSmooth);
+    residual(ex, L);
+    restrict_to(ex, L, levels[l + 1]);
   }
   Level& C = levels.back();
   C.x_store.zero();
   for (int s = 0; s < kCoarsest; ++s) {
-    smooth(C, 0, 1);
-    smooth(C, 1, 1);
+    smooth(ex, C, 0, 1);
+    smooth(ex, C, 1, 1);
   }
   for (size_t l = n - 1; l-- > 0;) {
-    prolong_add(levels[l + 1], levels[l]);
-    smooth(levels[l], 1, kSmooth);  // the pre-smoothing's mirror: M stays symmetric
+    prolong_add(ex, levels[l + 1], levels[l]);
+    smooth(ex, levels[l], 1, kSmooth);  // the pre-smoothing's mirror: M stays symmetric
   }
 }
 
-double MultigridSolver::Impl::dot(const double* a, const double* b) {
-  const int* unk = levels[0].sys.unk;
+/// Level 0 as the CG vectors see it: the storage, the owned unknowns, the ranks.
+struct Fine {
+  Exec ex;
+  Index count;
+  const int* own;
+  MPI_Comm comm;
+};
+
+double dot(const Fine& f, const double* a, const double* b) {
+  const Exec& ex = f.ex;
+  const int* unk = f.own;
   double local =
-      reduce_sum(ex, v.count(), FLOE_LAMBDA(Index l) { return unk[l] ? a[l] * b[l] : 0.0; });
+      reduce_sum(ex, f.count, FLOE_LAMBDA(Index l) { return unk[l] ? a[l] * b[l] : 0.0; });
   double global = 0;
-  MPI_Allreduce(&local, &global, 1, MPI_DOUBLE, MPI_SUM, comm);
+  MPI_Allreduce(&local, &global, 1, MPI_DOUBLE, MPI_SUM, f.comm);
   return global;
 }
 
 /// Takes the mean over the unknowns out of x (the closed system's null space).
-void MultigridSolver::Impl::remove_mean(double* x) {
-  const int* unk = levels[0].sys.unk;
+void remove_mean(const Fine& f, double* x) {
+  const Exec& ex = f.ex;
+  const int* unk = f.own;
   double local[2] = {
-      reduce_sum(ex, v.count(), FLOE_LAMBDA(Index l) { return unk[l] ? x[l] : 0.0; }),
-      reduce_sum(ex, v.count(), FLOE_LAMBDA(Index l) { return unk[l] ? 1.0 : 0.0; })};
+      reduce_sum(ex, f.count, FLOE_LAMBDA(Index l) { return unk[l] ? x[l] : 0.0; }),
+      reduce_sum(ex, f.count, FLOE_LAMBDA(Index l) { return unk[l] ? 1.0 : 0.0; })};
   double global[2];
-  MPI_Allreduce(local, global, 2, MPI_DOUBLE, MPI_SUM, comm);
+  MPI_Allreduce(local, global, 2, MPI_DOUBLE, MPI_SUM, f.comm);
   double mean = global[1] > 0 ? global[0] / global[1] : 0.0;
   parallel_for(
-      ex, v.count(), FLOE_LAMBDA(Index l) {
+      ex, f.count, FLOE_LAMBDA(Index l) {
         if (unk[l]) x[l] -= mean;
       });
 }
 
 /// y = A x on the owned unknowns; x's ghost cells are filled first.
-void MultigridSolver::Impl::apply(const LevelSystem& all, Array<double>& xa, double* y,
-                                  Halo& halo) {
+void apply(const Fine& f, const LevelSystem& all, Array<double>& xa, double* y, Halo& halo) {
   halo.gather(xa);
   const double* x = xa.data();
-  const int* own = levels[0].sys.unk;
+  const int* own = f.own;
   parallel_for(
-      ex, v.count(), FLOE_LAMBDA(Index l) { y[l] = own[l] ? apply_row(all, x, l) : 0.0; });
+      f.ex, f.count, FLOE_LAMBDA(Index l) { y[l] = own[l] ? apply_row(all, x, l) : 0.0; });
 }
 
 MultigridSolver::MultigridSolver(const Exec& ex, const GridView& v, const SolverSettings& s,
@@ -258,20 +264,21 @@ SolveReport MultigridSolver::solve(const CellSystem& sys, const Array<double>& r
   const double* c[3] = {(*sys.coef)[0].data(), (*sys.coef)[1].data(), (*sys.coef)[2].data()};
   L0.sys = LevelSystem{L0.lv, own, sys.diag->data(), {c[0], c[1], c[2]}};
   LevelSystem all{L0.lv, unk_all, sys.diag->data(), {c[0], c[1], c[2]}};
-  for (size_t l = 1; l < m.levels.size(); ++l) m.coarsen(m.levels[l - 1], m.levels[l]);
+  Fine f{ex, v.count(), own, m.comm};
+  for (size_t l = 1; l < m.levels.size(); ++l) coarsen(ex, m.levels[l - 1], m.levels[l]);
 
   double* r = m.r.data();
   double* z = m.z.data();
   double* p = m.p.data();
   double* q = m.q.data();
   const double* b = rhs.data();
-  m.apply(all, P, q, halo);
+  apply(f, all, P, q, halo);
   parallel_for(ex, v.count(), FLOE_LAMBDA(Index l) { r[l] = own[l] ? b[l] - q[l] : 0.0; });
   // The closed box: A's columns sum to zero, so projecting r projects b.
-  if (sys.closed) m.remove_mean(r);
+  if (sys.closed) remove_mean(f, r);
   parallel_for(ex, v.count(), FLOE_LAMBDA(Index l) { z[l] = own[l] ? b[l] : 0.0; });
-  if (sys.closed) m.remove_mean(z);
-  double bnorm = std::sqrt(m.dot(z, z));
+  if (sys.closed) remove_mean(f, z);
+  double bnorm = std::sqrt(dot(f, z, z));
 
   SolveReport rep;
   if (bnorm == 0) {
@@ -282,20 +289,22 @@ SolveReport MultigridSolver::solve(const CellSystem& sys, const Array<double>& r
     return rep;
   }
   double goal = m.settings.rtol * bnorm;
-  double rnorm = std::sqrt(m.dot(r, r));
+  double rnorm = std::sqrt(dot(f, r, r));
   L0.x = z;
   L0.b = r;
   double rz = 0;
   int it = 0;
   for (; rnorm > goal && it < m.settings.max_iterations; ++it) {
-    m.vcycle();
-    if (sys.closed) m.remove_mean(z);
-    double rz_new = m.dot(r, z);
+    vcycle(ex, m.levels);
+    if (sys.closed) remove_mean(f, z);
+    double rz_new = dot(f, r, z);
     double beta = it == 0 ? 0.0 : rz_new / rz;
     rz = rz_new;
-    parallel_for(ex, v.count(), FLOE_LAMBDA(Index l) { p[l] = z[l] + beta * p[l]; });
-    m.apply(all, m.p, q, halo);
-    double alpha = rz / m.dot(p, q);
+    bool first = it == 0;  // p holds nothing yet (0 * garbage may be NaN)
+    parallel_for(
+        ex, v.count(), FLOE_LAMBDA(Index l) { p[l] = first ? z[l] : z[l] + beta * p[l]; });
+    apply(f, all, m.p, q, halo);
+    double alpha = rz / dot(f, p, q);
     double local = reduce_sum(
         ex, v.count(), FLOE_LAMBDA(Index l) {
           if (!own[l]) return 0.0;
@@ -307,13 +316,13 @@ SolveReport MultigridSolver::solve(const CellSystem& sys, const Array<double>& r
     MPI_Allreduce(&local, &global, 1, MPI_DOUBLE, MPI_SUM, m.comm);
     rnorm = std::sqrt(global);
   }
-  if (sys.closed) m.remove_mean(x);
+  if (sys.closed) remove_mean(f, x);
   // The true residual, as the PETSc path reports it.
-  m.apply(all, P, q, halo);
+  apply(f, all, P, q, halo);
   parallel_for(ex, v.count(), FLOE_LAMBDA(Index l) { r[l] = own[l] ? b[l] - q[l] : 0.0; });
-  if (sys.closed) m.remove_mean(r);
+  if (sys.closed) remove_mean(f, r);
   rep.iterations = it;
-  rep.residual = std::sqrt(m.dot(r, r)) / bnorm;
+  rep.residual = std::sqrt(dot(f, r, r)) / bnorm;
   rep.converged = rnorm <= goal;
   rep.reason = rep.converged ? "CONVERGED_RTOL" : "DIVERGED_ITS";
   return rep;  // apply() left P's ghost cells filled
