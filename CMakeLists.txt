@@ -82,6 +82,7 @@ set(FLOE_HOST_SOURCES
   src/render.cpp
   src/mesh.cpp
   src/cell_solver.cpp
+  src/scatter.cpp
   src/pipeline.cpp
   src/migrate.cpp
   src/simulation.cpp

@@ -43,16 +43,22 @@ FLOE_HD inline void sample_offset(int axis, double& ox, double& oy, double& oz) 
   oz = axis == 2 ? 0.0 : 0.5;
 }
 
-/// \brief Adds value * w and w at the 8 corners of s (p2g scatter).
+/// \brief Adds value * w and w at the 8 corners of s (p2g scatter); atomically
+/// unless the caller keeps concurrent writers apart (floe/scatter.hpp).
 FLOE_HD inline void splat(const GridView& v, const Stencil& s, double value, double* sum,
-                          double* weight) {
+                          double* weight, bool atomic = true) {
   for (int c = 0; c < 8; ++c) {
     int dx = c & 1, dy = (c >> 1) & 1, dz = c >> 2;
     double w = (dx ? s.f[0] : 1 - s.f[0]) * (dy ? s.f[1] : 1 - s.f[1]) * (dz ? s.f[2] : 1 - s.f[2]);
     if (w == 0) continue;
     Index l = s.base + dx * v.stride(0) + dy * v.stride(1) + dz * v.stride(2);
-    if (sum) atomic_add(sum + l, w * value);
-    if (weight) atomic_add(weight + l, w);
+    if (atomic) {
+      if (sum) atomic_add(sum + l, w * value);
+      if (weight) atomic_add(weight + l, w);
+    } else {
+      if (sum) sum[l] += w * value;
+      if (weight) weight[l] += w;
+    }
   }
 }
 

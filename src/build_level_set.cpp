@@ -1,3 +1,4 @@
+#include "floe/scatter.hpp"
 #include "floe/stages.hpp"
 #include "kernels/transfer_k.hpp"
 
@@ -14,10 +15,11 @@ void build_level_set(Simulation& sim, double) {
   // Each liquid (or solid) particle spreads its share of a cell's volume over
   // the 8 nearest cell centres; a full cell holds particles_per_cell of them.
   // Air particles do not count: the level set is the liquid's.
-  parallel_for(
-      sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
+  bool atomic = scatter_needs_atomics(sim.exec);
+  scatter_particles(
+      sim.exec, v, sim.particles.x, FLOE_LAMBDA(Index p) {
         if (mt.air[mat[p]]) return;
-        splat(v, stencil(v, x[p].x, x[p].y, x[p].z, 0.5, 0.5, 0.5), 0.0, nullptr, frac);
+        splat(v, stencil(v, x[p].x, x[p].y, x[p].z, 0.5, 0.5, 0.5), 0.0, nullptr, frac, atomic);
       });
   sim.halo.scatter_add(g.fraction);
   double inv_ppc = 1.0 / sim.scene.flip.particles_per_cell;

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "floe/cell_solver.hpp"
+#include "floe/scatter.hpp"
 #include "floe/stages.hpp"
 #include "kernels/faces_k.hpp"
 #include "kernels/transfer_k.hpp"
@@ -75,11 +76,12 @@ CellHeat particles_to_cells(Simulation& sim) {
   const float* tp = sim.particles.temperature.data();
   const int* mat = sim.particles.material.data();
   MaterialTable mt = material_table(sim.scene);
-  parallel_for(
-      ex, sim.particles.size(), FLOE_LAMBDA(Index p) {
+  bool atomic = scatter_needs_atomics(ex);
+  scatter_particles(
+      ex, v, sim.particles.x, FLOE_LAMBDA(Index p) {
         Stencil s = stencil(v, x[p].x, x[p].y, x[p].z, 0.5, 0.5, 0.5);
-        splat(v, s, tp[p], T, m);
-        splat(v, s, mt.diffusivity[mat[p]], b, nullptr);
+        splat(v, s, tp[p], T, m, atomic);
+        splat(v, s, mt.diffusivity[mat[p]], b, nullptr, atomic);
       });
   for (Array<double>* a : {&c.m, &c.T, &c.b}) sim.halo.scatter_add(*a);
   double inv_ppc = 1.0 / sim.scene.flip.particles_per_cell;

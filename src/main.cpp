@@ -238,6 +238,11 @@ int run_command(const Args& args, int rank) {
         s.start.liquid_volume > 0 ? 100 * (s.end.liquid_volume / s.start.liquid_volume - 1) : 0.0);
     std::printf("%s", table.c_str());
   }
+  double peak = double(floe::memory::peak_bytes(ex.backend));
+  double n = double(s.end.particles > 0 ? s.end.particles : 1) / sim.dec.size;
+  if (rank == 0)
+    std::printf("memory: peak %.1f MiB of %s memory on rank 0 (%.0f bytes per particle)\n",
+                peak / (1 << 20), ex.on_device() ? "device" : "host", peak / n);
   return 0;
 }
 

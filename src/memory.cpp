@@ -1,9 +1,11 @@
 // Allocation, copies and the backend selection for both backends.
 #include <cstdlib>
 #include <cstring>
+#include <mutex>
 #include <new>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
 
 #include "floe/array.hpp"
 #include "floe/exec.hpp"
@@ -91,23 +93,62 @@ double finish_reduce(double* partial, int blocks, int op) {
 
 namespace memory {
 
+namespace {
+// Bytes floe holds in each space, now and at most, for the run summary and
+// the benchmarks (allocation happens on the host, between kernels).
+struct Ledger {
+  std::mutex lock;
+  std::unordered_map<void*, std::size_t> size;
+  std::size_t now[2] = {0, 0}, peak[2] = {0, 0};
+};
+Ledger& ledger() {
+  static Ledger l;
+  return l;
+}
+void note(Backend where, void* p, std::size_t bytes) {
+  Ledger& l = ledger();
+  std::lock_guard<std::mutex> g(l.lock);
+  int s = where == Backend::cuda;
+  l.size[p] = bytes;
+  l.now[s] += bytes;
+  if (l.now[s] > l.peak[s]) l.peak[s] = l.now[s];
+}
+void forget(Backend where, void* p) {
+  Ledger& l = ledger();
+  std::lock_guard<std::mutex> g(l.lock);
+  auto it = l.size.find(p);
+  if (it == l.size.end()) return;
+  l.now[where == Backend::cuda] -= it->second;
+  l.size.erase(it);
+}
+}  // namespace
+
+std::size_t peak_bytes(Backend where) {
+  Ledger& l = ledger();
+  std::lock_guard<std::mutex> g(l.lock);
+  return l.peak[where == Backend::cuda];
+}
+
 void* allocate(Backend where, std::size_t bytes) {
   if (bytes == 0) return nullptr;
 #if defined(FLOE_HAVE_CUDA)
   if (where == Backend::cuda) {
     void* p = nullptr;
     check(cudaMalloc(&p, bytes), "cudaMalloc");
+    note(where, p, bytes);
     return p;
   }
 #endif
   if (where == Backend::cuda) throw std::logic_error("device allocation in a build without CUDA");
   void* p = std::malloc(bytes);
   if (!p) throw std::bad_alloc();
+  note(where, p, bytes);
   return p;
 }
 
 void release(Backend where, void* p) {
   if (!p) return;
+  forget(where, p);
 #if defined(FLOE_HAVE_CUDA)
   if (where == Backend::cuda) {
     cudaFree(p);

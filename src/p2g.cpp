@@ -1,3 +1,4 @@
+#include "floe/scatter.hpp"
 #include "floe/stages.hpp"
 #include "kernels/faces_k.hpp"
 #include "kernels/transfer_k.hpp"
@@ -39,8 +40,9 @@ void splat_phase(Simulation& sim, bool air, FaceFields mom, FaceFields mass,
   double* c0 = count[0];
   double* c1 = count[1];
   double* c2 = count[2];
-  parallel_for(
-      sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
+  bool atomic = scatter_needs_atomics(sim.exec);
+  scatter_particles(
+      sim.exec, v, sim.particles.x, FLOE_LAMBDA(Index p) {
         if ((mt.air[mat[p]] != 0) != air) return;
         double rho = mt.density[mat[p]];
         double vp[3] = {vel[p].x, vel[p].y, vel[p].z};
@@ -49,8 +51,8 @@ void splat_phase(Simulation& sim, bool air, FaceFields mom, FaceFields mass,
           double ox, oy, oz;
           sample_offset(a, ox, oy, oz);
           Stencil st = stencil(v, x[p].x, x[p].y, x[p].z, ox, oy, oz);
-          splat(v, st, rho * vp[a], mom.c[a], nullptr);
-          splat(v, st, rho, mass.c[a], cnt[a]);
+          splat(v, st, rho * vp[a], mom.c[a], nullptr, atomic);
+          splat(v, st, rho, mass.c[a], cnt[a], atomic);
         }
       });
 }

@@ -16,6 +16,8 @@ void release(Backend where, void* p);
 /// Copies bytes between spaces; each side says whether it is device memory.
 void copy(void* dst, bool dst_device, const void* src, bool src_device, std::size_t bytes);
 void zero(Backend where, void* p, std::size_t bytes);
+/// Most bytes held at once in a space by floe's arrays on this rank.
+std::size_t peak_bytes(Backend where);
 }  // namespace memory
 
 template <class T>
