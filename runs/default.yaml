@@ -27,7 +27,7 @@ flip:
   volume_correction: 0.02    # undo FLIP bunching: 2 % of a cell's excess per step
 
 pressure:
-  solver: gamg
+  solver: mgpcg
   rtol: 1.0e-6
 
 output:

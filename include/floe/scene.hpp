@@ -96,7 +96,7 @@ struct BodySpec {
 };
 
 struct SolverSettings {
-  std::string solver = "gamg";  // gamg | hypre | jacobi
+  std::string solver = "mgpcg";  // mgpcg (floe's own) | gamg | hypre | jacobi (PETSc)
   double rtol = 1e-6;
   int max_iterations = 500;
 };

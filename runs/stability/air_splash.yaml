@@ -8,5 +8,5 @@ fluids:
   - {shape: box, material: water, min: [0, 0, 0], max: [0.1875, 0.25, 0.125], velocity: [3, 0, 0]}
 time: {frames: 12, fps: 24, cfl: 1.0}
 flip: {ratio: 0.95, particles_per_cell: 8, seed: 1}
-pressure: {solver: gamg, rtol: 1.0e-6}
+pressure: {rtol: 1.0e-6}
 output: {directory: out/stability/air_splash}

@@ -9,5 +9,5 @@ sweep:
   flip.ratio: [0.95, 0.99, 0.8]
   time.cfl: [1.0, 0.5, 2.0]
   pressure.rtol: [1.0e-6, 1.0e-3, 1.0e-9]
-  pressure.solver: [gamg, hypre, jacobi]
+  pressure.solver: [mgpcg, gamg, hypre, jacobi]
 metrics: [front_error, volume_drift, energy_drift]

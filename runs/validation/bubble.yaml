@@ -11,5 +11,5 @@ fluids:
   - {shape: box, material: water, min: [0, 0, 0], max: [0.5, 0.75, 0.125]}
 time: {frames: 15, fps: 30, cfl: 1.0}
 flip: {ratio: 0.95, particles_per_cell: 8, seed: 1}
-pressure: {solver: gamg, rtol: 1.0e-6}
+pressure: {rtol: 1.0e-6}
 output: {directory: out/validation/bubble}

@@ -7,5 +7,5 @@ fluids:
   - {shape: box, material: water, min: [0, 0, 0], max: [0.5, 0.3, 0.5]}
 time: {frames: 6, fps: 24, cfl: 1.0}
 flip: {ratio: 0.95, particles_per_cell: 8, seed: 1}
-pressure: {solver: gamg, rtol: 1.0e-8}
+pressure: {rtol: 1.0e-8}
 output: {directory: out/validation/hydrostatic}

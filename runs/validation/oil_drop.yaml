@@ -11,5 +11,5 @@ fluids:
   - {shape: sphere, material: oil, center: [0.25, 0.45, 0.25], radius: 0.1, velocity: [0, -1, 0]}
 time: {frames: 60, fps: 30, cfl: 1.0}
 flip: {ratio: 0.95, particles_per_cell: 8, seed: 1, volume_correction: 0.02}
-pressure: {solver: gamg, rtol: 1.0e-6}
+pressure: {rtol: 1.0e-6}
 output: {directory: out/validation/oil_drop}

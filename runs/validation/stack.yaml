@@ -10,5 +10,5 @@ fluids:
   - {shape: box, material: oil, min: [0, 0.1875, 0], max: [0.5, 0.375, 0.125]}
 time: {frames: 15, fps: 30, cfl: 1.0}
 flip: {ratio: 0.95, particles_per_cell: 8, seed: 1}
-pressure: {solver: gamg, rtol: 1.0e-8}
+pressure: {rtol: 1.0e-8}
 output: {directory: out/validation/stack}
