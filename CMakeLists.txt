@@ -53,6 +53,7 @@ set(FLOE_KERNEL_SOURCES
   src/particles.cpp
   src/grid.cpp
   src/seed.cpp
+  src/sort_particles.cpp
   src/p2g.cpp
   src/apply_forces.cpp
   src/build_level_set.cpp

@@ -62,6 +62,44 @@ FLOE_HD inline void splat(const GridView& v, const Stencil& s, double value, dou
   }
 }
 
+/// \brief One particle's mass-weighted p2g on one face grid: w rho v into
+/// mom, w rho into mass and w into count (if given), the weights computed once.
+FLOE_HD inline void splat_momentum(const GridView& v, const Stencil& s, double rho, double vel,
+                                   double* mom, double* mass, double* count, bool atomic) {
+  double wx[2] = {1 - s.f[0], s.f[0]}, wy[2] = {1 - s.f[1], s.f[1]}, wz[2] = {1 - s.f[2], s.f[2]};
+  Index sy = v.stride(1), sz = v.stride(2);
+  for (int c = 0; c < 8; ++c) {
+    int dx = c & 1, dy = (c >> 1) & 1, dz = c >> 2;
+    double w = wx[dx] * wy[dy] * wz[dz];
+    Index l = s.base + dx + dy * sy + dz * sz;
+    if (atomic) {
+      atomic_add(mom + l, w * rho * vel);
+      atomic_add(mass + l, w * rho);
+      if (count) atomic_add(count + l, w);
+    } else {
+      mom[l] += w * rho * vel;
+      mass[l] += w * rho;
+      if (count) count[l] += w;
+    }
+  }
+}
+
+/// \brief Trilinear interpolation of two fields at the same stencil (g2p's
+/// new and old velocity).
+FLOE_HD inline void interpolate_pair(const GridView& v, const Stencil& s, const double* f1,
+                                     const double* f2, double& r1, double& r2) {
+  double wx[2] = {1 - s.f[0], s.f[0]}, wy[2] = {1 - s.f[1], s.f[1]}, wz[2] = {1 - s.f[2], s.f[2]};
+  Index sy = v.stride(1), sz = v.stride(2);
+  r1 = 0, r2 = 0;
+  for (int c = 0; c < 8; ++c) {
+    int dx = c & 1, dy = (c >> 1) & 1, dz = c >> 2;
+    double w = wx[dx] * wy[dy] * wz[dz];
+    Index l = s.base + dx + dy * sy + dz * sz;
+    r1 += w * f1[l];
+    r2 += w * f2[l];
+  }
+}
+
 /// \brief Trilinear interpolation of field at s (g2p gather).
 FLOE_HD inline double interpolate(const GridView& v, const Stencil& s, const double* field) {
   double r = 0;
@@ -80,6 +118,17 @@ struct FaceFields {
 struct ConstFaceFields {
   const double* c[3];
 };
+
+/// \brief Two face velocity fields at a point (g2p: after and before the step's grid update).
+FLOE_HD inline void sample_velocity_pair(const GridView& v, ConstFaceFields u, ConstFaceFields u0,
+                                         double x, double y, double z, double out[3],
+                                         double out0[3]) {
+  for (int a = 0; a < 3; ++a) {
+    double ox, oy, oz;
+    sample_offset(a, ox, oy, oz);
+    interpolate_pair(v, stencil(v, x, y, z, ox, oy, oz), u.c[a], u0.c[a], out[a], out0[a]);
+  }
+}
 
 /// \brief The grid velocity at a point: each component from its own face grid.
 FLOE_HD inline void sample_velocity(const GridView& v, ConstFaceFields u, double x, double y,

@@ -22,8 +22,7 @@ void g2p(Simulation& sim, double dt) {
       sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
         bool air = mt.air[mat[p]] != 0;
         double un[3], uo[3];
-        sample_velocity(v, air ? ua : u, x[p].x, x[p].y, x[p].z, un);
-        sample_velocity(v, air ? ua0 : u0, x[p].x, x[p].y, x[p].z, uo);
+        sample_velocity_pair(v, air ? ua : u, air ? ua0 : u0, x[p].x, x[p].y, x[p].z, un, uo);
         double vp[3] = {vel[p].x, vel[p].y, vel[p].z};
         double out[3], grav[3] = {g0, g1, g2};
         // Sec. 7.2.5: free particles of an immiscible liquid feel its buoyancy

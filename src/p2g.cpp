@@ -51,8 +51,7 @@ void splat_phase(Simulation& sim, bool air, FaceFields mom, FaceFields mass,
           double ox, oy, oz;
           sample_offset(a, ox, oy, oz);
           Stencil st = stencil(v, x[p].x, x[p].y, x[p].z, ox, oy, oz);
-          splat(v, st, rho * vp[a], mom.c[a], nullptr, atomic);
-          splat(v, st, rho, mass.c[a], cnt[a], atomic);
+          splat_momentum(v, st, rho, vp[a], mom.c[a], mass.c[a], cnt[a], atomic);
         }
       });
 }

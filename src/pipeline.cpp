@@ -9,6 +9,7 @@ namespace floe {
 std::vector<Stage> build_pipeline(const Scene& scene, int ranks) {
   std::vector<Stage> s;
   if (ranks > 1) s.push_back({"migrate", "-", migrate});
+  s.push_back({"sort_particles", "-", sort_particles});
   s.push_back({"p2g", "Alg. 1 l.4", p2g});
   if (scene.air >= 0) s.push_back({"p2g_air", "Sec. 3.1 (MultiFLIP)", p2g_air});
   s.push_back({"apply_forces", "Sec. 7.2.3", apply_forces});

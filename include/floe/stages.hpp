@@ -16,6 +16,8 @@ class SolveFailure : public std::runtime_error {
 
 /// \brief Sends particles that left this rank's box to their new owners.
 void migrate(Simulation& sim, double dt);
+/// \brief Every few steps, puts this rank's particles in the order of their cells.
+void sort_particles(Simulation& sim, double dt);
 /// \brief Particle → MAC faces: momentum and weights, normalised, extrapolated;
 /// keeps a copy as the FLIP base u_old (Alg. 1 line 4).
 void p2g(Simulation& sim, double dt);
