@@ -33,6 +33,7 @@ const char* kUsage =
     "  --dry-run             check the scene, print the stage list, run nothing\n"
     "  --steps N             stop after N steps\n"
     "  --quiet               no progress lines\n"
+    "  --no-frames           write the logs but no particle frames (benchmarks)\n"
     "  --check               check the invariants after every step (slow; stops at the first "
     "break)\n"
     "  --preview N           every N written frames, OUT/preview.png shows the newest\n"
@@ -59,7 +60,7 @@ struct Args {
   bool surface = false;
   int preview = 0;
   std::vector<std::string> sets;
-  bool dry_run = false, quiet = false, check = false;
+  bool dry_run = false, quiet = false, check = false, no_frames = false;
   long long steps = 0;
 };
 
@@ -95,6 +96,8 @@ Args parse_args(const std::vector<char*>& a) {
       r.dry_run = true;
     else if (s == "--quiet")
       r.quiet = true;
+    else if (s == "--no-frames")
+      r.no_frames = true;
     else if (s == "--check")
       r.check = true;
     else if (s == "--restart")
@@ -219,6 +222,7 @@ int run_command(const Args& args, int rank) {
   floe::RunOptions opt;
   opt.out = args.out;
   opt.quiet = args.quiet;
+  opt.frames = !args.no_frames;
   opt.check = args.check;
   opt.max_steps = args.steps;
   opt.resumed = !args.restart.empty();

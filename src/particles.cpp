@@ -37,6 +37,15 @@ void select_particles(const Exec& ex, ParticleSet& p, const Array<Index>& keep) 
   zip_columns(p, out, [](auto& a, auto& b) { a.swap(b); });
 }
 
+void permute_particles(const Exec& ex, ParticleSet& p, const Array<Index>& order) {
+  for_each_column(p, [&](auto& column) {
+    using T = typename std::decay_t<decltype(column)>::value_type;
+    Array<T> out(ex, 0);
+    gather_column(ex, out, column, order);
+    column.swap(out);
+  });
+}
+
 HostParticles gather_particles(const Exec& ex, ParticleSet& p, const Array<Index>& which) {
   ParticleSet packed = gathered(ex, p, which);
   return to_host(packed);

@@ -144,7 +144,7 @@ RunSummary run(Simulation& sim, const RunOptions& opt) {
       diag.resume(sim.step);
       body_log.resume(sim.step);
     }
-    if (sim.frame == 0 && !opt.resumed) writer->write(sim, 0);
+    if (sim.frame == 0 && !opt.resumed && opt.frames) writer->write(sim, 0);
   }
   auto flush_logs = [&] {
     if (!opt.write) return;
@@ -222,7 +222,7 @@ RunSummary run(Simulation& sim, const RunOptions& opt) {
     }
     if (stop) break;
     sim.frame = frame;
-    if (writer && frame % sim.scene.output.every == 0) {
+    if (writer && opt.frames && frame % sim.scene.output.every == 0) {
       writer->write(sim, frame);
       if (opt.preview > 0 && sim.dec.rank == 0 &&
           (frame / sim.scene.output.every) % opt.preview == 0)

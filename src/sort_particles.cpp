@@ -64,7 +64,8 @@ void sort_particles(Simulation& sim, double) {
       });
   Array<Index> order;
   sort_by_key(sim.exec, key, v.count(), order);
-  select_particles(sim.exec, sim.particles, order);
+  key = Array<int>();  // freed before the columns are permuted
+  permute_particles(sim.exec, sim.particles, order);
 }
 
 }  // namespace floe

@@ -23,6 +23,8 @@ std::size_t peak_bytes(Backend where);
 template <class T>
 class Array {
  public:
+  using value_type = T;
+
   Array() = default;
   Array(const Exec& ex, Index n) : where_(ex.backend) { resize(n); }
   Array(const Array&) = delete;

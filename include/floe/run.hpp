@@ -12,6 +12,7 @@ struct RunOptions {
   std::string out;       // output directory ("" = the scene's)
   bool quiet = false;    // no progress lines
   bool write = true;     // frames and diagnostics files
+  bool frames = true;    // with write: the particle frames too (off: logs only, for benchmarks)
   Index max_steps = 0;   // stop after this many steps (0 = run every frame)
   bool check = false;    // check the invariants (invariants.hpp) after every step
   bool resumed = false;  // the state came from a checkpoint: keep the logs and frames so far

@@ -40,7 +40,7 @@ declare -A target=([fig13a]=3 [fig07]=6 [fig11]=12 [db256]=80 [db100m]="fits" [d
     args=()
     for s in ${sets[$r]:-}; do args+=(--set "$s"); done
     log="$tmp/$r.log"
-    if ! "$floe" run "$root/${scene[$r]}" --backend "$backend" --quiet "${args[@]}" \
+    if ! "$floe" run "$root/${scene[$r]}" --backend "$backend" --quiet --no-frames "${args[@]}" \
       --set "pressure.solver=$solver" --steps "$n" --out "$tmp/$r" > "$log" 2>&1; then
       echo "| $r | failed: $(tail -n 1 "$log") |||||||||"
       continue
