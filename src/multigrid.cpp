@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include "decomposition/halo.hpp"
 #include "kernels/multigrid_k.hpp"
@@ -30,7 +31,14 @@ struct Level {
   Array<int> unk;
   Array<double> diag, c[3];  // coarse levels only: level 0 reads the grid's
   Array<double> x_store, b_store, r;
-  LevelSystem sys{};
+  LevelSystem sys{};  // the level's own block: what the coarser level is built from
+  // Level 0 across ranks: the smoother and residual read the neighbours'
+  // unknowns too (`relax`), update the owned ones (`update`, with the colour),
+  // and `refresh` fills x's ghost cells before each half-sweep, so the sweeps
+  // are one red-black Gauss-Seidel over all ranks.
+  LevelSystem relax{};
+  const int* update = nullptr;
+  std::function<void()> refresh;
   double* x = nullptr;
   const double* b = nullptr;
 };
@@ -87,28 +95,32 @@ MultigridSolver::Impl::Impl(const Exec& e, const GridView& view, const SolverSet
 
 /// Red-black Gauss-Seidel: `sweeps` pairs of half-sweeps, colour `first` first.
 void smooth(const Exec& ex, Level& L, int first, int sweeps) {
-  LevelSystem s = L.sys;
+  LevelSystem s = L.update ? L.relax : L.sys;
+  const int* update = L.update ? L.update : L.sys.unk;
   double* x = L.x;
   const double* b = L.b;
   // Over the whole storage (ghost cells are never unknowns): the colour is in
   // the mask, so no index arithmetic per cell.
   for (int it = 0; it < 2 * sweeps; ++it) {
     int mark = 1 + ((first + it) & 1);
+    if (L.refresh) L.refresh();
     parallel_for(
         ex, L.unk.size(), FLOE_LAMBDA(Index l) {
-          if (s.unk[l] == mark) x[l] = relaxed(s, x, b, l);
+          if (update[l] == mark) x[l] = relaxed(s, x, b, l);
         });
   }
 }
 
 void residual(const Exec& ex, Level& L) {
-  LevelSystem s = L.sys;
+  LevelSystem s = L.update ? L.relax : L.sys;
+  const int* update = L.update ? L.update : L.sys.unk;
   const double* x = L.x;
   const double* b = L.b;
   double* r = L.r.data();
+  if (L.refresh) L.refresh();
   parallel_for(
       ex, L.unk.size(),
-      FLOE_LAMBDA(Index l) { r[l] = s.unk[l] ? b[l] - apply_row(s, x, l) : 0.0; });
+      FLOE_LAMBDA(Index l) { r[l] = update[l] ? b[l] - apply_row(s, x, l) : 0.0; });
 }
 
 /// b of the coarse level = P^T r of the fine (the sum over unknown children).
@@ -265,6 +277,14 @@ SolveReport MultigridSolver::solve(const CellSystem& sys, const Array<double>& r
   L0.sys = LevelSystem{L0.lv, own, sys.diag->data(), {c[0], c[1], c[2]}};
   LevelSystem all{L0.lv, unk_all, sys.diag->data(), {c[0], c[1], c[2]}};
   Fine f{ex, v.count(), own, m.comm};
+  int ranks = 1;
+  MPI_Comm_size(m.comm, &ranks);
+  if (ranks > 1) {
+    L0.relax = all;
+    L0.update = own;
+    Array<double>* zp = &m.z;
+    L0.refresh = [zp, &halo] { halo.gather(*zp); };
+  }
   for (size_t l = 1; l < m.levels.size(); ++l) coarsen(ex, m.levels[l - 1], m.levels[l]);
 
   double* r = m.r.data();

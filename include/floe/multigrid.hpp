@@ -1,9 +1,10 @@
 // The pressure solver that stays where the grid is (device memory on cuda):
 // conjugate gradients preconditioned by one geometric multigrid V-cycle
 // (McAdams, Sifakis & Teran 2010), matrix-free on the rank's box. CG spans the
-// ranks through the grid's halo and an allreduce per dot product; the V-cycle
-// works on each rank's box alone (an additive Schwarz preconditioner: exact
-// across ranks is CG's job, smoothing and coarse correction are local).
+// ranks through the grid's halo and an allreduce per dot product. The finest
+// level's Gauss-Seidel sweeps span the ranks too (a halo exchange before each
+// half-sweep); the coarse levels work on each rank's box alone (a Schwarz
+// coarse correction: what it leaves across ranks is CG's to remove).
 #pragma once
 #include <memory>
 #include <vector>
