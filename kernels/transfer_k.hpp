@@ -102,11 +102,12 @@ FLOE_HD inline void interpolate_pair(const GridView& v, const Stencil& s, const 
 
 /// \brief Trilinear interpolation of field at s (g2p gather).
 FLOE_HD inline double interpolate(const GridView& v, const Stencil& s, const double* field) {
+  double wx[2] = {1 - s.f[0], s.f[0]}, wy[2] = {1 - s.f[1], s.f[1]}, wz[2] = {1 - s.f[2], s.f[2]};
+  Index sy = v.stride(1), sz = v.stride(2);
   double r = 0;
   for (int c = 0; c < 8; ++c) {
     int dx = c & 1, dy = (c >> 1) & 1, dz = c >> 2;
-    double w = (dx ? s.f[0] : 1 - s.f[0]) * (dy ? s.f[1] : 1 - s.f[1]) * (dz ? s.f[2] : 1 - s.f[2]);
-    r += w * field[s.base + dx * v.stride(0) + dy * v.stride(1) + dz * v.stride(2)];
+    r += wx[dx] * wy[dy] * wz[dz] * field[s.base + dx + dy * sy + dz * sz];
   }
   return r;
 }
