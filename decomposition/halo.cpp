@@ -2,6 +2,8 @@
 
 #include <cstring>
 
+#include "floe/comm_clock.hpp"
+
 namespace floe {
 
 namespace {
@@ -88,6 +90,7 @@ void Halo::build(const Decomposition& dec) {
 
 template <class T>
 void Halo::exchange(Array<T>& field, const Exchange& e, bool add) {
+  comm::Timed timed(comm::kHalo);
   // Sizes: what I send to side s is what that neighbour receives from its other side.
   MPI_Request req[4];
   int nreq = 0;

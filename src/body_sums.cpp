@@ -7,6 +7,7 @@
 
 #include "floe/bodies.hpp"
 #include "floe/body_sums.hpp"
+#include "floe/comm_clock.hpp"
 #include "kernels/materials_k.hpp"
 #include "kernels/shape_match_k.hpp"
 
@@ -51,7 +52,7 @@ Array<double> body_centres(const Simulation& sim) {
 
 std::vector<double> sum_over_ranks(const Simulation& sim, const Array<double>& local) {
   std::vector<double> l = local.to_host(), g(l.size());
-  MPI_Allreduce(l.data(), g.data(), int(l.size()), MPI_DOUBLE, MPI_SUM, sim.dec.comm);
+  comm::allreduce(l.data(), g.data(), int(l.size()), MPI_SUM, sim.dec.comm);
   return g;
 }
 
@@ -133,7 +134,7 @@ long long members_left(Simulation& sim, const Array<int>& left) {
   double local = reduce_sum(
       sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) { return double(l[p]); });
   double total = 0;
-  MPI_Allreduce(&local, &total, 1, MPI_DOUBLE, MPI_SUM, sim.dec.comm);
+  comm::allreduce(&local, &total, 1, MPI_SUM, sim.dec.comm);
   return (long long)total;
 }
 

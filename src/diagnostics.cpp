@@ -1,6 +1,7 @@
 // Global measures of the state (one allreduce each) and the time step.
 #include <cmath>
 
+#include "floe/comm_clock.hpp"
 #include "floe/simulation.hpp"
 
 namespace floe {
@@ -85,7 +86,7 @@ double choose_dt(Simulation& sim, double until) {
                          double(v[p].z) * v[p].z);
       });
   double umax = 0;
-  MPI_Allreduce(&local, &umax, 1, MPI_DOUBLE, MPI_MAX, sim.dec.comm);
+  comm::allreduce(&local, &umax, 1, MPI_MAX, sim.dec.comm);
   if (!std::isfinite(umax))
     throw std::runtime_error("non-finite particle velocity at step " + std::to_string(sim.step));
   const Scene& s = sim.scene;

@@ -5,6 +5,7 @@
 #include <functional>
 
 #include "decomposition/halo.hpp"
+#include "floe/comm_clock.hpp"
 #include "kernels/multigrid_k.hpp"
 
 namespace floe {
@@ -213,7 +214,7 @@ double dot(const Fine& f, const double* a, const double* b) {
   double local =
       reduce_sum(ex, f.count, FLOE_LAMBDA(Index l) { return unk[l] ? a[l] * b[l] : 0.0; });
   double global = 0;
-  MPI_Allreduce(&local, &global, 1, MPI_DOUBLE, MPI_SUM, f.comm);
+  comm::allreduce(&local, &global, 1, MPI_SUM, f.comm);
   return global;
 }
 
@@ -225,7 +226,7 @@ void remove_mean(const Fine& f, double* x) {
       reduce_sum(ex, f.count, FLOE_LAMBDA(Index l) { return unk[l] ? x[l] : 0.0; }),
       reduce_sum(ex, f.count, FLOE_LAMBDA(Index l) { return unk[l] ? 1.0 : 0.0; })};
   double global[2];
-  MPI_Allreduce(local, global, 2, MPI_DOUBLE, MPI_SUM, f.comm);
+  comm::allreduce(local, global, 2, MPI_SUM, f.comm);
   double mean = global[1] > 0 ? global[0] / global[1] : 0.0;
   parallel_for(
       ex, f.count, FLOE_LAMBDA(Index l) {
@@ -333,7 +334,7 @@ SolveReport MultigridSolver::solve(const CellSystem& sys, const Array<double>& r
           return r[l] * r[l];
         });
     double global = 0;
-    MPI_Allreduce(&local, &global, 1, MPI_DOUBLE, MPI_SUM, m.comm);
+    comm::allreduce(&local, &global, 1, MPI_SUM, m.comm);
     rnorm = std::sqrt(global);
   }
   if (sys.closed) remove_mean(f, x);

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "floe/checkpoint.hpp"
+#include "floe/comm_clock.hpp"
 #include "floe/invariants.hpp"
 #include "floe/output.hpp"
 #include "floe/render.hpp"
@@ -98,6 +99,13 @@ std::string stage_table(const Simulation& sim, const RunSummary& s) {
   std::snprintf(row, sizeof row, "%-24s %-20s %9.3f\n", "step (sum of stages)", "",
                 s.steps ? 1e3 * total / s.steps : 0.0);
   t << row;
+  // Inside the stages: what the slowest rank spent communicating.
+  double c[comm::kKinds] = {comm::seconds(comm::kHalo), comm::seconds(comm::kAllreduce)}, cm[2];
+  MPI_Reduce(c, cm, comm::kKinds, MPI_DOUBLE, MPI_MAX, 0, sim.dec.comm);
+  std::snprintf(row, sizeof row, "%-24s %-20s %9.3f\n%-24s %-20s %9.3f\n", "  of which halo", "",
+                s.steps ? 1e3 * cm[0] / s.steps : 0.0, "  of which allreduce", "",
+                s.steps ? 1e3 * cm[1] / s.steps : 0.0);
+  t << row;
   return t.str();
 }
 
@@ -133,6 +141,7 @@ void request_stop(int signal) {
 RunSummary run(Simulation& sim, const RunOptions& opt) {
   RunSummary sum;
   sum.stages = build_pipeline(sim.scene, sim.dec.size);
+  for (int k = 0; k < comm::kKinds; ++k) comm::seconds(comm::Kind(k)) = 0;
   std::string dir = opt.out.empty() ? sim.scene.output.directory : opt.out;
   std::unique_ptr<FrameWriter> writer;
   DiagnosticsLog diag(dir + "/diagnostics.csv", sim.dec.rank);
