@@ -1,7 +1,10 @@
 #include "helpers.hpp"
 
+#include <cmath>
 #include <cstdlib>
 #include <sstream>
+
+#include "floe/stages.hpp"
 
 namespace floe::test {
 
@@ -49,6 +52,20 @@ std::string dam_break_yaml(int nx, int ny, int nz) {
     << "flip: {ratio: 0.95, particles_per_cell: 8, seed: 3, volume_correction: 0.02}\n"
     << "pressure: {rtol: 1.0e-8}\n";
   return s.str();
+}
+
+void project_swirl(Simulation& sim, double dt) {
+  HostParticles hp = to_host(sim.particles);
+  for (size_t p = 0; p < hp.x.size(); ++p) {
+    float x = hp.x[p].x, y = hp.x[p].y, z = hp.x[p].z;
+    hp.v[p] = {std::sin(6 * y) - x, std::cos(5 * z) + 0.5f * y, std::sin(4 * x) * z};
+  }
+  sim.particles.v.from_host(hp.v);
+  p2g(sim, dt);
+  if (sim.grid.has_air()) p2g_air(sim, dt);
+  apply_forces(sim, dt);
+  build_level_set(sim, dt);
+  project_pressure(sim, dt);
 }
 
 }  // namespace floe::test

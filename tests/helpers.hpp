@@ -27,6 +27,11 @@ Scene scene_from(const std::string& yaml, const std::vector<std::string>& sets =
 /// \brief The small dam break the MPI and backend comparisons run.
 std::string dam_break_yaml(int nx, int ny, int nz);
 
+/// \brief Gives every particle a swirling, compressive velocity and projects it
+/// once (p2g, forces, level set, pressure with time step dt): a field far from
+/// divergence-free for the pressure tests.
+void project_swirl(Simulation& sim, double dt);
+
 }  // namespace floe::test
 
 #define FLOE_REQUIRE_BACKEND() \

@@ -22,18 +22,7 @@ Projected project_with(const std::string& yaml, const std::string& solver) {
   floe::Scene s = floe::test::scene_from(yaml, {"pressure.solver=" + solver,
                                                 "pressure.rtol=1.0e-10"});
   floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
-  floe::HostParticles hp = floe::to_host(sim.particles);
-  for (size_t p = 0; p < hp.x.size(); ++p) {
-    float x = hp.x[p].x, y = hp.x[p].y, z = hp.x[p].z;
-    hp.v[p] = {std::sin(6 * y) - x, std::cos(5 * z) + 0.5f * y, std::sin(4 * x) * z};
-  }
-  sim.particles.v.from_host(hp.v);
-  const double dt = 0.01;
-  floe::p2g(sim, dt);
-  if (sim.grid.has_air()) floe::p2g_air(sim, dt);
-  floe::apply_forces(sim, dt);
-  floe::build_level_set(sim, dt);
-  floe::project_pressure(sim, dt);
+  floe::test::project_swirl(sim, 0.01);
   Projected r;
   for (int a = 0; a < 3; ++a) {
     r.u[a] = sim.grid.u[a].to_host();

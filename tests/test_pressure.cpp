@@ -60,18 +60,7 @@ time: {frames: 1, fps: 30}
 )",
                                          {"pressure.rtol=1.0e-7", "pressure.solver=" + GetParam()});
   floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
-  // A swirling, compressive velocity on every particle.
-  floe::HostParticles hp = floe::to_host(sim.particles);
-  for (size_t p = 0; p < hp.x.size(); ++p) {
-    float x = hp.x[p].x, y = hp.x[p].y, z = hp.x[p].z;
-    hp.v[p] = {std::sin(6 * y) - x, std::cos(5 * z) + 0.5f * y, std::sin(4 * x) * z};
-  }
-  sim.particles.v.from_host(hp.v);
-  const double dt = 0.01;
-  floe::p2g(sim, dt);
-  floe::apply_forces(sim, dt);
-  floe::build_level_set(sim, dt);
-  floe::project_pressure(sim, dt);
+  floe::test::project_swirl(sim, 0.01);
   double max_div = 0, rhs_norm = 0;
   divergence_norms(sim, max_div, rhs_norm);
   ASSERT_GT(rhs_norm, 1.0) << "the test field must be far from divergence-free";
