@@ -28,6 +28,12 @@ struct LevelView {
     k = int(c / (Index(n[0]) * n[1]));
     return idx(i, j, k);
   }
+  /// Local cell coordinates of storage index l.
+  FLOE_HD void coords(Index l, int& i, int& j, int& k) const {
+    i = int(l % s1) - off;
+    j = int((l / s1) % (s2 / s1)) - off;
+    k = int(l / s2) - off;
+  }
   FLOE_HD Index stride(int a) const { return a == 0 ? 1 : (a == 1 ? s1 : s2); }
 };
 

@@ -8,11 +8,16 @@ void sweep(const Exec& ex, const GridView v, const double* u, const int* valid, 
            int* out_valid) {
   parallel_for(
       ex, v.count(), FLOE_LAMBDA(Index l) {
-        int i, j, k;
-        v.ijk(l, i, j, k);
-        if (valid[l] || !v.interior(i, j, k)) {
+        if (valid[l]) {
           out[l] = u[l];
-          out_valid[l] = valid[l];
+          out_valid[l] = 1;
+          return;
+        }
+        int i, j, k;  // the index arithmetic only off the valid faces
+        v.ijk(l, i, j, k);
+        if (!v.interior(i, j, k)) {
+          out[l] = u[l];
+          out_valid[l] = 0;
           return;
         }
         double sum = 0;

@@ -148,11 +148,13 @@ void prolong_add(const Exec& ex, const Level& coarse, Level& fine) {
   const int* unk = fine.sys.unk;
   const double* xc = coarse.x;
   double* x = fine.x;
+  // Over the storage: the index arithmetic only where there is an unknown.
   parallel_for(
-      ex, f.cells(), FLOE_LAMBDA(Index c) {
+      ex, fine.unk.size(), FLOE_LAMBDA(Index l) {
+        if (!unk[l]) return;
         int i, j, k;
-        Index l = f.at(c, i, j, k);
-        if (unk[l]) x[l] += xc[cv.idx(i / 2, j / 2, k / 2)];
+        f.coords(l, i, j, k);
+        x[l] += xc[cv.idx(i / 2, j / 2, k / 2)];
       });
 }
 
