@@ -13,12 +13,20 @@ inline double& seconds(Kind k) {
   static double s[kKinds] = {0, 0};
   return s[k];
 }
+/// \brief How many of them (one halo exchange is one axis of one field).
+inline long long& calls(Kind k) {
+  static long long n[kKinds] = {0, 0};
+  return n[k];
+}
 
 /// \brief Adds the lifetime of the scope to seconds(k).
 class Timed {
  public:
   explicit Timed(Kind k) : k_(k), t0_(MPI_Wtime()) {}
-  ~Timed() { seconds(k_) += MPI_Wtime() - t0_; }
+  ~Timed() {
+    seconds(k_) += MPI_Wtime() - t0_;
+    ++calls(k_);
+  }
   Timed(const Timed&) = delete;
   Timed& operator=(const Timed&) = delete;
 

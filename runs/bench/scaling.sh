@@ -51,8 +51,8 @@ row() {
   stage() { awk -v s="$1" '$1==s{print $(NF-2)}' "$log"; }
   local part=$(awk '$1=="p2g"||$1=="g2p"||$1=="advect"{s+=$(NF-2)} END{printf "%.2f", s}' "$log")
   echo "| $name | $r | $(awk -F, 'NR==2{print $4}' "$csv") | $(median "$csv" 9 $warm) | $part |" \
-    "$(stage project_pressure) | $(awk '/of which halo/{print $NF}' "$log") |" \
-    "$(awk '/of which allreduce/{print $NF}' "$log") | $(median "$csv" 7 $warm) |"
+    "$(stage project_pressure) | $(awk '/of which halo/{print $4}' "$log") |" \
+    "$(awk '/of which allreduce/{print $4}' "$log") | $(median "$csv" 7 $warm) |"
 }
 
 {
