@@ -57,6 +57,7 @@ MacGrid make_grid(const Exec& ex, const Scene& scene, const Decomposition& dec) 
       g.ua[a] = Array<double>(ex, n);
       g.ua_old[a] = Array<double>(ex, n);
       g.mix[a] = Array<double>(ex, n);
+      g.seen[a] = Array<double>(ex, n);
       g.valid_a[a] = Array<int>(ex, n);
       g.ua[a].zero();
     }

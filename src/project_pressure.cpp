@@ -194,12 +194,10 @@ void project_pressure(Simulation& sim, double dt) {
   }
   MaterialTable mt = material_table(sim.scene);
   double air_coef = mt.reference / mt.density[sim.scene.air];
-  std::array<Array<double>, 3> um;
-  for (int a = 0; a < 3; ++a) um[a] = Array<double>(sim.exec, g.view.count());
-  two_phase_faces(sim.exec, g, air_coef, um);
-  assemble_cells(sim.exec, g, um, g.mix, expand, true);
+  two_phase_faces(sim.exec, g, air_coef, g.seen);
+  assemble_cells(sim.exec, g, g.seen, g.mix, expand, true);
   solve(sim, g.mix, true);
-  subtract_two_phase(sim.exec, g, um);
+  subtract_two_phase(sim.exec, g, g.seen);
 }
 
 }  // namespace floe

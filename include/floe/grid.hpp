@@ -65,9 +65,10 @@ struct MacGrid {
   Array<int> solid;                     // 1 where static solid (walls, obstacles)
   Array<double> fill;                   // fraction a full cell's particles reach here past walls
   // The air phase of MultiFLIP (empty without air): its own face velocities,
-  // their FLIP base and valid marks, and the face coefficient of the combined
-  // two-phase solve (the air weights during p2g).
-  std::array<Array<double>, 3> ua, ua_old, mix;
+  // their FLIP base and valid marks, the face coefficient of the combined
+  // two-phase solve (the air weights during p2g), and the velocity that solve
+  // sees on each face (that of the phase the face lies in).
+  std::array<Array<double>, 3> ua, ua_old, mix, seen;
   std::array<Array<int>, 3> valid_a;
   bool has_air() const { return ua[0].size() > 0; }
 };
