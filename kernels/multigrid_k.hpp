@@ -94,8 +94,10 @@ FLOE_HD inline void coarse_row(const LevelSystem& f, int I, int J, int K, double
         for (int a = 0; a < 3; ++a) {
           Index m = l - f.lv.stride(a);
           if (!f.unk[m]) continue;
-          if (d[a] == 1) diag -= 2 * f.c[a][l];  // a face inside the coarse cell
-          else c[a] += f.c[a][l];                // a face of the coarse cell's low side
+          if (d[a] == 1)
+            diag -= 2 * f.c[a][l];  // a face inside the coarse cell
+          else
+            c[a] += f.c[a][l];  // a face of the coarse cell's low side
         }
       }
   diag *= scale;

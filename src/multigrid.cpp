@@ -88,8 +88,8 @@ MultigridSolver::Impl::Impl(const Exec& e, const GridView& view, const SolverSet
     }
     L.x = L.x_store.data();
     L.b = L.b_store.data();
-    L.sys = LevelSystem{L.lv, L.unk.data(), L.diag.data(),
-                        {L.c[0].data(), L.c[1].data(), L.c[2].data()}};
+    L.sys = LevelSystem{
+        L.lv, L.unk.data(), L.diag.data(), {L.c[0].data(), L.c[1].data(), L.c[2].data()}};
     levels.push_back(std::move(L));
   }
 }
@@ -183,7 +183,8 @@ void vcycle(const Exec& ex, std::vector<Level>& levels) {
   for (size_t l = 0; l + 1 < n; ++l) {
     Level& L = levels[l];
     if (l == 0)
-      parallel_for(ex, L.unk.size(), FLOE_LAMBDA(Index i) { x0[i] = 0; });
+      parallel_for(
+          ex, L.unk.size(), FLOE_LAMBDA(Index i) { x0[i] = 0; });
     else
       L.x_store.zero();
     smooth(ex, L, 0, kSmooth);
@@ -213,8 +214,8 @@ struct Fine {
 double dot(const Fine& f, const double* a, const double* b) {
   const Exec& ex = f.ex;
   const int* unk = f.own;
-  double local =
-      reduce_sum(ex, f.count, FLOE_LAMBDA(Index l) { return unk[l] ? a[l] * b[l] : 0.0; });
+  double local = reduce_sum(
+      ex, f.count, FLOE_LAMBDA(Index l) { return unk[l] ? a[l] * b[l] : 0.0; });
   double global = 0;
   comm::allreduce(&local, &global, 1, MPI_SUM, f.comm);
   return global;
@@ -224,9 +225,10 @@ double dot(const Fine& f, const double* a, const double* b) {
 void remove_mean(const Fine& f, double* x) {
   const Exec& ex = f.ex;
   const int* unk = f.own;
-  double local[2] = {
-      reduce_sum(ex, f.count, FLOE_LAMBDA(Index l) { return unk[l] ? x[l] : 0.0; }),
-      reduce_sum(ex, f.count, FLOE_LAMBDA(Index l) { return unk[l] ? 1.0 : 0.0; })};
+  double local[2] = {reduce_sum(
+                         ex, f.count, FLOE_LAMBDA(Index l) { return unk[l] ? x[l] : 0.0; }),
+                     reduce_sum(
+                         ex, f.count, FLOE_LAMBDA(Index l) { return unk[l] ? 1.0 : 0.0; })};
   double global[2];
   comm::allreduce(local, global, 2, MPI_SUM, f.comm);
   double mean = global[1] > 0 ? global[0] / global[1] : 0.0;
@@ -296,16 +298,19 @@ SolveReport MultigridSolver::solve(const CellSystem& sys, const Array<double>& r
   double* q = m.q.data();
   const double* b = rhs.data();
   apply(f, all, P, q, halo);
-  parallel_for(ex, v.count(), FLOE_LAMBDA(Index l) { r[l] = own[l] ? b[l] - q[l] : 0.0; });
+  parallel_for(
+      ex, v.count(), FLOE_LAMBDA(Index l) { r[l] = own[l] ? b[l] - q[l] : 0.0; });
   // The closed box: A's columns sum to zero, so projecting r projects b.
   if (sys.closed) remove_mean(f, r);
-  parallel_for(ex, v.count(), FLOE_LAMBDA(Index l) { z[l] = own[l] ? b[l] : 0.0; });
+  parallel_for(
+      ex, v.count(), FLOE_LAMBDA(Index l) { z[l] = own[l] ? b[l] : 0.0; });
   if (sys.closed) remove_mean(f, z);
   double bnorm = std::sqrt(dot(f, z, z));
 
   SolveReport rep;
   if (bnorm == 0) {
-    parallel_for(ex, v.count(), FLOE_LAMBDA(Index l) { x[l] = own[l] ? 0.0 : x[l]; });
+    parallel_for(
+        ex, v.count(), FLOE_LAMBDA(Index l) { x[l] = own[l] ? 0.0 : x[l]; });
     halo.gather(P);
     rep.converged = true;
     rep.reason = "zero right-hand side";
@@ -342,7 +347,8 @@ SolveReport MultigridSolver::solve(const CellSystem& sys, const Array<double>& r
   if (sys.closed) remove_mean(f, x);
   // The true residual, as the PETSc path reports it.
   apply(f, all, P, q, halo);
-  parallel_for(ex, v.count(), FLOE_LAMBDA(Index l) { r[l] = own[l] ? b[l] - q[l] : 0.0; });
+  parallel_for(
+      ex, v.count(), FLOE_LAMBDA(Index l) { r[l] = own[l] ? b[l] - q[l] : 0.0; });
   if (sys.closed) remove_mean(f, r);
   rep.iterations = it;
   rep.residual = std::sqrt(dot(f, r, r)) / bnorm;

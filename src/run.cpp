@@ -103,7 +103,8 @@ std::string stage_table(const Simulation& sim, const RunSummary& s) {
   double c[comm::kKinds] = {comm::seconds(comm::kHalo), comm::seconds(comm::kAllreduce)}, cm[2];
   MPI_Reduce(c, cm, comm::kKinds, MPI_DOUBLE, MPI_MAX, 0, sim.dec.comm);
   double per = s.steps ? 1.0 / s.steps : 0.0;
-  std::snprintf(row, sizeof row, "%-24s %-20s %9.3f   (%.0f per step)\n%-24s %-20s %9.3f   (%.0f per step)\n",
+  std::snprintf(row, sizeof row,
+                "%-24s %-20s %9.3f   (%.0f per step)\n%-24s %-20s %9.3f   (%.0f per step)\n",
                 "  of which halo", "", 1e3 * cm[0] * per, comm::calls(comm::kHalo) * per,
                 "  of which allreduce", "", 1e3 * cm[1] * per, comm::calls(comm::kAllreduce) * per);
   t << row;
@@ -142,7 +143,8 @@ void request_stop(int signal) {
 RunSummary run(Simulation& sim, const RunOptions& opt) {
   RunSummary sum;
   sum.stages = build_pipeline(sim.scene, sim.dec.size);
-  for (int k = 0; k < comm::kKinds; ++k) comm::seconds(comm::Kind(k)) = 0, comm::calls(comm::Kind(k)) = 0;
+  for (int k = 0; k < comm::kKinds; ++k)
+    comm::seconds(comm::Kind(k)) = 0, comm::calls(comm::Kind(k)) = 0;
   std::string dir = opt.out.empty() ? sim.scene.output.directory : opt.out;
   std::unique_ptr<FrameWriter> writer;
   DiagnosticsLog diag(dir + "/diagnostics.csv", sim.dec.rank);

@@ -28,7 +28,8 @@ void sort_by_key(const Exec& ex, Array<int>& key, Index cells, Array<Index>& ord
   if (ex.on_device()) {
     Array<Index> iota(ex, n);
     Index* io = iota.data();
-    parallel_for(ex, n, FLOE_LAMBDA(Index i) { io[i] = i; });
+    parallel_for(
+        ex, n, FLOE_LAMBDA(Index i) { io[i] = i; });
     Array<int> sorted(ex, n);
     int bits = 1;
     while ((Index(1) << bits) < cells) ++bits;

@@ -19,8 +19,8 @@ struct Projected {
 
 /// The face velocities after one projection of a swirling, compressive field.
 Projected project_with(const std::string& yaml, const std::string& solver) {
-  floe::Scene s = floe::test::scene_from(yaml, {"pressure.solver=" + solver,
-                                                "pressure.rtol=1.0e-10"});
+  floe::Scene s =
+      floe::test::scene_from(yaml, {"pressure.solver=" + solver, "pressure.rtol=1.0e-10"});
   floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
   floe::test::project_swirl(sim, 0.01);
   Projected r;

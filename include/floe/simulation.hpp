@@ -38,10 +38,10 @@ struct Simulation {
   MacGrid grid;
   Halo halo;
   ParticleSet particles;
-  std::vector<Body> bodies;  // every body of the scene, on every rank
-  std::unique_ptr<CellSolver> pressure;           // PETSc (gamg, hypre, jacobi)
-  std::unique_ptr<MultigridSolver> multigrid;    // or floe's own (mgpcg)
-  std::unique_ptr<CellSolver> heat;  // when the scene has heat
+  std::vector<Body> bodies;                    // every body of the scene, on every rank
+  std::unique_ptr<CellSolver> pressure;        // PETSc (gamg, hypre, jacobi)
+  std::unique_ptr<MultigridSolver> multigrid;  // or floe's own (mgpcg)
+  std::unique_ptr<CellSolver> heat;            // when the scene has heat
   double time = 0;
   std::int64_t step = 0;
   int frame = 0;
