@@ -23,16 +23,18 @@ struct LevelView {
   FLOE_HD Index cells() const { return Index(n[0]) * n[1] * n[2]; }
   /// Storage index of the c-th cell in i-fastest order.
   FLOE_HD Index at(Index c, int& i, int& j, int& k) const {
-    i = int(c % n[0]);
-    j = int((c / n[0]) % n[1]);
-    k = int(c / (Index(n[0]) * n[1]));
+    unsigned u = unsigned(c), x = unsigned(n[0]), row = u / x;  // 32-bit: the grid's limit
+    i = int(u - row * x);
+    j = int(row % unsigned(n[1]));
+    k = int(row / unsigned(n[1]));
     return idx(i, j, k);
   }
   /// Local cell coordinates of storage index l.
   FLOE_HD void coords(Index l, int& i, int& j, int& k) const {
-    i = int(l % s1) - off;
-    j = int((l / s1) % (s2 / s1)) - off;
-    k = int(l / s2) - off;
+    unsigned u = unsigned(l), x = unsigned(s1), y = unsigned(s2 / s1), row = u / x;
+    i = int(u - row * x) - off;
+    j = int(row % y) - off;
+    k = int(row / y) - off;
   }
   FLOE_HD Index stride(int a) const { return a == 0 ? 1 : (a == 1 ? s1 : s2); }
 };

@@ -1,5 +1,7 @@
 #include "floe/grid.hpp"
 
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "decomposition/decomposition.hpp"
@@ -38,6 +40,9 @@ GridView view_of(const Decomposition& dec, double h) {
     v.ex[a] = dec.hi[a] - dec.lo[a] + 2 * kGhost + 1;
   }
   v.h = h;
+  if (v.count() >= (Index(1) << 32))
+    throw std::runtime_error("a rank's box of " + std::to_string(v.count()) +
+                             " cells (ghost layers included) is over 2^32: use more ranks");
   return v;
 }
 

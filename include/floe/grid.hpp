@@ -29,11 +29,15 @@ struct GridView {
            (i - lo[0] + kGhost);
   }
   FLOE_HD Index count() const { return Index(ex[0]) * ex[1] * ex[2]; }
-  /// Global (i,j,k) of local linear index l.
+  /// Global (i,j,k) of local linear index l. In 32-bit arithmetic, several
+  /// times faster than 64-bit division on the CPU (view_of keeps a rank's
+  /// extent under 2^32 cells).
   FLOE_HD void ijk(Index l, int& i, int& j, int& k) const {
-    i = int(l % ex[0]) + lo[0] - kGhost;
-    j = int((l / ex[0]) % ex[1]) + lo[1] - kGhost;
-    k = int(l / (Index(ex[0]) * ex[1])) + lo[2] - kGhost;
+    unsigned u = unsigned(l), x = unsigned(ex[0]), y = unsigned(ex[1]);
+    unsigned row = u / x;
+    i = int(u - row * x) + lo[0] - kGhost;
+    j = int(row % y) + lo[1] - kGhost;
+    k = int(row / y) + lo[2] - kGhost;
   }
   /// Linear stride along axis a.
   FLOE_HD Index stride(int a) const { return a == 0 ? 1 : (a == 1 ? ex[0] : Index(ex[0]) * ex[1]); }
