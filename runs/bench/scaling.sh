@@ -27,7 +27,7 @@ threads=$(( $(nproc) / $(echo "$counts" | awk '{print $NF}') ))
 weak_scene() {
   local r=$1 f="$tmp/weak_$1.yaml"
   {
-    echo "domain: {size: [$r, 1.0, 1.0], cell_size: $(awk -v n="$n" 'BEGIN{print 1/n}'), ranks: [$r, 1, 1]}"
+    echo "domain: {size: [$r, 1.0, 1.0], cell_size: $(awk -v n="$n" 'BEGIN{printf "%.17g", 1/n}'), ranks: [$r, 1, 1]}"
     echo "materials: {water: {density: 1000}}"
     echo "fluids:"
     for ((i = 0; i < r; ++i)); do
