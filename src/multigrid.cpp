@@ -33,10 +33,11 @@ struct Level {
   Array<double> diag, c[3];  // coarse levels only: level 0 reads the grid's
   Array<double> x_store, b_store, r;
   LevelSystem sys{};  // the level's own block: what the coarser level is built from
-  // Level 0 across ranks: the smoother and residual read the neighbours'
-  // unknowns too (`relax`), update the owned ones (`update`, with the colour),
-  // and `refresh` fills x's ghost cells before each half-sweep, so the sweeps
-  // are one red-black Gauss-Seidel over all ranks.
+  // What the smoother and the residual read (`relax`) and which cells they
+  // update, with their colour (`update`): the level's own block, except on
+  // level 0 across ranks, where they read the neighbours' unknowns too and
+  // `refresh` fills x's ghost cells before each half-sweep, so the sweeps are
+  // one red-black Gauss-Seidel over all ranks.
   LevelSystem relax{};
   const int* update = nullptr;
   std::function<void()> refresh;
@@ -90,14 +91,16 @@ MultigridSolver::Impl::Impl(const Exec& e, const GridView& view, const SolverSet
     L.b = L.b_store.data();
     L.sys = LevelSystem{
         L.lv, L.unk.data(), L.diag.data(), {L.c[0].data(), L.c[1].data(), L.c[2].data()}};
+    L.relax = L.sys;
+    L.update = L.sys.unk;
     levels.push_back(std::move(L));
   }
 }
 
 /// Red-black Gauss-Seidel: `sweeps` pairs of half-sweeps, colour `first` first.
 void smooth(const Exec& ex, Level& L, int first, int sweeps) {
-  LevelSystem s = L.update ? L.relax : L.sys;
-  const int* update = L.update ? L.update : L.sys.unk;
+  LevelSystem s = L.relax;
+  const int* update = L.update;
   double* x = L.x;
   const double* b = L.b;
   // Over the whole storage (ghost cells are never unknowns): the colour is in
@@ -113,8 +116,8 @@ void smooth(const Exec& ex, Level& L, int first, int sweeps) {
 }
 
 void residual(const Exec& ex, Level& L) {
-  LevelSystem s = L.update ? L.relax : L.sys;
-  const int* update = L.update ? L.update : L.sys.unk;
+  LevelSystem s = L.relax;
+  const int* update = L.update;
   const double* x = L.x;
   const double* b = L.b;
   double* r = L.r.data();
@@ -203,11 +206,13 @@ void vcycle(const Exec& ex, std::vector<Level>& levels) {
   }
 }
 
-/// Level 0 as the CG vectors see it: the storage, the owned unknowns, the ranks.
+/// Level 0 as the CG vectors see it: the storage, the owned unknowns, how many
+/// unknowns all ranks hold, the ranks.
 struct Fine {
   Exec ex;
   Index count;
   const int* own;
+  double unknowns;
   MPI_Comm comm;
 };
 
@@ -225,13 +230,11 @@ double dot(const Fine& f, const double* a, const double* b) {
 void remove_mean(const Fine& f, double* x) {
   const Exec& ex = f.ex;
   const int* unk = f.own;
-  double local[2] = {reduce_sum(
-                         ex, f.count, FLOE_LAMBDA(Index l) { return unk[l] ? x[l] : 0.0; }),
-                     reduce_sum(
-                         ex, f.count, FLOE_LAMBDA(Index l) { return unk[l] ? 1.0 : 0.0; })};
-  double global[2];
-  comm::allreduce(local, global, 2, MPI_SUM, f.comm);
-  double mean = global[1] > 0 ? global[0] / global[1] : 0.0;
+  double local = reduce_sum(
+      ex, f.count, FLOE_LAMBDA(Index l) { return unk[l] ? x[l] : 0.0; });
+  double sum = 0;
+  comm::allreduce(&local, &sum, 1, MPI_SUM, f.comm);
+  double mean = f.unknowns > 0 ? sum / f.unknowns : 0.0;
   parallel_for(
       ex, f.count, FLOE_LAMBDA(Index l) {
         if (unk[l]) x[l] -= mean;
@@ -247,15 +250,22 @@ void apply(const Fine& f, const LevelSystem& all, Array<double>& xa, double* y, 
       f.ex, f.count, FLOE_LAMBDA(Index l) { y[l] = own[l] ? apply_row(all, x, l) : 0.0; });
 }
 
+/// r = b - A x on the owned unknowns (q is scratch), without the null space
+/// of the closed box (A's columns sum to zero there, so this projects b).
+void true_residual(const Fine& f, const LevelSystem& all, const double* b, Array<double>& x,
+                   double* q, double* r, bool closed, Halo& halo) {
+  apply(f, all, x, q, halo);
+  const int* own = f.own;
+  parallel_for(
+      f.ex, f.count, FLOE_LAMBDA(Index l) { r[l] = own[l] ? b[l] - q[l] : 0.0; });
+  if (closed) remove_mean(f, r);
+}
+
 MultigridSolver::MultigridSolver(const Exec& ex, const GridView& v, const SolverSettings& s,
                                  MPI_Comm comm)
     : impl_(std::make_unique<Impl>(ex, v, s, comm)) {}
 
 MultigridSolver::~MultigridSolver() = default;
-
-int MultigridSolver::levels() const {
-  return int(impl_->levels.size());
-}
 
 SolveReport MultigridSolver::solve(const CellSystem& sys, const Array<double>& rhs,
                                    Array<double>& P, Halo& halo) {
@@ -263,8 +273,8 @@ SolveReport MultigridSolver::solve(const CellSystem& sys, const Array<double>& r
   const Exec& ex = m.ex;
   GridView v = m.v;
   Level& L0 = m.levels[0];
-  // Level 0 of the V-cycle sees the owned unknowns only (the Schwarz block);
-  // the matrix-vector product sees the neighbours' unknowns too.
+  // The matrix-vector product sees the neighbours' unknowns (unk_all); the
+  // V-cycle's level 0 updates the owned ones (own, with their colour).
   const int* cell = sys.cell->data();
   int* unk_all = m.unk.data();
   int* own = L0.unk.data();
@@ -281,12 +291,19 @@ SolveReport MultigridSolver::solve(const CellSystem& sys, const Array<double>& r
   const double* c[3] = {(*sys.coef)[0].data(), (*sys.coef)[1].data(), (*sys.coef)[2].data()};
   L0.sys = LevelSystem{L0.lv, own, sys.diag->data(), {c[0], c[1], c[2]}};
   LevelSystem all{L0.lv, unk_all, sys.diag->data(), {c[0], c[1], c[2]}};
-  Fine f{ex, v.count(), own, m.comm};
+  double unknowns = 0;  // what remove_mean divides by (the closed box only)
+  if (closed) {
+    double owned = reduce_sum(
+        ex, v.count(), FLOE_LAMBDA(Index l) { return own[l] ? 1.0 : 0.0; });
+    comm::allreduce(&owned, &unknowns, 1, MPI_SUM, m.comm);
+  }
+  Fine f{ex, v.count(), own, unknowns, m.comm};
   int ranks = 1;
   MPI_Comm_size(m.comm, &ranks);
+  L0.relax = ranks > 1 ? all : L0.sys;
+  L0.update = own;
+  L0.refresh = nullptr;
   if (ranks > 1) {
-    L0.relax = all;
-    L0.update = own;
     Array<double>* zp = &m.z;
     L0.refresh = [zp, &halo] { halo.gather(*zp); };
   }
@@ -297,14 +314,10 @@ SolveReport MultigridSolver::solve(const CellSystem& sys, const Array<double>& r
   double* p = m.p.data();
   double* q = m.q.data();
   const double* b = rhs.data();
-  apply(f, all, P, q, halo);
-  parallel_for(
-      ex, v.count(), FLOE_LAMBDA(Index l) { r[l] = own[l] ? b[l] - q[l] : 0.0; });
-  // The closed box: A's columns sum to zero, so projecting r projects b.
-  if (sys.closed) remove_mean(f, r);
+  true_residual(f, all, b, P, q, r, closed, halo);
   parallel_for(
       ex, v.count(), FLOE_LAMBDA(Index l) { z[l] = own[l] ? b[l] : 0.0; });
-  if (sys.closed) remove_mean(f, z);
+  if (closed) remove_mean(f, z);
   double bnorm = std::sqrt(dot(f, z, z));
 
   SolveReport rep;
@@ -324,7 +337,7 @@ SolveReport MultigridSolver::solve(const CellSystem& sys, const Array<double>& r
   int it = 0;
   for (; rnorm > goal && it < m.settings.max_iterations; ++it) {
     vcycle(ex, m.levels);
-    if (sys.closed) remove_mean(f, z);
+    if (closed) remove_mean(f, z);
     double rz_new = dot(f, r, z);
     double beta = it == 0 ? 0.0 : rz_new / rz;
     rz = rz_new;
@@ -344,12 +357,8 @@ SolveReport MultigridSolver::solve(const CellSystem& sys, const Array<double>& r
     comm::allreduce(&local, &global, 1, MPI_SUM, m.comm);
     rnorm = std::sqrt(global);
   }
-  if (sys.closed) remove_mean(f, x);
-  // The true residual, as the PETSc path reports it.
-  apply(f, all, P, q, halo);
-  parallel_for(
-      ex, v.count(), FLOE_LAMBDA(Index l) { r[l] = own[l] ? b[l] - q[l] : 0.0; });
-  if (sys.closed) remove_mean(f, r);
+  if (closed) remove_mean(f, x);
+  true_residual(f, all, b, P, q, r, closed, halo);  // as the PETSc path reports it
   rep.iterations = it;
   rep.residual = std::sqrt(dot(f, r, r)) / bnorm;
   rep.converged = rnorm <= goal;

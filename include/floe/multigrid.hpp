@@ -41,8 +41,6 @@ class MultigridSolver {
   /// \brief Solves A P = rhs to ||rhs - A P|| <= rtol ||rhs|| from the P given;
   /// P's ghost cells come back filled through the halo.
   SolveReport solve(const CellSystem& sys, const Array<double>& rhs, Array<double>& P, Halo& halo);
-  /// \brief Levels of the V-cycle, finest first (for the log).
-  int levels() const;
 
  private:
   struct Impl;
