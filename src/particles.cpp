@@ -33,15 +33,11 @@ ParticleSet gathered(const Exec& ex, ParticleSet& p, const Array<Index>& which) 
 }  // namespace
 
 void select_particles(const Exec& ex, ParticleSet& p, const Array<Index>& keep) {
-  ParticleSet out = gathered(ex, p, keep);
-  zip_columns(p, out, [](auto& a, auto& b) { a.swap(b); });
-}
-
-void permute_particles(const Exec& ex, ParticleSet& p, const Array<Index>& order) {
+  // One column at a time: the extra memory is one column's, not a second set.
   for_each_column(p, [&](auto& column) {
     using T = typename std::decay_t<decltype(column)>::value_type;
     Array<T> out(ex, 0);
-    gather_column(ex, out, column, order);
+    gather_column(ex, out, column, keep);
     column.swap(out);
   });
 }

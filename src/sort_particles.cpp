@@ -7,6 +7,7 @@
 #include <cub/device/device_radix_sort.cuh>
 #endif
 
+#include "floe/scatter.hpp"
 #include "floe/stages.hpp"
 #include "kernels/transfer_k.hpp"
 
@@ -42,11 +43,8 @@ void sort_by_key(const Exec& ex, Array<int>& key, Index cells, Array<Index>& ord
     return;
   }
 #endif
-  const int* k = key.data();
-  std::vector<Index> start(cells + 1, 0);
-  for (Index p = 0; p < n; ++p) ++start[k[p] + 1];
-  for (Index c = 0; c < cells; ++c) start[c + 1] += start[c];
-  for (Index p = 0; p < n; ++p) o[start[k[p]]++] = p;
+  std::vector<Index> start;
+  counting_sort(key.data(), n, cells, start, o);
 }
 
 }  // namespace
@@ -66,7 +64,7 @@ void sort_particles(Simulation& sim, double) {
   Array<Index> order;
   sort_by_key(sim.exec, key, v.count(), order);
   key = Array<int>();  // freed before the columns are permuted
-  permute_particles(sim.exec, sim.particles, order);
+  select_particles(sim.exec, sim.particles, order);
 }
 
 }  // namespace floe

@@ -67,9 +67,6 @@ void zip_columns(A& a, B& b, F&& f) {
 /// \brief Keeps the particles listed in `keep` (a device/host index array of the
 /// particles' backend), in that order, dropping the rest.
 void select_particles(const Exec& ex, ParticleSet& p, const Array<Index>& keep);
-/// \brief Reorders the particles by a permutation of [0, size), one column at a
-/// time (the extra memory is one column's, not a second particle set).
-void permute_particles(const Exec& ex, ParticleSet& p, const Array<Index>& order);
 /// \brief Copies the particles listed in `which` to the host.
 HostParticles gather_particles(const Exec& ex, ParticleSet& p, const Array<Index>& which);
 /// \brief Appends host particles at the end.

@@ -24,6 +24,10 @@ struct SlabOrder {
 /// grid's extent.
 SlabOrder slab_order(const GridView& v, const Vec3f* x, Index n);
 
+/// \brief Stable counting sort on the host: order lists [0, n) by key (each in
+/// [0, buckets)); start[b] is where bucket b begins (buckets + 1 entries).
+void counting_sort(const int* key, Index n, Index buckets, std::vector<Index>& start, Index* order);
+
 /// \brief True where a scatter kernel must add with atomics (see scatter_particles).
 inline bool scatter_needs_atomics(const Exec& ex) {
   return ex.on_device();
