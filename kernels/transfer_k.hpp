@@ -43,72 +43,63 @@ FLOE_HD inline void sample_offset(int axis, double& ox, double& oy, double& oz) 
   oz = axis == 2 ? 0.0 : 0.5;
 }
 
-/// \brief Adds value * w and w at the 8 corners of s (p2g scatter); atomically
-/// unless the caller keeps concurrent writers apart (floe/scatter.hpp).
-FLOE_HD inline void splat(const GridView& v, const Stencil& s, double value, double* sum,
-                          double* weight, bool atomic = true) {
-  for (int c = 0; c < 8; ++c) {
-    int dx = c & 1, dy = (c >> 1) & 1, dz = c >> 2;
-    double w = (dx ? s.f[0] : 1 - s.f[0]) * (dy ? s.f[1] : 1 - s.f[1]) * (dz ? s.f[2] : 1 - s.f[2]);
-    if (w == 0) continue;
-    Index l = s.base + dx * v.stride(0) + dy * v.stride(1) + dz * v.stride(2);
-    if (atomic) {
-      if (sum) atomic_add(sum + l, w * value);
-      if (weight) atomic_add(weight + l, w);
-    } else {
-      if (sum) sum[l] += w * value;
-      if (weight) weight[l] += w;
-    }
-  }
-}
-
-/// \brief One particle's mass-weighted p2g on one face grid: w rho v into
-/// mom, w rho into mass and w into count (if given), the weights computed once.
-FLOE_HD inline void splat_momentum(const GridView& v, const Stencil& s, double rho, double vel,
-                                   double* mom, double* mass, double* count, bool atomic) {
+/// \brief Calls f(index, weight) for the 8 corners of s, the axis weights
+/// computed once.
+template <class F>
+FLOE_HD inline void for_corners(const GridView& v, const Stencil& s, F f) {
   double wx[2] = {1 - s.f[0], s.f[0]}, wy[2] = {1 - s.f[1], s.f[1]}, wz[2] = {1 - s.f[2], s.f[2]};
   Index sy = v.stride(1), sz = v.stride(2);
   for (int c = 0; c < 8; ++c) {
     int dx = c & 1, dy = (c >> 1) & 1, dz = c >> 2;
-    double w = wx[dx] * wy[dy] * wz[dz];
-    Index l = s.base + dx + dy * sy + dz * sz;
-    if (atomic) {
-      atomic_add(mom + l, w * rho * vel);
-      atomic_add(mass + l, w * rho);
-      if (count) atomic_add(count + l, w);
-    } else {
-      mom[l] += w * rho * vel;
-      mass[l] += w * rho;
-      if (count) count[l] += w;
-    }
+    f(s.base + dx + dy * sy + dz * sz, wx[dx] * wy[dy] * wz[dz]);
   }
+}
+
+/// \brief a += v, atomically unless the caller keeps concurrent writers apart
+/// (floe/scatter.hpp).
+FLOE_HD inline void add_to(double* a, double v, bool atomic) {
+  if (atomic)
+    atomic_add(a, v);
+  else
+    *a += v;
+}
+
+/// \brief Adds value * w and w at the 8 corners of s (p2g scatter).
+FLOE_HD inline void splat(const GridView& v, const Stencil& s, double value, double* sum,
+                          double* weight, bool atomic = true) {
+  for_corners(v, s, [&](Index l, double w) {
+    if (sum) add_to(sum + l, w * value, atomic);
+    if (weight) add_to(weight + l, w, atomic);
+  });
+}
+
+/// \brief One particle's mass-weighted p2g on one face grid: w rho v into
+/// mom, w rho into mass and w into count (if given).
+FLOE_HD inline void splat_momentum(const GridView& v, const Stencil& s, double rho, double vel,
+                                   double* mom, double* mass, double* count, bool atomic) {
+  for_corners(v, s, [&](Index l, double w) {
+    add_to(mom + l, w * rho * vel, atomic);
+    add_to(mass + l, w * rho, atomic);
+    if (count) add_to(count + l, w, atomic);
+  });
 }
 
 /// \brief Trilinear interpolation of two fields at the same stencil (g2p's
 /// new and old velocity).
 FLOE_HD inline void interpolate_pair(const GridView& v, const Stencil& s, const double* f1,
                                      const double* f2, double& r1, double& r2) {
-  double wx[2] = {1 - s.f[0], s.f[0]}, wy[2] = {1 - s.f[1], s.f[1]}, wz[2] = {1 - s.f[2], s.f[2]};
-  Index sy = v.stride(1), sz = v.stride(2);
-  r1 = 0, r2 = 0;
-  for (int c = 0; c < 8; ++c) {
-    int dx = c & 1, dy = (c >> 1) & 1, dz = c >> 2;
-    double w = wx[dx] * wy[dy] * wz[dz];
-    Index l = s.base + dx + dy * sy + dz * sz;
-    r1 += w * f1[l];
-    r2 += w * f2[l];
-  }
+  double a = 0, b = 0;
+  for_corners(v, s, [&](Index l, double w) {
+    a += w * f1[l];
+    b += w * f2[l];
+  });
+  r1 = a, r2 = b;
 }
 
 /// \brief Trilinear interpolation of field at s (g2p gather).
 FLOE_HD inline double interpolate(const GridView& v, const Stencil& s, const double* field) {
-  double wx[2] = {1 - s.f[0], s.f[0]}, wy[2] = {1 - s.f[1], s.f[1]}, wz[2] = {1 - s.f[2], s.f[2]};
-  Index sy = v.stride(1), sz = v.stride(2);
   double r = 0;
-  for (int c = 0; c < 8; ++c) {
-    int dx = c & 1, dy = (c >> 1) & 1, dz = c >> 2;
-    r += wx[dx] * wy[dy] * wz[dz] * field[s.base + dx + dy * sy + dz * sz];
-  }
+  for_corners(v, s, [&](Index l, double w) { r += w * field[l]; });
   return r;
 }
 
