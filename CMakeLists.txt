@@ -54,6 +54,7 @@ set(FLOE_KERNEL_SOURCES
   src/grid.cpp
   src/seed.cpp
   src/sort_particles.cpp
+  src/scan.cpp
   src/p2g.cpp
   src/apply_forces.cpp
   src/build_level_set.cpp

@@ -1,4 +1,5 @@
 // Allocation, copies and the backend selection for both backends.
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <mutex>
@@ -129,12 +130,35 @@ std::size_t peak_bytes(Backend where) {
   return l.peak[where == Backend::cuda];
 }
 
+#if defined(FLOE_HAVE_CUDA)
+namespace {
+// Device arrays come from the stream-ordered pool and go back to it: a step
+// makes and drops dozens of temporaries, and cudaFree waits for the whole
+// device each time (on a launch-bound step that wait was most of the step).
+// The pool keeps what it was given (no release threshold), so after the first
+// step no allocation reaches the driver.
+void keep_pool_memory() {
+  static bool done = false;
+  if (done) return;
+  int dev = 0;
+  check(cudaGetDevice(&dev), "cudaGetDevice");
+  cudaMemPool_t pool;
+  check(cudaDeviceGetDefaultMemPool(&pool, dev), "cudaDeviceGetDefaultMemPool");
+  std::uint64_t keep = ~std::uint64_t(0);
+  check(cudaMemPoolSetAttribute(pool, cudaMemPoolAttrReleaseThreshold, &keep),
+        "cudaMemPoolSetAttribute");
+  done = true;
+}
+}  // namespace
+#endif
+
 void* allocate(Backend where, std::size_t bytes) {
   if (bytes == 0) return nullptr;
 #if defined(FLOE_HAVE_CUDA)
   if (where == Backend::cuda) {
+    keep_pool_memory();
     void* p = nullptr;
-    check(cudaMalloc(&p, bytes), "cudaMalloc");
+    check(cudaMallocAsync(&p, bytes, 0), "cudaMallocAsync");
     note(where, p, bytes);
     return p;
   }
@@ -151,7 +175,7 @@ void release(Backend where, void* p) {
   forget(where, p);
 #if defined(FLOE_HAVE_CUDA)
   if (where == Backend::cuda) {
-    cudaFree(p);
+    cudaFreeAsync(p, 0);  // ordered after the kernels queued before it
     return;
   }
 #endif

@@ -4,6 +4,7 @@
 
 #include "decomposition/migrate.hpp"
 #include "floe/body_sums.hpp"
+#include "floe/scan.hpp"
 #include "floe/stages.hpp"
 #include "kernels/body_frame_k.hpp"
 #include "kernels/obstacles_k.hpp"
@@ -53,19 +54,11 @@ SolidBins bin_solids(Simulation& sim, ParticleSet& ghosts) {
         if (!is_solid(i)) return;
         atomic_add(cnt + cell_of(i < nl ? xl[i] : xg[i - nl]), 1);
       });
-  // Exclusive scan on the host: one grid-sized copy each way.
-  std::vector<int> h = count.to_host();
-  int run = 0;
-  for (int& c : h) {
-    int k = c;
-    c = run;
-    run += k;
-  }
-  bins.start.bind(ex);
-  bins.start.from_host(h);
-  bins.slot = Array<int>(ex, run);
+  Index total = exclusive_scan(ex, count);
+  bins.slot = Array<int>(ex, total);
   Array<int> cursor(ex, 0);
-  cursor.from_host(h);
+  cursor.assign(count);
+  bins.start = std::move(count);
   int* cur = cursor.data();
   int* slot = bins.slot.data();
   parallel_for(
@@ -145,7 +138,8 @@ void expel_fluid(Simulation& sim, double margin, double* J) {
             double m = mt.mass[mat[p]];
             vel[p] = Vec3f{float(vel[p].x - vn * nw[0]), float(vel[p].y - vn * nw[1]),
                            float(vel[p].z - vn * nw[2])};
-            for (int a = 0; a < 3; ++a) atomic_add(J + 3 * b + a, m * vn * nw[a]);
+            double j[3] = {m * vn * nw[0], m * vn * nw[1], m * vn * nw[2]};
+            atomic_add_keyed<3>(J + 3 * b, b, j);
           }
         }
       });
@@ -208,8 +202,9 @@ void prevent_penetration(Simulation& sim, double) {
         if (vn >= 0) return;  // separating: no penetration
         double m = mt.mass[mat[p]];
         vel[p] = Vec3f{float(vel[p].x - vn * n[0]), float(vel[p].y - vn * n[1]),
-                       float(vel[p].z - vn * n[2])};                           // Eq. 19
-        for (int a = 0; a < 3; ++a) atomic_add(J + 3 * b + a, m * vn * n[a]);  // Eq. 20, f dt
+                       float(vel[p].z - vn * n[2])};                  // Eq. 19
+        double j[3] = {m * vn * n[0], m * vn * n[1], m * vn * n[2]};  // Eq. 20, f dt
+        atomic_add_keyed<3>(J + 3 * b, b, j);
       });
   expel_fluid(sim, 0.5 * spacing, J);
   // The body takes the impulse the fluid lost, spread over its mass.

@@ -1,9 +1,14 @@
 // Bodies in water: Archimedes' draft of a floating block.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
+#include "floe/body_sums.hpp"
 #include "floe/pipeline.hpp"
 #include "floe/run.hpp"
 #include "helpers.hpp"
+#include "kernels/shape_match_k.hpp"
 
 namespace {
 
@@ -117,6 +122,65 @@ TEST(Bodies, ABodyAcrossTheRankBoundaryMovesTheSameOnOneAndTwoRanks) {
   }
   MPI_Bcast(c, 3, MPI_DOUBLE, 0, MPI_COMM_WORLD);
   for (int a = 0; a < 3; ++a) EXPECT_NEAR(two.bodies[0].com[a], c[a], 1e-3 * s.h) << "axis " << a;
+}
+
+TEST(Bodies, ShapeMatchingSumsEqualAPlainLoopOverTheParticles) {
+  FLOE_REQUIRE_BACKEND();
+  // The backend's per-body sums (warp-grouped atomics on the GPU, per-thread
+  // sums on the CPU) against one loop on the host, term by term (Eq. 11).
+  floe::Scene s = floe::test::scene_from(kThrow);
+  floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
+  floe::RunOptions opt;
+  opt.write = false;
+  opt.quiet = true;
+  opt.max_steps = 5;  // the sphere has moved off its rest pose
+  floe::run(sim, opt);
+  std::vector<double> got = floe::body_step_sums(sim);
+  floe::HostParticles hp = floe::to_host(sim.particles);
+  std::vector<double> local(floe::kBodySums, 0.0), want(floe::kBodySums);
+  const double* c = sim.bodies[0].com;
+  for (size_t p = 0; p < hp.x.size(); ++p) {
+    if (hp.body[p] != 0) continue;
+    double m = floe::particle_mass(s, hp.material[p]), t[9];
+    double d[3] = {hp.x[p].x - c[0], hp.x[p].y - c[1], hp.x[p].z - c[2]};
+    floe::quadratic_terms(hp.rest[p].x, hp.rest[p].y, hp.rest[p].z, t);
+    local[0] += m;
+    for (int a = 0; a < 3; ++a) local[1 + a] += m * d[a];
+    for (int a = 0; a < 3; ++a)
+      for (int i = 0; i < 9; ++i) local[4 + 9 * a + i] += m * d[a] * t[i];
+  }
+  MPI_Allreduce(local.data(), want.data(), floe::kBodySums, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
+  ASSERT_EQ(got.size(), want.size());
+  EXPECT_GT(want[0], 0);
+  double scale = 0;
+  for (double w : want) scale = std::max(scale, std::abs(w));
+  for (int k = 0; k < floe::kBodySums; ++k)
+    EXPECT_NEAR(got[k], want[k], 1e-12 * scale) << "sum " << k;
+}
+
+TEST(Bodies, CpuAndCudaMoveTheThrownSphereTheSame) {
+  if (!floe::cuda_available()) GTEST_SKIP() << "no GPU here";
+  // Same scene, both backends, 20 steps: the body sums (Eqs. 8-11), contact
+  // (Eqs. 19-20) and the walls (Eqs. 17-18) on the GPU against the CPU. They
+  // differ only by the order of floating-point sums, so the centres of mass
+  // must agree to a small part of a cell.
+  floe::Scene s = floe::test::scene_from(kThrow);
+  floe::RunOptions opt;
+  opt.write = false;
+  opt.quiet = true;
+  opt.max_steps = 20;
+  floe::Simulation cpu = floe::make_simulation(s, MPI_COMM_WORLD, floe::Exec{});
+  floe::Simulation gpu =
+      floe::make_simulation(s, MPI_COMM_WORLD, floe::make_exec("cuda", floe::test::world_rank()));
+  floe::run(cpu, opt);
+  floe::run(gpu, opt);
+  double moved = 0;
+  for (int a = 0; a < 3; ++a) {
+    double d = cpu.bodies[0].com[a] - cpu.bodies[0].rest_com[a];
+    moved += d * d;
+    EXPECT_NEAR(gpu.bodies[0].com[a], cpu.bodies[0].com[a], 0.02 * s.h) << "axis " << a;
+  }
+  EXPECT_GT(std::sqrt(moved), 0.5 * s.h) << "the sphere must have moved for this to compare motion";
 }
 
 TEST(Bodies, NoWaterEndsInsideTheWallOfTheThinPipe) {

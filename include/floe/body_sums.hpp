@@ -38,16 +38,9 @@ std::vector<double> sum_over_bodies(Simulation& sim, F f) {
   int nb = int(sim.bodies.size());
   Array<double> acc(sim.exec, Index(nb) * K);
   acc.zero();
-  double* a = acc.data();
   const int* body = sim.particles.body.data();
-  parallel_for(
-      sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
-        int b = body[p];
-        if (b < 0) return;
-        double out[K];
-        f(p, out);
-        for (int k = 0; k < K; ++k) atomic_add(a + Index(b) * K + k, out[k]);
-      });
+  sum_by_key<K>(
+      sim.exec, sim.particles.size(), nb, FLOE_LAMBDA(Index p) { return body[p]; }, f, acc.data());
   return sum_over_ranks(sim, acc);
 }
 

@@ -3,11 +3,16 @@
 // the cpu backend. A source file that launches kernels is compiled by nvcc when
 // the CUDA backend is built, so the same text serves both.
 #pragma once
+#include <omp.h>
+
 #include <cstdint>
+#include <vector>
 #include <stdexcept>
 #include <string>
 
 #if defined(__CUDACC__)
+#include <cooperative_groups.h>
+#include <cooperative_groups/reduce.h>
 #define FLOE_HD __host__ __device__
 #else
 #define FLOE_HD
@@ -148,6 +153,62 @@ FLOE_HD inline void atomic_add(int* a, int v) {
 #pragma omp atomic
   *a += v;
 #endif
+}
+
+/// \brief a[k] += v[k] for k < K, atomically. On the GPU the lanes of a warp
+/// that share `key` are summed first and one of them adds: per-body sums have
+/// thousands of particles adding to the same few addresses, and plain atomics
+/// queue on an address one at a time.
+template <int K>
+FLOE_HD inline void atomic_add_keyed(double* a, int key, const double* v) {
+#if defined(__CUDA_ARCH__)
+  namespace cg = cooperative_groups;
+  cg::coalesced_group g = cg::labeled_partition(cg::coalesced_threads(), key);
+  for (int k = 0; k < K; ++k) {
+    double s = cg::reduce(g, v[k], cg::plus<double>());
+    if (g.thread_rank() == 0) atomicAdd(a + k, s);
+  }
+#else
+  for (int k = 0; k < K; ++k) atomic_add(a + k, v[k]);
+#endif
+}
+
+/// \brief out[key * K + k] += the k-th value f(i, v) fills, over i in [0, n)
+/// with key(i) in [0, keys) (a negative key skips i). out is backend memory.
+/// The cpu backend sums per thread and adds the threads' sums in thread order
+/// (no atomics, the same result at a given thread count).
+template <int K, class Key, class F>
+void sum_by_key(const Exec& ex, Index n, int keys, Key key, F f, double* out) {
+  if (n <= 0 || keys <= 0) return;
+  if (ex.on_device()) {
+    parallel_for(
+        ex, n, FLOE_LAMBDA(Index i) {
+          int b = key(i);
+          if (b < 0) return;
+          double v[K];
+          f(i, v);
+          atomic_add_keyed<K>(out + Index(b) * K, b, v);
+        });
+    return;
+  }
+  Index width = Index(keys) * K;
+  std::vector<double> part;
+#pragma omp parallel
+  {
+#pragma omp single
+    part.assign(width * omp_get_num_threads(), 0.0);
+    double* mine = part.data() + width * omp_get_thread_num();
+#pragma omp for schedule(static)
+    for (Index i = 0; i < n; ++i) {
+      int b = key(i);
+      if (b < 0) continue;
+      double v[K];
+      f(i, v);
+      for (int k = 0; k < K; ++k) mine[Index(b) * K + k] += v[k];
+    }
+  }
+  for (Index t = 0; t < Index(part.size()); t += width)
+    for (Index j = 0; j < width; ++j) out[j] += part[t + j];
 }
 
 }  // namespace floe
