@@ -61,8 +61,7 @@ set(FLOE_KERNEL_SOURCES
   src/project_pressure.cpp
   src/multigrid.cpp
   src/extrapolate_velocity.cpp
-  src/g2p.cpp
-  src/advect.cpp
+  src/g2p_advect.cpp
   src/diagnostics.cpp
   src/body_sums.cpp
   src/diffuse_heat.cpp

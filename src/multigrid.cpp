@@ -115,6 +115,25 @@ void smooth(const Exec& ex, Level& L, int first, int sweeps) {
   }
 }
 
+/// The coarsest level's solve: kCoarsest symmetric pairs of sweeps (colours
+/// 1 2 2 1, repeated) are the alternating half-sweeps 1 2 1 ... 1, 2 kCoarsest + 1
+/// of them (a colour relaxed twice in a row changes nothing the second time),
+/// in one launch when no exchange is needed between them.
+void solve_coarsest(const Exec& ex, Level& C) {
+  if (C.refresh) {  // level 0 is the coarsest and spans ranks
+    for (int s = 0; s < kCoarsest; ++s) smooth(ex, C, 0, 1), smooth(ex, C, 1, 1);
+    return;
+  }
+  LevelSystem s = C.relax;
+  const int* update = C.update;
+  double* x = C.x;
+  const double* b = C.b;
+  stepped_for(
+      ex, C.unk.size(), 2 * kCoarsest + 1, FLOE_LAMBDA(int step, Index l) {
+        if (update[l] == 1 + (step & 1)) x[l] = relaxed(s, x, b, l);
+      });
+}
+
 void residual(const Exec& ex, Level& L) {
   LevelSystem s = L.relax;
   const int* update = L.update;
@@ -196,10 +215,7 @@ void vcycle(const Exec& ex, std::vector<Level>& levels) {
   }
   Level& C = levels.back();
   C.x_store.zero();
-  for (int s = 0; s < kCoarsest; ++s) {
-    smooth(ex, C, 0, 1);
-    smooth(ex, C, 1, 1);
-  }
+  solve_coarsest(ex, C);
   for (size_t l = n - 1; l-- > 0;) {
     prolong_add(ex, levels[l + 1], levels[l]);
     smooth(ex, levels[l], 1, kSmooth);  // the pre-smoothing's mirror: M stays symmetric

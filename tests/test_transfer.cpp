@@ -73,7 +73,7 @@ flip: {ratio: 0.0}
 )");
   floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
   floe::p2g(sim, 0.01);
-  floe::g2p(sim, 0.01);
+  floe::g2p_advect(sim, 0.01);
   floe::HostParticles hp = floe::to_host(sim.particles);
   double worst = 0;
   for (const floe::Vec3f& u : hp.v)

@@ -52,6 +52,13 @@ __global__ void for_kernel(Index n, F f) {
   if (i < n) f(i);
 }
 template <class F>
+__global__ void stepped_kernel(Index n, int steps, F f) {
+  for (int s = 0; s < steps; ++s) {
+    for (Index i = threadIdx.x; i < n; i += blockDim.x) f(s, i);
+    __syncthreads();
+  }
+}
+template <class F>
 __global__ void reduce_kernel(Index n, F f, int op, double* partial) {
   __shared__ double s[256];
   double v = op == 0 ? 0.0 : -1e300;
@@ -76,6 +83,10 @@ double* reduce_scratch();
 }  // namespace detail
 #endif
 
+/// Below this many iterations a cpu loop runs on one thread: waking the team
+/// costs more than the work (the coarse multigrid levels, per-body tables).
+constexpr Index kParallelFrom = 4096;
+
 /// \brief Runs f(i) for i in [0, n) on the backend of ex.
 template <class F>
 void parallel_for(const Exec& ex, Index n, F f) {
@@ -90,8 +101,29 @@ void parallel_for(const Exec& ex, Index n, F f) {
 #else
   if (ex.on_device()) throw std::logic_error("parallel_for: cuda launch from a host-only file");
 #endif
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelFrom)
   for (Index i = 0; i < n; ++i) f(i);
+}
+
+/// \brief Runs f(s, i) for s = 0 .. steps - 1 in order and i in [0, n), every
+/// i of step s before any of step s + 1. For small n (the coarsest multigrid
+/// level): one block of threads does all steps in one launch on the GPU, one
+/// thread on the CPU, where a launch or a parallel region per step would cost
+/// more than the work.
+template <class F>
+void stepped_for(const Exec& ex, Index n, int steps, F f) {
+  if (n <= 0 || steps <= 0) return;
+#if defined(__CUDACC__)
+  if (ex.on_device()) {
+    detail::stepped_kernel<<<1, 256>>>(n, steps, f);
+    check_launch("stepped_for");
+    return;
+  }
+#else
+  if (ex.on_device()) throw std::logic_error("stepped_for: cuda launch from a host-only file");
+#endif
+  for (int s = 0; s < steps; ++s)
+    for (Index i = 0; i < n; ++i) f(s, i);
 }
 
 namespace detail {
@@ -113,10 +145,10 @@ double reduce(const Exec& ex, Index n, F f, int op) {
 #endif
   double v = op == 0 ? 0.0 : -1e300;
   if (op == 0) {
-#pragma omp parallel for reduction(+ : v) schedule(static)
+#pragma omp parallel for reduction(+ : v) schedule(static) if (n >= kParallelFrom)
     for (Index i = 0; i < n; ++i) v += f(i);
   } else {
-#pragma omp parallel for reduction(max : v) schedule(static)
+#pragma omp parallel for reduction(max : v) schedule(static) if (n >= kParallelFrom)
     for (Index i = 0; i < n; ++i) {
       double x = f(i);
       v = x > v ? x : v;

@@ -32,11 +32,9 @@ void build_level_set(Simulation& sim, double dt);
 void project_pressure(Simulation& sim, double dt);
 /// \brief Extends the velocity a few cells past the liquid, into air and walls.
 void extrapolate_velocity(Simulation& sim, double dt);
-/// \brief MAC faces → particles, PIC/FLIP blend (Eq. 3).
-void g2p(Simulation& sim, double dt);
-/// \brief Moves particles through the grid velocity, RK2 (Alg. 1 line 1, Eq. 12);
-/// keeps them in the domain and out of static obstacles.
-void advect(Simulation& sim, double dt);
+/// \brief MAC faces → particles, PIC/FLIP blend (Eq. 3), then the move through
+/// the grid velocity, RK2 (Alg. 1 line 1, Eq. 12), kept in the domain.
+void g2p_advect(Simulation& sim, double dt);
 
 /// \brief Shape matching of every body: sums, one allreduce, R and goals, then
 /// x* = x + alpha (g - x) and the velocity blend (Alg. 1 l.7-11, Eqs. 8-16).

@@ -49,7 +49,7 @@ row() {
   fi
   local csv="$tmp/$1_$2/diagnostics.csv"
   stage() { awk -v s="$1" '$1==s{print $(NF-2)}' "$log"; }
-  local part=$(awk '$1=="p2g"||$1=="g2p"||$1=="advect"{s+=$(NF-2)} END{printf "%.2f", s}' "$log")
+  local part=$(awk '$1=="p2g"||$1=="g2p_advect"{s+=$(NF-2)} END{printf "%.2f", s}' "$log")
   echo "| $name | $r | $(awk -F, 'NR==2{print $4}' "$csv") | $(median "$csv" 9 $warm) | $part |" \
     "$(stage project_pressure) | $(awk '/of which halo/{print $4}' "$log") |" \
     "$(awk '/of which allreduce/{print $4}' "$log") | $(median "$csv" 7 $warm) |"
@@ -62,7 +62,7 @@ row() {
   echo "ms/step: median over steps $((warm + 1))-$steps; stage, halo and allreduce times: means"
   echo "over the run, the slowest rank. Weak: one $n^3-cell dam-break column per rank."
   echo
-  echo "| run | ranks | particles | ms/step | p2g+g2p+advect ms | pressure ms | halo ms | allreduce ms | CG iterations |"
+  echo "| run | ranks | particles | ms/step | p2g+g2p_advect ms | pressure ms | halo ms | allreduce ms | CG iterations |"
   echo "|---|---|---|---|---|---|---|---|---|"
   for r in $counts; do row weak "$r" "$(weak_scene "$r")"; done
   if [ "$strong" = yes ]; then

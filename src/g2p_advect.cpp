@@ -1,0 +1,61 @@
+// Grid to particles and the particles' move, in one pass over the particles:
+// the velocity the move starts from (RK2's first stage) is the grid velocity
+// g2p has just read at the same point, so it is not sampled twice, and each
+// particle is read and written once.
+#include "floe/stages.hpp"
+#include "kernels/obstacles_k.hpp"
+#include "kernels/transfer_k.hpp"
+
+namespace floe {
+
+void g2p_advect(Simulation& sim, double dt) {
+  MacGrid& g = sim.grid;
+  GridView v = g.view;
+  ConstFaceFields u{{g.u[0].data(), g.u[1].data(), g.u[2].data()}};
+  ConstFaceFields u0{{g.u_old[0].data(), g.u_old[1].data(), g.u_old[2].data()}};
+  // Air particles (MultiFLIP) read their own field.
+  ConstFaceFields ua{{g.ua[0].data(), g.ua[1].data(), g.ua[2].data()}};
+  ConstFaceFields ua0{{g.ua_old[0].data(), g.ua_old[1].data(), g.ua_old[2].data()}};
+  Vec3f* x = sim.particles.x.data();
+  Vec3f* x0 = sim.particles.x0.data();
+  Vec3f* vel = sim.particles.v.data();
+  const int* mat = sim.particles.material.data();
+  const int* body = sim.particles.body.data();
+  MaterialTable mt = material_table(sim.scene);
+  DomainBox box = domain_box(sim.scene);
+  double a = sim.scene.flip.ratio;
+  double g0 = sim.scene.gravity[0], g1 = sim.scene.gravity[1], g2 = sim.scene.gravity[2];
+  parallel_for(
+      sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
+        bool air = mt.air[mat[p]] != 0;
+        ConstFaceFields f = air ? ua : u;
+        double q[3] = {x[p].x, x[p].y, x[p].z}, un[3], uo[3];
+        sample_velocity_pair(v, f, air ? ua0 : u0, q[0], q[1], q[2], un, uo);
+        double vp[3] = {vel[p].x, vel[p].y, vel[p].z}, grav[3] = {g0, g1, g2};
+        // Sec. 7.2.5: free particles of an immiscible liquid feel its buoyancy
+        // force too (body members get it from the constraint, shape_match).
+        double lift = body[p] < 0 ? mt.buoyancy[mat[p]] * dt : 0.0;
+        float out[3];
+        for (int c = 0; c < 3; ++c) {
+          double flip = vp[c] + (un[c] - uo[c]);
+          out[c] = float(a * flip + (1 - a) * un[c] - lift * grav[c]);  // Eq. 3
+        }
+        vel[p] = Vec3f{out[0], out[1], out[2]};
+        x0[p] = x[p];  // start of the step: the shape-matching velocity (Eq. 16) needs it
+        double k2[3], mid[3];
+        if (body[p] >= 0) {
+          // Eq. 12: a solid particle predicts x0 + u_p dt with its own velocity,
+          // so shape matching (Eqs. 15-16) moves the body without changing its
+          // momentum: the goals are centred on its centre of mass.
+          for (int c = 0; c < 3; ++c) k2[c] = out[c];
+        } else {  // RK2 through the grid velocity; its first stage is un
+          for (int c = 0; c < 3; ++c) mid[c] = q[c] + 0.5 * dt * un[c];
+          sample_velocity(v, f, mid[0], mid[1], mid[2], k2);
+        }
+        for (int c = 0; c < 3; ++c) q[c] += dt * k2[c];
+        box.keep(q);
+        x[p] = Vec3f{float(q[0]), float(q[1]), float(q[2])};
+      });
+}
+
+}  // namespace floe
