@@ -6,11 +6,23 @@
 namespace floe {
 
 namespace {
+/// The one density of every material but the air, or 0 when they differ.
+double single_density(const Scene& s) {
+  double rho = 0;
+  for (int m = 0; m < int(s.materials.size()); ++m) {
+    if (m == s.air) continue;
+    if (rho > 0 && s.materials[m].density != rho) return 0;
+    rho = s.materials[m].density;
+  }
+  return rho;
+}
+
 /// u = momentum / mass where a particle reached the face; walls zero. With a
 /// `coef` (the liquid field), the face density is mass / count and coef =
-/// rho_ref / rho enters the pressure solve.
+/// rho_ref / rho enters the pressure solve; when every particle has the same
+/// `density` (> 0), coef is that ratio and the count was not gathered.
 void normalise_faces(const Exec& ex, const MacGrid& g, int a, double* u, const double* w,
-                     double* coef, int* valid, double rho_ref) {
+                     double* coef, int* valid, double rho_ref, double density) {
   GridView v = g.view;
   const int* solid = g.solid.data();
   parallel_for(
@@ -22,7 +34,8 @@ void normalise_faces(const Exec& ex, const MacGrid& g, int a, double* u, const d
         } else {
           bool ok = w[l] > 0 && !buried_face(v, solid, a, l);
           u[l] = ok ? u[l] / w[l] : 0.0;
-          if (coef) coef[l] = ok && coef[l] > 0 ? rho_ref * coef[l] / w[l] : 1.0;
+          if (coef && density > 0) coef[l] = ok ? rho_ref / density : 1.0;
+          if (coef && density <= 0) coef[l] = ok && coef[l] > 0 ? rho_ref * coef[l] / w[l] : 1.0;
           valid[l] = ok;
         }
       });
@@ -67,15 +80,19 @@ void p2g(Simulation& sim, double) {
   // Mass-weighted: momentum rho v, mass rho and plain weight per face.
   FaceFields mom{{g.u[0].data(), g.u[1].data(), g.u[2].data()}};
   FaceFields mass{{g.weight[0].data(), g.weight[1].data(), g.weight[2].data()}};
+  // One density everywhere (most liquid scenes): mass is rho times the count,
+  // so the count is not splatted (a third of p2g's adds).
+  double density = single_density(sim.scene);
   double* const count[3] = {g.coef[0].data(), g.coef[1].data(), g.coef[2].data()};
-  splat_phase(sim, false, mom, mass, count);
+  double* const none[3] = {nullptr, nullptr, nullptr};
+  splat_phase(sim, false, mom, mass, density > 0 ? none : count);
   double rho_ref = material_table(sim.scene).reference;
   for (int a = 0; a < 3; ++a) {
     sim.halo.scatter_add(g.u[a]);
     sim.halo.scatter_add(g.weight[a]);
-    sim.halo.scatter_add(g.coef[a]);
+    if (density <= 0) sim.halo.scatter_add(g.coef[a]);
     normalise_faces(sim.exec, g, a, g.u[a].data(), g.weight[a].data(), g.coef[a].data(),
-                    g.valid[a].data(), rho_ref);
+                    g.valid[a].data(), rho_ref, density);
     sim.halo.gather(g.coef[a]);
     sim.halo.gather(g.u[a]);
     sim.halo.gather(g.valid[a]);
@@ -96,7 +113,7 @@ void p2g_air(Simulation& sim, double) {
     sim.halo.scatter_add(g.ua[a]);
     sim.halo.scatter_add(g.mix[a]);
     normalise_faces(sim.exec, g, a, g.ua[a].data(), g.mix[a].data(), nullptr, g.valid_a[a].data(),
-                    0);
+                    0, 0);
     sim.halo.gather(g.ua[a]);
     sim.halo.gather(g.valid_a[a]);
   }
