@@ -48,6 +48,16 @@ struct LevelSystem {
   const double* c[3];
 };
 
+/// \brief The storage indices of a level's updated cells, in storage order: the
+/// loops that touch only unknowns run over these, not over the whole box (the
+/// liquid often fills a fraction of it).
+struct CellList {
+  const int* at;
+  Index n;
+  FLOE_HD Index operator()(Index i) const { return at[i]; }
+  FLOE_HD Index size() const { return n; }
+};
+
 /// \brief Sum over the unknown neighbours m of cell l of coef(l, m) x[m].
 FLOE_HD inline double neighbour_sum(const LevelSystem& s, const double* x, Index l) {
   double sum = 0;

@@ -6,6 +6,7 @@
 
 #include "decomposition/halo.hpp"
 #include "floe/comm_clock.hpp"
+#include "floe/scan.hpp"
 #include "kernels/multigrid_k.hpp"
 
 namespace floe {
@@ -40,9 +41,25 @@ struct Level {
   // one red-black Gauss-Seidel over all ranks.
   LevelSystem relax{};
   const int* update = nullptr;
+  // The `update` cells: of colour 1 and of colour 2 (the sweeps), and all of
+  // them in storage order (the other loops: a colour's cells alone are every
+  // other cell, so a loop over both colours in turn reads each line twice).
+  Array<int> colour[2], all;
   std::function<void()> refresh;
   double* x = nullptr;
   const double* b = nullptr;
+
+  CellList cells() const { return CellList{all.data(), all.size()}; }
+  /// Lists the update cells; zeroes r (restriction reads it off them).
+  void list_cells(const Exec& ex) {
+    const int* u = update;
+    for (int c = 0; c < 2; ++c)
+      colour[c] = indices_where(
+          ex, unk.size(), FLOE_LAMBDA(Index l) { return u[l] == 1 + c; });
+    all = indices_where(
+        ex, unk.size(), FLOE_LAMBDA(Index l) { return u[l] != 0; });
+    r.zero();
+  }
 };
 
 struct MultigridSolver::Impl {
@@ -100,17 +117,16 @@ MultigridSolver::Impl::Impl(const Exec& e, const GridView& view, const SolverSet
 /// Red-black Gauss-Seidel: `sweeps` pairs of half-sweeps, colour `first` first.
 void smooth(const Exec& ex, Level& L, int first, int sweeps) {
   LevelSystem s = L.relax;
-  const int* update = L.update;
   double* x = L.x;
   const double* b = L.b;
-  // Over the whole storage (ghost cells are never unknowns): the colour is in
-  // the mask, so no index arithmetic per cell.
   for (int it = 0; it < 2 * sweeps; ++it) {
-    int mark = 1 + ((first + it) & 1);
+    const Array<int>& half = L.colour[(first + it) & 1];
+    const int* cells = half.data();
     if (L.refresh) L.refresh();
     parallel_for(
-        ex, L.unk.size(), FLOE_LAMBDA(Index l) {
-          if (update[l] == mark) x[l] = relaxed(s, x, b, l);
+        ex, half.size(), FLOE_LAMBDA(Index i) {
+          Index l = cells[i];
+          x[l] = relaxed(s, x, b, l);
         });
   }
 }
@@ -136,14 +152,16 @@ void solve_coarsest(const Exec& ex, Level& C) {
 
 void residual(const Exec& ex, Level& L) {
   LevelSystem s = L.relax;
-  const int* update = L.update;
+  CellList cells = L.cells();
   const double* x = L.x;
   const double* b = L.b;
   double* r = L.r.data();
   if (L.refresh) L.refresh();
   parallel_for(
-      ex, L.unk.size(),
-      FLOE_LAMBDA(Index l) { r[l] = update[l] ? b[l] - apply_row(s, x, l) : 0.0; });
+      ex, cells.size(), FLOE_LAMBDA(Index i) {
+        Index l = cells(i);
+        r[l] = b[l] - apply_row(s, x, l);
+      });
 }
 
 /// b of the coarse level = P^T r of the fine (the sum over unknown children).
@@ -167,13 +185,12 @@ void restrict_to(const Exec& ex, const Level& fine, Level& coarse) {
 /// x of the fine level += P x of the coarse.
 void prolong_add(const Exec& ex, const Level& coarse, Level& fine) {
   LevelView f = fine.lv, cv = coarse.lv;
-  const int* unk = fine.sys.unk;
+  CellList cells = fine.cells();
   const double* xc = coarse.x;
   double* x = fine.x;
-  // Over the storage: the index arithmetic only where there is an unknown.
   parallel_for(
-      ex, fine.unk.size(), FLOE_LAMBDA(Index l) {
-        if (!unk[l]) return;
+      ex, cells.size(), FLOE_LAMBDA(Index c) {
+        Index l = cells(c);
         int i, j, k;
         f.coords(l, i, j, k);
         x[l] += xc[cv.idx(i / 2, j / 2, k / 2)];
@@ -226,17 +243,18 @@ void vcycle(const Exec& ex, std::vector<Level>& levels) {
 /// unknowns all ranks hold, the ranks.
 struct Fine {
   Exec ex;
-  Index count;
-  const int* own;
+  CellList own;
   double unknowns;
   MPI_Comm comm;
 };
 
 double dot(const Fine& f, const double* a, const double* b) {
-  const Exec& ex = f.ex;
-  const int* unk = f.own;
+  CellList own = f.own;
   double local = reduce_sum(
-      ex, f.count, FLOE_LAMBDA(Index l) { return unk[l] ? a[l] * b[l] : 0.0; });
+      f.ex, own.size(), FLOE_LAMBDA(Index i) {
+        Index l = own(i);
+        return a[l] * b[l];
+      });
   double global = 0;
   comm::allreduce(&local, &global, 1, MPI_SUM, f.comm);
   return global;
@@ -244,26 +262,26 @@ double dot(const Fine& f, const double* a, const double* b) {
 
 /// Takes the mean over the unknowns out of x (the closed system's null space).
 void remove_mean(const Fine& f, double* x) {
-  const Exec& ex = f.ex;
-  const int* unk = f.own;
+  CellList own = f.own;
   double local = reduce_sum(
-      ex, f.count, FLOE_LAMBDA(Index l) { return unk[l] ? x[l] : 0.0; });
+      f.ex, own.size(), FLOE_LAMBDA(Index i) { return x[own(i)]; });
   double sum = 0;
   comm::allreduce(&local, &sum, 1, MPI_SUM, f.comm);
   double mean = f.unknowns > 0 ? sum / f.unknowns : 0.0;
   parallel_for(
-      ex, f.count, FLOE_LAMBDA(Index l) {
-        if (unk[l]) x[l] -= mean;
-      });
+      f.ex, own.size(), FLOE_LAMBDA(Index i) { x[own(i)] -= mean; });
 }
 
 /// y = A x on the owned unknowns; x's ghost cells are filled first.
 void apply(const Fine& f, const LevelSystem& all, Array<double>& xa, double* y, Halo& halo) {
   halo.gather(xa);
   const double* x = xa.data();
-  const int* own = f.own;
+  CellList own = f.own;
   parallel_for(
-      f.ex, f.count, FLOE_LAMBDA(Index l) { y[l] = own[l] ? apply_row(all, x, l) : 0.0; });
+      f.ex, own.size(), FLOE_LAMBDA(Index i) {
+        Index l = own(i);
+        y[l] = apply_row(all, x, l);
+      });
 }
 
 /// r = b - A x on the owned unknowns (q is scratch), without the null space
@@ -271,9 +289,12 @@ void apply(const Fine& f, const LevelSystem& all, Array<double>& xa, double* y, 
 void true_residual(const Fine& f, const LevelSystem& all, const double* b, Array<double>& x,
                    double* q, double* r, bool closed, Halo& halo) {
   apply(f, all, x, q, halo);
-  const int* own = f.own;
+  CellList own = f.own;
   parallel_for(
-      f.ex, f.count, FLOE_LAMBDA(Index l) { r[l] = own[l] ? b[l] - q[l] : 0.0; });
+      f.ex, own.size(), FLOE_LAMBDA(Index i) {
+        Index l = own(i);
+        r[l] = b[l] - q[l];
+      });
   if (closed) remove_mean(f, r);
 }
 
@@ -307,23 +328,26 @@ SolveReport MultigridSolver::solve(const CellSystem& sys, const Array<double>& r
   const double* c[3] = {(*sys.coef)[0].data(), (*sys.coef)[1].data(), (*sys.coef)[2].data()};
   L0.sys = LevelSystem{L0.lv, own, sys.diag->data(), {c[0], c[1], c[2]}};
   LevelSystem all{L0.lv, unk_all, sys.diag->data(), {c[0], c[1], c[2]}};
-  double unknowns = 0;  // what remove_mean divides by (the closed box only)
-  if (closed) {
-    double owned = reduce_sum(
-        ex, v.count(), FLOE_LAMBDA(Index l) { return own[l] ? 1.0 : 0.0; });
-    comm::allreduce(&owned, &unknowns, 1, MPI_SUM, m.comm);
-  }
-  Fine f{ex, v.count(), own, unknowns, m.comm};
   int ranks = 1;
   MPI_Comm_size(m.comm, &ranks);
   L0.relax = ranks > 1 ? all : L0.sys;
   L0.update = own;
+  L0.list_cells(ex);
   L0.refresh = nullptr;
   if (ranks > 1) {
     Array<double>* zp = &m.z;
     L0.refresh = [zp, &halo] { halo.gather(*zp); };
   }
-  for (size_t l = 1; l < m.levels.size(); ++l) coarsen(ex, m.levels[l - 1], m.levels[l]);
+  for (size_t l = 1; l < m.levels.size(); ++l) {
+    coarsen(ex, m.levels[l - 1], m.levels[l]);
+    m.levels[l].list_cells(ex);
+  }
+  double unknowns = 0;  // what remove_mean divides by (the closed box only)
+  if (closed) {
+    double owned = double(L0.cells().size());
+    comm::allreduce(&owned, &unknowns, 1, MPI_SUM, m.comm);
+  }
+  Fine f{ex, L0.cells(), unknowns, m.comm};
 
   double* r = m.r.data();
   double* z = m.z.data();
@@ -358,13 +382,17 @@ SolveReport MultigridSolver::solve(const CellSystem& sys, const Array<double>& r
     double beta = it == 0 ? 0.0 : rz_new / rz;
     rz = rz_new;
     bool first = it == 0;  // p holds nothing yet (0 * garbage may be NaN)
+    CellList cells = f.own;
     parallel_for(
-        ex, v.count(), FLOE_LAMBDA(Index l) { p[l] = first ? z[l] : z[l] + beta * p[l]; });
+        ex, cells.size(), FLOE_LAMBDA(Index i) {
+          Index l = cells(i);
+          p[l] = first ? z[l] : z[l] + beta * p[l];
+        });
     apply(f, all, m.p, q, halo);
     double alpha = rz / dot(f, p, q);
     double local = reduce_sum(
-        ex, v.count(), FLOE_LAMBDA(Index l) {
-          if (!own[l]) return 0.0;
+        ex, cells.size(), FLOE_LAMBDA(Index i) {
+          Index l = cells(i);
           x[l] += alpha * p[l];
           r[l] -= alpha * q[l];
           return r[l] * r[l];

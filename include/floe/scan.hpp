@@ -10,4 +10,23 @@ namespace floe {
 /// array does not travel to the host and back.
 Index exclusive_scan(const Exec& ex, Array<int>& a);
 
+/// \brief The i in [0, n) with keep(i), in increasing order (a stream
+/// compaction: flags, their prefix sum, then each kept i to its place).
+template <class Keep>
+Array<int> indices_where(const Exec& ex, Index n, Keep keep) {
+  Array<int> at(ex, n + 1);
+  int* flag = at.data();
+  parallel_for(
+      ex, n + 1, FLOE_LAMBDA(Index i) { flag[i] = i < n && keep(i) ? 1 : 0; });
+  Index total = exclusive_scan(ex, at);
+  Array<int> out(ex, total);
+  int* o = out.data();
+  const int* pos = at.data();
+  parallel_for(
+      ex, n, FLOE_LAMBDA(Index i) {
+        if (pos[i + 1] != pos[i]) o[pos[i]] = int(i);
+      });
+  return out;
+}
+
 }  // namespace floe
