@@ -49,10 +49,12 @@ template <class F>
 FLOE_HD inline void for_corners(const GridView& v, const Stencil& s, F f) {
   double wx[2] = {1 - s.f[0], s.f[0]}, wy[2] = {1 - s.f[1], s.f[1]}, wz[2] = {1 - s.f[2], s.f[2]};
   Index sy = v.stride(1), sz = v.stride(2);
-  for (int c = 0; c < 8; ++c) {
-    int dx = c & 1, dy = (c >> 1) & 1, dz = c >> 2;
-    f(s.base + dx + dy * sy + dz * sz, wx[dx] * wy[dy] * wz[dz]);
-  }
+  for (int dz = 0; dz < 2; ++dz)
+    for (int dy = 0; dy < 2; ++dy) {
+      Index row = s.base + dy * sy + dz * sz;
+      f(row, wx[0] * wy[dy] * wz[dz]);
+      f(row + 1, wx[1] * wy[dy] * wz[dz]);
+    }
 }
 
 /// \brief a += v, atomically unless the caller keeps concurrent writers apart
