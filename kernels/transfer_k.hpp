@@ -79,24 +79,6 @@ FLOE_HD inline void splat(const GridView& v, const Stencil& s, double value, dou
 /// mom, w rho into mass and w into count (if given).
 FLOE_HD inline void splat_momentum(const GridView& v, const Stencil& s, double rho, double vel,
                                    double* mom, double* mass, double* count, bool atomic) {
-#if defined(__CUDA_ARCH__)
-  // Particles sorted by cell put lanes of a warp on the same stencil: they sum
-  // among themselves and one lane adds, so the faces see fewer atomics.
-  namespace cg = cooperative_groups;
-  cg::coalesced_group g = cg::labeled_partition(cg::coalesced_threads(), unsigned(s.base));
-  if (atomic && g.size() > 1) {
-    for_corners(v, s, [&](Index l, double w) {
-      double m = cg::reduce(g, w * rho * vel, cg::plus<double>());
-      double r = cg::reduce(g, w * rho, cg::plus<double>());
-      double c = count ? cg::reduce(g, w, cg::plus<double>()) : 0.0;
-      if (g.thread_rank() != 0) return;
-      atomicAdd(mom + l, m);
-      atomicAdd(mass + l, r);
-      if (count) atomicAdd(count + l, c);
-    });
-    return;
-  }
-#endif
   for_corners(v, s, [&](Index l, double w) {
     add_to(mom + l, w * rho * vel, atomic);
     add_to(mass + l, w * rho, atomic);

@@ -128,10 +128,14 @@ void diffuse_heat(Simulation& sim, double dt) {
       ex, n, FLOE_LAMBDA(Index l) {
         double* kf[3] = {k0, k1, k2};
         for (int a = 0; a < 3; ++a) {
+          // o exists only where l has a low cell (the first layer has none).
           Index o = l - v.stride(a);
-          bool ok = has_low_cell(v, a, l) && K[l] != kAir && K[o] != kAir;
+          if (!(has_low_cell(v, a, l) && K[l] != kAir && K[o] != kAir)) {
+            kf[a][l] = 0.0;
+            continue;
+          }
           double bf = K[l] == 2 ? b[o] : (K[o] == 2 ? b[l] : 0.5 * (b[l] + b[o]));
-          kf[a][l] = ok ? scale * bf : 0.0;
+          kf[a][l] = scale * bf;
         }
       });
   parallel_for(
