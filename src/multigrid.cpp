@@ -23,6 +23,9 @@ constexpr double kCoarseScale = 0.5;
 // level (a few hundred cells), symmetric pairs of sweeps.
 constexpr int kSmooth = 2;
 constexpr int kCoarsest = 16;
+// A level with at most this many unknowns is smoothed in one launch (one block
+// of threads on the GPU: a launch per half-sweep would cost more than the work).
+constexpr Index kOneLaunch = 2048;
 // Coarsen while a level has more than this many cells along some axis.
 constexpr int kCoarsestSide = 4;
 
@@ -41,10 +44,10 @@ struct Level {
   // one red-black Gauss-Seidel over all ranks.
   LevelSystem relax{};
   const int* update = nullptr;
-  // The `update` cells: of colour 1 and of colour 2 (the sweeps), and all of
-  // them in storage order (the other loops: a colour's cells alone are every
-  // other cell, so a loop over both colours in turn reads each line twice).
-  Array<int> colour[2], all;
+  // The `update` cells in storage order; a half-sweep runs over all of them and
+  // skips the other colour (one list to build per solve and level, each line
+  // read once per loop).
+  Array<int> all;
   std::function<void()> refresh;
   double* x = nullptr;
   const double* b = nullptr;
@@ -53,9 +56,6 @@ struct Level {
   /// Lists the update cells; zeroes r (restriction reads it off them).
   void list_cells(const Exec& ex) {
     const int* u = update;
-    for (int c = 0; c < 2; ++c)
-      colour[c] = indices_where(
-          ex, unk.size(), FLOE_LAMBDA(Index l) { return u[l] == 1 + c; });
     all = indices_where(
         ex, unk.size(), FLOE_LAMBDA(Index l) { return u[l] != 0; });
     r.zero();
@@ -119,14 +119,23 @@ void smooth(const Exec& ex, Level& L, int first, int sweeps) {
   LevelSystem s = L.relax;
   double* x = L.x;
   const double* b = L.b;
+  const int* update = L.update;
+  CellList cells = L.cells();
+  if (!L.refresh && cells.size() <= kOneLaunch) {  // a small level: all half-sweeps at once
+    stepped_for(
+        ex, cells.size(), 2 * sweeps, FLOE_LAMBDA(int step, Index i) {
+          Index l = cells(i);
+          if (update[l] == 1 + ((first + step) & 1)) x[l] = relaxed(s, x, b, l);
+        });
+    return;
+  }
   for (int it = 0; it < 2 * sweeps; ++it) {
-    const Array<int>& half = L.colour[(first + it) & 1];
-    const int* cells = half.data();
+    int mark = 1 + ((first + it) & 1);
     if (L.refresh) L.refresh();
     parallel_for(
-        ex, half.size(), FLOE_LAMBDA(Index i) {
-          Index l = cells[i];
-          x[l] = relaxed(s, x, b, l);
+        ex, cells.size(), FLOE_LAMBDA(Index i) {
+          Index l = cells(i);
+          if (update[l] == mark) x[l] = relaxed(s, x, b, l);
         });
   }
 }

@@ -115,7 +115,7 @@ void stepped_for(const Exec& ex, Index n, int steps, F f) {
   if (n <= 0 || steps <= 0) return;
 #if defined(__CUDACC__)
   if (ex.on_device()) {
-    detail::stepped_kernel<<<1, 256>>>(n, steps, f);
+    detail::stepped_kernel<<<1, 1024>>>(n, steps, f);
     check_launch("stepped_for");
     return;
   }
