@@ -1,35 +1,40 @@
 #include "floe/stages.hpp"
+#include "kernels/transfer_k.hpp"
 
 namespace floe {
 
 namespace {
-/// One layer, in place: an invalid face with valid neighbours (same component)
-/// takes their mean and is marked 2, so that no face of this layer reads
-/// another of it; the marks become 1 afterwards. Only the faces that change
-/// are written (a copying sweep moved the whole field every layer).
-void grow_layer(const Exec& ex, const GridView v, double* u, int* valid) {
+/// Layer s (from 0) of all three components in one launch, in place: an
+/// invalid face with neighbours valid before this layer (mark 1, or 2 + an
+/// earlier layer) takes their mean and is marked 2 + s, so no face of this
+/// layer reads another of it. Only the faces that change are written.
+void grow_layer(const Exec& ex, const GridView v, FaceFields u, int* const valid[3], int s) {
+  int* v0 = valid[0];
+  int* v1 = valid[1];
+  int* v2 = valid[2];
+  Index count = v.count();
   parallel_for(
-      ex, v.count(), FLOE_LAMBDA(Index l) {
-        if (valid[l]) return;
+      ex, 3 * count, FLOE_LAMBDA(Index at) {
+        int a = int(at / count);
+        Index l = at - a * count;
+        int* ok = a == 0 ? v0 : (a == 1 ? v1 : v2);
+        double* f = u.c[a];
+        if (ok[l]) return;
         Index far = v.stride(2);  // the farthest neighbour (keeps m in the storage)
-        if (l < far || l + far >= v.count()) return;
+        if (l < far || l + far >= count) return;
         double sum = 0;
         int n = 0;
-        for (int a = 0; a < 3; ++a)
-          for (int s = -1; s <= 1; s += 2) {
-            Index m = l + s * v.stride(a);
-            if (valid[m] == 1) sum += u[m], ++n;
+        for (int b = 0; b < 3; ++b)
+          for (int d = -1; d <= 1; d += 2) {
+            Index m = l + d * v.stride(b);
+            if (ok[m] != 0 && ok[m] < 2 + s) sum += f[m], ++n;
           }
         if (n == 0) return;  // most faces far from the liquid: no index arithmetic
         int i, j, k;
         v.ijk(l, i, j, k);
         if (!v.interior(i, j, k)) return;
-        u[l] = sum / n;
-        valid[l] = 2;
-      });
-  parallel_for(
-      ex, v.count(), FLOE_LAMBDA(Index l) {
-        if (valid[l] == 2) valid[l] = 1;
+        f[l] = sum / n;
+        ok[l] = 2 + s;
       });
 }
 }  // namespace
@@ -39,11 +44,22 @@ void extrapolate_faces(Simulation& sim, std::array<Array<double>, 3>& u,
   // Layers grow over the whole extent without exchanges: a value `layers` deep
   // depends only on data within `layers` faces, and owned faces are kGhost from
   // the edge, so they come out exact; one gather then refreshes the ghosts.
-  for (int a = 0; a < 3; ++a) {
-    for (int s = 0; s < layers; ++s)
-      grow_layer(sim.exec, sim.grid.view, u[a].data(), valid[a].data());
-    sim.halo.gather(u[a]);
-  }
+  GridView v = sim.grid.view;
+  FaceFields f{{u[0].data(), u[1].data(), u[2].data()}};
+  int* const ok[3] = {valid[0].data(), valid[1].data(), valid[2].data()};
+  for (int s = 0; s < layers; ++s) grow_layer(sim.exec, v, f, ok, s);
+  int* v0 = ok[0];
+  int* v1 = ok[1];
+  int* v2 = ok[2];
+  Index count = v.count();
+  parallel_for(
+      sim.exec, 3 * count, FLOE_LAMBDA(Index at) {
+        int a = int(at / count);
+        int* m = a == 0 ? v0 : (a == 1 ? v1 : v2);
+        Index l = at - a * count;
+        if (m[l] > 1) m[l] = 1;
+      });
+  for (int a = 0; a < 3; ++a) sim.halo.gather(u[a]);
 }
 
 void extrapolate_velocity(Simulation& sim, double) {

@@ -35,7 +35,7 @@ struct Level {
   LevelView lv;
   Array<int> unk;
   Array<double> diag, c[3];  // coarse levels only: level 0 reads the grid's
-  Array<double> x_store, b_store, r;
+  Array<double> x_store, b_store;
   LevelSystem sys{};  // the level's own block: what the coarser level is built from
   // What the smoother and the residual read (`relax`) and which cells they
   // update, with their colour (`update`): the level's own block, except on
@@ -53,12 +53,11 @@ struct Level {
   const double* b = nullptr;
 
   CellList cells() const { return CellList{all.data(), all.size()}; }
-  /// Lists the update cells; zeroes r (restriction reads it off them).
+  /// Lists the update cells.
   void list_cells(const Exec& ex) {
     const int* u = update;
     all = indices_where(
         ex, unk.size(), FLOE_LAMBDA(Index l) { return u[l] != 0; });
-    r.zero();
   }
 };
 
@@ -89,7 +88,6 @@ MultigridSolver::Impl::Impl(const Exec& e, const GridView& view, const SolverSet
                     Index(v.ex[0]),
                     Index(v.ex[0]) * v.ex[1]};
   L0.unk = Array<int>(ex, count);
-  L0.r = Array<double>(ex, count);
   levels.push_back(std::move(L0));
   for (;;) {
     const LevelView& f = levels.back().lv;
@@ -100,7 +98,7 @@ MultigridSolver::Impl::Impl(const Exec& e, const GridView& view, const SolverSet
     Index size = Index(n[0] + 2) * (n[1] + 2) * (n[2] + 2);
     L.unk = Array<int>(ex, size);
     L.unk.zero();  // ghost cells stay outside
-    for (Array<double>* a : {&L.diag, &L.c[0], &L.c[1], &L.c[2], &L.x_store, &L.b_store, &L.r}) {
+    for (Array<double>* a : {&L.diag, &L.c[0], &L.c[1], &L.c[2], &L.x_store, &L.b_store}) {
       *a = Array<double>(ex, size);
       a->zero();
     }
@@ -159,25 +157,17 @@ void solve_coarsest(const Exec& ex, Level& C) {
       });
 }
 
-void residual(const Exec& ex, Level& L) {
-  LevelSystem s = L.relax;
-  CellList cells = L.cells();
-  const double* x = L.x;
-  const double* b = L.b;
-  double* r = L.r.data();
-  if (L.refresh) L.refresh();
-  parallel_for(
-      ex, cells.size(), FLOE_LAMBDA(Index i) {
-        Index l = cells(i);
-        r[l] = b[l] - apply_row(s, x, l);
-      });
-}
-
-/// b of the coarse level = P^T r of the fine (the sum over unknown children).
-void restrict_to(const Exec& ex, const Level& fine, Level& coarse) {
+/// b of the coarse level = P^T (b - A x) of the fine: each coarse cell sums the
+/// residuals of its unknown children, computed there (the fine residual is
+/// never stored).
+void restrict_residual(const Exec& ex, Level& fine, Level& coarse) {
   LevelView f = fine.lv, cv = coarse.lv;
-  const double* r = fine.r.data();
+  LevelSystem s = fine.relax;
+  const int* update = fine.update;
+  const double* x = fine.x;
+  const double* r = fine.b;
   double* b = coarse.b_store.data();
+  if (fine.refresh) fine.refresh();
   parallel_for(
       ex, cv.cells(), FLOE_LAMBDA(Index c) {
         int I, J, K;
@@ -185,7 +175,7 @@ void restrict_to(const Exec& ex, const Level& fine, Level& coarse) {
         double sum = 0;
         for (int d = 0; d < 8; ++d) {
           Index l = child(f, I, J, K, d & 1, (d >> 1) & 1, d >> 2);
-          if (l >= 0) sum += r[l];  // r is 0 off the unknowns
+          if (l >= 0 && update[l]) sum += r[l] - apply_row(s, x, l);
         }
         b[L] = sum;
       });
@@ -236,8 +226,7 @@ void vcycle(const Exec& ex, std::vector<Level>& levels) {
     else
       L.x_store.zero();
     smooth(ex, L, 0, kSmooth);
-    residual(ex, L);
-    restrict_to(ex, L, levels[l + 1]);
+    restrict_residual(ex, L, levels[l + 1]);
   }
   Level& C = levels.back();
   C.x_store.zero();
