@@ -4,20 +4,22 @@
 namespace floe {
 
 namespace {
+/// The valid marks of the three face grids, passed to kernels by value.
+struct FaceMarks {
+  int* c[3];
+};
+
 /// Layer s (from 0) of all three components in one launch, in place: an
 /// invalid face with neighbours valid before this layer (mark 1, or 2 + an
 /// earlier layer) takes their mean and is marked 2 + s, so no face of this
 /// layer reads another of it. Only the faces that change are written.
-void grow_layer(const Exec& ex, const GridView v, FaceFields u, int* const valid[3], int s) {
-  int* v0 = valid[0];
-  int* v1 = valid[1];
-  int* v2 = valid[2];
+void grow_layer(const Exec& ex, const GridView v, FaceFields u, FaceMarks valid, int s) {
   Index count = v.count();
   parallel_for(
       ex, 3 * count, FLOE_LAMBDA(Index at) {
         int a = int(at / count);
         Index l = at - a * count;
-        int* ok = a == 0 ? v0 : (a == 1 ? v1 : v2);
+        int* ok = valid.c[a];
         double* f = u.c[a];
         if (ok[l]) return;
         Index far = v.stride(2);  // the farthest neighbour (keeps m in the storage)
@@ -46,16 +48,13 @@ void extrapolate_faces(Simulation& sim, std::array<Array<double>, 3>& u,
   // the edge, so they come out exact; one gather then refreshes the ghosts.
   GridView v = sim.grid.view;
   FaceFields f{{u[0].data(), u[1].data(), u[2].data()}};
-  int* const ok[3] = {valid[0].data(), valid[1].data(), valid[2].data()};
+  FaceMarks ok{{valid[0].data(), valid[1].data(), valid[2].data()}};
   for (int s = 0; s < layers; ++s) grow_layer(sim.exec, v, f, ok, s);
-  int* v0 = ok[0];
-  int* v1 = ok[1];
-  int* v2 = ok[2];
   Index count = v.count();
   parallel_for(
       sim.exec, 3 * count, FLOE_LAMBDA(Index at) {
         int a = int(at / count);
-        int* m = a == 0 ? v0 : (a == 1 ? v1 : v2);
+        int* m = ok.c[a];
         Index l = at - a * count;
         if (m[l] > 1) m[l] = 1;
       });
