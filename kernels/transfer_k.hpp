@@ -15,11 +15,10 @@ struct Stencil {
   double f[3];  // fractional offsets in [0, 1] along x, y, z
 };
 
-/// \brief Stencil of position (x, y, z) [m] on the grid whose samples sit at
-/// (i + off) h per axis: off = 0 on the normal axis of a face grid, 1/2 elsewhere.
-FLOE_HD inline Stencil stencil(const GridView& v, double x, double y, double z, double ox,
-                               double oy, double oz) {
-  double g[3] = {x / v.h - ox, y / v.h - oy, z / v.h - oz};
+/// \brief Stencil of the point at grid coordinates (gx, gy, gz): its position
+/// over h, less the offset of the samples (see stencil).
+FLOE_HD inline Stencil stencil_at(const GridView& v, double gx, double gy, double gz) {
+  double g[3] = {gx, gy, gz};
   int b[3];
   Stencil s;
   for (int a = 0; a < 3; ++a) {
@@ -34,6 +33,22 @@ FLOE_HD inline Stencil stencil(const GridView& v, double x, double y, double z, 
   }
   s.base = v.idx(b[0], b[1], b[2]);
   return s;
+}
+
+/// \brief Stencil of position (x, y, z) [m] on the grid whose samples sit at
+/// (i + off) h per axis: off = 0 on the normal axis of a face grid, 1/2 elsewhere.
+FLOE_HD inline Stencil stencil(const GridView& v, double x, double y, double z, double ox,
+                               double oy, double oz) {
+  return stencil_at(v, x / v.h - ox, y / v.h - oy, z / v.h - oz);
+}
+
+/// \brief The stencils of one position on the three face grids (the position
+/// divided by h once for all three).
+FLOE_HD inline void face_stencils(const GridView& v, double x, double y, double z, Stencil s[3]) {
+  double g[3] = {x / v.h, y / v.h, z / v.h};
+  for (int a = 0; a < 3; ++a)
+    s[a] = stencil_at(v, g[0] - (a == 0 ? 0.0 : 0.5), g[1] - (a == 1 ? 0.0 : 0.5),
+                      g[2] - (a == 2 ? 0.0 : 0.5));
 }
 
 /// \brief Offsets of the sample points of face grid `axis` (or cell centres for axis < 0).
@@ -117,21 +132,17 @@ struct ConstFaceFields {
 FLOE_HD inline void sample_velocity_pair(const GridView& v, ConstFaceFields u, ConstFaceFields u0,
                                          double x, double y, double z, double out[3],
                                          double out0[3]) {
-  for (int a = 0; a < 3; ++a) {
-    double ox, oy, oz;
-    sample_offset(a, ox, oy, oz);
-    interpolate_pair(v, stencil(v, x, y, z, ox, oy, oz), u.c[a], u0.c[a], out[a], out0[a]);
-  }
+  Stencil s[3];
+  face_stencils(v, x, y, z, s);
+  for (int a = 0; a < 3; ++a) interpolate_pair(v, s[a], u.c[a], u0.c[a], out[a], out0[a]);
 }
 
 /// \brief The grid velocity at a point: each component from its own face grid.
 FLOE_HD inline void sample_velocity(const GridView& v, ConstFaceFields u, double x, double y,
                                     double z, double out[3]) {
-  for (int a = 0; a < 3; ++a) {
-    double ox, oy, oz;
-    sample_offset(a, ox, oy, oz);
-    out[a] = interpolate(v, stencil(v, x, y, z, ox, oy, oz), u.c[a]);
-  }
+  Stencil s[3];
+  face_stencils(v, x, y, z, s);
+  for (int a = 0; a < 3; ++a) out[a] = interpolate(v, s[a], u.c[a]);
 }
 
 }  // namespace floe

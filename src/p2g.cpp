@@ -60,12 +60,10 @@ void splat_phase(Simulation& sim, bool air, FaceFields mom, FaceFields mass,
         double rho = mt.density[mat[p]];
         double vp[3] = {vel[p].x, vel[p].y, vel[p].z};
         double* cnt[3] = {c0, c1, c2};
-        for (int a = 0; a < 3; ++a) {
-          double ox, oy, oz;
-          sample_offset(a, ox, oy, oz);
-          Stencil st = stencil(v, x[p].x, x[p].y, x[p].z, ox, oy, oz);
-          splat_momentum(v, st, rho, vp[a], mom.c[a], mass.c[a], cnt[a], atomic);
-        }
+        Stencil st[3];
+        face_stencils(v, x[p].x, x[p].y, x[p].z, st);
+        for (int a = 0; a < 3; ++a)
+          splat_momentum(v, st[a], rho, vp[a], mom.c[a], mass.c[a], cnt[a], atomic);
       });
 }
 }  // namespace
