@@ -3,11 +3,12 @@
 namespace floe {
 
 namespace {
-/// One layer, in place: an invalid face with valid neighbours (same component)
-/// takes their mean and is marked 2, so that no face of this layer reads
-/// another of it; the marks become 1 afterwards. Only the faces that change
-/// are written (a copying sweep moved the whole field every layer).
-void grow_layer(const Exec& ex, const GridView v, double* u, int* valid) {
+/// Layer s (from 0) of one component, in place: an invalid face with
+/// neighbours valid before this layer (mark 1, or 2 + an earlier layer) takes
+/// their mean and is marked 2 + s, so that no face of this layer reads another
+/// of it. Only the faces that change are written.
+void grow_layer(const Exec& ex, const GridView v, double* u, int* valid, int s) {
+  int mark = 2 + s;
   parallel_for(
       ex, v.count(), FLOE_LAMBDA(Index l) {
         if (valid[l]) return;
@@ -16,20 +17,16 @@ void grow_layer(const Exec& ex, const GridView v, double* u, int* valid) {
         double sum = 0;
         int n = 0;
         for (int a = 0; a < 3; ++a)
-          for (int s = -1; s <= 1; s += 2) {
-            Index m = l + s * v.stride(a);
-            if (valid[m] == 1) sum += u[m], ++n;
+          for (int d = -1; d <= 1; d += 2) {
+            Index m = l + d * v.stride(a);
+            if (valid[m] != 0 && valid[m] < mark) sum += u[m], ++n;
           }
         if (n == 0) return;  // most faces far from the liquid: no index arithmetic
         int i, j, k;
         v.ijk(l, i, j, k);
         if (!v.interior(i, j, k)) return;
         u[l] = sum / n;
-        valid[l] = 2;
-      });
-  parallel_for(
-      ex, v.count(), FLOE_LAMBDA(Index l) {
-        if (valid[l] == 2) valid[l] = 1;
+        valid[l] = mark;
       });
 }
 }  // namespace
@@ -39,9 +36,14 @@ void extrapolate_faces(Simulation& sim, std::array<Array<double>, 3>& u,
   // Layers grow over the whole extent without exchanges: a value `layers` deep
   // depends only on data within `layers` faces, and owned faces are kGhost from
   // the edge, so they come out exact; one gather then refreshes the ghosts.
+  GridView v = sim.grid.view;
   for (int a = 0; a < 3; ++a) {
-    for (int s = 0; s < layers; ++s)
-      grow_layer(sim.exec, sim.grid.view, u[a].data(), valid[a].data());
+    int* ok = valid[a].data();
+    for (int s = 0; s < layers; ++s) grow_layer(sim.exec, v, u[a].data(), ok, s);
+    parallel_for(
+        sim.exec, v.count(), FLOE_LAMBDA(Index l) {
+          if (ok[l] > 1) ok[l] = 1;  // every layer's mark back to plain valid
+        });
     sim.halo.gather(u[a]);
   }
 }
