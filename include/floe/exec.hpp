@@ -6,9 +6,9 @@
 #include <omp.h>
 
 #include <cstdint>
-#include <vector>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #if defined(__CUDACC__)
 #include <cooperative_groups.h>
@@ -106,8 +106,8 @@ void parallel_for(const Exec& ex, Index n, F f) {
 }
 
 /// \brief Runs f(s, i) for s = 0 .. steps - 1 in order and i in [0, n), every
-/// i of step s before any of step s + 1. For small n (the coarsest multigrid
-/// level): one block of threads does all steps in one launch on the GPU, one
+/// i of step s before any of step s + 1. For small n (the coarse multigrid
+/// levels): one block of threads does all steps in one launch on the GPU, one
 /// thread on the CPU, where a launch or a parallel region per step would cost
 /// more than the work.
 template <class F>
