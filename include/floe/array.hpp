@@ -49,10 +49,12 @@ class Array {
     size_ = capacity_ = 0;
     where_ = ex.backend;
   }
-  /// \brief Resizes, keeping the first min(old, new) elements.
+  /// \brief Resizes, keeping the first min(old, new) elements. The first
+  /// allocation is exact (grid fields never grow); growing an array that has
+  /// one leaves a quarter to spare, so appends (seeding, migration) amortise.
   void resize(Index n) {
     if (n > capacity_) {
-      Index cap = n + n / 4 + 16;
+      Index cap = capacity_ == 0 ? n : n + n / 4 + 16;
       T* p = static_cast<T*>(memory::allocate(where_, sizeof(T) * cap));
       if (size_ > 0) memory::copy(p, on_device(), data_, on_device(), sizeof(T) * size_);
       memory::release(where_, data_);
