@@ -112,22 +112,24 @@ MultigridSolver::Impl::Impl(const Exec& e, const GridView& view, const SolverSet
   }
 }
 
-/// Red-black Gauss-Seidel: `sweeps` pairs of half-sweeps, colour `first` first.
-void smooth(const Exec& ex, Level& L, int first, int sweeps) {
+/// Red-black Gauss-Seidel: `halves` half-sweeps, the colours alternating from
+/// `first`; on a small level that needs no exchange between them, all of them
+/// in one launch.
+void smooth(const Exec& ex, Level& L, int first, int halves) {
   LevelSystem s = L.relax;
   double* x = L.x;
   const double* b = L.b;
   const int* update = L.update;
   CellList cells = L.cells();
-  if (!L.refresh && cells.size() <= kOneLaunch) {  // a small level: all half-sweeps at once
+  if (!L.refresh && cells.size() <= kOneLaunch) {
     stepped_for(
-        ex, cells.size(), 2 * sweeps, FLOE_LAMBDA(int step, Index i) {
+        ex, cells.size(), halves, FLOE_LAMBDA(int step, Index i) {
           Index l = cells(i);
           if (update[l] == 1 + ((first + step) & 1)) x[l] = relaxed(s, x, b, l);
         });
     return;
   }
-  for (int it = 0; it < 2 * sweeps; ++it) {
+  for (int it = 0; it < halves; ++it) {
     int mark = 1 + ((first + it) & 1);
     if (L.refresh) L.refresh();
     parallel_for(
@@ -136,25 +138,6 @@ void smooth(const Exec& ex, Level& L, int first, int sweeps) {
           if (update[l] == mark) x[l] = relaxed(s, x, b, l);
         });
   }
-}
-
-/// The coarsest level's solve: kCoarsest symmetric pairs of sweeps (colours
-/// 1 2 2 1, repeated) are the alternating half-sweeps 1 2 1 ... 1, 2 kCoarsest + 1
-/// of them (a colour relaxed twice in a row changes nothing the second time),
-/// in one launch when no exchange is needed between them.
-void solve_coarsest(const Exec& ex, Level& C) {
-  if (C.refresh) {  // level 0 is the coarsest and spans ranks
-    for (int s = 0; s < kCoarsest; ++s) smooth(ex, C, 0, 1), smooth(ex, C, 1, 1);
-    return;
-  }
-  LevelSystem s = C.relax;
-  const int* update = C.update;
-  double* x = C.x;
-  const double* b = C.b;
-  stepped_for(
-      ex, C.unk.size(), 2 * kCoarsest + 1, FLOE_LAMBDA(int step, Index l) {
-        if (update[l] == 1 + (step & 1)) x[l] = relaxed(s, x, b, l);
-      });
 }
 
 /// b of the coarse level = P^T (b - A x) of the fine: each coarse cell sums the
@@ -225,15 +208,18 @@ void vcycle(const Exec& ex, std::vector<Level>& levels) {
           ex, L.unk.size(), FLOE_LAMBDA(Index i) { x0[i] = 0; });
     else
       L.x_store.zero();
-    smooth(ex, L, 0, kSmooth);
+    smooth(ex, L, 0, 2 * kSmooth);
     restrict_residual(ex, L, levels[l + 1]);
   }
   Level& C = levels.back();
   C.x_store.zero();
-  solve_coarsest(ex, C);
+  // kCoarsest symmetric pairs of sweeps (colours 1 2 2 1, repeated) are the
+  // alternating half-sweeps 1 2 1 ... 1, 2 kCoarsest + 1 of them: a colour
+  // relaxed twice in a row changes nothing the second time.
+  smooth(ex, C, 0, 2 * kCoarsest + 1);
   for (size_t l = n - 1; l-- > 0;) {
     prolong_add(ex, levels[l + 1], levels[l]);
-    smooth(ex, levels[l], 1, kSmooth);  // the pre-smoothing's mirror: M stays symmetric
+    smooth(ex, levels[l], 1, 2 * kSmooth);  // the pre-smoothing's mirror: M stays symmetric
   }
 }
 
