@@ -42,20 +42,22 @@ FLOE_HD inline Stencil stencil(const GridView& v, double x, double y, double z, 
   return stencil_at(v, x / v.h - ox, y / v.h - oy, z / v.h - oz);
 }
 
-/// \brief The stencils of one position on the three face grids (the position
-/// divided by h once for all three).
-FLOE_HD inline void face_stencils(const GridView& v, double x, double y, double z, Stencil s[3]) {
-  double g[3] = {x / v.h, y / v.h, z / v.h};
-  for (int a = 0; a < 3; ++a)
-    s[a] = stencil_at(v, g[0] - (a == 0 ? 0.0 : 0.5), g[1] - (a == 1 ? 0.0 : 0.5),
-                      g[2] - (a == 2 ? 0.0 : 0.5));
-}
-
 /// \brief Offsets of the sample points of face grid `axis` (or cell centres for axis < 0).
 FLOE_HD inline void sample_offset(int axis, double& ox, double& oy, double& oz) {
   ox = axis == 0 ? 0.0 : 0.5;
   oy = axis == 1 ? 0.0 : 0.5;
   oz = axis == 2 ? 0.0 : 0.5;
+}
+
+/// \brief The stencils of one position on the three face grids (the position
+/// divided by h once for all three).
+FLOE_HD inline void face_stencils(const GridView& v, double x, double y, double z, Stencil s[3]) {
+  double g[3] = {x / v.h, y / v.h, z / v.h};
+  for (int a = 0; a < 3; ++a) {
+    double ox, oy, oz;
+    sample_offset(a, ox, oy, oz);
+    s[a] = stencil_at(v, g[0] - ox, g[1] - oy, g[2] - oz);
+  }
 }
 
 /// \brief Calls f(index, weight) for the 8 corners of s, the axis weights
