@@ -1,7 +1,5 @@
 #include "floe/scan.hpp"
 
-#include <vector>
-
 #if defined(__CUDACC__)
 #include <cub/device/device_scan.cuh>
 #endif

@@ -36,8 +36,7 @@ void virtual_boundary(Simulation& sim, double dt) {
         int m = mat[p];
         if (!w.solid[m]) return;
         double q[3] = {x[p].x, x[p].y, x[p].z}, u[3] = {v[p].x, v[p].y, v[p].z};
-        bool hit[3] = {false, false, false};
-        double pushed[3] = {0, 0, 0};  // P_0 - P of this particle
+        double pushed[3] = {0, 0, 0};  // P_0 - P of this particle; non-zero where it hit
         for (int a = 0; a < 3; ++a) {
           double to = q[a] < w.lo[m] ? w.lo[m] : (q[a] > w.hi[m][a] ? w.hi[m][a] : q[a]);
           if (to == q[a]) continue;
@@ -45,15 +44,14 @@ void virtual_boundary(Simulation& sim, double dt) {
           // The particle stops moving into the wall: a goal past the wall (a
           // rotated body's corner) would otherwise feed Eq. 16 a velocity
           // that grows every step; the bounce is the body's, Eq. 18.
-          if ((to - q[a]) * u[a] < 0) u[a] = 0;
+          if (pushed[a] * u[a] < 0) u[a] = 0;
           q[a] = to;
-          hit[a] = true;
         }
-        if (!(hit[0] || hit[1] || hit[2])) return;
+        if (pushed[0] == 0 && pushed[1] == 0 && pushed[2] == 0) return;
         atomic_add_keyed<3>(P + 3 * b, b, pushed);  // summed over the body
         // Friction: the velocity along the wall loses the share d (Fig. 4a).
         for (int a = 0; a < 3; ++a)
-          if (!hit[a]) u[a] *= 1.0 - w.d[m];
+          if (pushed[a] == 0) u[a] *= 1.0 - w.d[m];
         x[p] = Vec3f{float(q[0]), float(q[1]), float(q[2])};
         v[p] = Vec3f{float(u[0]), float(u[1]), float(u[2])};
       });
