@@ -12,6 +12,7 @@ namespace floe {
 /// The 2x2x2 trilinear stencil of one sample point.
 struct Stencil {
   Index base;   // linear index of the lowest corner
+  int b[3];     // its global (i, j, k)
   double f[3];  // fractional offsets in [0, 1] along x, y, z
 };
 
@@ -19,7 +20,6 @@ struct Stencil {
 /// over h, less the offset of the samples (see stencil).
 FLOE_HD inline Stencil stencil_at(const GridView& v, double gx, double gy, double gz) {
   double g[3] = {gx, gy, gz};
-  int b[3];
   Stencil s;
   for (int a = 0; a < 3; ++a) {
     int lo = v.lo[a] - kGhost, hi = v.lo[a] - kGhost + v.ex[a] - 2;  // keep base+1 in the extent
@@ -28,10 +28,10 @@ FLOE_HD inline Stencil stencil_at(const GridView& v, double gx, double gy, doubl
     double f = g[a] - fl;
     if (bi < lo) bi = lo, f = 0;
     if (bi > hi) bi = hi, f = 1;
-    b[a] = bi;
+    s.b[a] = bi;
     s.f[a] = f;
   }
-  s.base = v.idx(b[0], b[1], b[2]);
+  s.base = v.idx(s.b[0], s.b[1], s.b[2]);
   return s;
 }
 
@@ -60,47 +60,25 @@ FLOE_HD inline void face_stencils(const GridView& v, double x, double y, double 
   }
 }
 
-/// \brief Calls f(index, weight) for the 8 corners of s, the axis weights
-/// computed once.
+/// \brief Calls f(index, weight) for the 8 corners of s on an index space
+/// whose lowest corner is `base` and whose y and z strides are sy and sz (a
+/// block's tile of the grid, or the grid itself: for_corners). The axis
+/// weights are computed once.
 template <class F>
-FLOE_HD inline void for_corners(const GridView& v, const Stencil& s, F f) {
+FLOE_HD inline void for_corners_at(const Stencil& s, Index base, Index sy, Index sz, F f) {
   double wx[2] = {1 - s.f[0], s.f[0]}, wy[2] = {1 - s.f[1], s.f[1]}, wz[2] = {1 - s.f[2], s.f[2]};
-  Index sy = v.stride(1), sz = v.stride(2);
   for (int dz = 0; dz < 2; ++dz)
     for (int dy = 0; dy < 2; ++dy) {
-      Index row = s.base + dy * sy + dz * sz;
+      Index row = base + dy * sy + dz * sz;
       f(row, wx[0] * wy[dy] * wz[dz]);
       f(row + 1, wx[1] * wy[dy] * wz[dz]);
     }
 }
 
-/// \brief a += v, atomically unless the caller keeps concurrent writers apart
-/// (floe/scatter.hpp).
-FLOE_HD inline void add_to(double* a, double v, bool atomic) {
-  if (atomic)
-    atomic_add(a, v);
-  else
-    *a += v;
-}
-
-/// \brief Adds value * w and w at the 8 corners of s (p2g scatter).
-FLOE_HD inline void splat(const GridView& v, const Stencil& s, double value, double* sum,
-                          double* weight, bool atomic = true) {
-  for_corners(v, s, [&](Index l, double w) {
-    if (sum) add_to(sum + l, w * value, atomic);
-    if (weight) add_to(weight + l, w, atomic);
-  });
-}
-
-/// \brief One particle's mass-weighted p2g on one face grid: w rho v into
-/// mom, w rho into mass and w into count (if given).
-FLOE_HD inline void splat_momentum(const GridView& v, const Stencil& s, double rho, double vel,
-                                   double* mom, double* mass, double* count, bool atomic) {
-  for_corners(v, s, [&](Index l, double w) {
-    add_to(mom + l, w * rho * vel, atomic);
-    add_to(mass + l, w * rho, atomic);
-    if (count) add_to(count + l, w, atomic);
-  });
+/// \brief Calls f(index, weight) for the 8 corners of s on the grid.
+template <class F>
+FLOE_HD inline void for_corners(const GridView& v, const Stencil& s, F f) {
+  for_corners_at(s, s.base, v.stride(1), v.stride(2), f);
 }
 
 /// \brief Trilinear interpolation of two fields at the same stencil (g2p's

@@ -15,12 +15,15 @@ void build_level_set(Simulation& sim, double) {
   // Each liquid (or solid) particle spreads its share of a cell's volume over
   // the 8 nearest cell centres; a full cell holds particles_per_cell of them.
   // Air particles do not count: the level set is the liquid's.
-  bool atomic = scatter_needs_atomics(sim.exec);
-  scatter_particles(
-      sim.exec, v, sim.particles.x, FLOE_LAMBDA(Index p) {
-        if (mt.air[mat[p]]) return;
-        splat(v, stencil(v, x[p].x, x[p].y, x[p].z, 0.5, 0.5, 0.5), 0.0, nullptr, frac, atomic);
-      });
+  splat_particles(
+      sim.exec, v, sim.particles.x,
+      FLOE_LAMBDA(Index p, Splat<1, 1> & s) {
+        if (mt.air[mat[p]]) return false;
+        s.st[0] = stencil(v, x[p].x, x[p].y, x[p].z, 0.5, 0.5, 0.5);
+        s.val[0][0] = 1;
+        return true;
+      },
+      SplatTarget<1, 1>{{{frac}}});
   sim.halo.scatter_add(g.fraction);
   double inv_ppc = 1.0 / sim.scene.flip.particles_per_cell;
   int* cell = g.cell.data();

@@ -76,13 +76,16 @@ CellHeat particles_to_cells(Simulation& sim) {
   const float* tp = sim.particles.temperature.data();
   const int* mat = sim.particles.material.data();
   MaterialTable mt = material_table(sim.scene);
-  bool atomic = scatter_needs_atomics(ex);
-  scatter_particles(
-      ex, v, sim.particles.x, FLOE_LAMBDA(Index p) {
-        Stencil s = stencil(v, x[p].x, x[p].y, x[p].z, 0.5, 0.5, 0.5);
-        splat(v, s, tp[p], T, m, atomic);
-        splat(v, s, mt.diffusivity[mat[p]], b, nullptr, atomic);
-      });
+  splat_particles(
+      ex, v, sim.particles.x,
+      FLOE_LAMBDA(Index p, Splat<1, 3> & s) {
+        s.st[0] = stencil(v, x[p].x, x[p].y, x[p].z, 0.5, 0.5, 0.5);
+        s.val[0][0] = tp[p];
+        s.val[0][1] = 1;
+        s.val[0][2] = mt.diffusivity[mat[p]];
+        return true;
+      },
+      SplatTarget<1, 3>{{{T, m, b}}});
   for (Array<double>* a : {&c.m, &c.T, &c.b}) sim.halo.scatter_add(*a);
   double inv_ppc = 1.0 / sim.scene.flip.particles_per_cell;
   parallel_for(

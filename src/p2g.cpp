@@ -41,30 +41,31 @@ void normalise_faces(const Exec& ex, const MacGrid& g, int a, double* u, const d
       });
 }
 
-/// Splats the momentum and mass of one phase's particles (air or not) to faces:
-/// momentum rho v into mom, rho into mass and, when given, 1 into count.
-void splat_phase(Simulation& sim, bool air, FaceFields mom, FaceFields mass,
-                 double* const count[3]) {
+/// Splats the momentum and mass of one phase's particles (air or not) to the
+/// face grids: rho v into fields[a][0], rho into fields[a][1] and, with F = 3,
+/// 1 into fields[a][2] (the count).
+template <int F>
+void splat_phase(Simulation& sim, bool air, SplatTarget<3, F> fields) {
   GridView v = sim.grid.view;
   const Vec3f* x = sim.particles.x.data();
   const Vec3f* vel = sim.particles.v.data();
   const int* mat = sim.particles.material.data();
   MaterialTable mt = material_table(sim.scene);
-  double* c0 = count[0];
-  double* c1 = count[1];
-  double* c2 = count[2];
-  bool atomic = scatter_needs_atomics(sim.exec);
-  scatter_particles(
-      sim.exec, v, sim.particles.x, FLOE_LAMBDA(Index p) {
-        if ((mt.air[mat[p]] != 0) != air) return;
+  splat_particles(
+      sim.exec, v, sim.particles.x,
+      FLOE_LAMBDA(Index p, Splat<3, F> & s) {
+        if ((mt.air[mat[p]] != 0) != air) return false;
         double rho = mt.density[mat[p]];
         double vp[3] = {vel[p].x, vel[p].y, vel[p].z};
-        double* cnt[3] = {c0, c1, c2};
-        Stencil st[3];
-        face_stencils(v, x[p].x, x[p].y, x[p].z, st);
-        for (int a = 0; a < 3; ++a)
-          splat_momentum(v, st[a], rho, vp[a], mom.c[a], mass.c[a], cnt[a], atomic);
-      });
+        face_stencils(v, x[p].x, x[p].y, x[p].z, s.st);
+        for (int a = 0; a < 3; ++a) {
+          s.val[a][0] = rho * vp[a];
+          s.val[a][1] = rho;
+          if (F > 2) s.val[a][F - 1] = 1;
+        }
+        return true;
+      },
+      fields);
 }
 }  // namespace
 
@@ -75,15 +76,18 @@ void p2g(Simulation& sim, double) {
     g.weight[a].zero();
     g.coef[a].zero();
   }
-  // Mass-weighted: momentum rho v, mass rho and plain weight per face.
-  FaceFields mom{{g.u[0].data(), g.u[1].data(), g.u[2].data()}};
-  FaceFields mass{{g.weight[0].data(), g.weight[1].data(), g.weight[2].data()}};
-  // One density everywhere (most liquid scenes): mass is rho times the count,
+  // Mass-weighted: momentum rho v, mass rho and plain weight per face. With
+  // one density everywhere (most liquid scenes) mass is rho times the count,
   // so the count is not splatted (a third of p2g's adds).
   double density = single_density(sim.scene);
-  double* const count[3] = {g.coef[0].data(), g.coef[1].data(), g.coef[2].data()};
-  double* const none[3] = {nullptr, nullptr, nullptr};
-  splat_phase(sim, false, mom, mass, density > 0 ? none : count);
+  if (density > 0)
+    splat_phase<2>(sim, false, {{{g.u[0].data(), g.weight[0].data()},
+                                 {g.u[1].data(), g.weight[1].data()},
+                                 {g.u[2].data(), g.weight[2].data()}}});
+  else
+    splat_phase<3>(sim, false, {{{g.u[0].data(), g.weight[0].data(), g.coef[0].data()},
+                                 {g.u[1].data(), g.weight[1].data(), g.coef[1].data()},
+                                 {g.u[2].data(), g.weight[2].data(), g.coef[2].data()}}});
   double rho_ref = material_table(sim.scene).reference;
   for (int a = 0; a < 3; ++a) {
     sim.halo.scatter_add(g.u[a]);
@@ -103,10 +107,9 @@ void p2g_air(Simulation& sim, double) {
   MacGrid& g = sim.grid;
   for (int a = 0; a < 3; ++a) g.ua[a].zero(), g.mix[a].zero();
   // The air's mass goes to `mix` until the solve needs it for its coefficients.
-  FaceFields mom{{g.ua[0].data(), g.ua[1].data(), g.ua[2].data()}};
-  FaceFields mass{{g.mix[0].data(), g.mix[1].data(), g.mix[2].data()}};
-  double* const none[3] = {nullptr, nullptr, nullptr};
-  splat_phase(sim, true, mom, mass, none);
+  splat_phase<2>(sim, true, {{{g.ua[0].data(), g.mix[0].data()},
+                              {g.ua[1].data(), g.mix[1].data()},
+                              {g.ua[2].data(), g.mix[2].data()}}});
   for (int a = 0; a < 3; ++a) {
     sim.halo.scatter_add(g.ua[a]);
     sim.halo.scatter_add(g.mix[a]);

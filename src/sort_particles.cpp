@@ -1,6 +1,9 @@
 // Particles in cell order, every few steps: neighbours in memory are
-// neighbours on the grid, so the transfers read and write the same cache lines
-// (and on the GPU the same sectors, with fewer colliding atomics).
+// neighbours on the grid, so the transfers read and write the same cache lines,
+// and on the GPU a block's particles splat into a small box of the grid
+// (floe/scatter.hpp). The cells are ordered by bricks of 4^3, so that a
+// block's 256 particles (about 32 cells) make a box about 6 x 6 x 4 samples
+// instead of a 35 x 3 x 3 run along a row that breaks at each row's end.
 #include <vector>
 
 #if defined(__CUDACC__)
@@ -18,10 +21,24 @@ namespace {
 // Particles move at most a cell or so per step (CFL 1): every 8 steps keeps
 // them close to order for a sort's cost spread over 8 steps.
 constexpr int kSortEvery = 8;
+constexpr int kBrick = 4;
 
-/// The permutation that sorts `key` (stable): a radix sort on the GPU, a
-/// counting sort over the cells on the host.
-void sort_by_key(const Exec& ex, Array<int>& key, Index cells, Array<Index>& order) {
+/// Bricks of the extent along each axis.
+FLOE_HD inline int bricks(const GridView& v, int a) {
+  return (v.ex[a] + kBrick - 1) / kBrick;
+}
+
+/// The sort key of a cell (global indices): its brick, then its place in it.
+FLOE_HD inline int brick_key(const GridView& v, const int c[3]) {
+  int l[3] = {v.local(0, c[0]), v.local(1, c[1]), v.local(2, c[2])};
+  int brick = ((l[2] / kBrick) * bricks(v, 1) + l[1] / kBrick) * bricks(v, 0) + l[0] / kBrick;
+  int in = ((l[2] % kBrick) * kBrick + l[1] % kBrick) * kBrick + l[0] % kBrick;
+  return brick * kBrick * kBrick * kBrick + in;
+}
+
+/// The permutation that sorts `key` (stable, keys in [0, keys)): a radix sort
+/// on the GPU, a counting sort on the host.
+void sort_by_key(const Exec& ex, Array<int>& key, Index keys, Array<Index>& order) {
   Index n = key.size();
   order = Array<Index>(ex, n);
   Index* o = order.data();
@@ -33,7 +50,7 @@ void sort_by_key(const Exec& ex, Array<int>& key, Index cells, Array<Index>& ord
         ex, n, FLOE_LAMBDA(Index i) { io[i] = i; });
     Array<int> sorted(ex, n);
     int bits = 1;
-    while ((Index(1) << bits) < cells) ++bits;
+    while ((Index(1) << bits) < keys) ++bits;
     size_t bytes = 0;
     cub::DeviceRadixSort::SortPairs(nullptr, bytes, key.data(), sorted.data(), io, o, n, 0, bits);
     Array<char> scratch(ex, Index(bytes));
@@ -44,7 +61,7 @@ void sort_by_key(const Exec& ex, Array<int>& key, Index cells, Array<Index>& ord
   }
 #endif
   std::vector<Index> start;
-  counting_sort(key.data(), n, cells, start, o);
+  counting_sort(key.data(), n, keys, start, o);
 }
 
 }  // namespace
@@ -59,10 +76,11 @@ void sort_particles(Simulation& sim, double) {
   parallel_for(
       sim.exec, n, FLOE_LAMBDA(Index p) {
         Stencil s = stencil(v, x[p].x, x[p].y, x[p].z, 0.0, 0.0, 0.0);
-        k[p] = int(s.base);
+        k[p] = brick_key(v, s.b);
       });
   Array<Index> order;
-  sort_by_key(sim.exec, key, v.count(), order);
+  Index keys = Index(bricks(v, 0)) * bricks(v, 1) * bricks(v, 2) * kBrick * kBrick * kBrick;
+  sort_by_key(sim.exec, key, keys, order);
   key = Array<int>();  // freed before the columns are permuted
   select_particles(sim.exec, sim.particles, order);
 }

@@ -2,8 +2,10 @@
 // reproduces linear fields, and a uniform flow survives p2g + g2p unchanged.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
+#include "floe/scatter.hpp"
 #include "floe/stages.hpp"
 #include "helpers.hpp"
 #include "kernels/transfer_k.hpp"
@@ -22,22 +24,83 @@ floe::GridView single_box(int n, double h) {
 
 TEST(Transfer, SplatConservesMassAndMomentum) {
   floe::GridView v = single_box(8, 0.125);
+  floe::Exec cpu;
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> pos(0.0, 1.0), vel(-2.0, 2.0);
+  const int n = 2000;
+  std::vector<floe::Vec3f> hx(n);
+  std::vector<double> hu(n);
+  double sum_v = 0;
+  for (int p = 0; p < n; ++p) {
+    hx[p] = floe::Vec3f{float(pos(rng)), float(pos(rng)), float(pos(rng))};
+    hu[p] = vel(rng);
+    sum_v += hu[p];
+  }
+  floe::Array<floe::Vec3f> x(cpu, n);
+  x.from_host(hx);
+  std::vector<double> mom[3], w[3];
+  floe::SplatTarget<3, 2> out;
   for (int a = 0; a < 3; ++a) {
-    std::vector<double> mom(v.count(), 0.0), w(v.count(), 0.0);
-    double ox, oy, oz, sum_v = 0;
-    floe::sample_offset(a, ox, oy, oz);
-    const int n = 2000;
-    for (int p = 0; p < n; ++p) {
-      double x = pos(rng), y = pos(rng), z = pos(rng), u = vel(rng);
-      floe::splat(v, floe::stencil(v, x, y, z, ox, oy, oz), u, mom.data(), w.data());
-      sum_v += u;
-    }
+    mom[a].assign(v.count(), 0.0), w[a].assign(v.count(), 0.0);
+    out.c[a][0] = mom[a].data(), out.c[a][1] = w[a].data();
+  }
+  const floe::Vec3f* px = hx.data();
+  const double* pu = hu.data();
+  floe::splat_particles(
+      cpu, v, x,
+      [=](floe::Index p, floe::Splat<3, 2>& s) {
+        floe::face_stencils(v, px[p].x, px[p].y, px[p].z, s.st);
+        for (int a = 0; a < 3; ++a) s.val[a][0] = pu[p], s.val[a][1] = 1;
+        return true;
+      },
+      out);
+  for (int a = 0; a < 3; ++a) {
     double sum_m = 0, sum_w = 0;
-    for (size_t l = 0; l < mom.size(); ++l) sum_m += mom[l], sum_w += w[l];
+    for (size_t l = 0; l < mom[a].size(); ++l) sum_m += mom[a][l], sum_w += w[a][l];
     EXPECT_NEAR(sum_w, n, 1e-9 * n) << "axis " << a;
     EXPECT_NEAR(sum_m, sum_v, 1e-9 * n) << "axis " << a;
+  }
+}
+
+TEST(Transfer, BackendSplatEqualsAPlainLoopInAnyParticleOrder) {
+  FLOE_REQUIRE_BACKEND();
+  // The level set's volume splat (the backend's splat_particles: on the GPU
+  // through each block's box in shared memory, or straight to the grid when the
+  // box is too large) against a host loop. Seeded order keeps blocks compact;
+  // shuffled, every block takes the direct path.
+  floe::Scene s = floe::test::scene_from(R"(
+domain: {size: [1, 0.5, 0.5], cell_size: 0.03125}
+materials: {water: {density: 1000}}
+fluids: [{shape: box, material: water, min: [0, 0, 0], max: [0.4, 0.3, 0.5]},
+         {shape: sphere, material: water, center: [0.7, 0.3, 0.25], radius: 0.1}]
+time: {frames: 1, fps: 30}
+)");
+  floe::Simulation sim = floe::make_simulation(s, MPI_COMM_SELF, floe::test::backend());
+  for (bool shuffled : {false, true}) {
+    if (shuffled) {
+      std::vector<floe::Index> perm(sim.particles.size());
+      for (size_t p = 0; p < perm.size(); ++p) perm[p] = floe::Index(p);
+      std::shuffle(perm.begin(), perm.end(), std::mt19937(3));
+      floe::Array<floe::Index> order(sim.exec, floe::Index(perm.size()));
+      order.from_host(perm);
+      floe::select_particles(sim.exec, sim.particles, order);
+    }
+    floe::build_level_set(sim, 0.0);
+    const floe::GridView& v = sim.grid.view;
+    std::vector<double> got = sim.grid.fraction.to_host(), want(v.count(), 0.0);
+    std::vector<double> fill = sim.grid.fill.to_host();
+    std::vector<int> solid = sim.grid.solid.to_host();
+    for (const floe::Vec3f& x : floe::to_host(sim.particles).x)
+      floe::for_corners(v, floe::stencil(v, x.x, x.y, x.z, 0.5, 0.5, 0.5),
+                        [&](floe::Index l, double w) { want[l] += w; });
+    double worst = 0, total = 0;
+    for (floe::Index l = 0; l < v.count(); ++l) {
+      double f = solid[l] ? 0.0 : want[l] / s.flip.particles_per_cell / fill[l];
+      worst = std::max(worst, std::abs(got[l] - f));
+      total += f;
+    }
+    EXPECT_LT(worst, 1e-12) << (shuffled ? "shuffled" : "seeded order");
+    EXPECT_GT(total, 100.0);  // the scene has liquid to splat
   }
 }
 

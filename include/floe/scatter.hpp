@@ -1,15 +1,26 @@
-// Particle-to-grid scatter in parallel. On the cuda backend every particle is a
-// thread and adds to the grid with atomics. On the cpu backend atomics cost
-// more than the arithmetic (p2g ran 4x slower with them on 2 cores), so the
-// particles are bucketed by slabs two cells thick along z: a particle in cell
-// layer k writes layers k-1..k+1 only, so slabs s and s+2 never touch the same
-// face, and the even slabs, then the odd ones, run in parallel with plain adds.
+// Particle-to-grid scatter in parallel (p2g, the level set's volume, heat).
+//
+// cuda: a block of particles adds into shared memory first. Particles are kept
+// in cell order (sort_particles), so a block's 256 particles touch a small box
+// of grid samples; the block sums its particles there and adds each sample of
+// the box to the grid once, instead of each particle adding to 8 samples with
+// global atomics that queue on the same addresses. A block whose box is too
+// large for shared memory (particles far from their sorted order) adds to the
+// grid directly.
+//
+// cpu: atomics cost more than the arithmetic (p2g ran 4x slower with them on 2
+// cores), so the particles are bucketed by slabs two cells thick along z: a
+// particle in cell layer k writes layers k-1..k+1 only, so slabs s and s+2
+// never touch the same sample, and the even slabs, then the odd ones, run in
+// parallel with plain adds.
 #pragma once
+#include <climits>
 #include <vector>
 
 #include "floe/array.hpp"
 #include "floe/exec.hpp"
 #include "floe/grid.hpp"
+#include "kernels/transfer_k.hpp"
 
 namespace floe {
 
@@ -47,6 +58,125 @@ void scatter_particles(const Exec& ex, const GridView& v, const Array<Vec3f>& x,
     for (int slab = colour; slab < s.slabs; slab += 2)
       for (Index q = s.start[slab]; q < s.start[slab + 1]; ++q) f(s.order[q]);
   }
+}
+
+/// \brief What one particle adds to G grids (the three face grids, or the
+/// cell centres): its stencil on each and F values per grid, each added to its
+/// field with the stencil's trilinear weights.
+template <int G, int F>
+struct Splat {
+  Stencil st[G];
+  double val[G][F];
+};
+
+/// \brief The F fields of each of G grids a splat adds to, passed by value.
+template <int G, int F>
+struct SplatTarget {
+  double* c[G][F];
+};
+
+namespace detail {
+/// Adds one particle's splat on grid g to the fields (atomically or not).
+template <int G, int F>
+FLOE_HD inline void splat_direct(const GridView& v, const Splat<G, F>& s, int g,
+                                 const SplatTarget<G, F>& out, bool atomic) {
+  for_corners(v, s.st[g], [&](Index l, double w) {
+    for (int f = 0; f < F; ++f) {
+      if (atomic)
+        atomic_add(out.c[g][f] + l, w * s.val[g][f]);
+      else
+        out.c[g][f][l] += w * s.val[g][f];
+    }
+  });
+}
+
+#if defined(__CUDACC__)
+constexpr int kSplatBlock = 256;
+/// Grid samples per field a block can sum in shared memory: a sorted block
+/// spans about 35 x 3 x 3 samples; the rest is room for particles that moved
+/// since the last sort.
+constexpr int kSplatBox = 1024;
+
+/// The smallest box of global sample indices holding every corner of the
+/// block's stencils on grid g ([box[a], box[3 + a]] per axis; empty when no
+/// particle of the block takes part). Begins with a barrier: the box and the
+/// sums of the last grid are free once every thread is here.
+template <int G, int F>
+__device__ void block_box(const Splat<G, F>& s, int g, bool on, int* box) {
+  __syncthreads();
+  if (threadIdx.x == 0)
+    for (int a = 0; a < 3; ++a) box[a] = INT_MAX, box[3 + a] = INT_MIN;
+  __syncthreads();
+  for (int a = 0; a < 3; ++a) {
+    int lo = __reduce_min_sync(0xffffffffu, on ? s.st[g].b[a] : INT_MAX);
+    int hi = __reduce_max_sync(0xffffffffu, on ? s.st[g].b[a] + 1 : INT_MIN);
+    if (threadIdx.x % 32 == 0) atomicMin(box + a, lo), atomicMax(box + 3 + a, hi);
+  }
+  __syncthreads();
+}
+
+template <int G, int F, class P>
+__global__ void splat_kernel(GridView v, Index n, P part, SplatTarget<G, F> out) {
+  __shared__ double acc[F][kSplatBox];
+  __shared__ int box[6];
+  Index p = Index(blockIdx.x) * blockDim.x + threadIdx.x;
+  Splat<G, F> s;
+  bool on = p < n && part(p, s);
+  for (int g = 0; g < G; ++g) {
+    block_box(s, g, on, box);
+    int d0 = box[3] - box[0] + 1, d1 = box[4] - box[1] + 1, d2 = box[5] - box[2] + 1;
+    if (d0 <= 0) continue;  // no particle of this block (the same for every thread)
+    Index vol = Index(d0) * d1 * d2;
+    if (vol > kSplatBox) {
+      if (on) splat_direct(v, s, g, out, true);
+      continue;
+    }
+    for (int t = threadIdx.x; t < vol; t += blockDim.x)
+      for (int f = 0; f < F; ++f) acc[f][t] = 0;
+    __syncthreads();
+    if (on) {
+      const Stencil& st = s.st[g];
+      Index local = (st.b[0] - box[0]) + d0 * ((st.b[1] - box[1]) + d1 * (st.b[2] - box[2]));
+      for_corners_at(st, local, d0, Index(d0) * d1, [&](Index l, double w) {
+        for (int f = 0; f < F; ++f) atomicAdd(&acc[f][l], w * s.val[g][f]);
+      });
+    }
+    __syncthreads();
+    for (int t = threadIdx.x; t < vol; t += blockDim.x) {
+      bool any = false;
+      for (int f = 0; f < F; ++f) any = any || acc[f][t] != 0;
+      if (!any) continue;
+      int row = t / d0;
+      Index l = v.idx(box[0] + t - row * d0, box[1] + row % d1, box[2] + row / d1);
+      for (int f = 0; f < F; ++f) atomicAdd(out.c[g][f] + l, acc[f][t]);
+    }
+  }
+}
+#endif
+}  // namespace detail
+
+/// \brief For every particle p of x for which part(p, s) fills s and returns
+/// true, adds s.val[g][f] times the weights of stencil s.st[g] to out.c[g][f].
+template <int G, int F, class P>
+void splat_particles(const Exec& ex, const GridView& v, const Array<Vec3f>& x, P part,
+                     SplatTarget<G, F> out) {
+#if defined(__CUDACC__)
+  if (ex.on_device()) {
+    Index n = x.size();
+    if (n == 0) return;
+    const int block = detail::kSplatBlock;
+    detail::splat_kernel<G, F><<<unsigned((n + block - 1) / block), block>>>(v, n, part, out);
+    check_launch("splat_particles");
+    return;
+  }
+#else
+  if (ex.on_device()) throw std::logic_error("splat_particles: cuda launch from a host-only file");
+#endif
+  scatter_particles(ex, v, x, [=](Index p) {
+    Splat<G, F> s;
+    if (!part(p, s)) return;
+    for (int g = 0; g < G; ++g) detail::splat_direct(v, s, g, out, false);
+  });
 }
 
 }  // namespace floe
