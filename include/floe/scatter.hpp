@@ -39,19 +39,10 @@ SlabOrder slab_order(const GridView& v, const Vec3f* x, Index n);
 /// [0, buckets)); start[b] is where bucket b begins (buckets + 1 entries).
 void counting_sort(const int* key, Index n, Index buckets, std::vector<Index>& start, Index* order);
 
-/// \brief True where a scatter kernel must add with atomics (see scatter_particles).
-inline bool scatter_needs_atomics(const Exec& ex) {
-  return ex.on_device();
-}
-
-/// \brief Runs f(p) for every particle p so that no two concurrent calls write
-/// the same grid sample when scatter_needs_atomics(ex) is false.
+/// \brief Runs f(p) for every particle p on the host, in z slabs (see above):
+/// no two concurrent calls write the same grid sample.
 template <class F>
-void scatter_particles(const Exec& ex, const GridView& v, const Array<Vec3f>& x, F f) {
-  if (scatter_needs_atomics(ex)) {
-    parallel_for(ex, x.size(), f);
-    return;
-  }
+void scatter_in_slabs(const GridView& v, const Array<Vec3f>& x, F f) {
   SlabOrder s = slab_order(v, x.data(), x.size());
   for (int colour = 0; colour < 2; ++colour) {
 #pragma omp parallel for schedule(dynamic, 1)
@@ -172,7 +163,7 @@ void splat_particles(const Exec& ex, const GridView& v, const Array<Vec3f>& x, P
 #else
   if (ex.on_device()) throw std::logic_error("splat_particles: cuda launch from a host-only file");
 #endif
-  scatter_particles(ex, v, x, [=](Index p) {
+  scatter_in_slabs(v, x, [=](Index p) {
     Splat<G, F> s;
     if (!part(p, s)) return;
     for (int g = 0; g < G; ++g) detail::splat_direct(v, s, g, out, false);
