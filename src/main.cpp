@@ -245,8 +245,9 @@ int run_command(const Args& args, int rank) {
   double peak = double(floe::memory::peak_bytes(ex.backend));
   double n = double(s.end.particles > 0 ? s.end.particles : 1) / sim.dec.size;
   if (rank == 0)
-    std::printf("memory: peak %.1f MiB of %s memory on rank 0 (%.0f bytes per particle)\n",
-                peak / (1 << 20), ex.on_device() ? "device" : "host", peak / n);
+    std::printf("memory: peak %.1f MiB of %s memory on rank 0 (%.0f bytes per particle), in %s\n",
+                peak / (1 << 20), ex.on_device() ? "device" : "host", peak / n,
+                floe::memory::peak_phase(ex.backend));
   return 0;
 }
 

@@ -47,6 +47,7 @@ void run_substep(Simulation& sim, const std::vector<Stage>& stages, double dt, S
   clock.seconds.resize(stages.size(), 0.0);
   for (size_t i = 0; i < stages.size(); ++i) {
     double t0 = MPI_Wtime();
+    memory::set_phase(stages[i].name);
     stages[i].run(sim, dt);
     synchronize(sim.exec);
     clock.seconds[i] += MPI_Wtime() - t0;

@@ -32,8 +32,8 @@ declare -A target=([fig13a]=3 [fig07]=6 [fig11]=12 [db256]=80 [db100m]="fits" [d
   echo "ms/step: median after the warm-up. Particle stages: p2g + g2p_advect, ns per particle"
   echo "per step (stage means). Peak: floe's own arrays on the rank's device (or host)."
   echo
-  echo "| scene | particles | cells | floe ms/step | paper ms/step (GTX 1080) | target | particle stages ns/particle | pressure iterations | peak MiB | bytes/particle |"
-  echo "|---|---|---|---|---|---|---|---|---|---|"
+  echo "| scene | particles | cells | floe ms/step | paper ms/step (GTX 1080) | target | particle stages ns/particle | pressure iterations | peak MiB | bytes/particle | peak in |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|"
   for r in $rows; do
     w=${warm[$r]:-5}
     n=${steps[$r]:-25}
@@ -42,14 +42,14 @@ declare -A target=([fig13a]=3 [fig07]=6 [fig11]=12 [db256]=80 [db100m]="fits" [d
     log="$tmp/$r.log"
     if ! "$floe" run "$root/${scene[$r]}" --backend "$backend" --quiet --no-frames "${args[@]}" \
       --set "pressure.solver=$solver" --steps "$n" --out "$tmp/$r" > "$log" 2>&1; then
-      echo "| $r | failed: $(tail -n 1 "$log") |||||||||"
+      echo "| $r | failed: $(tail -n 1 "$log") ||||||||||"
       continue
     fi
     csv="$tmp/$r/diagnostics.csv"
     cells=$(sed -n 's/.*particles, \([0-9]* x [0-9]* x [0-9]*\) cells.*/\1/p' "$log")
     np=$(awk -F, 'NR==2{print $4}' "$csv")
     ns=$(awk -v n="$np" '$1=="p2g"||$1=="g2p_advect"{s+=$(NF-2)} END{printf "%.2f", s*1e6/n}' "$log")
-    peak=$(sed -n 's/^memory: peak \([0-9.]*\) MiB.*(\([0-9]*\) bytes per particle)/\1 | \2/p' "$log")
+    peak=$(sed -n 's/^memory: peak \([0-9.]*\) MiB.*(\([0-9]*\) bytes per particle)\(, in \)\{0,1\}\(.*\)/\1 | \2 | \4/p' "$log")
     echo "| $r | $np | $cells | $(median "$csv" 9 "$w") | ${paper[$r]:--} | ${target[$r]} | $ns | $(median "$csv" 7 "$w") | $peak |"
   done
   for r in $rows; do
