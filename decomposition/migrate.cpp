@@ -21,9 +21,9 @@ std::vector<char> serialise(HostParticles& h) {
   return out;
 }
 
-HostParticles deserialise(const std::vector<char>& in, Index n, bool thermal) {
+HostParticles deserialise(const std::vector<char>& in, Index n, ParticleColumns columns) {
   HostParticles h;
-  h.thermal = thermal;
+  h.columns = columns;
   size_t at = 0;
   for_each_column(h, [&](auto& col) {
     col.resize(n);
@@ -89,7 +89,7 @@ std::vector<HostParticles> exchange_particles(const Exec& ex, const Decompositio
   std::vector<std::vector<char>> sbuf(27), rbuf(27);
   size_t per_particle = 0;
   HostParticles none;
-  none.thermal = p.thermal;
+  none.columns = p.columns;
   for_each_column(none, [&](auto& col) {
     per_particle += sizeof(typename std::decay_t<decltype(col)>::value_type);
   });
@@ -115,14 +115,14 @@ std::vector<HostParticles> exchange_particles(const Exec& ex, const Decompositio
   MPI_Waitall(int(req.size()), req.data(), MPI_STATUSES_IGNORE);
   std::vector<HostParticles> in;
   for (int k = 0; k < 27; ++k)
-    if (nrecv[k] > 0) in.push_back(deserialise(rbuf[k], nrecv[k], p.thermal));
+    if (nrecv[k] > 0) in.push_back(deserialise(rbuf[k], nrecv[k], p.columns));
   return in;
 }
 
 ParticleSet ghost_copies(const Exec& ex, const Decomposition& dec, const GridView& v,
                          ParticleSet& p, double margin, bool bodies_only) {
   ParticleSet ghosts;
-  ghosts.thermal = p.thermal;
+  ghosts.columns = p.columns;
   ghosts.bind(ex);
   if (dec.size == 1) return ghosts;
   // A particle within `margin` of a face, edge or corner of the box goes to the

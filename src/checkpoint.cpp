@@ -57,9 +57,11 @@ void for_each_stored_column(P& p, F&& f) {
   f("material", H5T_NATIVE_INT32, 1, p.material);
   f("id", H5T_NATIVE_INT64, 1, p.id);
   f("body", H5T_NATIVE_INT32, 1, p.body);
-  f("rest", H5T_NATIVE_FLOAT, 3, p.rest);
-  f("x0", H5T_NATIVE_FLOAT, 3, p.x0);
-  if (p.thermal) f("temperature", H5T_NATIVE_FLOAT, 1, p.temperature);
+  if (p.columns.shaped) {
+    f("rest", H5T_NATIVE_FLOAT, 3, p.rest);
+    f("x0", H5T_NATIVE_FLOAT, 3, p.x0);
+  }
+  if (p.columns.thermal) f("temperature", H5T_NATIVE_FLOAT, 1, p.temperature);
 }
 
 /// The pressure of the owned cells, as the global (z, y, x) field's hyperslab.
@@ -109,9 +111,9 @@ void reset_solvers(Simulation& sim) {
 }
 
 /// This rank's particles from rows [offset, offset + n) of the file.
-HostParticles read_slice(hid_t file, bool thermal, long long offset, long long n) {
+HostParticles read_slice(hid_t file, ParticleColumns columns, long long offset, long long n) {
   HostParticles hp;
-  hp.thermal = thermal;
+  hp.columns = columns;
   for_each_stored_column(hp, [&](const char* name, hid_t type, int cols, auto& col) {
     col.resize(n);
     h5::read_rows(file, std::string("/particles/") + name, type, col.data(), offset, n, cols);
@@ -122,7 +124,7 @@ HostParticles read_slice(hid_t file, bool thermal, long long offset, long long n
 /// Keeps the particles whose cell this rank owns.
 HostParticles keep_owned(const Simulation& sim, const HostParticles& all) {
   HostParticles mine;
-  mine.thermal = all.thermal;
+  mine.columns = all.columns;
   const GridView& v = sim.grid.view;
   for (Index p = 0; p < all.size(); ++p) {
     const Vec3f& x = all.x[p];
@@ -260,14 +262,14 @@ void read_checkpoint(Simulation& sim, const std::string& path) {
       h5::read_rows(file, "/particles/rank_counts", H5T_NATIVE_INT64, counts.data(), 0, ranks, 1);
       long long offset = 0;
       for (int r = 0; r < sim.dec.rank; ++r) offset += counts[r];
-      mine = read_slice(file, sim.particles.thermal, offset, counts[sim.dec.rank]);
+      mine = read_slice(file, sim.particles.columns, offset, counts[sim.dec.rank]);
     } else {
       // Another rank count: every rank reads all rows, a block at a time, and keeps its own.
-      mine.thermal = sim.particles.thermal;
+      mine.columns = sim.particles.columns;
       const long long block = 1 << 20;
       for (long long at = 0; at < total; at += block) {
         HostParticles part = keep_owned(
-            sim, read_slice(file, sim.particles.thermal, at, std::min(block, total - at)));
+            sim, read_slice(file, sim.particles.columns, at, std::min(block, total - at)));
         zip_columns(mine, part, [](auto& col, const auto& src) {
           col.insert(col.end(), src.begin(), src.end());
         });

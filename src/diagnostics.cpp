@@ -36,7 +36,7 @@ Totals measure(Simulation& sim) {
   double local[4];
   local[0] = double(n);
   const float* tp = sim.particles.temperature.data();
-  local[3] = sim.particles.thermal ? reduce_sum(
+  local[3] = sim.particles.columns.thermal ? reduce_sum(
                                          ex, n, FLOE_LAMBDA(Index p) { return double(tp[p]); })
                                    : 0.0;
   local[1] = reduce_sum(

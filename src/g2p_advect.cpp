@@ -41,7 +41,7 @@ void g2p_advect(Simulation& sim, double dt) {
           out[c] = float(a * flip + (1 - a) * un[c] - lift * grav[c]);  // Eq. 3
         }
         vel[p] = Vec3f{out[0], out[1], out[2]};
-        x0[p] = x[p];  // start of the step: the shape-matching velocity (Eq. 16) needs it
+        if (x0) x0[p] = x[p];  // start of the step: the shape-matching velocity (Eq. 16) needs it
         double k2[3], mid[3];
         if (body[p] >= 0) {
           // Eq. 12: a solid particle predicts x0 + u_p dt with its own velocity,

@@ -25,7 +25,7 @@ void gather_column(const Exec& ex, Array<T>& dst, const Array<T>& src, const Arr
 
 ParticleSet gathered(const Exec& ex, ParticleSet& p, const Array<Index>& which) {
   ParticleSet out;
-  out.thermal = p.thermal;
+  out.columns = p.columns;
   out.bind(ex);
   zip_columns(out, p, [&](auto& dst, auto& src) { gather_column(ex, dst, src, which); });
   return out;
@@ -59,7 +59,7 @@ void append_particles(ParticleSet& p, HostParticles& h) {
 
 HostParticles to_host(ParticleSet& p) {
   HostParticles h;
-  h.thermal = p.thermal;
+  h.columns = p.columns;
   zip_columns(h, p, [](auto& dst, auto& src) { dst = src.to_host(); });
   return h;
 }

@@ -17,7 +17,7 @@ void seed_particles(Simulation& sim) {
   double sub = s.h / k;
   ObstacleList obs = obstacle_list(s);
   HostParticles hp;
-  hp.thermal = sim.particles.thermal;
+  hp.columns = sim.particles.columns;
   for (int ck = d.lo[2]; ck < d.hi[2]; ++ck)
     for (int cj = d.lo[1]; cj < d.hi[1]; ++cj)
       for (int ci = d.lo[0]; ci < d.hi[0]; ++ci) {
@@ -43,9 +43,11 @@ void seed_particles(Simulation& sim) {
             hp.material.push_back(material);
             hp.id.push_back(id);
             hp.body.push_back(body);
-            hp.rest.push_back({0, 0, 0});
-            hp.x0.push_back(hp.x.back());
-            if (hp.thermal) hp.temperature.push_back(float(temperature));
+            if (hp.columns.shaped) {
+              hp.rest.push_back({0, 0, 0});
+              hp.x0.push_back(hp.x.back());
+            }
+            if (hp.columns.thermal) hp.temperature.push_back(float(temperature));
           };
           bool placed = false;
           for (size_t b = 0; b < s.bubbles.size() && !placed; ++b)

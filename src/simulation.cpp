@@ -20,7 +20,7 @@ Simulation make_simulation(const Scene& scene, MPI_Comm comm, const Exec& ex) {
   sim.dec = decompose(comm, scene.cells, scene.ranks, kGhost + 1);
   sim.grid = make_grid(ex, scene, sim.dec);
   sim.halo = Halo(ex, sim.dec, sim.grid.view);
-  sim.particles.thermal = scene.heat.on;
+  sim.particles.columns = ParticleColumns{scene.heat.on, !scene.bodies.empty()};
   sim.particles.bind(ex);
   if (scene.pressure.solver == "mgpcg")
     sim.multigrid =

@@ -7,6 +7,13 @@
 
 namespace floe {
 
+/// \brief Which optional columns particles carry: only what the scene's
+/// stages read (a plain liquid carries neither).
+struct ParticleColumns {
+  bool thermal = false;  // the scene has heat: a temperature (Sec. 5.3)
+  bool shaped = false;   // the scene has bodies: rest offsets q and start-of-step positions x0
+};
+
 /// \brief The FLIP particles this rank owns.
 struct ParticleSet {
   Array<Vec3f> x;            // position
@@ -14,10 +21,10 @@ struct ParticleSet {
   Array<int> material;       // index into Scene::materials
   Array<std::int64_t> id;    // global, rank-independent identity
   Array<int> body;           // index into Simulation::bodies, -1 for free fluid
-  Array<Vec3f> rest;         // q: offset from the body's rest centre of mass (Eq. 9)
-  Array<Vec3f> x0;           // position at the start of the step (Eq. 12)
-  Array<float> temperature;  // Sec. 5.3; a column only when `thermal`
-  bool thermal = false;      // the scene has heat: particles carry a temperature
+  Array<Vec3f> rest;         // q: offset from the body's rest centre of mass (Eq. 9); when shaped
+  Array<Vec3f> x0;           // position at the start of the step (Eq. 12); when shaped
+  Array<float> temperature;  // Sec. 5.3; when thermal
+  ParticleColumns columns;
 
   Index size() const { return x.size(); }
   void bind(const Exec& ex);
@@ -32,7 +39,7 @@ struct HostParticles {
   std::vector<int> body;
   std::vector<Vec3f> rest, x0;
   std::vector<float> temperature;
-  bool thermal = false;
+  ParticleColumns columns;
   Index size() const { return Index(x.size()); }
 };
 
@@ -45,9 +52,11 @@ void for_each_column(P& p, F&& f) {
   f(p.material);
   f(p.id);
   f(p.body);
-  f(p.rest);
-  f(p.x0);
-  if (p.thermal) f(p.temperature);
+  if (p.columns.shaped) {
+    f(p.rest);
+    f(p.x0);
+  }
+  if (p.columns.thermal) f(p.temperature);
 }
 
 /// \brief Calls f(a_column, b_column) for each pair of matching columns of two
@@ -59,9 +68,11 @@ void zip_columns(A& a, B& b, F&& f) {
   f(a.material, b.material);
   f(a.id, b.id);
   f(a.body, b.body);
-  f(a.rest, b.rest);
-  f(a.x0, b.x0);
-  if (a.thermal && b.thermal) f(a.temperature, b.temperature);
+  if (a.columns.shaped && b.columns.shaped) {
+    f(a.rest, b.rest);
+    f(a.x0, b.x0);
+  }
+  if (a.columns.thermal && b.columns.thermal) f(a.temperature, b.temperature);
 }
 
 /// \brief Keeps the particles listed in `keep` (a device/host index array of the
