@@ -36,32 +36,38 @@ FLOE_HD inline int brick_key(const GridView& v, const int c[3]) {
   return brick * kBrick * kBrick * kBrick + in;
 }
 
-/// The permutation that sorts `key` (stable, keys in [0, keys)): a radix sort
+/// The permutation that sorts `key` (stable, keys in [0, keys_end)): a radix sort
 /// on the GPU, a counting sort on the host.
-void sort_by_key(const Exec& ex, Array<int>& key, Index keys, Array<Index>& order) {
+void sort_by_key(const Exec& ex, Array<int>& key, Index keys_end, Array<Index>& order) {
   Index n = key.size();
   order = Array<Index>(ex, n);
   Index* o = order.data();
 #if defined(__CUDACC__)
   if (ex.on_device()) {
+    // Double-buffered: CUB sorts back and forth between the two buffers of
+    // keys and of values, and needs only its histograms as scratch (the
+    // copying variant wants another set of keys and values, 12 bytes per
+    // particle at the step's memory peak).
     Array<Index> iota(ex, n);
     Index* io = iota.data();
     parallel_for(
         ex, n, FLOE_LAMBDA(Index i) { io[i] = i; });
-    Array<int> sorted(ex, n);
+    Array<int> spare(ex, n);
+    cub::DoubleBuffer<int> keys(key.data(), spare.data());
+    cub::DoubleBuffer<Index> values(io, o);
     int bits = 1;
-    while ((Index(1) << bits) < keys) ++bits;
+    while ((Index(1) << bits) < keys_end) ++bits;
     size_t bytes = 0;
-    cub::DeviceRadixSort::SortPairs(nullptr, bytes, key.data(), sorted.data(), io, o, n, 0, bits);
+    cub::DeviceRadixSort::SortPairs(nullptr, bytes, keys, values, n, 0, bits);
     Array<char> scratch(ex, Index(bytes));
-    cub::DeviceRadixSort::SortPairs(scratch.data(), bytes, key.data(), sorted.data(), io, o, n, 0,
-                                    bits);
+    cub::DeviceRadixSort::SortPairs(scratch.data(), bytes, keys, values, n, 0, bits);
     check_launch("sort_particles");
+    if (values.Current() != o) order.swap(iota);
     return;
   }
 #endif
   std::vector<Index> start;
-  counting_sort(key.data(), n, keys, start, o);
+  counting_sort(key.data(), n, keys_end, start, o);
 }
 
 }  // namespace
