@@ -55,6 +55,7 @@ set(FLOE_KERNEL_SOURCES
   src/seed.cpp
   src/sort_particles.cpp
   src/scan.cpp
+  src/replay.cpp
   src/p2g.cpp
   src/apply_forces.cpp
   src/build_level_set.cpp

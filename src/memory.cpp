@@ -210,7 +210,7 @@ void copy(void* dst, bool dst_device, const void* src, bool src_device, std::siz
 void zero(Backend where, void* p, std::size_t bytes) {
 #if defined(FLOE_HAVE_CUDA)
   if (where == Backend::cuda) {
-    check(cudaMemset(p, 0, bytes), "cudaMemset");
+    check(cudaMemsetAsync(p, 0, bytes, detail::launch_stream()), "cudaMemsetAsync");
     return;
   }
 #endif

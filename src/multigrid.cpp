@@ -359,8 +359,12 @@ SolveReport MultigridSolver::solve(const CellSystem& sys, const Array<double>& r
   L0.b = r;
   double rz = 0;
   int it = 0;
+  // The V-cycle's launches are the same every iteration of this solve: on the
+  // GPU they are recorded once and replayed as one graph (on one rank: across
+  // ranks the smoother exchanges halos between its launches).
+  Replay precondition(ex, [&] { vcycle(ex, m.levels); }, !L0.refresh);
   for (; rnorm > goal && it < m.settings.max_iterations; ++it) {
-    vcycle(ex, m.levels);
+    precondition.run();
     if (closed) remove_mean(f, z);
     double rz_new = dot(f, r, z);
     double beta = it == 0 ? 0.0 : rz_new / rz;

@@ -6,6 +6,7 @@
 #include <omp.h>
 
 #include <cstdint>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -46,6 +47,9 @@ std::string backend_name(Backend b);
 
 #if defined(__CUDACC__)
 namespace detail {
+/// The stream kernels are launched on: the default stream, or the stream a
+/// Replay is recording.
+cudaStream_t launch_stream();
 template <class F>
 __global__ void for_kernel(Index n, F f) {
   Index i = Index(blockIdx.x) * blockDim.x + threadIdx.x;
@@ -94,7 +98,7 @@ void parallel_for(const Exec& ex, Index n, F f) {
 #if defined(__CUDACC__)
   if (ex.on_device()) {
     const int block = 256;
-    detail::for_kernel<<<unsigned((n + block - 1) / block), block>>>(n, f);
+    detail::for_kernel<<<unsigned((n + block - 1) / block), block, 0, detail::launch_stream()>>>(n, f);
     check_launch("parallel_for");
     return;
   }
@@ -115,7 +119,7 @@ void stepped_for(const Exec& ex, Index n, int steps, F f) {
   if (n <= 0 || steps <= 0) return;
 #if defined(__CUDACC__)
   if (ex.on_device()) {
-    detail::stepped_kernel<<<1, 1024>>>(n, steps, f);
+    detail::stepped_kernel<<<1, 1024, 0, detail::launch_stream()>>>(n, steps, f);
     check_launch("stepped_for");
     return;
   }
@@ -125,6 +129,26 @@ void stepped_for(const Exec& ex, Index n, int steps, F f) {
   for (int s = 0; s < steps; ++s)
     for (Index i = 0; i < n; ++i) f(s, i);
 }
+
+/// \brief A fixed sequence of launches (no copies, allocations or MPI in it),
+/// made once and run many times. On the GPU it is recorded as a CUDA graph and
+/// each run is one launch: a V-cycle's coarse levels are kernels shorter than
+/// their launches. On the CPU, or when recording is off or fails, run() calls
+/// the work again.
+class Replay {
+ public:
+  Replay(const Exec& ex, std::function<void()> work, bool record);
+  ~Replay();
+  Replay(const Replay&) = delete;
+  Replay& operator=(const Replay&) = delete;
+  void run();
+  /// True when run() launches a recorded graph.
+  bool recorded() const { return graph_ != nullptr; }
+
+ private:
+  std::function<void()> work_;
+  void* graph_ = nullptr;  // the instantiated cudaGraphExec_t
+};
 
 namespace detail {
 template <class F>
