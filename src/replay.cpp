@@ -66,6 +66,7 @@ cudaStream_t launch_stream() {
 }  // namespace detail
 #endif
 
+#if defined(__CUDACC__)
 namespace {
 /// FLOE_CUDA_GRAPHS=0 turns recording off (to compare, or to profile each launch).
 bool graphs_wanted() {
@@ -73,6 +74,7 @@ bool graphs_wanted() {
   return !e || std::strcmp(e, "0") != 0;
 }
 }  // namespace
+#endif
 
 Replay::Replay(const Exec& ex, std::function<void()> work, bool record) : work_(std::move(work)) {
 #if defined(__CUDACC__)
