@@ -362,7 +362,8 @@ SolveReport MultigridSolver::solve(const CellSystem& sys, const Array<double>& r
   // The V-cycle's launches are the same every iteration of this solve: on the
   // GPU they are recorded once and replayed as one graph (on one rank: across
   // ranks the smoother exchanges halos between its launches).
-  Replay precondition(ex, [&] { vcycle(ex, m.levels); }, !L0.refresh);
+  auto cycle = [&] { vcycle(ex, m.levels); };
+  Replay precondition(ex, cycle, !L0.refresh);
   for (; rnorm > goal && it < m.settings.max_iterations; ++it) {
     precondition.run();
     if (closed) remove_mean(f, z);

@@ -41,6 +41,17 @@ void normalise_faces(const Exec& ex, const MacGrid& g, int a, double* u, const d
       });
 }
 
+/// The splat's targets: field f of face grid a is the a-th array of the f-th argument.
+template <class... Fields>
+SplatTarget<3, sizeof...(Fields)> face_targets(Fields&... fields) {
+  SplatTarget<3, sizeof...(Fields)> t;
+  for (int a = 0; a < 3; ++a) {
+    double* c[] = {fields[a].data()...};
+    for (int f = 0; f < int(sizeof...(Fields)); ++f) t.c[a][f] = c[f];
+  }
+  return t;
+}
+
 /// Splats the momentum and mass of one phase's particles (air or not) to the
 /// face grids: rho v into fields[a][0], rho into fields[a][1] and, with F = 3,
 /// 1 into fields[a][2] (the count).
@@ -81,13 +92,9 @@ void p2g(Simulation& sim, double) {
   // so the count is not splatted (a third of p2g's adds).
   double density = single_density(sim.scene);
   if (density > 0)
-    splat_phase<2>(sim, false, {{{g.u[0].data(), g.weight[0].data()},
-                                 {g.u[1].data(), g.weight[1].data()},
-                                 {g.u[2].data(), g.weight[2].data()}}});
+    splat_phase(sim, false, face_targets(g.u, g.weight));
   else
-    splat_phase<3>(sim, false, {{{g.u[0].data(), g.weight[0].data(), g.coef[0].data()},
-                                 {g.u[1].data(), g.weight[1].data(), g.coef[1].data()},
-                                 {g.u[2].data(), g.weight[2].data(), g.coef[2].data()}}});
+    splat_phase(sim, false, face_targets(g.u, g.weight, g.coef));
   double rho_ref = material_table(sim.scene).reference;
   for (int a = 0; a < 3; ++a) {
     sim.halo.scatter_add(g.u[a]);
@@ -107,9 +114,7 @@ void p2g_air(Simulation& sim, double) {
   MacGrid& g = sim.grid;
   for (int a = 0; a < 3; ++a) g.ua[a].zero(), g.mix[a].zero();
   // The air's mass goes to `mix` until the solve needs it for its coefficients.
-  splat_phase<2>(sim, true, {{{g.ua[0].data(), g.mix[0].data()},
-                              {g.ua[1].data(), g.mix[1].data()},
-                              {g.ua[2].data(), g.mix[2].data()}}});
+  splat_phase(sim, true, face_targets(g.ua, g.mix));
   for (int a = 0; a < 3; ++a) {
     sim.halo.scatter_add(g.ua[a]);
     sim.halo.scatter_add(g.mix[a]);

@@ -98,7 +98,8 @@ void parallel_for(const Exec& ex, Index n, F f) {
 #if defined(__CUDACC__)
   if (ex.on_device()) {
     const int block = 256;
-    detail::for_kernel<<<unsigned((n + block - 1) / block), block, 0, detail::launch_stream()>>>(n, f);
+    unsigned grid = unsigned((n + block - 1) / block);
+    detail::for_kernel<<<grid, block, 0, detail::launch_stream()>>>(n, f);
     check_launch("parallel_for");
     return;
   }
