@@ -115,8 +115,8 @@ __global__ void splat_kernel(GridView v, Index n, P part, SplatTarget<G, F> out)
   bool on = p < n && part(p, s);
   for (int g = 0; g < G; ++g) {
     block_box(s, g, on, box);
+    if (box[3] < box[0]) continue;  // no particle of this block (the same for every thread)
     int d0 = box[3] - box[0] + 1, d1 = box[4] - box[1] + 1, d2 = box[5] - box[2] + 1;
-    if (d0 <= 0) continue;  // no particle of this block (the same for every thread)
     Index vol = Index(d0) * d1 * d2;
     if (vol > kSplatBox) {
       if (on) splat_direct(v, s, g, out, true);
