@@ -110,7 +110,11 @@ template <int G, int F, class P>
 __global__ void splat_kernel(GridView v, Index n, P part, SplatTarget<G, F> out) {
   __shared__ double acc[F][kSplatBox];
   __shared__ int box[6];
-  Index p = Index(blockIdx.x) * blockDim.x + threadIdx.x;
+  // The lanes of a warp take particles kSplatBlock / 32 apart: sorted, those
+  // are in different cells, so a warp's shared-memory atomics rarely meet on
+  // one sample (8 particles of a cell in one warp would queue 8 deep).
+  int lane = threadIdx.x % 32, warp = threadIdx.x / 32;
+  Index p = Index(blockIdx.x) * kSplatBlock + lane * (kSplatBlock / 32) + warp;
   Splat<G, F> s;
   bool on = p < n && part(p, s);
   for (int g = 0; g < G; ++g) {
