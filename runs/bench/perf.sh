@@ -4,11 +4,12 @@
 # give it the floe binary. Median over the steps after a warm-up; the stage
 # times are means over the whole run (the first step included).
 #   runs/bench/perf.sh [path/to/floe] [backend, default auto] [rows, default all] [solver]
-# rows: fig13a fig07 fig11 db256 db100m db64 (db64 is the CPU target scene).
+# rows: fig13a fig07 fig11 db256 db10m db100m db64 (db64 is the CPU target scene; db10m
+# is the same dam break on 176^3 cells, 10.5M particles, for the per-particle targets).
 set -euo pipefail
 floe=${1:-build/floe}
 backend=${2:-auto}
-rows=${3:-fig13a fig07 fig11 db256 db100m}
+rows=${3:-fig13a fig07 fig11 db256 db10m db100m}
 solver=${4:-mgpcg}
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
@@ -19,12 +20,15 @@ tmp=$(mktemp -d)
 # name | scene | --set overrides | warm-up steps | steps | paper ms (GTX 1080) | target ms
 declare -A scene=([fig13a]=runs/fig13a_rigid.yaml [fig07]=runs/fig07_oil_drop.yaml
   [fig11]=runs/fig11_boards.yaml [db256]=runs/bench/dam_break_256_bodies.yaml
-  [db100m]=runs/bench/dam_break_100m.yaml [db64]=runs/bench/dam_break_64.yaml)
-declare -A sets=([fig07]="air.density=1.2" [fig11]="domain.cell_size=0.0078125")
-declare -A warm=([db256]=3 [db100m]=2)
-declare -A steps=([db256]=13 [db100m]=7)
+  [db100m]=runs/bench/dam_break_100m.yaml [db64]=runs/bench/dam_break_64.yaml
+  [db10m]=runs/bench/dam_break_64.yaml)
+declare -A sets=([fig07]="air.density=1.2" [fig11]="domain.cell_size=0.0078125"
+  [db10m]="domain.cell_size=0.005681818181818182")
+declare -A warm=([db256]=3 [db10m]=3 [db100m]=2)
+declare -A steps=([db256]=13 [db10m]=13 [db100m]=7)
 declare -A paper=([fig13a]=102.51 [fig07]=152.44 [fig11]=955.18)
-declare -A target=([fig13a]=3 [fig07]=6 [fig11]=12 [db256]=80 [db100m]="fits" [db64]=75)
+declare -A target=([fig13a]=3 [fig07]=6 [fig11]=12 [db256]=80 [db100m]="fits" [db64]=75
+  [db10m]="200 B, 0.5 ns")
 {
   echo "# Performance: whole steps at the paper's sizes and beyond ($(date -u +%Y-%m-%d))"
   echo
