@@ -100,10 +100,7 @@ FLOE_HD inline double interpolate(const GridView& v, const Stencil& s, const dou
   return r;
 }
 
-/// \brief Three face fields, passed to kernels by value.
-struct FaceFields {
-  double* c[3];
-};
+/// \brief Three read-only face fields, passed to kernels by value.
 struct ConstFaceFields {
   const double* c[3];
 };

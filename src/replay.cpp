@@ -27,7 +27,8 @@ cudaStream_t capture_stream() {
 }
 
 /// Records work() into an instantiated graph, or returns nullptr (and the
-/// work did not run) when the device refuses.
+/// work did not run) when the device refuses or the work throws (run() then
+/// calls it directly, and it throws there).
 cudaGraphExec_t record(const std::function<void()>& work) {
   cudaStream_t s = capture_stream();
   if (!s || cudaStreamBeginCapture(s, cudaStreamCaptureModeThreadLocal) != cudaSuccess) {
@@ -35,20 +36,16 @@ cudaGraphExec_t record(const std::function<void()>& work) {
     return nullptr;
   }
   current_stream() = s;
+  bool threw = false;
   try {
     work();
   } catch (...) {
-    current_stream() = 0;
-    cudaGraph_t g = nullptr;
-    cudaStreamEndCapture(s, &g);
-    if (g) cudaGraphDestroy(g);
-    cudaGetLastError();
-    return nullptr;
+    threw = true;
   }
   current_stream() = 0;
   cudaGraph_t g = nullptr;
   cudaGraphExec_t exec = nullptr;
-  bool ok = cudaStreamEndCapture(s, &g) == cudaSuccess && g &&
+  bool ok = cudaStreamEndCapture(s, &g) == cudaSuccess && g && !threw &&
             cudaGraphInstantiate(&exec, g, 0) == cudaSuccess;
   if (g) cudaGraphDestroy(g);
   if (!ok) {

@@ -22,6 +22,7 @@ namespace {
 // them close to order for a sort's cost spread over 8 steps.
 constexpr int kSortEvery = 8;
 constexpr int kBrick = 4;
+constexpr int kBrickCells = kBrick * kBrick * kBrick;
 
 /// Bricks of the extent along each axis.
 FLOE_HD inline int bricks(const GridView& v, int a) {
@@ -33,7 +34,7 @@ FLOE_HD inline int brick_key(const GridView& v, const int c[3]) {
   int l[3] = {v.local(0, c[0]), v.local(1, c[1]), v.local(2, c[2])};
   int brick = ((l[2] / kBrick) * bricks(v, 1) + l[1] / kBrick) * bricks(v, 0) + l[0] / kBrick;
   int in = ((l[2] % kBrick) * kBrick + l[1] % kBrick) * kBrick + l[0] % kBrick;
-  return brick * kBrick * kBrick * kBrick + in;
+  return brick * kBrickCells + in;
 }
 
 /// The permutation that sorts `key` (stable, keys in [0, keys_end)): a radix sort
@@ -85,7 +86,7 @@ void sort_particles(Simulation& sim, double) {
         k[p] = brick_key(v, s.b);
       });
   Array<Index> order;
-  Index keys = Index(bricks(v, 0)) * bricks(v, 1) * bricks(v, 2) * kBrick * kBrick * kBrick;
+  Index keys = Index(bricks(v, 0)) * bricks(v, 1) * bricks(v, 2) * kBrickCells;
   sort_by_key(sim.exec, key, keys, order);
   key = Array<int>();  // freed before the columns are permuted
   select_particles(sim.exec, sim.particles, order);

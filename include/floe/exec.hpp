@@ -143,8 +143,6 @@ class Replay {
   Replay(const Replay&) = delete;
   Replay& operator=(const Replay&) = delete;
   void run();
-  /// True when run() launches a recorded graph.
-  bool recorded() const { return graph_ != nullptr; }
 
  private:
   std::function<void()> work_;

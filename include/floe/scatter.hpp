@@ -160,7 +160,8 @@ void splat_particles(const Exec& ex, const GridView& v, const Array<Vec3f>& x, P
     Index n = x.size();
     if (n == 0) return;
     const int block = detail::kSplatBlock;
-    detail::splat_kernel<G, F><<<unsigned((n + block - 1) / block), block>>>(v, n, part, out);
+    unsigned grid = unsigned((n + block - 1) / block);
+    detail::splat_kernel<G, F><<<grid, block, 0, detail::launch_stream()>>>(v, n, part, out);
     check_launch("splat_particles");
     return;
   }
