@@ -2,11 +2,11 @@
 //
 // cuda: a block of particles adds into shared memory first. Particles are kept
 // in cell order (sort_particles), so a block's 256 particles touch a small box
-// of grid samples; the block sums its particles there and adds each sample of
-// the box to the grid once, instead of each particle adding to 8 samples with
-// global atomics that queue on the same addresses. A block whose box is too
-// large for shared memory (particles far from their sorted order) adds to the
-// grid directly.
+// of grid samples; the block sums its particles there (in fixed point, see
+// FixedSums) and adds each sample of the box to the grid once, instead of each
+// particle adding to 8 samples with global atomics that queue on the same
+// addresses. A block whose box is too large for shared memory (particles far
+// from their sorted order) adds to the grid directly.
 //
 // cpu: atomics cost more than the arithmetic (p2g ran 4x slower with them on 2
 // cores), so the particles are bucketed by slabs two cells thick along z: a
@@ -88,27 +88,63 @@ constexpr int kSplatBlock = 256;
 /// since the last sort.
 constexpr int kSplatBox = 1024;
 
+/// A block's sums of one field in shared memory, in fixed point: shared
+/// memory adds 32-bit integers in one instruction, where a double add is a
+/// compare-and-swap loop (the splat's bound: p2g of the 256^3 scene 11.8 ->
+/// 9.6 ms on an H100, the rest of this kernel the same). Each added value
+/// is rounded to a multiple of 2^(e - 45), 2^e <= the block's largest |value|
+/// of the field < 2^(e+1), so to 2^-45 of that value (about 3e-14), and split
+/// into a high part (bits 23 and up) and a low part (bits 0 to 22). A sample
+/// takes at most one add per particle of the block (256), so neither sum can
+/// overflow 32 bits, and the sums are exact: a block's total does not depend
+/// on the order its particles add in.
+struct FixedSums {
+  unsigned hi[kSplatBox], lo[kSplatBox];
+  int e;                                                          // the exponent e above
+  static constexpr int kLowBits = 23, kBits = 45, kFloor = -960;  // below 2^-960 is 0
+
+  __device__ double unit() const { return ldexp(1.0, e - kBits); }
+  __device__ double inv_unit() const { return ldexp(1.0, kBits - e); }
+  __device__ void add(Index l, double x, double inv_unit) {
+    long long q = __double2ll_rn(x * inv_unit);
+    atomicAdd(hi + l, unsigned(int(q >> kLowBits)));
+    atomicAdd(lo + l, unsigned(q & ((1 << kLowBits) - 1)));
+  }
+  __device__ bool nonzero(Index t) const { return hi[t] != 0 || lo[t] != 0; }
+  __device__ double sum(Index t, double unit) const {
+    return (double(int(hi[t])) * (1 << kLowBits) + double(lo[t])) * unit;
+  }
+};
+
 /// The smallest box of global sample indices holding every corner of the
 /// block's stencils on grid g ([box[a], box[3 + a]] per axis; empty when no
-/// particle of the block takes part). Begins with a barrier: the box and the
-/// sums of the last grid are free once every thread is here.
+/// particle of the block takes part), and each field's exponent into acc[f].e.
+/// Begins with a barrier: the box and the sums of the last grid are free once
+/// every thread is here.
 template <int G, int F>
-__device__ void block_box(const Splat<G, F>& s, int g, bool on, int* box) {
+__device__ void block_box(const Splat<G, F>& s, int g, bool on, int* box, FixedSums* acc) {
   __syncthreads();
   if (threadIdx.x == 0)
     for (int a = 0; a < 3; ++a) box[a] = INT_MAX, box[3 + a] = INT_MIN;
+  if (threadIdx.x < F) acc[threadIdx.x].e = FixedSums::kFloor;
   __syncthreads();
   for (int a = 0; a < 3; ++a) {
     int lo = __reduce_min_sync(0xffffffffu, on ? s.st[g].b[a] : INT_MAX);
     int hi = __reduce_max_sync(0xffffffffu, on ? s.st[g].b[a] + 1 : INT_MIN);
     if (threadIdx.x % 32 == 0) atomicMin(box + a, lo), atomicMax(box + 3 + a, hi);
   }
+  for (int f = 0; f < F; ++f) {
+    double x = on ? fabs(s.val[g][f]) : 0.0;
+    int e = __reduce_max_sync(0xffffffffu,
+                              x > 0 ? max(ilogb(x), FixedSums::kFloor) : FixedSums::kFloor);
+    if (threadIdx.x % 32 == 0) atomicMax(&acc[f].e, e);
+  }
   __syncthreads();
 }
 
 template <int G, int F, class P>
 __global__ void splat_kernel(GridView v, Index n, P part, SplatTarget<G, F> out) {
-  __shared__ double acc[F][kSplatBox];
+  __shared__ FixedSums acc[F];
   __shared__ int box[6];
   // The lanes of a warp take particles kSplatBlock / 32 apart: sorted, those
   // are in different cells, so a warp's shared-memory atomics rarely meet on
@@ -117,8 +153,11 @@ __global__ void splat_kernel(GridView v, Index n, P part, SplatTarget<G, F> out)
   Index p = Index(blockIdx.x) * kSplatBlock + lane * (kSplatBlock / 32) + warp;
   Splat<G, F> s;
   bool on = p < n && part(p, s);
+  // Unrolled, s stays in registers (indexed by a loop counter, it went to
+  // local memory, whose traffic competes with the shared memory's).
+#pragma unroll
   for (int g = 0; g < G; ++g) {
-    block_box(s, g, on, box);
+    block_box(s, g, on, box, acc);
     if (box[3] < box[0]) continue;  // no particle of this block (the same for every thread)
     int d0 = box[3] - box[0] + 1, d1 = box[4] - box[1] + 1, d2 = box[5] - box[2] + 1;
     Index vol = Index(d0) * d1 * d2;
@@ -127,23 +166,25 @@ __global__ void splat_kernel(GridView v, Index n, P part, SplatTarget<G, F> out)
       continue;
     }
     for (int t = threadIdx.x; t < vol; t += blockDim.x)
-      for (int f = 0; f < F; ++f) acc[f][t] = 0;
+      for (int f = 0; f < F; ++f) acc[f].hi[t] = 0, acc[f].lo[t] = 0;
     __syncthreads();
     if (on) {
       const Stencil& st = s.st[g];
       Index local = (st.b[0] - box[0]) + d0 * ((st.b[1] - box[1]) + d1 * (st.b[2] - box[2]));
+      double inv[F];
+      for (int f = 0; f < F; ++f) inv[f] = acc[f].inv_unit();
       for_corners_at(st, local, d0, Index(d0) * d1, [&](Index l, double w) {
-        for (int f = 0; f < F; ++f) atomicAdd(&acc[f][l], w * s.val[g][f]);
+        for (int f = 0; f < F; ++f) acc[f].add(l, w * s.val[g][f], inv[f]);
       });
     }
     __syncthreads();
     for (int t = threadIdx.x; t < vol; t += blockDim.x) {
       bool any = false;
-      for (int f = 0; f < F; ++f) any = any || acc[f][t] != 0;
+      for (int f = 0; f < F; ++f) any = any || acc[f].nonzero(t);
       if (!any) continue;
       int row = t / d0;
       Index l = v.idx(box[0] + t - row * d0, box[1] + row % d1, box[2] + row / d1);
-      for (int f = 0; f < F; ++f) atomicAdd(out.c[g][f] + l, acc[f][t]);
+      for (int f = 0; f < F; ++f) atomicAdd(out.c[g][f] + l, acc[f].sum(t, acc[f].unit()));
     }
   }
 }
