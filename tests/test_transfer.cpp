@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 
 #include "floe/scatter.hpp"
@@ -101,6 +102,58 @@ time: {frames: 1, fps: 30}
     }
     EXPECT_LT(worst, 1e-12) << (shuffled ? "shuffled" : "seeded order");
     EXPECT_GT(total, 100.0);  // the scene has liquid to splat
+  }
+}
+
+TEST(Transfer, BackendP2gEqualsAPlainLoopOverMixedMagnitudes) {
+  FLOE_REQUIRE_BACKEND();
+  // p2g with two densities (momentum, mass and count per face: the three-field
+  // splat) and velocities from 1e-6 to 10 m/s in random signs, against a host
+  // loop. On the GPU a block sums in fixed point scaled to its largest value,
+  // so a small velocity beside a large one is where it would lose digits: the
+  // face velocities must still agree to 1e-12 of the largest.
+  floe::Scene s = floe::test::scene_from(R"(
+domain: {size: [1, 0.5, 0.5], cell_size: 0.03125}
+gravity: [0, 0, 0]
+materials: {water: {density: 1000}, oil: {density: 800}}
+fluids: [{shape: box, material: water, min: [0.2, 0.1, 0.1], max: [0.5, 0.4, 0.4]},
+         {shape: box, material: oil, min: [0.5, 0.1, 0.1], max: [0.8, 0.4, 0.4]}]
+time: {frames: 1, fps: 30}
+)");
+  floe::Simulation sim = floe::make_simulation(s, MPI_COMM_SELF, floe::test::backend());
+  floe::HostParticles hp = floe::to_host(sim.particles);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> decade(-6.0, 1.0), sign(-1.0, 1.0);
+  for (floe::Vec3f& u : hp.v)
+    for (float* c : {&u.x, &u.y, &u.z})
+      *c = float(std::copysign(std::pow(10.0, decade(rng)), sign(rng)));
+  sim.particles.v.from_host(hp.v);
+  floe::p2g(sim, 0.0);
+  const floe::GridView& v = sim.grid.view;
+  for (int a = 0; a < 3; ++a) {
+    std::vector<double> mom(v.count(), 0.0), mass(v.count(), 0.0);
+    for (floe::Index p = 0; p < hp.size(); ++p) {
+      floe::Stencil st[3];
+      floe::face_stencils(v, hp.x[p].x, hp.x[p].y, hp.x[p].z, st);
+      double rho = s.materials[hp.material[p]].density;
+      double c[3] = {hp.v[p].x, hp.v[p].y, hp.v[p].z};
+      floe::for_corners(v, st[a], [&](floe::Index l, double w) {
+        mom[l] += w * rho * c[a];
+        mass[l] += w * rho;
+      });
+    }
+    std::vector<double> got = sim.grid.u[a].to_host();
+    double worst = 0, largest = 0;
+    floe::Index faces = 0;
+    for (floe::Index l = 0; l < v.count(); ++l) {
+      if (mass[l] <= 0) continue;
+      double want = mom[l] / mass[l];
+      worst = std::max(worst, std::abs(got[l] - want));
+      largest = std::max(largest, std::abs(want));
+      ++faces;
+    }
+    EXPECT_GT(faces, 1000) << "axis " << a;  // the liquid reached the faces
+    EXPECT_LT(worst, 1e-12 * largest) << "axis " << a;
   }
 }
 
