@@ -91,28 +91,38 @@ constexpr int kSplatBox = 1024;
 /// A block's sums of one field in shared memory, in fixed point: shared
 /// memory adds 32-bit integers in one instruction, where a double add is a
 /// compare-and-swap loop (the splat's bound: p2g of the 256^3 scene 11.8 ->
-/// 9.6 ms on an H100, the rest of this kernel the same). Each added value
-/// is rounded to a multiple of 2^(e - 45), 2^e <= the block's largest |value|
-/// of the field < 2^(e+1), so to 2^-45 of that value (about 3e-14), and split
-/// into a high part (bits 23 and up) and a low part (bits 0 to 22). A sample
-/// takes at most one add per particle of the block (256), so neither sum can
-/// overflow 32 bits, and the sums are exact: a block's total does not depend
-/// on the order its particles add in.
+/// 9.6 ms on an H100, the rest of this kernel the same). With 2^e <= the
+/// block's largest |value| of the field < 2^(e+1), a value is y = value /
+/// 2^(e-45), |y| < 2^46, held in three words of 23 bits: the integer part of y
+/// in a high word (bits 23 and up, signed) and a middle one (bits 0 to 22),
+/// its fraction to 2^-23 in a low word. A sample takes at most one add per
+/// particle of the block (256 = 2^8), so no word's sum overflows 32 bits, and
+/// the sums are exact: a block's total does not depend on the order its
+/// particles add in. Each value is rounded to 2^-69 of the block's largest.
+/// (With the fraction left out, 2^-46, face velocities where particles barely
+/// reach a face, their mass tiny, were off by 6e-10 of the largest velocity:
+/// Transfer.BackendP2gEqualsAPlainLoopOverMixedMagnitudes.)
 struct FixedSums {
-  unsigned hi[kSplatBox], lo[kSplatBox];
-  int e;                                                          // the exponent e above
-  static constexpr int kLowBits = 23, kBits = 45, kFloor = -960;  // below 2^-960 is 0
+  unsigned hi[kSplatBox], mid[kSplatBox], lo[kSplatBox];
+  int e;                                           // the exponent e above
+  static constexpr int kBits = 45, kFloor = -960;  // below 2^-960 is 0
+  static constexpr int kWord = 23;
+  static constexpr unsigned kMask = (1u << kWord) - 1;
 
   __device__ double unit() const { return ldexp(1.0, e - kBits); }
   __device__ double inv_unit() const { return ldexp(1.0, kBits - e); }
+  __device__ void zero(Index t) { hi[t] = 0, mid[t] = 0, lo[t] = 0; }
   __device__ void add(Index l, double x, double inv_unit) {
-    long long q = __double2ll_rn(x * inv_unit);
-    atomicAdd(hi + l, unsigned(int(q >> kLowBits)));
-    atomicAdd(lo + l, unsigned(q & ((1 << kLowBits) - 1)));
+    double y = x * inv_unit, top = floor(y);  // both exact: a power-of-two scale, an integer part
+    long long q = (long long)top;
+    atomicAdd(hi + l, unsigned(int(q >> kWord)));
+    atomicAdd(mid + l, unsigned(q & kMask));
+    atomicAdd(lo + l, __double2uint_rn(ldexp(y - top, kWord)));  // y - top in [0, 1), exact
   }
-  __device__ bool nonzero(Index t) const { return hi[t] != 0 || lo[t] != 0; }
+  __device__ bool nonzero(Index t) const { return hi[t] != 0 || mid[t] != 0 || lo[t] != 0; }
   __device__ double sum(Index t, double unit) const {
-    return (double(int(hi[t])) * (1 << kLowBits) + double(lo[t])) * unit;
+    double whole = double(int(hi[t])) * (1 << kWord) + double(mid[t]);
+    return (whole + ldexp(double(lo[t]), -kWord)) * unit;
   }
 };
 
@@ -166,7 +176,7 @@ __global__ void splat_kernel(GridView v, Index n, P part, SplatTarget<G, F> out)
       continue;
     }
     for (int t = threadIdx.x; t < vol; t += blockDim.x)
-      for (int f = 0; f < F; ++f) acc[f].hi[t] = 0, acc[f].lo[t] = 0;
+      for (int f = 0; f < F; ++f) acc[f].zero(t);
     __syncthreads();
     if (on) {
       const Stencil& st = s.st[g];
