@@ -2,6 +2,9 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <malloc.h>
+#include <omp.h>
+#include <algorithm>
 #include <mutex>
 #include <new>
 #include <stdexcept>
@@ -166,6 +169,36 @@ void keep_pool_memory() {
 }  // namespace
 #endif
 
+namespace {
+/// The host's counterpart of the device pool: a step makes and drops
+/// temporaries of megabytes (the scatter's particle order, the sort's keys);
+/// glibc hands those back to the kernel and each next step takes page faults
+/// on them again. Blocks up to 32 MiB (glibc's largest setting) stay in the
+/// heap, and the heap keeps what is freed.
+void keep_host_memory() {
+  static bool done = false;
+  if (done) return;
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  done = true;
+}
+
+/// A large host memset or memcpy split over the OpenMP threads: one thread
+/// does not reach the cores' memory bandwidth, and the others would wait at the
+/// next parallel loop meanwhile.
+template <class F>
+void in_parts(std::size_t bytes, F f) {
+  constexpr std::size_t kPart = std::size_t(1) << 20;
+  if (bytes < 2 * kPart || omp_in_parallel()) return f(std::size_t(0), bytes);
+  std::int64_t parts = std::int64_t((bytes + kPart - 1) / kPart);
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < parts; ++i) {
+    std::size_t at = std::size_t(i) * kPart;
+    f(at, std::min(kPart, bytes - at));
+  }
+}
+}  // namespace
+
 void* allocate(Backend where, std::size_t bytes) {
   if (bytes == 0) return nullptr;
 #if defined(FLOE_HAVE_CUDA)
@@ -178,6 +211,7 @@ void* allocate(Backend where, std::size_t bytes) {
   }
 #endif
   if (where == Backend::cuda) throw std::logic_error("device allocation in a build without CUDA");
+  keep_host_memory();
   void* p = std::malloc(bytes);
   if (!p) throw std::bad_alloc();
   note(where, p, bytes);
@@ -204,7 +238,9 @@ void copy(void* dst, bool dst_device, const void* src, bool src_device, std::siz
     return;
   }
 #endif
-  std::memcpy(dst, src, bytes);
+  char* d = static_cast<char*>(dst);
+  const char* from = static_cast<const char*>(src);
+  in_parts(bytes, [&](std::size_t at, std::size_t part) { std::memcpy(d + at, from + at, part); });
 }
 
 void zero(Backend where, void* p, std::size_t bytes) {
@@ -214,7 +250,8 @@ void zero(Backend where, void* p, std::size_t bytes) {
     return;
   }
 #endif
-  std::memset(p, 0, bytes);
+  char* c = static_cast<char*>(p);
+  in_parts(bytes, [&](std::size_t at, std::size_t part) { std::memset(c + at, 0, part); });
 }
 
 }  // namespace memory
