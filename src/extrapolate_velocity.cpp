@@ -14,6 +14,11 @@ void grow_layer(const Exec& ex, const GridView v, double* u, int* valid, int s) 
         if (valid[l]) return;
         Index far = v.stride(2);  // the farthest neighbour (keeps m in the storage)
         if (l < far || l + far >= v.count()) return;
+        Index sy = v.stride(1);
+        // Most faces are far from the liquid: one test of all six marks first.
+        if ((valid[l - 1] | valid[l + 1] | valid[l - sy] | valid[l + sy] | valid[l - far] |
+             valid[l + far]) == 0)
+          return;
         double sum = 0;
         int n = 0;
         for (int a = 0; a < 3; ++a)
@@ -39,11 +44,9 @@ void extrapolate_faces(Simulation& sim, std::array<Array<double>, 3>& u,
   GridView v = sim.grid.view;
   for (int a = 0; a < 3; ++a) {
     int* ok = valid[a].data();
+    // The layers' marks stay (2 + s, not set back to 1): what reads valid
+    // after this tests it for nonzero, and p2g and the projection write it anew.
     for (int s = 0; s < layers; ++s) grow_layer(sim.exec, v, u[a].data(), ok, s);
-    parallel_for(
-        sim.exec, v.count(), FLOE_LAMBDA(Index l) {
-          if (ok[l] > 1) ok[l] = 1;  // every layer's mark back to plain valid
-        });
     sim.halo.gather(u[a]);
   }
 }

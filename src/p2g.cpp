@@ -27,10 +27,10 @@ void normalise_faces(const Exec& ex, const MacGrid& g, int a, double* u, const d
   const int* solid = g.solid.data();
   parallel_for(
       ex, v.count(), FLOE_LAMBDA(Index l) {
-        if (!has_low_cell(v, a, l)) {
-          u[l] = 0, valid[l] = 0;
-        } else if (boundary_face(v, solid, a, l)) {
-          u[l] = 0, valid[l] = 1;
+        bool low = has_low_cell(v, a, l);
+        if (!low || boundary_face(v, solid, a, l)) {
+          u[l] = 0, valid[l] = low;  // past the extent no value; on a wall, zero
+          if (coef) coef[l] = 0;     // neither takes part in the solve
         } else {
           bool ok = w[l] > 0 && !buried_face(v, solid, a, l);
           u[l] = ok ? u[l] / w[l] : 0.0;
@@ -82,15 +82,16 @@ void splat_phase(Simulation& sim, bool air, SplatTarget<3, F> fields) {
 
 void p2g(Simulation& sim, double) {
   MacGrid& g = sim.grid;
+  // Mass-weighted: momentum rho v, mass rho and plain weight per face. With
+  // one density everywhere (most liquid scenes) mass is rho times the count,
+  // so the count is not splatted (a third of p2g's adds), and coef, which
+  // normalise_faces then writes everywhere, is not cleared.
+  double density = single_density(sim.scene);
   for (int a = 0; a < 3; ++a) {
     g.u[a].zero();
     g.weight[a].zero();
-    g.coef[a].zero();
+    if (density <= 0) g.coef[a].zero();
   }
-  // Mass-weighted: momentum rho v, mass rho and plain weight per face. With
-  // one density everywhere (most liquid scenes) mass is rho times the count,
-  // so the count is not splatted (a third of p2g's adds).
-  double density = single_density(sim.scene);
   if (density > 0)
     splat_phase(sim, false, face_targets(g.u, g.weight));
   else

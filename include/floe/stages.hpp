@@ -55,8 +55,8 @@ void melt(Simulation& sim, double dt);
 /// their body leave its constraint as free fluid (Sec. 6).
 void release_immiscible(Simulation& sim, double dt);
 
-/// \brief Extrapolates face velocities u from their valid faces, `layers` cells
-/// deep (the grid's weights are the scratch).
+/// \brief Extrapolates face velocities u from their valid faces (valid 1),
+/// `layers` cells deep; layer s's faces are left marked 2 + s.
 void extrapolate_faces(Simulation& sim, std::array<Array<double>, 3>& u,
                        std::array<Array<int>, 3>& valid, int layers);
 
