@@ -2,7 +2,6 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
-#include <malloc.h>
 #include <omp.h>
 #include <algorithm>
 #include <mutex>
@@ -170,19 +169,6 @@ void keep_pool_memory() {
 #endif
 
 namespace {
-/// The host's counterpart of the device pool: a step makes and drops
-/// temporaries of megabytes (the scatter's particle order, the sort's keys);
-/// glibc hands those back to the kernel and each next step takes page faults
-/// on them again. Blocks up to 32 MiB (glibc's largest setting) stay in the
-/// heap, and the heap keeps what is freed.
-void keep_host_memory() {
-  static bool done = false;
-  if (done) return;
-  mallopt(M_MMAP_THRESHOLD, 32 << 20);
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
-  done = true;
-}
-
 /// A large host memset or memcpy split over the OpenMP threads: one thread
 /// does not reach the cores' memory bandwidth, and the others would wait at the
 /// next parallel loop meanwhile.
@@ -211,7 +197,6 @@ void* allocate(Backend where, std::size_t bytes) {
   }
 #endif
   if (where == Backend::cuda) throw std::logic_error("device allocation in a build without CUDA");
-  keep_host_memory();
   void* p = std::malloc(bytes);
   if (!p) throw std::bad_alloc();
   note(where, p, bytes);
