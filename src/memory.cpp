@@ -1,9 +1,10 @@
 // Allocation, copies and the backend selection for both backends.
+#include <omp.h>
+
+#include <algorithm>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
-#include <omp.h>
-#include <algorithm>
 #include <mutex>
 #include <new>
 #include <stdexcept>
@@ -169,9 +170,9 @@ void keep_pool_memory() {
 #endif
 
 namespace {
-/// A large host memset or memcpy split over the OpenMP threads: one thread
-/// does not reach the cores' memory bandwidth, and the others would wait at the
-/// next parallel loop meanwhile.
+/// A large host memset or memcpy split over the OpenMP threads, which would
+/// otherwise wait at the next parallel loop while one of them clears the step's
+/// face fields (p2g 31.5 -> 30.5 ms on 2 cores, the 64^3 dam break).
 template <class F>
 void in_parts(std::size_t bytes, F f) {
   constexpr std::size_t kPart = std::size_t(1) << 20;
