@@ -178,11 +178,11 @@ __global__ void splat_kernel(GridView v, Index n, P part, SplatTarget<G, F> out)
     for (int t = threadIdx.x; t < vol; t += blockDim.x)
       for (int f = 0; f < F; ++f) acc[f].zero(t);
     __syncthreads();
+    double unit[F], inv[F];
+    for (int f = 0; f < F; ++f) unit[f] = acc[f].unit(), inv[f] = acc[f].inv_unit();
     if (on) {
       const Stencil& st = s.st[g];
       Index local = (st.b[0] - box[0]) + d0 * ((st.b[1] - box[1]) + d1 * (st.b[2] - box[2]));
-      double inv[F];
-      for (int f = 0; f < F; ++f) inv[f] = acc[f].inv_unit();
       for_corners_at(st, local, d0, Index(d0) * d1, [&](Index l, double w) {
         for (int f = 0; f < F; ++f) acc[f].add(l, w * s.val[g][f], inv[f]);
       });
@@ -194,7 +194,7 @@ __global__ void splat_kernel(GridView v, Index n, P part, SplatTarget<G, F> out)
       if (!any) continue;
       int row = t / d0;
       Index l = v.idx(box[0] + t - row * d0, box[1] + row % d1, box[2] + row / d1);
-      for (int f = 0; f < F; ++f) atomicAdd(out.c[g][f] + l, acc[f].sum(t, acc[f].unit()));
+      for (int f = 0; f < F; ++f) atomicAdd(out.c[g][f] + l, acc[f].sum(t, unit[f]));
     }
   }
 }
