@@ -197,3 +197,67 @@ flip: {ratio: 0.0}
   EXPECT_LT(worst, 1e-6);
   EXPECT_EQ(floe::measure(sim).particles, 8 * 8 * 8 * 8);  // 8^3 cells of 8
 }
+
+TEST(Transfer, ExtrapolationEqualsJacobiLayersOverAnyValidFaces) {
+  FLOE_REQUIRE_BACKEND();
+  // extrapolate_faces against the rule run plainly: each layer, every face of
+  // the extent's inside without a value takes the mean of its neighbours that
+  // had one before the layer. The valid faces are a ball with holes, a slab
+  // touching the extent's edge and a lone face, so rows with gaps, rows next
+  // to empty ones and the outermost layer all occur. Same sums in the same
+  // order: the values must be equal to the last bit.
+  floe::Scene s = floe::test::scene_from(R"(
+domain: {size: [1, 0.75, 0.5], cell_size: 0.0625}
+materials: {water: {density: 1000}}
+fluids: [{shape: box, material: water, min: [0, 0, 0], max: [0.25, 0.25, 0.25]}]
+time: {frames: 1, fps: 30}
+)");
+  floe::Simulation sim = floe::make_simulation(s, MPI_COMM_SELF, floe::test::backend());
+  const floe::GridView& v = sim.grid.view;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> value(-1.0, 1.0), coin(0.0, 1.0);
+  std::vector<std::vector<double>> want(3);
+  for (int a = 0; a < 3; ++a) {
+    std::vector<double> u(v.count());
+    std::vector<int> ok(v.count(), 0);
+    for (floe::Index l = 0; l < v.count(); ++l) {
+      int i, j, k;
+      v.ijk(l, i, j, k);
+      double r2 = (i - 9.5) * (i - 9.5) + (j - 6.0) * (j - 6.0) + (k - 4.0) * (k - 4.0);
+      ok[l] = (r2 < 9.0 && coin(rng) < 0.8) || (k < -1 && j > 8) || l == 300;
+      u[l] = ok[l] ? value(rng) : 0.0;
+    }
+    sim.grid.u[a].from_host(u);
+    sim.grid.valid[a].from_host(ok);
+    for (int layer = 0; layer < floe::kGhost; ++layer) {
+      std::vector<double> u1 = u;
+      std::vector<int> ok1 = ok;
+      for (floe::Index l = 0; l < v.count(); ++l) {
+        int i, j, k;
+        v.ijk(l, i, j, k);
+        if (ok[l] || !v.interior(i, j, k)) continue;
+        double sum = 0;
+        int n = 0;
+        for (int b = 0; b < 3; ++b)
+          for (int d = -1; d <= 1; d += 2) {
+            floe::Index m = l + d * v.stride(b);
+            if (ok[m]) sum += u[m], ++n;
+          }
+        if (n > 0) u1[l] = sum / n, ok1[l] = 2 + layer;
+      }
+      u = u1, ok = ok1;
+    }
+    want[a] = u;
+  }
+  floe::extrapolate_faces(sim, sim.grid.u, sim.grid.valid, floe::kGhost);
+  for (int a = 0; a < 3; ++a) {
+    std::vector<double> got = sim.grid.u[a].to_host();
+    floe::Index grown = 0, wrong = 0;
+    for (floe::Index l = 0; l < v.count(); ++l) {
+      wrong += got[l] != want[a][l];
+      grown += want[a][l] != 0.0;
+    }
+    EXPECT_EQ(wrong, 0) << "axis " << a;
+    EXPECT_GT(grown, 500) << "axis " << a;  // the layers reached well past the ball
+  }
+}
