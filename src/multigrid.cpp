@@ -140,9 +140,10 @@ void smooth(const Exec& ex, Level& L, int first, int halves) {
   }
 }
 
-/// b of the coarse level = P^T (b - A x) of the fine: each coarse cell sums the
-/// residuals of its unknown children, computed there (the fine residual is
-/// never stored).
+/// b of the coarse level = P^T (b - A x) of the fine: each coarse unknown sums
+/// the residuals of its unknown children, computed there (the fine residual is
+/// never stored). A coarse cell without unknown children is no unknown, and
+/// nothing reads b there.
 void restrict_residual(const Exec& ex, Level& fine, Level& coarse) {
   LevelView f = fine.lv, cv = coarse.lv;
   LevelSystem s = fine.relax;
@@ -150,11 +151,13 @@ void restrict_residual(const Exec& ex, Level& fine, Level& coarse) {
   const double* x = fine.x;
   const double* r = fine.b;
   double* b = coarse.b_store.data();
+  CellList cells = coarse.cells();
   if (fine.refresh) fine.refresh();
   parallel_for(
-      ex, cv.cells(), FLOE_LAMBDA(Index c) {
+      ex, cells.size(), FLOE_LAMBDA(Index c) {
+        Index L = cells(c);
         int I, J, K;
-        Index L = cv.at(c, I, J, K);
+        cv.coords(L, I, J, K);
         double sum = 0;
         for (int d = 0; d < 8; ++d) {
           Index l = child(f, I, J, K, d & 1, (d >> 1) & 1, d >> 2);
