@@ -112,6 +112,24 @@ if(FLOE_CUDA)
   target_link_libraries(floe_lib PUBLIC CUDA::cudart)
 endif()
 
+# --- host instruction set -------------------------------------------------------
+# The CPU kernels are built for x86-64-v3 (AVX2 and FMA: Intel since 2013, AMD
+# since 2017): on the 64^3 dam break (2 cores) 67 -> 63 ms/step against plain
+# x86-64, g2p and p2g gaining most (runs/bench/NOTES.md). Set FLOE_HOST_ARCH to
+# native for the build machine alone, or empty for the compiler's default
+# (older CPUs). Public: the tests and their reference loops compile the same.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  set(_floe_arch_default x86-64-v3)
+else()
+  set(_floe_arch_default "")
+endif()
+set(FLOE_HOST_ARCH "${_floe_arch_default}" CACHE STRING "-march of the host code (empty: the compiler's default)")
+if(FLOE_HOST_ARCH)
+  target_compile_options(floe_lib PUBLIC
+    $<$<COMPILE_LANGUAGE:CXX>:-march=${FLOE_HOST_ARCH}>
+    $<$<COMPILE_LANGUAGE:CUDA>:-Xcompiler=-march=${FLOE_HOST_ARCH}>)
+endif()
+
 add_executable(floe src/main.cpp)
 target_link_libraries(floe PRIVATE floe_lib)
 
