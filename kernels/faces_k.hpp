@@ -25,10 +25,12 @@ FLOE_HD inline bool fluid_face(const GridView& v, const int* cell, int axis, Ind
 
 /// \brief True when the face's low neighbour cell is inside the local extent.
 FLOE_HD inline bool has_low_cell(const GridView& v, int axis, Index l) {
-  int i, j, k;
-  v.ijk(l, i, j, k);
-  int c[3] = {i, j, k};
-  return v.local(axis, c[axis]) > 0;
+  // The local coordinate along `axis` is not 0: one 32-bit remainder at most
+  // (as in GridView::ijk), where (i, j, k) takes two divisions.
+  unsigned u = unsigned(l), plane = unsigned(v.stride(2));
+  if (axis == 2) return u >= plane;
+  if (axis == 1) return u % plane >= unsigned(v.ex[0]);
+  return u % unsigned(v.ex[0]) != 0;
 }
 
 }  // namespace floe
