@@ -206,11 +206,15 @@ void vcycle(const Exec& ex, std::vector<Level>& levels) {
   double* x0 = levels[0].x;
   for (size_t l = 0; l + 1 < n; ++l) {
     Level& L = levels[l];
-    if (l == 0)
+    if (l == 0) {
+      // Only the updated cells: solve() zeroes the rest of z once, nothing but
+      // the smoother writes it, and ghost cells are refreshed before each read.
+      CellList cells = L.cells();
       parallel_for(
-          ex, L.unk.size(), FLOE_LAMBDA(Index i) { x0[i] = 0; });
-    else
+          ex, cells.size(), FLOE_LAMBDA(Index i) { x0[cells(i)] = 0; });
+    } else {
       L.x_store.zero();
+    }
     smooth(ex, L, 0, 2 * kSmooth);
     restrict_residual(ex, L, levels[l + 1]);
   }
