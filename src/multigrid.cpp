@@ -207,8 +207,8 @@ void vcycle(const Exec& ex, std::vector<Level>& levels) {
   for (size_t l = 0; l + 1 < n; ++l) {
     Level& L = levels[l];
     if (l == 0) {
-      // Only the updated cells: solve() zeroes the rest of z once, nothing but
-      // the smoother writes it, and ghost cells are refreshed before each read.
+      // Only the updated cells: solve() zeroes z off them once and nothing
+      // writes there after (ghost cells are refreshed before each read).
       CellList cells = L.cells();
       parallel_for(
           ex, cells.size(), FLOE_LAMBDA(Index i) { x0[cells(i)] = 0; });
