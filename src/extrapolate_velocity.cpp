@@ -7,12 +7,14 @@
 namespace floe {
 
 namespace {
-/// Layer s of one component at face l (not valid, not on the extent's outer
-/// layer): the mean of its neighbours valid before this layer (mark 1, or 2 +
-/// an earlier layer; a face of this layer is marked 2 + s, so no face of the
-/// layer reads another of it). False where no neighbour is.
+/// Layer s of one component at face l (its six neighbours in the storage):
+/// where l has no value yet, the mean of its neighbours valid before this
+/// layer (mark 1, or 2 + an earlier layer; a face of this layer is marked
+/// 2 + s, so no face of the layer reads another of it). False where l is
+/// valid or no neighbour is.
 FLOE_HD inline bool grown_face(const double* u, const int* valid, Index l, Index sy, Index sz,
                                int mark, double& out) {
+  if (valid[l]) return false;
   // Most faces are far from the liquid: one test of all six marks first.
   if ((valid[l - 1] | valid[l + 1] | valid[l - sy] | valid[l + sy] | valid[l - sz] |
        valid[l + sz]) == 0)
@@ -37,7 +39,6 @@ void grow_layer(const Exec& ex, const GridView v, double* u, int* valid, int s) 
   Index sy = v.stride(1), sz = v.stride(2);
   parallel_for(
       ex, v.count(), FLOE_LAMBDA(Index l) {
-        if (valid[l]) return;
         if (l < sz || l + sz >= v.count()) return;  // keeps the neighbours in the storage
         double value;
         if (!grown_face(u, valid, l, sy, sz, mark, value)) return;
@@ -95,7 +96,7 @@ void grow_layers_by_row(const GridView& v, double* u, int* valid, int layers) {
           for (int i = std::max(b * w, 1); i < std::min((b + 1) * w, nx - 1); ++i) {
             Index l = row * nx + i;
             double value;
-            if (valid[l] || !grown_face(u, valid, l, sy, sz, 2 + s, value)) continue;
+            if (!grown_face(u, valid, l, sy, sz, 2 + s, value)) continue;
             u[l] = value;
             valid[l] = 2 + s;
             grew |= std::uint64_t(1) << b;
