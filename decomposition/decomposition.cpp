@@ -1,5 +1,8 @@
 #include "decomposition/decomposition.hpp"
 
+#include "floe/scene.hpp"
+
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -24,26 +27,89 @@ int Decomposition::owner_coord(int axis, int cell) const {
   return dims[axis] - 1;
 }
 
+namespace {
+
+bool fits(const Int3& cells, const Int3& dims, int min_cells) {
+  for (int a = 0; a < 3; ++a)
+    if (dims[a] > 1 && cells[a] / dims[a] < min_cells) return false;
+  return true;
+}
+
+std::string grid_text(const Int3& d) {
+  return std::to_string(d[0]) + " x " + std::to_string(d[1]) + " x " + std::to_string(d[2]);
+}
+
+/// The largest rank count up to `ranks` that some rank grid fits.
+int most_ranks_that_fit(const Int3& cells, int ranks, int min_cells) {
+  int most = 1;
+  for (int n = 1; n <= ranks; ++n)
+    for (int px = 1; px <= n; ++px)
+      for (int py = 1; px * py <= n; ++py)
+        if (n % (px * py) == 0 && fits(cells, {px, py, n / (px * py)}, min_cells)) most = n;
+  return most;
+}
+
+}  // namespace
+
+Int3 rank_grid(const Int3& cells, int ranks, const Int3& want, int min_cells) {
+  if (want[0] * want[1] * want[2] != 0) {
+    if (want[0] * want[1] * want[2] != ranks)
+      throw std::invalid_argument("asks for " + std::to_string(want[0] * want[1] * want[2]) +
+                                  " ranks, the run has " + std::to_string(ranks));
+    for (int a = 0; a < 3; ++a)
+      if (want[a] > 1 && cells[a] / want[a] < min_cells)
+        throw std::invalid_argument(
+            "axis " + std::string(1, char('x' + a)) + " has " + std::to_string(cells[a]) +
+            " cells: split " + std::to_string(want[a]) + " ways it gives a rank fewer than " +
+            std::to_string(min_cells) + " (it needs at least " +
+            std::to_string(want[a] * min_cells) + " cells, or at most " +
+            std::to_string(std::max(1, cells[a] / min_cells)) + " ranks on that axis)");
+    return want;
+  }
+  // Every grid of `ranks` that fits; the one whose cut planes cross the fewest
+  // cell faces (the least halo), ties to the one that cuts the longest axes.
+  Int3 best{0, 0, 0};
+  double best_cut = 1e300;
+  for (int px = ranks; px >= 1; --px)
+    for (int py = ranks / px; py >= 1; --py) {
+      if (ranks % (px * py) != 0) continue;
+      Int3 d{px, py, ranks / (px * py)};
+      if (!fits(cells, d, min_cells)) continue;
+      double cut = 0;
+      for (int a = 0; a < 3; ++a)
+        cut += double(d[a] - 1) * cells[(a + 1) % 3] * cells[(a + 2) % 3];
+      if (cut < best_cut) best_cut = cut, best = d;
+    }
+  if (best[0] == 0)
+    throw std::invalid_argument(
+        "the grid " + grid_text(cells) + " is too small for " + std::to_string(ranks) +
+        " ranks (each rank needs " + std::to_string(min_cells) +
+        " cells on every axis that is split): at most " +
+        std::to_string(most_ranks_that_fit(cells, ranks, min_cells)) + " ranks fit");
+  return best;
+}
+
+void check_rank_grid(const Scene& scene, int ranks, int min_cells) {
+  try {
+    rank_grid(scene.cells, ranks, scene.ranks, min_cells);
+  } catch (const std::invalid_argument& e) {
+    bool given = scene.ranks[0] * scene.ranks[1] * scene.ranks[2] != 0;
+    throw SceneError(scene.file, given ? scene.ranks_line : scene.domain_line,
+                     given ? "domain.ranks" : "domain", e.what());
+  }
+}
+
 Decomposition decompose(MPI_Comm comm, const Int3& cells, const Int3& want, int min_cells) {
   Decomposition d;
   d.comm = comm;
   MPI_Comm_rank(comm, &d.rank);
   MPI_Comm_size(comm, &d.size);
   d.cells = cells;
-  int dims[3] = {want[0], want[1], want[2]};
-  if (want[0] * want[1] * want[2] != 0 && want[0] * want[1] * want[2] != d.size)
-    throw std::runtime_error("domain.ranks asks for " +
-                             std::to_string(want[0] * want[1] * want[2]) + " ranks, the run has " +
-                             std::to_string(d.size));
-  // MPI_Dims_create fills the largest extent first; give it to the longest axis.
-  if (dims[0] * dims[1] * dims[2] == 0) {
-    int order[3] = {0, 1, 2};
-    for (int i = 0; i < 3; ++i)
-      for (int j = i + 1; j < 3; ++j)
-        if (cells[order[j]] > cells[order[i]]) std::swap(order[i], order[j]);
-    int sorted[3] = {0, 0, 0};
-    MPI_Dims_create(d.size, 3, sorted);
-    for (int i = 0; i < 3; ++i) dims[order[i]] = sorted[i];
+  Int3 dims;
+  try {
+    dims = rank_grid(cells, d.size, want, min_cells);
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(std::string("domain.ranks: ") + e.what());
   }
   for (int a = 0; a < 3; ++a) d.dims[a] = dims[a];
   d.coords = {d.rank % d.dims[0], (d.rank / d.dims[0]) % d.dims[1],
@@ -52,11 +118,6 @@ Decomposition decompose(MPI_Comm comm, const Int3& cells, const Int3& want, int 
     d.counts[a].resize(d.dims[a]);
     for (int r = 0; r < d.dims[a]; ++r) {
       d.counts[a][r] = cells[a] / d.dims[a] + (r < cells[a] % d.dims[a] ? 1 : 0);
-      if (d.counts[a][r] < min_cells)
-        throw std::runtime_error("the grid is too small for " + std::to_string(d.size) +
-                                 " ranks: axis " + std::string(1, char('x' + a)) +
-                                 " gives a rank " + std::to_string(d.counts[a][r]) +
-                                 " cells, at least " + std::to_string(min_cells) + " are needed");
     }
     d.lo[a] = 0;
     for (int r = 0; r < d.coords[a]; ++r) d.lo[a] += d.counts[a][r];

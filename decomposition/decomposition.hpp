@@ -9,6 +9,7 @@
 
 namespace floe {
 
+struct Scene;
 using Int3 = std::array<int, 3>;
 
 struct Decomposition {
@@ -28,8 +29,17 @@ struct Decomposition {
   int owner_coord(int axis, int cell) const;
 };
 
-/// \brief Splits `cells` over the ranks of comm; `want` fixes the rank grid where non-zero.
-/// Each rank must own at least `min_cells` cells per axis.
+/// \brief The rank grid for `ranks` ranks: `want` where it is given (non-zero),
+/// else the one with the smallest cut faces. Each rank must own at least
+/// `min_cells` cells on every axis the grid cuts (an axis not cut may be one
+/// cell thick); throws std::invalid_argument saying what would work.
+Int3 rank_grid(const Int3& cells, int ranks, const Int3& want, int min_cells);
+
+/// \brief rank_grid for the scene on `ranks` ranks, its error a SceneError
+/// naming domain.ranks (or domain, where the grid is chosen).
+void check_rank_grid(const Scene& scene, int ranks, int min_cells);
+
+/// \brief Splits `cells` over the ranks of comm on rank_grid's grid.
 Decomposition decompose(MPI_Comm comm, const Int3& cells, const Int3& want, int min_cells);
 
 }  // namespace floe

@@ -18,6 +18,34 @@ struct BodyFrame {
   double v[3];                              // velocity of the centre of mass
 };
 
+/// \brief World point x into the frame's rest space: q = R^T (x - c) + x_cm^0.
+FLOE_HD inline void to_rest_space(const BodyFrame& f, const double x[3], double q[3]) {
+  double d[3] = {x[0] - f.c[0], x[1] - f.c[1], x[2] - f.c[2]};
+  for (int r = 0; r < 3; ++r)
+    q[r] = f.R[r] * d[0] + f.R[3 + r] * d[1] + f.R[6 + r] * d[2] + f.rest_com[r];
+}
+
+/// \brief If rest-space point q lies inside the frame's box, moves it onto the
+/// face that rest-space point t lies beyond (the face the line from the box's
+/// centre to t leaves by), sets that face's normal n and returns true.
+FLOE_HD inline bool push_out_of_box(const BodyFrame& f, double q[3], const double t[3],
+                                    double n[3]) {
+  n[0] = n[1] = n[2] = 0;
+  for (int a = 0; a < 3; ++a)
+    if (!(q[a] > f.lo[a] && q[a] < f.hi[a])) return false;
+  int best = 0;
+  double reach = -1;
+  for (int a = 0; a < 3; ++a) {
+    double half = 0.5 * (f.hi[a] - f.lo[a]), off = t[a] - 0.5 * (f.lo[a] + f.hi[a]);
+    double r = half > 0 ? fabs(off) / half : 0;
+    if (r > reach) reach = r, best = a;
+  }
+  bool up = t[best] >= 0.5 * (f.lo[best] + f.hi[best]);
+  q[best] = up ? f.hi[best] : f.lo[best];
+  n[best] = up ? 1 : -1;
+  return true;
+}
+
 /// \brief If rest-space point q lies inside the frame's shape, moves it onto the
 /// surface plus `margin`, sets the outward rest-space normal n and returns true.
 FLOE_HD inline bool push_to_surface(const BodyFrame& f, double q[3], double margin, double n[3]) {

@@ -10,23 +10,26 @@ struct ObstacleList {
   int n = 0;
   double lo[kMaxObstacles][3], hi[kMaxObstacles][3];
 
-  /// \brief True when p lies strictly inside obstacle o.
-  FLOE_HD bool inside(int o, const double p[3]) const {
+  /// \brief True when p lies strictly inside obstacle o grown by `grow`.
+  FLOE_HD bool inside(int o, const double p[3], double grow = 0) const {
     for (int a = 0; a < 3; ++a)
-      if (!(p[a] > lo[o][a] && p[a] < hi[o][a])) return false;
+      if (!(p[a] > lo[o][a] - grow && p[a] < hi[o][a] + grow)) return false;
     return true;
   }
-  /// \brief Moves p out of every obstacle it is in, through the nearest face
-  /// that is not on a wall of the domain [0, top].
-  FLOE_HD void push_out(double p[3], double margin, const double top[3]) const {
+  /// \brief Moves p out of every obstacle grown by `grow` that it is in, to
+  /// `margin` past the nearest face that is not on a wall of the domain [0, top].
+  /// Solids keep out of the obstacles grown by lambda h, as out of the walls
+  /// shrunk by it (Eq. 17); fluid keeps out of the obstacles themselves.
+  FLOE_HD void push_out(double p[3], double margin, const double top[3], double grow = 0) const {
     for (int o = 0; o < n; ++o) {
-      if (!inside(o, p)) continue;
+      if (!inside(o, p, grow)) continue;
       int best = -1;
       double d = 1e300, to = 0;
       for (int a = 0; a < 3; ++a) {
-        double dl = p[a] - lo[o][a], dh = hi[o][a] - p[a];
-        if (dl < d && lo[o][a] > 0) d = dl, best = a, to = lo[o][a] - margin;
-        if (dh < d && hi[o][a] < top[a]) d = dh, best = a, to = hi[o][a] + margin;
+        double l = lo[o][a] - grow, u = hi[o][a] + grow;
+        double dl = p[a] - l, dh = u - p[a];
+        if (dl < d && lo[o][a] > 0) d = dl, best = a, to = l - margin;
+        if (dh < d && hi[o][a] < top[a]) d = dh, best = a, to = u + margin;
       }
       if (best >= 0) p[best] = to;
     }

@@ -8,6 +8,7 @@
 #include "floe/bodies.hpp"
 #include "floe/body_sums.hpp"
 #include "floe/comm_clock.hpp"
+#include "kernels/body_frame_k.hpp"
 #include "kernels/materials_k.hpp"
 #include "kernels/shape_match_k.hpp"
 
@@ -197,6 +198,29 @@ std::vector<double> body_momentum_sums(Simulation& sim) {
         for (int i = 0; i < 3; ++i)
           for (int j = 0; j < 3; ++j) o[7 + 3 * i + j] = m * ((i == j ? rr : 0.0) - d[i] * d[j]);
       });
+}
+
+Array<BodyFrame> body_frames(Simulation& sim) {
+  std::vector<BodyFrame> f(sim.bodies.size());
+  for (size_t b = 0; b < f.size(); ++b) {
+    const Body& body = sim.bodies[b];
+    BodyFrame& k = f[b];
+    // The seeding shape is the body's volume only while it has all its
+    // members; a melting body keeps contact (Eqs. 19-20) but no volume. An
+    // immiscible liquid has neither.
+    bool volume = body.members == body.seeded && !body.immiscible;
+    k.kind = volume ? int(body.shape.kind) : 3;
+    k.axis = body.shape.axis;
+    for (int a = 0; a < 3; ++a) {
+      k.lo[a] = body.shape.lo[a], k.hi[a] = body.shape.hi[a], k.center[a] = body.shape.center[a];
+      k.c[a] = body.com[a], k.rest_com[a] = body.rest_com[a], k.v[a] = body.velocity[a];
+    }
+    k.radius = body.shape.radius, k.height = body.shape.height, k.inner = body.shape.inner_radius;
+    for (int i = 0; i < 9; ++i) k.R[i] = body.rotation[i];
+  }
+  Array<BodyFrame> out(sim.exec, 0);
+  out.from_host(f);
+  return out;
 }
 
 }  // namespace floe

@@ -63,7 +63,9 @@ void check_particles(const Simulation& sim, const HostParticles& hp, const Margi
       finite = "particle " + std::to_string(hp.id[p]) + " is not finite";
     for (int a = 0; a < 3 && domain.empty(); ++a)
       if (!(q[a] >= 0 && q[a] <= s.size[a]))
-        domain = "particle " + std::to_string(hp.id[p]) + " at " + fmt(q[a]) + " m on axis " +
+        domain = "particle " + std::to_string(hp.id[p]) +
+                 (hp.body[p] >= 0 ? " of body " + std::to_string(hp.body[p]) : std::string()) +
+                 " at " + fmt(q[a]) + " m on axis " +
                  std::to_string(a);
     for (int o = 0; o < obs.n && obstacle.empty(); ++o) {
       double in[3] = {q[0], q[1], q[2]};
@@ -94,18 +96,12 @@ bool deep_inside(const Shape& s, const Vec3& q, double d) {
   return true;
 }
 
-/// A rigid body: rigid mode, matched fully (alpha 1) or by a rigid constraint.
-bool is_rigid(const Body& body, const Material& m) {
-  return m.solid && body.mode == MatchMode::rigid &&
-         (body.alpha == 1 || body.constraint != Constraint::shape_matching);
-}
-
 }  // namespace
 
-RigidState rigid_state(Simulation& sim, bool skip_wall_band, double inside_spacings) {
+RigidState rigid_state(Simulation& sim, double inside_spacings) {
   HostParticles hp = to_host(sim.particles);
   int nb = int(sim.bodies.size());
-  std::vector<double> local(3 * nb, 0.0), global(3 * nb);
+  std::vector<double> local(4 * nb, 0.0), global(4 * nb);
   double spacing = sim.scene.h / std::cbrt(double(sim.scene.flip.particles_per_cell));
   for (size_t p = 0; p < hp.x.size(); ++p) {
     for (int b = 0; b < nb; ++b) {
@@ -114,39 +110,42 @@ RigidState rigid_state(Simulation& sim, bool skip_wall_band, double inside_spaci
       if (!is_rigid(body, m) || body.members == 0) continue;
       double d[3] = {hp.x[p].x - body.com[0], hp.x[p].y - body.com[1], hp.x[p].z - body.com[2]};
       const double* R = body.rotation;
-      // Eq. 17 clamps particles to the walls shrunk by lambda h after the
-      // match: those are off the rigid motion by design; all others must be on
-      // it. In that band the body may overlap the wall, and fluid there with it.
-      // (a slack above float rounding: clamped coordinates are stored in float)
+      // Every particle of a rigid body is on its rigid motion: contact moves
+      // the body as a whole (virtual_boundary). Fluid may sit in the band of
+      // Eq. 17 beside the walls, where the body's volume reaches past its
+      // particles. (a slack above float rounding: positions are stored in float)
       double band = (m.shrink + 1e-4) * sim.scene.h;
       bool at_wall = false;
-      for (int a = 0; a < 3 && skip_wall_band; ++a) {
+      for (int a = 0; a < 3; ++a) {
         double c = (&hp.x[p].x)[a];
         at_wall = at_wall || c <= band || c >= sim.scene.size[a] - band;
       }
-      if (hp.body[p] == b && !at_wall) {
+      if (hp.body[p] == b) {
         const Vec3f& q = hp.rest[p];
         double e2 = 0;
         for (int r = 0; r < 3; ++r) {
           double goal = R[3 * r] * q.x + R[3 * r + 1] * q.y + R[3 * r + 2] * q.z;
           e2 += (d[r] - goal) * (d[r] - goal);
         }
-        local[3 * b] += e2, local[3 * b + 1] += 1;
+        local[4 * b] += e2, local[4 * b + 1] += 1;
+        local[4 * b + 3] += double(q.x) * q.x + double(q.y) * q.y + double(q.z) * q.z;
       } else if (hp.body[p] < 0 && !at_wall && body.members == body.seeded &&
                  body.shape.kind != ShapeKind::mesh) {
         Vec3 rest;  // into the rest frame: q = R^T (x - c) + x_cm^0
         for (int r = 0; r < 3; ++r)
           rest[r] = R[r] * d[0] + R[3 + r] * d[1] + R[6 + r] * d[2] + body.rest_com[r];
-        local[3 * b + 2] += deep_inside(body.shape, rest, inside_spacings * spacing) ? 1 : 0;
+        local[4 * b + 2] += deep_inside(body.shape, rest, inside_spacings * spacing) ? 1 : 0;
       }
     }
   }
-  MPI_Allreduce(local.data(), global.data(), 3 * nb, MPI_DOUBLE, MPI_SUM, sim.dec.comm);
+  MPI_Allreduce(local.data(), global.data(), 4 * nb, MPI_DOUBLE, MPI_SUM, sim.dec.comm);
   RigidState st;
   for (int b = 0; b < nb; ++b) {
-    double n = global[3 * b + 1];
-    st.rms_cells.push_back(n > 0 ? std::sqrt(global[3 * b] / n) / sim.scene.h : 0.0);
-    st.fluid_inside.push_back((long long)global[3 * b + 2]);
+    double n = global[4 * b + 1];
+    st.rms_cells.push_back(n > 0 ? std::sqrt(global[4 * b] / n) / sim.scene.h : 0.0);
+    // Twice the radius of gyration: a cube's edge.
+    st.size_cells.push_back(n > 0 ? 2 * std::sqrt(global[4 * b + 3] / n) / sim.scene.h : 0.0);
+    st.fluid_inside.push_back((long long)global[4 * b + 2]);
   }
   return st;
 }
@@ -155,12 +154,14 @@ namespace {
 
 /// Rigid bodies: on their rigid motion, and no fluid inside.
 void check_rigid(Simulation& sim, const Margins& mg, std::vector<Violation>& out) {
-  RigidState st = rigid_state(sim, true, mg.inside);
+  RigidState st = rigid_state(sim, mg.inside);
   for (size_t b = 0; b < st.rms_cells.size(); ++b) {
-    if (st.rms_cells[b] > mg.rigid)
+    if (st.rms_cells[b] > mg.rigid * st.size_cells[b])
       out.push_back({"rigid bodies keep their shape", sim.step, -1,
                      "body " + std::to_string(b) + " is " + fmt(st.rms_cells[b]) +
-                         " cells (RMS) off its best rigid motion"});
+                         " cells (RMS) off its best rigid motion, more than " +
+                         fmt(100 * mg.rigid) + " % of its size (" + fmt(st.size_cells[b]) +
+                         " cells)"});
     if (st.fluid_inside[b] > 0)
       out.push_back({"no fluid inside a rigid body", sim.step, -1,
                      std::to_string(st.fluid_inside[b]) + " fluid particles inside body " +

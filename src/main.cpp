@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "decomposition/decomposition.hpp"
 #include "floe/checkpoint.hpp"
 #include "floe/pipeline.hpp"
 #include "floe/run.hpp"
@@ -184,6 +185,7 @@ int run_command(const Args& args, int rank) {
   floe::Scene scene = floe::load_scene(args.scene, args.sets);
   int size = 1;
   MPI_Comm_size(MPI_COMM_WORLD, &size);
+  floe::check_rank_grid(scene, size, floe::kGhost + 1);
   if (args.dry_run) {
     if (rank == 0) {
       std::printf("scene %s: %d x %d x %d cells of %g m, %d material(s), %d fluid block(s)\n",

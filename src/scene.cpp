@@ -213,6 +213,7 @@ Shape read_shape(const Reader& r, const std::vector<std::string>& extra) {
 
 void read_domain(const Reader& r, Scene& s) {
   r.allow({"size", "cell_size", "resolution", "ranks"});
+  s.domain_line = r.line();
   s.size = r["size"].vec3();
   for (int a = 0; a < 3; ++a)
     if (!(s.size[a] > 0)) r["size"].fail("the domain is empty: every side must be positive");
@@ -226,11 +227,12 @@ void read_domain(const Reader& r, Scene& s) {
   for (int a = 0; a < 3; ++a) {
     double n = s.size[a] / s.h;
     s.cells[a] = int(std::lround(n));
-    if (s.cells[a] < 2 || std::abs(n - s.cells[a]) > 1e-6 * n)
-      r.fail("size must be a whole number (>= 2) of cells on every axis");
+    if (s.cells[a] < 1 || std::abs(n - s.cells[a]) > 1e-6 * n)
+      r.fail("size must be a whole number (>= 1) of cells on every axis");
   }
   if (r.has("ranks")) {
     Reader k = r["ranks"];
+    s.ranks_line = k.line();
     if (k.size() != 3) k.fail("expected a list of 3 rank counts");
     for (int a = 0; a < 3; ++a) s.ranks[a] = k.at(a).integer(1, 1 << 20);
   }

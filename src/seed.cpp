@@ -1,6 +1,7 @@
 // Particle seeding: k^3 particles per cell (k = cbrt(particles_per_cell)), one
 // per sub-cell, jittered by a hash of the global cell and sub-cell index and the
 // seed, so any rank count seeds the same global set.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 
@@ -57,6 +58,12 @@ void seed_particles(Simulation& sim) {
             }
           for (size_t b = 0; b < s.bodies.size() && !placed; ++b)
             if (s.bodies[b].shape.contains({p[0], p[1], p[2]})) {
+              // A solid's particles start inside the walls shrunk by lambda h
+              // (Eq. 17), where contact keeps them: a body placed against a
+              // wall stays there. (Less than a cell: the particle keeps its cell.)
+              const Material& m = s.materials[s.bodies[b].material];
+              for (int a = 0; a < 3 && m.solid; ++a)
+                p[a] = std::min(std::max(p[a], m.shrink * s.h), s.size[a] - m.shrink * s.h);
               add(s.bodies[b].velocity, s.bodies[b].material, int(b), s.bodies[b].temperature);
               placed = true;
             }

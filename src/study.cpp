@@ -72,7 +72,7 @@ PointResult run_point(const StudySpec& spec, const std::vector<std::string>& set
     if (std::fabs(f - std::round(f)) > 1e-6) return;  // sampled at frame ends
     r.front.push_back(front_position(s));
     if (s.bodies.empty()) return;
-    RigidState st = rigid_state(s, false, 0.5);
+    RigidState st = rigid_state(s, 0.5);
     for (double e : st.rms_cells) rigid = std::max(rigid, e);
     for (long long n : st.fluid_inside) inside = std::max(inside, double(n));
   };

@@ -1,20 +1,34 @@
+// Eqs. 17-18 and solid-solid contact: solid particles keep inside the walls
+// shrunk by lambda h, out of the obstacles grown by it and out of the other
+// bodies' volumes. A soft body's particles are moved one by one (shape matching
+// brings the body back); a rigid body moves as a whole, by the one translation
+// that takes its deepest particle on each axis out, so it stays on a rigid
+// motion through every contact.
+#include <mpi.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "floe/bodies.hpp"
 #include "floe/body_sums.hpp"
+#include "floe/comm_clock.hpp"
 #include "floe/stages.hpp"
+#include "kernels/contact_k.hpp"
 
 namespace floe {
 
 namespace {
+/// Passes of body-body contact per step (each halves what overlap is left where
+/// one of the two cannot move).
+constexpr int kContactPasses = 8;
+
 /// Per material: the shrunk walls P_min, P_max (Eq. 17) and the damping d.
 struct Walls {
   double lo[kMaxMaterials], hi[kMaxMaterials][3], d[kMaxMaterials];
   int solid[kMaxMaterials];  // an immiscible liquid meets the walls as fluid does
 };
-}  // namespace
 
-void virtual_boundary(Simulation& sim, double dt) {
-  int nb = int(sim.bodies.size());
-  if (nb == 0) return;
-  const Scene& s = sim.scene;
+Walls shrunk_walls(const Scene& s) {
   Walls w{};
   for (size_t m = 0; m < s.materials.size(); ++m) {
     w.lo[m] = s.materials[m].shrink * s.h;
@@ -22,9 +36,130 @@ void virtual_boundary(Simulation& sim, double dt) {
     w.d[m] = s.materials[m].damping;
     w.solid[m] = s.materials[m].solid;
   }
-  Array<double> pen(sim.exec, 3 * nb);
-  pen.zero();
-  double* P = pen.data();
+  return w;
+}
+
+/// What the contact kernel leaves, summed or maximised over the particles: per
+/// body P_0 - P (Eq. 18) and the deepest move along +x, +y, +z, -x, -y, -z
+/// (rigid bodies); per pair (b, o) of bodies the outward normals of o at b's
+/// particles inside o, and their count.
+struct ContactSums {
+  std::vector<double> pushed, deepest, pairs;
+};
+
+/// How far inside the walls every particle stays (DomainBox::eps).
+double box_eps(const Scene& s) { return domain_box(s).eps; }
+
+/// Where a rigid body may go on each axis: its particles' lowest and highest
+/// coordinates against the walls shrunk by lambda h. Measured only for the
+/// bodies that moved (6 reductions each: contact steps only).
+std::vector<double> room(Simulation& sim, const std::vector<int>& which) {
+  int nb = int(sim.bodies.size());
+  std::vector<double> local(6 * nb, -1e300), out(6 * nb);
+  const Vec3f* x = sim.particles.x.data();
+  const int* body = sim.particles.body.data();
+  for (int b = 0; b < nb; ++b)
+    for (int a = 0; a < 3 && which[b]; ++a)
+      for (int side = 0; side < 2; ++side) {
+        double sign = side ? -1.0 : 1.0;  // the highest coordinate, and minus the lowest
+        local[6 * b + 3 * side + a] = reduce_max(
+            sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
+              return body[p] == b ? sign * double((&x[p].x)[a]) : -1e300;
+            });
+      }
+  comm::allreduce(local.data(), out.data(), 6 * nb, MPI_MAX, sim.dec.comm);
+  return out;
+}
+
+/// How each rigid body moves after a contact pass: its deepest move out on
+/// each axis less its deepest move back, kept where the walls leave it room;
+/// a body with no room on an axis (turned wider than the shrunk box) is
+/// squeezed, for unsqueeze.
+struct RigidMoves {
+  std::vector<double> t;
+  std::vector<int> squeezed;
+};
+
+RigidMoves rigid_moves(Simulation& sim, const std::vector<double>& deepest) {
+  int nb = int(sim.bodies.size());
+  RigidMoves m{std::vector<double>(3 * nb, 0.0), std::vector<int>(nb, 0)};
+  std::vector<int> moved(nb, 0);
+  bool any = false;
+  for (int b = 0; b < nb; ++b)
+    for (int k = 0; k < 6; ++k) moved[b] |= deepest[6 * b + k] > 0, any = any || moved[b];
+  if (!any) return m;
+  std::vector<double> r = room(sim, moved);
+  const Scene& s = sim.scene;
+  for (int b = 0; b < nb; ++b) {
+    if (!moved[b]) continue;
+    double lambda_h = s.materials[sim.bodies[b].material].shrink * s.h;
+    for (int a = 0; a < 3; ++a) {
+      double lowest = -r[6 * b + 3 + a], highest = r[6 * b + a];
+      double down = lambda_h - lowest, up = s.size[a] - lambda_h - highest;  // t in [down, up]
+      // No room inside the shrunk walls: the band between them and the walls
+      // takes it (Sec. 5.1 allows the body into the virtual boundary).
+      if (down > up) down = box_eps(s) - lowest, up = s.size[a] - box_eps(s) - highest;
+      double t = deepest[6 * b + a] - deepest[6 * b + 3 + a];
+      m.squeezed[b] |= down > up;
+      m.t[3 * b + a] = down > up ? t : std::min(std::max(t, down), up);
+    }
+  }
+  return m;
+}
+
+void translate_rigid_bodies(Simulation& sim, const std::vector<double>& t) {
+  bool any = false;
+  for (double d : t) any = any || d != 0;
+  if (!any) return;
+  Array<double> shift(sim.exec, 0);
+  shift.from_host(t);
+  const double* T = shift.data();
+  Vec3f* x = sim.particles.x.data();
+  const int* body = sim.particles.body.data();
+  std::vector<int> rigid_h(sim.bodies.size());
+  for (size_t b = 0; b < sim.bodies.size(); ++b) {
+    Body& k = sim.bodies[b];
+    rigid_h[b] = is_rigid(k, sim.scene.materials[k.material]);
+    for (int a = 0; a < 3; ++a) k.com[a] += t[3 * b + a];
+  }
+  Array<int> rigid(sim.exec, 0);
+  rigid.from_host(rigid_h);
+  const int* rg = rigid.data();
+  parallel_for(
+      sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
+        int b = body[p];
+        if (b < 0 || !rg[b]) return;
+        x[p] = Vec3f{float(x[p].x + T[3 * b]), float(x[p].y + T[3 * b + 1]),
+                     float(x[p].z + T[3 * b + 2])};
+      });
+}
+
+/// What one contact pass meets and does.
+struct Pass {
+  bool bodies = true, walls = true;  // other bodies' volumes; walls and obstacles
+  bool velocities = true;            // Eqs. 18-19 and the pair sums, or the positions alone
+};
+
+ContactSums contact(Simulation& sim, Pass pass) {
+  int nb = int(sim.bodies.size());
+  const Scene& s = sim.scene;
+  Walls w = shrunk_walls(s);
+  DomainBox box = domain_box(s);
+  ObstacleList obs = box.obs;
+  double top[3] = {box.hi[0], box.hi[1], box.hi[2]};
+  std::vector<int> rigid_h(nb);
+  for (int b = 0; b < nb; ++b) rigid_h[b] = is_rigid(sim.bodies[b], s.materials[sim.bodies[b].material]);
+  Array<int> rigid(sim.exec, 0);
+  rigid.from_host(rigid_h);
+  Array<BodyFrame> frames = body_frames(sim);
+  Array<double> sums(sim.exec, 3 * nb + 4 * nb * nb), deep(sim.exec, 6 * nb);
+  sums.zero();
+  deep.zero();
+  double* P = sums.data();
+  double* C = P + 3 * nb;
+  double* D = deep.data();
+  const int* rg = rigid.data();
+  const BodyFrame* F = frames.data();
   Vec3f* x = sim.particles.x.data();
   Vec3f* v = sim.particles.v.data();
   const int* body = sim.particles.body.data();
@@ -36,35 +171,192 @@ void virtual_boundary(Simulation& sim, double dt) {
         int m = mat[p];
         if (!w.solid[m]) return;
         double q[3] = {x[p].x, x[p].y, x[p].z}, u[3] = {v[p].x, v[p].y, v[p].z};
-        double pushed[3] = {0, 0, 0};  // P_0 - P of this particle; non-zero where it hit
-        for (int a = 0; a < 3; ++a) {
-          double to = q[a] < w.lo[m] ? w.lo[m] : (q[a] > w.hi[m][a] ? w.hi[m][a] : q[a]);
-          if (to == q[a]) continue;
-          pushed[a] = to - q[a];
-          // The particle stops moving into the wall: a goal past the wall (a
-          // rotated body's corner) would otherwise feed Eq. 16 a velocity
-          // that grows every step; the bounce is the body's, Eq. 18.
-          if (pushed[a] * u[a] < 0) u[a] = 0;
-          q[a] = to;
+        double start[3] = {q[0], q[1], q[2]}, pushed[3] = {0, 0, 0};
+        bool touched = false;
+        // Other bodies' volumes: each pair counts its contacts and sums the
+        // normals, for the one impulse the pair exchanges (pair_impulses).
+        for (int o = 0; o < nb && pass.bodies; ++o) {
+          if (o == b) continue;
+          double n[4] = {0, 0, 0, 1};
+          if (!leave_body(F[o], q, F[b].c, n)) continue;
+          touched = true;
+          atomic_add_keyed<4>(C + 4 * (Index(b) * nb + o), b * nb + o, n);
         }
-        if (pushed[0] == 0 && pushed[1] == 0 && pushed[2] == 0) return;
-        atomic_add_keyed<3>(P + 3 * b, b, pushed);  // summed over the body
-        // Friction: the velocity along the wall loses the share d (Fig. 4a).
-        for (int a = 0; a < 3; ++a)
-          if (pushed[a] == 0) u[a] *= 1.0 - w.d[m];
-        x[p] = Vec3f{float(q[0]), float(q[1]), float(q[2])};
-        v[p] = Vec3f{float(u[0]), float(u[1]), float(u[2])};
+        if (pass.walls) keep_off_walls(q, u, w.lo[m], w.hi[m], obs, top, w.lo[m], pushed);
+        bool walled = pushed[0] != 0 || pushed[1] != 0 || pushed[2] != 0;
+        if (!touched && !walled) return;
+        if (walled && pass.velocities) {
+          atomic_add_keyed<3>(P + 3 * b, b, pushed);  // summed over the body, Eq. 18
+          // Friction: the velocity along the wall loses the share d (Fig. 4a).
+          for (int a = 0; a < 3; ++a)
+            if (pushed[a] == 0) u[a] *= 1.0 - w.d[m];
+        }
+        if (pass.velocities) v[p] = Vec3f{float(u[0]), float(u[1]), float(u[2])};
+        if (!rg[b]) {  // a soft body: this particle alone
+          x[p] = Vec3f{float(q[0]), float(q[1]), float(q[2])};
+          return;
+        }
+        for (int a = 0; a < 3; ++a) {
+          double d = q[a] - start[a];
+          if (d > 0) atomic_max_nonneg(D + 6 * b + a, d);
+          if (d < 0) atomic_max_nonneg(D + 6 * b + 3 + a, -d);
+        }
       });
+  ContactSums out;
+  std::vector<double> total = sum_over_ranks(sim, sums), local = deep.to_host();
+  out.pushed.assign(total.begin(), total.begin() + 3 * nb);
+  out.pairs.assign(total.begin() + 3 * nb, total.end());
+  out.deepest.resize(6 * nb);
+  comm::allreduce(local.data(), out.deepest.data(), 6 * nb, MPI_MAX, sim.dec.comm);
+  return out;
+}
+
+/// A rigid body squeezed between two walls (turned so that it is wider than
+/// the shrunk box on an axis): its particles are moved inside one by one and
+/// the body takes the best rigid motion of where they went (Eqs. 9-10, alpha
+/// 1), which turns it away from the walls; a few rounds, then the translation.
+void unsqueeze(Simulation& sim, std::vector<int> which) {
+  int nb = int(sim.bodies.size());
+  Walls w = shrunk_walls(sim.scene);
+  DomainBox box = domain_box(sim.scene);
+  ObstacleList obs = box.obs;
+  double top[3] = {box.hi[0], box.hi[1], box.hi[2]};
+  Vec3f* x = sim.particles.x.data();
+  const Vec3f* rest = sim.particles.rest.data();
+  const int* body = sim.particles.body.data();
+  const int* mat = sim.particles.material.data();
+  for (int round = 0; round <= kContactPasses; ++round) {
+    bool any = false;
+    for (int s : which) any = any || s;
+    if (!any) return;
+    Array<int> on(sim.exec, 0);
+    on.from_host(which);
+    const int* sq = on.data();
+    parallel_for(
+        sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
+          int b = body[p];
+          if (b < 0 || !sq[b]) return;
+          int m = mat[p];
+          double q[3] = {x[p].x, x[p].y, x[p].z}, u[3] = {0, 0, 0}, pushed[3] = {0, 0, 0};
+          keep_off_walls(q, u, w.lo[m], w.hi[m], obs, top, w.lo[m], pushed);
+          x[p] = Vec3f{float(q[0]), float(q[1]), float(q[2])};
+        });
+    std::vector<double> sums = body_step_sums(sim), table(Index(nb) * 12, 0.0);
+    for (int b = 0; b < nb; ++b) {
+      if (!which[b]) continue;
+      BodyGoal g = match_body(sim.bodies[b], sums.data() + Index(b) * kBodySums);
+      for (int r = 0; r < 3; ++r) {
+        for (int c = 0; c < 3; ++c) table[12 * b + 3 * r + c] = g.C[9 * r + c];  // rigid: C = [R 0 0]
+        table[12 * b + 9 + r] = g.c[r];
+      }
+    }
+    Array<double> goals(sim.exec, 0);
+    goals.from_host(table);
+    const double* G = goals.data();
+    parallel_for(
+        sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
+          int b = body[p];
+          if (b < 0 || !sq[b]) return;
+          const double* t = G + 12 * b;
+          float y[3];
+          for (int r = 0; r < 3; ++r)
+            y[r] = float(t[9 + r] + t[3 * r] * rest[p].x + t[3 * r + 1] * rest[p].y +
+                         t[3 * r + 2] * rest[p].z);
+          x[p] = Vec3f{y[0], y[1], y[2]};
+        });
+    RigidMoves m = rigid_moves(sim, contact(sim, Pass{false, true, false}).deepest);
+    translate_rigid_bodies(sim, m.t);
+    which = m.squeezed;
+  }
+  // Still wider than the box: its particles stay inside the walls one by one
+  // this step (the only case where contact bends a rigid body), and the run log
+  // says so.
+  Array<int> on(sim.exec, 0);
+  on.from_host(which);
+  const int* sq = on.data();
+  parallel_for(
+      sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
+        int b = body[p];
+        if (b < 0 || !sq[b]) return;
+        double q[3] = {x[p].x, x[p].y, x[p].z};
+        box.keep(q);
+        x[p] = Vec3f{float(q[0]), float(q[1]), float(q[2])};
+      });
+  int rank = 0;
+  MPI_Comm_rank(sim.dec.comm, &rank);
+  for (size_t b = 0; b < which.size() && rank == 0; ++b)
+    if (which[b])
+      std::fprintf(stderr, "floe: step %lld: rigid body %zu is wider than the box; kept inside it particle by particle\n",
+                   (long long)sim.step, b);
+}
+
+/// Two bodies in contact exchange one impulse along the pair's mean normal,
+/// as two rigid bodies with the restitution of their mean bounce would: the
+/// relative velocity of their centres along it goes, and comes back gamma
+/// times; momentum is kept. Adds the velocity changes to kick.
+void pair_impulses(const Simulation& sim, const std::vector<double>& pairs,
+                   std::vector<double>& kick) {
+  int nb = int(sim.bodies.size());
+  for (int b = 0; b < nb; ++b)
+    for (int o = b + 1; o < nb; ++o) {
+      const double *bo = &pairs[4 * (Index(b) * nb + o)], *ob = &pairs[4 * (Index(o) * nb + b)];
+      if (bo[3] + ob[3] == 0) continue;
+      const Body &B = sim.bodies[b], &O = sim.bodies[o];
+      if (!(B.mass > 0 && O.mass > 0)) continue;
+      double n[3], len = 0, vn = 0;  // from o towards b
+      for (int a = 0; a < 3; ++a) n[a] = bo[a] - ob[a], len += n[a] * n[a];
+      if (!(len > 0)) continue;
+      for (int a = 0; a < 3; ++a) n[a] /= std::sqrt(len), vn += (B.velocity[a] - O.velocity[a]) * n[a];
+      if (vn >= 0) continue;  // separating
+      double e = 0.5 * (sim.scene.materials[B.material].bounce + sim.scene.materials[O.material].bounce);
+      double j = -(1 + e) * vn / (1 / B.mass + 1 / O.mass);
+      for (int a = 0; a < 3; ++a) {
+        kick[3 * b + a] += j * n[a] / B.mass;
+        kick[3 * o + a] -= j * n[a] / O.mass;
+      }
+    }
+}
+
+}  // namespace
+
+void virtual_boundary(Simulation& sim, double dt) {
+  int nb = int(sim.bodies.size());
+  if (nb == 0) return;
+  // Walls first, then the other bodies (a body the walls moved may now
+  // overlap another), each pass with its velocity changes.
+  ContactSums c = contact(sim, Pass{false, true, true});
+  RigidMoves walls = rigid_moves(sim, c.deepest);
+  translate_rigid_bodies(sim, walls.t);
+  unsqueeze(sim, walls.squeezed);
+  std::vector<double> pairs(4 * nb * nb, 0.0);
+  if (nb > 1) {
+    ContactSums touching = contact(sim, Pass{true, false, true});
+    translate_rigid_bodies(sim, rigid_moves(sim, touching.deepest).t);
+    pairs = touching.pairs;
+  }
+  // A body pressed between another and a wall moves out by half the overlap
+  // per pass, and the walls take it back: a few rounds of the two, positions
+  // only, close what is left, the walls last.
+  bool any_pair = false;
+  for (double n : pairs) any_pair = any_pair || n != 0;
+  for (int round = 1; round < kContactPasses && any_pair; ++round)
+    for (Pass p : {Pass{false, true, false}, Pass{true, false, false}})
+      translate_rigid_bodies(sim, rigid_moves(sim, contact(sim, p).deepest).t);
+  if (any_pair)
+    translate_rigid_bodies(sim, rigid_moves(sim, contact(sim, Pass{false, true, false}).deepest).t);
   // Eq. 18: the whole body takes the velocity change gamma (P_0 - P), summed
-  // over its penetrating particles and spread over its N particles per step.
-  std::vector<double> total = sum_over_ranks(sim, pen), kick(3 * nb, 0.0);
+  // over its penetrating particles and spread over its N particles per step;
+  // and the impulses of the bodies it touches.
+  std::vector<double> kick(3 * nb, 0.0);
+  pair_impulses(sim, pairs, kick);
   bool any = false;
   for (int b = 0; b < nb; ++b) {
-    const Body& body_b = sim.bodies[b];
-    double gamma = s.materials[body_b.material].bounce;
+    const Body& body = sim.bodies[b];
+    double gamma = sim.scene.materials[body.material].bounce;
     for (int a = 0; a < 3; ++a) {
-      kick[3 * b + a] = body_b.members > 0 ? gamma * total[3 * b + a] / (body_b.members * dt) : 0;
-      any = any || kick[3 * b + a] != 0;
+      double& k = kick[3 * b + a];
+      if (body.members > 0) k += gamma * c.pushed[3 * b + a] / (body.members * dt);
+      any = any || k != 0;
     }
   }
   if (any) add_body_velocity(sim, kick);

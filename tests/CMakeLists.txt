@@ -15,7 +15,8 @@ add_executable(floe_tests
   test_stability.cpp
   test_checkpoint.cpp
   test_study.cpp
-  test_surface.cpp)
+  test_surface.cpp
+  test_contact.cpp)
 target_link_libraries(floe_tests PRIVATE floe_lib GTest::gtest)
 target_compile_definitions(floe_tests PRIVATE FLOE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

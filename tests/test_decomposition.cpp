@@ -116,3 +116,24 @@ time: {frames: 1, fps: 30}
   EXPECT_EQ(global[2], 0) << "particles left with a rank that does not own them";
   EXPECT_EQ(total, 16 * 8 * 8 * 8);
 }
+
+TEST(RankGrid, ThinAxesAreNotCutAndImpossibleSplitsSayWhatFits) {
+  // One cell thick in z: any rank count cuts x and y only.
+  EXPECT_EQ(floe::rank_grid({16, 8, 1}, 2, {0, 0, 0}, floe::kGhost + 1), (floe::Int3{2, 1, 1}));
+  EXPECT_EQ(floe::rank_grid({16, 8, 1}, 8, {0, 0, 0}, floe::kGhost + 1), (floe::Int3{4, 2, 1}));
+  // The least cut: a cube splits in 2 x 2 x 2 on 8 ranks, a long box along its length.
+  EXPECT_EQ(floe::rank_grid({64, 64, 64}, 8, {0, 0, 0}, 4), (floe::Int3{2, 2, 2}));
+  EXPECT_EQ(floe::rank_grid({64, 16, 16}, 2, {0, 0, 0}, 4), (floe::Int3{2, 1, 1}));
+  try {
+    floe::rank_grid({16, 8, 1}, 32, {0, 0, 0}, 4);
+    ADD_FAILURE() << "32 ranks on 16 x 8 x 1 cells";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("at most 8 ranks fit"), std::string::npos) << e.what();
+  }
+  try {
+    floe::rank_grid({16, 8, 1}, 2, {1, 1, 2}, 4);
+    ADD_FAILURE() << "z split on a one-cell axis";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("axis z"), std::string::npos) << e.what();
+  }
+}

@@ -43,6 +43,13 @@ struct Body {
   double clamp_lo[3] = {0, 0, 0}, clamp_hi[3] = {0, 0, 0};
 };
 
+/// \brief A rigid body: a solid of rigid mode, matched fully (alpha 1) or by a
+/// rigid constraint. Its contact (Eqs. 17-20) moves it as a whole.
+inline bool is_rigid(const Body& body, const Material& m) {
+  return m.solid && body.mode == MatchMode::rigid &&
+         (body.alpha == 1 || body.constraint != Constraint::shape_matching);
+}
+
 /// \brief The goal transform of one body: g = C q~ + c (Eq. 13), C row-major 3 x 9.
 struct BodyGoal {
   double C[27] = {};

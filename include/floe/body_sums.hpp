@@ -3,6 +3,7 @@
 #include <vector>
 
 #include "floe/simulation.hpp"
+#include "kernels/body_frame_k.hpp"
 
 namespace floe {
 
@@ -43,6 +44,10 @@ std::vector<double> sum_over_bodies(Simulation& sim, F f) {
       sim.exec, sim.particles.size(), nb, FLOE_LAMBDA(Index p) { return body[p]; }, f, acc.data());
   return sum_over_ranks(sim, acc);
 }
+
+/// \brief Where every body is now (its rest shape under its last match), on the
+/// backend, for the contact kernels.
+Array<BodyFrame> body_frames(Simulation& sim);
 
 /// \brief Adds dv[3 b .. 3 b + 2] to the velocity of every particle of body b.
 void add_body_velocity(Simulation& sim, const std::vector<double>& dv);

@@ -6,6 +6,7 @@
 #include <omp.h>
 
 #include <cstdint>
+#include <cstring>
 #include <functional>
 #include <stdexcept>
 #include <string>
@@ -207,6 +208,25 @@ FLOE_HD inline void atomic_add(int* a, int v) {
 #else
 #pragma omp atomic
   *a += v;
+#endif
+}
+
+/// \brief *a = max(*a, v) atomically, for a and v not negative: such doubles
+/// order as their bit patterns do, so an integer max serves (and the result
+/// does not depend on the order the threads come in).
+FLOE_HD inline void atomic_max_nonneg(double* a, double v) {
+  static_assert(sizeof(double) == sizeof(unsigned long long), "64-bit doubles");
+#if defined(__CUDA_ARCH__)
+  atomicMax(reinterpret_cast<unsigned long long*>(a),
+            static_cast<unsigned long long>(__double_as_longlong(v)));
+#else
+  unsigned long long bits, seen;
+  std::memcpy(&bits, &v, sizeof bits);
+  auto* word = reinterpret_cast<unsigned long long*>(a);
+  seen = __atomic_load_n(word, __ATOMIC_RELAXED);
+  while (bits > seen &&
+         !__atomic_compare_exchange_n(word, &seen, bits, true, __ATOMIC_RELAXED, __ATOMIC_RELAXED)) {
+  }
 #endif
 }
 

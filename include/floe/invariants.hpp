@@ -32,8 +32,11 @@ struct Violation {
 /// \brief Tolerances of the checks, in one place so they are stated, not buried.
 struct Margins {
   double energy = 0.05;    // share of the start's energy the total may rise above it
-  double rigid = 1e-3;     // RMS distance from the last rigid match, in cells, of the
-                           // particles Eq. 17 did not clamp to a wall after it
+  double rigid = 5e-3;     // RMS distance of all its particles from the last rigid match,
+                           // a share of the body's size (twice its radius of gyration): a
+                           // body turned wider than the box is kept in it particle by
+                           // particle (0.1 % in block_corner_at_wall); the per-particle
+                           // wall clamp this replaced gave 3 %
   double inside = 0.5;     // depth in a rigid body's volume that counts, in particle spacings
   double obstacle = 1e-3;  // depth inside an obstacle counted as inside, in cells
 };
@@ -45,13 +48,14 @@ std::vector<Violation> check_invariants(Simulation& sim, const Baseline& base,
                                         const Margins& m = {});
 
 /// \brief Per rigid body: RMS distance of its particles from its last rigid
-/// match (in cells; without the ones in the wall band Eq. 17 clamps, if asked),
-/// and the fluid particles deeper than `inside_spacings` in its volume.
+/// match (in cells, every particle of the body), and the fluid particles deeper
+/// than `inside_spacings` in its volume (outside the band of Eq. 17).
 struct RigidState {
   std::vector<double> rms_cells;
+  std::vector<double> size_cells;  // twice the radius of gyration of its rest shape
   std::vector<long long> fluid_inside;
 };
-RigidState rigid_state(Simulation& sim, bool skip_wall_band, double inside_spacings);
+RigidState rigid_state(Simulation& sim, double inside_spacings);
 
 /// \brief Kinetic plus potential energy of all particles, the potential taken
 /// with gravity less each material's buoyancy (Sec. 7.2.3), above the floor.

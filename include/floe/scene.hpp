@@ -155,7 +155,8 @@ struct Scene {
   SolverSettings pressure;
   HeatSettings heat;
   OutputSettings output;
-  std::array<int, 3> ranks{0, 0, 0};  // 0: chosen by MPI_Dims_create
+  std::array<int, 3> ranks{0, 0, 0};  // 0: chosen by rank_grid
+  int domain_line = 0, ranks_line = 0;  // where domain and domain.ranks are, for messages
   std::string text_hash;              // hex hash of the file text and overrides
 
   int material_index(const std::string& name) const;

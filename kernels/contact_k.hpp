@@ -1,0 +1,60 @@
+// Point functions of solid contact (Eqs. 17-20 for solid particles): the walls
+// shrunk by lambda h, the obstacles grown by it, and the other bodies' volumes.
+#pragma once
+#include "floe/exec.hpp"
+#include "kernels/body_frame_k.hpp"
+#include "kernels/obstacles_k.hpp"
+
+namespace floe {
+
+/// \brief Moves solid point q inside the walls shrunk to [lo, hi] (Eq. 17) and
+/// out of the obstacles grown by `grow`; adds the move to pushed (P_0 - P of
+/// Eq. 18) and stops the velocity u where it points into what pushed it.
+FLOE_HD inline void keep_off_walls(double q[3], double u[3], double lo, const double hi[3],
+                                   const ObstacleList& obs, const double top[3], double grow,
+                                   double pushed[3]) {
+  for (int a = 0; a < 3; ++a) {
+    double to = q[a] < lo ? lo : (q[a] > hi[a] ? hi[a] : q[a]);
+    if (to == q[a]) continue;
+    pushed[a] += to - q[a];
+    // The particle stops moving into the wall: a goal past the wall (a
+    // rotated body's corner) would otherwise feed Eq. 16 a velocity that
+    // grows every step; the bounce is the body's, Eq. 18.
+    if ((to - q[a]) * u[a] < 0) u[a] = 0;
+    q[a] = to;
+  }
+  if (obs.n == 0) return;
+  double before[3] = {q[0], q[1], q[2]};
+  obs.push_out(q, 0.0, top, grow);
+  for (int a = 0; a < 3; ++a) {
+    double d = q[a] - before[a];
+    if (d == 0) continue;
+    pushed[a] += d;
+    if (d * u[a] < 0) u[a] = 0;
+  }
+}
+
+/// \brief If world point x of a solid lies inside the volume of the body of
+/// frame f, moves it out by half the depth (the other body's particles move
+/// out of this one by the other half) and returns true with the outward
+/// world normal n. A box is left through the face that faces `toward` (the
+/// other body's centre of mass, world): every particle of one body then leaves
+/// through the same face, where the nearest face would send the particles
+/// along its edges out sideways.
+FLOE_HD inline bool leave_body(const BodyFrame& f, double x[3], const double toward[3],
+                               double n[3]) {
+  double q[3], t[3], nr[3];
+  to_rest_space(f, x, q);
+  to_rest_space(f, toward, t);
+  bool in = f.kind == 0 ? push_out_of_box(f, q, t, nr) : push_to_surface(f, q, 0.0, nr);
+  if (!in) return false;
+  for (int r = 0; r < 3; ++r) q[r] -= f.rest_com[r];
+  for (int r = 0; r < 3; ++r) {
+    double to = f.c[r] + f.R[3 * r] * q[0] + f.R[3 * r + 1] * q[1] + f.R[3 * r + 2] * q[2];
+    x[r] += 0.5 * (to - x[r]);
+    n[r] = f.R[3 * r] * nr[0] + f.R[3 * r + 1] * nr[1] + f.R[3 * r + 2] * nr[2];
+  }
+  return true;
+}
+
+}  // namespace floe
