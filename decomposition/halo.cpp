@@ -1,139 +1,199 @@
 #include "decomposition/halo.hpp"
 
+#include <cstdlib>
+#include <stdexcept>
 #include <cstring>
+
+#if __has_include(<mpi-ext.h>)
+#include <mpi-ext.h>
+#endif
 
 #include "floe/comm_clock.hpp"
 
 namespace floe {
 
 namespace {
+
 /// Local index range along one axis.
 struct Span {
   int lo, hi;
 };
-}  // namespace
 
-template <class T>
-void pack_box(const Exec& ex, const GridView& v, const T* field, const LocalBox& b, T* buf) {
-  LocalBox bb = b;
-  parallel_for(
-      ex, b.count(), FLOE_LAMBDA(Index l) { buf[l] = field[bb.field_index(v, l)]; });
+/// Whether MPI may be handed device memory: FLOE_CUDA_AWARE=0/1 forces it,
+/// else the library is asked (Open MPI's extension), else no.
+bool mpi_takes_device_memory() {
+  if (const char* f = std::getenv("FLOE_CUDA_AWARE")) return f[0] == '1';
+#if defined(MPIX_CUDA_AWARE_SUPPORT) && MPIX_CUDA_AWARE_SUPPORT
+  return MPIX_Query_cuda_support() == 1;
+#else
+  return false;
+#endif
 }
 
-template <class T>
-void unpack_box(const Exec& ex, const GridView& v, T* field, const LocalBox& b, const T* buf,
-                bool add) {
-  LocalBox bb = b;
+/// Tag of the direction d in {-1, 0, 1}^3: what a rank sends towards d its
+/// neighbour receives from -d.
+int direction_tag(int dx, int dy, int dz) { return 300 + (dx + 1) + 3 * (dy + 1) + 9 * (dz + 1); }
+
+/// The segment holding element e of a round (segments sorted by first, none empty).
+FLOE_HD inline int segment_of(const HaloSegment* s, int n, Index e) {
+  int lo = 0, hi = n - 1;
+  while (lo < hi) {
+    int mid = (lo + hi + 1) / 2;
+    if (s[mid].first <= e) lo = mid;
+    else hi = mid - 1;
+  }
+  return lo;
+}
+
+/// Moves every element of the segments between the fields and the buffer:
+/// out (pack) or in (unpack, adding where asked: doubles only).
+void move_segments(const Exec& ex, const GridView& v, const HaloSegment* seg, int nseg,
+                   Index elements, char* buf, bool pack, bool add) {
   parallel_for(
-      ex, b.count(), FLOE_LAMBDA(Index l) {
-        Index f = bb.field_index(v, l);
-        field[f] = add ? field[f] + buf[l] : buf[l];
+      ex, elements, FLOE_LAMBDA(Index e) {
+        const HaloSegment& s = seg[segment_of(seg, nseg, e)];
+        Index l = e - s.first;
+        char* field = s.field + s.bytes * s.box.field_index(v, l);
+        char* at = buf + s.offset + s.bytes * l;
+        if (s.bytes == 8) {
+          double* f = reinterpret_cast<double*>(field);
+          double* b = reinterpret_cast<double*>(at);
+          if (pack) *b = *f;
+          else *f = add ? *f + *b : *b;
+        } else {
+          int* f = reinterpret_cast<int*>(field);
+          int* b = reinterpret_cast<int*>(at);
+          if (pack) *b = *f;
+          else *f = *b;
+        }
       });
 }
 
+}  // namespace
+
 Halo::Halo(const Exec& ex, const Decomposition& dec, const GridView& view)
     : ex_(ex), comm_(dec.comm), view_(view) {
-  for (int s = 0; s < 2; ++s) {
-    dev_send_[s].bind(ex);
-    dev_recv_[s].bind(ex);
-  }
+  dev_send_.bind(ex);
+  dev_recv_.bind(ex);
+  segments_.bind(ex);
+  staged_ = ex.on_device() && !mpi_takes_device_memory();
   build(dec);
 }
 
 void Halo::build(const Decomposition& dec) {
   const int G = kGhost;
+  Span own[3], low_ghost[3], high_ghost[3], low_owned[3], high_owned[3];
   for (int a = 0; a < 3; ++a) {
     int n = view_.hi[a] - view_.lo[a];
-    // Along the exchange axis. Low ghost: [0, G); high ghost: [G+n, G+n+G+1).
-    Span low_ghost{0, G}, high_ghost{G + n, view_.ex[a]};
-    Span low_owned{G, 2 * G + 1}, high_owned{n, G + n};  // what the neighbours' ghosts mirror
-    Exchange gx, sx;
-    gx.axis = sx.axis = a;
-    gx.peer[0] = sx.peer[0] = dec.neighbour(a == 0 ? -1 : 0, a == 1 ? -1 : 0, a == 2 ? -1 : 0);
-    gx.peer[1] = sx.peer[1] = dec.neighbour(a == 0 ? 1 : 0, a == 1 ? 1 : 0, a == 2 ? 1 : 0);
-    for (int s = 0; s < 2; ++s) {
-      LocalBox gs, gr, ss, sr;
-      for (int b = 0; b < 3; ++b) {
-        Span full{0, view_.ex[b]};
-        // Owned along b; at the domain's edge (no neighbour that way) the ghost
-        // layers outside the domain count as this rank's too, so cells there
-        // are summed and mirrored like any other.
-        int nbl = dec.neighbour(b == 0 ? -1 : 0, b == 1 ? -1 : 0, b == 2 ? -1 : 0);
-        int nbh = dec.neighbour(b == 0 ? 1 : 0, b == 1 ? 1 : 0, b == 2 ? 1 : 0);
-        Span own{nbl == MPI_PROC_NULL ? 0 : G,
-                 nbh == MPI_PROC_NULL ? view_.ex[b] : G + view_.hi[b] - view_.lo[b]};
-        // gather: axes done before use their full range (ghosts filled), later ones owned.
-        Span g = b < a ? full : (b > a ? own : Span{});
-        // scatter: axes done before use the owned range (ghosts consumed), later ones full.
-        Span c = b < a ? own : (b > a ? full : Span{});
-        if (b == a) {
-          g = s == 0 ? low_owned : high_owned;
-          gs.lo[b] = g.lo, gs.hi[b] = g.hi;
-          Span r = s == 0 ? low_ghost : high_ghost;
-          gr.lo[b] = r.lo, gr.hi[b] = r.hi;
-          Span cs = s == 0 ? low_ghost : high_ghost;
-          ss.lo[b] = cs.lo, ss.hi[b] = cs.hi;
-          Span cr = s == 0 ? low_owned : high_owned;
-          sr.lo[b] = cr.lo, sr.hi[b] = cr.hi;
-        } else {
-          gs.lo[b] = gr.lo[b] = g.lo, gs.hi[b] = gr.hi[b] = g.hi;
-          ss.lo[b] = sr.lo[b] = c.lo, ss.hi[b] = sr.hi[b] = c.hi;
+    int step[3] = {0, 0, 0};
+    step[a] = -1;
+    bool low = dec.neighbour(step[0], step[1], step[2]) != MPI_PROC_NULL;
+    step[a] = 1;
+    bool high = dec.neighbour(step[0], step[1], step[2]) != MPI_PROC_NULL;
+    // Owned along a; at the domain's edge (no neighbour that way) the ghost
+    // layers outside the domain count as this rank's too, so cells there are
+    // summed and mirrored like any other. Neighbours that share this rank's
+    // place on axis a share this span.
+    own[a] = {low ? G : 0, high ? G + n : view_.ex[a]};
+    // Low ghost [0, G), high ghost [G + n, G + n + G + 1): what they mirror of
+    // the neighbours' owned cells.
+    low_ghost[a] = {0, G}, high_ghost[a] = {G + n, view_.ex[a]};
+    low_owned[a] = {G, 2 * G + 1}, high_owned[a] = {n, G + n};
+  }
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        int d[3] = {dx, dy, dz};
+        int peer = dec.neighbour(dx, dy, dz);
+        if ((dx == 0 && dy == 0 && dz == 0) || peer == MPI_PROC_NULL) continue;
+        Link g, s, f;
+        g.peer = s.peer = f.peer = peer;
+        g.send_tag = s.send_tag = f.send_tag = direction_tag(dx, dy, dz);
+        g.recv_tag = s.recv_tag = f.recv_tag = direction_tag(-dx, -dy, -dz);
+        int faces = (dx != 0) + (dy != 0) + (dz != 0);
+        for (int a = 0; a < 3; ++a) {
+          Span gs = own[a], gr = own[a], ss = own[a], sr = own[a];
+          Span fs{G, G + view_.hi[a] - view_.lo[a]}, fr = fs;
+          if (d[a] < 0) gs = low_owned[a], gr = low_ghost[a], ss = low_ghost[a], sr = low_owned[a];
+          if (d[a] > 0) gs = high_owned[a], gr = high_ghost[a], ss = high_ghost[a], sr = high_owned[a];
+          if (d[a] < 0) fs = {G, G + 1}, fr = {G - 1, G};
+          if (d[a] > 0) fs = {fs.hi - 1, fs.hi}, fr = {fr.hi, fr.hi + 1};
+          g.send.lo[a] = gs.lo, g.send.hi[a] = gs.hi, g.recv.lo[a] = gr.lo, g.recv.hi[a] = gr.hi;
+          s.send.lo[a] = ss.lo, s.send.hi[a] = ss.hi, s.recv.lo[a] = sr.lo, s.recv.hi[a] = sr.hi;
+          f.send.lo[a] = fs.lo, f.send.hi[a] = fs.hi, f.recv.lo[a] = fr.lo, f.recv.hi[a] = fr.hi;
         }
+        gather_.push_back(g);
+        scatter_.push_back(s);
+        if (faces == 1) faces_.push_back(f);
       }
-      gx.send[s] = gs, gx.recv[s] = gr;
-      sx.send[s] = ss, sx.recv[s] = sr;
-    }
-    gather_.push_back(gx);
-    scatter_.push_back(sx);
-  }
 }
 
-template <class T>
-void Halo::exchange(Array<T>& field, const Exchange& e, bool add) {
+void Halo::round(const std::vector<Link>& links, std::initializer_list<HaloField> fields,
+                 bool add) {
+  if (links.empty() || fields.size() == 0) return;
   comm::Timed timed(comm::kHalo);
-  // Sizes: what I send to side s is what that neighbour receives from its other side.
-  MPI_Request req[4];
-  int nreq = 0;
-  for (int s = 0; s < 2; ++s) {
-    if (e.peer[s] == MPI_PROC_NULL) continue;
-    size_t bytes = sizeof(T) * e.send[s].count();
-    dev_send_[s].resize(Index(bytes));
-    pack_box(ex_, view_, field.data(), e.send[s], reinterpret_cast<T*>(dev_send_[s].data()));
-    host_send_[s].resize(bytes);
-    memory::copy(host_send_[s].data(), false, dev_send_[s].data(), dev_send_[s].on_device(), bytes);
-    size_t rbytes = sizeof(T) * e.recv[s].count();
-    host_recv_[s].resize(rbytes);
-    MPI_Irecv(host_recv_[s].data(), int(rbytes), MPI_BYTE, e.peer[s], 100 + e.axis * 2 + (1 - s),
-              comm_, &req[nreq++]);
-    MPI_Isend(host_send_[s].data(), int(bytes), MPI_BYTE, e.peer[s], 100 + e.axis * 2 + s, comm_,
-              &req[nreq++]);
+  // The buffers: per neighbour, every field's box, 8-byte aligned; the send
+  // segments first, then the receive segments.
+  std::vector<HaloSegment> seg;
+  std::vector<Index> send_at, recv_at;
+  Index elements[2] = {0, 0}, bytes[2] = {0, 0};
+  int nsend = 0;
+  for (int side = 0; side < 2; ++side) {
+    std::vector<Index>& at = side == 0 ? send_at : recv_at;
+    for (const Link& k : links) {
+      at.push_back(bytes[side]);
+      const LocalBox& box = side == 0 ? k.send : k.recv;
+      for (const HaloField& f : fields) {
+        Index n = box.count();
+        if (n == 0) continue;
+        seg.push_back({elements[side], n, bytes[side], box, f.data, f.bytes});
+        elements[side] += n;
+        bytes[side] += (n * f.bytes + 7) / 8 * 8;
+      }
+    }
+    at.push_back(bytes[side]);
+    if (side == 0) nsend = int(seg.size());
   }
-  MPI_Waitall(nreq, req, MPI_STATUSES_IGNORE);
-  for (int s = 0; s < 2; ++s) {
-    if (e.peer[s] == MPI_PROC_NULL) continue;
-    size_t rbytes = host_recv_[s].size();
-    dev_recv_[s].resize(Index(rbytes));
-    memory::copy(dev_recv_[s].data(), dev_recv_[s].on_device(), host_recv_[s].data(), false,
-                 rbytes);
-    unpack_box(ex_, view_, field.data(), e.recv[s], reinterpret_cast<const T*>(dev_recv_[s].data()),
-               add);
+  segments_.from_host(seg);
+  dev_send_.resize(bytes[0]);
+  dev_recv_.resize(bytes[1]);
+  move_segments(ex_, view_, segments_.data(), nsend, elements[0], dev_send_.data(), true, false);
+  synchronize(ex_);  // MPI or the copy reads what the kernel wrote
+  char* send = dev_send_.data();
+  char* recv = dev_recv_.data();
+  if (staged_) {
+    host_send_.resize(bytes[0]);
+    host_recv_.resize(bytes[1]);
+    memory::copy(host_send_.data(), false, send, dev_send_.on_device(), bytes[0]);
+    send = host_send_.data(), recv = host_recv_.data();
   }
+  std::vector<MPI_Request> req;
+  req.reserve(2 * links.size());
+  for (size_t k = 0; k < links.size(); ++k) {
+    req.emplace_back();
+    MPI_Irecv(recv + recv_at[k], int(recv_at[k + 1] - recv_at[k]), MPI_BYTE, links[k].peer,
+              links[k].recv_tag, comm_, &req.back());
+  }
+  for (size_t k = 0; k < links.size(); ++k) {
+    req.emplace_back();
+    MPI_Isend(send + send_at[k], int(send_at[k + 1] - send_at[k]), MPI_BYTE, links[k].peer,
+              links[k].send_tag, comm_, &req.back());
+  }
+  MPI_Waitall(int(req.size()), req.data(), MPI_STATUSES_IGNORE);
+  if (staged_)
+    memory::copy(dev_recv_.data(), dev_recv_.on_device(), host_recv_.data(), false, bytes[1]);
+  move_segments(ex_, view_, segments_.data() + nsend, int(seg.size()) - nsend, elements[1],
+                dev_recv_.data(), false, add);
 }
 
-template <class T>
-void Halo::gather(Array<T>& field) {
-  for (const Exchange& e : gather_) exchange(field, e, false);
+void Halo::gather(std::initializer_list<HaloField> fields) { round(gather_, fields, false); }
+
+void Halo::scatter_add(std::initializer_list<HaloField> fields) {
+  for (const HaloField& f : fields)
+    if (f.bytes != 8) throw std::logic_error("Halo::scatter_add: doubles only");
+  round(scatter_, fields, true);
 }
 
-void Halo::scatter_add(Array<double>& field) {
-  for (const Exchange& e : scatter_) exchange(field, e, true);
-}
-
-template void Halo::gather<double>(Array<double>&);
-template void Halo::gather<int>(Array<int>&);
-template void pack_box<double>(const Exec&, const GridView&, const double*, const LocalBox&,
-                               double*);
-template void unpack_box<double>(const Exec&, const GridView&, double*, const LocalBox&,
-                                 const double*, bool);
+void Halo::gather_faces(std::initializer_list<HaloField> fields) { round(faces_, fields, false); }
 
 }  // namespace floe

@@ -1,12 +1,22 @@
-// Halo exchange of grid fields between neighbouring ranks. Built once from the
-// decomposition and the grid's index space; gather copies owned values into the
-// neighbours' ghost layers, scatter_add adds ghost contributions (after p2g) into
-// their owners. Both go axis by axis (x, y, z), which reaches edge and corner
-// neighbours through the face neighbours. Buffers are packed on the backend and
-// sent from host staging (Debian's Open MPI is not CUDA-aware).
+// Halo exchange of grid fields between neighbouring ranks, in rounds. Built once
+// from the decomposition and the grid's index space. A round moves any number
+// of fields at once: one kernel packs every field's boxes for every neighbour
+// into one buffer, all receives and sends are posted together and waited for
+// once, one kernel unpacks. gather copies owned values into the neighbours'
+// ghost layers, straight to each of the up to 26 neighbours (faces, edges and
+// corners), so no axis waits for another; scatter_add adds ghost contributions
+// (after p2g) into their owners the same way. gather_faces moves the one ghost
+// layer a 7-point stencil reads, to the 6 face neighbours only (the pressure
+// solver's exchanges).
+//
+// On the GPU the buffers go to MPI from host staging (Debian's Open MPI is not
+// CUDA-aware), or straight from device memory where the MPI library says it is
+// CUDA-aware (MPIX_Query_cuda_support); FLOE_CUDA_AWARE=0 or 1 forces either.
+// On the CPU backend MPI reads the pack buffer itself.
 #pragma once
 #include <mpi.h>
 
+#include <initializer_list>
 #include <vector>
 
 #include "decomposition/decomposition.hpp"
@@ -28,40 +38,62 @@ struct LocalBox {
   }
 };
 
+/// \brief One field of a round: its storage and the size of one element.
+struct HaloField {
+  char* data;
+  int bytes;  // 4 (int) or 8 (double)
+  template <class T>
+  HaloField(Array<T>& a) : data(reinterpret_cast<char*>(a.data())), bytes(int(sizeof(T))) {
+    static_assert(sizeof(T) == 4 || sizeof(T) == 8, "4- or 8-byte elements");
+  }
+};
+
+/// \brief A stretch of a round's buffer: one field's box for one neighbour.
+struct HaloSegment {
+  Index first;  // its first element among all the round's elements
+  Index count;
+  Index offset;  // bytes into the buffer
+  LocalBox box;
+  char* field;
+  int bytes;
+};
+
 class Halo {
  public:
   Halo() = default;
   Halo(const Exec& ex, const Decomposition& dec, const GridView& view);
 
-  /// \brief Owned values → neighbours' ghost layers.
-  template <class T>
-  void gather(Array<T>& field);
-  /// \brief Ghost-layer contributions → added into their owners' values.
-  void scatter_add(Array<double>& field);
+  /// \brief Owned values → neighbours' ghost layers (kGhost deep), every field in one round.
+  void gather(std::initializer_list<HaloField> fields);
+  /// \brief Ghost-layer contributions → added into their owners' values (doubles), one round.
+  void scatter_add(std::initializer_list<HaloField> fields);
+  /// \brief The one ghost layer across each face of the box, from the 6 face
+  /// neighbours: all that a 7-point stencil reads (one round).
+  void gather_faces(std::initializer_list<HaloField> fields);
+
+  /// \brief Staging through host memory (false: MPI reads the pack buffers).
+  bool staged() const { return staged_; }
+  /// \brief Forces the staged or the direct path (tests: both give the same ghosts).
+  void set_staged(bool s) { staged_ = s; }
 
  private:
-  struct Exchange {
-    int axis = 0;
-    int peer[2] = {MPI_PROC_NULL, MPI_PROC_NULL};  // low, high neighbour
-    LocalBox send[2], recv[2];
+  /// One neighbour of a plan: what goes to it and where what comes from it goes.
+  struct Link {
+    int peer = MPI_PROC_NULL;
+    int send_tag = 0, recv_tag = 0;
+    LocalBox send, recv;
   };
   void build(const Decomposition& dec);
-  template <class T>
-  void exchange(Array<T>& field, const Exchange& e, bool add);
+  void round(const std::vector<Link>& links, std::initializer_list<HaloField> fields, bool add);
 
   Exec ex_;
   MPI_Comm comm_ = MPI_COMM_NULL;
   GridView view_{};
-  std::vector<Exchange> gather_, scatter_;
-  Array<char> dev_send_[2], dev_recv_[2];
-  std::vector<char> host_send_[2], host_recv_[2];
+  bool staged_ = false;
+  std::vector<Link> gather_, scatter_, faces_;
+  Array<char> dev_send_, dev_recv_;
+  Array<HaloSegment> segments_;
+  std::vector<char> host_send_, host_recv_;
 };
-
-/// \brief Copies a box of a field to a packed buffer (pack) or back (unpack, optionally adding).
-template <class T>
-void pack_box(const Exec& ex, const GridView& v, const T* field, const LocalBox& b, T* buf);
-template <class T>
-void unpack_box(const Exec& ex, const GridView& v, T* field, const LocalBox& b, const T* buf,
-                bool add);
 
 }  // namespace floe

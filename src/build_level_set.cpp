@@ -24,7 +24,7 @@ void build_level_set(Simulation& sim, double) {
         return true;
       },
       SplatTarget<1, 1>{{{frac}}});
-  sim.halo.scatter_add(g.fraction);
+  sim.halo.scatter_add({g.fraction});
   double inv_ppc = 1.0 / sim.scene.flip.particles_per_cell;
   int* cell = g.cell.data();
   const int* solid = g.solid.data();
@@ -32,7 +32,7 @@ void build_level_set(Simulation& sim, double) {
   parallel_for(
       sim.exec, v.count(),
       FLOE_LAMBDA(Index l) { frac[l] = solid[l] ? 0.0 : frac[l] * inv_ppc / fill[l]; });
-  sim.halo.gather(g.fraction);
+  sim.halo.gather({g.fraction});
   // The liquid surface is the 1/2 contour of the fraction.
   parallel_for(
       sim.exec, v.count(),

@@ -86,7 +86,7 @@ CellHeat particles_to_cells(Simulation& sim) {
         return true;
       },
       SplatTarget<1, 3>{{{T, m, b}}});
-  for (Array<double>* a : {&c.m, &c.T, &c.b}) sim.halo.scatter_add(*a);
+  sim.halo.scatter_add({c.m, c.T, c.b});
   double inv_ppc = 1.0 / sim.scene.flip.particles_per_cell;
   parallel_for(
       ex, v.count(), FLOE_LAMBDA(Index l) {
@@ -95,7 +95,7 @@ CellHeat particles_to_cells(Simulation& sim) {
         b[l] = w > 0 ? b[l] / w : 0.0;
         m[l] = w * inv_ppc;
       });
-  for (Array<double>* a : {&c.m, &c.T, &c.b}) sim.halo.gather(*a);
+  sim.halo.gather({c.m, c.T, c.b});
   return c;
 }
 
@@ -170,7 +170,7 @@ void diffuse_heat(Simulation& sim, double dt) {
                              " (" + r.reason + ")");
   Array<double> Tn(ex, 0);
   Tn.from_host(hT);
-  sim.halo.gather(Tn);
+  sim.halo.gather({Tn});
   // dT on the cells; source cells pull their particles to the source temperature.
   double* dT = diag.data();
   const double* tn = Tn.data();

@@ -113,7 +113,7 @@ void extrapolate_faces(Simulation& sim, std::array<Array<double>, 3>& u,
                        std::array<Array<int>, 3>& valid, int layers) {
   // Layers grow over the whole extent without exchanges: a value `layers` deep
   // depends only on data within `layers` faces, and owned faces are kGhost from
-  // the edge, so they come out exact; one gather then refreshes the ghosts.
+  // the edge, so they come out exact; one round then refreshes the ghosts of all three.
   GridView v = sim.grid.view;
   for (int a = 0; a < 3; ++a) {
     int* ok = valid[a].data();
@@ -123,8 +123,8 @@ void extrapolate_faces(Simulation& sim, std::array<Array<double>, 3>& u,
       for (int s = 0; s < layers; ++s) grow_layer(sim.exec, v, u[a].data(), ok, s);
     else
       grow_layers_by_row(v, u[a].data(), ok, layers);
-    sim.halo.gather(u[a]);
   }
+  sim.halo.gather({u[0], u[1], u[2]});
 }
 
 void extrapolate_velocity(Simulation& sim, double) {

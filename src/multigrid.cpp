@@ -263,9 +263,14 @@ void remove_mean(const Fine& f, double* x) {
       f.ex, own.size(), FLOE_LAMBDA(Index i) { x[own(i)] -= mean; });
 }
 
-/// y = A x on the owned unknowns; x's ghost cells are filled first.
-void apply(const Fine& f, const LevelSystem& all, Array<double>& xa, double* y, Halo& halo) {
-  halo.gather(xa);
+/// y = A x on the owned unknowns; the one ghost layer of x it reads is filled
+/// first (all kGhost layers where `deep`: the pressure as the stages read it).
+void apply(const Fine& f, const LevelSystem& all, Array<double>& xa, double* y, Halo& halo,
+           bool deep = false) {
+  if (deep)
+    halo.gather({xa});
+  else
+    halo.gather_faces({xa});
   const double* x = xa.data();
   CellList own = f.own;
   parallel_for(
@@ -279,7 +284,7 @@ void apply(const Fine& f, const LevelSystem& all, Array<double>& xa, double* y, 
 /// of the closed box (A's columns sum to zero there, so this projects b).
 void true_residual(const Fine& f, const LevelSystem& all, const double* b, Array<double>& x,
                    double* q, double* r, bool closed, Halo& halo) {
-  apply(f, all, x, q, halo);
+  apply(f, all, x, q, halo, true);
   CellList own = f.own;
   parallel_for(
       f.ex, own.size(), FLOE_LAMBDA(Index i) {
@@ -327,7 +332,7 @@ SolveReport MultigridSolver::solve(const CellSystem& sys, const Array<double>& r
   L0.refresh = nullptr;
   if (ranks > 1) {
     Array<double>* zp = &m.z;
-    L0.refresh = [zp, &halo] { halo.gather(*zp); };
+    L0.refresh = [zp, &halo] { halo.gather_faces({*zp}); };
   }
   for (size_t l = 1; l < m.levels.size(); ++l) {
     coarsen(ex, m.levels[l - 1], m.levels[l]);
@@ -355,7 +360,7 @@ SolveReport MultigridSolver::solve(const CellSystem& sys, const Array<double>& r
   if (bnorm == 0) {
     parallel_for(
         ex, v.count(), FLOE_LAMBDA(Index l) { x[l] = own[l] ? 0.0 : x[l]; });
-    halo.gather(P);
+    halo.gather({P});
     rep.converged = true;
     rep.reason = "zero right-hand side";
     return rep;

@@ -97,16 +97,18 @@ void p2g(Simulation& sim, double) {
   else
     splat_phase(sim, false, face_targets(g.u, g.weight, g.coef));
   double rho_ref = material_table(sim.scene).reference;
-  for (int a = 0; a < 3; ++a) {
-    sim.halo.scatter_add(g.u[a]);
-    sim.halo.scatter_add(g.weight[a]);
-    if (density <= 0) sim.halo.scatter_add(g.coef[a]);
+  // One round in, one round out: the sums of all three axes, then what the
+  // normalisation made of them.
+  if (density > 0)
+    sim.halo.scatter_add({g.u[0], g.u[1], g.u[2], g.weight[0], g.weight[1], g.weight[2]});
+  else
+    sim.halo.scatter_add({g.u[0], g.u[1], g.u[2], g.weight[0], g.weight[1], g.weight[2],
+                          g.coef[0], g.coef[1], g.coef[2]});
+  for (int a = 0; a < 3; ++a)
     normalise_faces(sim.exec, g, a, g.u[a].data(), g.weight[a].data(), g.coef[a].data(),
                     g.valid[a].data(), rho_ref, density);
-    sim.halo.gather(g.coef[a]);
-    sim.halo.gather(g.u[a]);
-    sim.halo.gather(g.valid[a]);
-  }
+  sim.halo.gather({g.coef[0], g.coef[1], g.coef[2], g.u[0], g.u[1], g.u[2], g.valid[0],
+                   g.valid[1], g.valid[2]});
   extrapolate_faces(sim, g.u, g.valid, kGhost);
   for (int a = 0; a < 3; ++a) g.u_old[a].assign(g.u[a]);
 }
@@ -116,14 +118,11 @@ void p2g_air(Simulation& sim, double) {
   for (int a = 0; a < 3; ++a) g.ua[a].zero(), g.mix[a].zero();
   // The air's mass goes to `mix` until the solve needs it for its coefficients.
   splat_phase(sim, true, face_targets(g.ua, g.mix));
-  for (int a = 0; a < 3; ++a) {
-    sim.halo.scatter_add(g.ua[a]);
-    sim.halo.scatter_add(g.mix[a]);
+  sim.halo.scatter_add({g.ua[0], g.ua[1], g.ua[2], g.mix[0], g.mix[1], g.mix[2]});
+  for (int a = 0; a < 3; ++a)
     normalise_faces(sim.exec, g, a, g.ua[a].data(), g.mix[a].data(), nullptr, g.valid_a[a].data(),
                     0, 0);
-    sim.halo.gather(g.ua[a]);
-    sim.halo.gather(g.valid_a[a]);
-  }
+  sim.halo.gather({g.ua[0], g.ua[1], g.ua[2], g.valid_a[0], g.valid_a[1], g.valid_a[2]});
   extrapolate_faces(sim, g.ua, g.valid_a, kGhost);
   for (int a = 0; a < 3; ++a) g.ua_old[a].assign(g.ua[a]);
 }

@@ -159,7 +159,7 @@ SolveReport solve_on_host(Simulation& sim, const std::array<Array<double>, 3>& c
   std::vector<double> P = g.pressure.to_host();
   SolveReport r = sim.pressure->solve(g.view, cell, diag, c, rhs, P, closed);
   g.pressure.from_host(P);
-  sim.halo.gather(g.pressure);
+  sim.halo.gather({g.pressure});
   return r;
 }
 

@@ -28,6 +28,13 @@ add_test(NAME floe_1rank COMMAND ${FLOE_MPIEXEC} 1 $<TARGET_FILE:floe_tests>)
 set_tests_properties(floe_1rank PROPERTIES ENVIRONMENT "${FLOE_TEST_ENV};OMP_NUM_THREADS=2")
 add_test(NAME floe_2ranks COMMAND ${FLOE_MPIEXEC} 2 $<TARGET_FILE:floe_tests>)
 set_tests_properties(floe_2ranks PROPERTIES ENVIRONMENT "${FLOE_TEST_ENV};OMP_NUM_THREADS=1")
+# The exchanges and the decomposition on 3-D rank grids: 4 ranks (2 x 2 x 1,
+# 2 x 1 x 2, 1 x 2 x 2) and 8 (2 x 2 x 2), oversubscribed on small grids.
+foreach(n 4 8)
+  add_test(NAME floe_${n}ranks_decomposition COMMAND ${FLOE_MPIEXEC} ${n} $<TARGET_FILE:floe_tests>
+    --gtest_filter=Halo.*:RankGrid.*:Migration.*:DamBreak.OneAndTwoRanksAgree*)
+  set_tests_properties(floe_${n}ranks_decomposition PROPERTIES ENVIRONMENT "${FLOE_TEST_ENV};OMP_NUM_THREADS=1")
+endforeach()
 
 # The command line: a dry run lists the stages; a scene error exits 2 and names the line.
 add_test(NAME cli_dry_run COMMAND floe run ${PROJECT_SOURCE_DIR}/runs/default.yaml --dry-run)

@@ -63,7 +63,8 @@ floe::RunSummary steps(floe::Simulation& sim, int n) {
 
 TEST(DamBreak, OneAndTwoRanksAgreeAfter20Steps) {
   FLOE_REQUIRE_BACKEND();
-  if (floe::test::world_size() != 2) GTEST_SKIP() << "compares a 2-rank run with a 1-rank run";
+  // (and 4 and 8 ranks, on 3-D rank grids, where ctest runs it so)
+  if (floe::test::world_size() < 2) GTEST_SKIP() << "compares a run on 2+ ranks with a 1-rank run";
   floe::Scene s = floe::test::scene_from(floe::test::dam_break_yaml(24, 16, 8));
   floe::Simulation two = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
   floe::RunSummary r2 = steps(two, 20);

@@ -15,67 +15,144 @@ double field_value(int i, int j, int k) {
 }
 
 struct HaloFixture {
+  explicit HaloFixture(const floe::Int3& dims = {0, 0, 0})
+      : dec(floe::decompose(MPI_COMM_WORLD, {13, 9, 8}, dims, floe::kGhost + 1)),
+        v(floe::view_of(dec, 0.1)),
+        halo(ex, dec, v) {}
   floe::Exec ex = floe::test::backend();
-  floe::Decomposition dec =
-      floe::decompose(MPI_COMM_WORLD, {13, 9, 8}, {0, 0, 0}, floe::kGhost + 1);
-  floe::GridView v = floe::view_of(dec, 0.1);
-  floe::Halo halo{ex, dec, v};
+  floe::Decomposition dec;
+  floe::GridView v;
+  floe::Halo halo;
 };
+
+/// Every rank grid of the run's rank count (13 x 9 x 8 cells, 4 a rank at
+/// least): 2 ranks cut x, y or z; 4 ranks 2 x 2 x 1, 2 x 1 x 2 and 1 x 2 x 2;
+/// 8 ranks 2 x 2 x 2.
+std::vector<floe::Int3> rank_grids() {
+  std::vector<floe::Int3> out;
+  int n = floe::test::world_size();
+  for (int px = 1; px <= n; ++px)
+    for (int py = 1; px * py <= n; ++py)
+      if (n % (px * py) == 0) {
+        floe::Int3 d{px, py, n / (px * py)};
+        if (13 / d[0] >= 4 && 9 / d[1] >= 4 && 8 / d[2] >= 4) out.push_back(d);
+      }
+  return out;
+}
+
+std::string grid_name(const floe::Int3& d) {
+  return std::to_string(d[0]) + "x" + std::to_string(d[1]) + "x" + std::to_string(d[2]);
+}
+
+/// A field holding field_value on the owned cells (times `scale`) and -1 elsewhere.
+template <class T>
+floe::Array<T> owned_field(const HaloFixture& f, double scale) {
+  std::vector<T> h(f.v.count(), T(-1));
+  for (floe::Index l = 0; l < f.v.count(); ++l) {
+    int i, j, k;
+    f.v.ijk(l, i, j, k);
+    if (f.v.owned(i, j, k)) h[l] = T(scale * field_value(i, j, k));
+  }
+  floe::Array<T> a(f.ex, 0);
+  a.from_host(h);
+  return a;
+}
+
+/// Cells of the domain within `depth` of this rank's box (depth along at most
+/// `axes` axes at once: 1 for the face layer) that do not hold scale * field_value.
+template <class T>
+long wrong_ghosts(const HaloFixture& f, const floe::Array<T>& a, double scale, int depth,
+                  int axes) {
+  std::vector<T> h = a.to_host();
+  long bad = 0;
+  for (floe::Index l = 0; l < f.v.count(); ++l) {
+    int i, j, k, c[3];
+    f.v.ijk(l, i, j, k);
+    c[0] = i, c[1] = j, c[2] = k;
+    int n[3] = {13, 9, 8}, out = 0;
+    bool inside = true, near = true;
+    for (int d = 0; d < 3; ++d) {
+      inside = inside && c[d] >= 0 && c[d] < n[d];
+      int off = c[d] < f.v.lo[d] ? f.v.lo[d] - c[d] : (c[d] >= f.v.hi[d] ? c[d] - f.v.hi[d] + 1 : 0);
+      near = near && off <= depth;
+      out += off > 0;
+    }
+    if (!inside || !near || out > axes) continue;  // outside the domain nobody owns the cell
+    if (h[l] != T(scale * field_value(i, j, k))) ++bad;
+  }
+  return bad;
+}
 
 }  // namespace
 
 TEST(Halo, GatherFillsGhostsWithOwnersValues) {
   FLOE_REQUIRE_BACKEND();
-  HaloFixture f;
-  std::vector<double> h(f.v.count(), -1.0);
-  for (floe::Index l = 0; l < f.v.count(); ++l) {
-    int i, j, k;
-    f.v.ijk(l, i, j, k);
-    if (f.v.owned(i, j, k)) h[l] = field_value(i, j, k);
+  for (const floe::Int3& dims : rank_grids()) {
+    HaloFixture f(dims);
+    floe::Array<double> a = owned_field<double>(f, 1.0);
+    f.halo.gather({a});
+    EXPECT_EQ(wrong_ghosts(f, a, 1.0, floe::kGhost, 3), 0) << grid_name(dims);
   }
-  floe::Array<double> a(f.ex, 0);
-  a.from_host(h);
-  f.halo.gather(a);
-  h = a.to_host();
-  long bad = 0, checked = 0;
-  for (floe::Index l = 0; l < f.v.count(); ++l) {
-    int i, j, k;
-    f.v.ijk(l, i, j, k);
-    bool inside = i >= 0 && j >= 0 && k >= 0 && i < 13 && j < 9 && k < 8;
-    if (!inside) continue;  // outside the domain nobody owns the cell
-    ++checked;
-    if (h[l] != field_value(i, j, k)) ++bad;
+}
+
+TEST(Halo, OneRoundMovesEveryFieldToEdgesAndCornersOnBothPaths) {
+  FLOE_REQUIRE_BACKEND();
+  // Three fields of two element sizes in one round, staged through host memory
+  // and handed to MPI directly: the same ghosts, edges and corners included.
+  for (const floe::Int3& dims : rank_grids())
+    for (bool staged : {false, true}) {
+      HaloFixture f(dims);
+      f.halo.set_staged(staged);
+      floe::Array<double> a = owned_field<double>(f, 1.0), b = owned_field<double>(f, -2.0);
+      floe::Array<int> c = owned_field<int>(f, 3.0);
+      f.halo.gather({a, c, b});
+      std::string what = grid_name(dims) + (staged ? " staged" : " direct");
+      EXPECT_EQ(wrong_ghosts(f, a, 1.0, floe::kGhost, 3), 0) << what;
+      EXPECT_EQ(wrong_ghosts(f, b, -2.0, floe::kGhost, 3), 0) << what;
+      EXPECT_EQ(wrong_ghosts(f, c, 3.0, floe::kGhost, 3), 0) << what;
+    }
+}
+
+TEST(Halo, FaceRoundFillsTheLayerASevenPointStencilReads) {
+  FLOE_REQUIRE_BACKEND();
+  for (const floe::Int3& dims : rank_grids()) {
+    HaloFixture f(dims);
+    floe::Array<double> a = owned_field<double>(f, 1.0);
+    f.halo.gather_faces({a});
+    EXPECT_EQ(wrong_ghosts(f, a, 1.0, 1, 1), 0) << grid_name(dims);
   }
-  EXPECT_EQ(bad, 0) << "of " << checked << " cells in the domain";
 }
 
 TEST(Halo, ScatterAddSumsEveryRanksContribution) {
   FLOE_REQUIRE_BACKEND();
-  HaloFixture f;
-  // Every rank adds 1 over its whole extent; an owned cell then holds the number
-  // of ranks whose extent covers it.
-  floe::Array<double> a(f.ex, f.v.count());
-  std::vector<double> ones(f.v.count(), 1.0);
-  a.from_host(ones);
-  f.halo.scatter_add(a);
-  std::vector<double> h = a.to_host();
-  std::vector<int> lo(3 * f.dec.size), hi(3 * f.dec.size);
-  MPI_Allgather(f.v.lo, 3, MPI_INT, lo.data(), 3, MPI_INT, MPI_COMM_WORLD);
-  MPI_Allgather(f.v.hi, 3, MPI_INT, hi.data(), 3, MPI_INT, MPI_COMM_WORLD);
-  long bad = 0;
-  for (int k = f.v.lo[2]; k < f.v.hi[2]; ++k)
-    for (int j = f.v.lo[1]; j < f.v.hi[1]; ++j)
-      for (int i = f.v.lo[0]; i < f.v.hi[0]; ++i) {
-        int c[3] = {i, j, k}, cover = 0;
-        for (int r = 0; r < f.dec.size; ++r) {
-          bool in = true;
-          for (int a = 0; a < 3; ++a)
-            in = in && c[a] >= lo[3 * r + a] - floe::kGhost && c[a] <= hi[3 * r + a] + floe::kGhost;
-          cover += in;
+  for (const floe::Int3& dims : rank_grids()) {
+    HaloFixture f(dims);
+    // Every rank adds 1 over its whole extent; an owned cell then holds the
+    // number of ranks whose extent covers it.
+    floe::Array<double> a(f.ex, f.v.count()), b(f.ex, f.v.count());
+    std::vector<double> ones(f.v.count(), 1.0), twos(f.v.count(), 2.0);
+    a.from_host(ones);
+    b.from_host(twos);
+    f.halo.scatter_add({a, b});
+    std::vector<double> h = a.to_host(), h2 = b.to_host();
+    std::vector<int> lo(3 * f.dec.size), hi(3 * f.dec.size);
+    MPI_Allgather(f.v.lo, 3, MPI_INT, lo.data(), 3, MPI_INT, MPI_COMM_WORLD);
+    MPI_Allgather(f.v.hi, 3, MPI_INT, hi.data(), 3, MPI_INT, MPI_COMM_WORLD);
+    long bad = 0;
+    for (int k = f.v.lo[2]; k < f.v.hi[2]; ++k)
+      for (int j = f.v.lo[1]; j < f.v.hi[1]; ++j)
+        for (int i = f.v.lo[0]; i < f.v.hi[0]; ++i) {
+          int c[3] = {i, j, k}, cover = 0;
+          for (int r = 0; r < f.dec.size; ++r) {
+            bool in = true;
+            for (int a = 0; a < 3; ++a)
+              in = in && c[a] >= lo[3 * r + a] - floe::kGhost && c[a] <= hi[3 * r + a] + floe::kGhost;
+            cover += in;
+          }
+          if (h[f.v.idx(i, j, k)] != cover || h2[f.v.idx(i, j, k)] != 2 * cover) ++bad;
         }
-        if (h[f.v.idx(i, j, k)] != cover) ++bad;
-      }
-  EXPECT_EQ(bad, 0);
+    EXPECT_EQ(bad, 0) << grid_name(dims);
+  }
 }
 
 TEST(Migration, KeepsEveryParticleAndPutsItWithItsOwner) {
