@@ -77,10 +77,23 @@ Halo::Halo(const Exec& ex, const Decomposition& dec, const GridView& view)
   dev_recv_.bind(ex);
   segments_.bind(ex);
   staged_ = ex.on_device() && !mpi_takes_device_memory();
-  build(dec);
+  build(dec, kGhost, true);
 }
 
-void Halo::build(const Decomposition& dec) {
+Halo Halo::faces(const Exec& ex, const Decomposition& dec, const GridView& view, int ghost) {
+  Halo h;
+  h.ex_ = ex, h.comm_ = dec.comm, h.view_ = view;
+  h.dev_send_.bind(ex);
+  h.dev_recv_.bind(ex);
+  h.segments_.bind(ex);
+  h.staged_ = ex.on_device() && !mpi_takes_device_memory();
+  h.build(dec, ghost, false);
+  return h;
+}
+
+/// The plans: gather and scatter over the grid's kGhost layers (deep), and the
+/// face plan over `ghost` layers.
+void Halo::build(const Decomposition& dec, int ghost, bool deep) {
   const int G = kGhost;
   Span own[3], low_ghost[3], high_ghost[3], low_owned[3], high_owned[3];
   for (int a = 0; a < 3; ++a) {
@@ -113,17 +126,16 @@ void Halo::build(const Decomposition& dec) {
         int faces = (dx != 0) + (dy != 0) + (dz != 0);
         for (int a = 0; a < 3; ++a) {
           Span gs = own[a], gr = own[a], ss = own[a], sr = own[a];
-          Span fs{G, G + view_.hi[a] - view_.lo[a]}, fr = fs;
+          Span fs{ghost, ghost + view_.hi[a] - view_.lo[a]}, fr = fs;
           if (d[a] < 0) gs = low_owned[a], gr = low_ghost[a], ss = low_ghost[a], sr = low_owned[a];
           if (d[a] > 0) gs = high_owned[a], gr = high_ghost[a], ss = high_ghost[a], sr = high_owned[a];
-          if (d[a] < 0) fs = {G, G + 1}, fr = {G - 1, G};
+          if (d[a] < 0) fs = {ghost, ghost + 1}, fr = {ghost - 1, ghost};
           if (d[a] > 0) fs = {fs.hi - 1, fs.hi}, fr = {fr.hi, fr.hi + 1};
           g.send.lo[a] = gs.lo, g.send.hi[a] = gs.hi, g.recv.lo[a] = gr.lo, g.recv.hi[a] = gr.hi;
           s.send.lo[a] = ss.lo, s.send.hi[a] = ss.hi, s.recv.lo[a] = sr.lo, s.recv.hi[a] = sr.hi;
           f.send.lo[a] = fs.lo, f.send.hi[a] = fs.hi, f.recv.lo[a] = fr.lo, f.recv.hi[a] = fr.hi;
         }
-        gather_.push_back(g);
-        scatter_.push_back(s);
+        if (deep) gather_.push_back(g), scatter_.push_back(s);
         if (faces == 1) faces_.push_back(f);
       }
 }

@@ -62,6 +62,10 @@ class Halo {
  public:
   Halo() = default;
   Halo(const Exec& ex, const Decomposition& dec, const GridView& view);
+  /// \brief Face rounds only, over a storage of `ghost` layers on every side
+  /// (view.lo = 0, view.hi = the owned counts, view.ex = the storage's): the
+  /// coarse levels of the pressure solver.
+  static Halo faces(const Exec& ex, const Decomposition& dec, const GridView& view, int ghost);
 
   /// \brief Owned values → neighbours' ghost layers (kGhost deep), every field in one round.
   void gather(std::initializer_list<HaloField> fields);
@@ -83,7 +87,7 @@ class Halo {
     int send_tag = 0, recv_tag = 0;
     LocalBox send, recv;
   };
-  void build(const Decomposition& dec);
+  void build(const Decomposition& dec, int ghost, bool deep);
   void round(const std::vector<Link>& links, std::initializer_list<HaloField> fields, bool add);
 
   Exec ex_;

@@ -91,16 +91,18 @@ FLOE_HD inline Index child(const LevelView& fine, int I, int J, int K, int di, i
 /// \brief The Galerkin row of coarse cell (I, J, K): diagonal and low-face
 /// coefficients, scaled by `scale`. P^T A P sums the children's diagonals less
 /// twice each face between two of them, and couples two coarse cells by the
-/// sum of the fine faces between their children.
-FLOE_HD inline void coarse_row(const LevelSystem& f, int I, int J, int K, double scale, int& unk,
-                               double& diag, double c[3]) {
+/// sum of the fine faces between their children (a neighbour rank's too, where
+/// f reads its unknowns). `parity`: of the box's global origin, so the colours
+/// alternate across ranks.
+FLOE_HD inline void coarse_row(const LevelSystem& f, int I, int J, int K, double scale, int parity,
+                               int& unk, double& diag, double c[3]) {
   unk = 0, diag = 0, c[0] = c[1] = c[2] = 0;
   for (int dk = 0; dk < 2; ++dk)
     for (int dj = 0; dj < 2; ++dj)
       for (int di = 0; di < 2; ++di) {
         Index l = child(f.lv, I, J, K, di, dj, dk);
         if (l < 0 || !f.unk[l]) continue;
-        unk = 1 + ((I + J + K) & 1);
+        unk = 1 + ((I + J + K + parity) & 1);
         diag += f.diag[l];
         const int d[3] = {di, dj, dk};
         for (int a = 0; a < 3; ++a) {

@@ -28,6 +28,12 @@ constexpr int kCoarsest = 16;
 constexpr Index kOneLaunch = 2048;
 // Coarsen while a level has more than this many cells along some axis.
 constexpr int kCoarsestSide = 4;
+// Across ranks, the first coarse level of at most this many cells (over all
+// ranks) is gathered onto every rank, which then runs the rest of the V-cycle
+// on it alone and all alike: the coarse correction is the one of the whole
+// domain whatever the rank count, for one allgather per cycle where the
+// exchanges of every smaller level would be many rounds each.
+constexpr Index kGatherCells = 4096;
 
 }  // namespace
 
@@ -49,6 +55,12 @@ struct Level {
   // read once per loop).
   Array<int> all;
   std::function<void()> refresh;
+  // Coarse levels spread over ranks: the unknowns with the neighbours' ghost
+  // layer (what relax reads), the exchange of that layer, and the parity of
+  // the box's global origin (the colours alternate across ranks).
+  Array<int> unk_all;
+  Halo halo;
+  int parity = 0;
   double* x = nullptr;
   const double* b = nullptr;
 
@@ -61,21 +73,80 @@ struct Level {
   }
 };
 
+/// Where each rank's box of the gathered level lies in the whole domain's, and
+/// where its cells come in the gathered buffer.
+struct Gathered {
+  std::vector<int> counts, displs;  // cells per rank, first cell in the buffer
+  Array<int> table;                 // per rank: displ, origin (3), n (3)
+  int origin[3] = {0, 0, 0};        // this rank's box in the whole domain's level
+  Array<double> mine, all;          // this rank's cells packed, everyone's
+  std::vector<double> host_mine, host_all;
+};
+
 struct MultigridSolver::Impl {
   Exec ex;
   GridView v;
   SolverSettings settings;
   MPI_Comm comm;
-  std::vector<Level> levels;
+  Decomposition dec;
+  // levels[0 .. gather]: this rank's boxes; across ranks levels[gather] is the
+  // gathered level as this rank holds it and `whole` its hierarchy over the
+  // whole domain, on every rank (empty on one rank).
+  std::vector<Level> levels, whole;
+  size_t gather = 0;
+  Gathered g;
   Array<int> unk;  // the unknowns, ghost cells included
   Array<double> r, z, p, q;
 
-  Impl(const Exec& e, const GridView& view, const SolverSettings& s, MPI_Comm c);
+  Impl(const Exec& e, const GridView& view, const SolverSettings& s, const Decomposition& d);
 };
 
+namespace {
+
+/// A coarse level of n cells per axis, one ghost layer around them.
+Level coarse_level(const Exec& ex, const int n[3]) {
+  Level L;
+  L.lv = LevelView{{n[0], n[1], n[2]}, 1, Index(n[0] + 2), Index(n[0] + 2) * (n[1] + 2)};
+  Index size = Index(n[0] + 2) * (n[1] + 2) * (n[2] + 2);
+  L.unk = Array<int>(ex, size);
+  L.unk.zero();  // ghost cells stay outside
+  for (Array<double>* a : {&L.diag, &L.c[0], &L.c[1], &L.c[2], &L.x_store, &L.b_store}) {
+    *a = Array<double>(ex, size);
+    a->zero();
+  }
+  L.x = L.x_store.data();
+  L.b = L.b_store.data();
+  L.sys = LevelSystem{
+      L.lv, L.unk.data(), L.diag.data(), {L.c[0].data(), L.c[1].data(), L.c[2].data()}};
+  L.relax = L.sys;
+  L.update = L.sys.unk;
+  return L;
+}
+
+/// The levels below `first` on one box, while it has more than kCoarsestSide cells on an axis.
+void coarsen_down(const Exec& ex, std::vector<Level>& levels) {
+  for (;;) {
+    const LevelView& f = levels.back().lv;
+    if (std::max({f.n[0], f.n[1], f.n[2]}) <= kCoarsestSide) break;
+    int n[3] = {(f.n[0] + 1) / 2, (f.n[1] + 1) / 2, (f.n[2] + 1) / 2};
+    levels.push_back(coarse_level(ex, n));
+  }
+}
+
+/// Cells per rank coordinate on each axis, one level coarser (aggregation is
+/// per rank: an odd box ends in a coarse cell of one fine layer).
+std::array<std::vector<int>, 3> coarser(const std::array<std::vector<int>, 3>& counts) {
+  std::array<std::vector<int>, 3> out = counts;
+  for (auto& axis : out)
+    for (int& c : axis) c = (c + 1) / 2;
+  return out;
+}
+
+}  // namespace
+
 MultigridSolver::Impl::Impl(const Exec& e, const GridView& view, const SolverSettings& s,
-                            MPI_Comm c)
-    : ex(e), v(view), settings(s), comm(c) {
+                            const Decomposition& d)
+    : ex(e), v(view), settings(s), comm(d.comm), dec(d) {
   Index count = v.count();
   for (Array<double>* a : {&r, &z, &p, &q}) {
     *a = Array<double>(ex, count);
@@ -89,27 +160,62 @@ MultigridSolver::Impl::Impl(const Exec& e, const GridView& view, const SolverSet
                     Index(v.ex[0]) * v.ex[1]};
   L0.unk = Array<int>(ex, count);
   levels.push_back(std::move(L0));
-  for (;;) {
-    const LevelView& f = levels.back().lv;
-    if (std::max({f.n[0], f.n[1], f.n[2]}) <= kCoarsestSide) break;
-    Level L;
-    int n[3] = {(f.n[0] + 1) / 2, (f.n[1] + 1) / 2, (f.n[2] + 1) / 2};
-    L.lv = LevelView{{n[0], n[1], n[2]}, 1, Index(n[0] + 2), Index(n[0] + 2) * (n[1] + 2)};
-    Index size = Index(n[0] + 2) * (n[1] + 2) * (n[2] + 2);
-    L.unk = Array<int>(ex, size);
-    L.unk.zero();  // ghost cells stay outside
-    for (Array<double>* a : {&L.diag, &L.c[0], &L.c[1], &L.c[2], &L.x_store, &L.b_store}) {
-      *a = Array<double>(ex, size);
-      a->zero();
-    }
-    L.x = L.x_store.data();
-    L.b = L.b_store.data();
-    L.sys = LevelSystem{
-        L.lv, L.unk.data(), L.diag.data(), {L.c[0].data(), L.c[1].data(), L.c[2].data()}};
-    L.relax = L.sys;
-    L.update = L.sys.unk;
-    levels.push_back(std::move(L));
+  if (d.size == 1) {
+    coarsen_down(ex, levels);
+    return;
   }
+  // Across ranks: coarse levels on the ranks' boxes, exchanging their ghost
+  // layer, down to the first that is small enough to gather.
+  std::array<std::vector<int>, 3> counts = d.counts;
+  for (;;) {
+    counts = coarser(counts);
+    int n[3], origin[3];
+    Index total = 1;
+    int widest = 0;
+    for (int a = 0; a < 3; ++a) {
+      n[a] = counts[a][d.coords[a]];
+      origin[a] = 0;
+      for (int r = 0; r < d.coords[a]; ++r) origin[a] += counts[a][r];
+      int all = 0;
+      for (int c : counts[a]) all += c;
+      total *= all;
+      widest = std::max(widest, all);
+    }
+    Level L = coarse_level(ex, n);
+    L.unk_all = Array<int>(ex, L.unk.size());
+    L.unk_all.zero();
+    GridView lv{};
+    for (int a = 0; a < 3; ++a) lv.lo[a] = 0, lv.hi[a] = n[a], lv.ex[a] = n[a] + 2;
+    L.halo = Halo::faces(ex, d, lv, 1);
+    L.parity = (origin[0] + origin[1] + origin[2]) & 1;
+    levels.push_back(std::move(L));
+    if (total <= kGatherCells || widest <= kCoarsestSide) break;
+  }
+  gather = levels.size() - 1;
+  // The gathered level over the whole domain, and its hierarchy.
+  int whole_n[3];
+  std::vector<int> table;
+  for (int a = 0; a < 3; ++a) {
+    whole_n[a] = 0;
+    for (int c : counts[a]) whole_n[a] += c;
+  }
+  for (int r = 0; r < d.size; ++r) {
+    Int3 rc{r % d.dims[0], (r / d.dims[0]) % d.dims[1], r / (d.dims[0] * d.dims[1])};
+    int o[3], n[3], cells = 1;
+    for (int a = 0; a < 3; ++a) {
+      n[a] = counts[a][rc[a]], cells *= n[a], o[a] = 0;
+      for (int q = 0; q < rc[a]; ++q) o[a] += counts[a][q];
+    }
+    if (r == d.rank)
+      for (int a = 0; a < 3; ++a) g.origin[a] = o[a];
+    g.displs.push_back(r == 0 ? 0 : g.displs.back() + g.counts.back());
+    g.counts.push_back(cells);
+    table.insert(table.end(), {g.displs.back(), o[0], o[1], o[2], n[0], n[1], n[2]});
+  }
+  g.table = Array<int>(ex, 0);
+  g.table.from_host(table);
+  whole.push_back(coarse_level(ex, whole_n));
+  coarsen_down(ex, whole);
 }
 
 /// Red-black Gauss-Seidel: `halves` half-sweeps, the colours alternating from
@@ -182,8 +288,12 @@ void prolong_add(const Exec& ex, const Level& coarse, Level& fine) {
       });
 }
 
+/// The coarse level's system from the fine's. Across ranks the fine level's
+/// relax system reads the neighbours' unknowns, so the coarse faces on the
+/// box's low sides couple to the neighbours' coarse cells.
 void coarsen(const Exec& ex, const Level& fine, Level& coarse) {
-  LevelSystem f = fine.sys;
+  LevelSystem f = fine.relax;
+  int parity = coarse.parity;
   LevelView cv = coarse.lv;
   int* unk = coarse.unk.data();
   double* diag = coarse.diag.data();
@@ -195,12 +305,127 @@ void coarsen(const Exec& ex, const Level& fine, Level& coarse) {
         int I, J, K;
         Index L = cv.at(c, I, J, K);
         double cc[3];
-        coarse_row(f, I, J, K, kCoarseScale, unk[L], diag[L], cc);
+        coarse_row(f, I, J, K, kCoarseScale, parity, unk[L], diag[L], cc);
         c0[L] = cc[0], c1[L] = cc[1], c2[L] = cc[2];
       });
 }
 
+/// The rank in the gather table holding element e of the gathered buffer.
+FLOE_HD inline int holder(const int* table, int ranks, Index e) {
+  int lo = 0, hi = ranks - 1;
+  while (lo < hi) {
+    int mid = (lo + hi + 1) / 2;
+    if (table[7 * mid] <= e) lo = mid;
+    else hi = mid - 1;
+  }
+  return lo;
+}
+
+/// Every rank's `width` values per cell of the gathered level (this rank's in
+/// `pack(cell index, storage index, out)`) to all ranks, each cell then given to
+/// `put(storage index in the whole domain's level, global i + j + k, values)`.
+template <int width, class Pack, class Put>
+void allgather_level(const Exec& ex, Gathered& g, const Level& mine, const Level& whole,
+                     MPI_Comm comm, Pack pack, Put put) {
+  LevelView lv = mine.lv, wv = whole.lv;
+  int ranks = int(g.counts.size());
+  Index total = g.displs.back() + g.counts.back();
+  g.mine.resize(lv.cells() * width);
+  g.all.resize(total * width);
+  double* m = g.mine.data();
+  parallel_for(
+      ex, lv.cells(), FLOE_LAMBDA(Index c) {
+        int i, j, k;
+        Index l = lv.at(c, i, j, k);
+        pack(l, m + width * c);
+      });
+  std::vector<int> counts(ranks), displs(ranks);
+  for (int r = 0; r < ranks; ++r) counts[r] = width * g.counts[r], displs[r] = width * g.displs[r];
+  {
+    comm::Timed t(comm::kAllreduce);  // the collectives of the step
+    g.host_mine = g.mine.to_host();
+    g.host_all.resize(total * width);
+    MPI_Allgatherv(g.host_mine.data(), int(g.host_mine.size()), MPI_DOUBLE, g.host_all.data(),
+                   counts.data(), displs.data(), MPI_DOUBLE, comm);
+    g.all.from_host(g.host_all);
+  }
+  const int* tab = g.table.data();
+  const double* all = g.all.data();
+  parallel_for(
+      ex, total, FLOE_LAMBDA(Index e) {
+        const int* t = tab + 7 * holder(tab, ranks, e);
+        unsigned c = unsigned(e - t[0]), nx = unsigned(t[4]), row = c / nx;
+        int i = t[1] + int(c - row * nx), j = t[2] + int(row % unsigned(t[5])),
+            k = t[3] + int(row / unsigned(t[5]));
+        put(wv.idx(i, j, k), i + j + k, all + width * e);
+      });
+}
+
+/// The gathered level's system (marks, diagonal, low-face coefficients) onto
+/// every rank's level over the whole domain, coloured by its global cells.
+void gather_system(const Exec& ex, Gathered& g, const Level& mine, Level& whole, MPI_Comm comm) {
+  const int* unk = mine.unk.data();
+  const double* diag = mine.diag.data();
+  const double *c0 = mine.c[0].data(), *c1 = mine.c[1].data(), *c2 = mine.c[2].data();
+  int* wu = whole.unk.data();
+  double* wd = whole.diag.data();
+  double *w0 = whole.c[0].data(), *w1 = whole.c[1].data(), *w2 = whole.c[2].data();
+  allgather_level<5>(
+      ex, g, mine, whole, comm,
+      FLOE_LAMBDA(Index l, double* o) {
+        o[0] = unk[l] ? 1.0 : 0.0, o[1] = diag[l], o[2] = c0[l], o[3] = c1[l], o[4] = c2[l];
+      },
+      FLOE_LAMBDA(Index l, int ijk, const double* v) {
+        wu[l] = v[0] != 0 ? 1 + (ijk & 1) : 0;
+        wd[l] = v[1], w0[l] = v[2], w1[l] = v[3], w2[l] = v[4];
+      });
+}
+
 /// One symmetric V-cycle from x = 0: z = M^-1 r on the finest level.
+void vcycle(const Exec& ex, std::vector<Level>& levels);
+
+/// The V-cycle across ranks: the rank's boxes down to the gathered level, whose
+/// right-hand side every rank gathers; the whole domain's hierarchy below it on
+/// every rank alike; back up through the rank's boxes. Symmetric like vcycle.
+void vcycle_across(const Exec& ex, std::vector<Level>& levels, size_t gather,
+                   std::vector<Level>& whole, Gathered& g, MPI_Comm comm) {
+  for (size_t l = 0; l < gather; ++l) {
+    Level& L = levels[l];
+    if (l == 0) {
+      CellList cells = L.cells();
+      double* x0 = L.x;
+      parallel_for(
+          ex, cells.size(), FLOE_LAMBDA(Index i) { x0[cells(i)] = 0; });
+    } else {
+      L.x_store.zero();
+    }
+    smooth(ex, L, 0, 2 * kSmooth);
+    restrict_residual(ex, L, levels[l + 1]);
+  }
+  Level &mine = levels[gather], &top = whole[0];
+  const double* b = mine.b;
+  double* wb = top.b_store.data();
+  allgather_level<1>(
+      ex, g, mine, top, comm, FLOE_LAMBDA(Index l, double* o) { o[0] = b[l]; },
+      FLOE_LAMBDA(Index l, int, const double* v) { wb[l] = v[0]; });
+  vcycle(ex, whole);
+  // This rank's box of the whole domain's correction.
+  LevelView lv = mine.lv, wv = top.lv;
+  int o[3] = {g.origin[0], g.origin[1], g.origin[2]};
+  const double* wx = top.x;
+  double* x = mine.x_store.data();
+  parallel_for(
+      ex, lv.cells(), FLOE_LAMBDA(Index c) {
+        int i, j, k;
+        Index l = lv.at(c, i, j, k);
+        x[l] = wx[wv.idx(o[0] + i, o[1] + j, o[2] + k)];
+      });
+  for (size_t l = gather; l-- > 0;) {
+    prolong_add(ex, levels[l + 1], levels[l]);
+    smooth(ex, levels[l], 1, 2 * kSmooth);
+  }
+}
+
 void vcycle(const Exec& ex, std::vector<Level>& levels) {
   size_t n = levels.size();
   double* x0 = levels[0].x;
@@ -294,9 +519,36 @@ void true_residual(const Fine& f, const LevelSystem& all, const double* b, Array
   if (closed) remove_mean(f, r);
 }
 
+/// The coarse levels' systems for this solve. Across ranks each level of the
+/// ranks' boxes takes its neighbours' marks and coefficients into its ghost
+/// layer (one round) and its sweeps exchange x there; the gathered level's
+/// system goes to every rank, whose whole-domain levels are then built alike.
+void build_coarse_levels(MultigridSolver::Impl& m) {
+  const Exec& ex = m.ex;
+  for (size_t l = 1; l < m.levels.size(); ++l) {
+    Level& L = m.levels[l];
+    coarsen(ex, m.levels[l - 1], L);
+    L.list_cells(ex);
+    if (m.whole.empty()) continue;
+    L.unk_all.assign(L.unk);
+    L.halo.gather_faces({L.unk_all, L.c[0], L.c[1], L.c[2]});
+    L.relax = LevelSystem{L.lv, L.unk_all.data(), L.diag.data(),
+                          {L.c[0].data(), L.c[1].data(), L.c[2].data()}};
+    Level* lp = &L;
+    if (l < m.gather) L.refresh = [lp] { lp->halo.gather_faces({lp->x_store}); };
+  }
+  if (m.whole.empty()) return;
+  gather_system(ex, m.g, m.levels[m.gather], m.whole[0], m.comm);
+  m.whole[0].list_cells(ex);
+  for (size_t l = 1; l < m.whole.size(); ++l) {
+    coarsen(ex, m.whole[l - 1], m.whole[l]);
+    m.whole[l].list_cells(ex);
+  }
+}
+
 MultigridSolver::MultigridSolver(const Exec& ex, const GridView& v, const SolverSettings& s,
-                                 MPI_Comm comm)
-    : impl_(std::make_unique<Impl>(ex, v, s, comm)) {}
+                                 const Decomposition& dec)
+    : impl_(std::make_unique<Impl>(ex, v, s, dec)) {}
 
 MultigridSolver::~MultigridSolver() = default;
 
@@ -334,10 +586,7 @@ SolveReport MultigridSolver::solve(const CellSystem& sys, const Array<double>& r
     Array<double>* zp = &m.z;
     L0.refresh = [zp, &halo] { halo.gather_faces({*zp}); };
   }
-  for (size_t l = 1; l < m.levels.size(); ++l) {
-    coarsen(ex, m.levels[l - 1], m.levels[l]);
-    m.levels[l].list_cells(ex);
-  }
+  build_coarse_levels(m);
   double unknowns = 0;  // what remove_mean divides by (the closed box only)
   if (closed) {
     double owned = double(L0.cells().size());
@@ -374,7 +623,12 @@ SolveReport MultigridSolver::solve(const CellSystem& sys, const Array<double>& r
   // The V-cycle's launches are the same every iteration of this solve: on the
   // GPU they are recorded once and replayed as one graph (on one rank: across
   // ranks the smoother exchanges halos between its launches).
-  auto cycle = [&] { vcycle(ex, m.levels); };
+  auto cycle = [&] {
+    if (m.whole.empty())
+      vcycle(ex, m.levels);
+    else
+      vcycle_across(ex, m.levels, m.gather, m.whole, m.g, m.comm);
+  };
   Replay precondition(ex, cycle, !L0.refresh);
   for (; rnorm > goal && it < m.settings.max_iterations; ++it) {
     precondition.run();

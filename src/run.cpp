@@ -104,7 +104,7 @@ std::string stage_table(const Simulation& sim, const RunSummary& s) {
   MPI_Reduce(c, cm, comm::kKinds, MPI_DOUBLE, MPI_MAX, 0, sim.dec.comm);
   double per = s.steps ? 1.0 / s.steps : 0.0;
   std::snprintf(row, sizeof row,
-                "%-24s %-20s %9.3f   (%.0f per step)\n%-24s %-20s %9.3f   (%.0f per step)\n",
+                "%-24s %-20s %9.3f   (%.0f rounds per step)\n%-24s %-20s %9.3f   (%.0f per step)\n",
                 "  of which halo", "", 1e3 * cm[0] * per, comm::calls(comm::kHalo) * per,
                 "  of which allreduce", "", 1e3 * cm[1] * per, comm::calls(comm::kAllreduce) * per);
   t << row;

@@ -24,7 +24,7 @@ Simulation make_simulation(const Scene& scene, MPI_Comm comm, const Exec& ex) {
   sim.particles.bind(ex);
   if (scene.pressure.solver == "mgpcg")
     sim.multigrid =
-        std::make_unique<MultigridSolver>(ex, sim.grid.view, scene.pressure, sim.dec.comm);
+        std::make_unique<MultigridSolver>(ex, sim.grid.view, scene.pressure, sim.dec);
   else
     sim.pressure = std::make_unique<CellSolver>(sim.dec, scene.pressure, "pressure_");
   if (scene.heat.on) sim.heat = std::make_unique<CellSolver>(sim.dec, scene.heat.solver, "heat_");

@@ -51,11 +51,15 @@ double max_separation(const Positions& a, const Positions& b, double h) {
   return worst;
 }
 
-floe::RunSummary steps(floe::Simulation& sim, int n) {
+floe::RunSummary steps(floe::Simulation& sim, int n, std::vector<int>* iterations = nullptr) {
   floe::RunOptions opt;
   opt.write = false;
   opt.quiet = true;
   opt.max_steps = n;
+  if (iterations)
+    opt.after_step = [iterations](floe::Simulation& s) {
+      iterations->push_back(s.report.pressure_iterations);
+    };
   return floe::run(sim, opt);
 }
 
@@ -67,22 +71,27 @@ TEST(DamBreak, OneAndTwoRanksAgreeAfter20Steps) {
   if (floe::test::world_size() < 2) GTEST_SKIP() << "compares a run on 2+ ranks with a 1-rank run";
   floe::Scene s = floe::test::scene_from(floe::test::dam_break_yaml(24, 16, 8));
   floe::Simulation two = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
-  floe::RunSummary r2 = steps(two, 20);
+  std::vector<int> it2, it1;
+  floe::RunSummary r2 = steps(two, 20, &it2);
   Positions p2 = collect(two);
-  double result[3] = {0, 0, 0};
+  double result[4] = {0, 0, 0, 0};
   if (floe::test::world_rank() == 0) {
     floe::Simulation one = floe::make_simulation(s, MPI_COMM_SELF, floe::test::backend());
-    floe::RunSummary r1 = steps(one, 20);
+    floe::RunSummary r1 = steps(one, 20, &it1);
     Positions p1 = collect(one);
     result[0] = max_separation(p1, p2, s.h);
     result[1] = std::abs(r1.end.liquid_volume / r2.end.liquid_volume - 1);
     result[2] = double(r1.end.particles - r2.end.particles);
+    // The V-cycle spans the ranks: CG takes (nearly) the iterations it takes on one.
+    for (size_t i = 0; i < it1.size() && i < it2.size(); ++i)
+      result[3] = std::max(result[3], double(std::abs(it1[i] - it2[i])));
   }
-  MPI_Bcast(result, 3, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+  MPI_Bcast(result, 4, MPI_DOUBLE, 0, MPI_COMM_WORLD);
   EXPECT_GE(result[0], 0) << "the two runs hold different particles";
   EXPECT_LT(result[0], 1e-3) << "cells apart after 20 steps";
   EXPECT_LT(result[1], 1e-4) << "relative liquid volume difference";
   EXPECT_EQ(result[2], 0);
+  EXPECT_LE(result[3], 1) << "CG iterations of a step differ from the 1-rank run's by more than 1";
 }
 
 TEST(DamBreak, CpuAndCudaAgreeAfter20Steps) {

@@ -13,7 +13,9 @@ inline double& seconds(Kind k) {
   static double s[kKinds] = {0, 0};
   return s[k];
 }
-/// \brief How many of them (one halo exchange is one axis of one field).
+/// \brief How many of them (a halo exchange is one round: any number of fields,
+/// every neighbour at once; the gathered multigrid level's allgather counts
+/// with the allreduces).
 inline long long& calls(Kind k) {
   static long long n[kKinds] = {0, 0};
   return n[k];

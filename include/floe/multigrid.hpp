@@ -1,10 +1,12 @@
 // The pressure solver that stays where the grid is (device memory on cuda):
 // conjugate gradients preconditioned by one geometric multigrid V-cycle
 // (McAdams, Sifakis & Teran 2010), matrix-free on the rank's box. CG spans the
-// ranks through the grid's halo and an allreduce per dot product. The finest
-// level's Gauss-Seidel sweeps span the ranks too (a halo exchange before each
-// half-sweep); the coarse levels work on each rank's box alone (a Schwarz
-// coarse correction: what it leaves across ranks is CG's to remove).
+// ranks through the grid's halo and an allreduce per dot product. The V-cycle
+// spans the ranks too: the Gauss-Seidel sweeps of the levels on the ranks'
+// boxes exchange their face layer before each half-sweep, and the first coarse
+// level small enough is gathered onto every rank, which runs the rest of the
+// cycle on the whole domain alike, so the preconditioner is the same operator
+// whatever the rank count.
 #pragma once
 #include <memory>
 #include <vector>
@@ -19,6 +21,7 @@
 namespace floe {
 
 class Halo;
+struct Decomposition;
 
 /// \brief One 7-point system on the cells of a rank's grid, in the arrays the
 /// grid holds: the cell kinds (ghost cells included, from the neighbours), the
@@ -33,7 +36,8 @@ struct CellSystem {
 
 class MultigridSolver {
  public:
-  MultigridSolver(const Exec& ex, const GridView& v, const SolverSettings& s, MPI_Comm comm);
+  MultigridSolver(const Exec& ex, const GridView& v, const SolverSettings& s,
+                  const Decomposition& dec);
   ~MultigridSolver();
   MultigridSolver(const MultigridSolver&) = delete;
   MultigridSolver& operator=(const MultigridSolver&) = delete;
@@ -45,6 +49,7 @@ class MultigridSolver {
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
+  friend void build_coarse_levels(Impl& m);
 };
 
 }  // namespace floe
