@@ -71,6 +71,7 @@ set(FLOE_KERNEL_SOURCES
   src/virtual_boundary.cpp
   src/prevent_penetration.cpp
   src/release_immiscible.cpp
+  src/balance.cpp
   decomposition/halo.cpp
   decomposition/migrate.cpp)
 set(FLOE_HOST_SOURCES

@@ -3,6 +3,7 @@
 #include "floe/scene.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -99,31 +100,59 @@ void check_rank_grid(const Scene& scene, int ranks, int min_cells) {
   }
 }
 
-Decomposition decompose(MPI_Comm comm, const Int3& cells, const Int3& want, int min_cells) {
+Decomposition decompose(MPI_Comm comm, const Int3& cells, const Int3& dims, const Cuts& cuts) {
   Decomposition d;
   d.comm = comm;
   MPI_Comm_rank(comm, &d.rank);
   MPI_Comm_size(comm, &d.size);
   d.cells = cells;
-  Int3 dims;
-  try {
-    dims = rank_grid(cells, d.size, want, min_cells);
-  } catch (const std::invalid_argument& e) {
-    throw std::runtime_error(std::string("domain.ranks: ") + e.what());
-  }
-  for (int a = 0; a < 3; ++a) d.dims[a] = dims[a];
+  d.dims = dims;
   d.coords = {d.rank % d.dims[0], (d.rank / d.dims[0]) % d.dims[1],
               d.rank / (d.dims[0] * d.dims[1])};
+  d.counts = cuts;
   for (int a = 0; a < 3; ++a) {
-    d.counts[a].resize(d.dims[a]);
-    for (int r = 0; r < d.dims[a]; ++r) {
-      d.counts[a][r] = cells[a] / d.dims[a] + (r < cells[a] % d.dims[a] ? 1 : 0);
-    }
     d.lo[a] = 0;
     for (int r = 0; r < d.coords[a]; ++r) d.lo[a] += d.counts[a][r];
     d.hi[a] = d.lo[a] + d.counts[a][d.coords[a]];
   }
   return d;
+}
+
+Decomposition decompose(MPI_Comm comm, const Int3& cells, const Int3& want, int min_cells) {
+  int size = 1;
+  MPI_Comm_size(comm, &size);
+  Int3 dims;
+  try {
+    dims = rank_grid(cells, size, want, min_cells);
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(std::string("domain.ranks: ") + e.what());
+  }
+  Cuts even;
+  for (int a = 0; a < 3; ++a)
+    for (int r = 0; r < dims[a]; ++r)
+      even[a].push_back(cells[a] / dims[a] + (r < cells[a] % dims[a] ? 1 : 0));
+  return decompose(comm, cells, dims, even);
+}
+
+Cuts cuts_by_work(const std::array<std::vector<double>, 3>& work, const Int3& dims, int min_cells) {
+  Cuts cuts;
+  for (int a = 0; a < 3; ++a) {
+    int n = int(work[a].size()), parts = dims[a];
+    std::vector<double> before(n + 1, 0.0);  // work of the planes below each cut position
+    for (int i = 0; i < n; ++i) before[i + 1] = before[i] + work[a][i];
+    int at = 0;
+    for (int k = 1; k < parts; ++k) {
+      // The plane nearest the k-th share of the work, leaving room on both sides.
+      double target = before[n] * k / parts;
+      int lo = at + min_cells, hi = n - (parts - k) * min_cells, best = lo;
+      for (int c = lo; c <= hi; ++c)
+        if (std::abs(before[c] - target) < std::abs(before[best] - target)) best = c;
+      cuts[a].push_back(best - at);
+      at = best;
+    }
+    cuts[a].push_back(n - at);
+  }
+  return cuts;
 }
 
 }  // namespace floe

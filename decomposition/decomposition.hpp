@@ -39,7 +39,17 @@ Int3 rank_grid(const Int3& cells, int ranks, const Int3& want, int min_cells);
 /// naming domain.ranks (or domain, where the grid is chosen).
 void check_rank_grid(const Scene& scene, int ranks, int min_cells);
 
-/// \brief Splits `cells` over the ranks of comm on rank_grid's grid.
+/// \brief Cells per rank coordinate on each axis: where the cut planes are.
+using Cuts = std::array<std::vector<int>, 3>;
+
+/// \brief Splits `cells` over the ranks of comm on rank_grid's grid, evenly.
 Decomposition decompose(MPI_Comm comm, const Int3& cells, const Int3& want, int min_cells);
+/// \brief The same rank grid `dims` with the cut planes at `cuts`.
+Decomposition decompose(MPI_Comm comm, const Int3& cells, const Int3& dims, const Cuts& cuts);
+
+/// \brief Cut planes along each axis that split `work[a]` (the work of each
+/// plane of cells across axis a) into dims[a] parts as evenly as planes allow,
+/// each part at least `min_cells` planes thick.
+Cuts cuts_by_work(const std::array<std::vector<double>, 3>& work, const Int3& dims, int min_cells);
 
 }  // namespace floe

@@ -1,5 +1,7 @@
 #include "decomposition/migrate.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <type_traits>
 #include <vector>
@@ -178,6 +180,47 @@ Index migrate_particles(const Exec& ex, const Decomposition& dec, const GridView
   select_particles(ex, p, keep);
   for (HostParticles& hp : in) append_particles(p, hp);
   return Index(total);
+}
+
+void redistribute_particles(const Exec& ex, const Decomposition& dec, double h, ParticleSet& p) {
+  HostParticles hp = to_host(p);
+  std::vector<std::vector<Index>> to(dec.size);
+  for (Index i = 0; i < hp.size(); ++i) {
+    double q[3] = {hp.x[i].x / h, hp.x[i].y / h, hp.x[i].z / h};
+    Int3 c;
+    for (int a = 0; a < 3; ++a) {
+      int cell = std::min(std::max(int(std::floor(q[a])), 0), dec.cells[a] - 1);
+      c[a] = dec.owner_coord(a, cell);
+    }
+    to[dec.rank_at(c)].push_back(i);
+  }
+  std::vector<char> send;
+  std::vector<int> sbytes(dec.size), sdispl(dec.size), rbytes(dec.size), rdispl(dec.size);
+  std::vector<long long> sn(dec.size), rn(dec.size);
+  for (int r = 0; r < dec.size; ++r) {
+    HostParticles part;
+    part.columns = hp.columns;
+    zip_columns(part, hp, [&](auto& col, const auto& src) {
+      for (Index i : to[r]) col.push_back(src[i]);
+    });
+    std::vector<char> bytes = serialise(part);
+    sdispl[r] = int(send.size()), sbytes[r] = int(bytes.size()), sn[r] = Index(to[r].size());
+    send.insert(send.end(), bytes.begin(), bytes.end());
+  }
+  MPI_Alltoall(sbytes.data(), 1, MPI_INT, rbytes.data(), 1, MPI_INT, dec.comm);
+  MPI_Alltoall(sn.data(), 1, MPI_LONG_LONG, rn.data(), 1, MPI_LONG_LONG, dec.comm);
+  int total = 0;
+  for (int r = 0; r < dec.size; ++r) rdispl[r] = total, total += rbytes[r];
+  std::vector<char> recv(total);
+  MPI_Alltoallv(send.data(), sbytes.data(), sdispl.data(), MPI_BYTE, recv.data(), rbytes.data(),
+                rdispl.data(), MPI_BYTE, dec.comm);
+  p.resize(0);
+  for (int r = 0; r < dec.size; ++r) {
+    if (rn[r] == 0) continue;
+    std::vector<char> chunk(recv.begin() + rdispl[r], recv.begin() + rdispl[r] + rbytes[r]);
+    HostParticles in = deserialise(chunk, rn[r], p.columns);
+    append_particles(p, in);
+  }
 }
 
 }  // namespace floe

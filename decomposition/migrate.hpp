@@ -21,6 +21,11 @@ std::vector<HostParticles> exchange_particles(const Exec& ex, const Decompositio
 ParticleSet ghost_copies(const Exec& ex, const Decomposition& dec, const GridView& v,
                          ParticleSet& p, double margin, bool bodies_only);
 
+/// \brief Sends every particle to the rank that owns its cell under `dec`, any
+/// rank (after the cut planes moved), in a fixed order: by sending rank, then
+/// as they were. `h`: the cell size.
+void redistribute_particles(const Exec& ex, const Decomposition& dec, double h, ParticleSet& p);
+
 /// \brief Moves particles to their owning neighbours; returns how many moved on all ranks.
 /// Counts the leavers first (one allreduce) and returns at once when none leave.
 Index migrate_particles(const Exec& ex, const Decomposition& dec, const GridView& v,

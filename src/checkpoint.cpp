@@ -1,8 +1,11 @@
 #include "floe/checkpoint.hpp"
 
+#include "floe/balance.hpp"
+
 #include <algorithm>
 #include <filesystem>
 
+#include "floe/balance.hpp"
 #include "floe/cell_solver.hpp"
 #include "floe/hdf5_io.hpp"
 #include "floe/stages.hpp"
@@ -184,6 +187,12 @@ void write_checkpoint(Simulation& sim, const std::string& out, int keep) {
   bool first = sim.dec.rank == 0;
   h5::write_rows(g, "rank_counts", H5T_NATIVE_INT64, counts.data(), sim.dec.size, 0,
                  first ? sim.dec.size : 0, 1, dxpl);
+  // Where the cut planes were (they follow the work): a restart on as many
+  // ranks takes the same boxes, and so continues bit for bit.
+  std::vector<int> cuts;
+  for (int a = 0; a < 3; ++a) cuts.insert(cuts.end(), sim.dec.counts[a].begin(), sim.dec.counts[a].end());
+  long long nc = (long long)cuts.size();
+  h5::write_rows(g, "cuts", H5T_NATIVE_INT, cuts.data(), nc, 0, first ? nc : 0, 1, dxpl);
   H5Gclose(g);
   g = H5Gcreate2(file, "grid", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   H5Gclose(g);
@@ -257,6 +266,17 @@ void read_checkpoint(Simulation& sim, const std::string& path) {
   try {
     long long total = h5::rows(file, "/particles/x");
     HostParticles mine;
+    if (ranks == sim.dec.size && H5Lexists(file, "/particles/cuts", H5P_DEFAULT) > 0) {
+      const Int3& dims = sim.dec.dims;
+      std::vector<int> flat(dims[0] + dims[1] + dims[2]);
+      if (h5::rows(file, "/particles/cuts") != (long long)flat.size())
+        fail("its cut planes are for another rank grid");
+      h5::read_rows(file, "/particles/cuts", H5T_NATIVE_INT, flat.data(), 0, (long long)flat.size(), 1);
+      Cuts cuts;
+      for (int a = 0, at = 0; a < 3; at += dims[a], ++a)
+        cuts[a].assign(flat.begin() + at, flat.begin() + at + dims[a]);
+      if (cuts != sim.dec.counts) apply_cuts(sim, cuts);
+    }
     if (ranks == sim.dec.size) {
       std::vector<long long> counts(ranks);
       h5::read_rows(file, "/particles/rank_counts", H5T_NATIVE_INT64, counts.data(), 0, ranks, 1);

@@ -33,7 +33,7 @@ constexpr int kCoarsestSide = 4;
 // on it alone and all alike: the coarse correction is the one of the whole
 // domain whatever the rank count, for one allgather per cycle where the
 // exchanges of every smaller level would be many rounds each.
-constexpr Index kGatherCells = 4096;
+constexpr Index kGatherCells = 8192;
 
 }  // namespace
 

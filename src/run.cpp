@@ -10,6 +10,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "floe/balance.hpp"
 #include "floe/checkpoint.hpp"
 #include "floe/comm_clock.hpp"
 #include "floe/invariants.hpp"
@@ -21,13 +22,14 @@ namespace floe {
 
 namespace {
 
-std::string csv_row(const Simulation& sim, double dt, const Totals& t, double ms) {
+std::string csv_row(const Simulation& sim, double dt, const Totals& t, double ms,
+                    double imbalance) {
   std::ostringstream r;
   r << std::setprecision(9) << sim.step << ',' << sim.time << ',' << dt << ',' << t.particles << ','
     << t.liquid_volume << ',' << t.kinetic_energy << ',' << sim.report.pressure_iterations << ','
     << sim.report.pressure_residual << ',' << std::setprecision(4) << ms << ',' << sim.report.melted
     << ',' << std::setprecision(12) << t.heat << ',' << sim.report.released << ','
-    << std::setprecision(6) << t.max_speed;
+    << std::setprecision(6) << t.max_speed << ',' << std::setprecision(4) << imbalance;
   return r.str();
 }
 
@@ -78,36 +80,62 @@ void substep_with_retries(Simulation& sim, const std::vector<Stage>& stages, dou
   }
 }
 
+/// Moves the cut planes at the end of a frame (domain.balance) when the
+/// busiest rank holds more than `above` times the mean particles.
+void recut_if_uneven(Simulation& sim, int frame, bool quiet) {
+  const Scene::Balance& b = sim.scene.balance;
+  if (sim.dec.size == 1 || b.every == 0 || frame % b.every != 0) return;
+  double before = rank_balance(sim).particle_ratio();
+  if (before <= b.above || !rebalance(sim)) return;
+  double after = rank_balance(sim).particle_ratio();
+  if (sim.dec.rank == 0 && !quiet)
+    std::fprintf(stderr, "floe: frame %d: cut planes moved, particles per rank max/mean %.2f -> %.2f\n",
+                 frame, before, after);
+}
+
 }  // namespace
 
-std::string stage_table(const Simulation& sim, const RunSummary& s) {
-  std::vector<double> mx(s.clock.seconds.size());
+std::string stage_table(Simulation& sim, const RunSummary& s) {
+  // Per stage the slowest rank's time (what the step waits for) and the mean
+  // rank's: where they part, the ranks' work is uneven.
+  std::vector<double> mx(s.clock.seconds.size()), sum(s.clock.seconds.size());
   MPI_Reduce(s.clock.seconds.data(), mx.data(), int(mx.size()), MPI_DOUBLE, MPI_MAX, 0,
+             sim.dec.comm);
+  MPI_Reduce(s.clock.seconds.data(), sum.data(), int(sum.size()), MPI_DOUBLE, MPI_SUM, 0,
              sim.dec.comm);
   double total = 0;
   for (double x : mx) total += x;
+  double per = s.steps ? 1e3 / s.steps : 0.0;
   std::ostringstream t;
-  t << "stage                    paper                 ms/step      share\n";
+  t << "stage                    paper                mean rank   ms/step      share\n";
   for (size_t i = 0; i < s.stages.size(); ++i) {
     char row[160];
-    std::snprintf(row, sizeof row, "%-24s %-20s %9.3f %9.1f %%\n", s.stages[i].name,
-                  s.stages[i].paper, s.steps ? 1e3 * mx[i] / s.steps : 0.0,
+    std::snprintf(row, sizeof row, "%-24s %-20s %9.3f %9.3f %9.1f %%\n", s.stages[i].name,
+                  s.stages[i].paper, per * sum[i] / sim.dec.size, per * mx[i],
                   total > 0 ? 100 * mx[i] / total : 0.0);
     t << row;
   }
-  char row[160];
-  std::snprintf(row, sizeof row, "%-24s %-20s %9.3f\n", "step (sum of stages)", "",
+  char row[320];
+  std::snprintf(row, sizeof row, "%-24s %-20s %9s %9.3f\n", "step (sum of stages)", "", "",
                 s.steps ? 1e3 * total / s.steps : 0.0);
   t << row;
   // Inside the stages: what the slowest rank spent communicating.
   double c[comm::kKinds] = {comm::seconds(comm::kHalo), comm::seconds(comm::kAllreduce)}, cm[2];
   MPI_Reduce(c, cm, comm::kKinds, MPI_DOUBLE, MPI_MAX, 0, sim.dec.comm);
-  double per = s.steps ? 1.0 / s.steps : 0.0;
+  double steps = s.steps ? 1.0 / s.steps : 0.0;
   std::snprintf(row, sizeof row,
-                "%-24s %-20s %9.3f   (%.0f rounds per step)\n%-24s %-20s %9.3f   (%.0f per step)\n",
-                "  of which halo", "", 1e3 * cm[0] * per, comm::calls(comm::kHalo) * per,
-                "  of which allreduce", "", 1e3 * cm[1] * per, comm::calls(comm::kAllreduce) * per);
+                "%-24s %-20s %9s %9.3f   (%.0f rounds per step)\n%-24s %-20s %9s %9.3f   (%.0f per step)\n",
+                "  of which halo", "", "", 1e3 * cm[0] * steps, comm::calls(comm::kHalo) * steps,
+                "  of which allreduce", "", "", 1e3 * cm[1] * steps,
+                comm::calls(comm::kAllreduce) * steps);
   t << row;
+  if (sim.dec.size > 1) {
+    RankBalance b = rank_balance(sim);
+    std::snprintf(row, sizeof row,
+                  "balance: particles per rank max/mean %.2f (%.0f of %.0f), cells %.2f\n",
+                  b.particle_ratio(), b.particles_max, b.particles_mean, b.cell_ratio());
+    t << row;
+  }
   return t.str();
 }
 
@@ -198,7 +226,7 @@ RunSummary run(Simulation& sim, const RunOptions& opt) {
       if (!t.finite)
         throw std::runtime_error("NaN or Inf in the particles after step " +
                                  std::to_string(sim.step));
-      diag.add(csv_row(sim, dt, t, ms));
+      diag.add(csv_row(sim, dt, t, ms, rank_balance(sim).particle_ratio()));
       if (opt.check) {
         std::vector<Violation> broken = check_invariants(sim, base);
         if (!broken.empty()) {
@@ -234,6 +262,7 @@ RunSummary run(Simulation& sim, const RunOptions& opt) {
     }
     if (stop) break;
     sim.frame = frame;
+    recut_if_uneven(sim, frame, opt.quiet);
     if (writer && opt.frames && frame % sim.scene.output.every == 0) {
       writer->write(sim, frame);
       if (opt.preview > 0 && sim.dec.rank == 0 &&

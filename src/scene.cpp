@@ -212,7 +212,7 @@ Shape read_shape(const Reader& r, const std::vector<std::string>& extra) {
 }
 
 void read_domain(const Reader& r, Scene& s) {
-  r.allow({"size", "cell_size", "resolution", "ranks"});
+  r.allow({"size", "cell_size", "resolution", "ranks", "balance"});
   s.domain_line = r.line();
   s.size = r["size"].vec3();
   for (int a = 0; a < 3; ++a)
@@ -229,6 +229,13 @@ void read_domain(const Reader& r, Scene& s) {
     s.cells[a] = int(std::lround(n));
     if (s.cells[a] < 1 || std::abs(n - s.cells[a]) > 1e-6 * n)
       r.fail("size must be a whole number (>= 1) of cells on every axis");
+  }
+  if (r.has("balance")) {
+    Reader b = r["balance"];
+    b.allow({"start", "every", "above"});
+    if (b.has("start")) s.balance.start = b["start"].boolean();
+    if (b.has("every")) s.balance.every = b["every"].integer(0, 1 << 20);
+    if (b.has("above")) s.balance.above = b["above"].number(1, 1e6);
   }
   if (r.has("ranks")) {
     Reader k = r["ranks"];

@@ -1,8 +1,9 @@
 #include "floe/simulation.hpp"
 
+#include "floe/balance.hpp"
+#include "floe/body_sums.hpp"
 #include "floe/cell_solver.hpp"
 #include "floe/multigrid.hpp"
-#include "floe/body_sums.hpp"
 #include "floe/stages.hpp"
 
 namespace floe {
@@ -11,6 +12,19 @@ Simulation::Simulation() = default;
 Simulation::~Simulation() = default;
 Simulation::Simulation(Simulation&&) noexcept = default;
 Simulation& Simulation::operator=(Simulation&&) noexcept = default;
+
+void make_solvers(Simulation& sim) {
+  const Scene& scene = sim.scene;
+  sim.multigrid.reset();
+  sim.pressure.reset();
+  sim.heat.reset();
+  if (scene.pressure.solver == "mgpcg")
+    sim.multigrid =
+        std::make_unique<MultigridSolver>(sim.exec, sim.grid.view, scene.pressure, sim.dec);
+  else
+    sim.pressure = std::make_unique<CellSolver>(sim.dec, scene.pressure, "pressure_");
+  if (scene.heat.on) sim.heat = std::make_unique<CellSolver>(sim.dec, scene.heat.solver, "heat_");
+}
 
 Simulation make_simulation(const Scene& scene, MPI_Comm comm, const Exec& ex) {
   Simulation sim;
@@ -22,12 +36,7 @@ Simulation make_simulation(const Scene& scene, MPI_Comm comm, const Exec& ex) {
   sim.halo = Halo(ex, sim.dec, sim.grid.view);
   sim.particles.columns = ParticleColumns{scene.heat.on, !scene.bodies.empty()};
   sim.particles.bind(ex);
-  if (scene.pressure.solver == "mgpcg")
-    sim.multigrid =
-        std::make_unique<MultigridSolver>(ex, sim.grid.view, scene.pressure, sim.dec);
-  else
-    sim.pressure = std::make_unique<CellSolver>(sim.dec, scene.pressure, "pressure_");
-  if (scene.heat.on) sim.heat = std::make_unique<CellSolver>(sim.dec, scene.heat.solver, "heat_");
+  make_solvers(sim);
   for (const BodySpec& b : scene.bodies) {
     Body body;
     const Material& m = scene.materials[b.material];
@@ -43,6 +52,9 @@ Simulation make_simulation(const Scene& scene, MPI_Comm comm, const Exec& ex) {
     sim.bodies.push_back(body);
   }
   seed_particles(sim);
+  // The cut planes where the particles are (domain.balance), before anything
+  // is built from them.
+  if (sim.dec.size > 1 && scene.balance.start) rebalance(sim);
   build_body_rest(sim);
   build_level_set(sim, 0.0);  // so the initial state is measured like every later one
   return sim;

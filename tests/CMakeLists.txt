@@ -16,7 +16,8 @@ add_executable(floe_tests
   test_checkpoint.cpp
   test_study.cpp
   test_surface.cpp
-  test_contact.cpp)
+  test_contact.cpp
+  test_balance.cpp)
 target_link_libraries(floe_tests PRIVATE floe_lib GTest::gtest)
 target_compile_definitions(floe_tests PRIVATE FLOE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
@@ -32,7 +33,7 @@ set_tests_properties(floe_2ranks PROPERTIES ENVIRONMENT "${FLOE_TEST_ENV};OMP_NU
 # 2 x 1 x 2, 1 x 2 x 2) and 8 (2 x 2 x 2), oversubscribed on small grids.
 foreach(n 4 8)
   add_test(NAME floe_${n}ranks_decomposition COMMAND ${FLOE_MPIEXEC} ${n} $<TARGET_FILE:floe_tests>
-    --gtest_filter=Halo.*:RankGrid.*:Migration.*:DamBreak.OneAndTwoRanksAgree*)
+    --gtest_filter=Halo.*:RankGrid.*:Migration.*:Balance.*:DamBreak.OneAndTwoRanksAgree*)
   set_tests_properties(floe_${n}ranks_decomposition PROPERTIES ENVIRONMENT "${FLOE_TEST_ENV};OMP_NUM_THREADS=1")
 endforeach()
 

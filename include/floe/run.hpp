@@ -38,6 +38,6 @@ void request_stop(int signal);
 RunSummary run(Simulation& sim, const RunOptions& opt);
 
 /// \brief The per-stage time table (max over ranks), as printed at the end of a run.
-std::string stage_table(const Simulation& sim, const RunSummary& s);
+std::string stage_table(Simulation& sim, const RunSummary& s);
 
 }  // namespace floe

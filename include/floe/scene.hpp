@@ -156,6 +156,14 @@ struct Scene {
   HeatSettings heat;
   OutputSettings output;
   std::array<int, 3> ranks{0, 0, 0};  // 0: chosen by rank_grid
+  /// Where the cut planes between ranks go (domain.balance): by the work, at the
+  /// start, and again at the end of a frame (every `every` frames, 0: never)
+  /// when the busiest rank holds more than `above` times the mean particles.
+  struct Balance {
+    bool start = true;
+    int every = 1;
+    double above = 1.15;
+  } balance;
   int domain_line = 0, ranks_line = 0;  // where domain and domain.ranks are, for messages
   std::string text_hash;              // hex hash of the file text and overrides
 

@@ -45,6 +45,7 @@ struct Simulation {
   double time = 0;
   std::int64_t step = 0;
   int frame = 0;
+  int recuts = 0;  // times the cut planes moved (balance.hpp), the start's included
   StepReport report;
 
   Simulation();
@@ -52,6 +53,9 @@ struct Simulation {
   Simulation(Simulation&&) noexcept;
   Simulation& operator=(Simulation&&) noexcept;
 };
+
+/// \brief The pressure (and heat) solvers for the scene on the current boxes.
+void make_solvers(Simulation& sim);
 
 /// \brief Builds the state for a scene on the ranks of comm and seeds the particles.
 Simulation make_simulation(const Scene& scene, MPI_Comm comm, const Exec& ex);

@@ -1,0 +1,173 @@
+// Cut planes that follow the work (include/floe/balance.hpp): where they go,
+// that moving them keeps every particle and the run's result, and that a
+// restart after a re-cut continues bit for bit.
+#include <gtest/gtest.h>
+#include <omp.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+
+#include "floe/balance.hpp"
+#include "floe/checkpoint.hpp"
+#include "floe/run.hpp"
+#include "helpers.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+/// Count, sum of ids, mass-weighted momentum and the positions by id, over all ranks.
+struct Census {
+  double count = 0, ids = 0, momentum[3] = {0, 0, 0};
+  std::vector<std::array<float, 3>> by_id;  // rank 0 only
+};
+
+Census census(floe::Simulation& sim) {
+  floe::HostParticles hp = floe::to_host(sim.particles);
+  floe::MaterialTable mt = floe::material_table(sim.scene);
+  double local[5] = {double(hp.size()), 0, 0, 0, 0}, global[5];
+  std::vector<double> rows;
+  for (size_t p = 0; p < hp.x.size(); ++p) {
+    local[1] += double(hp.id[p]);
+    double m = mt.mass[hp.material[p]];
+    local[2] += m * hp.v[p].x, local[3] += m * hp.v[p].y, local[4] += m * hp.v[p].z;
+    rows.insert(rows.end(), {double(hp.id[p]), hp.x[p].x, hp.x[p].y, hp.x[p].z});
+  }
+  MPI_Allreduce(local, global, 5, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
+  Census c;
+  c.count = global[0], c.ids = global[1];
+  for (int a = 0; a < 3; ++a) c.momentum[a] = global[2 + a];
+  int n = int(rows.size()), ranks = floe::test::world_size();
+  std::vector<int> counts(ranks), displs(ranks);
+  MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
+  int total = 0;
+  for (int r = 0; r < ranks; ++r) displs[r] = total, total += counts[r];
+  std::vector<double> all(total);
+  MPI_Gatherv(rows.data(), n, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, 0,
+              MPI_COMM_WORLD);
+  std::vector<std::pair<double, std::array<float, 3>>> sorted;
+  for (int i = 0; i + 3 < total; i += 4)
+    sorted.push_back({all[i], {float(all[i + 1]), float(all[i + 2]), float(all[i + 3])}});
+  std::sort(sorted.begin(), sorted.end(), [](auto& a, auto& b) { return a.first < b.first; });
+  for (auto& s : sorted) c.by_id.push_back(s.second);
+  return c;
+}
+
+floe::Scene dam_break(std::vector<std::string> sets) {
+  return floe::test::scene_from(floe::test::dam_break_yaml(24, 16, 8), sets);
+}
+
+}  // namespace
+
+TEST(Balance, CutsSplitTheWorkAsEvenlyAsPlanesAllow) {
+  // All the work in the first 12 of 24 planes: two parts cut at 6, not 12.
+  std::array<std::vector<double>, 3> w;
+  w[0].assign(24, 0.0);
+  for (int i = 0; i < 12; ++i) w[0][i] = 1;
+  w[1].assign(8, 1.0), w[2].assign(16, 1.0);
+  floe::Cuts c = floe::cuts_by_work(w, {2, 2, 1}, 4);
+  EXPECT_EQ(c[0], (std::vector<int>{6, 18}));
+  EXPECT_EQ(c[1], (std::vector<int>{4, 4}));
+  EXPECT_EQ(c[2], (std::vector<int>{16}));
+  // Four cells at least per part: the work of one plane cannot pull a cut closer.
+  w[0].assign(24, 0.0);
+  w[0][0] = 100;
+  c = floe::cuts_by_work(w, {3, 1, 1}, 4);
+  EXPECT_EQ(c[0], (std::vector<int>{4, 4, 16}));
+}
+
+TEST(Balance, ARecutKeepsEveryParticleWhereItWasAndEvensTheRanks) {
+  FLOE_REQUIRE_BACKEND();
+  if (floe::test::world_size() < 2) GTEST_SKIP() << "needs 2 ranks";
+  floe::Scene s = dam_break({"domain.balance.start=false"});
+  floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
+  Census before = census(sim);
+  double uneven = floe::rank_balance(sim).particle_ratio();
+  ASSERT_TRUE(floe::rebalance(sim));
+  Census after = census(sim);
+  EXPECT_EQ(after.count, before.count);
+  EXPECT_EQ(after.ids, before.ids);
+  for (int a = 0; a < 3; ++a) EXPECT_DOUBLE_EQ(after.momentum[a], before.momentum[a]);
+  if (floe::test::world_rank() == 0) {
+    ASSERT_EQ(after.by_id.size(), before.by_id.size());
+    EXPECT_EQ(std::memcmp(after.by_id.data(), before.by_id.data(),
+                          after.by_id.size() * sizeof(after.by_id[0])),
+              0);
+  }
+  double even = floe::rank_balance(sim).particle_ratio();
+  EXPECT_GT(uneven, 1.5);
+  EXPECT_LT(even, 1.15) << "from " << uneven;
+}
+
+TEST(Balance, RunsWithAndWithoutRecutsAgree) {
+  FLOE_REQUIRE_BACKEND();
+  if (floe::test::world_size() < 2) GTEST_SKIP() << "needs 2 ranks";
+  // A re-cut at the end of every frame against planes that never move.
+  floe::Scene moving = dam_break({"domain.balance.above=1.0"});
+  floe::Scene fixed = dam_break({"domain.balance.start=false", "domain.balance.every=0"});
+  std::vector<Census> end;
+  std::vector<int> recuts;
+  for (floe::Scene* s : {&moving, &fixed}) {
+    s->time.frames = 4;
+    floe::Simulation sim = floe::make_simulation(*s, MPI_COMM_WORLD, floe::test::backend());
+    floe::RunOptions opt;
+    opt.write = false;
+    opt.quiet = true;
+    floe::run(sim, opt);
+    end.push_back(census(sim));
+    recuts.push_back(sim.recuts);
+  }
+  EXPECT_GE(recuts[0], 2) << "the planes moved at the start and after a frame";
+  EXPECT_EQ(recuts[1], 0);
+  if (floe::test::world_rank() != 0) return;
+  ASSERT_EQ(end[0].by_id.size(), end[1].by_id.size());
+  double worst = 0;
+  for (size_t i = 0; i < end[0].by_id.size(); ++i)
+    for (int a = 0; a < 3; ++a)
+      worst = std::max(worst, double(std::fabs(end[0].by_id[i][a] - end[1].by_id[i][a])));
+  // The solve stops at rtol from another warm start after each re-cut: the
+  // runs part by rounding and the tolerance only.
+  EXPECT_LT(worst / moving.h, 1e-3) << "cells apart after 4 frames";
+}
+
+TEST(Balance, ARestartAfterRecutsContinuesBitForBit) {
+  FLOE_REQUIRE_BACKEND();
+  if (floe::test::world_size() < 2) GTEST_SKIP() << "needs 2 ranks";
+  if (floe::test::backend().backend != floe::Backend::cpu)
+    GTEST_SKIP() << "GPU atomics add in no fixed order: bit-identity holds on the CPU backend";
+  int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  long long pid = getpid();
+  MPI_Bcast(&pid, 1, MPI_LONG_LONG, 0, MPI_COMM_WORLD);
+  std::string dir = (fs::temp_directory_path() / ("floe_recut_" + std::to_string(pid))).string();
+  if (floe::test::world_rank() == 0) fs::remove_all(dir);
+  MPI_Barrier(MPI_COMM_WORLD);
+  floe::Scene s = dam_break({"domain.balance.above=1.0", "time.frames=6",
+                             "output.checkpoint_every=3", "output.checkpoint_minutes=0",
+                             "output.checkpoint_keep=5"});
+  floe::Simulation a = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
+  floe::RunOptions opt;
+  opt.out = dir + "/a";
+  opt.quiet = true;
+  floe::run(a, opt);
+  EXPECT_GE(a.recuts, 3) << "re-cuts before and after the checkpoint of frame 3";
+  std::string at3;
+  for (const auto& e : fs::directory_iterator(dir + "/a/checkpoints"))
+    at3 = at3.empty() ? e.path().string() : std::min(at3, e.path().string());
+  floe::Simulation b = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
+  floe::read_checkpoint(b, at3);
+  opt.out = dir + "/b";
+  opt.resumed = true;
+  floe::run(b, opt);
+  omp_set_num_threads(threads);
+  EXPECT_EQ(b.dec.counts, a.dec.counts);
+  Census ca = census(a), cb = census(b);
+  if (floe::test::world_rank() == 0) {
+    ASSERT_EQ(ca.by_id.size(), cb.by_id.size());
+    EXPECT_EQ(std::memcmp(ca.by_id.data(), cb.by_id.data(), ca.by_id.size() * sizeof(ca.by_id[0])),
+              0);
+  }
+}
