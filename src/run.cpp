@@ -80,17 +80,13 @@ void substep_with_retries(Simulation& sim, const std::vector<Stage>& stages, dou
   }
 }
 
-/// Moves the cut planes at the end of a frame (domain.balance) when the
-/// busiest rank holds more than `above` times the mean particles.
-void recut_if_uneven(Simulation& sim, int frame, bool quiet) {
-  const Scene::Balance& b = sim.scene.balance;
-  if (sim.dec.size == 1 || b.every == 0 || frame % b.every != 0) return;
-  double before = rank_balance(sim).particle_ratio();
-  if (before <= b.above || !rebalance(sim)) return;
-  double after = rank_balance(sim).particle_ratio();
-  if (sim.dec.rank == 0 && !quiet)
-    std::fprintf(stderr, "floe: frame %d: cut planes moved, particles per rank max/mean %.2f -> %.2f\n",
-                 frame, before, after);
+/// Before a step: moves the cut planes (domain.balance) when the busiest rank
+/// holds more than `above` times the mean particles, or when the step opens a
+/// frame after every `every`-th (`periodic`). Before, not after: the step then
+/// rebuilds the level set it measures, and a restart decides the same.
+void recut_if_due(Simulation& sim, bool periodic) {
+  if (sim.dec.size == 1) return;
+  if (periodic || rank_balance(sim).particle_ratio() > sim.scene.balance.above) rebalance(sim);
 }
 
 }  // namespace
@@ -132,8 +128,9 @@ std::string stage_table(Simulation& sim, const RunSummary& s) {
   if (sim.dec.size > 1) {
     RankBalance b = rank_balance(sim);
     std::snprintf(row, sizeof row,
-                  "balance: particles per rank max/mean %.2f (%.0f of %.0f), cells %.2f\n",
-                  b.particle_ratio(), b.particles_max, b.particles_mean, b.cell_ratio());
+                  "balance: particles per rank max/mean %.2f (%.0f of %.0f), cells %.2f; "
+                  "cut planes moved %d times\n",
+                  b.particle_ratio(), b.particles_max, b.particles_mean, b.cell_ratio(), sim.recuts);
     t << row;
   }
   return t.str();
@@ -207,7 +204,11 @@ RunSummary run(Simulation& sim, const RunOptions& opt) {
   for (int frame = sim.frame + 1; frame <= sim.scene.time.frames && !stop; ++frame) {
     const double t_end = frame / fps;
     double ms = 0;
+    const int every = sim.scene.balance.every;
+    bool periodic = every > 0 && frame > 1 && (frame - 1) % every == 0;
     while (sim.time < t_end - 1e-12 * t_end) {
+      recut_if_due(sim, periodic);
+      periodic = false;
       double dt = choose_dt(sim, t_end);
       double t0 = MPI_Wtime();
       try {
@@ -226,7 +227,8 @@ RunSummary run(Simulation& sim, const RunOptions& opt) {
       if (!t.finite)
         throw std::runtime_error("NaN or Inf in the particles after step " +
                                  std::to_string(sim.step));
-      diag.add(csv_row(sim, dt, t, ms, rank_balance(sim).particle_ratio()));
+      double imbalance = rank_balance(sim).particle_ratio();
+      diag.add(csv_row(sim, dt, t, ms, imbalance));
       if (opt.check) {
         std::vector<Violation> broken = check_invariants(sim, base);
         if (!broken.empty()) {
@@ -262,7 +264,6 @@ RunSummary run(Simulation& sim, const RunOptions& opt) {
     }
     if (stop) break;
     sim.frame = frame;
-    recut_if_uneven(sim, frame, opt.quiet);
     if (writer && opt.frames && frame % sim.scene.output.every == 0) {
       writer->write(sim, frame);
       if (opt.preview > 0 && sim.dec.rank == 0 &&

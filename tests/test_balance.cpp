@@ -99,15 +99,20 @@ TEST(Balance, ARecutKeepsEveryParticleWhereItWasAndEvensTheRanks) {
   }
   double even = floe::rank_balance(sim).particle_ratio();
   EXPECT_GT(uneven, 1.5);
-  EXPECT_LT(even, 1.15) << "from " << uneven;
+  // Up to 4 ranks the planes even them out; on 8 (4 x 2 x 1 on these 24 x 16 x 8
+  // cells) the 4 cells a rank needs on a cut axis hold a box on x back.
+  if (floe::test::world_size() <= 4)
+    EXPECT_LT(even, 1.15) << "from " << uneven;
+  else
+    EXPECT_LT(even, uneven / 1.5);
 }
 
 TEST(Balance, RunsWithAndWithoutRecutsAgree) {
   FLOE_REQUIRE_BACKEND();
   if (floe::test::world_size() < 2) GTEST_SKIP() << "needs 2 ranks";
-  // A re-cut at the end of every frame against planes that never move.
+  // The planes re-cut after every step where the work moved them, against planes that never move.
   floe::Scene moving = dam_break({"domain.balance.above=1.0"});
-  floe::Scene fixed = dam_break({"domain.balance.start=false", "domain.balance.every=0"});
+  floe::Scene fixed = dam_break({"domain.balance.start=false", "domain.balance.above=1e6"});
   std::vector<Census> end;
   std::vector<int> recuts;
   for (floe::Scene* s : {&moving, &fixed}) {
@@ -120,7 +125,7 @@ TEST(Balance, RunsWithAndWithoutRecutsAgree) {
     end.push_back(census(sim));
     recuts.push_back(sim.recuts);
   }
-  EXPECT_GE(recuts[0], 2) << "the planes moved at the start and after a frame";
+  EXPECT_GE(recuts[0], 2) << "the planes moved at the start and after a step";
   EXPECT_EQ(recuts[1], 0);
   if (floe::test::world_rank() != 0) return;
   ASSERT_EQ(end[0].by_id.size(), end[1].by_id.size());

@@ -1,6 +1,7 @@
 // Decomposition: the halo round trip and particle migration, at any rank count.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "decomposition/halo.hpp"
@@ -14,9 +15,22 @@ double field_value(int i, int j, int k) {
   return 1 + i + 100.0 * j + 10000.0 * k;
 }
 
+/// Cut planes as uneven as the halo allows: the first box on each cut axis
+/// kGhost + 1 cells thick (cuts that follow the work come out so).
+floe::Cuts uneven_cuts(const floe::Int3& dims) {
+  floe::Int3 n{13, 9, 8};
+  floe::Cuts c;
+  for (int a = 0; a < 3; ++a) {
+    if (dims[a] == 1) c[a] = {n[a]};
+    else c[a] = {floe::kGhost + 1, n[a] - floe::kGhost - 1};
+  }
+  return c;
+}
+
 struct HaloFixture {
-  explicit HaloFixture(const floe::Int3& dims = {0, 0, 0})
-      : dec(floe::decompose(MPI_COMM_WORLD, {13, 9, 8}, dims, floe::kGhost + 1)),
+  explicit HaloFixture(const floe::Int3& dims = {0, 0, 0}, bool uneven = false)
+      : dec(uneven ? floe::decompose(MPI_COMM_WORLD, {13, 9, 8}, dims, uneven_cuts(dims))
+                   : floe::decompose(MPI_COMM_WORLD, {13, 9, 8}, dims, floe::kGhost + 1)),
         v(floe::view_of(dec, 0.1)),
         halo(ex, dec, v) {}
   floe::Exec ex = floe::test::backend();
@@ -87,11 +101,13 @@ long wrong_ghosts(const HaloFixture& f, const floe::Array<T>& a, double scale, i
 
 TEST(Halo, GatherFillsGhostsWithOwnersValues) {
   FLOE_REQUIRE_BACKEND();
-  for (const floe::Int3& dims : rank_grids()) {
-    HaloFixture f(dims);
+  for (const floe::Int3& dims : rank_grids())
+  for (bool uneven : {false, true}) {
+    if (uneven && std::max({dims[0], dims[1], dims[2]}) > 2) continue;
+    HaloFixture f(dims, uneven);
     floe::Array<double> a = owned_field<double>(f, 1.0);
     f.halo.gather({a});
-    EXPECT_EQ(wrong_ghosts(f, a, 1.0, floe::kGhost, 3), 0) << grid_name(dims);
+    EXPECT_EQ(wrong_ghosts(f, a, 1.0, floe::kGhost, 3), 0) << grid_name(dims) << (uneven ? " uneven" : "");
   }
 }
 
@@ -125,8 +141,10 @@ TEST(Halo, FaceRoundFillsTheLayerASevenPointStencilReads) {
 
 TEST(Halo, ScatterAddSumsEveryRanksContribution) {
   FLOE_REQUIRE_BACKEND();
-  for (const floe::Int3& dims : rank_grids()) {
-    HaloFixture f(dims);
+  for (const floe::Int3& dims : rank_grids())
+  for (bool uneven : {false, true}) {
+    if (uneven && std::max({dims[0], dims[1], dims[2]}) > 2) continue;
+    HaloFixture f(dims, uneven);
     // Every rank adds 1 over its whole extent; an owned cell then holds the
     // number of ranks whose extent covers it.
     floe::Array<double> a(f.ex, f.v.count()), b(f.ex, f.v.count());
@@ -151,7 +169,7 @@ TEST(Halo, ScatterAddSumsEveryRanksContribution) {
           }
           if (h[f.v.idx(i, j, k)] != cover || h2[f.v.idx(i, j, k)] != 2 * cover) ++bad;
         }
-    EXPECT_EQ(bad, 0) << grid_name(dims);
+    EXPECT_EQ(bad, 0) << grid_name(dims) << (uneven ? " uneven" : "");
   }
 }
 

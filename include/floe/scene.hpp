@@ -157,11 +157,11 @@ struct Scene {
   OutputSettings output;
   std::array<int, 3> ranks{0, 0, 0};  // 0: chosen by rank_grid
   /// Where the cut planes between ranks go (domain.balance): by the work, at the
-  /// start, and again at the end of a frame (every `every` frames, 0: never)
-  /// when the busiest rank holds more than `above` times the mean particles.
+  /// start, after any step whose busiest rank holds more than `above` times the
+  /// mean particles, and at the end of every `every`-th frame (0: never).
   struct Balance {
     bool start = true;
-    int every = 1;
+    int every = 0;
     double above = 1.15;
   } balance;
   int domain_line = 0, ranks_line = 0;  // where domain and domain.ranks are, for messages
