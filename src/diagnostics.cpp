@@ -33,7 +33,7 @@ Totals measure(Simulation& sim) {
   const int* mat = sim.particles.material.data();
   MaterialTable mt = material_table(sim.scene);
   Index n = sim.particles.size();
-  double local[4];
+  double local[5];
   local[0] = double(n);
   const float* tp = sim.particles.temperature.data();
   local[3] = sim.particles.columns.thermal ? reduce_sum(
@@ -53,6 +53,15 @@ Totals measure(Simulation& sim) {
         gv.ijk(l, i, j, k);
         return gv.owned(i, j, k) ? (frac[l] < 1.0 ? frac[l] : 1.0) * cell_volume : 0.0;
       });
+  // The liquid: every particle that is neither air nor part of a solid body.
+  const int* body = sim.particles.body.data();
+  double particle_volume = cell_volume / sim.scene.flip.particles_per_cell;
+  local[4] = particle_volume * reduce_sum(
+                                   ex, n, FLOE_LAMBDA(Index p) {
+                                     int m = mat[p];
+                                     bool solid = body && body[p] >= 0 && mt.solid[m];
+                                     return mt.air[m] || solid ? 0.0 : 1.0;
+                                   });
   double lmax[2];
   lmax[0] = reduce_max(
       ex, n, FLOE_LAMBDA(Index p) {
@@ -65,13 +74,14 @@ Totals measure(Simulation& sim) {
         double s = double(x[p].x) + x[p].y + x[p].z + v[p].x + v[p].y + v[p].z;
         return (s - s == 0.0) ? 0.0 : 1.0;
       });
-  double global[4], gmax[2];
-  MPI_Allreduce(local, global, 4, MPI_DOUBLE, MPI_SUM, sim.dec.comm);
+  double global[5], gmax[2];
+  MPI_Allreduce(local, global, 5, MPI_DOUBLE, MPI_SUM, sim.dec.comm);
   MPI_Allreduce(lmax, gmax, 2, MPI_DOUBLE, MPI_MAX, sim.dec.comm);
   Totals t;
   t.particles = Index(global[0]);
   t.kinetic_energy = global[1];
-  t.liquid_volume = global[2];
+  t.filled_volume = global[2];
+  t.liquid_volume = global[4];
   t.heat = global[3];
   t.max_speed = gmax[0] < 0 ? 0 : gmax[0];
   t.finite = gmax[1] <= 0 && std::isfinite(t.max_speed);

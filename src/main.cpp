@@ -239,9 +239,11 @@ int run_command(const Args& args, int rank) {
   std::string table = floe::stage_table(sim, s);
   if (rank == 0) {
     std::printf(
-        "done: %lld steps in %.2f s; liquid volume %.6g -> %.6g m^3 (%+.3f %%)\n",
+        "done: %lld steps in %.2f s; liquid volume %.6g -> %.6g m^3, filled %.6g -> %.6g m^3 "
+        "(%+.3f %%)\n",
         (long long)s.steps, s.wall_seconds, s.start.liquid_volume, s.end.liquid_volume,
-        s.start.liquid_volume > 0 ? 100 * (s.end.liquid_volume / s.start.liquid_volume - 1) : 0.0);
+        s.start.filled_volume, s.end.filled_volume,
+        s.start.filled_volume > 0 ? 100 * (s.end.filled_volume / s.start.filled_volume - 1) : 0.0);
     std::printf("%s", table.c_str());
   }
   double peak = double(floe::memory::peak_bytes(ex.backend));

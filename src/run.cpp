@@ -29,7 +29,8 @@ std::string csv_row(const Simulation& sim, double dt, const Totals& t, double ms
     << t.liquid_volume << ',' << t.kinetic_energy << ',' << sim.report.pressure_iterations << ','
     << sim.report.pressure_residual << ',' << std::setprecision(4) << ms << ',' << sim.report.melted
     << ',' << std::setprecision(12) << t.heat << ',' << sim.report.released << ','
-    << std::setprecision(6) << t.max_speed << ',' << std::setprecision(4) << imbalance;
+    << std::setprecision(6) << t.max_speed << ',' << std::setprecision(4) << imbalance << ','
+    << std::setprecision(9) << t.filled_volume;
   return r.str();
 }
 

@@ -81,7 +81,8 @@ PointResult run_point(const StudySpec& spec, const std::vector<std::string>& set
   r.particles = t0.particles;
   r.steps = sum.steps;
   r.ms = sum.steps ? 1e3 * sum.wall_seconds / sum.steps : 0.0;
-  r.metric["volume_drift"] = std::fabs(t1.liquid_volume / t0.liquid_volume - 1);
+  // FLIP keeps its particles; what drifts is how much room they fill.
+  r.metric["volume_drift"] = std::fabs(t1.filled_volume / t0.filled_volume - 1);
   r.metric["hydrostatic_error"] = hydrostatic_error(sim);
   // Measured only where there is a rigid body; elsewhere not a number, not 0.
   bool has_rigid = false;

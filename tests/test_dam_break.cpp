@@ -80,7 +80,7 @@ TEST(DamBreak, OneAndTwoRanksAgreeAfter20Steps) {
     floe::RunSummary r1 = steps(one, 20, &it1);
     Positions p1 = collect(one);
     result[0] = max_separation(p1, p2, s.h);
-    result[1] = std::abs(r1.end.liquid_volume / r2.end.liquid_volume - 1);
+    result[1] = std::abs(r1.end.filled_volume / r2.end.filled_volume - 1);
     result[2] = double(r1.end.particles - r2.end.particles);
     // The V-cycle spans the ranks: CG takes (nearly) the iterations it takes on one.
     for (size_t i = 0; i < it1.size() && i < it2.size(); ++i)
@@ -120,7 +120,9 @@ TEST(DamBreak, DefaultSceneKeepsItsVolumeOverTwoSeconds) {
   floe::RunSummary r = floe::run(sim, opt);
   EXPECT_NEAR(sim.time, 2.0, 1e-9);
   EXPECT_EQ(r.end.particles, r.start.particles);
-  EXPECT_LT(std::abs(r.end.liquid_volume / r.start.liquid_volume - 1), 0.02);
+  // The particles keep their volume exactly; the room they fill, to 2 %.
+  EXPECT_DOUBLE_EQ(r.end.liquid_volume, r.start.liquid_volume);
+  EXPECT_LT(std::abs(r.end.filled_volume / r.start.filled_volume - 1), 0.02);
   // The column must actually have collapsed: its front reached the far wall.
   EXPECT_GT(r.steps, 100);
 }
@@ -159,4 +161,21 @@ TEST(Output, FramesXdmfAndDiagnosticsAreWritten) {
   int rows = 0;
   for (std::string line; std::getline(c, line);) ++rows;
   EXPECT_EQ(rows, r.steps);
+}
+
+TEST(Diagnostics, TheLiquidVolumeOfAFullBoxIsTheBox) {
+  FLOE_REQUIRE_BACKEND();
+  // The particles' volume is exact; the filled cells (fraction capped at 1)
+  // read low where the seeding jitter bunches particles.
+  floe::Scene s = floe::test::scene_from(R"(
+domain: {size: [0.5, 0.5, 0.5], cell_size: 0.0625}
+materials: {water: {density: 1000}}
+fluids: [{shape: box, material: water, min: [0, 0, 0], max: [0.5, 0.5, 0.5]}]
+time: {frames: 1, fps: 30}
+)");
+  floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
+  floe::Totals t = floe::measure(sim);
+  EXPECT_NEAR(t.liquid_volume / 0.125, 1.0, 1e-12);
+  EXPECT_LT(t.filled_volume, t.liquid_volume);
+  EXPECT_GT(t.filled_volume / t.liquid_volume, 0.9);
 }

@@ -134,7 +134,8 @@ TEST(TwoPhase, AirBubbleRises) {
   EXPECT_GT(y1 - y0, 3 * s.h) << "from " << y0 << " to " << y1;
   EXPECT_LT(y1 - y0, 0.2);
   EXPECT_EQ(after.particles, before.particles);
-  EXPECT_NEAR(after.liquid_volume / before.liquid_volume, 1.0, 0.02);
+  EXPECT_NEAR(after.filled_volume / before.filled_volume, 1.0, 0.02);
+  EXPECT_DOUBLE_EQ(after.liquid_volume, before.liquid_volume);
 }
 
 TEST(TwoPhase, OilDropFloatsAndSeparatesFromWater) {

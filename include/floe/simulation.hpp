@@ -77,7 +77,10 @@ double choose_dt(Simulation& sim, double until);
 /// \brief Global sums of the run's monitored quantities.
 struct Totals {
   Index particles = 0;
-  double liquid_volume = 0;   // m^3, from the liquid fraction field
+  double liquid_volume = 0;   // m^3, the liquid particles' (mass over density: h^3 / ppc each)
+  double filled_volume = 0;   // m^3, the cells the liquid and solids fill (fraction capped at 1):
+                              // falls as FLIP bunches particles, reads low on a full box
+                              // (the bunching of the seeding jitter)
   double kinetic_energy = 0;  // J
   double max_speed = 0;       // m/s
   double heat = 0;            // sum of particle temperatures (equal heat capacities)
