@@ -123,7 +123,8 @@ Level coarse_level(const Exec& ex, const int n[3]) {
   return L;
 }
 
-/// The levels below `first` on one box, while it has more than kCoarsestSide cells on an axis.
+/// Coarser levels below the last of `levels` (one box), while it has more than
+/// kCoarsestSide cells on an axis.
 void coarsen_down(const Exec& ex, std::vector<Level>& levels) {
   for (;;) {
     const LevelView& f = levels.back().lv;
@@ -381,19 +382,16 @@ void gather_system(const Exec& ex, Gathered& g, const Level& mine, Level& whole,
       });
 }
 
-/// One symmetric V-cycle from x = 0: z = M^-1 r on the finest level.
-void vcycle(const Exec& ex, std::vector<Level>& levels);
-
-/// The V-cycle across ranks: the rank's boxes down to the gathered level, whose
-/// right-hand side every rank gathers; the whole domain's hierarchy below it on
-/// every rank alike; back up through the rank's boxes. Symmetric like vcycle.
-void vcycle_across(const Exec& ex, std::vector<Level>& levels, size_t gather,
-                   std::vector<Level>& whole, Gathered& g, MPI_Comm comm) {
-  for (size_t l = 0; l < gather; ++l) {
+/// The V-cycle's way down through levels [0, to): each level's x from 0,
+/// pre-smoothed, its residual restricted to the next.
+void descend(const Exec& ex, std::vector<Level>& levels, size_t to) {
+  double* x0 = levels[0].x;
+  for (size_t l = 0; l < to; ++l) {
     Level& L = levels[l];
     if (l == 0) {
+      // Only the updated cells: solve() zeroes z off them once and nothing
+      // writes there after (ghost cells are refreshed before each read).
       CellList cells = L.cells();
-      double* x0 = L.x;
       parallel_for(
           ex, cells.size(), FLOE_LAMBDA(Index i) { x0[cells(i)] = 0; });
     } else {
@@ -402,6 +400,36 @@ void vcycle_across(const Exec& ex, std::vector<Level>& levels, size_t gather,
     smooth(ex, L, 0, 2 * kSmooth);
     restrict_residual(ex, L, levels[l + 1]);
   }
+}
+
+/// The way back up from level `from`: each coarser correction added to the
+/// finer level, then the pre-smoothing's mirror (M stays symmetric).
+void ascend(const Exec& ex, std::vector<Level>& levels, size_t from) {
+  for (size_t l = from; l-- > 0;) {
+    prolong_add(ex, levels[l + 1], levels[l]);
+    smooth(ex, levels[l], 1, 2 * kSmooth);
+  }
+}
+
+/// One symmetric V-cycle from x = 0: z = M^-1 r on the finest level.
+void vcycle(const Exec& ex, std::vector<Level>& levels) {
+  size_t n = levels.size();
+  descend(ex, levels, n - 1);
+  Level& C = levels.back();
+  C.x_store.zero();
+  // kCoarsest symmetric pairs of sweeps (colours 1 2 2 1, repeated) are the
+  // alternating half-sweeps 1 2 1 ... 1, 2 kCoarsest + 1 of them: a colour
+  // relaxed twice in a row changes nothing the second time.
+  smooth(ex, C, 0, 2 * kCoarsest + 1);
+  ascend(ex, levels, n - 1);
+}
+
+/// The V-cycle across ranks: the rank's boxes down to the gathered level, whose
+/// right-hand side every rank gathers; the whole domain's hierarchy below it on
+/// every rank alike; back up through the rank's boxes. Symmetric like vcycle.
+void vcycle_across(const Exec& ex, std::vector<Level>& levels, size_t gather,
+                   std::vector<Level>& whole, Gathered& g, MPI_Comm comm) {
+  descend(ex, levels, gather);
   Level &mine = levels[gather], &top = whole[0];
   const double* b = mine.b;
   double* wb = top.b_store.data();
@@ -420,39 +448,7 @@ void vcycle_across(const Exec& ex, std::vector<Level>& levels, size_t gather,
         Index l = lv.at(c, i, j, k);
         x[l] = wx[wv.idx(o[0] + i, o[1] + j, o[2] + k)];
       });
-  for (size_t l = gather; l-- > 0;) {
-    prolong_add(ex, levels[l + 1], levels[l]);
-    smooth(ex, levels[l], 1, 2 * kSmooth);
-  }
-}
-
-void vcycle(const Exec& ex, std::vector<Level>& levels) {
-  size_t n = levels.size();
-  double* x0 = levels[0].x;
-  for (size_t l = 0; l + 1 < n; ++l) {
-    Level& L = levels[l];
-    if (l == 0) {
-      // Only the updated cells: solve() zeroes z off them once and nothing
-      // writes there after (ghost cells are refreshed before each read).
-      CellList cells = L.cells();
-      parallel_for(
-          ex, cells.size(), FLOE_LAMBDA(Index i) { x0[cells(i)] = 0; });
-    } else {
-      L.x_store.zero();
-    }
-    smooth(ex, L, 0, 2 * kSmooth);
-    restrict_residual(ex, L, levels[l + 1]);
-  }
-  Level& C = levels.back();
-  C.x_store.zero();
-  // kCoarsest symmetric pairs of sweeps (colours 1 2 2 1, repeated) are the
-  // alternating half-sweeps 1 2 1 ... 1, 2 kCoarsest + 1 of them: a colour
-  // relaxed twice in a row changes nothing the second time.
-  smooth(ex, C, 0, 2 * kCoarsest + 1);
-  for (size_t l = n - 1; l-- > 0;) {
-    prolong_add(ex, levels[l + 1], levels[l]);
-    smooth(ex, levels[l], 1, 2 * kSmooth);  // the pre-smoothing's mirror: M stays symmetric
-  }
+  ascend(ex, levels, gather);
 }
 
 /// Level 0 as the CG vectors see it: the storage, the owned unknowns, how many

@@ -47,6 +47,20 @@ struct ContactSums {
   std::vector<double> pushed, deepest, pairs;
 };
 
+/// 1 for each rigid body (is_rigid), 0 for the others.
+std::vector<int> rigid_bodies(const Simulation& sim) {
+  std::vector<int> out;
+  for (const Body& b : sim.bodies) out.push_back(is_rigid(b, sim.scene.materials[b.material]));
+  return out;
+}
+
+/// A per-body flag list on the backend, for the kernels.
+Array<int> on_backend(const Simulation& sim, const std::vector<int>& flags) {
+  Array<int> a(sim.exec, 0);
+  a.from_host(flags);
+  return a;
+}
+
 /// How far inside the walls every particle stays (DomainBox::eps).
 double box_eps(const Scene& s) { return domain_box(s).eps; }
 
@@ -116,14 +130,9 @@ void translate_rigid_bodies(Simulation& sim, const std::vector<double>& t) {
   const double* T = shift.data();
   Vec3f* x = sim.particles.x.data();
   const int* body = sim.particles.body.data();
-  std::vector<int> rigid_h(sim.bodies.size());
-  for (size_t b = 0; b < sim.bodies.size(); ++b) {
-    Body& k = sim.bodies[b];
-    rigid_h[b] = is_rigid(k, sim.scene.materials[k.material]);
-    for (int a = 0; a < 3; ++a) k.com[a] += t[3 * b + a];
-  }
-  Array<int> rigid(sim.exec, 0);
-  rigid.from_host(rigid_h);
+  for (size_t b = 0; b < sim.bodies.size(); ++b)
+    for (int a = 0; a < 3; ++a) sim.bodies[b].com[a] += t[3 * b + a];
+  Array<int> rigid = on_backend(sim, rigid_bodies(sim));
   const int* rg = rigid.data();
   parallel_for(
       sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
@@ -147,10 +156,7 @@ ContactSums contact(Simulation& sim, Pass pass) {
   DomainBox box = domain_box(s);
   ObstacleList obs = box.obs;
   double top[3] = {box.hi[0], box.hi[1], box.hi[2]};
-  std::vector<int> rigid_h(nb);
-  for (int b = 0; b < nb; ++b) rigid_h[b] = is_rigid(sim.bodies[b], s.materials[sim.bodies[b].material]);
-  Array<int> rigid(sim.exec, 0);
-  rigid.from_host(rigid_h);
+  Array<int> rigid = on_backend(sim, rigid_bodies(sim));
   Array<BodyFrame> frames = body_frames(sim);
   Array<double> sums(sim.exec, 3 * nb + 4 * nb * nb), deep(sim.exec, 6 * nb);
   sums.zero();
@@ -229,8 +235,7 @@ void unsqueeze(Simulation& sim, std::vector<int> which) {
     bool any = false;
     for (int s : which) any = any || s;
     if (!any) return;
-    Array<int> on(sim.exec, 0);
-    on.from_host(which);
+    Array<int> on = on_backend(sim, which);
     const int* sq = on.data();
     parallel_for(
         sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
@@ -271,8 +276,7 @@ void unsqueeze(Simulation& sim, std::vector<int> which) {
   // Still wider than the box: its particles stay inside the walls one by one
   // this step (the only case where contact bends a rigid body), and the run log
   // says so.
-  Array<int> on(sim.exec, 0);
-  on.from_host(which);
+  Array<int> on = on_backend(sim, which);
   const int* sq = on.data();
   parallel_for(
       sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
