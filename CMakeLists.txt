@@ -92,6 +92,7 @@ set(FLOE_HOST_SOURCES
   src/bodies.cpp
   src/output.cpp
   src/run.cpp
+  src/provenance.cpp
   decomposition/decomposition.cpp)
 
 add_library(floe_lib STATIC ${FLOE_KERNEL_SOURCES} ${FLOE_HOST_SOURCES})
@@ -130,6 +131,22 @@ if(FLOE_HOST_ARCH)
     $<$<COMPILE_LANGUAGE:CXX>:-march=${FLOE_HOST_ARCH}>
     $<$<COMPILE_LANGUAGE:CUDA>:-Xcompiler=-march=${FLOE_HOST_ARCH}>)
 endif()
+
+# --- provenance: the commit at every build, the rest at configure ---------------
+add_custom_target(floe_git_version
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/generated/floe_git_version.hpp
+          -P ${PROJECT_SOURCE_DIR}/cmake/git_version.cmake
+  BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/generated/floe_git_version.hpp
+  COMMENT "floe: the commit this build is made from")
+add_dependencies(floe_lib floe_git_version)
+target_include_directories(floe_lib PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+if(FLOE_CUDA)
+  set(_floe_cuda_arch "${CMAKE_CUDA_ARCHITECTURES}")
+else()
+  set(_floe_cuda_arch "")
+endif()
+set_source_files_properties(src/provenance.cpp PROPERTIES COMPILE_DEFINITIONS
+  "FLOE_VERSION=\"${PROJECT_VERSION}\";FLOE_HOST_ARCH=\"${FLOE_HOST_ARCH}\";FLOE_CUDA_ARCHITECTURES=\"${_floe_cuda_arch}\"")
 
 add_executable(floe src/main.cpp)
 target_link_libraries(floe PRIVATE floe_lib)

@@ -8,6 +8,7 @@
 #include "floe/balance.hpp"
 #include "floe/cell_solver.hpp"
 #include "floe/hdf5_io.hpp"
+#include "floe/provenance.hpp"
 #include "floe/stages.hpp"
 
 namespace floe {
@@ -206,6 +207,7 @@ void write_checkpoint(Simulation& sim, const std::string& out, int keep) {
   h5::write_string(file, "format", kFormat);
   h5::write_attribute(file, "format_version", H5T_NATIVE_INT, &version);
   h5::write_string(file, "scene_hash", sim.scene.text_hash);
+  write_provenance(file, sim.scene);
   h5::write_attribute(file, "time", H5T_NATIVE_DOUBLE, &sim.time);
   h5::write_attribute(file, "step", H5T_NATIVE_INT64, &step);
   h5::write_attribute(file, "frame", H5T_NATIVE_INT, &frame);

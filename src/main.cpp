@@ -12,6 +12,7 @@
 #include "decomposition/decomposition.hpp"
 #include "floe/checkpoint.hpp"
 #include "floe/pipeline.hpp"
+#include "floe/provenance.hpp"
 #include "floe/run.hpp"
 #include "floe/scene.hpp"
 #include "floe/simulation.hpp"
@@ -214,6 +215,7 @@ int run_command(const Args& args, int rank) {
                   (long long)sim.step, sim.time);
   }
   floe::Totals t0 = floe::measure(sim);
+  if (rank == 0) std::fputs(floe::provenance().c_str(), stdout);  // the log says what made it
   if (rank == 0)
     std::printf(
         "floe: %s, %lld particles, %d x %d x %d cells, %d rank(s) as %d x %d x %d, "
@@ -264,10 +266,11 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (!std::strcmp(argv[i], "--version")) {
-      std::puts("floe 0.1.0");
+      std::fputs(floe::provenance().c_str(), stdout);
       return 0;
     }
   }
+  for (int i = 0; i < argc; ++i) floe::command_line() += (i ? " " : "") + std::string(argv[i]);
   std::vector<char*> ours, petsc;
   split_args(argc, argv, ours, petsc);
   int pargc = int(petsc.size());

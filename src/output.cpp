@@ -1,6 +1,7 @@
 #include "floe/output.hpp"
 
 #include "floe/hdf5_io.hpp"
+#include "floe/provenance.hpp"
 
 #include <hdf5.h>
 
@@ -93,6 +94,7 @@ void FrameWriter::write(Simulation& sim, int frame) {
   h5::write_attribute(file, "step", H5T_NATIVE_INT64, &step);
   h5::write_string(file, "scene_hash", sim.scene.text_hash);
   h5::write_string(file, "version", "floe 0.1.0");
+  write_provenance(file, sim.scene);
   write_scene_facts(file, sim.scene);
   H5Pclose(dxpl);
   h5::check(H5Fclose(file), "H5Fclose");

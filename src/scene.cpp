@@ -551,6 +551,7 @@ Scene parse_scene(const std::string& text, const std::string& name,
   std::ostringstream hx;
   hx << std::hex << hsh;
   s.text_hash = hx.str();
+  s.text = all;
   return s;
 }
 

@@ -37,7 +37,11 @@ foreach(n 4 8)
   set_tests_properties(floe_${n}ranks_decomposition PROPERTIES ENVIRONMENT "${FLOE_TEST_ENV};OMP_NUM_THREADS=1")
 endforeach()
 
-# The command line: a dry run lists the stages; a scene error exits 2 and names the line.
+# The command line: --version says what made the build; a dry run lists the
+# stages; a scene error exits 2 and names the line.
+add_test(NAME cli_version COMMAND floe --version)
+set_tests_properties(cli_version PROPERTIES ENVIRONMENT "${FLOE_TEST_ENV}"
+  PASS_REGULAR_EXPRESSION "commit: [0-9a-f]+.*backends: cpu.*mpi: .*petsc: .*hdf5: [0-9]")
 add_test(NAME cli_dry_run COMMAND floe run ${PROJECT_SOURCE_DIR}/runs/default.yaml --dry-run)
 set_tests_properties(cli_dry_run PROPERTIES ENVIRONMENT "${FLOE_TEST_ENV}"
   PASS_REGULAR_EXPRESSION "project_pressure" FAIL_REGULAR_EXPRESSION "p2g_air|release_immiscible")

@@ -7,7 +7,9 @@
 #include <fstream>
 #include <map>
 
+#include "floe/hdf5_io.hpp"
 #include "floe/output.hpp"
+#include "floe/provenance.hpp"
 #include "floe/run.hpp"
 #include "helpers.hpp"
 
@@ -151,6 +153,18 @@ TEST(Output, FramesXdmfAndDiagnosticsAreWritten) {
     for (float x : d.position) ASSERT_TRUE(x >= 0 && x <= 1.0f);
   }
   EXPECT_FALSE(fs::exists(dir + "/frames/frame_000002.h5.tmp"));
+  // A frame says how it was made: the build, the scene's text (with the --set lines).
+  hid_t file = H5Fopen((dir + "/frames/frame_000001.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(file, 0);
+  std::string made, text;
+  EXPECT_TRUE(floe::h5::read_string(file, "provenance", made));
+  EXPECT_TRUE(floe::h5::read_string(file, "scene_text", text));
+  H5Fclose(file);
+  EXPECT_EQ(made, floe::provenance());
+  EXPECT_NE(made.find("commit: "), std::string::npos);
+  EXPECT_NE(made.find("mpi: "), std::string::npos);
+  EXPECT_EQ(text, s.text);
+  EXPECT_NE(text.find("--set time.frames=2"), std::string::npos);
   std::ifstream x(dir + "/floe.xdmf");
   std::string xdmf((std::istreambuf_iterator<char>(x)), {});
   EXPECT_NE(xdmf.find("frames/frame_000002.h5:/particles/position"), std::string::npos);

@@ -166,6 +166,7 @@ struct Scene {
   } balance;
   int domain_line = 0, ranks_line = 0;  // where domain and domain.ranks are, for messages
   std::string text_hash;              // hex hash of the file text and overrides
+  std::string text;                   // the file's text, then the overrides as --set lines
 
   int material_index(const std::string& name) const;
 };
