@@ -194,9 +194,19 @@ void redistribute_particles(const Exec& ex, const Decomposition& dec, double h, 
     }
     to[dec.rank_at(c)].push_back(i);
   }
+  // Counted in particles (one MPI type of a particle's bytes), so a rank may
+  // send more than 2 GiB.
+  size_t per_particle = 0;
+  HostParticles none;
+  none.columns = hp.columns;
+  for_each_column(none, [&](auto& col) {
+    per_particle += sizeof(typename std::decay_t<decltype(col)>::value_type);
+  });
+  MPI_Datatype particle;
+  MPI_Type_contiguous(int(per_particle), MPI_BYTE, &particle);
+  MPI_Type_commit(&particle);
   std::vector<char> send;
-  std::vector<int> sbytes(dec.size), sdispl(dec.size), rbytes(dec.size), rdispl(dec.size);
-  std::vector<long long> sn(dec.size), rn(dec.size);
+  std::vector<int> sn(dec.size), sdispl(dec.size), rn(dec.size), rdispl(dec.size);
   for (int r = 0; r < dec.size; ++r) {
     HostParticles part;
     part.columns = hp.columns;
@@ -204,20 +214,21 @@ void redistribute_particles(const Exec& ex, const Decomposition& dec, double h, 
       for (Index i : to[r]) col.push_back(src[i]);
     });
     std::vector<char> bytes = serialise(part);
-    sdispl[r] = int(send.size()), sbytes[r] = int(bytes.size()), sn[r] = Index(to[r].size());
+    sdispl[r] = int(send.size() / per_particle), sn[r] = int(to[r].size());
     send.insert(send.end(), bytes.begin(), bytes.end());
   }
-  MPI_Alltoall(sbytes.data(), 1, MPI_INT, rbytes.data(), 1, MPI_INT, dec.comm);
-  MPI_Alltoall(sn.data(), 1, MPI_LONG_LONG, rn.data(), 1, MPI_LONG_LONG, dec.comm);
-  int total = 0;
-  for (int r = 0; r < dec.size; ++r) rdispl[r] = total, total += rbytes[r];
-  std::vector<char> recv(total);
-  MPI_Alltoallv(send.data(), sbytes.data(), sdispl.data(), MPI_BYTE, recv.data(), rbytes.data(),
-                rdispl.data(), MPI_BYTE, dec.comm);
+  MPI_Alltoall(sn.data(), 1, MPI_INT, rn.data(), 1, MPI_INT, dec.comm);
+  long long total = 0;
+  for (int r = 0; r < dec.size; ++r) rdispl[r] = int(total), total += rn[r];
+  std::vector<char> recv(size_t(total) * per_particle);
+  MPI_Alltoallv(send.data(), sn.data(), sdispl.data(), particle, recv.data(), rn.data(),
+                rdispl.data(), particle, dec.comm);
+  MPI_Type_free(&particle);
   p.resize(0);
   for (int r = 0; r < dec.size; ++r) {
     if (rn[r] == 0) continue;
-    std::vector<char> chunk(recv.begin() + rdispl[r], recv.begin() + rdispl[r] + rbytes[r]);
+    auto from = recv.begin() + std::ptrdiff_t(rdispl[r]) * std::ptrdiff_t(per_particle);
+    std::vector<char> chunk(from, from + std::ptrdiff_t(rn[r]) * std::ptrdiff_t(per_particle));
     HostParticles in = deserialise(chunk, rn[r], p.columns);
     append_particles(p, in);
   }
