@@ -1,3 +1,4 @@
+#include "floe/for_each.hpp"
 #include "floe/scatter.hpp"
 #include "floe/stages.hpp"
 #include "kernels/transfer_k.hpp"
@@ -29,14 +30,10 @@ void build_level_set(Simulation& sim, double) {
   int* cell = g.cell.data();
   const int* solid = g.solid.data();
   const double* fill = g.fill.data();
-  parallel_for(
-      sim.exec, v.count(),
-      FLOE_LAMBDA(Index l) { frac[l] = solid[l] ? 0.0 : frac[l] * inv_ppc / fill[l]; });
+  FLOE_FOR(sim.exec, v.count(), l, { frac[l] = solid[l] ? 0.0 : frac[l] * inv_ppc / fill[l]; });
   sim.halo.gather({g.fraction});
   // The liquid surface is the 1/2 contour of the fraction.
-  parallel_for(
-      sim.exec, v.count(),
-      FLOE_LAMBDA(Index l) { cell[l] = solid[l] ? kSolid : (frac[l] > 0.5 ? kLiquid : kAir); });
+  FLOE_FOR(sim.exec, v.count(), l, { cell[l] = solid[l] ? kSolid : (frac[l] > 0.5 ? kLiquid : kAir); });
 }
 
 }  // namespace floe

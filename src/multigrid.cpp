@@ -6,6 +6,7 @@
 
 #include "decomposition/halo.hpp"
 #include "floe/comm_clock.hpp"
+#include "floe/for_each.hpp"
 #include "floe/scan.hpp"
 #include "kernels/multigrid_k.hpp"
 
@@ -239,8 +240,7 @@ void smooth(const Exec& ex, Level& L, int first, int halves) {
   for (int it = 0; it < halves; ++it) {
     int mark = 1 + ((first + it) & 1);
     if (L.refresh) L.refresh();
-    parallel_for(
-        ex, cells.size(), FLOE_LAMBDA(Index i) {
+    FLOE_FOR(ex, cells.size(), i, {
           Index l = cells(i);
           if (update[l] == mark) x[l] = relaxed(s, x, b, l);
         });
@@ -260,8 +260,7 @@ void restrict_residual(const Exec& ex, Level& fine, Level& coarse) {
   double* b = coarse.b_store.data();
   CellList cells = coarse.cells();
   if (fine.refresh) fine.refresh();
-  parallel_for(
-      ex, cells.size(), FLOE_LAMBDA(Index c) {
+  FLOE_FOR(ex, cells.size(), c, {
         Index L = cells(c);
         int I, J, K;
         cv.coords(L, I, J, K);
@@ -280,8 +279,7 @@ void prolong_add(const Exec& ex, const Level& coarse, Level& fine) {
   CellList cells = fine.cells();
   const double* xc = coarse.x;
   double* x = fine.x;
-  parallel_for(
-      ex, cells.size(), FLOE_LAMBDA(Index c) {
+  FLOE_FOR(ex, cells.size(), c, {
         Index l = cells(c);
         int i, j, k;
         f.coords(l, i, j, k);
@@ -301,8 +299,7 @@ void coarsen(const Exec& ex, const Level& fine, Level& coarse) {
   double* c0 = coarse.c[0].data();
   double* c1 = coarse.c[1].data();
   double* c2 = coarse.c[2].data();
-  parallel_for(
-      ex, cv.cells(), FLOE_LAMBDA(Index c) {
+  FLOE_FOR(ex, cv.cells(), c, {
         int I, J, K;
         Index L = cv.at(c, I, J, K);
         double cc[3];
@@ -334,8 +331,7 @@ void allgather_level(const Exec& ex, Gathered& g, const Level& mine, const Level
   g.mine.resize(lv.cells() * width);
   g.all.resize(total * width);
   double* m = g.mine.data();
-  parallel_for(
-      ex, lv.cells(), FLOE_LAMBDA(Index c) {
+  FLOE_FOR(ex, lv.cells(), c, {
         int i, j, k;
         Index l = lv.at(c, i, j, k);
         pack(l, m + width * c);
@@ -352,8 +348,7 @@ void allgather_level(const Exec& ex, Gathered& g, const Level& mine, const Level
   }
   const int* tab = g.table.data();
   const double* all = g.all.data();
-  parallel_for(
-      ex, total, FLOE_LAMBDA(Index e) {
+  FLOE_FOR(ex, total, e, {
         const int* t = tab + 7 * holder(tab, ranks, e);
         unsigned c = unsigned(e - t[0]), nx = unsigned(t[4]), row = c / nx;
         int i = t[1] + int(c - row * nx), j = t[2] + int(row % unsigned(t[5])),
@@ -392,8 +387,7 @@ void descend(const Exec& ex, std::vector<Level>& levels, size_t to) {
       // Only the updated cells: solve() zeroes z off them once and nothing
       // writes there after (ghost cells are refreshed before each read).
       CellList cells = L.cells();
-      parallel_for(
-          ex, cells.size(), FLOE_LAMBDA(Index i) { x0[cells(i)] = 0; });
+      FLOE_FOR(ex, cells.size(), i, { x0[cells(i)] = 0; });
     } else {
       L.x_store.zero();
     }
@@ -442,8 +436,7 @@ void vcycle_across(const Exec& ex, std::vector<Level>& levels, size_t gather,
   int o[3] = {g.origin[0], g.origin[1], g.origin[2]};
   const double* wx = top.x;
   double* x = mine.x_store.data();
-  parallel_for(
-      ex, lv.cells(), FLOE_LAMBDA(Index c) {
+  FLOE_FOR(ex, lv.cells(), c, {
         int i, j, k;
         Index l = lv.at(c, i, j, k);
         x[l] = wx[wv.idx(o[0] + i, o[1] + j, o[2] + k)];
@@ -462,8 +455,7 @@ struct Fine {
 
 double dot(const Fine& f, const double* a, const double* b) {
   CellList own = f.own;
-  double local = reduce_sum(
-      f.ex, own.size(), FLOE_LAMBDA(Index i) {
+  double local = FLOE_SUM(f.ex, own.size(), i, {
         Index l = own(i);
         return a[l] * b[l];
       });
@@ -475,13 +467,11 @@ double dot(const Fine& f, const double* a, const double* b) {
 /// Takes the mean over the unknowns out of x (the closed system's null space).
 void remove_mean(const Fine& f, double* x) {
   CellList own = f.own;
-  double local = reduce_sum(
-      f.ex, own.size(), FLOE_LAMBDA(Index i) { return x[own(i)]; });
+  double local = FLOE_SUM(f.ex, own.size(), i, { return x[own(i)]; });
   double sum = 0;
   comm::allreduce(&local, &sum, 1, MPI_SUM, f.comm);
   double mean = f.unknowns > 0 ? sum / f.unknowns : 0.0;
-  parallel_for(
-      f.ex, own.size(), FLOE_LAMBDA(Index i) { x[own(i)] -= mean; });
+  FLOE_FOR(f.ex, own.size(), i, { x[own(i)] -= mean; });
 }
 
 /// y = A x on the owned unknowns; the one ghost layer of x it reads is filled
@@ -494,8 +484,7 @@ void apply(const Fine& f, const LevelSystem& all, Array<double>& xa, double* y, 
     halo.gather_faces({xa});
   const double* x = xa.data();
   CellList own = f.own;
-  parallel_for(
-      f.ex, own.size(), FLOE_LAMBDA(Index i) {
+  FLOE_FOR(f.ex, own.size(), i, {
         Index l = own(i);
         y[l] = apply_row(all, x, l);
       });
@@ -507,8 +496,7 @@ void true_residual(const Fine& f, const LevelSystem& all, const double* b, Array
                    double* q, double* r, bool closed, Halo& halo) {
   apply(f, all, x, q, halo, true);
   CellList own = f.own;
-  parallel_for(
-      f.ex, own.size(), FLOE_LAMBDA(Index i) {
+  FLOE_FOR(f.ex, own.size(), i, {
         Index l = own(i);
         r[l] = b[l] - q[l];
       });
@@ -561,8 +549,7 @@ SolveReport MultigridSolver::solve(const CellSystem& sys, const Array<double>& r
   int* own = L0.unk.data();
   double* x = P.data();
   bool closed = sys.closed;
-  parallel_for(
-      ex, v.count(), FLOE_LAMBDA(Index l) {
+  FLOE_FOR(ex, v.count(), l, {
         int i, j, k;
         v.ijk(l, i, j, k);
         unk_all[l] = closed ? cell[l] != kSolid : cell[l] == kLiquid;
@@ -596,15 +583,13 @@ SolveReport MultigridSolver::solve(const CellSystem& sys, const Array<double>& r
   double* q = m.q.data();
   const double* b = rhs.data();
   true_residual(f, all, b, P, q, r, closed, halo);
-  parallel_for(
-      ex, v.count(), FLOE_LAMBDA(Index l) { z[l] = own[l] ? b[l] : 0.0; });
+  FLOE_FOR(ex, v.count(), l, { z[l] = own[l] ? b[l] : 0.0; });
   if (closed) remove_mean(f, z);
   double bnorm = std::sqrt(dot(f, z, z));
 
   SolveReport rep;
   if (bnorm == 0) {
-    parallel_for(
-        ex, v.count(), FLOE_LAMBDA(Index l) { x[l] = own[l] ? 0.0 : x[l]; });
+    FLOE_FOR(ex, v.count(), l, { x[l] = own[l] ? 0.0 : x[l]; });
     halo.gather({P});
     rep.converged = true;
     rep.reason = "zero right-hand side";
@@ -634,15 +619,13 @@ SolveReport MultigridSolver::solve(const CellSystem& sys, const Array<double>& r
     rz = rz_new;
     bool first = it == 0;  // p holds nothing yet (0 * garbage may be NaN)
     CellList cells = f.own;
-    parallel_for(
-        ex, cells.size(), FLOE_LAMBDA(Index i) {
+    FLOE_FOR(ex, cells.size(), i, {
           Index l = cells(i);
           p[l] = first ? z[l] : z[l] + beta * p[l];
         });
     apply(f, all, m.p, q, halo);
     double alpha = rz / dot(f, p, q);
-    double local = reduce_sum(
-        ex, cells.size(), FLOE_LAMBDA(Index i) {
+    double local = FLOE_SUM(ex, cells.size(), i, {
           Index l = cells(i);
           x[l] += alpha * p[l];
           r[l] -= alpha * q[l];

@@ -1,0 +1,54 @@
+// FLOE_FOR(ex, n, i, { body }) and FLOE_SUM(ex, n, i, { return term; }):
+// parallel_for and reduce_sum with the body compiled twice, as a
+// device lambda for the GPU and as a plain lambda for the CPU threads. nvcc
+// calls the host side of an extended __host__ __device__ lambda (FLOE_LAMBDA)
+// through a wrapper that the loop can neither inline nor vectorise: the same
+// stencil loop runs 5x slower so (runs/bench/host_lambda.cu), and the CPU
+// backend of a CUDA build with it. Use it for the hot loops of files nvcc
+// compiles; the body is written once, and in a build without CUDA it is one
+// plain loop.
+#pragma once
+#include <stdexcept>
+
+#include "floe/exec.hpp"
+
+namespace floe {
+
+/// \brief The CPU backend's loop of parallel_for, for a plain lambda.
+template <class F>
+void host_for(Index n, F f) {
+#pragma omp parallel for schedule(static) if (n >= kParallelFrom)
+  for (Index i = 0; i < n; ++i) f(i);
+}
+
+/// \brief The CPU backend's sum of reduce_sum, for a plain lambda.
+template <class F>
+double host_sum(Index n, F f) {
+  double v = 0;
+#pragma omp parallel for reduction(+ : v) schedule(static) if (n >= kParallelFrom)
+  for (Index i = 0; i < n; ++i) v += f(i);
+  return v;
+}
+
+}  // namespace floe
+
+#if defined(__CUDACC__)
+#define FLOE_SUM(ex, n, i, ...)                                                        \
+  ((ex).on_device() ? ::floe::reduce_sum((ex), (n), [=] __device__(::floe::Index i) __VA_ARGS__) \
+                    : ::floe::host_sum((n), [=](::floe::Index i) __VA_ARGS__))
+#define FLOE_FOR(ex, n, i, ...)                                                     \
+  do {                                                                              \
+    if ((ex).on_device())                                                           \
+      ::floe::parallel_for((ex), (n), [=] __device__(::floe::Index i) __VA_ARGS__); \
+    else                                                                            \
+      ::floe::host_for((n), [=](::floe::Index i) __VA_ARGS__);                      \
+  } while (0)
+#else
+#define FLOE_SUM(ex, n, i, ...) ::floe::reduce_sum((ex), (n), [=](::floe::Index i) __VA_ARGS__)
+#define FLOE_FOR(ex, n, i, ...)                                                   \
+  do {                                                                            \
+    if ((ex).on_device())                                                         \
+      throw std::logic_error("FLOE_FOR: a cuda loop in a file nvcc does not build"); \
+    ::floe::host_for((n), [=](::floe::Index i) __VA_ARGS__);                      \
+  } while (0)
+#endif
