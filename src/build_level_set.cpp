@@ -18,12 +18,12 @@ void build_level_set(Simulation& sim, double) {
   // Air particles do not count: the level set is the liquid's.
   splat_particles(
       sim.exec, v, sim.particles.x,
-      FLOE_LAMBDA(Index p, Splat<1, 1> & s) {
+      FLOE_KERNEL((Index p, Splat<1, 1> & s), {
         if (mt.air[mat[p]]) return false;
         s.st[0] = stencil(v, x[p].x, x[p].y, x[p].z, 0.5, 0.5, 0.5);
         s.val[0][0] = 1;
         return true;
-      },
+      }),
       SplatTarget<1, 1>{{{frac}}});
   sim.halo.scatter_add({g.fraction});
   double inv_ppc = 1.0 / sim.scene.flip.particles_per_cell;

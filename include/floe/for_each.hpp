@@ -1,5 +1,6 @@
 // FLOE_FOR(ex, n, i, { body }) and FLOE_SUM(ex, n, i, { return term; }):
-// parallel_for and reduce_sum with the body compiled twice, as a
+// parallel_for and reduce_sum with the body compiled twice (FLOE_KERNEL gives
+// the pair to the APIs that take one, splat_particles), as a
 // device lambda for the GPU and as a plain lambda for the CPU threads. nvcc
 // calls the host side of an extended __host__ __device__ lambda (FLOE_LAMBDA)
 // through a wrapper that the loop can neither inline nor vectorise: the same
@@ -33,6 +34,8 @@ double host_sum(Index n, F f) {
 }  // namespace floe
 
 #if defined(__CUDACC__)
+/// Two arguments: the body as a device lambda, then as a plain one.
+#define FLOE_KERNEL(params, ...) [=] __device__ params __VA_ARGS__, [=] params __VA_ARGS__
 #define FLOE_SUM(ex, n, i, ...)                                                        \
   ((ex).on_device() ? ::floe::reduce_sum((ex), (n), [=] __device__(::floe::Index i) __VA_ARGS__) \
                     : ::floe::host_sum((n), [=](::floe::Index i) __VA_ARGS__))
@@ -44,6 +47,7 @@ double host_sum(Index n, F f) {
       ::floe::host_for((n), [=](::floe::Index i) __VA_ARGS__);                      \
   } while (0)
 #else
+#define FLOE_KERNEL(params, ...) [=] params __VA_ARGS__, [=] params __VA_ARGS__
 #define FLOE_SUM(ex, n, i, ...) ::floe::reduce_sum((ex), (n), [=](::floe::Index i) __VA_ARGS__)
 #define FLOE_FOR(ex, n, i, ...)                                                   \
   do {                                                                            \

@@ -201,29 +201,48 @@ __global__ void splat_kernel(GridView v, Index n, P part, SplatTarget<G, F> out)
 #endif
 }  // namespace detail
 
+namespace detail {
+#if defined(__CUDACC__)
+template <int G, int F, class P>
+void splat_on_device(const GridView& v, const Array<Vec3f>& x, P part, SplatTarget<G, F> out) {
+  Index n = x.size();
+  if (n == 0) return;
+  const int block = kSplatBlock;
+  unsigned grid = unsigned((n + block - 1) / block);
+  splat_kernel<G, F><<<grid, block, 0, launch_stream()>>>(v, n, part, out);
+  check_launch("splat_particles");
+}
+#endif
+template <int G, int F, class P>
+void splat_on_host(const GridView& v, const Array<Vec3f>& x, P part, SplatTarget<G, F> out) {
+  scatter_in_slabs(v, x, [=](Index p) {
+    Splat<G, F> s;
+    if (!part(p, s)) return;
+    for (int g = 0; g < G; ++g) splat_direct(v, s, g, out, false);
+  });
+}
+}  // namespace detail
+
+/// \brief splat_particles with the particle's part written once as
+/// FLOE_KERNEL((Index p, Splat<G, F>& s), { ... }): the GPU runs the device
+/// lambda, the CPU threads the plain one (for_each.hpp says why).
+template <int G, int F, class PD, class PH>
+void splat_particles(const Exec& ex, const GridView& v, const Array<Vec3f>& x, PD part_device,
+                     PH part_host, SplatTarget<G, F> out) {
+#if defined(__CUDACC__)
+  if (ex.on_device()) return detail::splat_on_device(v, x, part_device, out);
+#else
+  if (ex.on_device()) throw std::logic_error("splat_particles: cuda launch from a host-only file");
+#endif
+  detail::splat_on_host(v, x, part_host, out);
+}
+
 /// \brief For every particle p of x for which part(p, s) fills s and returns
 /// true, adds s.val[g][f] times the weights of stencil s.st[g] to out.c[g][f].
 template <int G, int F, class P>
 void splat_particles(const Exec& ex, const GridView& v, const Array<Vec3f>& x, P part,
                      SplatTarget<G, F> out) {
-#if defined(__CUDACC__)
-  if (ex.on_device()) {
-    Index n = x.size();
-    if (n == 0) return;
-    const int block = detail::kSplatBlock;
-    unsigned grid = unsigned((n + block - 1) / block);
-    detail::splat_kernel<G, F><<<grid, block, 0, detail::launch_stream()>>>(v, n, part, out);
-    check_launch("splat_particles");
-    return;
-  }
-#else
-  if (ex.on_device()) throw std::logic_error("splat_particles: cuda launch from a host-only file");
-#endif
-  scatter_in_slabs(v, x, [=](Index p) {
-    Splat<G, F> s;
-    if (!part(p, s)) return;
-    for (int g = 0; g < G; ++g) detail::splat_direct(v, s, g, out, false);
-  });
+  splat_particles(ex, v, x, part, part, out);
 }
 
 }  // namespace floe
