@@ -217,6 +217,22 @@ ContactSums contact(Simulation& sim, Pass pass) {
   return out;
 }
 
+/// Moves the particles of the flagged bodies by move(p, q) on their positions q.
+template <class Move>
+void move_members(Simulation& sim, const Array<int>& flagged, Move move) {
+  Vec3f* x = sim.particles.x.data();
+  const int* body = sim.particles.body.data();
+  const int* on = flagged.data();
+  parallel_for(
+      sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
+        int b = body[p];
+        if (b < 0 || !on[b]) return;
+        double q[3] = {x[p].x, x[p].y, x[p].z};
+        move(p, q);
+        x[p] = Vec3f{float(q[0]), float(q[1]), float(q[2])};
+      });
+}
+
 /// A rigid body squeezed between two walls (turned so that it is wider than
 /// the shrunk box on an axis): its particles are moved inside one by one and
 /// the body takes the best rigid motion of where they went (Eqs. 9-10, alpha
@@ -237,15 +253,11 @@ void unsqueeze(Simulation& sim, std::vector<int> which) {
     if (!any) return;
     Array<int> on = on_backend(sim, which);
     const int* sq = on.data();
-    parallel_for(
-        sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
-          int b = body[p];
-          if (b < 0 || !sq[b]) return;
-          int m = mat[p];
-          double q[3] = {x[p].x, x[p].y, x[p].z}, u[3] = {0, 0, 0}, pushed[3] = {0, 0, 0};
-          keep_off_walls(q, u, w.lo[m], w.hi[m], obs, top, w.lo[m], pushed);
-          x[p] = Vec3f{float(q[0]), float(q[1]), float(q[2])};
-        });
+    move_members(sim, on, FLOE_LAMBDA(Index p, double q[3]) {
+      int m = mat[p];
+      double u[3] = {0, 0, 0}, pushed[3] = {0, 0, 0};
+      keep_off_walls(q, u, w.lo[m], w.hi[m], obs, top, w.lo[m], pushed);
+    });
     std::vector<double> sums = body_step_sums(sim), table(Index(nb) * 12, 0.0);
     for (int b = 0; b < nb; ++b) {
       if (!which[b]) continue;
@@ -276,16 +288,7 @@ void unsqueeze(Simulation& sim, std::vector<int> which) {
   // Still wider than the box: its particles stay inside the walls one by one
   // this step (the only case where contact bends a rigid body), and the run log
   // says so.
-  Array<int> on = on_backend(sim, which);
-  const int* sq = on.data();
-  parallel_for(
-      sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
-        int b = body[p];
-        if (b < 0 || !sq[b]) return;
-        double q[3] = {x[p].x, x[p].y, x[p].z};
-        box.keep(q);
-        x[p] = Vec3f{float(q[0]), float(q[1]), float(q[2])};
-      });
+  move_members(sim, on_backend(sim, which), FLOE_LAMBDA(Index, double q[3]) { box.keep(q); });
   int rank = 0;
   MPI_Comm_rank(sim.dec.comm, &rank);
   for (size_t b = 0; b < which.size() && rank == 0; ++b)
