@@ -72,6 +72,7 @@ set(FLOE_KERNEL_SOURCES
   src/prevent_penetration.cpp
   src/release_immiscible.cpp
   src/balance.cpp
+  src/probes.cpp
   decomposition/halo.cpp
   decomposition/migrate.cpp)
 set(FLOE_HOST_SOURCES
@@ -154,3 +155,31 @@ target_link_libraries(floe PRIVATE floe_lib)
 # --- tests ----------------------------------------------------------------------
 enable_testing()
 add_subdirectory(tests)
+
+# --- install: cmake --install build --prefix P ------------------------------------
+# P/bin/floe, the scenes, studies and Slurm scripts under P/share/floe, and an Lmod
+# module (P/share/modulefiles/floe/<version>.lua) that finds P from where it lies.
+# The libraries floe links stay where they are (Debian's, CUDA's): their
+# directories go into the executable's run path, so the install runs anywhere.
+include(GNUInstallDirs)
+set_target_properties(floe PROPERTIES INSTALL_RPATH_USE_LINK_PATH ON)
+install(TARGETS floe RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY runs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/floe/runs
+  PATTERN "bench/results" EXCLUDE PATTERN "out" EXCLUDE)
+install(FILES scripts/plot_study.py scripts/contact_sheet.py
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/floe/scripts)
+string(REGEX REPLACE "[\n\r\"].*" "" FLOE_MPI_NAME "${MPI_CXX_LIBRARY_VERSION_STRING}")
+string(STRIP "${FLOE_MPI_NAME}" FLOE_MPI_NAME)
+if(NOT FLOE_MPI_NAME)
+  set(FLOE_MPI_NAME "MPI ${MPI_CXX_VERSION}")
+endif()
+set(FLOE_MPIEXEC "${MPIEXEC_EXECUTABLE}")
+set(FLOE_VERSION "${PROJECT_VERSION}")
+if(FLOE_CUDA)
+  set(FLOE_BACKENDS "cpu, cuda (sm_${CMAKE_CUDA_ARCHITECTURES})")
+else()
+  set(FLOE_BACKENDS "cpu")
+endif()
+configure_file(cmake/floe.lua.in ${CMAKE_CURRENT_BINARY_DIR}/floe.lua @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/floe.lua
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/modulefiles/floe RENAME ${PROJECT_VERSION}.lua)

@@ -200,6 +200,31 @@ std::vector<double> body_momentum_sums(Simulation& sim) {
       });
 }
 
+std::vector<double> body_motion(Simulation& sim) {
+  std::vector<double> c(3 * sim.bodies.size());
+  for (size_t b = 0; b < sim.bodies.size(); ++b)
+    for (int a = 0; a < 3; ++a) c[3 * b + a] = sim.bodies[b].com[a];
+  Array<double> centres(sim.exec, 0);
+  centres.from_host(c);
+  const double* rp = centres.data();
+  MaterialTable mt = material_table(sim.scene);
+  const Vec3f* x = sim.particles.x.data();
+  const Vec3f* v = sim.particles.v.data();
+  const int* mat = sim.particles.material.data();
+  const int* body = sim.particles.body.data();
+  return sum_over_bodies<kMotionSums>(
+      sim, FLOE_LAMBDA(Index p, double* o) {
+        int b = body[p];
+        double m = mt.mass[mat[p]];
+        double d[3] = {x[p].x - rp[3 * b], x[p].y - rp[3 * b + 1], x[p].z - rp[3 * b + 2]};
+        double u[3] = {v[p].x, v[p].y, v[p].z};
+        o[0] = m * (d[1] * u[2] - d[2] * u[1]);
+        o[1] = m * (d[2] * u[0] - d[0] * u[2]);
+        o[2] = m * (d[0] * u[1] - d[1] * u[0]);
+        o[3] = 0.5 * m * (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+      });
+}
+
 Array<BodyFrame> body_frames(Simulation& sim) {
   std::vector<BodyFrame> f(sim.bodies.size());
   for (size_t b = 0; b < f.size(); ++b) {

@@ -185,6 +185,8 @@ void diffuse_heat(Simulation& sim, double dt) {
   double* Tgrid = rhs.data();
   parallel_for(
       ex, n, FLOE_LAMBDA(Index l) { Tgrid[l] = T[l] + dT[l]; });
+  if (g.temperature.size() != n) g.temperature = Array<double>(ex, n);
+  g.temperature.assign(rhs);  // for probes and frames
   float* tp = sim.particles.temperature.data();
   const Vec3f* x = sim.particles.x.data();
   double a = sim.scene.flip.ratio;

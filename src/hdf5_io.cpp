@@ -42,6 +42,29 @@ void write_rows(hid_t group, const char* name, hid_t type, const void* data, lon
   H5Dclose(dset);
 }
 
+void write_box(hid_t group, const char* name, const float* data, const int global[3],
+               const int lo[3], const int count[3], int components, hid_t dxpl) {
+  int rank = components == 1 ? 3 : 4;
+  hsize_t dims[4] = {hsize_t(global[2]), hsize_t(global[1]), hsize_t(global[0]), hsize_t(components)};
+  hsize_t start[4] = {hsize_t(lo[2]), hsize_t(lo[1]), hsize_t(lo[0]), 0};
+  hsize_t n[4] = {hsize_t(count[2]), hsize_t(count[1]), hsize_t(count[0]), hsize_t(components)};
+  hid_t fspace = H5Screate_simple(rank, dims, nullptr);
+  hid_t dset = H5Dcreate2(group, name, H5T_NATIVE_FLOAT, fspace, H5P_DEFAULT, H5P_DEFAULT,
+                          H5P_DEFAULT);
+  if (dset < 0) throw std::runtime_error(std::string("HDF5: cannot create dataset ") + name);
+  hid_t mspace = H5Screate_simple(rank, n, nullptr);
+  if (hsize_t(count[0]) * count[1] * count[2] > 0) {
+    H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start, nullptr, n, nullptr);
+  } else {
+    H5Sselect_none(fspace);
+    H5Sselect_none(mspace);
+  }
+  check(H5Dwrite(dset, H5T_NATIVE_FLOAT, mspace, fspace, dxpl, data), name);
+  H5Sclose(mspace);
+  H5Sclose(fspace);
+  H5Dclose(dset);
+}
+
 long long rows(hid_t file, const std::string& name) {
   if (H5Lexists(file, name.c_str(), H5P_DEFAULT) <= 0) return -1;
   hid_t ds = H5Dopen2(file, name.c_str(), H5P_DEFAULT);

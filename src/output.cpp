@@ -1,6 +1,7 @@
 #include "floe/output.hpp"
 
 #include "floe/hdf5_io.hpp"
+#include "floe/probes.hpp"
 #include "floe/provenance.hpp"
 
 #include <hdf5.h>
@@ -30,6 +31,9 @@ FrameWriter::FrameWriter(const Simulation& sim, const std::string& dir) : dir_(d
   rank_ = sim.dec.rank;
   has_bodies_ = !sim.bodies.empty();
   has_heat_ = sim.scene.heat.on;
+  fields_ = sim.scene.output.fields;
+  for (int a = 0; a < 3; ++a) cells_[a] = sim.grid.view.n[a];
+  h_ = sim.grid.view.h;
   if (rank_ == 0) fs::create_directories(fs::path(dir) / "frames");
   MPI_Barrier(sim.dec.comm);
 }
@@ -89,11 +93,24 @@ void FrameWriter::write(Simulation& sim, int frame) {
     h5::write_rows(g, "temperature", H5T_NATIVE_FLOAT, hp.temperature.data(), total, offset, n, 1,
                    dxpl);
   H5Gclose(g);
+  if (!fields_.empty()) {
+    // Cell-centred fields, each rank its box: ParaView shows them beside the particles.
+    const GridView& v = sim.grid.view;
+    int count[3] = {v.hi[0] - v.lo[0], v.hi[1] - v.lo[1], v.hi[2] - v.lo[2]};
+    g = H5Gcreate2(file, "fields", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    for (const std::string& name : fields_) {
+      CellField f = cell_field(sim, name);
+      h5::write_box(g, name.c_str(), f.values.data(), v.n, v.lo, count, f.components, dxpl);
+    }
+    H5Gclose(g);
+  }
   long long step = sim.step;
   h5::write_attribute(file, "time", H5T_NATIVE_DOUBLE, &sim.time);
   h5::write_attribute(file, "step", H5T_NATIVE_INT64, &step);
   h5::write_string(file, "scene_hash", sim.scene.text_hash);
   h5::write_string(file, "version", "floe 0.1.0");
+  int format = kFrameFormat;
+  h5::write_attribute(file, "format_version", H5T_NATIVE_INT, &format);
   write_provenance(file, sim.scene);
   write_scene_facts(file, sim.scene);
   H5Pclose(dxpl);
@@ -152,7 +169,34 @@ void FrameWriter::write_xdmf() const {
     }
     x << "   </Grid>\n";
   }
-  x << "  </Grid>\n </Domain>\n</Xdmf>\n";
+  x << "  </Grid>\n";
+  if (!fields_.empty()) {
+    // The grid: cells_ cells of side h_, so cells_ + 1 nodes per axis (z first in XDMF).
+    std::ostringstream nodes, cells;
+    nodes << cells_[2] + 1 << ' ' << cells_[1] + 1 << ' ' << cells_[0] + 1;
+    cells << cells_[2] << ' ' << cells_[1] << ' ' << cells_[0];
+    x << "  <Grid Name=\"fields\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+    for (const Entry& e : written_) {
+      std::string h5 = fs::path(frame_path(e.frame)).lexically_relative(dir_).string();
+      x << "   <Grid Name=\"grid\" GridType=\"Uniform\">\n"
+        << "    <Time Value=\"" << e.time << "\"/>\n"
+        << "    <Topology TopologyType=\"3DCoRectMesh\" Dimensions=\"" << nodes.str() << "\"/>\n"
+        << "    <Geometry GeometryType=\"ORIGIN_DXDYDZ\">\n"
+        << "     <DataItem Dimensions=\"3\" Format=\"XML\">0 0 0</DataItem>\n"
+        << "     <DataItem Dimensions=\"3\" Format=\"XML\">" << h_ << ' ' << h_ << ' ' << h_
+        << "</DataItem>\n    </Geometry>\n";
+      for (const std::string& name : fields_) {
+        bool vec = name == "velocity";
+        x << "    <Attribute Name=\"" << name << "\" AttributeType=\"" << (vec ? "Vector" : "Scalar")
+          << "\" Center=\"Cell\">\n     <DataItem Dimensions=\"" << cells.str() << (vec ? " 3" : "")
+          << "\" NumberType=\"Float\" Precision=\"4\" Format=\"HDF\">" << h5 << ":/fields/" << name
+          << "</DataItem>\n    </Attribute>\n";
+      }
+      x << "   </Grid>\n";
+    }
+    x << "  </Grid>\n";
+  }
+  x << " </Domain>\n</Xdmf>\n";
   write_file_atomically((fs::path(dir_) / "floe.xdmf").string(), x.str());
 }
 
@@ -160,7 +204,7 @@ DiagnosticsLog::DiagnosticsLog(const std::string& path, int rank, std::string co
     : path_(path), rank_(rank), header_(std::move(columns)) {}
 
 const char* DiagnosticsLog::body_header() {
-  return "step,time,body,members,cx,cy,cz";
+  return "step,time,body,members,cx,cy,cz,lx,ly,lz,kinetic_energy";
 }
 
 const char* DiagnosticsLog::header() {
@@ -192,6 +236,19 @@ FrameData read_frame(const std::string& path) {
   FrameData d;
   hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (file < 0) throw std::runtime_error("cannot open frame " + path);
+  // Frames of floe 0.1 carry the version text and no format number (format 1).
+  std::string version;
+  int format = 1;
+  if (!h5::read_string(file, "version", version) || version.rfind("floe ", 0) != 0) {
+    H5Fclose(file);
+    throw std::runtime_error(path + ": not a floe frame (no 'version' attribute naming floe)");
+  }
+  h5::read_attribute(file, "format_version", H5T_NATIVE_INT, &format);
+  if (format < 1 || format > kFrameFormat) {
+    H5Fclose(file);
+    throw std::runtime_error(path + ": frame format " + std::to_string(format) + " (" + version +
+                             "); this floe reads formats 1 to " + std::to_string(kFrameFormat));
+  }
   auto read = [&](const char* name, hid_t type, auto& vec, int cols) {
     hid_t ds = H5Dopen2(file, name, H5P_DEFAULT);
     if (ds < 0) throw std::runtime_error(path + ": no dataset " + name);

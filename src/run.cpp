@@ -11,10 +11,12 @@
 #include <sstream>
 
 #include "floe/balance.hpp"
+#include "floe/body_sums.hpp"
 #include "floe/checkpoint.hpp"
 #include "floe/comm_clock.hpp"
 #include "floe/invariants.hpp"
 #include "floe/output.hpp"
+#include "floe/probes.hpp"
 #include "floe/render.hpp"
 #include "floe/stages.hpp"
 
@@ -175,12 +177,15 @@ RunSummary run(Simulation& sim, const RunOptions& opt) {
   std::unique_ptr<FrameWriter> writer;
   DiagnosticsLog diag(dir + "/diagnostics.csv", sim.dec.rank);
   DiagnosticsLog body_log(dir + "/bodies.csv", sim.dec.rank, DiagnosticsLog::body_header());
+  const std::vector<ProbePoint> probes = probe_points(sim.scene);
+  DiagnosticsLog probe_log(dir + "/probes.csv", sim.dec.rank, probe_header(sim.scene));
   if (opt.write) {
     writer = std::make_unique<FrameWriter>(sim, dir);
     if (opt.resumed) {
       writer->resume(sim.frame);
       diag.resume(sim.step);
       body_log.resume(sim.step);
+      probe_log.resume(sim.step);
     }
     if (sim.frame == 0 && !opt.resumed && opt.frames) writer->write(sim, 0);
   }
@@ -188,6 +193,7 @@ RunSummary run(Simulation& sim, const RunOptions& opt) {
     if (!opt.write) return;
     diag.flush();
     if (!sim.bodies.empty()) body_log.flush();
+    if (!probes.empty()) probe_log.flush();
   };
   CheckpointClock ckpt{sim.scene.output};
   auto checkpoint = [&] {
@@ -230,6 +236,7 @@ RunSummary run(Simulation& sim, const RunOptions& opt) {
                                  std::to_string(sim.step));
       double imbalance = rank_balance(sim).particle_ratio();
       diag.add(csv_row(sim, dt, t, ms, imbalance));
+      if (!probes.empty()) probe_log.add(probe_row(sim, probes));
       if (opt.check) {
         std::vector<Violation> broken = check_invariants(sim, base);
         if (!broken.empty()) {
@@ -239,11 +246,14 @@ RunSummary run(Simulation& sim, const RunOptions& opt) {
           throw std::runtime_error(text);
         }
       }
+      std::vector<double> motion = sim.bodies.empty() ? std::vector<double>{} : body_motion(sim);
       for (size_t b = 0; b < sim.bodies.size(); ++b) {
         std::ostringstream r;
         const Body& body = sim.bodies[b];
+        const double* m = &motion[kMotionSums * b];
         r << std::setprecision(9) << sim.step << ',' << sim.time << ',' << b << ',' << body.members
-          << ',' << body.com[0] << ',' << body.com[1] << ',' << body.com[2];
+          << ',' << body.com[0] << ',' << body.com[1] << ',' << body.com[2] << ',' << m[0] << ','
+          << m[1] << ',' << m[2] << ',' << m[3];
         body_log.add(r.str());
       }
       if (opt.after_step) opt.after_step(sim);

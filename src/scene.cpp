@@ -7,6 +7,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <functional>
@@ -49,6 +50,11 @@ bool Shape::contains(const Vec3& p) const {
       return mesh->contains(p);
   }
   return false;
+}
+
+Vec3 Shape::middle() const {
+  if (kind != ShapeKind::box) return center;
+  return {0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2])};
 }
 
 namespace {
@@ -344,7 +350,7 @@ void read_blocks(const Reader& r, Scene& s, bool solid, std::vector<Block>& out)
   for (size_t i = 0; i < r.size(); ++i) {
     Reader f = r.at(i);
     Block b;
-    std::vector<std::string> extra{"material", "velocity", "temperature"};
+    std::vector<std::string> extra{"material", "velocity", "spin", "temperature"};
     if (solid) extra.push_back("clamp");
     b.shape = read_shape(f, extra);
     std::string name = f["material"].text();
@@ -356,6 +362,7 @@ void read_blocks(const Reader& r, Scene& s, bool solid, std::vector<Block>& out)
       f["material"].fail(solid ? "a body needs a solid material (one with a mode)"
                                : "fluids take fluid materials; put solids under bodies");
     if (f.has("velocity")) b.velocity = f["velocity"].vec3();
+    if (f.has("spin")) b.spin = f["spin"].vec3();
     if (f.has("temperature")) b.temperature = f["temperature"].number();
     if constexpr (std::is_same_v<Block, BodySpec>) {
       if (f.has("clamp")) {
@@ -449,8 +456,29 @@ void read_pressure(const Reader& r, Scene& s) {
   read_solver(r, s.pressure);
 }
 
+/// The grid fields a frame can hold (output.fields).
+const std::vector<std::string>& field_names() {
+  static const std::vector<std::string> names{"pressure", "velocity", "fraction", "temperature"};
+  return names;
+}
+
 void read_output(const Reader& r, Scene& s) {
-  r.allow({"directory", "every", "checkpoint_every", "checkpoint_minutes", "checkpoint_keep"});
+  r.allow({"directory", "every", "checkpoint_every", "checkpoint_minutes", "checkpoint_keep",
+           "fields"});
+  if (r.has("fields")) {
+    Reader f = r["fields"];
+    for (size_t i = 0; i < f.size(); ++i) {
+      std::string name = f.at(i).text();
+      const auto& ok = field_names();
+      if (std::find(ok.begin(), ok.end(), name) == ok.end())
+        f.at(i).fail("unknown field '" + name + "' (pressure, velocity, fraction, temperature)");
+      if (name == "temperature" && !s.heat.on)
+        f.at(i).fail("the scene has no heat (no material diffuses heat, no heat source)");
+      if (std::find(s.output.fields.begin(), s.output.fields.end(), name) != s.output.fields.end())
+        f.at(i).fail("'" + name + "' is listed twice");
+      s.output.fields.push_back(name);
+    }
+  }
   if (r.has("directory")) s.output.directory = r["directory"].text();
   if (r.has("every")) s.output.every = r["every"].integer(1, 1000000);
   if (r.has("checkpoint_every"))
@@ -458,6 +486,36 @@ void read_output(const Reader& r, Scene& s) {
   if (r.has("checkpoint_minutes"))
     s.output.checkpoint_minutes = r["checkpoint_minutes"].number(0, 1e6);
   if (r.has("checkpoint_keep")) s.output.checkpoint_keep = r["checkpoint_keep"].integer(1, 1000);
+}
+
+/// probes: a list of {name, at} points and {name, from, to, count} lines, inside the domain.
+void read_probes(const Reader& r, Scene& s) {
+  for (size_t i = 0; i < r.size(); ++i) {
+    Reader p = r.at(i);
+    p.allow({"name", "at", "from", "to", "count"});
+    ProbeSpec q;
+    q.name = p.has("name") ? p["name"].text() : "probe" + std::to_string(i);
+    if (q.name.empty() || q.name.find_first_of(", \t\"") != std::string::npos)
+      p["name"].fail("a probe's name is a CSV column prefix: no commas, spaces or quotes");
+    for (const ProbeSpec& o : s.probes)
+      if (o.name == q.name) p["name"].fail("two probes are named '" + q.name + "'");
+    bool point = p.has("at"), line = p.has("from") || p.has("to") || p.has("count");
+    if (point == line) p.fail("give a probe either at (a point) or from, to and count (a line)");
+    if (point) {
+      q.from = q.to = p["at"].vec3();
+    } else {
+      q.from = p["from"].vec3();
+      q.to = p["to"].vec3();
+      q.count = p["count"].integer(2, 100000);
+    }
+    for (const char* k : {"at", "from", "to"}) {
+      if (!p.has(k)) continue;
+      Vec3 x = p[k].vec3();
+      for (int a = 0; a < 3; ++a)
+        if (!(x[a] >= 0 && x[a] <= s.size[a])) p[k].fail("outside the domain [0, size]");
+    }
+    s.probes.push_back(q);
+  }
 }
 
 /// Applies one --set key.path=value to the tree; returns the path as Reader spells it.
@@ -520,7 +578,7 @@ Scene parse_scene(const std::string& text, const std::string& name,
   s.file = name;
   Reader r(root, name, "", &overridden);
   r.allow({"domain", "gravity", "materials", "fluids", "bodies", "obstacles", "time", "flip",
-           "pressure", "heat", "output", "air"});
+           "pressure", "heat", "output", "air", "probes"});
   read_domain(r["domain"], s);
   if (r.has("gravity")) s.gravity = r["gravity"].vec3();
   read_materials(r["materials"], s);
@@ -543,6 +601,7 @@ Scene parse_scene(const std::string& text, const std::string& name,
   for (const Material& m : s.materials) s.heat.on = s.heat.on || m.diffusivity > 0 || m.melts;
   s.heat.on = s.heat.on || !s.heat.sources.empty();
   if (r.has("output")) read_output(r["output"], s);
+  if (r.has("probes")) read_probes(r["probes"], s);
 
   std::string all = text;
   for (auto& o : overrides) all += "\n--set " + o;

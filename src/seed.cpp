@@ -11,6 +11,20 @@
 
 namespace floe {
 
+namespace {
+/// A block's velocity at p: its own plus its spin about the shape's centre, v + w x (p - c).
+template <class Block>
+Vec3 block_velocity(const Block& b, const double p[3]) {
+  Vec3 c = b.shape.middle(), v = b.velocity;
+  double d[3] = {p[0] - c[0], p[1] - c[1], p[2] - c[2]};
+  const Vec3& w = b.spin;
+  v[0] += w[1] * d[2] - w[2] * d[1];
+  v[1] += w[2] * d[0] - w[0] * d[2];
+  v[2] += w[0] * d[1] - w[1] * d[0];
+  return v;
+}
+}  // namespace
+
 void seed_particles(Simulation& sim) {
   const Scene& s = sim.scene;
   const Decomposition& d = sim.dec;
@@ -64,12 +78,14 @@ void seed_particles(Simulation& sim) {
               const Material& m = s.materials[s.bodies[b].material];
               for (int a = 0; a < 3 && m.solid; ++a)
                 p[a] = std::min(std::max(p[a], m.shrink * s.h), s.size[a] - m.shrink * s.h);
-              add(s.bodies[b].velocity, s.bodies[b].material, int(b), s.bodies[b].temperature);
+              add(block_velocity(s.bodies[b], p), s.bodies[b].material, int(b),
+                  s.bodies[b].temperature);
               placed = true;
             }
           for (size_t b = 0; b < s.fluids.size() && !placed; ++b)
             if (s.fluids[b].shape.contains({p[0], p[1], p[2]})) {
-              add(s.fluids[b].velocity, s.fluids[b].material, -1, s.fluids[b].temperature);
+              add(block_velocity(s.fluids[b], p), s.fluids[b].material, -1,
+                  s.fluids[b].temperature);
               placed = true;
             }
           // MultiFLIP: air fills whatever is left, at rest.

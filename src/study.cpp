@@ -29,6 +29,19 @@ const std::vector<std::string>& study_metrics() {
 
 namespace {
 
+/// Where plot_study.py is: $FLOE_SOURCE_DIR/scripts, else beside an installed
+/// floe (PREFIX/bin/floe -> PREFIX/share/floe/scripts), else the source tree it
+/// was built from.
+std::string scripts_dir() {
+  if (const char* root = std::getenv("FLOE_SOURCE_DIR")) return std::string(root) + "/scripts";
+  std::error_code ec;
+  fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  fs::path installed = exe.parent_path().parent_path() / "share" / "floe" / "scripts";
+  if (!ec && fs::exists(installed / "plot_study.py")) return installed.string();
+  return std::string(FLOE_SOURCE_ROOT) + "/scripts";
+}
+
+
 [[noreturn]] void fail(const std::string& file, const YAML::Node& n, const std::string& key,
                        const std::string& why) {
   throw SceneError(file, n.Mark().line >= 0 ? n.Mark().line + 1 : 0, key, why);
@@ -286,8 +299,7 @@ std::string run_study(const StudySpec& spec, const std::string& out, MPI_Comm co
     front_errors(res, first.size[0]);
     write_tables(spec, points, res, out);
     // Plots: one PNG per metric, when python3 has matplotlib.
-    const char* root = std::getenv("FLOE_SOURCE_DIR");
-    std::string script = std::string(root ? root : FLOE_SOURCE_ROOT) + "/scripts/plot_study.py";
+    std::string script = scripts_dir() + "/plot_study.py";
     // Debian's python3 (where apt puts matplotlib) before whatever is first on PATH.
     const char* py = std::getenv("FLOE_PYTHON");
     std::string python =

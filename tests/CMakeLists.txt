@@ -17,7 +17,8 @@ add_executable(floe_tests
   test_study.cpp
   test_surface.cpp
   test_contact.cpp
-  test_balance.cpp)
+  test_balance.cpp
+  test_probes.cpp)
 target_link_libraries(floe_tests PRIVATE floe_lib GTest::gtest)
 target_compile_definitions(floe_tests PRIVATE FLOE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
@@ -82,3 +83,10 @@ if(FLOE_SLURMCTLD AND FLOE_MUNGED)
     SKIP_RETURN_CODE 77
     ENVIRONMENT "${FLOE_TEST_ENV}")
 endif()
+
+# cmake --install, moved, loaded as an Lmod module and run on 2 ranks (Debian's
+# lmod: scripts/setup.sh --tests installs it).
+add_test(NAME install_module COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/test_install.sh
+  ${PROJECT_BINARY_DIR} ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG})
+set_tests_properties(install_module PROPERTIES PASS_REGULAR_EXPRESSION "install: ok"
+  SKIP_RETURN_CODE 77 ENVIRONMENT "${FLOE_TEST_ENV};OMP_NUM_THREADS=1")

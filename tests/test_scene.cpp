@@ -102,6 +102,22 @@ TEST(Scene, BadOverrideAndSyntaxAreErrors) {
   expect_error("domain: [1, 2\n", 2, "(syntax)");
 }
 
+TEST(Scene, ProbesAndFieldsAreCheckedWhereTheyAreWritten) {
+  std::string t = std::string(kGood) + "output: {fields: [pressure, velocity]}\n" +
+                  "probes:\n  - {name: wall, at: [0.1, 0.1, 0.1]}\n" +
+                  "  - {name: column, from: [0.2, 0, 0.1], to: [0.2, 0.4, 0.1], count: 5}\n";
+  floe::Scene s = scene_from(t);
+  ASSERT_EQ(s.probes.size(), 2u);
+  EXPECT_EQ(s.probes[1].count, 5);
+  EXPECT_EQ(s.output.fields, (std::vector<std::string>{"pressure", "velocity"}));
+  expect_error(replace(t, "[pressure, velocity]", "[pressure, velcity]"), 17, "output.fields[1]");
+  expect_error(replace(t, "[pressure, velocity]", "[temperature]"), 17, "output.fields[0]");
+  expect_error(replace(t, "at: [0.1, 0.1, 0.1]", "at: [0.1, 0.6, 0.1]"), 19, "probes[0].at");
+  expect_error(replace(t, "name: column", "name: wall"), 20, "probes[1].name");
+  expect_error(replace(t, ", count: 5", ""), 20, "probes[1]");
+  expect_error(replace(t, "at: [0.1, 0.1, 0.1]", "at: [0.1, 0.1, 0.1], count: 3"), 19, "probes[0]");
+}
+
 TEST(Scene, MissingFileIsAnError) {
   try {
     floe::load_scene("/nonexistent/scene.yaml");

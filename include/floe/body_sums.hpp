@@ -29,6 +29,11 @@ std::vector<double> body_step_sums(Simulation& sim);
 /// com (kMomentumSums doubles each), from the start-of-step positions.
 std::vector<double> body_momentum_sums(Simulation& sim);
 
+/// \brief Angular momentum about its centre of mass (3) and kinetic energy (1)
+/// of every body as it is now, reduced over all ranks (for bodies.csv).
+constexpr int kMotionSums = 4;
+std::vector<double> body_motion(Simulation& sim);
+
 /// \brief The element-wise sum of a backend array over all ranks, on the host.
 std::vector<double> sum_over_ranks(const Simulation& sim, const Array<double>& local);
 

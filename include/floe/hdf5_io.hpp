@@ -21,6 +21,12 @@ void write_rows(hid_t group, const char* name, hid_t type, const void* data, lon
 void read_rows(hid_t file, const std::string& name, hid_t type, void* data, long long offset,
                long long n, int cols);
 
+/// \brief Writes this rank's box of a global 3-D field `name` (nz x ny x nx x
+/// components, x fastest; dims and the box given x first) under `group`
+/// (collective through dxpl; a rank with an empty box writes nothing).
+void write_box(hid_t group, const char* name, const float* data, const int global[3],
+               const int lo[3], const int count[3], int components, hid_t dxpl);
+
 /// \brief Number of rows of dataset `name`, or -1 when it is missing.
 long long rows(hid_t file, const std::string& name);
 

@@ -9,6 +9,10 @@
 
 namespace floe {
 
+/// \brief The layout of frame files: 1 (floe 0.1: particles), 2 (adds /fields
+/// and this number as the attribute format_version).
+constexpr int kFrameFormat = 2;
+
 /// \brief Writes OUT/frames/frame_NNNNNN.h5 for the current state (collective)
 /// and rewrites OUT/floe.xdmf with every frame so far (rank 0).
 class FrameWriter {
@@ -24,6 +28,9 @@ class FrameWriter {
   std::string dir_;
   int rank_ = 0;
   bool has_bodies_ = false, has_heat_ = false;
+  std::vector<std::string> fields_;  // output.fields
+  int cells_[3] = {0, 0, 0};
+  double h_ = 0;
   struct Entry {
     int frame;
     double time;

@@ -74,6 +74,8 @@ struct Shape {
   int axis = 1;
   std::shared_ptr<const TriangleMesh> mesh;
   bool contains(const Vec3& p) const;
+  /// The box's middle, or the centre of a sphere, cylinder or mesh.
+  Vec3 middle() const;
 };
 
 /// \brief Particles seeded inside a shape, of one material, with a velocity
@@ -82,6 +84,7 @@ struct FluidBlock {
   Shape shape;
   int material = 0;
   Vec3 velocity{};
+  Vec3 spin{};  // angular velocity [rad/s] about the shape's centre, added to velocity
   double temperature = 0;
 };
 
@@ -90,6 +93,7 @@ struct BodySpec {
   Shape shape;
   int material = 0;
   Vec3 velocity{};
+  Vec3 spin{};  // angular velocity [rad/s] about the shape's centre, added to velocity
   double temperature = 0;
   bool clamped = false;  // particles whose rest position is in clamp stay there
   Vec3 clamp_lo{}, clamp_hi{};
@@ -136,6 +140,18 @@ struct OutputSettings {
   int checkpoint_every = 0;        // a checkpoint every N frames (0: none by frame count)
   double checkpoint_minutes = 30;  // and one every T minutes of wall time (0: none)
   int checkpoint_keep = 2;         // the newest K checkpoints are kept
+  /// Grid fields written into every frame beside the particles (output.fields):
+  /// any of pressure, velocity, fraction, temperature.
+  std::vector<std::string> fields;
+};
+
+/// \brief A sensor sampled every step into probes.csv (probes:): one point, or
+/// `count` points evenly from `from` to `to` (a line), each read in the cell
+/// that holds it.
+struct ProbeSpec {
+  std::string name;
+  Vec3 from{0, 0, 0}, to{0, 0, 0};
+  int count = 1;
 };
 
 struct Scene {
@@ -155,6 +171,7 @@ struct Scene {
   SolverSettings pressure;
   HeatSettings heat;
   OutputSettings output;
+  std::vector<ProbeSpec> probes;
   std::array<int, 3> ranks{0, 0, 0};  // 0: chosen by rank_grid
   /// Where the cut planes between ranks go (domain.balance): by the work, at the
   /// start, after any step whose busiest rank holds more than `above` times the

@@ -2,10 +2,11 @@
 # Scaling across ranks (one GPU per rank on a multi-GPU node; on one GPU or on
 # CPUs it checks the script and the communication): weak scaling, one dam-break
 # column of N^3 cells per rank side by side along x (the same particles per
-# rank), and strong scaling of runs/bench/dam_break_256_bodies.yaml (20.9M
-# particles). Per-stage times, halo and allreduce time, pressure iterations.
-# Builds nothing: give it the floe binary.
-#   runs/bench/scaling.sh [floe] [backend] ["1 2 4 8"] [N, default 128] [strong: yes|no]
+# rank), and strong scaling: of runs/bench/dam_break_256_bodies.yaml (20.9M
+# particles; strong = yes), or of the 64^3 and 128^3 dam breaks (503k and 4.0M
+# particles; strong = cpu, sized for CPU cores). Per-stage times, halo and
+# allreduce time, pressure iterations. Builds nothing: give it the floe binary.
+#   runs/bench/scaling.sh [floe] [backend] ["1 2 4 8"] [N, default 128] [strong: yes|cpu|no]
 set -euo pipefail
 floe=${1:-build/floe}
 backend=${2:-auto}
@@ -39,11 +40,12 @@ weak_scene() {
   echo "$f"
 }
 
-# row NAME RANKS SCENE: one run, one table row.
+# row NAME RANKS SCENE [--set KEY=VALUE...]: one run, one table row.
 row() {
   local name=$1 r=$2 scene=$3 log="$tmp/$1_$2.log"
+  shift 3
   if ! OMP_NUM_THREADS=$threads mpirun -n "$r" "$floe" run "$scene" --backend "$backend" \
-    --quiet --no-frames --steps $steps --out "$tmp/$1_$2" > "$log" 2>&1; then
+    --quiet --no-frames --steps $steps --out "$tmp/$1_$2" "$@" > "$log" 2>&1; then
     echo "| $name | $r | failed: $(grep -m1 'floe' "$log") ||||||||"
     return
   fi
@@ -70,6 +72,11 @@ row() {
   for r in $counts; do row weak "$r" "$(weak_scene "$r")"; done
   if [ "$strong" = yes ]; then
     for r in $counts; do row strong "$r" "$root/runs/bench/dam_break_256_bodies.yaml"; done
+  elif [ "$strong" = cpu ]; then
+    for r in $counts; do row strong_64 "$r" "$root/runs/bench/dam_break_64.yaml"; done
+    for r in $counts; do
+      row strong_128 "$r" "$root/runs/bench/dam_break_64.yaml" --set domain.cell_size=0.0078125
+    done
   fi
 } | tee "$out"
 rm -rf "$tmp"
