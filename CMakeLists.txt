@@ -168,9 +168,12 @@ install(DIRECTORY runs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/floe/runs
   PATTERN "bench/results" EXCLUDE PATTERN "out" EXCLUDE)
 install(FILES scripts/plot_study.py scripts/contact_sheet.py
   DESTINATION ${CMAKE_INSTALL_DATADIR}/floe/scripts)
-string(REGEX REPLACE "[\n\r\"].*" "" FLOE_MPI_NAME "${MPI_CXX_LIBRARY_VERSION_STRING}")
+# The MPI by name: its launcher's first line ("mpiexec (OpenRTE) 4.1.4").
+execute_process(COMMAND ${MPIEXEC_EXECUTABLE} --version OUTPUT_VARIABLE _floe_mpi_text
+  ERROR_QUIET RESULT_VARIABLE _floe_mpi_rc)
+string(REGEX REPLACE "[\n\r\"].*" "" FLOE_MPI_NAME "${_floe_mpi_text}")
 string(STRIP "${FLOE_MPI_NAME}" FLOE_MPI_NAME)
-if(NOT FLOE_MPI_NAME)
+if(NOT FLOE_MPI_NAME OR NOT _floe_mpi_rc EQUAL 0)
   set(FLOE_MPI_NAME "MPI ${MPI_CXX_VERSION}")
 endif()
 set(FLOE_MPIEXEC "${MPIEXEC_EXECUTABLE}")

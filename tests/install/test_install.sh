@@ -20,8 +20,10 @@ module use "$prefix/share/modulefiles"
 module load floe
 [ "$(command -v floe)" = "$prefix/bin/floe" ] || { echo "install: floe on PATH is $(command -v floe)"; exit 1; }
 [ "$FLOE_ROOT" = "$prefix" ] || { echo "install: FLOE_ROOT is $FLOE_ROOT"; exit 1; }
-module whatis floe 2>&1 | grep -q "MPI:" || { echo "install: the module does not name its MPI"; exit 1; }
-floe --version | grep -q "^floe 0.1.0" || { echo "install: floe --version says"; floe --version; exit 1; }
+whatis=$(module whatis floe 2>&1)
+[[ $whatis == *"MPI: "* ]] || { echo "install: the module does not name its MPI: $whatis"; exit 1; }
+version=$(floe --version)
+[[ $version == "floe: 0.1.0"* ]] || { echo "install: floe --version says: $version"; exit 1; }
 scene=$FLOE_ROOT/share/floe/runs/validation/hydrostatic.yaml
 [ -f "$FLOE_ROOT/share/floe/runs/slurm/gpu.sbatch" ] || { echo "install: no Slurm scripts"; exit 1; }
 [ -f "$FLOE_ROOT/share/floe/scripts/plot_study.py" ] || { echo "install: no plot script"; exit 1; }
