@@ -3,7 +3,8 @@
 # and builds it into build/. The CUDA backend is built when nvcc is found.
 #   scripts/setup.sh [--tests]   --tests: also what the test suite uses (clang for
 #                                the fuzzer, Slurm and munge for the job tests,
-#                                matplotlib for the study plots, lmod for the
+#                                matplotlib for the study plots, h5py for the
+#                                validation cases, lmod for the
 #                                install test)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -11,7 +12,7 @@ SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO=sudo; fi
 packages="cmake g++ make pkg-config libopenmpi-dev openmpi-bin petsc-dev libhdf5-openmpi-dev
           libeigen3-dev libgtest-dev libyaml-cpp-dev libopenvdb-dev libpng-dev"
-if [ "${1:-}" = "--tests" ]; then packages="$packages clang slurm-wlm munge python3-matplotlib lmod"; fi
+if [ "${1:-}" = "--tests" ]; then packages="$packages clang slurm-wlm munge python3-matplotlib python3-h5py lmod"; fi
 # shellcheck disable=SC2086
 if ! dpkg -s $packages >/dev/null 2>&1; then
   $SUDO apt-get update -q
