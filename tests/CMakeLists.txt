@@ -90,3 +90,13 @@ add_test(NAME install_module COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/te
   ${PROJECT_BINARY_DIR} ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG})
 set_tests_properties(install_module PROPERTIES PASS_REGULAR_EXPRESSION "install: ok"
   SKIP_RETURN_CODE 77 ENVIRONMENT "${FLOE_TEST_ENV};OMP_NUM_THREADS=1")
+
+# The validation cases against theory at their coarsest resolutions, each held
+# to its threshold (runs/validation/validate.py; the finer grids run from there).
+# Needs Debian's python3 with numpy, h5py and matplotlib (setup.sh --tests).
+if(EXISTS /usr/bin/python3)
+  add_test(NAME validation COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/runs/validation/validate.py
+    $<TARGET_FILE:floe> --coarse --work ${CMAKE_CURRENT_BINARY_DIR}/validation)
+  set_tests_properties(validation PROPERTIES PASS_REGULAR_EXPRESSION "validation: ok" TIMEOUT 900
+    ENVIRONMENT "${FLOE_TEST_ENV};OMP_NUM_THREADS=2")
+endif()
