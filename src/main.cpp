@@ -25,9 +25,10 @@ namespace {
 const char* kUsage =
     "usage: floe run SCENE [options] [PETSc options]\n"
     "       floe study STUDY [--out DIR] [--backend NAME]\n"
-    "       floe mesh OUT                 surfaces of every frame, fluid and solid apart\n"
+    "       floe mesh OUT [--smooth N]    surfaces of every frame, fluid and solid apart,\n"
+    "                                     smoothed N iterations (default 8; 0: none)\n"
     "       floe render OUT [--color material|body|temperature|speed] [--surface]\n"
-    "                       [--size WxH] [--camera EX,EY,EZ,TX,TY,TZ]\n"
+    "                       [--size WxH] [--fps N] [--camera EX,EY,EZ,TX,TY,TZ]\n"
     "\n"
     "  --out DIR             output directory (default: the scene's output.directory)\n"
     "  --set KEY.PATH=VALUE  override a scene value, e.g. --set time.frames=10 (repeatable)\n"
@@ -59,6 +60,8 @@ void on_signal(int sig) {
 
 struct Args {
   std::string command, scene, out, backend = "auto", restart, color = "material", size, camera;
+  int smooth = floe::kDefaultSmooth;  // floe mesh: iterations of mean-curvature flow
+  int fps = 30;                       // floe render: the movie's frame rate
   bool surface = false;
   int preview = 0;
   std::vector<std::string> sets;
@@ -112,6 +115,10 @@ Args parse_args(const std::vector<char*>& a) {
       r.preview = std::stoi(need(i));
     else if (s == "--size")
       r.size = need(i);
+    else if (s == "--smooth")
+      r.smooth = std::stoi(need(i));
+    else if (s == "--fps")
+      r.fps = std::stoi(need(i));
     else if (s == "--camera")
       r.camera = need(i);
     else if (s == "--steps")
@@ -158,6 +165,9 @@ floe::RenderOptions render_options(const Args& a) {
   if (o.color != "material" && o.color != "body" && o.color != "temperature" && o.color != "speed")
     throw std::invalid_argument("--color takes material, body, temperature or speed");
   o.surface = a.surface;
+  o.fps = a.fps;
+  if (a.smooth < 0 || a.smooth > 1000) throw std::invalid_argument("--smooth takes 0 to 1000 iterations");
+  if (o.fps < 1 || o.fps > 240) throw std::invalid_argument("--fps takes 1 to 240 frames per second");
   if (!a.size.empty() && std::sscanf(a.size.c_str(), "%dx%d", &o.width, &o.height) != 2)
     throw std::invalid_argument("--size takes WxH, e.g. 1280x720");
   if (!a.camera.empty()) {
@@ -174,7 +184,7 @@ floe::RenderOptions render_options(const Args& a) {
 int run_command(const Args& args, int rank) {
   if (args.command == "study") return study_command(args, rank);
   if (args.command == "mesh") {
-    int n = floe::mesh_frames(args.scene, MPI_COMM_WORLD);
+    int n = floe::mesh_frames(args.scene, MPI_COMM_WORLD, args.smooth);
     if (rank == 0) std::printf("floe mesh: %d surfaces in %s/meshes\n", n, args.scene.c_str());
     return 0;
   }

@@ -1,6 +1,8 @@
 #include "floe/surface.hpp"
 
 #include <openvdb/openvdb.h>
+#include <openvdb/tools/LevelSetFilter.h>
+#include <openvdb/tools/LevelSetMeasure.h>
 #include <openvdb/tools/LevelSetRebuild.h>
 #include <openvdb/tools/ParticlesToLevelSet.h>
 #include <openvdb/tools/VolumeToMesh.h>
@@ -59,7 +61,7 @@ bool SurfaceMesh::closed_manifold() const {
 }
 
 SurfaceMesh particles_to_surface(const std::vector<float>& xyz, double spacing,
-                                 const std::string& vdb) {
+                                 const std::string& vdb, int smooth) {
   openvdb::initialize();
   SurfaceMesh mesh;
   if (xyz.empty()) return mesh;
@@ -68,14 +70,26 @@ SurfaceMesh particles_to_surface(const std::vector<float>& xyz, double spacing,
   Particles list{xyz, spacing};
   openvdb::tools::particlesToSdf(list, *grid);
   // The union of the spheres' distances is a distance only near the surface;
-  // rebuilt from its zero crossing it is one everywhere in the band.
+  // rebuilt from its zero crossing it is one everywhere in the band. Spheres of
+  // one spacing overlap into a solid; the contour half a spacing inside their
+  // union is where the particles' volume ends, and the mesh is drawn there.
   grid = openvdb::tools::levelSetRebuild(*grid, 0.0f, 4.0f);
+  float iso = float(-0.5 * spacing);
+  if (smooth > 0) {
+    // Mean-curvature flow takes the particle-sized bumps first (their curvature
+    // is highest) and leaves flat surfaces and sheets flat; it shrinks what is
+    // curved, so the mesh moves out by the volume lost over the area (to first
+    // order), which gives back the volume of the unsmoothed surface.
+    double before = openvdb::tools::levelSetVolume(*grid);
+    openvdb::tools::LevelSetFilter<openvdb::FloatGrid> filter(*grid);
+    for (int i = 0; i < smooth; ++i) filter.meanCurvature();
+    double after = openvdb::tools::levelSetVolume(*grid), area = openvdb::tools::levelSetArea(*grid);
+    if (area > 0) iso += float((before - after) / area);
+  }
   std::vector<openvdb::Vec3s> points;
   std::vector<openvdb::Vec3I> tris;
   std::vector<openvdb::Vec4I> quads;
-  // Spheres of one spacing overlap into a solid; the contour half a spacing
-  // inside their union is where the particles' volume ends.
-  openvdb::tools::volumeToMesh(*grid, points, tris, quads, -0.5 * spacing, 0.0);
+  openvdb::tools::volumeToMesh(*grid, points, tris, quads, iso, 0.0);
   for (const auto& p : points) mesh.points.push_back({p[0], p[1], p[2]});
   // OpenVDB winds its faces clockwise seen from outside; reverse to outward normals.
   for (const auto& t : tris) mesh.triangles.push_back({int(t[0]), int(t[2]), int(t[1])});
@@ -111,7 +125,7 @@ void write_ply(const std::string& path, const SurfaceMesh& mesh) {
   fs::rename(tmp, path);
 }
 
-int mesh_frames(const std::string& out, MPI_Comm comm) {
+int mesh_frames(const std::string& out, MPI_Comm comm, int smooth) {
   int rank = 0, size = 1;
   MPI_Comm_rank(comm, &rank);
   MPI_Comm_size(comm, &size);
@@ -141,7 +155,7 @@ int mesh_frames(const std::string& out, MPI_Comm comm) {
     for (int s = 0; s < 2; ++s) {
       if (phase[s].empty()) continue;
       std::string base = (meshes / (std::string(names[s]) + "_" + number)).string();
-      write_ply(base + ".ply", particles_to_surface(phase[s], d.spacing, base + ".vdb"));
+      write_ply(base + ".ply", particles_to_surface(phase[s], d.spacing, base + ".vdb", smooth));
       ++written;
     }
   }

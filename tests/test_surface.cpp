@@ -34,6 +34,84 @@ TEST(Surface, SphereOfParticlesMeshesClosedWithItsVolume) {
               m.volume() / sphere);
 }
 
+namespace {
+
+/// Particles of a block at rest as seeding places them (jitter 1): one per
+/// sub-cell of size s, anywhere inside it (a fixed pseudo-random sequence).
+std::vector<float> jittered_block(const int n[3], double s) {
+  std::vector<float> xyz;
+  unsigned state = 12345;
+  auto jitter = [&] {
+    state = state * 1664525u + 1013904223u;
+    return (state >> 8) / double(1 << 24) - 0.5;
+  };
+  for (int k = 0; k < n[2]; ++k)
+    for (int j = 0; j < n[1]; ++j)
+      for (int i = 0; i < n[0]; ++i) {
+        double p[3] = {(i + 0.5 + jitter()) * s, (j + 0.5 + jitter()) * s,
+                       (k + 0.5 + jitter()) * s};
+        for (double x : p) xyz.push_back(float(x));
+      }
+  return xyz;
+}
+
+/// RMS height of the top surface's vertices away from the block's edges, about their mean.
+double top_roughness(const floe::SurfaceMesh& m, double top, double lo, double hi) {
+  double sum = 0, sum2 = 0;
+  int n = 0;
+  for (const auto& p : m.points)
+    if (p[1] > top - 1.0 * (hi - lo) / 10 && p[0] > lo && p[0] < hi && p[2] > lo && p[2] < hi) {
+      sum += p[1], sum2 += p[1] * p[1], ++n;
+    }
+  return n ? std::sqrt(std::max(0.0, sum2 / n - (sum / n) * (sum / n))) : 0.0;
+}
+
+}  // namespace
+
+TEST(Surface, SmoothingFlattensATankAtRestAndKeepsItsVolume) {
+  const double s = 0.01;
+  const int n[3] = {40, 20, 40};
+  std::vector<float> xyz = jittered_block(n, s);
+  floe::SurfaceMesh raw = floe::particles_to_surface(xyz, s, "", 0);
+  floe::SurfaceMesh smooth = floe::particles_to_surface(xyz, s, "", floe::kDefaultSmooth);
+  double top = n[1] * s, lo = 0.1, hi = 0.3;
+  double r0 = top_roughness(raw, top, lo, hi), r1 = top_roughness(smooth, top, lo, hi);
+  std::printf("tank: top roughness %.4f -> %.4f spacings, volume smoothed / raw %.4f\n", r0 / s,
+              r1 / s, smooth.volume() / raw.volume());
+  EXPECT_LT(r1, 0.1 * s) << "the surface of a tank at rest is flat to a tenth of a spacing";
+  EXPECT_LT(r1, r0);
+  EXPECT_NEAR(smooth.volume() / raw.volume(), 1.0, 0.01);
+  EXPECT_TRUE(smooth.closed_manifold());
+}
+
+TEST(Surface, SmoothingKeepsASphereVolumeAndAThinSheet) {
+  const double s = 0.0125, R = 0.2, c = 0.25;
+  std::vector<float> sphere, sheet;
+  for (int k = 0; k < 40; ++k)
+    for (int j = 0; j < 40; ++j)
+      for (int i = 0; i < 40; ++i) {
+        double p[3] = {(i + 0.5) * s, (j + 0.5) * s, (k + 0.5) * s}, r2 = 0;
+        for (double x : p) r2 += (x - c) * (x - c);
+        if (r2 < R * R)
+          for (double x : p) sphere.push_back(float(x));
+        if (j < 2)  // a sheet two particles thick
+          for (double x : p) sheet.push_back(float(x));
+      }
+  floe::SurfaceMesh raw = floe::particles_to_surface(sphere, s, "", 0);
+  floe::SurfaceMesh smooth = floe::particles_to_surface(sphere, s, "", floe::kDefaultSmooth);
+  EXPECT_NEAR(smooth.volume() / raw.volume(), 1.0, 0.01);
+  // The sheet survives: closed, its volume kept, its extent the particles'.
+  floe::SurfaceMesh flat = floe::particles_to_surface(sheet, s, "", floe::kDefaultSmooth),
+                    flat0 = floe::particles_to_surface(sheet, s, "", 0);
+  ASSERT_FALSE(flat.triangles.empty());
+  EXPECT_TRUE(flat.closed_manifold());
+  EXPECT_NEAR(flat.volume() / flat0.volume(), 1.0, 0.05);
+  float x0 = 1e9, x1 = -1e9;
+  for (const auto& p : flat.points) x0 = std::min(x0, p[0]), x1 = std::max(x1, p[0]);
+  EXPECT_LT(x0, 2 * s);
+  EXPECT_GT(x1, 40 * s - 2 * s);
+}
+
 TEST(Surface, FluidAndSolidMeshesAreSeparateFiles) {
   FLOE_REQUIRE_BACKEND();
   long long pid = getpid();

@@ -46,6 +46,7 @@ struct RenderOptions {
   bool has_camera = false;
   Camera camera;
   int width = 960, height = 540;
+  int fps = 30;  // of the movie
 };
 
 /// \brief One frame file to a picture (OUT: where its meshes are, for `surface`).
