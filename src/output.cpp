@@ -55,6 +55,18 @@ void write_scene_facts(hid_t file, const Scene& s) {
   H5Aclose(at);
   H5Sclose(sp);
   h5::write_attribute(file, "particle_spacing", H5T_NATIVE_DOUBLE, &spacing);
+  // The static boxes, for pictures: one row lo x, y, z, hi x, y, z each.
+  if (!s.obstacles.empty()) {
+    std::vector<double> boxes;
+    for (const Shape& o : s.obstacles)
+      boxes.insert(boxes.end(), {o.lo[0], o.lo[1], o.lo[2], o.hi[0], o.hi[1], o.hi[2]});
+    hsize_t dims[2] = {s.obstacles.size(), 6};
+    hid_t bs = H5Screate_simple(2, dims, nullptr);
+    hid_t ba = H5Acreate2(file, "obstacles", H5T_NATIVE_DOUBLE, bs, H5P_DEFAULT, H5P_DEFAULT);
+    h5::check(H5Awrite(ba, H5T_NATIVE_DOUBLE, boxes.data()), "obstacles");
+    H5Aclose(ba);
+    H5Sclose(bs);
+  }
   std::vector<int> kind;
   for (const Material& m : s.materials)
     kind.push_back(m.air          ? kKindAir
@@ -187,8 +199,9 @@ void FrameWriter::write_xdmf() const {
         << "</DataItem>\n    </Geometry>\n";
       for (const std::string& name : fields_) {
         bool vec = name == "velocity";
-        x << "    <Attribute Name=\"" << name << "\" AttributeType=\"" << (vec ? "Vector" : "Scalar")
-          << "\" Center=\"Cell\">\n     <DataItem Dimensions=\"" << cells.str() << (vec ? " 3" : "")
+        x << "    <Attribute Name=\"" << name << "\" AttributeType=\""
+          << (vec ? "Vector" : "Scalar") << "\" Center=\"Cell\">\n     <DataItem Dimensions=\""
+          << cells.str() << (vec ? " 3" : "")
           << "\" NumberType=\"Float\" Precision=\"4\" Format=\"HDF\">" << h5 << ":/fields/" << name
           << "</DataItem>\n    </Attribute>\n";
       }
@@ -209,7 +222,8 @@ const char* DiagnosticsLog::body_header() {
 
 const char* DiagnosticsLog::header() {
   return "step,time,dt,particles,liquid_volume,kinetic_energy,pressure_iterations,"
-         "pressure_residual,step_ms,melted,heat,released,max_speed,particle_imbalance,filled_volume";
+         "pressure_residual,step_ms,melted,heat,released,max_speed,particle_imbalance,filled_"
+         "volume";
 }
 
 void DiagnosticsLog::resume(long long step) {
@@ -269,6 +283,14 @@ FrameData read_frame(const std::string& path) {
     read("/particles/temperature", H5T_NATIVE_FLOAT, d.temperature, 1);
   h5::read_attribute(file, "domain_size", H5T_NATIVE_DOUBLE, d.domain);
   h5::read_attribute(file, "particle_spacing", H5T_NATIVE_DOUBLE, &d.spacing);
+  if (H5Aexists(file, "obstacles") > 0) {
+    hid_t a = H5Aopen(file, "obstacles", H5P_DEFAULT);
+    hid_t sp = H5Aget_space(a);
+    d.obstacles.resize(H5Sget_simple_extent_npoints(sp));
+    H5Aread(a, H5T_NATIVE_DOUBLE, d.obstacles.data());
+    H5Sclose(sp);
+    H5Aclose(a);
+  }
   if (H5Aexists(file, "material_kind") > 0) {
     hid_t a = H5Aopen(file, "material_kind", H5P_DEFAULT);
     hid_t sp = H5Aget_space(a);

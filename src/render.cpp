@@ -99,27 +99,60 @@ void read_ply(const std::string& path, std::vector<float>& pts, std::vector<int>
   if (!in) throw std::runtime_error("cannot read the mesh " + path);
 }
 
-/// Flat-shaded triangles (Lambert, light from the camera and above), depth-tested.
+/// Area-weighted normals at the vertices: shading between them hides the facets.
+std::vector<double> vertex_normals(const std::vector<float>& pts, const std::vector<int>& tri) {
+  std::vector<double> vn(pts.size(), 0.0);
+  for (size_t t = 0; t + 2 < tri.size(); t += 3) {
+    double e1[3], e2[3], n[3];
+    for (int a = 0; a < 3; ++a) {
+      e1[a] = pts[3 * tri[t + 1] + a] - pts[3 * tri[t] + a];
+      e2[a] = pts[3 * tri[t + 2] + a] - pts[3 * tri[t] + a];
+    }
+    cross(e1, e2, n);  // twice the area, outward for floe's winding
+    for (int k = 0; k < 3; ++k)
+      for (int a = 0; a < 3; ++a) vn[3 * tri[t + k] + a] += n[a];
+  }
+  for (size_t v = 0; v < vn.size(); v += 3) normalise(&vn[v]);
+  return vn;
+}
+
+/// What a surface looks like: its colour and how glossy it is.
+struct Look {
+  std::array<std::uint8_t, 3> base;
+  double specular;  // 0: matte
+  bool smooth;      // normals between the vertices (surfaces), or of each face (boxes)
+};
+
+/// Triangles shaded per pixel from normals interpolated between the vertices:
+/// a key light above and to the left of the camera, a weaker fill from the
+/// right, an ambient floor, and a highlight (Blinn-Phong) for glossy looks;
+/// depth-tested against what is drawn.
 void draw_mesh(const Camera& c, const std::vector<float>& pts, const std::vector<int>& tri,
-               std::array<std::uint8_t, 3> base, Image& img) {
+               const Look& look, Image& img) {
   double f[3], r[3], u[3];
   basis(c, f, r, u);
-  double light[3] = {-f[0] + 0.5 * u[0], -f[1] + 0.5 * u[1], -f[2] + 0.5 * u[2]};
-  normalise(light);
+  double key[3], fill[3], half[3];
+  for (int a = 0; a < 3; ++a) {
+    key[a] = -f[a] + 0.9 * u[a] - 0.6 * r[a];
+    fill[a] = -f[a] + 0.2 * u[a] + 0.8 * r[a];
+  }
+  normalise(key);
+  normalise(fill);
+  for (int a = 0; a < 3; ++a) half[a] = key[a] - f[a];
+  normalise(half);
+  std::vector<double> vn = look.smooth ? vertex_normals(pts, tri) : std::vector<double>{};
   for (size_t t = 0; t + 2 < tri.size(); t += 3) {
-    double P[3][3], px[3], py[3], pz[3];
+    double P[3][3], px[3], py[3], pz[3], fn[3];
     bool ok = true;
     for (int k = 0; k < 3; ++k) {
       for (int a = 0; a < 3; ++a) P[k][a] = pts[3 * tri[t + k] + a];
       ok = ok && project(c, P[k], px[k], py[k], pz[k]);
     }
     if (!ok) continue;
-    double e1[3], e2[3], n[3];
+    double e1[3], e2[3];
     for (int a = 0; a < 3; ++a) e1[a] = P[1][a] - P[0][a], e2[a] = P[2][a] - P[0][a];
-    cross(e1, e2, n);
-    normalise(n);
-    double lambert = std::abs(n[0] * light[0] + n[1] * light[1] + n[2] * light[2]);
-    double shade = 0.25 + 0.75 * lambert;
+    cross(e1, e2, fn);
+    normalise(fn);
     int x0 = std::max(0, int(std::floor(std::min({px[0], px[1], px[2]}))));
     int x1 = std::min(img.width - 1, int(std::ceil(std::max({px[0], px[1], px[2]}))));
     int y0 = std::max(0, int(std::floor(std::min({py[0], py[1], py[2]}))));
@@ -129,17 +162,51 @@ void draw_mesh(const Camera& c, const std::vector<float>& pts, const std::vector
     for (int y = y0; y <= y1; ++y)
       for (int x = x0; x <= x1; ++x) {
         double sx = x + 0.5, sy = y + 0.5;
-        double w0 = ((px[1] - sx) * (py[2] - sy) - (px[2] - sx) * (py[1] - sy)) / area;
-        double w1 = ((px[2] - sx) * (py[0] - sy) - (px[0] - sx) * (py[2] - sy)) / area;
-        double w2 = 1 - w0 - w1;
-        if (w0 < 0 || w1 < 0 || w2 < 0) continue;
-        float z = float(w0 * pz[0] + w1 * pz[1] + w2 * pz[2]);
+        double w[3];
+        w[0] = ((px[1] - sx) * (py[2] - sy) - (px[2] - sx) * (py[1] - sy)) / area;
+        w[1] = ((px[2] - sx) * (py[0] - sy) - (px[0] - sx) * (py[2] - sy)) / area;
+        w[2] = 1 - w[0] - w[1];
+        if (w[0] < 0 || w[1] < 0 || w[2] < 0) continue;
+        float z = float(w[0] * pz[0] + w[1] * pz[1] + w[2] * pz[2]);
         size_t i = size_t(y) * img.width + x;
         if (z >= img.depth[i]) continue;
         img.depth[i] = z;
-        for (int k = 0; k < 3; ++k) img.rgb[3 * i + k] = std::uint8_t(base[k] * shade);
+        double n[3] = {fn[0], fn[1], fn[2]};
+        if (look.smooth) {
+          n[0] = n[1] = n[2] = 0;
+          for (int k = 0; k < 3; ++k)
+            for (int a = 0; a < 3; ++a) n[a] += w[k] * vn[3 * tri[t + k] + a];
+          normalise(n);
+        }
+        if (n[0] * f[0] + n[1] * f[1] + n[2] * f[2] > 0)  // the far side seen through a gap
+          for (double& a : n) a = -a;
+        double dk = std::max(0.0, n[0] * key[0] + n[1] * key[1] + n[2] * key[2]);
+        double df = std::max(0.0, n[0] * fill[0] + n[1] * fill[1] + n[2] * fill[2]);
+        double sh = std::max(0.0, n[0] * half[0] + n[1] * half[1] + n[2] * half[2]);
+        double light = 0.22 + 0.68 * dk + 0.18 * df, spec = look.specular * std::pow(sh, 48);
+        for (int k = 0; k < 3; ++k)
+          img.rgb[3 * i + k] = std::uint8_t(std::min(255.0, look.base[k] * light + 255 * spec));
       }
   }
+}
+
+/// An obstacle box as 12 triangles, wound outward.
+void box_mesh(const double* b, std::vector<float>& pts, std::vector<int>& tri) {
+  int first = int(pts.size() / 3);
+  for (int k = 0; k < 8; ++k)
+    for (int a = 0; a < 3; ++a) pts.push_back(float((k >> a) & 1 ? b[3 + a] : b[a]));
+  static const int faces[6][4] = {{0, 2, 6, 4}, {1, 5, 7, 3}, {0, 4, 5, 1},
+                                  {2, 3, 7, 6}, {0, 1, 3, 2}, {4, 6, 7, 5}};
+  for (const auto& q : faces) {
+    for (int k : {q[0], q[1], q[2], q[0], q[2], q[3]}) tri.push_back(first + k);
+  }
+}
+
+void draw_obstacles(const Camera& c, const FrameData& d, Image& img) {
+  std::vector<float> pts;
+  std::vector<int> tri;
+  for (size_t o = 0; o + 5 < d.obstacles.size(); o += 6) box_mesh(&d.obstacles[o], pts, tri);
+  if (!tri.empty()) draw_mesh(c, pts, tri, Look{{150, 150, 155}, 0.0, false}, img);
 }
 
 }  // namespace
@@ -159,16 +226,62 @@ std::array<std::uint8_t, 3> Image::at(int x, int y) const {
 }
 
 Camera default_camera(const double size[3], int width, int height) {
+  const double lo[3] = {0, 0, 0};
+  return framing_camera(lo, size, width, height);
+}
+
+Camera framing_camera(const double lo[3], const double hi[3], int width, int height) {
   Camera c;
   c.width = width, c.height = height;
-  double diag = std::sqrt(size[0] * size[0] + size[1] * size[1] + size[2] * size[2]);
-  for (int a = 0; a < 3; ++a) c.target[a] = 0.5 * size[a];
-  // Back along +z and up a little, far enough that the bounding sphere fits the view.
-  double dist = 0.5 * diag / std::sin(0.5 * c.fov * M_PI / 180.0) * 1.05;
-  double dir[3] = {0.35, 0.45, 1.0};
+  for (int a = 0; a < 3; ++a) c.target[a] = 0.5 * (lo[a] + hi[a]);
+  double dir[3] = {0.35, 0.45, 1.0};  // in front (+z), a little above and to the right
   normalise(dir);
+  double diag = 0;
+  for (int a = 0; a < 3; ++a) diag += (hi[a] - lo[a]) * (hi[a] - lo[a]);
+  // From the distance that fits the bounding sphere, closer or farther until
+  // the box's corners fill 90 % of the picture's narrower side.
+  double dist = std::max(1e-6, 0.5 * std::sqrt(diag) / std::sin(0.5 * c.fov * M_PI / 180.0));
+  for (int it = 0; it < 6; ++it) {
+    for (int a = 0; a < 3; ++a) c.eye[a] = c.target[a] + dist * dir[a];
+    double fill = 0;
+    for (int k = 0; k < 8; ++k) {
+      double p[3], px, py, z;
+      for (int a = 0; a < 3; ++a) p[a] = (k >> a) & 1 ? hi[a] : lo[a];
+      if (!project(c, p, px, py, z)) {
+        fill = 2;
+        break;
+      }
+      fill = std::max({fill, std::abs(px - 0.5 * width) / (0.5 * width),
+                       std::abs(py - 0.5 * height) / (0.5 * height)});
+    }
+    if (fill <= 0) break;
+    dist *= fill / 0.9;
+  }
   for (int a = 0; a < 3; ++a) c.eye[a] = c.target[a] + dist * dir[a];
   return c;
+}
+
+void frame_bounds(const FrameData& d, double lo[3], double hi[3]) {
+  for (int a = 0; a < 3; ++a) lo[a] = 1e300, hi[a] = -1e300;
+  for (size_t p = 0; p < d.material.size(); ++p) {
+    if (!d.material_kind.empty() && d.material_kind[d.material[p]] == kKindAir) continue;
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], double(d.position[3 * p + a]));
+      hi[a] = std::max(hi[a], double(d.position[3 * p + a]));
+    }
+  }
+  for (size_t o = 0; o + 5 < d.obstacles.size(); o += 6)
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], d.obstacles[o + a]);
+      hi[a] = std::max(hi[a], d.obstacles[o + 3 + a]);
+    }
+  // Half a spacing past the outer particles (where their volume ends); an
+  // empty frame shows the domain.
+  for (int a = 0; a < 3; ++a) {
+    if (lo[a] > hi[a]) lo[a] = 0, hi[a] = d.domain[a];
+    lo[a] = std::max(0.0, lo[a] - 0.5 * d.spacing);
+    hi[a] = std::min(d.domain[a] > 0 ? d.domain[a] : hi[a] + 1, hi[a] + 0.5 * d.spacing);
+  }
 }
 
 bool project(const Camera& c, const double p[3], double& px, double& py, double& depth) {
@@ -232,9 +345,15 @@ void write_png(const std::string& path, const Image& img) {
 
 Image render_frame(const std::string& frame, const std::string& out, const RenderOptions& opt) {
   FrameData d = read_frame(frame);
-  Camera cam = opt.has_camera ? opt.camera : default_camera(d.domain, opt.width, opt.height);
+  Camera cam = opt.camera;
+  if (!opt.has_camera) {
+    double lo[3], hi[3];
+    frame_bounds(d, lo, hi);
+    cam = framing_camera(lo, hi, opt.width, opt.height);
+  }
   std::string stem = fs::path(frame).stem().string(), number = stem.substr(stem.find('_') + 1);
   Image img(cam.width, cam.height);
+  draw_obstacles(cam, d, img);
   if (opt.surface) {
     for (const char* phase : {"fluid", "solid"}) {
       fs::path ply = fs::path(out) / "meshes" / (std::string(phase) + "_" + number + ".ply");
@@ -242,7 +361,8 @@ Image render_frame(const std::string& frame, const std::string& out, const Rende
       std::vector<float> pts;
       std::vector<int> tri;
       read_ply(ply.string(), pts, tri);
-      draw_mesh(cam, pts, tri, std::string(phase) == "fluid" ? palette(0) : palette(1), img);
+      bool fluid = std::string(phase) == "fluid";
+      draw_mesh(cam, pts, tri, fluid ? Look{palette(0), 0.45, true} : Look{palette(1), 0.1, true}, img);
     }
     return img;
   }
@@ -254,7 +374,13 @@ Image render_frame(const std::string& frame, const std::string& out, const Rende
     xyz.insert(xyz.end(), &d.position[3 * p], &d.position[3 * p] + 3);
     shown.push_back(c[p]);
   }
-  return render_particles(cam, xyz, shown, 0.5 * d.spacing);
+  Image parts = render_particles(cam, xyz, shown, 0.5 * d.spacing);
+  for (size_t i = 0; i < parts.depth.size(); ++i)  // the obstacles in front of particles stay
+    if (parts.depth[i] < img.depth[i]) {
+      img.depth[i] = parts.depth[i];
+      for (int k = 0; k < 3; ++k) img.rgb[3 * i + k] = parts.rgb[3 * i + k];
+    }
+  return img;
 }
 
 int render_frames(const std::string& out, const RenderOptions& opt, MPI_Comm comm) {
@@ -270,18 +396,35 @@ int render_frames(const std::string& out, const RenderOptions& opt, MPI_Comm com
   if (rank == 0) fs::create_directories(pics);
   MPI_Barrier(comm);
   const std::string prefix = opt.surface ? "surface_" : "frame_";
+  // One camera for the whole movie: it frames what every frame holds.
+  RenderOptions one = opt;
+  if (!opt.has_camera) {
+    double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300}, flo[3], fhi[3];
+    for (size_t i = rank; i < frames.size(); i += size) {
+      frame_bounds(read_frame(frames[i]), flo, fhi);
+      for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], flo[a]), hi[a] = std::max(hi[a], fhi[a]);
+    }
+    MPI_Allreduce(MPI_IN_PLACE, lo, 3, MPI_DOUBLE, MPI_MIN, comm);
+    MPI_Allreduce(MPI_IN_PLACE, hi, 3, MPI_DOUBLE, MPI_MAX, comm);
+    one.camera = framing_camera(lo, hi, opt.width, opt.height);
+    one.has_camera = true;
+  }
   int drawn = 0;
   for (size_t i = rank; i < frames.size(); i += size) {
     std::string stem = fs::path(frames[i]).stem().string(),
                 number = stem.substr(stem.find('_') + 1);
-    Image img = render_frame(frames[i], out, opt);
+    Image img = render_frame(frames[i], out, one);
     write_png((pics / (prefix + number + ".png")).string(), img);
     ++drawn;
   }
   int total = 0;
   MPI_Allreduce(&drawn, &total, 1, MPI_INT, MPI_SUM, comm);
-  if (rank == 0 && total > 1 && std::system("command -v ffmpeg > /dev/null 2>&1") == 0) {
-    std::string cmd = "ffmpeg -y -loglevel error -framerate 30 -pattern_type glob -i '" +
+  bool ffmpeg = std::system("command -v ffmpeg > /dev/null 2>&1") == 0;
+  if (rank == 0 && total > 1 && !ffmpeg)
+    std::printf("floe render: no movie (ffmpeg is not on PATH; Debian: apt install ffmpeg)\n");
+  if (rank == 0 && total > 1 && ffmpeg) {
+    std::string cmd = "ffmpeg -y -loglevel error -framerate " + std::to_string(opt.fps) +
+                      " -pattern_type glob -i '" +
                       (pics / (prefix + "*.png")).string() + "' -pix_fmt yuv420p -vf " +
                       "'pad=ceil(iw/2)*2:ceil(ih/2)*2' '" +
                       (pics / (opt.surface ? "surface.mp4" : "movie.mp4")).string() + "'";

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "floe/output.hpp"
 #include "floe/render.hpp"
 #include "floe/run.hpp"
 #include "floe/surface.hpp"
@@ -180,4 +181,54 @@ TEST(Render, FramesBecomePictures) {
     EXPECT_TRUE(fs::exists(out + "/render/frame_000001.png"));
     fs::remove_all(out);
   }
+}
+
+TEST(Render, TheCameraFramesWhatIsThereAndDrawsObstacles) {
+  FLOE_REQUIRE_BACKEND();
+  long long pid = getpid();
+  MPI_Bcast(&pid, 1, MPI_LONG_LONG, 0, MPI_COMM_WORLD);
+  std::string out = (fs::temp_directory_path() / ("floe_frame_" + std::to_string(pid))).string();
+  // Water in one corner of a large tank, an obstacle beside it.
+  floe::Scene s = floe::test::scene_from(R"(
+domain: {size: [2, 2, 2], cell_size: 0.125}
+materials: {water: {density: 1000}}
+fluids: [{shape: box, material: water, min: [0, 0, 0], max: [0.5, 0.25, 0.5]}]
+obstacles: [{shape: box, min: [0.6, 0, 0], max: [0.7, 0.3, 0.5]}]
+time: {frames: 1, fps: 30}
+)");
+  floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
+  floe::RunOptions opt;
+  opt.out = out;
+  opt.quiet = true;
+  floe::run(sim, opt);
+  if (floe::test::world_rank() != 0) return;
+  std::string frame = out + "/frames/frame_000001.h5";
+  floe::FrameData d = floe::read_frame(frame);
+  ASSERT_EQ(d.obstacles.size(), 6u);
+  EXPECT_EQ(d.obstacles[0], 0.6);
+  EXPECT_EQ(d.obstacles[3], 0.7);
+  floe::RenderOptions ro;
+  ro.width = 320, ro.height = 180;
+  // What is drawn (not the grey backdrop, whose three channels are equal) spans
+  // more than half the picture's width or height, over twice what it spans
+  // when the camera frames the 2 m domain.
+  auto drawn_height = [&](const floe::Image& img) {
+    int top = img.height, bottom = -1, left = img.width, right = -1;
+    for (int y = 0; y < img.height; ++y)
+      for (int x = 0; x < img.width; ++x) {
+        auto c = img.at(x, y);
+        if (c[0] == c[1] && c[1] == c[2]) continue;
+        top = std::min(top, y), bottom = std::max(bottom, y);
+        left = std::min(left, x), right = std::max(right, x);
+      }
+    if (bottom < top) return 0.0;
+    return std::max(double(bottom - top + 1) / img.height, double(right - left + 1) / img.width);
+  };
+  double framed = drawn_height(floe::render_frame(frame, out, ro));
+  ro.camera = floe::default_camera(d.domain, ro.width, ro.height);
+  ro.has_camera = true;
+  double whole = drawn_height(floe::render_frame(frame, out, ro));
+  EXPECT_GT(framed, 0.5);
+  EXPECT_LT(whole, 0.5 * framed) << "framed " << framed;
+  fs::remove_all(out);
 }

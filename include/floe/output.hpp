@@ -76,6 +76,7 @@ struct FrameData {
   std::vector<int> body;           // empty without bodies
   std::vector<float> temperature;  // empty without heat
   std::vector<int> material_kind;  // MaterialKind per material
+  std::vector<double> obstacles;   // static boxes: lo x, y, z, hi x, y, z each (6 per box)
   double domain[3] = {0, 0, 0};    // m
   double spacing = 0;              // particle spacing h / cbrt(particles per cell), m
 };

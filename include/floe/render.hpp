@@ -20,6 +20,13 @@ struct Camera {
 /// \brief A camera that frames a domain [0, size]: in front (+z), a little
 /// above, looking at the centre, the whole box in view.
 Camera default_camera(const double size[3], int width = 960, int height = 540);
+/// \brief A camera from the same side that frames the box [lo, hi]: its
+/// corners fill 90 % of the picture's narrower extent.
+Camera framing_camera(const double lo[3], const double hi[3], int width = 960, int height = 540);
+struct FrameData;
+/// \brief What a picture of the frame must show: its particles (air left
+/// out) and obstacles, half a spacing wider, within the domain.
+void frame_bounds(const FrameData& d, double lo[3], double hi[3]);
 
 /// \brief Pixel coordinates (x right, y down) and depth of world point p;
 /// false when p is behind the camera.
@@ -49,13 +56,15 @@ struct RenderOptions {
   int fps = 30;  // of the movie
 };
 
-/// \brief One frame file to a picture (OUT: where its meshes are, for `surface`).
+/// \brief One frame file to a picture (OUT: where its meshes are, for `surface`),
+/// obstacles drawn; without a camera, one that frames this frame.
 Image render_frame(const std::string& frame, const std::string& out, const RenderOptions& opt);
 
 /// \brief floe render: every frame under OUT/frames to OUT/render/frame_NNNNNN.png
-/// (surface_NNNNNN.png with `surface`)
-/// (frames shared among the ranks), then OUT/render/movie.mp4 if ffmpeg is on
-/// PATH. Returns the number of pictures.
+/// (surface_NNNNNN.png with `surface`) (frames shared among the ranks), all from
+/// one camera that frames every frame unless one is given, then
+/// OUT/render/movie.mp4 at opt.fps if ffmpeg is on PATH (or a line saying it is
+/// not). Returns the number of pictures.
 int render_frames(const std::string& out, const RenderOptions& opt, MPI_Comm comm);
 
 }  // namespace floe
