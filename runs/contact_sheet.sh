@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# The paper's figure scenes at a quick size, each run a few frames, rendered
-# (particles by material, from the default camera) and tiled into
-# docs/contact_sheet.png. Builds nothing: give it the floe binary.
+# The paper's figure scenes at a quick size, each run a few frames, meshed
+# (smoothed surfaces, floe mesh's default), rendered from the camera that frames
+# them and tiled into docs/contact_sheet.png. Builds nothing: give it the floe binary.
 #   runs/contact_sheet.sh [path/to/floe]
 set -euo pipefail
 floe=${1:-build/floe}
@@ -12,9 +12,12 @@ items=()
 shoot() {  # shoot NAME TITLE FRAMES [--set ...]
   local name=$1 title=$2 frames=$3
   shift 3
-  "$floe" run "$root/runs/$name.yaml" --quiet --out "$tmp/$name" --set time.frames="$frames" "$@" > /dev/null
-  "$floe" render "$tmp/$name" --size 640x400 > /dev/null
-  items+=("$title (frame $frames)=$tmp/$name/render/frame_$(printf %06d "$frames").png")
+  # Only the first and the shown frame are written (and meshed).
+  "$floe" run "$root/runs/$name.yaml" --quiet --out "$tmp/$name" --set time.frames="$frames" \
+    --set output.every="$frames" "$@" > /dev/null
+  "$floe" mesh "$tmp/$name" > /dev/null
+  "$floe" render "$tmp/$name" --surface --size 640x400 > /dev/null
+  items+=("$title (frame $frames)=$tmp/$name/render/surface_$(printf %06d "$frames").png")
 }
 shoot fig01_soft_bodies "Fig. 1 soft bodies" 20
 shoot fig06_melting "Fig. 6 melting" 20

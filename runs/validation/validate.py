@@ -7,6 +7,7 @@ three resolutions, its error against the formula, the observed order and a plot.
 
 --coarse   each case at its coarsest resolution only; exits 1 when a case's
            error passes its threshold (what CI runs, `ctest -R validation`).
+--reuse    analyse the runs already under --work instead of running them again.
 Without it every resolution runs, and docs/validation.md and its plots
 (docs/validation/*.png) are rewritten from the results.
 
@@ -88,6 +89,13 @@ class Sloshing(Case):
     threshold = 0.15
     L, d, A, ly = 1.0, 0.5, 0.04, 0.75
 
+    note = ("A quasi-2-D tank (2 cells thick between free-slip walls), the surface started as "
+            "d + A cos(pi x / L) with A/d = 0.08, read at the left wall from a column of probes "
+            "(the height: h times the fractions, each capped at 1). The frequency from the zero "
+            "crossings over three periods; the 32-cell run's 0.0 % is closer than its grid "
+            "deserves (the 64-cell run's 0.7 % is the honest size of the error), so no order is "
+            "read from it. Linear theory has no damping; floe's run at 16 and 32 cells loses "
+            "amplitude at 0.04 1/s, at 64 none measurable.")
     def h(self, n):
         return self.L / n
 
@@ -152,6 +160,12 @@ class DamBreak(Case):
     threshold = 0.30
     h0, x0, L, ly, t_end = 0.1, 0.5, 3.0, 0.25, 0.9
 
+    note = ("A quasi-2-D channel; the depth from the frames' fraction field. Ritter's solution "
+            "holds for shallow water on a frictionless dry bed: the front's tip thins to nothing, "
+            "so the point where the depth is h0/10 is followed instead of the tip, from 0.3 s "
+            "(t sqrt(g/h0) = 3, past the first vertical collapse) to 0.9 s. Near x = 0 the "
+            "rarefaction has met the back wall by 0.5 s and the profile there is no longer "
+            "Ritter's (left end of the plot).")
     def h(self, n):
         return self.h0 / n
 
@@ -227,6 +241,11 @@ class Torricelli(Case):
     threshold = 0.25
     wall, thick, y0, slot, H, lx, ly, t_end = 0.3, 0.04, 0.05, 0.05, 0.5, 1.0, 0.6, 0.5
 
+    note = ("A quasi-2-D tank drains through a slot 0.05 m high in its 0.04 m wall; the jet "
+            "speed is read by a probe half a slot past the wall at the slot's middle, the level "
+            "by a column of probes inside the tank, from 0.15 s (the jet formed) to 0.5 s. A "
+            "real orifice's velocity coefficient is 0.97-0.99; floe reaches 1.01 at 320 cells "
+            "per metre (16 across the slot), 0.84 with 4 across it.")
     def h(self, n):
         return 1.0 / n
 
@@ -391,6 +410,8 @@ class HeatSlab(Case):
     threshold = 0.08
     kappa, t_end = 1e-3, 10.0
 
+    note = ("A bar 4 cells across, left half at 1, right half at 0, insulated; the grid "
+            "temperature along its axis at t = 10 s from a line of probes.")
     def h(self, n):
         return 1.0 / n
 
@@ -441,6 +462,9 @@ class HeatSphere(Case):
     threshold = 0.15
     kappa, R, t_end, size = 1e-3, 0.1, 2.0, 0.6
 
+    note = ("A sphere of radius 0.1 m at 1 in a 0.6 m box at 0, zero gravity; at 2 s the walls "
+            "lie 4.5 sqrt(kappa t) beyond the sphere's surface, so the unbounded solution "
+            "holds there. Read along a radius by probes at the cells' centres.")
     def h(self, n):
         return self.size / n
 
@@ -502,6 +526,10 @@ class DropAtRest(Case):
     threshold = 0.5  # cells
     unit = "cells"
 
+    note = ("Zero gravity, and floe has no surface tension: nothing should move, and "
+            "nothing does (the largest speed is round-off). The case guards the immiscible "
+            "constraint (Sec. 6) against drifting on its own; a drop under surface tension, "
+            "where spurious currents are the real test, is outside floe's method.")
     def h(self, n):
         return 0.5 / n
 
@@ -552,23 +580,30 @@ def run_case(args, case, n, variant=None):
     if args.ranks > 1:
         cmd = ["mpirun", "-n", str(args.ranks)] + cmd
     t0 = time.time()
-    with open(os.path.join(work, "run.log"), "w") as log:
-        rc = subprocess.call(cmd, stdout=log, stderr=subprocess.STDOUT)
-    if rc != 0:
-        raise RuntimeError("%s: floe exited %d (see %s/run.log)" % (tag, rc, work))
+    reuse = args.reuse and os.path.exists(os.path.join(out, "diagnostics.csv"))
+    if not reuse:
+        with open(os.path.join(work, "run.log"), "w") as log:
+            rc = subprocess.call(cmd, stdout=log, stderr=subprocess.STDOUT)
+        if rc != 0:
+            raise RuntimeError("%s: floe exited %d (see %s/run.log)" % (tag, rc, work))
     r = case.analyse(out, n)
     r["seconds"] = time.time() - t0
     return r
 
 
 def order(runs, case):
-    """Observed order from the two finest resolutions: log(e1/e2) / log(h1/h2)."""
-    if len(runs) < 2:
-        return float("nan")
+    """Observed order from the two finest resolutions, log(e1/e2) / log(h1/h2),
+    as text; a dash where the errors do not fall from grid to grid."""
+    errs = [r["error"] for _, r in runs]
+    if len(runs) < 2 or min(errs) <= 0 or any(b >= a for a, b in zip(errs, errs[1:])):
+        return "-"
     (n1, r1), (n2, r2) = runs[-2], runs[-1]
-    if r1["error"] <= 0 or r2["error"] <= 0:
-        return float("nan")
-    return math.log(r1["error"] / r2["error"]) / math.log(case.h(n1) / case.h(n2))
+    return "%.2f" % (math.log(r1["error"] / r2["error"]) / math.log(case.h(n1) / case.h(n2)))
+
+
+def cell(text):
+    """Text for a markdown table cell (a bar would end the cell)."""
+    return str(text).replace("|", "\\|")
 
 
 def fmt_err(case, e):
@@ -597,9 +632,9 @@ def write_doc(args, results):
         if case.unit:
             below = next((str(n) for n, r in runs if r["error"] < 0.5), "not reached") + " (0.5 cell)"
         fin = runs[-1][1]
-        lines.append("| %s | %s | %s | %.4g | %.4g | %s | %.2f | %s | %s |" % (
-            case.title, case.reference, case.quantity, fin["value"], fin["reference"], errs,
-            order(runs, case), below, fmt_err(case, case.threshold)))
+        lines.append("| %s | %s | %s | %.4g | %.4g | %s | %s | %s | %s |" % (
+            cell(case.title), cell(case.reference), cell(case.quantity), fin["value"], fin["reference"],
+            errs, order(runs, case), below, fmt_err(case, case.threshold)))
     lines.append("")
     for case, runs, variants in results:
         fig, ax = plt.subplots(figsize=(8, 3.6), constrained_layout=True)
@@ -635,6 +670,7 @@ def main():
     ap.add_argument("--work", default="out/validation")
     ap.add_argument("--doc", default=os.path.join(os.path.dirname(__file__), "..", "..", "docs", "validation.md"))
     ap.add_argument("--device", default="")
+    ap.add_argument("--reuse", action="store_true", help="analyse the runs already in --work")
     args = ap.parse_args()
     args.floe = os.path.abspath(args.floe)
     if not args.device:
