@@ -197,11 +197,12 @@ ContactSums contact(Simulation& sim, Pass pass) {
           for (int a = 0; a < 3; ++a)
             if (pushed[a] == 0) u[a] *= 1.0 - w.d[m];
         }
-        if (pass.velocities) v[p] = Vec3f{float(u[0]), float(u[1]), float(u[2])};
         if (!rg[b]) {  // a soft body: this particle alone
+          if (pass.velocities) v[p] = Vec3f{float(u[0]), float(u[1]), float(u[2])};
           x[p] = Vec3f{float(q[0]), float(q[1]), float(q[2])};
           return;
         }
+        // A rigid body's velocity changes as a whole (rigid_wall_impulses).
         for (int a = 0; a < 3; ++a) {
           double d = q[a] - start[a];
           if (d > 0) atomic_max_nonneg(D + 6 * b + a, d);
@@ -324,6 +325,41 @@ void pair_impulses(const Simulation& sim, const std::vector<double>& pairs,
     }
 }
 
+/// Eq. 18 for a rigid body as a whole: where the walls or an obstacle moved it
+/// back along an axis (t, this step) while its centre was moving into them,
+/// its velocity along that axis comes back gamma times reversed, and along the
+/// other axes loses the share d (friction); an impulse on the body, its spin
+/// kept. Adds the velocity changes to kick.
+void rigid_wall_impulses(Simulation& sim, const std::vector<double>& t, std::vector<double>& kick) {
+  int nb = int(sim.bodies.size());
+  std::vector<int> rigid = rigid_bodies(sim);
+  bool any = false;
+  for (int b = 0; b < nb; ++b)
+    for (int a = 0; a < 3; ++a) any = any || (rigid[b] && t[3 * b + a] != 0);
+  if (!any) return;
+  // The velocity of each body's centre now (mass, momentum), from its particles.
+  MaterialTable mt = material_table(sim.scene);
+  const Vec3f* v = sim.particles.v.data();
+  const int* mat = sim.particles.material.data();
+  std::vector<double> now = sum_over_bodies<4>(sim, FLOE_LAMBDA(Index p, double* o) {
+    double m = mt.mass[mat[p]];
+    o[0] = m, o[1] = m * v[p].x, o[2] = m * v[p].y, o[3] = m * v[p].z;
+  });
+  for (int b = 0; b < nb; ++b) {
+    if (!rigid[b] || !(now[4 * b] > 0)) continue;
+    const Material& mtl = sim.scene.materials[sim.bodies[b].material];
+    const double* into = sim.bodies[b].velocity;  // its centre's over the step, before contact
+    bool hit = false;
+    for (int a = 0; a < 3; ++a) hit = hit || t[3 * b + a] * into[a] < 0;
+    if (!hit) continue;
+    for (int a = 0; a < 3; ++a) {
+      double V = now[4 * b + 1 + a] / now[4 * b];
+      bool normal = t[3 * b + a] * into[a] < 0;
+      kick[3 * b + a] += normal ? -mtl.bounce * into[a] - V : (t[3 * b + a] == 0 ? -mtl.damping * V : 0.0);
+    }
+  }
+}
+
 }  // namespace
 
 void virtual_boundary(Simulation& sim, double dt) {
@@ -356,13 +392,15 @@ void virtual_boundary(Simulation& sim, double dt) {
   // and the impulses of the bodies it touches.
   std::vector<double> kick(3 * nb, 0.0);
   pair_impulses(sim, pairs, kick);
+  rigid_wall_impulses(sim, walls.t, kick);
+  std::vector<int> rigid = rigid_bodies(sim);
   bool any = false;
   for (int b = 0; b < nb; ++b) {
     const Body& body = sim.bodies[b];
     double gamma = sim.scene.materials[body.material].bounce;
     for (int a = 0; a < 3; ++a) {
       double& k = kick[3 * b + a];
-      if (body.members > 0) k += gamma * c.pushed[3 * b + a] / (body.members * dt);
+      if (body.members > 0 && !rigid[b]) k += gamma * c.pushed[3 * b + a] / (body.members * dt);
       any = any || k != 0;
     }
   }

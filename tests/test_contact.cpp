@@ -169,3 +169,33 @@ flip: {ratio: 0.95, particles_per_cell: 8, seed: 1}
     EXPECT_LT(worst, 0.01 * s.h) << "gravity " << gravity << ": moved from where it was put, m";
   }
 }
+
+TEST(Contact, ARigidBodyBouncesOffAWallAsItsBounceSays) {
+  FLOE_REQUIRE_BACKEND();
+  // A rigid cube at 1 m/s into the wall x = 1 in zero gravity, nothing else in
+  // the box: it comes back at gamma times its speed (Eq. 18 on the body as a
+  // whole). Measured from its centre after the bounce.
+  for (double gamma : {0.0, 0.5, 1.0}) {
+    floe::Scene s = floe::test::scene_from(R"(
+domain: {size: [1, 0.5, 0.5], cell_size: 0.03125}
+gravity: [0, 0, 0]
+materials: {steel: {density: 2000, mode: rigid, alpha: 1.0, bounce: )" + std::to_string(gamma) + R"(}}
+bodies: [{shape: box, material: steel, min: [0.4, 0.15, 0.15], max: [0.6, 0.35, 0.35], velocity: [1, 0, 0]}]
+time: {frames: 20, fps: 30}
+)");
+    floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
+    floe::RunOptions opt;
+    opt.write = false;
+    opt.quiet = true;
+    std::vector<std::pair<double, double>> track;  // time, centre x
+    opt.after_step = [&](floe::Simulation& sm) { track.push_back({sm.time, rigid_fit(sm, 0).com(0)}); };
+    floe::run(sim, opt);
+    // It meets the wall at 0.39 s; from 0.45 s it has left it.
+    size_t a = 0, b = track.size() - 1;
+    while (a < b && track[a].first < 0.45) ++a;
+    double v = (track[b].second - track[a].second) / (track[b].first - track[a].first);
+    EXPECT_LT(v, 0.01) << "gamma " << gamma << ": still moving into the wall";
+    // The liquid solve the body takes part in holds it back a little as it leaves the wall.
+    EXPECT_NEAR(-v, gamma, 0.2 * gamma + 0.03) << "gamma " << gamma << ": rebound speed, m/s";
+  }
+}
