@@ -635,7 +635,11 @@ def write_doc(args, results):
         lines.append("| %s | %s | %s | %.4g | %.4g | %s | %s | %s | %s |" % (
             cell(case.title), cell(case.reference), cell(case.quantity), fin["value"], fin["reference"],
             errs, order(runs, case), below, fmt_err(case, case.threshold)))
-    lines.append("")
+    reached = [c.title for c, runs, _ in results
+               if any(r["error"] < (0.5 if c.unit else 0.05) for _, r in runs)]
+    missed = [c.title for c, runs, _ in results if c.title not in reached]
+    lines += ["", "%d of %d cases come within 5 %% (half a cell for the drift) at the grids run%s" % (
+        len(reached), len(results), "; these do not: " + "; ".join(missed) + "." if missed else "."), ""]
     for case, runs, variants in results:
         fig, ax = plt.subplots(figsize=(8, 3.6), constrained_layout=True)
         case.plot(ax, runs)
@@ -649,11 +653,13 @@ def write_doc(args, results):
             ", ".join(str(n) for n, _ in runs),
             "; ".join("%s: %s" % (n, r["extra"]) for n, r in runs if r["extra"])) if any(
             r["extra"] for _, r in runs) else "Resolutions (cells): %s." % ", ".join(str(n) for n, _ in runs))
+        if variants:
+            lines.append("")
         for variant, vr in variants:
             lines.append("- %s: %s." % (" / ".join(variant), "; ".join(
                 "%s cells: error %s, %s" % (n, fmt_err(case, r["error"]), r["extra"]) for n, r in vr)))
         if case.note:
-            lines.append(case.note)
+            lines += ["", case.note]
         lines += ["", "![%s](validation/%s.png)" % (case.name, case.name), ""]
     with open(args.doc, "w") as f:
         f.write("\n".join(lines))
