@@ -257,6 +257,11 @@ int run_command(const Args& args, int rank) {
         s.start.filled_volume, s.end.filled_volume,
         s.start.filled_volume > 0 ? 100 * (s.end.filled_volume / s.start.filled_volume - 1) : 0.0);
     std::printf("%s", table.c_str());
+    if (s.frames_written > 0)
+      std::printf("frames: %d written, %.3f s each %s; the steps waited %.3f s a frame\n",
+                  s.frames_written, s.frame_seconds / s.frames_written,
+                  s.frames_in_background ? "in the background" : "in the step loop",
+                  s.frame_wait_seconds / s.frames_written);
   }
   double peak = double(floe::memory::peak_bytes(ex.backend));
   double n = double(s.end.particles > 0 ? s.end.particles : 1) / sim.dec.size;
@@ -285,6 +290,10 @@ int main(int argc, char** argv) {
   split_args(argc, argv, ours, petsc);
   int pargc = int(petsc.size());
   char** pargv = petsc.data();
+  // Threads may call MPI (frames are written by a thread of their own), and
+  // MPI comes up before PETSc so that PETSc does not start it single-threaded.
+  int provided = MPI_THREAD_SINGLE;
+  MPI_Init_thread(&pargc, &pargv, MPI_THREAD_MULTIPLE, &provided);
   if (PetscInitialize(&pargc, &pargv, nullptr, nullptr)) return 1;
   int rank = 0;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
@@ -309,5 +318,6 @@ int main(int argc, char** argv) {
     MPI_Abort(MPI_COMM_WORLD, 1);
   }
   PetscFinalize();
+  MPI_Finalize();
   return code;
 }

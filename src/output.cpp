@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -27,8 +28,16 @@ void write_file_atomically(const std::string& path, const std::string& text) {
   fs::rename(tmp, path);
 }
 
-FrameWriter::FrameWriter(const Simulation& sim, const std::string& dir) : dir_(dir) {
+FrameWriter::FrameWriter(const Simulation& sim, const std::string& dir)
+    : dir_(dir), scene_(&sim.scene) {
   rank_ = sim.dec.rank;
+  MPI_Comm_dup(sim.dec.comm, &comm_);
+  int level = MPI_THREAD_SINGLE;
+  MPI_Query_thread(&level);
+  background_ = sim.scene.output.background && level == MPI_THREAD_MULTIPLE;
+  if (sim.scene.output.background && !background_ && rank_ == 0)
+    std::fprintf(stderr, "floe: output.background: this MPI gives no MPI_THREAD_MULTIPLE; "
+                         "frames are written in the step loop\n");
   has_bodies_ = !sim.bodies.empty();
   has_heat_ = sim.scene.heat.on;
   fields_ = sim.scene.output.fields;
@@ -81,16 +90,67 @@ void write_scene_facts(hid_t file, const Scene& s) {
 }
 }  // namespace
 
-void FrameWriter::write(Simulation& sim, int frame) {
-  MPI_Comm comm = sim.dec.comm;
-  HostParticles hp = to_host(sim.particles);
-  long long n = hp.size(), offset = 0, total = 0;
-  MPI_Exscan(&n, &offset, 1, MPI_LONG_LONG, MPI_SUM, comm);
-  if (sim.dec.rank == 0) offset = 0;
-  MPI_Allreduce(&n, &total, 1, MPI_LONG_LONG, MPI_SUM, comm);
+FrameWriter::Snapshot FrameWriter::snapshot(Simulation& sim, int frame) const {
+  Snapshot shot;
+  shot.frame = frame;
+  shot.time = sim.time;
+  shot.step = sim.step;
+  shot.particles = to_host(sim.particles);
+  long long n = shot.particles.size();
+  MPI_Exscan(&n, &shot.offset, 1, MPI_LONG_LONG, MPI_SUM, sim.dec.comm);
+  if (sim.dec.rank == 0) shot.offset = 0;
+  MPI_Allreduce(&n, &shot.total, 1, MPI_LONG_LONG, MPI_SUM, sim.dec.comm);
+  const GridView& v = sim.grid.view;
+  for (int a = 0; a < 3; ++a) shot.lo[a] = v.lo[a], shot.count[a] = v.hi[a] - v.lo[a];
+  for (const std::string& name : fields_) shot.fields.push_back(cell_field(sim, name));
+  return shot;
+}
 
-  std::string final_path = frame_path(frame), tmp = final_path + ".tmp";
-  hid_t file = h5::open_parallel(tmp, comm, true);
+void FrameWriter::write(Simulation& sim, int frame) {
+  wait();
+  double t0 = MPI_Wtime();
+  auto shot = std::make_shared<Snapshot>(snapshot(sim, frame));
+  if (!background_) {
+    write_snapshot(*shot);
+    waited_ += MPI_Wtime() - t0;
+    ++frames_;
+    return;
+  }
+  // The step loop goes on while this rank's share goes to the file: one frame
+  // in flight, on a communicator of its own (MPI_THREAD_MULTIPLE).
+  worker_ = std::thread([this, shot] {
+    try {
+      write_snapshot(*shot);
+    } catch (...) {
+      failure_ = std::current_exception();
+    }
+  });
+  waited_ += MPI_Wtime() - t0;
+  ++frames_;
+}
+
+void FrameWriter::wait() {
+  double t0 = MPI_Wtime();
+  if (worker_.joinable()) worker_.join();
+  waited_ += MPI_Wtime() - t0;
+  if (failure_) {
+    std::exception_ptr e = failure_;
+    failure_ = nullptr;
+    std::rethrow_exception(e);
+  }
+}
+
+FrameWriter::~FrameWriter() {
+  if (worker_.joinable()) worker_.join();
+  if (comm_ != MPI_COMM_NULL) MPI_Comm_free(&comm_);
+}
+
+void FrameWriter::write_snapshot(const Snapshot& shot) {
+  double t0 = MPI_Wtime();
+  const HostParticles& hp = shot.particles;
+  const long long n = hp.size(), offset = shot.offset, total = shot.total;
+  std::string final_path = frame_path(shot.frame), tmp = final_path + ".tmp";
+  hid_t file = h5::open_parallel(tmp, comm_, true);
   if (file < 0) throw std::runtime_error("HDF5: cannot create " + tmp);
   hid_t dxpl = H5Pcreate(H5P_DATASET_XFER);
   H5Pset_dxpl_mpio(dxpl, H5FD_MPIO_COLLECTIVE);
@@ -99,41 +159,39 @@ void FrameWriter::write(Simulation& sim, int frame) {
   h5::write_rows(g, "velocity", H5T_NATIVE_FLOAT, hp.v.data(), total, offset, n, 3, dxpl);
   h5::write_rows(g, "material", H5T_NATIVE_INT32, hp.material.data(), total, offset, n, 1, dxpl);
   h5::write_rows(g, "id", H5T_NATIVE_INT64, hp.id.data(), total, offset, n, 1, dxpl);
-  if (!sim.bodies.empty())
+  if (has_bodies_)
     h5::write_rows(g, "body", H5T_NATIVE_INT32, hp.body.data(), total, offset, n, 1, dxpl);
-  if (sim.scene.heat.on)
+  if (has_heat_)
     h5::write_rows(g, "temperature", H5T_NATIVE_FLOAT, hp.temperature.data(), total, offset, n, 1,
                    dxpl);
   H5Gclose(g);
-  if (!fields_.empty()) {
+  if (!shot.fields.empty()) {
     // Cell-centred fields, each rank its box: ParaView shows them beside the particles.
-    const GridView& v = sim.grid.view;
-    int count[3] = {v.hi[0] - v.lo[0], v.hi[1] - v.lo[1], v.hi[2] - v.lo[2]};
     g = H5Gcreate2(file, "fields", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    for (const std::string& name : fields_) {
-      CellField f = cell_field(sim, name);
-      h5::write_box(g, name.c_str(), f.values.data(), v.n, v.lo, count, f.components, dxpl);
-    }
+    for (const CellField& f : shot.fields)
+      h5::write_box(g, f.name.c_str(), f.values.data(), cells_, shot.lo, shot.count, f.components,
+                    dxpl);
     H5Gclose(g);
   }
-  long long step = sim.step;
-  h5::write_attribute(file, "time", H5T_NATIVE_DOUBLE, &sim.time);
+  long long step = shot.step;
+  h5::write_attribute(file, "time", H5T_NATIVE_DOUBLE, &shot.time);
   h5::write_attribute(file, "step", H5T_NATIVE_INT64, &step);
-  h5::write_string(file, "scene_hash", sim.scene.text_hash);
+  h5::write_string(file, "scene_hash", scene_->text_hash);
   h5::write_string(file, "version", "floe 0.1.0");
   int format = kFrameFormat;
   h5::write_attribute(file, "format_version", H5T_NATIVE_INT, &format);
-  write_provenance(file, sim.scene);
-  write_scene_facts(file, sim.scene);
+  write_provenance(file, *scene_);
+  write_scene_facts(file, *scene_);
   H5Pclose(dxpl);
   h5::check(H5Fclose(file), "H5Fclose");
-  MPI_Barrier(comm);
+  MPI_Barrier(comm_);
   if (rank_ == 0) {
     fs::rename(tmp, final_path);
-    written_.push_back({frame, sim.time, total});
+    written_.push_back({shot.frame, shot.time, total});
     write_xdmf();
   }
-  MPI_Barrier(comm);
+  MPI_Barrier(comm_);
+  writing_ += MPI_Wtime() - t0;
 }
 
 void FrameWriter::resume(int last) {

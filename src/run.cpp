@@ -197,6 +197,7 @@ RunSummary run(Simulation& sim, const RunOptions& opt) {
   };
   CheckpointClock ckpt{sim.scene.output};
   auto checkpoint = [&] {
+    if (writer) writer->wait();  // HDF5 takes one caller at a time
     write_checkpoint(sim, dir, sim.scene.output.checkpoint_keep);
     sum.checkpoint = checkpoint_path(dir, sim.step);
     ckpt.last = MPI_Wtime();
@@ -277,16 +278,25 @@ RunSummary run(Simulation& sim, const RunOptions& opt) {
     sim.frame = frame;
     if (writer && opt.frames && frame % sim.scene.output.every == 0) {
       writer->write(sim, frame);
-      if (opt.preview > 0 && sim.dec.rank == 0 &&
-          (frame / sim.scene.output.every) % opt.preview == 0)
-        write_png(dir + "/preview.png",
-                  render_frame(writer->frame_path(frame), dir, RenderOptions{}));
+      if (opt.preview > 0 && (frame / sim.scene.output.every) % opt.preview == 0) {
+        writer->wait();
+        if (sim.dec.rank == 0)
+          write_png(dir + "/preview.png",
+                    render_frame(writer->frame_path(frame), dir, RenderOptions{}));
+      }
     }
     flush_logs();
     if (opt.write && ckpt.frame_due(frame)) checkpoint();
     if (!opt.quiet) progress(sim, frame, t_total, ms, MPI_Wtime() - wall0, true);
   }
   flush_logs();
+  if (writer) {
+    writer->wait();
+    sum.frames_written = writer->frames();
+    sum.frame_seconds = writer->writing();
+    sum.frame_wait_seconds = writer->waited();
+    sum.frames_in_background = writer->background();
+  }
   sum.wall_seconds = MPI_Wtime() - wall0;
   sum.end = measure(sim);
   if (sim.dec.rank == 0 && !opt.quiet && isatty(STDERR_FILENO)) std::fprintf(stderr, "\n");

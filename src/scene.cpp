@@ -464,7 +464,8 @@ const std::vector<std::string>& field_names() {
 
 void read_output(const Reader& r, Scene& s) {
   r.allow({"directory", "every", "checkpoint_every", "checkpoint_minutes", "checkpoint_keep",
-           "fields"});
+           "fields", "background"});
+  if (r.has("background")) s.output.background = r["background"].boolean();
   if (r.has("fields")) {
     Reader f = r["fields"];
     for (size_t i = 0; i < f.size(); ++i) {

@@ -4,6 +4,8 @@
 
 int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
+  int provided = MPI_THREAD_SINGLE;  // as floe's main: frames are written by a thread
+  MPI_Init_thread(&argc, &argv, MPI_THREAD_MULTIPLE, &provided);
   PetscInitialize(&argc, &argv, nullptr, nullptr);
   int rank = 0;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
@@ -16,5 +18,6 @@ int main(int argc, char** argv) {
   int any = 0;
   MPI_Allreduce(&r, &any, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
   PetscFinalize();
+  MPI_Finalize();
   return any;
 }

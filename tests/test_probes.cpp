@@ -240,3 +240,33 @@ TEST(Frames, OtherFormatsAreRefusedAndOldFramesRead) {
   edit(dir + "/foreign.h5", [](hid_t f) { H5Adelete(f, "version"); });
   EXPECT_THROW(floe::read_frame(dir + "/foreign.h5"), std::runtime_error);
 }
+
+TEST(Frames, WrittenInTheBackgroundTheyAreTheFramesOfTheStepLoop) {
+  FLOE_REQUIRE_BACKEND();
+  int provided = MPI_THREAD_SINGLE;
+  MPI_Query_thread(&provided);
+  if (provided != MPI_THREAD_MULTIPLE) GTEST_SKIP() << "this MPI gives no MPI_THREAD_MULTIPLE";
+  int threads = omp_get_max_threads();
+  omp_set_num_threads(1);  // the same particles both ways, bit for bit
+  std::string dir = shared_dir("frames_background");
+  for (const char* mode : {"false", "true"}) {
+    floe::Scene s = tank({"time.frames=3", std::string("output.background=") + mode});
+    floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
+    floe::RunSummary sum = floe::run(sim, quiet_to(dir + "/" + mode));
+    EXPECT_EQ(sum.frames_written, 4);
+    EXPECT_EQ(sum.frames_in_background, std::string(mode) == "true");
+  }
+  omp_set_num_threads(threads);
+  if (floe::test::world_rank() != 0) return;
+  for (int f = 0; f <= 3; ++f) {
+    char name[32];
+    std::snprintf(name, sizeof name, "/frames/frame_%06d.h5", f);
+    for (const char* set : {"/particles/position", "/particles/velocity", "/fields/pressure"})
+      EXPECT_EQ(read_floats(dir + "/false" + name, set), read_floats(dir + "/true" + name, set))
+          << name << " " << set;
+  }
+  std::ifstream a(dir + "/false/floe.xdmf"), b(dir + "/true/floe.xdmf");
+  std::string ta((std::istreambuf_iterator<char>(a)), std::istreambuf_iterator<char>()),
+      tb((std::istreambuf_iterator<char>(b)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(ta.size(), tb.size());
+}

@@ -2,9 +2,13 @@
 // index that ParaView and VisIt open as a time series, and the per-step
 // diagnostics CSV. Every file is written under a temporary name and renamed.
 #pragma once
+#include <exception>
 #include <string>
+#include <thread>
 #include <vector>
 
+#include "floe/particles.hpp"
+#include "floe/probes.hpp"
 #include "floe/simulation.hpp"
 
 namespace floe {
@@ -14,20 +18,48 @@ namespace floe {
 constexpr int kFrameFormat = 2;
 
 /// \brief Writes OUT/frames/frame_NNNNNN.h5 for the current state (collective)
-/// and rewrites OUT/floe.xdmf with every frame so far (rank 0).
+/// and rewrites OUT/floe.xdmf with every frame so far (rank 0). The state is
+/// copied to the host in the step loop; with output.background the file is
+/// written by a thread of its own while the next steps run, one frame in
+/// flight, where MPI allows threads (MPI_THREAD_MULTIPLE).
+/// HDF5 is not thread-safe: wait() before any other HDF5 call (checkpoints,
+/// reading a frame back).
 class FrameWriter {
  public:
   FrameWriter(const Simulation& sim, const std::string& dir);
+  ~FrameWriter();
+  FrameWriter(const FrameWriter&) = delete;
+  FrameWriter& operator=(const FrameWriter&) = delete;
   void write(Simulation& sim, int frame);
+  /// \brief Until the frame in flight is in its file (collective); rethrows its error.
+  void wait();
   std::string frame_path(int frame) const;
   /// \brief A restarted run: frames 0..last already on disk join the index.
   void resume(int last);
+  bool background() const { return background_; }
+  int frames() const { return frames_; }
+  /// Seconds the step loop spent on frames (copies, waits) and the writes took.
+  double waited() const { return waited_; }
+  double writing() const { return writing_; }
 
  private:
+  /// What a frame holds, copied out of the simulation.
+  struct Snapshot {
+    int frame = 0;
+    double time = 0;
+    long long step = 0, offset = 0, total = 0;
+    HostParticles particles;
+    int lo[3] = {0, 0, 0}, count[3] = {0, 0, 0};
+    std::vector<CellField> fields;
+  };
+  Snapshot snapshot(Simulation& sim, int frame) const;
+  void write_snapshot(const Snapshot& shot);
   void write_xdmf() const;
   std::string dir_;
+  const Scene* scene_;
+  MPI_Comm comm_ = MPI_COMM_NULL;  // the writer's own, so its collectives never meet the step's
   int rank_ = 0;
-  bool has_bodies_ = false, has_heat_ = false;
+  bool has_bodies_ = false, has_heat_ = false, background_ = false;
   std::vector<std::string> fields_;  // output.fields
   int cells_[3] = {0, 0, 0};
   double h_ = 0;
@@ -37,6 +69,10 @@ class FrameWriter {
     long long particles;
   };
   std::vector<Entry> written_;
+  std::thread worker_;
+  std::exception_ptr failure_;
+  int frames_ = 0;
+  double waited_ = 0, writing_ = 0;
 };
 
 /// \brief A CSV of rows added as the run goes; rank 0 keeps the rows and

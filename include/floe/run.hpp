@@ -26,6 +26,10 @@ struct RunSummary {
   Totals start, end;
   StageClock clock;
   std::vector<Stage> stages;
+  int frames_written = 0;      // frames this run wrote (rank 0's clocks):
+  double frame_seconds = 0;     // the seconds the writes took,
+  double frame_wait_seconds = 0;  // and those the step loop spent on them (copies, waits)
+  bool frames_in_background = false;
   int stopped_by = 0;      // the signal that stopped the run (a checkpoint was written)
   std::string checkpoint;  // the last checkpoint written, if any
 };

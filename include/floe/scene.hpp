@@ -143,6 +143,11 @@ struct OutputSettings {
   /// Grid fields written into every frame beside the particles (output.fields):
   /// any of pressure, velocity, fraction, temperature.
   std::vector<std::string> fields;
+  /// Frames written by a thread of their own while the next steps run
+  /// (output.background): for nodes whose host cores idle during the step (a GPU
+  /// per rank); where the ranks' threads fill the cores, the writer's MPI
+  /// competes with them (runs/bench/NOTES.md, 2026-12-17).
+  bool background = false;
 };
 
 /// \brief A sensor sampled every step into probes.csv (probes:): one point, or
