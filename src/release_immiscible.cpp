@@ -2,7 +2,7 @@
 // c times its body's mean distance from the body's geometric centre x_cs is
 // released from the constraint as free fluid of the same material. The paper
 // compares |x - x_cm| with |c x_cs|, which depends on where the origin is; we
-// read it as c times the mean of |x_i - x_cs| over the body (DESIGN.md).
+// read it as c times the mean of |x_i - x_cs| over the body (docs/design.md).
 // The paper's rule puts the particle back near the centre of mass,
 // x = x_cm + random(dx); the conservative rule leaves it where it is.
 #include <cmath>

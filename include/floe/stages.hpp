@@ -1,5 +1,5 @@
 // The stages of one substep. Each is a free function stage(sim, dt) in the file
-// of the same name; pipeline.cpp lists them in order (DESIGN.md, "The step").
+// of the same name; pipeline.cpp lists them in order (docs/design.md, "One step").
 #pragma once
 #include <stdexcept>
 
