@@ -30,6 +30,18 @@ add_test(NAME floe_1rank COMMAND ${FLOE_MPIEXEC} 1 $<TARGET_FILE:floe_tests>)
 set_tests_properties(floe_1rank PROPERTIES ENVIRONMENT "${FLOE_TEST_ENV};OMP_NUM_THREADS=2")
 add_test(NAME floe_2ranks COMMAND ${FLOE_MPIEXEC} 2 $<TARGET_FILE:floe_tests>)
 set_tests_properties(floe_2ranks PROPERTIES ENVIRONMENT "${FLOE_TEST_ENV};OMP_NUM_THREADS=1")
+# The same suite on the CUDA backend, where this build has it and a GPU is
+# visible (skipped otherwise): 1 rank, and 2 ranks sharing the GPU(s).
+if(FLOE_CUDA)
+  foreach(n 1 2)
+    add_test(NAME floe_cuda_${n}rank COMMAND bash -c
+      "nvidia-smi -L > /dev/null 2>&1 || exit 77; exec \"$0\" \"$@\""
+      ${FLOE_MPIEXEC} ${n} $<TARGET_FILE:floe_tests>)
+    set_tests_properties(floe_cuda_${n}rank PROPERTIES SKIP_RETURN_CODE 77
+      ENVIRONMENT "${FLOE_TEST_ENV};OMP_NUM_THREADS=2;FLOE_TEST_BACKEND=cuda")
+  endforeach()
+endif()
+
 # The exchanges and the decomposition on 3-D rank grids: 4 ranks (2 x 2 x 1,
 # 2 x 1 x 2, 1 x 2 x 2) and 8 (2 x 2 x 2), oversubscribed on small grids.
 foreach(n 4 8)
