@@ -65,6 +65,16 @@ void write_box(hid_t group, const char* name, const float* data, const int globa
   H5Dclose(dset);
 }
 
+void write_array_attribute(hid_t obj, const char* name, hid_t type, const void* values,
+                           hsize_t rows, hsize_t cols) {
+  hsize_t dims[2] = {rows, cols};
+  hid_t sp = H5Screate_simple(cols == 1 ? 1 : 2, dims, nullptr);
+  hid_t at = H5Acreate2(obj, name, type, sp, H5P_DEFAULT, H5P_DEFAULT);
+  check(H5Awrite(at, type, values), name);
+  H5Aclose(at);
+  H5Sclose(sp);
+}
+
 long long rows(hid_t file, const std::string& name) {
   if (H5Lexists(file, name.c_str(), H5P_DEFAULT) <= 0) return -1;
   hid_t ds = H5Dopen2(file, name.c_str(), H5P_DEFAULT);

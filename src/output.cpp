@@ -57,24 +57,15 @@ namespace {
 /// What readers of a frame need of the scene: domain, particle spacing, material kinds.
 void write_scene_facts(hid_t file, const Scene& s) {
   double spacing = s.h / std::cbrt(double(s.flip.particles_per_cell));
-  hsize_t three = 3, nm = s.materials.size();
-  hid_t sp = H5Screate_simple(1, &three, nullptr);
-  hid_t at = H5Acreate2(file, "domain_size", H5T_NATIVE_DOUBLE, sp, H5P_DEFAULT, H5P_DEFAULT);
-  h5::check(H5Awrite(at, H5T_NATIVE_DOUBLE, s.size.data()), "domain_size");
-  H5Aclose(at);
-  H5Sclose(sp);
+  h5::write_array_attribute(file, "domain_size", H5T_NATIVE_DOUBLE, s.size.data(), 3);
   h5::write_attribute(file, "particle_spacing", H5T_NATIVE_DOUBLE, &spacing);
   // The static boxes, for pictures: one row lo x, y, z, hi x, y, z each.
   if (!s.obstacles.empty()) {
     std::vector<double> boxes;
     for (const Shape& o : s.obstacles)
       boxes.insert(boxes.end(), {o.lo[0], o.lo[1], o.lo[2], o.hi[0], o.hi[1], o.hi[2]});
-    hsize_t dims[2] = {s.obstacles.size(), 6};
-    hid_t bs = H5Screate_simple(2, dims, nullptr);
-    hid_t ba = H5Acreate2(file, "obstacles", H5T_NATIVE_DOUBLE, bs, H5P_DEFAULT, H5P_DEFAULT);
-    h5::check(H5Awrite(ba, H5T_NATIVE_DOUBLE, boxes.data()), "obstacles");
-    H5Aclose(ba);
-    H5Sclose(bs);
+    h5::write_array_attribute(file, "obstacles", H5T_NATIVE_DOUBLE, boxes.data(),
+                              s.obstacles.size(), 6);
   }
   std::vector<int> kind;
   for (const Material& m : s.materials)
@@ -82,11 +73,7 @@ void write_scene_facts(hid_t file, const Scene& s) {
                    : m.solid      ? kKindSolid
                    : m.immiscible ? kKindImmiscible
                                   : kKindLiquid);
-  sp = H5Screate_simple(1, &nm, nullptr);
-  at = H5Acreate2(file, "material_kind", H5T_NATIVE_INT, sp, H5P_DEFAULT, H5P_DEFAULT);
-  h5::check(H5Awrite(at, H5T_NATIVE_INT, kind.data()), "material_kind");
-  H5Aclose(at);
-  H5Sclose(sp);
+  h5::write_array_attribute(file, "material_kind", H5T_NATIVE_INT, kind.data(), kind.size());
 }
 }  // namespace
 
@@ -341,22 +328,8 @@ FrameData read_frame(const std::string& path) {
     read("/particles/temperature", H5T_NATIVE_FLOAT, d.temperature, 1);
   h5::read_attribute(file, "domain_size", H5T_NATIVE_DOUBLE, d.domain);
   h5::read_attribute(file, "particle_spacing", H5T_NATIVE_DOUBLE, &d.spacing);
-  if (H5Aexists(file, "obstacles") > 0) {
-    hid_t a = H5Aopen(file, "obstacles", H5P_DEFAULT);
-    hid_t sp = H5Aget_space(a);
-    d.obstacles.resize(H5Sget_simple_extent_npoints(sp));
-    H5Aread(a, H5T_NATIVE_DOUBLE, d.obstacles.data());
-    H5Sclose(sp);
-    H5Aclose(a);
-  }
-  if (H5Aexists(file, "material_kind") > 0) {
-    hid_t a = H5Aopen(file, "material_kind", H5P_DEFAULT);
-    hid_t sp = H5Aget_space(a);
-    d.material_kind.resize(H5Sget_simple_extent_npoints(sp));
-    H5Aread(a, H5T_NATIVE_INT, d.material_kind.data());
-    H5Sclose(sp);
-    H5Aclose(a);
-  }
+  d.obstacles = h5::read_array_attribute<double>(file, "obstacles", H5T_NATIVE_DOUBLE);
+  d.material_kind = h5::read_array_attribute<int>(file, "material_kind", H5T_NATIVE_INT);
   hid_t at = H5Aopen(file, "time", H5P_DEFAULT);
   H5Aread(at, H5T_NATIVE_DOUBLE, &d.time);
   H5Aclose(at);

@@ -31,6 +31,22 @@ void write_box(hid_t group, const char* name, const float* data, const int globa
 long long rows(hid_t file, const std::string& name);
 
 void write_attribute(hid_t obj, const char* name, hid_t type, const void* value);
+/// \brief An attribute of rows x cols values (cols 1: a list).
+void write_array_attribute(hid_t obj, const char* name, hid_t type, const void* values,
+                           hsize_t rows, hsize_t cols = 1);
+/// \brief The values of an array attribute, or nothing when it is missing.
+template <class T>
+std::vector<T> read_array_attribute(hid_t obj, const char* name, hid_t type) {
+  std::vector<T> v;
+  if (H5Aexists(obj, name) <= 0) return v;
+  hid_t a = H5Aopen(obj, name, H5P_DEFAULT);
+  hid_t sp = H5Aget_space(a);
+  v.resize(H5Sget_simple_extent_npoints(sp));
+  H5Aread(a, type, v.data());
+  H5Sclose(sp);
+  H5Aclose(a);
+  return v;
+}
 void write_string(hid_t obj, const char* name, const std::string& value);
 /// \brief False when the attribute is missing.
 bool read_attribute(hid_t obj, const char* name, hid_t type, void* value);
