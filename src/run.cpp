@@ -87,9 +87,12 @@ void substep_with_retries(Simulation& sim, const std::vector<Stage>& stages, dou
 /// holds more than `above` times the mean particles, or when the step opens a
 /// frame after every `every`-th (`periodic`). Before, not after: the step then
 /// rebuilds the level set it measures, and a restart decides the same.
-void recut_if_due(Simulation& sim, bool periodic) {
+/// `ratio` is that particle ratio now, as the last step's diagnostics measured
+/// it (negative: not measured yet).
+void recut_if_due(Simulation& sim, bool periodic, double ratio) {
   if (sim.dec.size == 1) return;
-  if (periodic || rank_balance(sim).particle_ratio() > sim.scene.balance.above) rebalance(sim);
+  if (ratio < 0) ratio = rank_balance(sim).particle_ratio();
+  if (periodic || ratio > sim.scene.balance.above) rebalance(sim);
 }
 
 }  // namespace
@@ -209,13 +212,14 @@ RunSummary run(Simulation& sim, const RunOptions& opt) {
   const double t_total = sim.scene.time.frames / fps;
   double wall0 = MPI_Wtime();
   bool stop = false;
+  double ratio = -1;  // particles max/mean, measured after each step (negative: not yet)
   for (int frame = sim.frame + 1; frame <= sim.scene.time.frames && !stop; ++frame) {
     const double t_end = frame / fps;
     double ms = 0;
     const int every = sim.scene.balance.every;
     bool periodic = every > 0 && frame > 1 && (frame - 1) % every == 0;
     while (sim.time < t_end - 1e-12 * t_end) {
-      recut_if_due(sim, periodic);
+      recut_if_due(sim, periodic, ratio);
       periodic = false;
       double dt = choose_dt(sim, t_end);
       double t0 = MPI_Wtime();
@@ -236,6 +240,7 @@ RunSummary run(Simulation& sim, const RunOptions& opt) {
         throw std::runtime_error("NaN or Inf in the particles after step " +
                                  std::to_string(sim.step));
       double imbalance = rank_balance(sim).particle_ratio();
+      ratio = imbalance;  // what the next step's re-cut decision reads
       diag.add(csv_row(sim, dt, t, ms, imbalance));
       if (!probes.empty()) probe_log.add(probe_row(sim, probes));
       if (opt.check) {
