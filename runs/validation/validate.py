@@ -519,26 +519,27 @@ class HeatSphere(Case):
 
 class DropAtRest(Case):
     name = "drop_at_rest"
-    title = "An immiscible drop at rest in a closed box of water"
+    title = "A neutrally buoyant immiscible drop at rest in a closed box of water"
     reference = "rest: the drop stays where it is, nothing moves"
-    quantity = "drift of the drop's centre over 2 s, in cells (spurious speed alongside)"
+    quantity = "drift of the drop's centre over 2 s under gravity, in cells (spurious speed alongside)"
     resolutions = [16, 32]
     threshold = 0.5  # cells
     unit = "cells"
 
-    note = ("Zero gravity, and floe has no surface tension: nothing should move, and "
-            "nothing does (the largest speed is round-off). The case guards the immiscible "
-            "constraint (Sec. 6) against drifting on its own; a drop under surface tension, "
-            "where spurious currents are the real test, is outside floe's method.")
+    note = ("Gravity on and the drop as dense as the water around it, so the pressure is "
+            "hydrostatic through the interface and nothing should move; nothing does (the "
+            "largest speed is round-off). The case guards the immiscible constraint (Sec. 6) "
+            "against driving a flow of its own; floe has no surface tension, so the spurious "
+            "currents of a curved interface under surface tension are not what it measures.")
     def h(self, n):
         return 0.5 / n
 
     def scene(self, n):
         return "\n".join([
-            "# Oil (immiscible) at the centre of a closed box full of water, zero gravity.",
+            "# A neutrally buoyant immiscible drop at the centre of a closed box full of water,",
+            "# under gravity: the pressure is hydrostatic across the interface and nothing moves.",
             "domain: {size: [0.5, 0.5, 0.5], cell_size: %.17g}" % self.h(n),
-            "gravity: [0, 0, 0]",
-            "materials:", "  water: {density: 1000}", "  oil: {density: 800, immiscible: true}",
+            "materials:", "  water: {density: 1000}", "  oil: {density: 1000, immiscible: true}",
             "fluids:",
             "  - {shape: sphere, material: oil, center: [0.25, 0.25, 0.25], radius: 0.1}",
             "  - {shape: box, material: water, min: [0, 0, 0], max: [0.5, 0.5, 0.5]}",
