@@ -393,9 +393,10 @@ class Spin(Case):
                     % (self.turns, L[-1] / L[0], E[-1] / E[0]))
 
     def plot(self, ax, runs):
-        for n, r in runs:
-            ax.plot(r["t"], r["L"], label="L, %d cells" % n, lw=1)
-            ax.plot(r["t"], r["E"], ls=":", label="E, %d cells" % n, lw=1)
+        for k, (n, r) in enumerate(runs):
+            c = "C%d" % k  # one colour per grid: L solid, E dotted
+            ax.plot(r["t"], r["L"], color=c, label="angular momentum, %d cells" % n, lw=1)
+            ax.plot(r["t"], r["E"], color=c, ls=":", label="kinetic energy, %d cells" % n, lw=1)
         ax.axhline(1.0, color="k", ls="--", lw=1)
         ax.set_xlabel("time [s] (one turn per second)")
         ax.set_ylabel("over the first step's value")
