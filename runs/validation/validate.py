@@ -302,9 +302,8 @@ class Floating(Case):
             "volume_correction 0.02 as in the other validation scenes. The heave (the plot) has no "
             "formula here: the added mass of a box near walls is not known in closed form, and a "
             "cube of half the water's density also tilts (upright it is unstable). Nor does it "
-            "converge to a reference: read from the swings of the first 2 s, its period is about "
-            "0.86 s at 16 cells and 0.93 s at 32, while the 24-cell block's second swing takes "
-            "1.7 s; so no heave period is compared.")
+            "converge to a reference: from its first trough to its second, 0.92 s at 16 cells, "
+            "1.45 s at 24 and 0.95 s at 32; so no heave period is compared.")
 
     def h(self, n):
         return self.lx / n
