@@ -201,12 +201,8 @@ std::vector<double> body_momentum_sums(Simulation& sim) {
 }
 
 std::vector<double> body_motion(Simulation& sim) {
-  std::vector<double> c(3 * sim.bodies.size());
-  for (size_t b = 0; b < sim.bodies.size(); ++b)
-    for (int a = 0; a < 3; ++a) c[3 * b + a] = sim.bodies[b].com[a];
-  Array<double> centres(sim.exec, 0);
-  centres.from_host(c);
-  const double* rp = centres.data();
+  Array<double> r = body_centres(sim);
+  const double* rp = r.data();
   MaterialTable mt = material_table(sim.scene);
   const Vec3f* x = sim.particles.x.data();
   const Vec3f* v = sim.particles.v.data();

@@ -191,18 +191,19 @@ ContactSums contact(Simulation& sim, Pass pass) {
         if (pass.walls) keep_off_walls(q, u, w.lo[m], w.hi[m], obs, top, w.lo[m], pushed);
         bool walled = pushed[0] != 0 || pushed[1] != 0 || pushed[2] != 0;
         if (!touched && !walled) return;
-        if (walled && pass.velocities) {
-          atomic_add_keyed<3>(P + 3 * b, b, pushed);  // summed over the body, Eq. 18
-          // Friction: the velocity along the wall loses the share d (Fig. 4a).
-          for (int a = 0; a < 3; ++a)
-            if (pushed[a] == 0) u[a] *= 1.0 - w.d[m];
-        }
         if (!rg[b]) {  // a soft body: this particle alone
+          if (walled && pass.velocities) {
+            atomic_add_keyed<3>(P + 3 * b, b, pushed);  // summed over the body, Eq. 18
+            // Friction: the velocity along the wall loses the share d (Fig. 4a).
+            for (int a = 0; a < 3; ++a)
+              if (pushed[a] == 0) u[a] *= 1.0 - w.d[m];
+          }
           if (pass.velocities) v[p] = Vec3f{float(u[0]), float(u[1]), float(u[2])};
           x[p] = Vec3f{float(q[0]), float(q[1]), float(q[2])};
           return;
         }
-        // A rigid body's velocity changes as a whole (rigid_wall_impulses).
+        // A rigid body moves and changes its velocity as a whole (rigid_moves,
+        // rigid_wall_impulses).
         for (int a = 0; a < 3; ++a) {
           double d = q[a] - start[a];
           if (d > 0) atomic_max_nonneg(D + 6 * b + a, d);
@@ -337,23 +338,18 @@ void rigid_wall_impulses(Simulation& sim, const std::vector<double>& t, std::vec
   for (int b = 0; b < nb; ++b)
     for (int a = 0; a < 3; ++a) any = any || (rigid[b] && t[3 * b + a] != 0);
   if (!any) return;
-  // The velocity of each body's centre now (mass, momentum), from its particles.
-  MaterialTable mt = material_table(sim.scene);
-  const Vec3f* v = sim.particles.v.data();
-  const int* mat = sim.particles.material.data();
-  std::vector<double> now = sum_over_bodies<4>(sim, FLOE_LAMBDA(Index p, double* o) {
-    double m = mt.mass[mat[p]];
-    o[0] = m, o[1] = m * v[p].x, o[2] = m * v[p].y, o[3] = m * v[p].z;
-  });
+  // The velocity of each body's centre now: its particles' momentum over their mass.
+  std::vector<double> sums = body_momentum_sums(sim);
   for (int b = 0; b < nb; ++b) {
-    if (!rigid[b] || !(now[4 * b] > 0)) continue;
+    const double* now = &sums[Index(b) * kMomentumSums];  // mass, momentum, ...
+    if (!rigid[b] || !(now[0] > 0)) continue;
     const Material& mtl = sim.scene.materials[sim.bodies[b].material];
     const double* into = sim.bodies[b].velocity;  // its centre's over the step, before contact
     bool hit = false;
     for (int a = 0; a < 3; ++a) hit = hit || t[3 * b + a] * into[a] < 0;
     if (!hit) continue;
     for (int a = 0; a < 3; ++a) {
-      double V = now[4 * b + 1 + a] / now[4 * b];
+      double V = now[1 + a] / now[0];
       bool normal = t[3 * b + a] * into[a] < 0;
       kick[3 * b + a] += normal ? -mtl.bounce * into[a] - V : (t[3 * b + a] == 0 ? -mtl.damping * V : 0.0);
     }
@@ -387,20 +383,20 @@ void virtual_boundary(Simulation& sim, double dt) {
       translate_rigid_bodies(sim, rigid_moves(sim, contact(sim, p).deepest).t);
   if (any_pair)
     translate_rigid_bodies(sim, rigid_moves(sim, contact(sim, Pass{false, true, false}).deepest).t);
-  // Eq. 18: the whole body takes the velocity change gamma (P_0 - P), summed
-  // over its penetrating particles and spread over its N particles per step;
-  // and the impulses of the bodies it touches.
+  // Eq. 18: a soft body takes the velocity change gamma (P_0 - P), summed over
+  // its penetrating particles (contact sums them for soft bodies only) and
+  // spread over its N particles per step; a rigid body its impulse off the
+  // walls; and both the impulses of the bodies they touch.
   std::vector<double> kick(3 * nb, 0.0);
   pair_impulses(sim, pairs, kick);
   rigid_wall_impulses(sim, walls.t, kick);
-  std::vector<int> rigid = rigid_bodies(sim);
   bool any = false;
   for (int b = 0; b < nb; ++b) {
     const Body& body = sim.bodies[b];
     double gamma = sim.scene.materials[body.material].bounce;
     for (int a = 0; a < 3; ++a) {
       double& k = kick[3 * b + a];
-      if (body.members > 0 && !rigid[b]) k += gamma * c.pushed[3 * b + a] / (body.members * dt);
+      if (body.members > 0) k += gamma * c.pushed[3 * b + a] / (body.members * dt);
       any = any || k != 0;
     }
   }
