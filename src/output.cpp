@@ -8,9 +8,9 @@
 
 #include <cmath>
 #include <cstdio>
-#include <memory>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 
@@ -40,9 +40,6 @@ FrameWriter::FrameWriter(const Simulation& sim, const std::string& dir)
                          "frames are written in the step loop\n");
   has_bodies_ = !sim.bodies.empty();
   has_heat_ = sim.scene.heat.on;
-  fields_ = sim.scene.output.fields;
-  for (int a = 0; a < 3; ++a) cells_[a] = sim.grid.view.n[a];
-  h_ = sim.grid.view.h;
   if (rank_ == 0) fs::create_directories(fs::path(dir) / "frames");
   MPI_Barrier(sim.dec.comm);
 }
@@ -89,7 +86,7 @@ FrameWriter::Snapshot FrameWriter::snapshot(Simulation& sim, int frame) const {
   MPI_Allreduce(&n, &shot.total, 1, MPI_LONG_LONG, MPI_SUM, sim.dec.comm);
   const GridView& v = sim.grid.view;
   for (int a = 0; a < 3; ++a) shot.lo[a] = v.lo[a], shot.count[a] = v.hi[a] - v.lo[a];
-  for (const std::string& name : fields_) shot.fields.push_back(cell_field(sim, name));
+  for (const std::string& name : scene_->output.fields) shot.fields.push_back(cell_field(sim, name));
   return shot;
 }
 
@@ -156,8 +153,8 @@ void FrameWriter::write_snapshot(const Snapshot& shot) {
     // Cell-centred fields, each rank its box: ParaView shows them beside the particles.
     g = H5Gcreate2(file, "fields", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     for (const CellField& f : shot.fields)
-      h5::write_box(g, f.name.c_str(), f.values.data(), cells_, shot.lo, shot.count, f.components,
-                    dxpl);
+      h5::write_box(g, f.name.c_str(), f.values.data(), scene_->cells.data(), shot.lo, shot.count,
+                    f.components, dxpl);
     H5Gclose(g);
   }
   long long step = shot.step;
@@ -227,11 +224,14 @@ void FrameWriter::write_xdmf() const {
     x << "   </Grid>\n";
   }
   x << "  </Grid>\n";
-  if (!fields_.empty()) {
-    // The grid: cells_ cells of side h_, so cells_ + 1 nodes per axis (z first in XDMF).
+  const std::vector<std::string>& fields = scene_->output.fields;
+  if (!fields.empty()) {
+    // The grid: n cells of side h, so n + 1 nodes per axis (z first in XDMF).
+    const std::array<int, 3>& n = scene_->cells;
+    const double h = scene_->h;
     std::ostringstream nodes, cells;
-    nodes << cells_[2] + 1 << ' ' << cells_[1] + 1 << ' ' << cells_[0] + 1;
-    cells << cells_[2] << ' ' << cells_[1] << ' ' << cells_[0];
+    nodes << n[2] + 1 << ' ' << n[1] + 1 << ' ' << n[0] + 1;
+    cells << n[2] << ' ' << n[1] << ' ' << n[0];
     x << "  <Grid Name=\"fields\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
     for (const Entry& e : written_) {
       std::string h5 = fs::path(frame_path(e.frame)).lexically_relative(dir_).string();
@@ -240,9 +240,9 @@ void FrameWriter::write_xdmf() const {
         << "    <Topology TopologyType=\"3DCoRectMesh\" Dimensions=\"" << nodes.str() << "\"/>\n"
         << "    <Geometry GeometryType=\"ORIGIN_DXDYDZ\">\n"
         << "     <DataItem Dimensions=\"3\" Format=\"XML\">0 0 0</DataItem>\n"
-        << "     <DataItem Dimensions=\"3\" Format=\"XML\">" << h_ << ' ' << h_ << ' ' << h_
+        << "     <DataItem Dimensions=\"3\" Format=\"XML\">" << h << ' ' << h << ' ' << h
         << "</DataItem>\n    </Geometry>\n";
-      for (const std::string& name : fields_) {
+      for (const std::string& name : fields) {
         bool vec = name == "velocity";
         x << "    <Attribute Name=\"" << name << "\" AttributeType=\""
           << (vec ? "Vector" : "Scalar") << "\" Center=\"Cell\">\n     <DataItem Dimensions=\""
@@ -267,8 +267,8 @@ const char* DiagnosticsLog::body_header() {
 
 const char* DiagnosticsLog::header() {
   return "step,time,dt,particles,liquid_volume,kinetic_energy,pressure_iterations,"
-         "pressure_residual,step_ms,melted,heat,released,max_speed,particle_imbalance,filled_"
-         "volume";
+         "pressure_residual,step_ms,melted,heat,released,max_speed,particle_imbalance,"
+         "filled_volume";
 }
 
 void DiagnosticsLog::resume(long long step) {

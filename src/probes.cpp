@@ -41,28 +41,33 @@ std::vector<ProbePoint> probe_points(const Scene& scene) {
   return pts;
 }
 
-std::string probe_header(const Scene& scene) {
+Probes::Probes(const Simulation& sim)
+    : quantities_(quantities(sim.scene)), at_(sim.exec, 0), out_(sim.exec, 0) {
+  std::vector<double> xs;
+  for (const ProbePoint& p : probe_points(sim.scene)) {
+    names_.push_back(p.name);
+    xs.insert(xs.end(), p.x.begin(), p.x.end());
+  }
+  points_ = int(names_.size());
+  at_.from_host(xs);
+  out_.resize(Index(points_) * kSampleValues);
+}
+
+std::string Probes::header() const {
   std::string h = "step,time";
-  for (const ProbePoint& p : probe_points(scene))
-    for (int q = 0; q < quantities(scene); ++q) h += "," + p.name + "_" + kQuantity[q];
+  for (const std::string& name : names_)
+    for (int q = 0; q < quantities_; ++q) h += "," + name + "_" + kQuantity[q];
   return h;
 }
 
-std::string probe_row(Simulation& sim, const std::vector<ProbePoint>& points) {
-  const Exec& ex = sim.exec;
+std::string Probes::row(Simulation& sim) {
   const GridView v = sim.grid.view;
   const SampleFields f = sample_fields(sim);
-  const int n = int(points.size());
-  std::vector<double> xs(3 * n);
-  for (int p = 0; p < n; ++p)
-    for (int a = 0; a < 3; ++a) xs[3 * p + a] = points[p].x[a];
-  Array<double> at(ex, 0), out(ex, Index(n) * kSampleValues);
-  at.from_host(xs);
-  const double* X = at.data();
-  double* O = out.data();
+  const double* X = at_.data();
+  double* O = out_.data();
   // A point's owner reads it; every other rank gives zeros, so the sum is the value.
   parallel_for(
-      ex, n, FLOE_LAMBDA(Index p) {
+      sim.exec, points_, FLOE_LAMBDA(Index p) {
         double frac[3];
         int c[3];
         for (int a = 0; a < 3; ++a) c[a] = cell_of(v, a, X[3 * p + a], frac[a]);
@@ -70,13 +75,13 @@ std::string probe_row(Simulation& sim, const std::vector<ProbePoint>& points) {
         for (int q = 0; q < kSampleValues; ++q) o[q] = 0.0;
         if (v.owned(c[0], c[1], c[2])) sample_cell(v, f, c[0], c[1], c[2], frac, o);
       });
-  std::vector<double> local = out.to_host(), sum(local.size());
+  std::vector<double> local = out_.to_host(), sum(local.size());
   MPI_Reduce(local.data(), sum.data(), int(local.size()), MPI_DOUBLE, MPI_SUM, 0, sim.dec.comm);
   if (sim.dec.rank != 0) return "";
   std::ostringstream r;
   r << std::setprecision(9) << sim.step << ',' << sim.time;
-  for (int p = 0; p < n; ++p)
-    for (int q = 0; q < quantities(sim.scene); ++q) r << ',' << sum[size_t(p) * kSampleValues + q];
+  for (int p = 0; p < points_; ++p)
+    for (int q = 0; q < quantities_; ++q) r << ',' << sum[size_t(p) * kSampleValues + q];
   return r.str();
 }
 

@@ -180,8 +180,8 @@ RunSummary run(Simulation& sim, const RunOptions& opt) {
   std::unique_ptr<FrameWriter> writer;
   DiagnosticsLog diag(dir + "/diagnostics.csv", sim.dec.rank);
   DiagnosticsLog body_log(dir + "/bodies.csv", sim.dec.rank, DiagnosticsLog::body_header());
-  const std::vector<ProbePoint> probes = probe_points(sim.scene);
-  DiagnosticsLog probe_log(dir + "/probes.csv", sim.dec.rank, probe_header(sim.scene));
+  Probes probes(sim);
+  DiagnosticsLog probe_log(dir + "/probes.csv", sim.dec.rank, probes.header());
   if (opt.write) {
     writer = std::make_unique<FrameWriter>(sim, dir);
     if (opt.resumed) {
@@ -242,7 +242,7 @@ RunSummary run(Simulation& sim, const RunOptions& opt) {
       double imbalance = rank_balance(sim).particle_ratio();
       ratio = imbalance;  // what the next step's re-cut decision reads
       diag.add(csv_row(sim, dt, t, ms, imbalance));
-      if (!probes.empty()) probe_log.add(probe_row(sim, probes));
+      if (!probes.empty()) probe_log.add(probes.row(sim));
       if (opt.check) {
         std::vector<Violation> broken = check_invariants(sim, base);
         if (!broken.empty()) {

@@ -60,9 +60,6 @@ class FrameWriter {
   MPI_Comm comm_ = MPI_COMM_NULL;  // the writer's own, so its collectives never meet the step's
   int rank_ = 0;
   bool has_bodies_ = false, has_heat_ = false, background_ = false;
-  std::vector<std::string> fields_;  // output.fields
-  int cells_[3] = {0, 0, 0};
-  double h_ = 0;
   struct Entry {
     int frame;
     double time;

@@ -20,15 +20,25 @@ struct ProbePoint {
 /// \brief The scene's probes as points: a line of count points gives name_0 .. name_{count-1}.
 std::vector<ProbePoint> probe_points(const Scene& scene);
 
-/// \brief The columns of probes.csv: step, time, then per point
-/// name_pressure [Pa], name_u, name_v, name_w [m/s], name_fraction, and
-/// name_temperature when the scene has heat.
-std::string probe_header(const Scene& scene);
+/// \brief The scene's probes, their positions on the backend once for the run.
+class Probes {
+ public:
+  explicit Probes(const Simulation& sim);
+  bool empty() const { return points_ == 0; }
+  /// The columns of probes.csv: step, time, then per point name_pressure [Pa],
+  /// name_u, name_v, name_w [m/s], name_fraction, and name_temperature when the
+  /// scene has heat.
+  std::string header() const;
+  /// The current step's row of probes.csv (on rank 0; other ranks get an empty
+  /// string). Each point is read by the rank that owns its cell; one reduction
+  /// gathers them (collective).
+  std::string row(Simulation& sim);
 
-/// \brief The current step's row of probes.csv (on rank 0; other ranks get an
-/// empty string). Each point is read by the rank that owns its cell; one
-/// reduction gathers them (collective).
-std::string probe_row(Simulation& sim, const std::vector<ProbePoint>& points);
+ private:
+  std::vector<std::string> names_;
+  int points_ = 0, quantities_ = 0;
+  Array<double> at_, out_;  // positions (3 a point) and what they read
+};
 
 /// \brief A cell-centred grid field of this rank's owned box, x fastest then y
 /// then z, `components` values per cell: pressure [Pa], velocity (3, the mean
