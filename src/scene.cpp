@@ -471,8 +471,11 @@ void read_output(const Reader& r, Scene& s) {
     for (size_t i = 0; i < f.size(); ++i) {
       std::string name = f.at(i).text();
       const auto& ok = field_names();
-      if (std::find(ok.begin(), ok.end(), name) == ok.end())
-        f.at(i).fail("unknown field '" + name + "' (pressure, velocity, fraction, temperature)");
+      if (std::find(ok.begin(), ok.end(), name) == ok.end()) {
+        std::string list;
+        for (const std::string& n : ok) list += (list.empty() ? "" : ", ") + n;
+        f.at(i).fail("unknown field '" + name + "' (" + list + ")");
+      }
       if (name == "temperature" && !s.heat.on)
         f.at(i).fail("the scene has no heat (no material diffuses heat, no heat source)");
       if (std::find(s.output.fields.begin(), s.output.fields.end(), name) != s.output.fields.end())
@@ -502,18 +505,18 @@ void read_probes(const Reader& r, Scene& s) {
       if (o.name == q.name) p["name"].fail("two probes are named '" + q.name + "'");
     bool point = p.has("at"), line = p.has("from") || p.has("to") || p.has("count");
     if (point == line) p.fail("give a probe either at (a point) or from, to and count (a line)");
-    if (point) {
-      q.from = q.to = p["at"].vec3();
-    } else {
-      q.from = p["from"].vec3();
-      q.to = p["to"].vec3();
-      q.count = p["count"].integer(2, 100000);
-    }
-    for (const char* k : {"at", "from", "to"}) {
-      if (!p.has(k)) continue;
+    auto inside = [&](const char* k) {
       Vec3 x = p[k].vec3();
       for (int a = 0; a < 3; ++a)
         if (!(x[a] >= 0 && x[a] <= s.size[a])) p[k].fail("outside the domain [0, size]");
+      return x;
+    };
+    if (point) {
+      q.from = q.to = inside("at");
+    } else {
+      q.from = inside("from");
+      q.to = inside("to");
+      q.count = p["count"].integer(2, 100000);
     }
     s.probes.push_back(q);
   }

@@ -41,7 +41,6 @@ std::string scripts_dir() {
   return std::string(FLOE_SOURCE_ROOT) + "/scripts";
 }
 
-
 [[noreturn]] void fail(const std::string& file, const YAML::Node& n, const std::string& key,
                        const std::string& why) {
   throw SceneError(file, n.Mark().line >= 0 ? n.Mark().line + 1 : 0, key, why);
