@@ -1,7 +1,10 @@
 #include "helpers.hpp"
 
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <sstream>
 
 #include "floe/stages.hpp"
@@ -34,6 +37,24 @@ int world_size() {
   int s;
   MPI_Comm_size(MPI_COMM_WORLD, &s);
   return s;
+}
+
+std::string shared_dir(const std::string& name) {
+  long long pid = getpid();
+  MPI_Bcast(&pid, 1, MPI_LONG_LONG, 0, MPI_COMM_WORLD);
+  namespace fs = std::filesystem;
+  std::string d =
+      (fs::temp_directory_path() / ("floe_" + name + "_" + std::to_string(pid))).string();
+  if (world_rank() == 0) fs::remove_all(d);
+  MPI_Barrier(MPI_COMM_WORLD);
+  return d;
+}
+
+RunOptions quiet_to(const std::string& dir) {
+  RunOptions opt;
+  opt.out = dir;
+  opt.quiet = true;
+  return opt;
 }
 
 Scene scene_from(const std::string& yaml, const std::vector<std::string>& sets) {

@@ -5,6 +5,7 @@
 
 #include <string>
 
+#include "floe/run.hpp"
 #include "floe/scene.hpp"
 #include "floe/simulation.hpp"
 
@@ -20,6 +21,13 @@ std::string source_dir();
 
 int world_rank();
 int world_size();
+
+/// \brief A fresh, empty directory under the temporary folder with the same
+/// name on every rank (collective).
+std::string shared_dir(const std::string& name);
+
+/// \brief Run options that write to `dir` and print nothing.
+RunOptions quiet_to(const std::string& dir);
 
 /// \brief A closed tank of `cells` cells per axis of size 1/cells... built from text.
 Scene scene_from(const std::string& yaml, const std::vector<std::string>& sets = {});

@@ -17,28 +17,13 @@ namespace fs = std::filesystem;
 
 namespace {
 
-/// A fresh directory with the same name on every rank.
-std::string shared_dir(const std::string& name) {
-  long long pid = getpid();
-  MPI_Bcast(&pid, 1, MPI_LONG_LONG, 0, MPI_COMM_WORLD);
-  std::string d =
-      (fs::temp_directory_path() / ("floe_" + name + "_" + std::to_string(pid))).string();
-  if (floe::test::world_rank() == 0) fs::remove_all(d);
-  MPI_Barrier(MPI_COMM_WORLD);
-  return d;
-}
+using floe::test::quiet_to;
+using floe::test::shared_dir;
 
 floe::Scene oil_drop(int frames) {
   return floe::load_scene(floe::test::source_dir() + "/runs/validation/oil_drop.yaml",
                           {"time.frames=" + std::to_string(frames), "output.checkpoint_every=3",
                            "output.checkpoint_minutes=0", "output.checkpoint_keep=5"});
-}
-
-floe::RunOptions quiet_to(const std::string& dir) {
-  floe::RunOptions opt;
-  opt.out = dir;
-  opt.quiet = true;
-  return opt;
 }
 
 /// Everything of the particles, sorted by id, on the calling rank's share.

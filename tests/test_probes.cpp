@@ -21,24 +21,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-/// A fresh directory with the same name on every rank of comm.
-std::string shared_dir(const std::string& name, MPI_Comm comm = MPI_COMM_WORLD) {
-  long long pid = getpid();
-  MPI_Bcast(&pid, 1, MPI_LONG_LONG, 0, comm);
-  std::string d = (fs::temp_directory_path() / ("floe_" + name + "_" + std::to_string(pid))).string();
-  int rank;
-  MPI_Comm_rank(comm, &rank);
-  if (rank == 0) fs::remove_all(d);
-  MPI_Barrier(comm);
-  return d;
-}
-
-floe::RunOptions quiet_to(const std::string& dir) {
-  floe::RunOptions opt;
-  opt.out = dir;
-  opt.quiet = true;
-  return opt;
-}
+using floe::test::quiet_to;
+using floe::test::shared_dir;
 
 /// The rows of a CSV after its header, each split at the commas.
 std::vector<std::vector<double>> csv_rows(const std::string& path) {

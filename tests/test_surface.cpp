@@ -185,9 +185,7 @@ TEST(Render, FramesBecomePictures) {
 
 TEST(Render, TheCameraFramesWhatIsThereAndDrawsObstacles) {
   FLOE_REQUIRE_BACKEND();
-  long long pid = getpid();
-  MPI_Bcast(&pid, 1, MPI_LONG_LONG, 0, MPI_COMM_WORLD);
-  std::string out = (fs::temp_directory_path() / ("floe_frame_" + std::to_string(pid))).string();
+  std::string out = floe::test::shared_dir("frame");
   // Water in one corner of a large tank, an obstacle beside it.
   floe::Scene s = floe::test::scene_from(R"(
 domain: {size: [2, 2, 2], cell_size: 0.125}
@@ -197,10 +195,7 @@ obstacles: [{shape: box, min: [0.6, 0, 0], max: [0.7, 0.3, 0.5]}]
 time: {frames: 1, fps: 30}
 )");
   floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
-  floe::RunOptions opt;
-  opt.out = out;
-  opt.quiet = true;
-  floe::run(sim, opt);
+  floe::run(sim, floe::test::quiet_to(out));
   if (floe::test::world_rank() != 0) return;
   std::string frame = out + "/frames/frame_000001.h5";
   floe::FrameData d = floe::read_frame(frame);
