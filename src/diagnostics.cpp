@@ -26,6 +26,11 @@ MaterialTable material_table(const Scene& s) {
   return t;
 }
 
+double pressure_to_pascals(const Simulation& sim) {
+  double rho = material_table(sim.scene).reference;
+  return sim.report.dt > 0 ? rho * sim.scene.h / sim.report.dt : 0.0;
+}
+
 Totals measure(Simulation& sim) {
   const Exec& ex = sim.exec;
   const Vec3f* v = sim.particles.v.data();

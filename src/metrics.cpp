@@ -23,8 +23,7 @@ double hydrostatic_error(Simulation& sim) {
   std::vector<double> H = column_heights(sim, frac);
   const Scene& s = sim.scene;
   double rho = material_table(s).reference, g = -s.gravity[1];
-  // P = p dt / (rho_ref h), the scaled pressure of the solve.
-  double to_pa = sim.report.dt > 0 ? rho * v.h / sim.report.dt : 0.0;
+  double to_pa = pressure_to_pascals(sim);
   double local[3] = {0, 0, 0}, global[3];
   for (int k = v.lo[2]; k < v.hi[2]; ++k)
     for (int j = v.lo[1]; j < v.hi[1]; ++j)

@@ -12,13 +12,12 @@ namespace {
 
 SampleFields sample_fields(const Simulation& sim) {
   const MacGrid& g = sim.grid;
-  double rho = material_table(sim.scene).reference;
   bool heat = g.temperature.size() == g.view.count();
   return SampleFields{g.pressure.data(),
                       {g.u[0].data(), g.u[1].data(), g.u[2].data()},
                       g.fraction.data(),
                       heat ? g.temperature.data() : nullptr,
-                      sim.report.dt > 0 ? rho * g.view.h / sim.report.dt : 0.0};
+                      pressure_to_pascals(sim)};
 }
 
 const char* const kQuantity[kSampleValues] = {"pressure", "u", "v", "w", "fraction", "temperature"};

@@ -70,6 +70,10 @@ double particle_mass(const Scene& scene, int m);
 /// the reference density is the first material's.
 MaterialTable material_table(const Scene& scene);
 
+/// \brief Pascals per unit of the grid's scaled pressure P = p dt / (rho_ref h),
+/// from the last step's dt (0 before the first step).
+double pressure_to_pascals(const Simulation& sim);
+
 /// \brief The time step: CFL on the largest particle speed (one allreduce),
 /// capped by max_dt and by the time left to `until`.
 double choose_dt(Simulation& sim, double until);
