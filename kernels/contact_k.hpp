@@ -2,6 +2,7 @@
 // shrunk by lambda h, the obstacles grown by it, and the other bodies' volumes.
 #pragma once
 #include "floe/exec.hpp"
+#include "floe/grid.hpp"
 #include "kernels/body_frame_k.hpp"
 #include "kernels/obstacles_k.hpp"
 
@@ -32,6 +33,18 @@ FLOE_HD inline void keep_off_walls(double q[3], double u[3], double lo, const do
     pushed[a] += d;
     if (d * u[a] < 0) u[a] = 0;
   }
+}
+
+/// \brief The push of the walls and obstacles (static solid cells) on one of
+/// the n particles in liquid cell l, from the scaled pressure P of l on each of
+/// its solid faces: out[2 a] from the solid below on axis a (along +a),
+/// out[2 a + 1] from the solid above (along -a), in units of rho_ref h^3
+/// (momentum; u -= P_1 - P_0 on a face holds rho h^3 of mass at rho_ref / rho).
+FLOE_HD inline void wall_push_share(const GridView& v, const int* solid, double P, int n, Index l,
+                                    double out[6]) {
+  for (int a = 0; a < 3; ++a)
+    for (int s = 0; s < 2; ++s)
+      out[2 * a + s] = n > 0 && solid[l + (s ? 1 : -1) * v.stride(a)] ? P / n : 0.0;
 }
 
 /// \brief If world point x of a solid lies inside the volume of the body of

@@ -6,6 +6,7 @@
 // motion through every contact.
 #include <mpi.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -330,8 +331,13 @@ void pair_impulses(const Simulation& sim, const std::vector<double>& pairs,
 /// back along an axis (t, this step) while its centre was moving into them,
 /// its velocity along that axis comes back gamma times reversed, and along the
 /// other axes loses the share d (friction); an impulse on the body, its spin
-/// kept. Adds the velocity changes to kick.
-void rigid_wall_impulses(Simulation& sim, const std::vector<double>& t, std::vector<double>& kick) {
+/// kept. A body that met the wall no faster than two steps of gravity bring
+/// is resting on it, not landing: it stops there (gamma 0), or it would hop
+/// off the floor every step. Adds the velocity changes to kick.
+void rigid_wall_impulses(Simulation& sim, const std::vector<double>& t, double dt,
+                         std::vector<double>& kick) {
+  const Vec3& g = sim.scene.gravity;
+  double resting = 2 * std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]) * dt;
   int nb = int(sim.bodies.size());
   std::vector<int> rigid = rigid_bodies(sim);
   bool any = false;
@@ -351,9 +357,83 @@ void rigid_wall_impulses(Simulation& sim, const std::vector<double>& t, std::vec
     for (int a = 0; a < 3; ++a) {
       double V = now[1 + a] / now[0];
       bool normal = t[3 * b + a] * into[a] < 0;
-      kick[3 * b + a] += normal ? -mtl.bounce * into[a] - V : (t[3 * b + a] == 0 ? -mtl.damping * V : 0.0);
+      double bounce = std::fabs(into[a]) > resting ? mtl.bounce : 0.0;
+      kick[3 * b + a] += normal ? -bounce * into[a] - V : (t[3 * b + a] == 0 ? -mtl.damping * V : 0.0);
     }
   }
+}
+
+/// How many particles are in each cell of the grid at their start-of-step
+/// positions x0 (where p2g put them, so in cells this rank owns).
+Array<int> particles_per_cell(Simulation& sim) {
+  GridView v = sim.grid.view;
+  Array<int> n(sim.exec, v.count());
+  n.zero();
+  int* c = n.data();
+  const Vec3f* x0 = sim.particles.x0.data();
+  parallel_for(
+      sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
+        int i = int(std::floor(x0[p].x / v.h)), j = int(std::floor(x0[p].y / v.h)),
+            k = int(std::floor(x0[p].z / v.h));
+        if (v.owned(i, j, k)) atomic_add(c + v.idx(i, j, k), 1);
+      });
+  return n;
+}
+
+/// Per rigid body, the push of each of the six wall directions this step
+/// (wall_push_share over its particles, kg m/s): +x, -x, +y, -y, +z, -z.
+std::vector<double> wall_pushes(Simulation& sim, const Array<int>& rigid) {
+  GridView v = sim.grid.view;
+  Array<int> count = particles_per_cell(sim);
+  const int *n = count.data(), *solid = sim.grid.solid.data(), *body = sim.particles.body.data();
+  const int* rig = rigid.data();
+  const double* P = sim.grid.pressure.data();
+  const Vec3f* x0 = sim.particles.x0.data();
+  double unit = material_table(sim.scene).density[0] * v.h * v.h * v.h;  // rho_ref h^3
+  return sum_over_bodies<6>(
+      sim, FLOE_LAMBDA(Index p, double* o) {
+        for (int w = 0; w < 6; ++w) o[w] = 0;
+        int i = int(std::floor(x0[p].x / v.h)), j = int(std::floor(x0[p].y / v.h)),
+            k = int(std::floor(x0[p].z / v.h));
+        if (!rig[body[p]] || !v.owned(i, j, k)) return;
+        Index l = v.idx(i, j, k);
+        wall_push_share(v, solid, P[l] * unit, n[l], l, o);
+      });
+}
+
+/// The pressure solve sees a rigid body as liquid: against a wall the body's own
+/// pressure pushes on the wall, and the wall pushes back as it would on a liquid
+/// column that spreads, so a body resting against a side wall slides off it. A
+/// wall holds a rigid body but does not push it away (Eq. 18 with gamma 0; the
+/// bounce is rigid_wall_impulses'): each wall's push on the body this step is
+/// kept only as far as it stops the body moving into the wall. The particles
+/// lose the velocity, and the distance it moved them this step.
+void hold_against_walls(Simulation& sim, double dt) {
+  std::vector<int> rigid = rigid_bodies(sim);
+  bool any = false;
+  for (int r : rigid) any = any || r;
+  if (!any) return;
+  std::vector<double> push = wall_pushes(sim, on_backend(sim, rigid)), mom = body_momentum_sums(sim);
+  int nb = int(sim.bodies.size());
+  std::vector<double> kick(3 * nb, 0.0);
+  bool moved = false;
+  for (int b = 0; b < nb; ++b) {
+    const double* m = &mom[Index(b) * kMomentumSums];  // mass, momentum, ...
+    if (!rigid[b] || !(m[0] > 0)) continue;
+    for (int w = 0; w < 6; ++w) {
+      int a = w / 2;
+      double sign = w % 2 ? -1.0 : 1.0, dv = push[6 * b + w] / m[0];
+      double away = sign * (m[1 + a] / m[0] + kick[3 * b + a]);
+      if (!(dv > 0) || !(away > 0)) continue;
+      kick[3 * b + a] -= sign * std::min(dv, away);
+      moved = true;
+    }
+    for (int a = 0; a < 3; ++a) sim.bodies[b].velocity[a] += kick[3 * b + a];
+  }
+  if (!moved) return;
+  add_body_velocity(sim, kick);
+  for (double& k : kick) k *= dt;
+  translate_rigid_bodies(sim, kick);
 }
 
 }  // namespace
@@ -361,6 +441,7 @@ void rigid_wall_impulses(Simulation& sim, const std::vector<double>& t, std::vec
 void virtual_boundary(Simulation& sim, double dt) {
   int nb = int(sim.bodies.size());
   if (nb == 0) return;
+  hold_against_walls(sim, dt);
   // Walls first, then the other bodies (a body the walls moved may now
   // overlap another), each pass with its velocity changes.
   ContactSums c = contact(sim, Pass{false, true, true});
@@ -389,7 +470,7 @@ void virtual_boundary(Simulation& sim, double dt) {
   // walls; and both the impulses of the bodies they touch.
   std::vector<double> kick(3 * nb, 0.0);
   pair_impulses(sim, pairs, kick);
-  rigid_wall_impulses(sim, walls.t, kick);
+  rigid_wall_impulses(sim, walls.t, dt, kick);
   bool any = false;
   for (int b = 0; b < nb; ++b) {
     const Body& body = sim.bodies[b];

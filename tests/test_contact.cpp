@@ -142,10 +142,13 @@ TEST(Contact, RigidCubeStaysRigidAgainstWallFloorObstacleAndBody) {
 
 TEST(Contact, ABodyPlacedAgainstTheWallsStaysWhereItWasPut) {
   FLOE_REQUIRE_BACKEND();
-  // Flush against the walls x = 0, y = 0 and z = 0, and nothing pushes it.
-  // (Under gravity the pressure solve, which sees the body as a liquid column,
-  // pushes it off the walls: not yet held here.)
-  for (const char* gravity : {"[0, 0, 0]"}) {
+  // Flush against the walls x = 0, y = 0 and z = 0, and nothing pushes it: it
+  // stays to 1 % of h. Under gravity the walls no longer push it off
+  // (hold_against_walls) and it no longer hops on the floor, but the pressure
+  // solve, which sees the body as a liquid column spreading from the corner,
+  // still turns it a little and the walls then move it by its corners: 0.09 h
+  // in 20 steps (0.30 h before either), held here to 0.15 h.
+  for (const char* gravity : {"[0, 0, 0]", "[0, -9.81, 0]"}) {
     floe::Scene s = floe::test::scene_from(std::string(R"(
 domain: {size: [1, 0.5, 0.5], cell_size: 0.03125}
 gravity: )") + gravity + R"(
@@ -166,7 +169,8 @@ flip: {ratio: 0.95, particles_per_cell: 8, seed: 1}
       worst = std::max(worst, (rigid_fit(sm, 0).com - start).norm());
     };
     floe::run(sim, opt);
-    EXPECT_LT(worst, 0.01 * s.h) << "gravity " << gravity << ": moved from where it was put, m";
+    double allowed = std::string(gravity) == "[0, 0, 0]" ? 0.01 * s.h : 0.15 * s.h;
+    EXPECT_LT(worst, allowed) << "gravity " << gravity << ": moved from where it was put, m";
   }
 }
 

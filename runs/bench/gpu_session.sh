@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
-# One call on the GPU machine (../shared/device/README.md: build here, pack, carry
-# .device): the CUDA suite on 1 rank, 1, 2 and 4 ranks sharing the GPU
-# (scaling.sh, weak, 128^3 columns), the CPU backend on 1-16 host cores
-# (ranks.sh: CG iterations, halo), then the CUDA suite on 2 ranks. Logs and
-# tables go to $OUT (at most 8 files come back). About 7 minutes.
-#   bash .device/run.sh bash runs/bench/gpu_session.sh
+# The GPU machine's checks and measurements, in two calls of under 10 minutes
+# (../shared/device/README.md: build here, pack, carry .device):
+#   bash .device/run.sh bash runs/bench/gpu_session.sh suite   # CUDA suite on 1 and 2
+#        ranks; a 10M-particle frame written in and beside the step loop
+#   bash .device/run.sh bash runs/bench/gpu_session.sh scaling # 1, 2, 4 ranks sharing the
+#        GPU (scaling.sh, weak, 128^3 columns); the CPU backend on 1-16 host cores
+# Logs and tables go to $OUT (at most 8 files come back).
 set -u
+part=${1:-suite}
 here=$(cd "$(dirname "$0")" && pwd)
 out=${OUT:-/tmp/gpu_session}
 mkdir -p "$out"
@@ -14,20 +16,41 @@ export FLOE_SOURCE_DIR=$(cd "$here/../.." && pwd) OMPI_MCA_rmaps_base_oversubscr
 floe=$(command -v floe)
 t0=$(date +%s)
 elapsed() { echo "t = $(( $(date +%s) - t0 )) s"; }
-FLOE_TEST_BACKEND=cuda timeout 150 floe_tests --gtest_brief=1 > "$out/cuda_1rank.log" 2>&1
-echo "rc $?" >> "$out/cuda_1rank.log"
-grep -E "FAILED|PASSED|SKIPPED|^rc" "$out/cuda_1rank.log" | tail -n 15
-elapsed
-timeout 120 bash "$here/scaling.sh" "$floe" cuda "1 2 4" 128 no > "$out/scaling_gpu.log" 2>&1
-tail -n 6 "$out/scaling_gpu.log"
-elapsed
-timeout 120 bash "$here/ranks.sh" cpu "$floe" -- "$here/dam_break_64.yaml" 16 \
-  "1,1,1 2,1,1 2,2,1 2,2,2 4,2,2" > "$out/ranks_cpu16.log" 2>&1
-tail -n 8 "$out/ranks_cpu16.log"
-elapsed
-FLOE_TEST_BACKEND=cuda OMP_NUM_THREADS=4 timeout 120 mpirun -n 2 floe_tests --gtest_brief=1 \
-  > "$out/cuda_2ranks.log" 2>&1
-echo "rc $?" >> "$out/cuda_2ranks.log"
-grep -E "FAILED|PASSED|SKIPPED|^rc" "$out/cuda_2ranks.log" | tail -n 15
-cp "$here"/results/scaling_NVIDIA*cuda.md "$here"/results/ranks_NVIDIA*cpu.md "$out/" 2>/dev/null
-elapsed
+summary() { grep -E "FAILED|PASSED|SKIPPED|^rc" "$1" | tail -n 15; }
+
+# frame_10m BACKGROUND: the 64^3 dam break's column at 172^3 cells (9.77M particles),
+# a frame every step (fps 1000 keeps each step inside one frame), pressure, velocity
+# and fraction fields with the particles; the summary's wait per frame against the
+# step time gives the cost at one frame per 5 steps.
+frame_10m() {
+  timeout 150 "$floe" run "$here/dam_break_64.yaml" --out /tmp/frame_10m_$1 --steps 10 \
+    --set domain.cell_size=0.005813953488372093 --set time.fps=1000 --set time.frames=20 \
+    --set "output.fields=[pressure, velocity, fraction]" --set output.background=$1 \
+    --quiet 2>&1 | grep -E "^floe:|^done|step \(sum|frames:" | head -n 8
+  du -sh /tmp/frame_10m_$1 | tail -n 1
+  rm -rf /tmp/frame_10m_$1
+}
+
+case $part in
+suite)
+  FLOE_TEST_BACKEND=cuda timeout 170 floe_tests --gtest_brief=1 > "$out/cuda_1rank.log" 2>&1
+  echo "rc $?" >> "$out/cuda_1rank.log"
+  summary "$out/cuda_1rank.log"; elapsed
+  FLOE_TEST_BACKEND=cuda OMP_NUM_THREADS=4 timeout 170 mpirun -n 2 floe_tests --gtest_brief=1 \
+    > "$out/cuda_2ranks.log" 2>&1
+  echo "rc $?" >> "$out/cuda_2ranks.log"
+  summary "$out/cuda_2ranks.log"; elapsed
+  { echo "== in the step loop"; frame_10m false; echo "== background"; frame_10m true; } \
+    2>&1 | tee "$out/frame_10m.log"
+  elapsed
+  ;;
+scaling)
+  timeout 200 bash "$here/scaling.sh" "$floe" cuda "1 2 4" 128 no > "$out/scaling_gpu.log" 2>&1
+  tail -n 8 "$out/scaling_gpu.log"; elapsed
+  timeout 300 bash "$here/ranks.sh" cpu "$floe" -- "$here/dam_break_64.yaml" 16 \
+    "1,1,1 2,1,1 2,2,1 2,2,2 4,2,2" > "$out/ranks_cpu16.log" 2>&1
+  tail -n 10 "$out/ranks_cpu16.log"; elapsed
+  cp "$here"/results/scaling_NVIDIA*cuda.md "$here"/results/ranks_NVIDIA*cpu.md "$out/" 2>/dev/null
+  ;;
+*) echo "gpu_session.sh: unknown part '$part' (suite or scaling)" >&2; exit 2 ;;
+esac
