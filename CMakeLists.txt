@@ -49,52 +49,65 @@ find_package(PNG REQUIRED)
 # Sources that launch kernels through parallel_for: compiled by nvcc when the
 # CUDA backend is on (the kernels are written once, see include/floe/exec.hpp).
 set(FLOE_KERNEL_SOURCES
-  src/memory.cpp
-  src/particles.cpp
-  src/grid.cpp
-  src/seed.cpp
-  src/sort_particles.cpp
-  src/scan.cpp
-  src/replay.cpp
-  src/p2g.cpp
-  src/apply_forces.cpp
-  src/build_level_set.cpp
-  src/project_pressure.cpp
-  src/multigrid.cpp
-  src/extrapolate_velocity.cpp
-  src/g2p_advect.cpp
-  src/diagnostics.cpp
-  src/body_sums.cpp
-  src/diffuse_heat.cpp
-  src/melt.cpp
-  src/shape_match.cpp
-  src/virtual_boundary.cpp
-  src/prevent_penetration.cpp
-  src/release_immiscible.cpp
-  src/balance.cpp
-  src/probes.cpp
+  src/backend/memory.cpp
+  src/setup/particles.cpp
+  src/setup/grid.cpp
+  src/setup/seed.cpp
+  src/stages/sort_particles.cpp
+  src/backend/scan.cpp
+  src/backend/replay.cpp
+  src/stages/p2g.cpp
+  src/stages/apply_forces.cpp
+  src/stages/build_level_set.cpp
+  src/stages/project_pressure.cpp
+  src/solvers/multigrid.cpp
+  src/stages/extrapolate_velocity.cpp
+  src/stages/g2p_advect.cpp
+  src/driver/diagnostics.cpp
+  src/setup/body_sums.cpp
+  src/stages/diffuse_heat.cpp
+  src/stages/melt.cpp
+  src/stages/shape_match.cpp
+  src/stages/virtual_boundary.cpp
+  src/stages/prevent_penetration.cpp
+  src/stages/release_immiscible.cpp
+  src/driver/balance.cpp
+  src/io/probes.cpp
   decomposition/halo.cpp
   decomposition/migrate.cpp)
 set(FLOE_HOST_SOURCES
-  src/scene.cpp
-  src/invariants.cpp
-  src/hdf5_io.cpp
-  src/checkpoint.cpp
-  src/metrics.cpp
-  src/study.cpp
-  src/surface.cpp
-  src/render.cpp
-  src/mesh.cpp
-  src/cell_solver.cpp
-  src/scatter.cpp
-  src/pipeline.cpp
-  src/migrate.cpp
-  src/simulation.cpp
-  src/bodies.cpp
-  src/output.cpp
-  src/run.cpp
-  src/provenance.cpp
+  src/setup/scene.cpp
+  src/driver/invariants.cpp
+  src/io/hdf5_io.cpp
+  src/io/checkpoint.cpp
+  src/tools/metrics.cpp
+  src/tools/study.cpp
+  src/tools/surface.cpp
+  src/tools/render.cpp
+  src/tools/mesh.cpp
+  src/solvers/cell_solver.cpp
+  src/solvers/petsc_pressure.cpp
+  src/backend/scatter.cpp
+  src/driver/pipeline.cpp
+  src/stages/migrate.cpp
+  src/setup/simulation.cpp
+  src/setup/bodies.cpp
+  src/io/output.cpp
+  src/driver/run.cpp
+  src/driver/observers.cpp
+  src/io/provenance.cpp
   decomposition/decomposition.cpp)
+
+# A kernel launched from a host-only source compiles and then throws on the GPU
+# at run time ("cuda launch from a host-only file"): stop here instead.
+foreach(_src ${FLOE_HOST_SOURCES} src/driver/main.cpp)
+  file(READ ${_src} _text)
+  string(REGEX MATCH "parallel_for\\(|FLOE_LAMBDA|FLOE_FOR\\(|FLOE_SUM\\(|stepped_for\\(|sum_by_key<" _launch "${_text}")
+  if(_launch)
+    message(FATAL_ERROR "${_src} launches kernels (${_launch}) but is in FLOE_HOST_SOURCES: "
+      "move it to FLOE_KERNEL_SOURCES so that nvcc compiles it in a CUDA build")
+  endif()
+endforeach()
 
 add_library(floe_lib STATIC ${FLOE_KERNEL_SOURCES} ${FLOE_HOST_SOURCES})
 set_target_properties(floe_lib PROPERTIES OUTPUT_NAME floe)
@@ -146,10 +159,10 @@ if(FLOE_CUDA)
 else()
   set(_floe_cuda_arch "")
 endif()
-set_source_files_properties(src/provenance.cpp PROPERTIES COMPILE_DEFINITIONS
+set_source_files_properties(src/io/provenance.cpp PROPERTIES COMPILE_DEFINITIONS
   "FLOE_VERSION=\"${PROJECT_VERSION}\";FLOE_HOST_ARCH=\"${FLOE_HOST_ARCH}\";FLOE_CUDA_ARCHITECTURES=\"${_floe_cuda_arch}\"")
 
-add_executable(floe src/main.cpp)
+add_executable(floe src/driver/main.cpp)
 target_link_libraries(floe PRIVATE floe_lib)
 
 # --- tests ----------------------------------------------------------------------

@@ -35,6 +35,13 @@ FLOE_HD inline void keep_off_walls(double q[3], double u[3], double lo, const do
   }
 }
 
+/// \brief Index of the owned cell that holds point p, or -1 where this rank
+/// does not own it.
+FLOE_HD inline Index owned_cell_of(const GridView& v, const Vec3f& p) {
+  int i = int(floor(p.x / v.h)), j = int(floor(p.y / v.h)), k = int(floor(p.z / v.h));
+  return v.owned(i, j, k) ? v.idx(i, j, k) : -1;
+}
+
 /// \brief The push of the walls and obstacles (static solid cells) on one of
 /// the n particles in liquid cell l, from the scaled pressure P of l on each of
 /// its solid faces: out[2 a] from the solid below on axis a (along +a),

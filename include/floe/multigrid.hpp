@@ -14,37 +14,22 @@
 #include <mpi.h>
 
 #include "floe/array.hpp"
-#include "floe/cell_solver.hpp"
-#include "floe/grid.hpp"
-#include "floe/scene.hpp"
+#include "floe/pressure_solver.hpp"
 
 namespace floe {
 
-class Halo;
-struct Decomposition;
-
-/// \brief One 7-point system on the cells of a rank's grid, in the arrays the
-/// grid holds: the cell kinds (ghost cells included, from the neighbours), the
-/// diagonal of the unknowns, and the coefficient of each cell's low face. The
-/// unknowns are the liquid cells, or every open cell when `closed`.
-struct CellSystem {
-  const Array<int>* cell;
-  const Array<double>* diag;
-  const std::array<Array<double>, 3>* coef;
-  bool closed;  // no fixed value anywhere: P is defined up to a constant
-};
-
-class MultigridSolver {
+class MultigridSolver : public PressureSolver {
  public:
   MultigridSolver(const Exec& ex, const GridView& v, const SolverSettings& s,
                   const Decomposition& dec);
-  ~MultigridSolver();
+  ~MultigridSolver() override;
   MultigridSolver(const MultigridSolver&) = delete;
   MultigridSolver& operator=(const MultigridSolver&) = delete;
 
   /// \brief Solves A P = rhs to ||rhs - A P|| <= rtol ||rhs|| from the P given;
   /// P's ghost cells come back filled through the halo.
-  SolveReport solve(const CellSystem& sys, const Array<double>& rhs, Array<double>& P, Halo& halo);
+  SolveReport solve(const CellSystem& sys, const Array<double>& rhs, Array<double>& P,
+                    Halo& halo) override;
 
  private:
   struct Impl;

@@ -18,7 +18,7 @@
 namespace floe {
 
 class CellSolver;
-class MultigridSolver;
+class PressureSolver;
 
 /// \brief What the last step's stages did, for the diagnostics.
 struct StepReport {
@@ -39,9 +39,8 @@ struct Simulation {
   Halo halo;
   ParticleSet particles;
   std::vector<Body> bodies;                    // every body of the scene, on every rank
-  std::unique_ptr<CellSolver> pressure;        // PETSc (gamg, hypre, jacobi)
-  std::unique_ptr<MultigridSolver> multigrid;  // or floe's own (mgpcg)
-  std::unique_ptr<CellSolver> heat;            // when the scene has heat
+  std::unique_ptr<PressureSolver> pressure;  // mgpcg or PETSc (pressure_solver.hpp)
+  std::unique_ptr<CellSolver> heat;          // when the scene has heat
   double time = 0;
   std::int64_t step = 0;
   int frame = 0;

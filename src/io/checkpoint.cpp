@@ -6,7 +6,7 @@
 #include <filesystem>
 
 #include "floe/balance.hpp"
-#include "floe/cell_solver.hpp"
+#include "floe/pressure_solver.hpp"
 #include "floe/hdf5_io.hpp"
 #include "floe/provenance.hpp"
 #include "floe/stages.hpp"

@@ -6,61 +6,21 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <functional>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
 
 #include "floe/balance.hpp"
-#include "floe/body_sums.hpp"
 #include "floe/checkpoint.hpp"
 #include "floe/comm_clock.hpp"
-#include "floe/invariants.hpp"
+#include "floe/observers.hpp"
 #include "floe/output.hpp"
-#include "floe/probes.hpp"
-#include "floe/render.hpp"
 #include "floe/stages.hpp"
 
 namespace floe {
 
 namespace {
-
-std::string csv_row(const Simulation& sim, double dt, const Totals& t, double ms,
-                    double imbalance) {
-  std::ostringstream r;
-  r << std::setprecision(9) << sim.step << ',' << sim.time << ',' << dt << ',' << t.particles << ','
-    << t.liquid_volume << ',' << t.kinetic_energy << ',' << sim.report.pressure_iterations << ','
-    << sim.report.pressure_residual << ',' << std::setprecision(4) << ms << ',' << sim.report.melted
-    << ',' << std::setprecision(12) << t.heat << ',' << sim.report.released << ','
-    << std::setprecision(6) << t.max_speed << ',' << std::setprecision(4) << imbalance << ','
-    << std::setprecision(9) << t.filled_volume;
-  return r.str();
-}
-
-std::string clock_text(double s) {
-  if (!std::isfinite(s) || s < 0) return "--:--";
-  char b[32];
-  int t = int(s + 0.5);
-  std::snprintf(b, sizeof b, "%d:%02d:%02d", t / 3600, (t / 60) % 60, t % 60);
-  return b;
-}
-
-/// Progress: a rewritten line on a terminal, one line per frame in a log.
-void progress(const Simulation& sim, int frame, double t_total, double ms, double wall,
-              bool end_of_frame) {
-  if (sim.dec.rank != 0) return;
-  static const bool tty = isatty(STDERR_FILENO);
-  if (!tty && !end_of_frame) return;
-  double eta = sim.time > 0 ? wall * (t_total - sim.time) / sim.time : -1;
-  char line[200];
-  std::snprintf(line, sizeof line, "frame %d/%d  t = %.4f s  step %lld  %.1f ms/step  ETA %s",
-                frame, sim.scene.time.frames, sim.time, (long long)sim.step, ms,
-                clock_text(eta).c_str());
-  if (tty)
-    std::fprintf(stderr, "\r%-90s%s", line, end_of_frame ? "" : "");
-  else
-    std::fprintf(stdout, "%s\n", line);
-  std::fflush(tty ? stderr : stdout);
-}
 
 /// One substep; when the pressure solve fails (before any particle has moved),
 /// the step is tried again with half the time step, up to three times, and
@@ -171,130 +131,35 @@ void request_stop(int signal) {
   g_stop_signal = signal;
 }
 
-RunSummary run(Simulation& sim, const RunOptions& opt) {
-  RunSummary sum;
-  sum.stages = build_pipeline(sim.scene, sim.dec.size);
-  for (int k = 0; k < comm::kKinds; ++k)
-    comm::seconds(comm::Kind(k)) = 0, comm::calls(comm::Kind(k)) = 0;
-  std::string dir = opt.out.empty() ? sim.scene.output.directory : opt.out;
-  std::unique_ptr<FrameWriter> writer;
-  DiagnosticsLog diag(dir + "/diagnostics.csv", sim.dec.rank);
-  DiagnosticsLog body_log(dir + "/bodies.csv", sim.dec.rank, DiagnosticsLog::body_header());
-  Probes probes(sim);
-  DiagnosticsLog probe_log(dir + "/probes.csv", sim.dec.rank, probes.header());
-  if (opt.write) {
-    writer = std::make_unique<FrameWriter>(sim, dir);
-    if (opt.resumed) {
-      writer->resume(sim.frame);
-      diag.resume(sim.step);
-      body_log.resume(sim.step);
-      probe_log.resume(sim.step);
-    }
-    if (sim.frame == 0 && !opt.resumed && opt.frames) writer->write(sim, 0);
+namespace {
+
+/// One step with its retries; a solve that still fails leaves the last good
+/// state, written as a checkpoint when the run writes.
+void step_or_stop(Simulation& sim, RunSummary& sum, double& dt, bool write,
+                  const std::function<void()>& checkpoint, Observers& obs) {
+  try {
+    substep_with_retries(sim, sum.stages, dt, sum.clock);
+  } catch (const SolveFailure& e) {
+    // The failed step moved no particle: the state is the last good one.
+    for (auto& o : obs) o->flush();
+    if (write) checkpoint();
+    throw std::runtime_error(std::string(e.what()) +
+                             (write ? "; the state before it is in " + sum.checkpoint : ""));
   }
-  auto flush_logs = [&] {
-    if (!opt.write) return;
-    diag.flush();
-    if (!sim.bodies.empty()) body_log.flush();
-    if (!probes.empty()) probe_log.flush();
-  };
-  CheckpointClock ckpt{sim.scene.output};
-  auto checkpoint = [&] {
-    if (writer) writer->wait();  // HDF5 takes one caller at a time
-    write_checkpoint(sim, dir, sim.scene.output.checkpoint_keep);
-    sum.checkpoint = checkpoint_path(dir, sim.step);
-    ckpt.last = MPI_Wtime();
-  };
-  sum.start = measure(sim);
-  Baseline base;
-  if (opt.check) base = take_baseline(sim);
-  const double fps = sim.scene.time.fps;
-  const double t_total = sim.scene.time.frames / fps;
-  double wall0 = MPI_Wtime();
-  bool stop = false;
-  double ratio = -1;  // particles max/mean, measured after each step (negative: not yet)
-  for (int frame = sim.frame + 1; frame <= sim.scene.time.frames && !stop; ++frame) {
-    const double t_end = frame / fps;
-    double ms = 0;
-    const int every = sim.scene.balance.every;
-    bool periodic = every > 0 && frame > 1 && (frame - 1) % every == 0;
-    while (sim.time < t_end - 1e-12 * t_end) {
-      recut_if_due(sim, periodic, ratio);
-      periodic = false;
-      double dt = choose_dt(sim, t_end);
-      double t0 = MPI_Wtime();
-      try {
-        substep_with_retries(sim, sum.stages, dt, sum.clock);
-      } catch (const SolveFailure& e) {
-        // The failed step moved no particle: the state is the last good one.
-        flush_logs();
-        if (opt.write) checkpoint();
-        throw std::runtime_error(
-            std::string(e.what()) +
-            (opt.write ? "; the state before it is in " + sum.checkpoint : ""));
-      }
-      ms = 1e3 * (MPI_Wtime() - t0);
-      ++sum.steps;
-      Totals t = measure(sim);
-      if (!t.finite)
-        throw std::runtime_error("NaN or Inf in the particles after step " +
-                                 std::to_string(sim.step));
-      double imbalance = rank_balance(sim).particle_ratio();
-      ratio = imbalance;  // what the next step's re-cut decision reads
-      diag.add(csv_row(sim, dt, t, ms, imbalance));
-      if (!probes.empty()) probe_log.add(probes.row(sim));
-      if (opt.check) {
-        std::vector<Violation> broken = check_invariants(sim, base);
-        if (!broken.empty()) {
-          diag.flush();
-          std::string text;
-          for (const Violation& v : broken) text += (text.empty() ? "" : "; ") + v.message();
-          throw std::runtime_error(text);
-        }
-      }
-      std::vector<double> motion = sim.bodies.empty() ? std::vector<double>{} : body_motion(sim);
-      for (size_t b = 0; b < sim.bodies.size(); ++b) {
-        std::ostringstream r;
-        const Body& body = sim.bodies[b];
-        const double* m = &motion[kMotionSums * b];
-        r << std::setprecision(9) << sim.step << ',' << sim.time << ',' << b << ',' << body.members
-          << ',' << body.com[0] << ',' << body.com[1] << ',' << body.com[2] << ',' << m[0] << ','
-          << m[1] << ',' << m[2] << ',' << m[3];
-        body_log.add(r.str());
-      }
-      if (opt.after_step) opt.after_step(sim);
-      if (!opt.quiet) progress(sim, frame, t_total, ms, MPI_Wtime() - wall0, false);
-      std::array<int, 2> due = opt.write ? ckpt.poll(sim) : std::array<int, 2>{0, 0};
-      if (due[0] || due[1]) {
-        flush_logs();
-        checkpoint();
-      }
-      if (due[0]) {
-        sum.stopped_by = due[0];
-        stop = true;
-        break;
-      }
-      if (opt.max_steps > 0 && sum.steps >= opt.max_steps) {
-        stop = true;
-        break;
-      }
-    }
-    if (stop) break;
-    sim.frame = frame;
-    if (writer && opt.frames && frame % sim.scene.output.every == 0) {
-      writer->write(sim, frame);
-      if (opt.preview > 0 && (frame / sim.scene.output.every) % opt.preview == 0) {
-        writer->wait();
-        if (sim.dec.rank == 0)
-          write_png(dir + "/preview.png",
-                    render_frame(writer->frame_path(frame), dir, RenderOptions{}));
-      }
-    }
-    flush_logs();
-    if (opt.write && ckpt.frame_due(frame)) checkpoint();
-    if (!opt.quiet) progress(sim, frame, t_total, ms, MPI_Wtime() - wall0, true);
+}
+
+/// The observers after a step; whatever one of them throws (a broken
+/// invariant), the logs are written first.
+void observe_step(Simulation& sim, Observers& obs, const StepDone& done) {
+  try {
+    for (auto& o : obs) o->step(sim, done);
+  } catch (...) {
+    for (auto& o : obs) o->flush();
+    throw;
   }
-  flush_logs();
+}
+
+void finish(Simulation& sim, RunSummary& sum, FrameWriter* writer, double wall0, bool quiet) {
   if (writer) {
     writer->wait();
     sum.frames_written = writer->frames();
@@ -304,7 +169,69 @@ RunSummary run(Simulation& sim, const RunOptions& opt) {
   }
   sum.wall_seconds = MPI_Wtime() - wall0;
   sum.end = measure(sim);
-  if (sim.dec.rank == 0 && !opt.quiet && isatty(STDERR_FILENO)) std::fprintf(stderr, "\n");
+  if (sim.dec.rank == 0 && !quiet && isatty(STDERR_FILENO)) std::fprintf(stderr, "\n");
+}
+
+}  // namespace
+
+RunSummary run(Simulation& sim, const RunOptions& opt) {
+  RunSummary sum;
+  sum.stages = build_pipeline(sim.scene, sim.dec.size);
+  for (int k = 0; k < comm::kKinds; ++k)
+    comm::seconds(comm::Kind(k)) = 0, comm::calls(comm::Kind(k)) = 0;
+  std::string dir = opt.out.empty() ? sim.scene.output.directory : opt.out;
+  std::unique_ptr<FrameWriter> writer;
+  if (opt.write) {
+    writer = std::make_unique<FrameWriter>(sim, dir);
+    if (opt.resumed) writer->resume(sim.frame);
+    if (sim.frame == 0 && !opt.resumed && opt.frames) writer->write(sim, 0);
+  }
+  Observers obs = make_observers(sim, opt, dir, writer.get());
+  auto flush = [&] {
+    for (auto& o : obs) o->flush();
+  };
+  CheckpointClock ckpt{sim.scene.output};
+  std::function<void()> checkpoint = [&] {
+    if (writer) writer->wait();  // HDF5 takes one caller at a time
+    write_checkpoint(sim, dir, sim.scene.output.checkpoint_keep);
+    sum.checkpoint = checkpoint_path(dir, sim.step);
+    ckpt.last = MPI_Wtime();
+  };
+  sum.start = measure(sim);
+  double wall0 = MPI_Wtime();
+  bool stop = false;
+  StepDone done;
+  done.imbalance = -1;  // not measured yet: the first re-cut decision measures it
+  for (int frame = sim.frame + 1; frame <= sim.scene.time.frames && !stop; ++frame) {
+    const double t_end = frame / sim.scene.time.fps;
+    const int every = sim.scene.balance.every;
+    bool periodic = every > 0 && frame > 1 && (frame - 1) % every == 0;
+    while (sim.time < t_end - 1e-12 * t_end) {
+      recut_if_due(sim, periodic, done.imbalance);
+      periodic = false;
+      double dt = choose_dt(sim, t_end), t0 = MPI_Wtime();
+      step_or_stop(sim, sum, dt, opt.write, checkpoint, obs);
+      ++sum.steps;
+      done = StepDone{frame, dt, 1e3 * (MPI_Wtime() - t0), MPI_Wtime() - wall0,
+                      rank_balance(sim).particle_ratio(), measure(sim)};
+      if (!done.totals.finite)
+        throw std::runtime_error("NaN or Inf in the particles after step " +
+                                 std::to_string(sim.step));
+      observe_step(sim, obs, done);
+      std::array<int, 2> due = opt.write ? ckpt.poll(sim) : std::array<int, 2>{0, 0};
+      if (due[0] || due[1]) flush(), checkpoint();
+      sum.stopped_by = due[0];
+      stop = due[0] || (opt.max_steps > 0 && sum.steps >= opt.max_steps);
+      if (stop) break;
+    }
+    if (stop) break;
+    sim.frame = frame;
+    for (auto& o : obs) o->frame(sim, frame, done);
+    flush();
+    if (opt.write && ckpt.frame_due(frame)) checkpoint();
+  }
+  flush();
+  finish(sim, sum, writer.get(), wall0, opt.quiet);
   return sum;
 }
 

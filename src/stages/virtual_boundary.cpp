@@ -373,9 +373,8 @@ Array<int> particles_per_cell(Simulation& sim) {
   const Vec3f* x0 = sim.particles.x0.data();
   parallel_for(
       sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
-        int i = int(std::floor(x0[p].x / v.h)), j = int(std::floor(x0[p].y / v.h)),
-            k = int(std::floor(x0[p].z / v.h));
-        if (v.owned(i, j, k)) atomic_add(c + v.idx(i, j, k), 1);
+        Index l = owned_cell_of(v, x0[p]);
+        if (l >= 0) atomic_add(c + l, 1);
       });
   return n;
 }
@@ -393,10 +392,8 @@ std::vector<double> wall_pushes(Simulation& sim, const Array<int>& rigid) {
   return sum_over_bodies<6>(
       sim, FLOE_LAMBDA(Index p, double* o) {
         for (int w = 0; w < 6; ++w) o[w] = 0;
-        int i = int(std::floor(x0[p].x / v.h)), j = int(std::floor(x0[p].y / v.h)),
-            k = int(std::floor(x0[p].z / v.h));
-        if (!rig[body[p]] || !v.owned(i, j, k)) return;
-        Index l = v.idx(i, j, k);
+        Index l = owned_cell_of(v, x0[p]);
+        if (!rig[body[p]] || l < 0) return;
         wall_push_share(v, solid, P[l] * unit, n[l], l, o);
       });
 }

@@ -2,7 +2,7 @@
 #include <stdexcept>
 
 #include "floe/cell_solver.hpp"
-#include "floe/multigrid.hpp"
+#include "floe/pressure_solver.hpp"
 #include "floe/stages.hpp"
 #include "kernels/faces_k.hpp"
 #include "kernels/pressure_k.hpp"
@@ -146,30 +146,12 @@ void subtract_two_phase(const Exec& ex, MacGrid& g, const std::array<Array<doubl
   }
 }
 
-/// PETSc on the host: the system goes over, P comes back and is exchanged.
-SolveReport solve_on_host(Simulation& sim, const std::array<Array<double>, 3>& coef, bool closed) {
-  MacGrid& g = sim.grid;
-  std::vector<int> cell = g.cell.to_host();
-  // In the closed two-phase box every open cell is an unknown.
-  if (closed)
-    for (int& c : cell) c = c == kSolid ? kSolid : kLiquid;
-  std::vector<double> diag = g.weight[0].to_host();
-  std::array<std::vector<double>, 3> c = {coef[0].to_host(), coef[1].to_host(), coef[2].to_host()};
-  std::vector<double> rhs = g.rhs.to_host();
-  std::vector<double> P = g.pressure.to_host();
-  SolveReport r = sim.pressure->solve(g.view, cell, diag, c, rhs, P, closed);
-  g.pressure.from_host(P);
-  sim.halo.gather({g.pressure});
-  return r;
-}
-
 /// Solves for P with the scene's solver (the system: rhs, and the diagonal in
 /// weight[0], from assemble_cells) and reports; throws if it did not converge.
 void solve(Simulation& sim, const std::array<Array<double>, 3>& coef, bool closed) {
   MacGrid& g = sim.grid;
-  SolveReport r = sim.multigrid ? sim.multigrid->solve({&g.cell, &g.weight[0], &coef, closed},
-                                                       g.rhs, g.pressure, sim.halo)
-                                : solve_on_host(sim, coef, closed);
+  SolveReport r = sim.pressure->solve({&g.cell, &g.weight[0], &coef, closed}, g.rhs, g.pressure,
+                                      sim.halo);
   sim.report.pressure_iterations = r.iterations;
   sim.report.pressure_residual = r.residual;
   sim.report.pressure_converged = r.converged;

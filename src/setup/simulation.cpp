@@ -3,7 +3,7 @@
 #include "floe/balance.hpp"
 #include "floe/body_sums.hpp"
 #include "floe/cell_solver.hpp"
-#include "floe/multigrid.hpp"
+#include "floe/pressure_solver.hpp"
 #include "floe/stages.hpp"
 
 namespace floe {
@@ -15,14 +15,9 @@ Simulation& Simulation::operator=(Simulation&&) noexcept = default;
 
 void make_solvers(Simulation& sim) {
   const Scene& scene = sim.scene;
-  sim.multigrid.reset();
   sim.pressure.reset();
   sim.heat.reset();
-  if (scene.pressure.solver == "mgpcg")
-    sim.multigrid =
-        std::make_unique<MultigridSolver>(sim.exec, sim.grid.view, scene.pressure, sim.dec);
-  else
-    sim.pressure = std::make_unique<CellSolver>(sim.dec, scene.pressure, "pressure_");
+  sim.pressure = make_pressure_solver(sim.exec, sim.grid.view, scene.pressure, sim.dec);
   if (scene.heat.on) sim.heat = std::make_unique<CellSolver>(sim.dec, scene.heat.solver, "heat_");
 }
 
