@@ -1,0 +1,668 @@
+#include "floe/multigrid.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+
+#include "decomposition/halo.hpp"
+#include "floe/comm_clock.hpp"
+#include "floe/for_each.hpp"
+#include "floe/scan.hpp"
+#include "kernels/multigrid_k.hpp"
+
+namespace floe {
+
+namespace {
+
+// Piecewise-constant aggregation makes a coarse operator twice as stiff as the
+// rediscretised one in 3-D, so its correction comes out half as large; halving
+// the coarse operator restores it (Vanek's over-correction; any factor in (0, 2]
+// keeps the V-cycle symmetric positive definite). Measured on the dam break at
+// 64^3: 1/2 takes the fewest CG iterations.
+constexpr double kCoarseScale = 0.5;
+// Red-black sweeps before and after the coarse correction, and on the coarsest
+// level (a few hundred cells), symmetric pairs of sweeps.
+constexpr int kSmooth = 2;
+constexpr int kCoarsest = 16;
+// A level with at most this many unknowns is smoothed in one launch (one block
+// of threads on the GPU: a launch per half-sweep would cost more than the work).
+constexpr Index kOneLaunch = 2048;
+// Coarsen while a level has more than this many cells along some axis.
+constexpr int kCoarsestSide = 4;
+// Across ranks, the first coarse level of at most this many cells (over all
+// ranks) is gathered onto every rank, which then runs the rest of the V-cycle
+// on it alone and all alike: the coarse correction is the one of the whole
+// domain whatever the rank count, for one allgather per cycle where the
+// exchanges of every smaller level would be many rounds each.
+constexpr Index kGatherCells = 8192;
+
+}  // namespace
+
+struct Level {
+  LevelView lv;
+  Array<int> unk;
+  Array<double> diag, c[3];  // coarse levels only: level 0 reads the grid's
+  Array<double> x_store, b_store;
+  LevelSystem sys{};  // the level's own block: what the coarser level is built from
+  // What the smoother and the residual read (`relax`) and which cells they
+  // update, with their colour (`update`): the level's own block, except on
+  // level 0 across ranks, where they read the neighbours' unknowns too and
+  // `refresh` fills x's ghost cells before each half-sweep, so the sweeps are
+  // one red-black Gauss-Seidel over all ranks.
+  LevelSystem relax{};
+  const int* update = nullptr;
+  // The `update` cells in storage order; a half-sweep runs over all of them and
+  // skips the other colour (one list to build per solve and level, each line
+  // read once per loop).
+  Array<int> all;
+  std::function<void()> refresh;
+  // Coarse levels spread over ranks: the unknowns with the neighbours' ghost
+  // layer (what relax reads), the exchange of that layer, and the parity of
+  // the box's global origin (the colours alternate across ranks).
+  Array<int> unk_all;
+  Halo halo;
+  int parity = 0;
+  double* x = nullptr;
+  const double* b = nullptr;
+
+  CellList cells() const { return CellList{all.data(), all.size()}; }
+  /// Lists the update cells.
+  void list_cells(const Exec& ex) {
+    const int* u = update;
+    all = indices_where(
+        ex, unk.size(), FLOE_LAMBDA(Index l) { return u[l] != 0; });
+  }
+};
+
+/// Where each rank's box of the gathered level lies in the whole domain's, and
+/// where its cells come in the gathered buffer.
+struct Gathered {
+  std::vector<int> counts, displs;  // cells per rank, first cell in the buffer
+  Array<int> table;                 // per rank: displ, origin (3), n (3)
+  int origin[3] = {0, 0, 0};        // this rank's box in the whole domain's level
+  Array<double> mine, all;          // this rank's cells packed, everyone's
+  std::vector<double> host_mine, host_all;
+};
+
+namespace {
+
+/// Level 0 as the CG vectors see it: the storage, the owned unknowns, how many
+/// unknowns all ranks hold, the ranks.
+struct Fine {
+  Exec ex;
+  CellList own;
+  double unknowns;
+  MPI_Comm comm;
+};
+
+}  // namespace
+
+struct MultigridSolver::Impl {
+  Exec ex;
+  GridView v;
+  SolverSettings settings;
+  MPI_Comm comm;
+  Decomposition dec;
+  // levels[0 .. gather]: this rank's boxes; across ranks levels[gather] is the
+  // gathered level as this rank holds it and `whole` its hierarchy over the
+  // whole domain, on every rank (empty on one rank).
+  std::vector<Level> levels, whole;
+  size_t gather = 0;
+  Gathered g;
+  Array<int> unk;  // the unknowns, ghost cells included
+  Array<double> r, z, p, q;
+
+  Impl(const Exec& e, const GridView& view, const SolverSettings& s, const Decomposition& d);
+  /// Marks the unknowns of this solve (sys), sets level 0 up to smooth them and
+  /// builds the coarse levels below it; returns level 0's system over all
+  /// ranks' unknowns (what the matrix-vector product reads).
+  LevelSystem set_up(const CellSystem& sys, Array<double>& P, Halo& halo);
+  /// CG preconditioned by the V-cycle from residual r (norm rnorm) until
+  /// rnorm <= goal or max_iterations; returns the iterations taken.
+  int iterate(const Fine& f, const LevelSystem& all, Array<double>& P, Halo& halo, bool closed,
+              double goal, double& rnorm);
+};
+
+namespace {
+
+/// A coarse level of n cells per axis, one ghost layer around them.
+Level coarse_level(const Exec& ex, const int n[3]) {
+  Level L;
+  L.lv = LevelView{{n[0], n[1], n[2]}, 1, Index(n[0] + 2), Index(n[0] + 2) * (n[1] + 2)};
+  Index size = Index(n[0] + 2) * (n[1] + 2) * (n[2] + 2);
+  L.unk = Array<int>(ex, size);
+  L.unk.zero();  // ghost cells stay outside
+  for (Array<double>* a : {&L.diag, &L.c[0], &L.c[1], &L.c[2], &L.x_store, &L.b_store}) {
+    *a = Array<double>(ex, size);
+    a->zero();
+  }
+  L.x = L.x_store.data();
+  L.b = L.b_store.data();
+  L.sys = LevelSystem{
+      L.lv, L.unk.data(), L.diag.data(), {L.c[0].data(), L.c[1].data(), L.c[2].data()}};
+  L.relax = L.sys;
+  L.update = L.sys.unk;
+  return L;
+}
+
+/// Coarser levels below the last of `levels` (one box), while it has more than
+/// kCoarsestSide cells on an axis.
+void coarsen_down(const Exec& ex, std::vector<Level>& levels) {
+  for (;;) {
+    const LevelView& f = levels.back().lv;
+    if (std::max({f.n[0], f.n[1], f.n[2]}) <= kCoarsestSide) break;
+    int n[3] = {(f.n[0] + 1) / 2, (f.n[1] + 1) / 2, (f.n[2] + 1) / 2};
+    levels.push_back(coarse_level(ex, n));
+  }
+}
+
+/// Cells per rank coordinate on each axis, one level coarser (aggregation is
+/// per rank: an odd box ends in a coarse cell of one fine layer).
+std::array<std::vector<int>, 3> coarser(const std::array<std::vector<int>, 3>& counts) {
+  std::array<std::vector<int>, 3> out = counts;
+  for (auto& axis : out)
+    for (int& c : axis) c = (c + 1) / 2;
+  return out;
+}
+
+}  // namespace
+
+MultigridSolver::Impl::Impl(const Exec& e, const GridView& view, const SolverSettings& s,
+                            const Decomposition& d)
+    : ex(e), v(view), settings(s), comm(d.comm), dec(d) {
+  Index count = v.count();
+  for (Array<double>* a : {&r, &z, &p, &q}) {
+    *a = Array<double>(ex, count);
+    a->zero();
+  }
+  unk = Array<int>(ex, count);
+  Level L0;
+  L0.lv = LevelView{{v.hi[0] - v.lo[0], v.hi[1] - v.lo[1], v.hi[2] - v.lo[2]},
+                    kGhost,
+                    Index(v.ex[0]),
+                    Index(v.ex[0]) * v.ex[1]};
+  L0.unk = Array<int>(ex, count);
+  levels.push_back(std::move(L0));
+  if (d.size == 1) {
+    coarsen_down(ex, levels);
+    return;
+  }
+  // Across ranks: coarse levels on the ranks' boxes, exchanging their ghost
+  // layer, down to the first that is small enough to gather.
+  std::array<std::vector<int>, 3> counts = d.counts;
+  for (;;) {
+    counts = coarser(counts);
+    int n[3], origin[3];
+    Index total = 1;
+    int widest = 0;
+    for (int a = 0; a < 3; ++a) {
+      n[a] = counts[a][d.coords[a]];
+      origin[a] = 0;
+      for (int r = 0; r < d.coords[a]; ++r) origin[a] += counts[a][r];
+      int all = 0;
+      for (int c : counts[a]) all += c;
+      total *= all;
+      widest = std::max(widest, all);
+    }
+    Level L = coarse_level(ex, n);
+    L.unk_all = Array<int>(ex, L.unk.size());
+    L.unk_all.zero();
+    GridView lv{};
+    for (int a = 0; a < 3; ++a) lv.lo[a] = 0, lv.hi[a] = n[a], lv.ex[a] = n[a] + 2;
+    L.halo = Halo::faces(ex, d, lv, 1);
+    L.parity = (origin[0] + origin[1] + origin[2]) & 1;
+    levels.push_back(std::move(L));
+    if (total <= kGatherCells || widest <= kCoarsestSide) break;
+  }
+  gather = levels.size() - 1;
+  // The gathered level over the whole domain, and its hierarchy.
+  int whole_n[3];
+  std::vector<int> table;
+  for (int a = 0; a < 3; ++a) {
+    whole_n[a] = 0;
+    for (int c : counts[a]) whole_n[a] += c;
+  }
+  for (int r = 0; r < d.size; ++r) {
+    Int3 rc{r % d.dims[0], (r / d.dims[0]) % d.dims[1], r / (d.dims[0] * d.dims[1])};
+    int o[3], n[3], cells = 1;
+    for (int a = 0; a < 3; ++a) {
+      n[a] = counts[a][rc[a]], cells *= n[a], o[a] = 0;
+      for (int q = 0; q < rc[a]; ++q) o[a] += counts[a][q];
+    }
+    if (r == d.rank)
+      for (int a = 0; a < 3; ++a) g.origin[a] = o[a];
+    g.displs.push_back(r == 0 ? 0 : g.displs.back() + g.counts.back());
+    g.counts.push_back(cells);
+    table.insert(table.end(), {g.displs.back(), o[0], o[1], o[2], n[0], n[1], n[2]});
+  }
+  g.table = Array<int>(ex, 0);
+  g.table.from_host(table);
+  whole.push_back(coarse_level(ex, whole_n));
+  coarsen_down(ex, whole);
+}
+
+/// Red-black Gauss-Seidel: `halves` half-sweeps, the colours alternating from
+/// `first`; on a small level that needs no exchange between them, all of them
+/// in one launch.
+void smooth(const Exec& ex, Level& L, int first, int halves) {
+  LevelSystem s = L.relax;
+  double* x = L.x;
+  const double* b = L.b;
+  const int* update = L.update;
+  CellList cells = L.cells();
+  if (!L.refresh && cells.size() <= kOneLaunch) {
+    stepped_for(
+        ex, cells.size(), halves, FLOE_LAMBDA(int step, Index i) {
+          Index l = cells(i);
+          if (update[l] == 1 + ((first + step) & 1)) x[l] = relaxed(s, x, b, l);
+        });
+    return;
+  }
+  for (int it = 0; it < halves; ++it) {
+    int mark = 1 + ((first + it) & 1);
+    if (L.refresh) L.refresh();
+    FLOE_FOR(ex, cells.size(), i, {
+          Index l = cells(i);
+          if (update[l] == mark) x[l] = relaxed(s, x, b, l);
+        });
+  }
+}
+
+/// b of the coarse level = P^T (b - A x) of the fine: each coarse unknown sums
+/// the residuals of its unknown children, computed there (the fine residual is
+/// never stored). A coarse cell without unknown children is no unknown, and
+/// nothing reads b there.
+void restrict_residual(const Exec& ex, Level& fine, Level& coarse) {
+  LevelView f = fine.lv, cv = coarse.lv;
+  LevelSystem s = fine.relax;
+  const int* update = fine.update;
+  const double* x = fine.x;
+  const double* r = fine.b;
+  double* b = coarse.b_store.data();
+  CellList cells = coarse.cells();
+  if (fine.refresh) fine.refresh();
+  FLOE_FOR(ex, cells.size(), c, {
+        Index L = cells(c);
+        int I, J, K;
+        cv.coords(L, I, J, K);
+        double sum = 0;
+        for (int d = 0; d < 8; ++d) {
+          Index l = child(f, I, J, K, d & 1, (d >> 1) & 1, d >> 2);
+          if (l >= 0 && update[l]) sum += r[l] - apply_row(s, x, l);
+        }
+        b[L] = sum;
+      });
+}
+
+/// x of the fine level += P x of the coarse.
+void prolong_add(const Exec& ex, const Level& coarse, Level& fine) {
+  LevelView f = fine.lv, cv = coarse.lv;
+  CellList cells = fine.cells();
+  const double* xc = coarse.x;
+  double* x = fine.x;
+  FLOE_FOR(ex, cells.size(), c, {
+        Index l = cells(c);
+        int i, j, k;
+        f.coords(l, i, j, k);
+        x[l] += xc[cv.idx(i / 2, j / 2, k / 2)];
+      });
+}
+
+/// The coarse level's system from the fine's. Across ranks the fine level's
+/// relax system reads the neighbours' unknowns, so the coarse faces on the
+/// box's low sides couple to the neighbours' coarse cells.
+void coarsen(const Exec& ex, const Level& fine, Level& coarse) {
+  LevelSystem f = fine.relax;
+  int parity = coarse.parity;
+  LevelView cv = coarse.lv;
+  int* unk = coarse.unk.data();
+  double* diag = coarse.diag.data();
+  double* c0 = coarse.c[0].data();
+  double* c1 = coarse.c[1].data();
+  double* c2 = coarse.c[2].data();
+  FLOE_FOR(ex, cv.cells(), c, {
+        int I, J, K;
+        Index L = cv.at(c, I, J, K);
+        double cc[3];
+        coarse_row(f, I, J, K, kCoarseScale, parity, unk[L], diag[L], cc);
+        c0[L] = cc[0], c1[L] = cc[1], c2[L] = cc[2];
+      });
+}
+
+/// The rank in the gather table holding element e of the gathered buffer.
+FLOE_HD inline int holder(const int* table, int ranks, Index e) {
+  int lo = 0, hi = ranks - 1;
+  while (lo < hi) {
+    int mid = (lo + hi + 1) / 2;
+    if (table[7 * mid] <= e) lo = mid;
+    else hi = mid - 1;
+  }
+  return lo;
+}
+
+/// Every rank's `width` values per cell of the gathered level (this rank's in
+/// `pack(cell index, storage index, out)`) to all ranks, each cell then given to
+/// `put(storage index in the whole domain's level, global i + j + k, values)`.
+template <int width, class Pack, class Put>
+void allgather_level(const Exec& ex, Gathered& g, const Level& mine, const Level& whole,
+                     MPI_Comm comm, Pack pack, Put put) {
+  LevelView lv = mine.lv, wv = whole.lv;
+  int ranks = int(g.counts.size());
+  Index total = g.displs.back() + g.counts.back();
+  g.mine.resize(lv.cells() * width);
+  g.all.resize(total * width);
+  double* m = g.mine.data();
+  FLOE_FOR(ex, lv.cells(), c, {
+        int i, j, k;
+        Index l = lv.at(c, i, j, k);
+        pack(l, m + width * c);
+      });
+  std::vector<int> counts(ranks), displs(ranks);
+  for (int r = 0; r < ranks; ++r) counts[r] = width * g.counts[r], displs[r] = width * g.displs[r];
+  {
+    comm::Timed t(comm::kAllreduce);  // the collectives of the step
+    g.host_mine = g.mine.to_host();
+    g.host_all.resize(total * width);
+    MPI_Allgatherv(g.host_mine.data(), int(g.host_mine.size()), MPI_DOUBLE, g.host_all.data(),
+                   counts.data(), displs.data(), MPI_DOUBLE, comm);
+    g.all.from_host(g.host_all);
+  }
+  const int* tab = g.table.data();
+  const double* all = g.all.data();
+  FLOE_FOR(ex, total, e, {
+        const int* t = tab + 7 * holder(tab, ranks, e);
+        unsigned c = unsigned(e - t[0]), nx = unsigned(t[4]), row = c / nx;
+        int i = t[1] + int(c - row * nx), j = t[2] + int(row % unsigned(t[5])),
+            k = t[3] + int(row / unsigned(t[5]));
+        put(wv.idx(i, j, k), i + j + k, all + width * e);
+      });
+}
+
+/// The gathered level's system (marks, diagonal, low-face coefficients) onto
+/// every rank's level over the whole domain, coloured by its global cells.
+void gather_system(const Exec& ex, Gathered& g, const Level& mine, Level& whole, MPI_Comm comm) {
+  const int* unk = mine.unk.data();
+  const double* diag = mine.diag.data();
+  const double *c0 = mine.c[0].data(), *c1 = mine.c[1].data(), *c2 = mine.c[2].data();
+  int* wu = whole.unk.data();
+  double* wd = whole.diag.data();
+  double *w0 = whole.c[0].data(), *w1 = whole.c[1].data(), *w2 = whole.c[2].data();
+  allgather_level<5>(
+      ex, g, mine, whole, comm,
+      FLOE_LAMBDA(Index l, double* o) {
+        o[0] = unk[l] ? 1.0 : 0.0, o[1] = diag[l], o[2] = c0[l], o[3] = c1[l], o[4] = c2[l];
+      },
+      FLOE_LAMBDA(Index l, int ijk, const double* v) {
+        wu[l] = v[0] != 0 ? 1 + (ijk & 1) : 0;
+        wd[l] = v[1], w0[l] = v[2], w1[l] = v[3], w2[l] = v[4];
+      });
+}
+
+/// The V-cycle's way down through levels [0, to): each level's x from 0,
+/// pre-smoothed, its residual restricted to the next.
+void descend(const Exec& ex, std::vector<Level>& levels, size_t to) {
+  double* x0 = levels[0].x;
+  for (size_t l = 0; l < to; ++l) {
+    Level& L = levels[l];
+    if (l == 0) {
+      // Only the updated cells: solve() zeroes z off them once and nothing
+      // writes there after (ghost cells are refreshed before each read).
+      CellList cells = L.cells();
+      FLOE_FOR(ex, cells.size(), i, { x0[cells(i)] = 0; });
+    } else {
+      L.x_store.zero();
+    }
+    smooth(ex, L, 0, 2 * kSmooth);
+    restrict_residual(ex, L, levels[l + 1]);
+  }
+}
+
+/// The way back up from level `from`: each coarser correction added to the
+/// finer level, then the pre-smoothing's mirror (M stays symmetric).
+void ascend(const Exec& ex, std::vector<Level>& levels, size_t from) {
+  for (size_t l = from; l-- > 0;) {
+    prolong_add(ex, levels[l + 1], levels[l]);
+    smooth(ex, levels[l], 1, 2 * kSmooth);
+  }
+}
+
+/// One symmetric V-cycle from x = 0: z = M^-1 r on the finest level.
+void vcycle(const Exec& ex, std::vector<Level>& levels) {
+  size_t n = levels.size();
+  descend(ex, levels, n - 1);
+  Level& C = levels.back();
+  C.x_store.zero();
+  // kCoarsest symmetric pairs of sweeps (colours 1 2 2 1, repeated) are the
+  // alternating half-sweeps 1 2 1 ... 1, 2 kCoarsest + 1 of them: a colour
+  // relaxed twice in a row changes nothing the second time.
+  smooth(ex, C, 0, 2 * kCoarsest + 1);
+  ascend(ex, levels, n - 1);
+}
+
+/// The V-cycle across ranks: the rank's boxes down to the gathered level, whose
+/// right-hand side every rank gathers; the whole domain's hierarchy below it on
+/// every rank alike; back up through the rank's boxes. Symmetric like vcycle.
+void vcycle_across(const Exec& ex, std::vector<Level>& levels, size_t gather,
+                   std::vector<Level>& whole, Gathered& g, MPI_Comm comm) {
+  descend(ex, levels, gather);
+  Level &mine = levels[gather], &top = whole[0];
+  const double* b = mine.b;
+  double* wb = top.b_store.data();
+  allgather_level<1>(
+      ex, g, mine, top, comm, FLOE_LAMBDA(Index l, double* o) { o[0] = b[l]; },
+      FLOE_LAMBDA(Index l, int, const double* v) { wb[l] = v[0]; });
+  vcycle(ex, whole);
+  // This rank's box of the whole domain's correction.
+  LevelView lv = mine.lv, wv = top.lv;
+  int o[3] = {g.origin[0], g.origin[1], g.origin[2]};
+  const double* wx = top.x;
+  double* x = mine.x_store.data();
+  FLOE_FOR(ex, lv.cells(), c, {
+        int i, j, k;
+        Index l = lv.at(c, i, j, k);
+        x[l] = wx[wv.idx(o[0] + i, o[1] + j, o[2] + k)];
+      });
+  ascend(ex, levels, gather);
+}
+
+double dot(const Fine& f, const double* a, const double* b) {
+  CellList own = f.own;
+  double local = FLOE_SUM(f.ex, own.size(), i, {
+        Index l = own(i);
+        return a[l] * b[l];
+      });
+  double global = 0;
+  comm::allreduce(&local, &global, 1, MPI_SUM, f.comm);
+  return global;
+}
+
+/// Takes the mean over the unknowns out of x (the closed system's null space).
+void remove_mean(const Fine& f, double* x) {
+  CellList own = f.own;
+  double local = FLOE_SUM(f.ex, own.size(), i, { return x[own(i)]; });
+  double sum = 0;
+  comm::allreduce(&local, &sum, 1, MPI_SUM, f.comm);
+  double mean = f.unknowns > 0 ? sum / f.unknowns : 0.0;
+  FLOE_FOR(f.ex, own.size(), i, { x[own(i)] -= mean; });
+}
+
+/// y = A x on the owned unknowns; the one ghost layer of x it reads is filled
+/// first (all kGhost layers where `deep`: the pressure as the stages read it).
+void apply(const Fine& f, const LevelSystem& all, Array<double>& xa, double* y, Halo& halo,
+           bool deep = false) {
+  if (deep)
+    halo.gather({xa});
+  else
+    halo.gather_faces({xa});
+  const double* x = xa.data();
+  CellList own = f.own;
+  FLOE_FOR(f.ex, own.size(), i, {
+        Index l = own(i);
+        y[l] = apply_row(all, x, l);
+      });
+}
+
+/// r = b - A x on the owned unknowns (q is scratch), without the null space
+/// of the closed box (A's columns sum to zero there, so this projects b).
+void true_residual(const Fine& f, const LevelSystem& all, const double* b, Array<double>& x,
+                   double* q, double* r, bool closed, Halo& halo) {
+  apply(f, all, x, q, halo, true);
+  CellList own = f.own;
+  FLOE_FOR(f.ex, own.size(), i, {
+        Index l = own(i);
+        r[l] = b[l] - q[l];
+      });
+  if (closed) remove_mean(f, r);
+}
+
+/// The coarse levels' systems for this solve. Across ranks each level of the
+/// ranks' boxes takes its neighbours' marks and coefficients into its ghost
+/// layer (one round) and its sweeps exchange x there; the gathered level's
+/// system goes to every rank, whose whole-domain levels are then built alike.
+void build_coarse_levels(MultigridSolver::Impl& m) {
+  const Exec& ex = m.ex;
+  for (size_t l = 1; l < m.levels.size(); ++l) {
+    Level& L = m.levels[l];
+    coarsen(ex, m.levels[l - 1], L);
+    L.list_cells(ex);
+    if (m.whole.empty()) continue;
+    L.unk_all.assign(L.unk);
+    L.halo.gather_faces({L.unk_all, L.c[0], L.c[1], L.c[2]});
+    L.relax = LevelSystem{L.lv, L.unk_all.data(), L.diag.data(),
+                          {L.c[0].data(), L.c[1].data(), L.c[2].data()}};
+    Level* lp = &L;
+    if (l < m.gather) L.refresh = [lp] { lp->halo.gather_faces({lp->x_store}); };
+  }
+  if (m.whole.empty()) return;
+  gather_system(ex, m.g, m.levels[m.gather], m.whole[0], m.comm);
+  m.whole[0].list_cells(ex);
+  for (size_t l = 1; l < m.whole.size(); ++l) {
+    coarsen(ex, m.whole[l - 1], m.whole[l]);
+    m.whole[l].list_cells(ex);
+  }
+}
+
+MultigridSolver::MultigridSolver(const Exec& ex, const GridView& v, const SolverSettings& s,
+                                 const Decomposition& dec)
+    : impl_(std::make_unique<Impl>(ex, v, s, dec)) {}
+
+MultigridSolver::~MultigridSolver() = default;
+
+LevelSystem MultigridSolver::Impl::set_up(const CellSystem& sys, Array<double>& P, Halo& halo) {
+  Level& L0 = levels[0];
+  GridView view = v;
+  // The matrix-vector product sees the neighbours' unknowns (unk_all); the
+  // V-cycle's level 0 updates the owned ones (own, with their colour).
+  const int* cell = sys.cell->data();
+  int* unk_all = unk.data();
+  int* own = L0.unk.data();
+  double* x = P.data();
+  bool closed = sys.closed;
+  FLOE_FOR(ex, view.count(), l, {
+        int i, j, k;
+        view.ijk(l, i, j, k);
+        unk_all[l] = closed ? cell[l] != kSolid : cell[l] == kLiquid;
+        own[l] = view.owned(i, j, k) && unk_all[l] ? 1 + ((i + j + k) & 1) : 0;
+        if (!own[l] && view.owned(i, j, k)) x[l] = 0;
+      });
+  const double* c[3] = {(*sys.coef)[0].data(), (*sys.coef)[1].data(), (*sys.coef)[2].data()};
+  L0.sys = LevelSystem{L0.lv, own, sys.diag->data(), {c[0], c[1], c[2]}};
+  LevelSystem all{L0.lv, unk_all, sys.diag->data(), {c[0], c[1], c[2]}};
+  int ranks = 1;
+  MPI_Comm_size(comm, &ranks);
+  L0.relax = ranks > 1 ? all : L0.sys;
+  L0.update = own;
+  L0.list_cells(ex);
+  L0.refresh = nullptr;
+  if (ranks > 1) {
+    Array<double>* zp = &z;
+    L0.refresh = [zp, &halo] { halo.gather_faces({*zp}); };
+  }
+  build_coarse_levels(*this);
+  return all;
+}
+
+int MultigridSolver::Impl::iterate(const Fine& f, const LevelSystem& all, Array<double>& P,
+                                   Halo& halo, bool closed, double goal, double& rnorm) {
+  Level& L0 = levels[0];
+  double *x = P.data(), *rp = r.data(), *zp = z.data(), *pp = p.data(), *qp = q.data();
+  L0.x = zp;
+  L0.b = rp;
+  // The V-cycle's launches are the same every iteration of this solve: on the
+  // GPU they are recorded once and replayed as one graph (on one rank: across
+  // ranks the smoother exchanges halos between its launches).
+  auto cycle = [&] {
+    if (whole.empty())
+      vcycle(ex, levels);
+    else
+      vcycle_across(ex, levels, gather, whole, g, comm);
+  };
+  Replay precondition(ex, cycle, !L0.refresh);
+  double rz = 0;
+  int it = 0;
+  for (; rnorm > goal && it < settings.max_iterations; ++it) {
+    precondition.run();
+    if (closed) remove_mean(f, zp);
+    double rz_new = dot(f, rp, zp);
+    double beta = it == 0 ? 0.0 : rz_new / rz;
+    rz = rz_new;
+    bool first = it == 0;  // p holds nothing yet (0 * garbage may be NaN)
+    CellList cells = f.own;
+    FLOE_FOR(ex, cells.size(), i, {
+          Index l = cells(i);
+          pp[l] = first ? zp[l] : zp[l] + beta * pp[l];
+        });
+    apply(f, all, p, qp, halo);
+    double alpha = rz / dot(f, pp, qp);
+    double local = FLOE_SUM(ex, cells.size(), i, {
+          Index l = cells(i);
+          x[l] += alpha * pp[l];
+          rp[l] -= alpha * qp[l];
+          return rp[l] * rp[l];
+        });
+    double global = 0;
+    comm::allreduce(&local, &global, 1, MPI_SUM, comm);
+    rnorm = std::sqrt(global);
+  }
+  return it;
+}
+
+SolveReport MultigridSolver::solve(const CellSystem& sys, const Array<double>& rhs,
+                                   Array<double>& P, Halo& halo) {
+  Impl& m = *impl_;
+  const Exec& ex = m.ex;
+  GridView v = m.v;
+  bool closed = sys.closed;
+  LevelSystem all = m.set_up(sys, P, halo);
+  const int* own = m.levels[0].unk.data();
+  double unknowns = 0;  // what remove_mean divides by (the closed box only)
+  if (closed) {
+    double owned = double(m.levels[0].cells().size());
+    comm::allreduce(&owned, &unknowns, 1, MPI_SUM, m.comm);
+  }
+  Fine f{ex, m.levels[0].cells(), unknowns, m.comm};
+  double *x = P.data(), *r = m.r.data(), *z = m.z.data(), *q = m.q.data();
+  const double* b = rhs.data();
+  true_residual(f, all, b, P, q, r, closed, halo);
+  FLOE_FOR(ex, v.count(), l, { z[l] = own[l] ? b[l] : 0.0; });
+  if (closed) remove_mean(f, z);
+  double bnorm = std::sqrt(dot(f, z, z));
+  SolveReport rep;
+  if (bnorm == 0) {
+    FLOE_FOR(ex, v.count(), l, { x[l] = own[l] ? 0.0 : x[l]; });
+    halo.gather({P});
+    rep.converged = true;
+    rep.reason = "zero right-hand side";
+    return rep;
+  }
+  double goal = m.settings.rtol * bnorm, rnorm = std::sqrt(dot(f, r, r));
+  rep.iterations = m.iterate(f, all, P, halo, closed, goal, rnorm);
+  if (closed) remove_mean(f, x);
+  true_residual(f, all, b, P, q, r, closed, halo);  // as the PETSc path reports it
+  rep.residual = std::sqrt(dot(f, r, r)) / bnorm;
+  rep.converged = rnorm <= goal;
+  rep.reason = rep.converged ? "CONVERGED_RTOL" : "DIVERGED_ITS";
+  return rep;  // apply() left P's ghost cells filled
+}
+
+}  // namespace floe
