@@ -11,6 +11,7 @@
 #include "floe/shape_math.hpp"
 #include "floe/stages.hpp"
 #include "helpers.hpp"
+#include "kernels/shape_match_k.hpp"
 
 namespace {
 
@@ -252,4 +253,77 @@ time: {frames: 1, fps: 10}
     EXPECT_LT(rms, 1e-3 * 0.2) << c << ": RMS deviation from a rigid motion, m";
     EXPECT_GT(sim.bodies[0].com[1], 0.0) << c;
   }
+}
+
+// The point functions of kernels/shape_match_k.hpp against hand-worked cases.
+namespace {
+
+floe::BodyGoalRow turned_row() {
+  // C = [R 0 0] with R a quarter turn about z, plus a stretch of 2 q_x^2 into
+  // x (the q_x^2 column of the quadratic part); centre (1, 2, 3).
+  floe::BodyGoalRow t;
+  double R[9] = {0, -1, 0, 1, 0, 0, 0, 0, 1};
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) t.C[9 * r + c] = R[3 * r + c];
+  t.C[3] = 2;  // row x, column q_x^2
+  t.c = floe::Vec3d(1, 2, 3);
+  return t;
+}
+
+}  // namespace
+
+TEST(ShapeMatchKernels, Eq13GoalIsCTimesQuadraticTermsPlusTheCentre) {
+  floe::BodyGoalRow t = turned_row();
+  // q = (0.5, 0.25, -1): R q = (-0.25, 0.5, -1), 2 q_x^2 = 0.5 on x.
+  floe::Vec3d g = floe::goal_position(t, floe::Vec3d(0.5, 0.25, -1));
+  EXPECT_DOUBLE_EQ(g.x, 1 - 0.25 + 0.5);
+  EXPECT_DOUBLE_EQ(g.y, 2 + 0.5);
+  EXPECT_DOUBLE_EQ(g.z, 3 - 1);
+}
+
+TEST(ShapeMatchKernels, Eq15MovesTheShareAlphaOfTheWay) {
+  floe::Vec3d x(0, 0, 0), g(1, -2, 4);
+  floe::Vec3d h = floe::toward_goal(x, g, 0.25);
+  EXPECT_DOUBLE_EQ(h.x, 0.25);
+  EXPECT_DOUBLE_EQ(h.y, -0.5);
+  EXPECT_DOUBLE_EQ(h.z, 1.0);
+  floe::Vec3d full = floe::toward_goal(x, g, 1.0);
+  EXPECT_DOUBLE_EQ(full.y, -2.0);
+}
+
+TEST(ShapeMatchKernels, Eq16VelocityRules) {
+  floe::BodyGoalRow t = turned_row();
+  floe::Vec3d xs(1.1, 2.0, 3.0), x0(1.0, 2.0, 3.2), v(3, 0, 0);
+  double dt = 0.1;  // the position change over dt: (1, 0, -2)
+  t.rule = floe::VelocityRule::eq16;  // the mean of v and it
+  floe::Vec3d a = floe::matched_velocity(t, xs, x0, v, dt);
+  EXPECT_NEAR(a.x, 2.0, 1e-12);
+  EXPECT_NEAR(a.y, 0.0, 1e-12);
+  EXPECT_NEAR(a.z, -1.0, 1e-12);
+  t.rule = floe::VelocityRule::pbd;  // it alone
+  floe::Vec3d b = floe::matched_velocity(t, xs, x0, v, dt);
+  EXPECT_NEAR(b.x, 1.0, 1e-12);
+  EXPECT_NEAR(b.z, -2.0, 1e-12);
+  t.rule = floe::VelocityRule::rigid_motion;  // V + omega x (xs - c), omega = 2 z
+  t.V = floe::Vec3d(0.5, 0, 0), t.omega = floe::Vec3d(0, 0, 2);
+  floe::Vec3d c = floe::matched_velocity(t, xs, x0, v, dt);  // xs - c = (0.1, 0, 0)
+  EXPECT_NEAR(c.x, 0.5, 1e-12);
+  EXPECT_NEAR(c.y, 0.2, 1e-12);
+  EXPECT_NEAR(c.z, 0.0, 1e-12);
+}
+
+TEST(ShapeMatchKernels, Fig9HoldsOnlyTheParticlesOfTheClampedBox) {
+  floe::BodyGoalRow t;
+  t.clamped = true;
+  t.rest_com = floe::Vec3d(1, 1, 1);
+  t.clamp_lo = floe::Vec3d(0, 0, 0), t.clamp_hi = floe::Vec3d(0.6, 2, 2);
+  floe::Vec3d xs(5, 5, 5), vs(1, 1, 1);
+  EXPECT_TRUE(floe::hold_clamped(t, floe::Vec3d(-0.5, 0, 0), xs, vs));  // rest at (0.5, 1, 1)
+  EXPECT_DOUBLE_EQ(xs.x, 0.5);
+  EXPECT_DOUBLE_EQ(vs.x, 0.0);
+  floe::Vec3d ys(5, 5, 5), ws(1, 1, 1);
+  EXPECT_FALSE(floe::hold_clamped(t, floe::Vec3d(0.5, 0, 0), ys, ws));  // rest at (1.5, 1, 1)
+  EXPECT_DOUBLE_EQ(ys.x, 5.0);
+  t.clamped = false;
+  EXPECT_FALSE(floe::hold_clamped(t, floe::Vec3d(-0.5, 0, 0), ys, ws));
 }

@@ -15,12 +15,6 @@ constexpr int kRestSums = 1 + 9 + 81;
 /// Doubles per body in the momentum sums of the rigid-fluid constraint: mass,
 /// sum m v, sum m r x v, sum m (r.r I - r r^T) (r = x0 - com).
 constexpr int kMomentumSums = 1 + 3 + 3 + 9;
-/// Doubles per body in the goal table the kernels read: C (3 x 9, row-major),
-/// centre of mass c, stiffness alpha, the velocity rule (a Constraint), and the
-/// rigid velocity V, omega of the rigid-fluid constraint.
-/// Then the clamp: flag, box lo, box hi, and the rest centre of mass.
-constexpr int kBodyGoal = 27 + 3 + 1 + 1 + 3 + 3 + 1 + 3 + 3 + 3;
-
 /// \brief Rest data and state of one body (identical on every rank).
 struct Body {
   int material = 0;
