@@ -31,10 +31,10 @@ class MultigridSolver : public PressureSolver {
   SolveReport solve(const CellSystem& sys, const Array<double>& rhs, Array<double>& P,
                     Halo& halo) override;
 
+  struct Impl;  // the levels and vectors (src/solvers/multigrid.cpp)
+
  private:
-  struct Impl;
   std::unique_ptr<Impl> impl_;
-  friend void build_coarse_levels(Impl& m);
 };
 
 }  // namespace floe

@@ -113,14 +113,6 @@ struct MultigridSolver::Impl {
   Array<double> r, z, p, q;
 
   Impl(const Exec& e, const GridView& view, const SolverSettings& s, const Decomposition& d);
-  /// Marks the unknowns of this solve (sys), sets level 0 up to smooth them and
-  /// builds the coarse levels below it; returns level 0's system over all
-  /// ranks' unknowns (what the matrix-vector product reads).
-  LevelSystem set_up(const CellSystem& sys, Array<double>& P, Halo& halo);
-  /// CG preconditioned by the V-cycle from residual r (norm rnorm) until
-  /// rnorm <= goal or max_iterations; returns the iterations taken.
-  int iterate(const Fine& f, const LevelSystem& all, Array<double>& P, Halo& halo, bool closed,
-              double goal, double& rnorm);
 };
 
 namespace {
@@ -548,13 +540,22 @@ MultigridSolver::MultigridSolver(const Exec& ex, const GridView& v, const Solver
 
 MultigridSolver::~MultigridSolver() = default;
 
-LevelSystem MultigridSolver::Impl::set_up(const CellSystem& sys, Array<double>& P, Halo& halo) {
-  Level& L0 = levels[0];
-  GridView view = v;
+namespace {
+
+// (Free functions, not members of Impl: nvcc takes no device lambda inside a
+// member of a class nested in another's private part.)
+
+/// Marks the unknowns of this solve (sys), sets level 0 up to smooth them and
+/// builds the coarse levels below it; returns level 0's system over all ranks'
+/// unknowns (what the matrix-vector product reads).
+LevelSystem set_up(MultigridSolver::Impl& m, const CellSystem& sys, Array<double>& P, Halo& halo) {
+  const Exec& ex = m.ex;
+  Level& L0 = m.levels[0];
+  GridView view = m.v;
   // The matrix-vector product sees the neighbours' unknowns (unk_all); the
   // V-cycle's level 0 updates the owned ones (own, with their colour).
   const int* cell = sys.cell->data();
-  int* unk_all = unk.data();
+  int* unk_all = m.unk.data();
   int* own = L0.unk.data();
   double* x = P.data();
   bool closed = sys.closed;
@@ -569,38 +570,41 @@ LevelSystem MultigridSolver::Impl::set_up(const CellSystem& sys, Array<double>& 
   L0.sys = LevelSystem{L0.lv, own, sys.diag->data(), {c[0], c[1], c[2]}};
   LevelSystem all{L0.lv, unk_all, sys.diag->data(), {c[0], c[1], c[2]}};
   int ranks = 1;
-  MPI_Comm_size(comm, &ranks);
+  MPI_Comm_size(m.comm, &ranks);
   L0.relax = ranks > 1 ? all : L0.sys;
   L0.update = own;
   L0.list_cells(ex);
   L0.refresh = nullptr;
   if (ranks > 1) {
-    Array<double>* zp = &z;
+    Array<double>* zp = &m.z;
     L0.refresh = [zp, &halo] { halo.gather_faces({*zp}); };
   }
-  build_coarse_levels(*this);
+  build_coarse_levels(m);
   return all;
 }
 
-int MultigridSolver::Impl::iterate(const Fine& f, const LevelSystem& all, Array<double>& P,
-                                   Halo& halo, bool closed, double goal, double& rnorm) {
-  Level& L0 = levels[0];
-  double *x = P.data(), *rp = r.data(), *zp = z.data(), *pp = p.data(), *qp = q.data();
+/// CG preconditioned by the V-cycle from residual r (norm rnorm) until rnorm
+/// <= goal or max_iterations; returns the iterations taken.
+int iterate(MultigridSolver::Impl& m, const Fine& f, const LevelSystem& all, Array<double>& P,
+            Halo& halo, bool closed, double goal, double& rnorm) {
+  const Exec& ex = m.ex;
+  Level& L0 = m.levels[0];
+  double *x = P.data(), *rp = m.r.data(), *zp = m.z.data(), *pp = m.p.data(), *qp = m.q.data();
   L0.x = zp;
   L0.b = rp;
   // The V-cycle's launches are the same every iteration of this solve: on the
   // GPU they are recorded once and replayed as one graph (on one rank: across
   // ranks the smoother exchanges halos between its launches).
   auto cycle = [&] {
-    if (whole.empty())
-      vcycle(ex, levels);
+    if (m.whole.empty())
+      vcycle(ex, m.levels);
     else
-      vcycle_across(ex, levels, gather, whole, g, comm);
+      vcycle_across(ex, m.levels, m.gather, m.whole, m.g, m.comm);
   };
   Replay precondition(ex, cycle, !L0.refresh);
   double rz = 0;
   int it = 0;
-  for (; rnorm > goal && it < settings.max_iterations; ++it) {
+  for (; rnorm > goal && it < m.settings.max_iterations; ++it) {
     precondition.run();
     if (closed) remove_mean(f, zp);
     double rz_new = dot(f, rp, zp);
@@ -612,7 +616,7 @@ int MultigridSolver::Impl::iterate(const Fine& f, const LevelSystem& all, Array<
           Index l = cells(i);
           pp[l] = first ? zp[l] : zp[l] + beta * pp[l];
         });
-    apply(f, all, p, qp, halo);
+    apply(f, all, m.p, qp, halo);
     double alpha = rz / dot(f, pp, qp);
     double local = FLOE_SUM(ex, cells.size(), i, {
           Index l = cells(i);
@@ -621,11 +625,13 @@ int MultigridSolver::Impl::iterate(const Fine& f, const LevelSystem& all, Array<
           return rp[l] * rp[l];
         });
     double global = 0;
-    comm::allreduce(&local, &global, 1, MPI_SUM, comm);
+    comm::allreduce(&local, &global, 1, MPI_SUM, m.comm);
     rnorm = std::sqrt(global);
   }
   return it;
 }
+
+}  // namespace
 
 SolveReport MultigridSolver::solve(const CellSystem& sys, const Array<double>& rhs,
                                    Array<double>& P, Halo& halo) {
@@ -633,7 +639,7 @@ SolveReport MultigridSolver::solve(const CellSystem& sys, const Array<double>& r
   const Exec& ex = m.ex;
   GridView v = m.v;
   bool closed = sys.closed;
-  LevelSystem all = m.set_up(sys, P, halo);
+  LevelSystem all = set_up(m, sys, P, halo);
   const int* own = m.levels[0].unk.data();
   double unknowns = 0;  // what remove_mean divides by (the closed box only)
   if (closed) {
@@ -656,7 +662,7 @@ SolveReport MultigridSolver::solve(const CellSystem& sys, const Array<double>& r
     return rep;
   }
   double goal = m.settings.rtol * bnorm, rnorm = std::sqrt(dot(f, r, r));
-  rep.iterations = m.iterate(f, all, P, halo, closed, goal, rnorm);
+  rep.iterations = iterate(m, f, all, P, halo, closed, goal, rnorm);
   if (closed) remove_mean(f, x);
   true_residual(f, all, b, P, q, r, closed, halo);  // as the PETSc path reports it
   rep.residual = std::sqrt(dot(f, r, r)) / bnorm;
