@@ -27,7 +27,7 @@ struct Census {
 
 Census census(floe::Simulation& sim) {
   floe::HostParticles hp = floe::to_host(sim.particles);
-  floe::MaterialTable mt = floe::material_table(sim.scene);
+  floe::MaterialTable mt = sim.materials;
   double local[5] = {double(hp.size()), 0, 0, 0, 0}, global[5];
   std::vector<double> rows;
   for (size_t p = 0; p < hp.x.size(); ++p) {

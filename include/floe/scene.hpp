@@ -1,6 +1,7 @@
 // The scene: everything a run is made of, read from one human-written YAML
 // file. Every value is checked where it is read; errors name file, line and key.
 #pragma once
+#include <cmath>
 #include <array>
 #include <map>
 #include <memory>
@@ -191,6 +192,8 @@ struct Scene {
   std::string text;                   // the file's text, then the overrides as --set lines
 
   int material_index(const std::string& name) const;
+  /// The particles' mean spacing h / cbrt(particles_per_cell), m.
+  double particle_spacing() const { return h / std::cbrt(double(flip.particles_per_cell)); }
 };
 
 /// \brief Parses a scene file; `overrides` are "key.path=value" strings (--set).

@@ -33,6 +33,7 @@ struct StepReport {
 
 struct Simulation {
   Scene scene;
+  MaterialTable materials;  // material_table(scene), for kernels: built once with the state
   Exec exec;
   Decomposition dec;
   MacGrid grid;

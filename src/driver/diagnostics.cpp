@@ -27,7 +27,7 @@ MaterialTable material_table(const Scene& s) {
 }
 
 double pressure_to_pascals(const Simulation& sim) {
-  double rho = material_table(sim.scene).reference;
+  double rho = sim.materials.reference;
   return sim.report.dt > 0 ? rho * sim.scene.h / sim.report.dt : 0.0;
 }
 
@@ -36,7 +36,7 @@ Totals measure(Simulation& sim) {
   const Vec3f* v = sim.particles.v.data();
   const Vec3f* x = sim.particles.x.data();
   const int* mat = sim.particles.material.data();
-  MaterialTable mt = material_table(sim.scene);
+  const MaterialTable mt = sim.materials;
   Index n = sim.particles.size();
   double local[5];
   local[0] = double(n);

@@ -102,7 +102,7 @@ RigidState rigid_state(Simulation& sim, double inside_spacings) {
   HostParticles hp = to_host(sim.particles);
   int nb = int(sim.bodies.size());
   std::vector<double> local(4 * nb, 0.0), global(4 * nb);
-  double spacing = sim.scene.h / std::cbrt(double(sim.scene.flip.particles_per_cell));
+  double spacing = sim.scene.particle_spacing();
   for (size_t p = 0; p < hp.x.size(); ++p) {
     for (int b = 0; b < nb; ++b) {
       const Body& body = sim.bodies[b];

@@ -53,7 +53,7 @@ std::string FrameWriter::frame_path(int frame) const {
 namespace {
 /// What readers of a frame need of the scene: domain, particle spacing, material kinds.
 void write_scene_facts(hid_t file, const Scene& s) {
-  double spacing = s.h / std::cbrt(double(s.flip.particles_per_cell));
+  double spacing = s.particle_spacing();
   h5::write_array_attribute(file, "domain_size", H5T_NATIVE_DOUBLE, s.size.data(), 3);
   h5::write_attribute(file, "particle_spacing", H5T_NATIVE_DOUBLE, &spacing);
   // The static boxes, for pictures: one row lo x, y, z, hi x, y, z each.

@@ -18,7 +18,7 @@ namespace {
 
 /// Aqq, Aqq~, sum m q~ and the member count of every body from the offsets q.
 void rest_data(Simulation& sim) {
-  MaterialTable mt = material_table(sim.scene);
+  const MaterialTable mt = sim.materials;
   const Vec3f* rest = sim.particles.rest.data();
   const int* mat = sim.particles.material.data();
   int nb = int(sim.bodies.size());
@@ -75,7 +75,7 @@ void add_body_velocity(Simulation& sim, const std::vector<double>& dv) {
 void build_body_rest(Simulation& sim) {
   int nb = int(sim.bodies.size());
   if (nb == 0) return;
-  MaterialTable mt = material_table(sim.scene);
+  const MaterialTable mt = sim.materials;
   const Vec3f* x = sim.particles.x.data();
   const int* mat = sim.particles.material.data();
   // Rest centre of mass (Eq. 8), then the offsets q from it.
@@ -110,7 +110,7 @@ void build_body_rest(Simulation& sim) {
 }
 
 std::vector<double> body_step_sums(Simulation& sim) {
-  MaterialTable mt = material_table(sim.scene);
+  const MaterialTable mt = sim.materials;
   Array<double> r = body_centres(sim);
   const double* rp = r.data();
   const Vec3f* x = sim.particles.x.data();
@@ -142,7 +142,7 @@ long long members_left(Simulation& sim, const Array<int>& left) {
 void rebuild_body_rest(Simulation& sim) {
   int nb = int(sim.bodies.size());
   if (nb == 0) return;
-  MaterialTable mt = material_table(sim.scene);
+  const MaterialTable mt = sim.materials;
   const Vec3f* x = sim.particles.x.data();
   Vec3f* rest = sim.particles.rest.data();
   const int* mat = sim.particles.material.data();
@@ -177,7 +177,7 @@ void rebuild_body_rest(Simulation& sim) {
 }
 
 std::vector<double> body_momentum_sums(Simulation& sim) {
-  MaterialTable mt = material_table(sim.scene);
+  const MaterialTable mt = sim.materials;
   Array<double> r = body_centres(sim);
   const double* rp = r.data();
   const Vec3f* x0 = sim.particles.x0.data();
@@ -203,7 +203,7 @@ std::vector<double> body_momentum_sums(Simulation& sim) {
 std::vector<double> body_motion(Simulation& sim) {
   Array<double> r = body_centres(sim);
   const double* rp = r.data();
-  MaterialTable mt = material_table(sim.scene);
+  const MaterialTable mt = sim.materials;
   const Vec3f* x = sim.particles.x.data();
   const Vec3f* v = sim.particles.v.data();
   const int* mat = sim.particles.material.data();

@@ -24,6 +24,7 @@ void make_solvers(Simulation& sim) {
 Simulation make_simulation(const Scene& scene, MPI_Comm comm, const Exec& ex) {
   Simulation sim;
   sim.scene = scene;
+  sim.materials = material_table(scene);
   sim.exec = ex;
   // Each rank's box must be deep enough to mirror a neighbour's ghost layers.
   sim.dec = decompose(comm, scene.cells, scene.ranks, kGhost + 1);

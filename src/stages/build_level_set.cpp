@@ -12,7 +12,7 @@ void build_level_set(Simulation& sim, double) {
   double* frac = g.fraction.data();
   const Vec3f* x = sim.particles.x.data();
   const int* mat = sim.particles.material.data();
-  MaterialTable mt = material_table(sim.scene);
+  const MaterialTable mt = sim.materials;
   // Each liquid (or solid) particle spreads its share of a cell's volume over
   // the 8 nearest cell centres; a full cell holds particles_per_cell of them.
   // Air particles do not count: the level set is the liquid's.

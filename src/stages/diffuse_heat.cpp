@@ -75,7 +75,7 @@ CellHeat particles_to_cells(Simulation& sim) {
   const Vec3f* x = sim.particles.x.data();
   const float* tp = sim.particles.temperature.data();
   const int* mat = sim.particles.material.data();
-  MaterialTable mt = material_table(sim.scene);
+  const MaterialTable mt = sim.materials;
   splat_particles(
       ex, v, sim.particles.x,
       FLOE_LAMBDA(Index p, Splat<1, 3> & s) {

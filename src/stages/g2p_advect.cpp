@@ -21,7 +21,7 @@ void g2p_advect(Simulation& sim, double dt) {
   Vec3f* vel = sim.particles.v.data();
   const int* mat = sim.particles.material.data();
   const int* body = sim.particles.body.data();
-  MaterialTable mt = material_table(sim.scene);
+  const MaterialTable mt = sim.materials;
   DomainBox box = domain_box(sim.scene);
   double a = sim.scene.flip.ratio;
   double g0 = sim.scene.gravity[0], g1 = sim.scene.gravity[1], g2 = sim.scene.gravity[2];

@@ -7,7 +7,7 @@
 namespace floe {
 
 void melt(Simulation& sim, double) {
-  MaterialTable t = material_table(sim.scene);
+  MaterialTable t = sim.materials;
   int* body = sim.particles.body.data();
   int* material = sim.particles.material.data();
   const float* temp = sim.particles.temperature.data();

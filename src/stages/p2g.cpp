@@ -61,7 +61,7 @@ void splat_phase(Simulation& sim, bool air, SplatTarget<3, F> fields) {
   const Vec3f* x = sim.particles.x.data();
   const Vec3f* vel = sim.particles.v.data();
   const int* mat = sim.particles.material.data();
-  MaterialTable mt = material_table(sim.scene);
+  const MaterialTable mt = sim.materials;
   splat_particles(
       sim.exec, v, sim.particles.x,
       FLOE_LAMBDA(Index p, Splat<3, F> & s) {
@@ -96,7 +96,7 @@ void p2g(Simulation& sim, double) {
     splat_phase(sim, false, face_targets(g.u, g.weight));
   else
     splat_phase(sim, false, face_targets(g.u, g.weight, g.coef));
-  double rho_ref = material_table(sim.scene).reference;
+  double rho_ref = sim.materials.reference;
   // One round in, one round out: the sums of all three axes, then what the
   // normalisation made of them.
   if (density > 0)

@@ -35,7 +35,7 @@ SolidBins bin_solids(Simulation& sim, ParticleSet& ghosts) {
   const int* bg = ghosts.body.data();
   const int* ml = sim.particles.material.data();
   const int* mg = ghosts.material.data();
-  MaterialTable mt = material_table(sim.scene);
+  const MaterialTable mt = sim.materials;
   Index nl = bins.n_local, n = nl + ghosts.size();
   // Only solids are obstacles; an immiscible liquid's particles are fluid here.
   auto is_solid = [=] FLOE_HD(Index i) {
@@ -89,7 +89,7 @@ void expel_fluid(Simulation& sim, double margin, double* J) {
   Vec3f* vel = sim.particles.v.data();
   const int* body = sim.particles.body.data();
   const int* mat = sim.particles.material.data();
-  MaterialTable mt = material_table(sim.scene);
+  const MaterialTable mt = sim.materials;
   DomainBox box = domain_box(sim.scene);
   parallel_for(
       sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
@@ -128,7 +128,7 @@ void prevent_penetration(Simulation& sim, double) {
   int nb = int(sim.bodies.size());
   if (nb == 0) return;
   const Scene& s = sim.scene;
-  double spacing = s.h / std::cbrt(double(s.flip.particles_per_cell));
+  double spacing = s.particle_spacing();
   // Contact: a fluid particle within one particle spacing of a body particle.
   ParticleSet ghosts = ghost_copies(sim.exec, sim.dec, sim.grid.view, sim.particles, s.h, true);
   SolidBins bins = bin_solids(sim, ghosts);

@@ -174,7 +174,7 @@ void project_pressure(Simulation& sim, double dt) {
     subtract_gradient(sim.exec, g);
     return;
   }
-  MaterialTable mt = material_table(sim.scene);
+  const MaterialTable mt = sim.materials;
   double air_coef = mt.reference / mt.density[sim.scene.air];
   two_phase_faces(sim.exec, g, air_coef, g.seen);
   assemble_cells(sim.exec, g, g.seen, g.mix, expand, true);

@@ -20,7 +20,7 @@ constexpr int kRelease = 7;
 
 /// Geometric centre x_cs and centre of mass x_cm of every body.
 std::vector<double> body_centres(Simulation& sim) {
-  MaterialTable mt = material_table(sim.scene);
+  const MaterialTable mt = sim.materials;
   const Vec3f* x = sim.particles.x.data();
   const int* mat = sim.particles.material.data();
   return sum_over_bodies<8>(

@@ -36,7 +36,7 @@ void shape_match(Simulation& sim, double dt) {
   Array<BodyGoalRow> goals(sim.exec, 0);
   goals.from_host(table);
   const BodyGoalRow* G = goals.data();
-  MaterialTable mt = material_table(sim.scene);
+  const MaterialTable mt = sim.materials;
   DomainBox box = domain_box(sim.scene);
   Vec3d grav(sim.scene.gravity[0], sim.scene.gravity[1], sim.scene.gravity[2]);
   Vec3f* x = sim.particles.x.data();

@@ -388,7 +388,7 @@ std::vector<double> wall_pushes(Simulation& sim, const Array<int>& rigid) {
   const int* rig = rigid.data();
   const double* P = sim.grid.pressure.data();
   const Vec3f* x0 = sim.particles.x0.data();
-  double unit = material_table(sim.scene).density[0] * v.h * v.h * v.h;  // rho_ref h^3
+  double unit = sim.materials.density[0] * v.h * v.h * v.h;  // rho_ref h^3
   return sum_over_bodies<6>(
       sim, FLOE_LAMBDA(Index p, double* o) {
         for (int w = 0; w < 6; ++w) o[w] = 0;
