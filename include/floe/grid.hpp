@@ -59,7 +59,8 @@ struct MacGrid {
   GridView view;
   std::array<Array<double>, 3> u;       // face velocities
   std::array<Array<double>, 3> u_old;   // face velocities after p2g (FLIP delta base)
-  std::array<Array<double>, 3> weight;  // p2g mass weights; reused as scratch
+  std::array<Array<double>, 3> weight;  // p2g mass weights; then scratch: weight[0] holds the
+                                        // pressure rows' diagonal from assemble_cells to the solve
   std::array<Array<double>, 3> coef;    // rho_ref / rho at the face (variable-density solve)
   std::array<Array<int>, 3> valid;      // face has a value (for extrapolation)
   Array<double> fraction;               // liquid volume fraction at cells (level set)

@@ -101,6 +101,11 @@ CellHeat particles_to_cells(Simulation& sim) {
 
 }  // namespace
 
+/// The heat system's cell kinds: unknown (kLiquid: holds particles), out of the
+/// system (kAir), or held at a source's temperature, which enters the
+/// neighbours' right-hand sides (CellSolver takes only kLiquid as unknowns).
+constexpr int kHeldCell = 2;
+
 void diffuse_heat(Simulation& sim, double dt) {
   const Exec& ex = sim.exec;
   MacGrid& g = sim.grid;
@@ -124,7 +129,7 @@ void diffuse_heat(Simulation& sim, double dt) {
         double p[3] = {(i + 0.5) * v.h, (j + 0.5) * v.h, (k + 0.5) * v.h}, t = 0;
         bool is_fixed = !solid[l] && src.at(p, t);
         F[l] = is_fixed ? t : 0.0;
-        K[l] = is_fixed ? 2 : (m[l] > 0 && !solid[l] ? kLiquid : kAir);
+        K[l] = is_fixed ? kHeldCell : (m[l] > 0 && !solid[l] ? kLiquid : kAir);
       });
   // Faces: conductance dt b_f / h^2 with the mean diffusivity of the two cells.
   parallel_for(
@@ -137,7 +142,7 @@ void diffuse_heat(Simulation& sim, double dt) {
             kf[a][l] = 0.0;
             continue;
           }
-          double bf = K[l] == 2 ? b[o] : (K[o] == 2 ? b[l] : 0.5 * (b[l] + b[o]));
+          double bf = K[l] == kHeldCell ? b[o] : (K[o] == kHeldCell ? b[l] : 0.5 * (b[l] + b[o]));
           kf[a][l] = scale * bf;
         }
       });
@@ -156,7 +161,7 @@ void diffuse_heat(Simulation& sim, double dt) {
             Index o = l + s * v.stride(a);
             double kk = kf[a][s < 0 ? l : o];
             d += kk;
-            if (K[o] == 2) r += kk * F[o];  // a source's known temperature goes to the rhs
+            if (K[o] == kHeldCell) r += kk * F[o];  // a source's known temperature goes to the rhs
           }
         D[l] = d, B[l] = r;
       });
@@ -176,7 +181,7 @@ void diffuse_heat(Simulation& sim, double dt) {
   const double* tn = Tn.data();
   parallel_for(
       ex, n, FLOE_LAMBDA(Index l) {
-        dT[l] = K[l] == kLiquid ? tn[l] - T[l] : (K[l] == 2 && m[l] > 0 ? F[l] - T[l] : 0.0);
+        dT[l] = K[l] == kLiquid ? tn[l] - T[l] : (K[l] == kHeldCell && m[l] > 0 ? F[l] - T[l] : 0.0);
       });
   // T_p + dT (Sec. 5.3), blended with the new grid temperature as Eq. 3 blends
   // velocities, so a particle's offset from its neighbours (a sharp initial
