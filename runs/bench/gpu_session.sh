@@ -23,7 +23,7 @@ summary() { grep -E "FAILED|PASSED|SKIPPED|^rc" "$1" | tail -n 15; }
 # and fraction fields with the particles; the summary's wait per frame against the
 # step time gives the cost at one frame per 5 steps.
 frame_10m() {
-  timeout 150 "$floe" run "$here/dam_break_64.yaml" --out /tmp/frame_10m_$1 --steps 10 \
+  timeout 90 "$floe" run "$here/dam_break_64.yaml" --out /tmp/frame_10m_$1 --steps 6 \
     --set domain.cell_size=0.005813953488372093 --set time.fps=1000 --set time.frames=20 \
     --set "output.fields=[pressure, velocity, fraction]" --set output.background=$1 \
     --quiet 2>&1 | grep -E "^floe:|^done|step \(sum|frames:" | head -n 8
@@ -33,10 +33,10 @@ frame_10m() {
 
 case $part in
 suite)
-  FLOE_TEST_BACKEND=cuda timeout 170 floe_tests --gtest_brief=1 > "$out/cuda_1rank.log" 2>&1
+  FLOE_TEST_BACKEND=cuda timeout 150 floe_tests --gtest_brief=1 > "$out/cuda_1rank.log" 2>&1
   echo "rc $?" >> "$out/cuda_1rank.log"
   summary "$out/cuda_1rank.log"; elapsed
-  FLOE_TEST_BACKEND=cuda OMP_NUM_THREADS=4 timeout 170 mpirun -n 2 floe_tests --gtest_brief=1 \
+  FLOE_TEST_BACKEND=cuda OMP_NUM_THREADS=4 timeout 150 mpirun -n 2 floe_tests --gtest_brief=1 \
     > "$out/cuda_2ranks.log" 2>&1
   echo "rc $?" >> "$out/cuda_2ranks.log"
   summary "$out/cuda_2ranks.log"; elapsed
