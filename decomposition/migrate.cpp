@@ -6,6 +6,8 @@
 #include <type_traits>
 #include <vector>
 
+#include "floe/scan.hpp"
+
 namespace floe {
 
 namespace {
@@ -164,20 +166,21 @@ Index migrate_particles(const Exec& ex, const Decomposition& dec, const GridView
   if (dec.size == 1) return 0;
   Array<int> code = destination_codes(ex, dec, v, p);
   const int* c = code.data();
-  double local = reduce_sum(
-      ex, p.size(), FLOE_LAMBDA(Index i) { return c[i] != kStay ? 1.0 : 0.0; });
-  double total = 0;
+  // Only the leavers come to the host (few per step), with where they go.
+  Array<int> leaving = indices_where(ex, p.size(), FLOE_LAMBDA(Index i) { return c[i] != kStay; });
+  Array<int> where(ex, leaving.size());
+  const int* li = leaving.data();
+  int* w = where.data();
+  parallel_for(ex, leaving.size(), FLOE_LAMBDA(Index j) { w[j] = c[li[j]]; });
+  std::vector<int> who = leaving.to_host(), to = where.to_host();
+  double local = double(who.size()), total = 0;
   MPI_Allreduce(&local, &total, 1, MPI_DOUBLE, MPI_SUM, dec.comm);
   if (total == 0) return 0;
 
-  std::vector<int> hc = code.to_host();
   std::vector<std::vector<Index>> out(27);
-  for (Index i = 0; i < Index(hc.size()); ++i) out[hc[i]].push_back(i);
-
+  for (size_t j = 0; j < who.size(); ++j) out[to[j]].push_back(who[j]);
   std::vector<HostParticles> in = exchange_particles(ex, dec, p, out);
-  Array<Index> keep(ex, 0);
-  keep.from_host(out[kStay]);
-  select_particles(ex, p, keep);
+  remove_particles(ex, p, std::vector<Index>(who.begin(), who.end()));
   for (HostParticles& hp : in) append_particles(p, hp);
   return Index(total);
 }

@@ -78,6 +78,11 @@ void zip_columns(A& a, B& b, F&& f) {
 /// \brief Keeps the particles listed in `keep` (a device/host index array of the
 /// particles' backend), in that order, dropping the rest.
 void select_particles(const Exec& ex, ParticleSet& p, const Array<Index>& keep);
+
+/// \brief Removes the particles listed in `gone` (ascending) by moving the last
+/// survivors into their places: a few moves per removed particle instead of a
+/// copy of every column; the order of the others changes.
+void remove_particles(const Exec& ex, ParticleSet& p, const std::vector<Index>& gone);
 /// \brief Copies the particles listed in `which` to the host.
 HostParticles gather_particles(const Exec& ex, ParticleSet& p, const Array<Index>& which);
 /// \brief Appends host particles at the end.

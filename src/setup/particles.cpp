@@ -1,5 +1,7 @@
 #include "floe/particles.hpp"
 
+#include <algorithm>
+
 #include <type_traits>
 
 namespace floe {
@@ -40,6 +42,32 @@ void select_particles(const Exec& ex, ParticleSet& p, const Array<Index>& keep) 
     gather_column(ex, out, column, keep);
     column.swap(out);
   });
+}
+
+void remove_particles(const Exec& ex, ParticleSet& p, const std::vector<Index>& gone) {
+  Index n = p.size(), n1 = n - Index(gone.size());
+  if (gone.empty()) return;
+  // The holes below n1 take the survivors at n1 and above, in order.
+  size_t holes = std::lower_bound(gone.begin(), gone.end(), n1) - gone.begin();
+  std::vector<Index> pairs;  // to, from
+  size_t next_gone = holes;
+  for (Index t = n1, h = 0; t < n && h < Index(holes); ++t) {
+    if (next_gone < gone.size() && gone[next_gone] == t) {
+      ++next_gone;
+      continue;
+    }
+    pairs.push_back(gone[h++]);
+    pairs.push_back(t);
+  }
+  Array<Index> moves(ex, 0);
+  moves.from_host(pairs);
+  const Index* m = moves.data();
+  for_each_column(p, [&](auto& column) {
+    auto* c = column.data();
+    parallel_for(
+        ex, Index(pairs.size() / 2), FLOE_LAMBDA(Index i) { c[m[2 * i]] = c[m[2 * i + 1]]; });
+  });
+  p.resize(n1);
 }
 
 HostParticles gather_particles(const Exec& ex, ParticleSet& p, const Array<Index>& which) {
