@@ -50,6 +50,7 @@ find_package(PNG REQUIRED)
 # CUDA backend is on (the kernels are written once, see include/floe/exec.hpp).
 set(FLOE_KERNEL_SOURCES
   src/backend/memory.cpp
+  src/backend/exec.cpp
   src/setup/particles.cpp
   src/setup/grid.cpp
   src/setup/seed.cpp

@@ -3,6 +3,8 @@
 # (../shared/device/README.md: build here, pack, carry .device):
 #   bash .device/run.sh bash runs/bench/gpu_session.sh suite   # CUDA suite on 1 and 2
 #        ranks; a 10M-particle frame written in and beside the step loop
+#   bash .device/run.sh bash runs/bench/gpu_session.sh quick   # the suite on 1 rank and
+#        the frame timing alone (about 5 minutes)
 #   bash .device/run.sh bash runs/bench/gpu_session.sh scaling # 1, 2, 4 ranks sharing the
 #        GPU (scaling.sh, weak, 128^3 columns); the CPU backend on 1-16 host cores
 # Logs and tables go to $OUT (at most 8 files come back).
@@ -44,6 +46,14 @@ suite)
     2>&1 | tee "$out/frame_10m.log"
   elapsed
   ;;
+quick)
+  FLOE_TEST_BACKEND=cuda timeout 150 floe_tests --gtest_brief=1 > "$out/cuda_1rank.log" 2>&1
+  echo "rc $?" >> "$out/cuda_1rank.log"
+  summary "$out/cuda_1rank.log"; elapsed
+  { echo "== in the step loop"; frame_10m false; echo "== background"; frame_10m true; } \
+    2>&1 | tee "$out/frame_10m.log"
+  elapsed
+  ;;
 scaling)
   timeout 200 bash "$here/scaling.sh" "$floe" cuda "1 2 4" 128 no > "$out/scaling_gpu.log" 2>&1
   tail -n 8 "$out/scaling_gpu.log"; elapsed
@@ -52,5 +62,5 @@ scaling)
   tail -n 10 "$out/ranks_cpu16.log"; elapsed
   cp "$here"/results/scaling_NVIDIA*cuda.md "$here"/results/ranks_NVIDIA*cpu.md "$out/" 2>/dev/null
   ;;
-*) echo "gpu_session.sh: unknown part '$part' (suite or scaling)" >&2; exit 2 ;;
+*) echo "gpu_session.sh: unknown part '$part' (suite, quick or scaling)" >&2; exit 2 ;;
 esac

@@ -1,0 +1,89 @@
+// The backend selection, synchronisation, launch checks and reduction
+// scratch declared in include/floe/exec.hpp.
+#include <stdexcept>
+#include <string>
+
+#include "floe/exec.hpp"
+
+#if defined(FLOE_HAVE_CUDA)
+#include <cuda_runtime.h>
+#endif
+
+namespace floe {
+
+namespace {
+#if defined(FLOE_HAVE_CUDA)
+void check(cudaError_t e, const char* what) {
+  if (e != cudaSuccess) throw std::runtime_error(std::string(what) + ": " + cudaGetErrorString(e));
+}
+#endif
+}  // namespace
+
+bool cuda_available() {
+#if defined(FLOE_HAVE_CUDA)
+  int n = 0;
+  if (cudaGetDeviceCount(&n) != cudaSuccess) {
+    cudaGetLastError();
+    return false;
+  }
+  return n > 0;
+#else
+  return false;
+#endif
+}
+
+Exec make_exec(const std::string& name, int local_rank) {
+  Exec ex;
+  if (name == "cpu") return ex;
+  if (name != "cuda" && name != "auto")
+    throw std::invalid_argument("unknown backend '" + name + "' (expected cpu, cuda or auto)");
+  if (!cuda_available()) {
+    if (name == "cuda")
+      throw std::runtime_error(
+          "--backend cuda: this build has no CUDA backend or no GPU is visible");
+    return ex;
+  }
+#if defined(FLOE_HAVE_CUDA)
+  int n = 0;
+  check(cudaGetDeviceCount(&n), "cudaGetDeviceCount");
+  ex.backend = Backend::cuda;
+  ex.device = local_rank % n;  // one GPU per rank on a node
+  check(cudaSetDevice(ex.device), "cudaSetDevice");
+#endif
+  return ex;
+}
+
+std::string backend_name(Backend b) {
+  return b == Backend::cuda ? "cuda" : "cpu";
+}
+
+void synchronize(const Exec& ex) {
+#if defined(FLOE_HAVE_CUDA)
+  if (ex.on_device()) check(cudaDeviceSynchronize(), "cudaDeviceSynchronize");
+#endif
+}
+
+void check_launch(const char* what) {
+#if defined(FLOE_HAVE_CUDA)
+  check(cudaGetLastError(), what);
+#endif
+}
+
+#if defined(__CUDACC__)
+namespace detail {
+double* reduce_scratch() {
+  static double* p = nullptr;
+  if (!p) check(cudaMalloc(&p, 1024 * sizeof(double)), "cudaMalloc(reduce)");
+  return p;
+}
+double finish_reduce(double* partial, int blocks, int op) {
+  double h[1024];
+  check(cudaMemcpy(h, partial, blocks * sizeof(double), cudaMemcpyDeviceToHost), "reduce copy");
+  double v = op == 0 ? 0.0 : -1e300;
+  for (int b = 0; b < blocks; ++b) v = op == 0 ? v + h[b] : (h[b] > v ? h[b] : v);
+  return v;
+}
+}  // namespace detail
+#endif
+
+}  // namespace floe
