@@ -25,6 +25,15 @@ void gather_column(const Exec& ex, Array<T>& dst, const Array<T>& src, const Arr
       ex, which.size(), FLOE_LAMBDA(Index i) { d[i] = s[w[i]]; });
 }
 
+/// column[to] = column[from] for the (to, from) pairs of m. (A named function:
+/// nvcc takes no device lambda inside a generic lambda.)
+template <class T>
+void move_elements(const Exec& ex, Array<T>& column, const Index* m, Index pairs) {
+  T* c = column.data();
+  parallel_for(
+      ex, pairs, FLOE_LAMBDA(Index i) { c[m[2 * i]] = c[m[2 * i + 1]]; });
+}
+
 ParticleSet gathered(const Exec& ex, ParticleSet& p, const Array<Index>& which) {
   ParticleSet out;
   out.columns = p.columns;
@@ -62,11 +71,7 @@ void remove_particles(const Exec& ex, ParticleSet& p, const std::vector<Index>& 
   Array<Index> moves(ex, 0);
   moves.from_host(pairs);
   const Index* m = moves.data();
-  for_each_column(p, [&](auto& column) {
-    auto* c = column.data();
-    parallel_for(
-        ex, Index(pairs.size() / 2), FLOE_LAMBDA(Index i) { c[m[2 * i]] = c[m[2 * i + 1]]; });
-  });
+  for_each_column(p, [&](auto& column) { move_elements(ex, column, m, Index(pairs.size() / 2)); });
   p.resize(n1);
 }
 
