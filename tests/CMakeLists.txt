@@ -18,7 +18,8 @@ add_executable(floe_tests
   test_surface.cpp
   test_contact.cpp
   test_balance.cpp
-  test_probes.cpp)
+  test_probes.cpp
+  test_kernels.cpp)
 target_link_libraries(floe_tests PRIVATE floe_lib GTest::gtest)
 target_compile_definitions(floe_tests PRIVATE FLOE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

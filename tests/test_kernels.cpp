@@ -1,0 +1,136 @@
+// The point functions of kernels/contact_k.hpp (Eqs. 17-18 and the walls'
+// hold on rigid bodies) and kernels/pressure_k.hpp (the projection of Sec. 3.1
+// with a ghost-fluid free surface), called in plain loops against hand-worked
+// cases.
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "kernels/contact_k.hpp"
+#include "kernels/pressure_k.hpp"
+
+namespace {
+
+/// One rank's view of a 4^3 domain of cell size 0.25, and its solid marks
+/// (every cell outside the domain).
+struct SmallGrid {
+  floe::GridView v{};
+  std::vector<int> solid, cell;
+  std::vector<double> frac;
+  SmallGrid() {
+    for (int a = 0; a < 3; ++a) v.lo[a] = 0, v.hi[a] = 4, v.n[a] = 4, v.ex[a] = 4 + 2 * floe::kGhost + 1;
+    v.h = 0.25;
+    solid.assign(v.count(), 0);
+    cell.assign(v.count(), floe::kLiquid);
+    frac.assign(v.count(), 1.0);
+    for (floe::Index l = 0; l < v.count(); ++l) {
+      int i, j, k;
+      v.ijk(l, i, j, k);
+      bool out = i < 0 || j < 0 || k < 0 || i >= 4 || j >= 4 || k >= 4;
+      solid[l] = out;
+      if (out) cell[l] = floe::kSolid;
+    }
+  }
+};
+
+}  // namespace
+
+TEST(ContactKernels, Eq17KeepsASolidPointInsideTheShrunkWallsAndStopsItThere) {
+  floe::ObstacleList none;
+  double hi[3] = {0.9, 0.9, 0.9}, top[3] = {1, 1, 1};
+  double q[3] = {0.95, 0.5, 0.05}, u[3] = {2, 1, 3}, pushed[3] = {0, 0, 0};
+  floe::keep_off_walls(q, u, 0.1, hi, none, top, 0.1, pushed);
+  // Past the high wall on x and the low wall on z: back onto them.
+  EXPECT_DOUBLE_EQ(q[0], 0.9);
+  EXPECT_DOUBLE_EQ(q[1], 0.5);
+  EXPECT_DOUBLE_EQ(q[2], 0.1);
+  // Eq. 18's P_0 - P: the move.
+  EXPECT_NEAR(pushed[0], -0.05, 1e-15);
+  EXPECT_DOUBLE_EQ(pushed[1], 0.0);
+  EXPECT_NEAR(pushed[2], 0.05, 1e-15);
+  // Moving into the x wall: stopped; along y: kept; away from the z wall: kept.
+  EXPECT_DOUBLE_EQ(u[0], 0.0);
+  EXPECT_DOUBLE_EQ(u[1], 1.0);
+  EXPECT_DOUBLE_EQ(u[2], 3.0);
+}
+
+TEST(ContactKernels, AnObstacleGrownByLambdaHPushesOutThroughItsNearestOpenFace) {
+  floe::ObstacleList obs;
+  obs.n = 1;
+  for (int a = 0; a < 3; ++a) obs.lo[0][a] = 0.4, obs.hi[0][a] = 0.6;
+  double hi[3] = {0.95, 0.95, 0.95}, top[3] = {1, 1, 1};
+  double q[3] = {0.5, 0.5, 0.37}, u[3] = {0, 0, 1}, pushed[3] = {0, 0, 0};
+  floe::keep_off_walls(q, u, 0.05, hi, obs, top, 0.05, pushed);
+  EXPECT_NEAR(q[2], 0.35, 1e-15);  // out through the low z face, grown by 0.05
+  EXPECT_NEAR(pushed[2], -0.02, 1e-15);
+  EXPECT_DOUBLE_EQ(u[2], 0.0);
+}
+
+TEST(ContactKernels, OwnedCellOfAPoint) {
+  SmallGrid g;
+  floe::Vec3f in{0.3f, 0.6f, 0.9f}, out{1.1f, 0.5f, 0.5f};
+  EXPECT_EQ(floe::owned_cell_of(g.v, in), g.v.idx(1, 2, 3));
+  EXPECT_EQ(floe::owned_cell_of(g.v, out), -1);
+}
+
+TEST(ContactKernels, TheWallPushOnAParticleIsItsShareOfTheWallCellsPressure) {
+  SmallGrid g;
+  double o[6];
+  // A corner cell touches the walls x = 0, y = 0 and z = 0: each pushes P / n.
+  floe::wall_push_share(g.v, g.solid.data(), 8.0, 4, g.v.idx(0, 0, 0), o);
+  EXPECT_DOUBLE_EQ(o[0], 2.0);  // from below on x, along +x
+  EXPECT_DOUBLE_EQ(o[1], 0.0);
+  EXPECT_DOUBLE_EQ(o[2], 2.0);
+  EXPECT_DOUBLE_EQ(o[4], 2.0);
+  floe::wall_push_share(g.v, g.solid.data(), 8.0, 4, g.v.idx(3, 1, 2), o);
+  EXPECT_DOUBLE_EQ(o[1], 2.0);  // the wall x = 1 pushes along -x
+  for (int w : {0, 2, 3, 4, 5}) EXPECT_DOUBLE_EQ(o[w], 0.0) << w;
+  floe::wall_push_share(g.v, g.solid.data(), 8.0, 4, g.v.idx(1, 1, 1), o);  // inside
+  for (int w = 0; w < 6; ++w) EXPECT_DOUBLE_EQ(o[w], 0.0) << w;
+}
+
+TEST(PressureKernels, GhostFluidThetaPlacesTheSurfaceWhereTheFractionIsHalf) {
+  EXPECT_DOUBLE_EQ(floe::ghost_theta(1.0, 0.0), 0.5);
+  EXPECT_DOUBLE_EQ(floe::ghost_theta(0.8, 0.2), 0.5);
+  EXPECT_DOUBLE_EQ(floe::ghost_theta(0.7, 0.3), 0.5);
+  EXPECT_NEAR(floe::ghost_theta(0.9, 0.4), 0.8, 1e-15);
+  EXPECT_DOUBLE_EQ(floe::ghost_theta(0.5, 0.0), 0.01);  // clamped: well posed
+  EXPECT_DOUBLE_EQ(floe::ghost_theta(1.0, 0.6), 1.0);
+}
+
+TEST(PressureKernels, DiagonalCountsOpenFacesAndAirFacesOverTheta) {
+  SmallGrid g;
+  std::vector<double> c0(g.v.count(), 1.0), c1(g.v.count(), 1.0), c2(g.v.count(), 1.0);
+  const double* coef[3] = {c0.data(), c1.data(), c2.data()};
+  floe::Index l = g.v.idx(1, 1, 1);
+  EXPECT_DOUBLE_EQ(floe::pressure_diagonal(g.v, g.cell.data(), g.frac.data(), coef, l), 6.0);
+  // An air neighbour above on y, the surface half-way (theta 1/2): 5 + 1/0.5.
+  floe::Index up = g.v.idx(1, 2, 1);
+  g.cell[up] = floe::kAir;
+  g.frac[up] = 0.0;
+  EXPECT_DOUBLE_EQ(floe::pressure_diagonal(g.v, g.cell.data(), g.frac.data(), coef, l), 7.0);
+  // A wall cell's faces carry no coupling: the corner has 3 open faces.
+  EXPECT_DOUBLE_EQ(
+      floe::pressure_diagonal(g.v, g.cell.data(), g.frac.data(), coef, g.v.idx(0, 0, 0)), 3.0);
+  // The ghost pressure across that face is P (1 - 1/theta).
+  std::vector<double> P(g.v.count(), 2.0);
+  EXPECT_DOUBLE_EQ(floe::side_pressure(g.cell.data(), g.frac.data(), P.data(), up, l), -2.0);
+}
+
+TEST(PressureKernels, DivergenceOfAUniformAndALinearFlow) {
+  SmallGrid g;
+  std::vector<double> u0(g.v.count()), u1(g.v.count(), 3.0), u2(g.v.count(), -1.0);
+  for (floe::Index l = 0; l < g.v.count(); ++l) {
+    int i, j, k;
+    g.v.ijk(l, i, j, k);
+    u0[l] = 0.5 * i;  // u_x = 2 x (faces at x = i h): h div u = 0.5
+  }
+  const double* u[3] = {u0.data(), u1.data(), u2.data()};
+  EXPECT_DOUBLE_EQ(floe::cell_divergence(g.v, u, g.v.idx(2, 1, 3)), 0.5);
+}
+
+TEST(PressureKernels, TwoPhaseFaceDensityIsTheHarmonicBlend) {
+  EXPECT_DOUBLE_EQ(floe::two_phase_coef(1.0, 1.0, 1000.0), 1.0);
+  EXPECT_DOUBLE_EQ(floe::two_phase_coef(0.0, 1.0, 1000.0), 1000.0);
+  EXPECT_NEAR(floe::two_phase_coef(0.5, 1.0, 1000.0), 1.0 / (0.5 + 0.0005), 1e-12);
+}
