@@ -5,6 +5,7 @@
 #include "floe/grid.hpp"
 #include "kernels/body_frame_k.hpp"
 #include "kernels/obstacles_k.hpp"
+#include "kernels/vec_k.hpp"
 
 namespace floe {
 
@@ -74,6 +75,24 @@ FLOE_HD inline bool leave_body(const BodyFrame& f, double x[3], const double tow
     x[r] += 0.5 * (to - x[r]);
     n[r] = f.R[3 * r] * nr[0] + f.R[3 * r + 1] * nr[1] + f.R[3 * r + 2] * nr[2];
   }
+  return true;
+}
+
+/// \brief Eqs. 19-20 for a fluid particle of mass m at x moving v whose nearest
+/// solid particle is at xs moving vs: when the two approach along the normal
+/// n = (x - xs) / |x - xs|, the fluid loses its normal relative velocity (Eq. 19)
+/// and `impulse` is what the body takes for it, f dt = m v_n n (Eq. 20). Returns
+/// false, changing nothing, when they separate.
+FLOE_HD inline bool stop_penetration(const Vec3d& x, Vec3d& v, const Vec3d& xs, const Vec3d& vs,
+                                     double m, Vec3d& impulse) {
+  Vec3d d = x - xs;
+  double len = sqrt(dot(d, d));
+  if (!(len > 0)) return false;
+  Vec3d n = d / len;
+  double vn = dot(v - vs, n);
+  if (vn >= 0) return false;  // separating: no penetration
+  v = v - vn * n;
+  impulse = (m * vn) * n;
   return true;
 }
 

@@ -134,3 +134,21 @@ TEST(PressureKernels, TwoPhaseFaceDensityIsTheHarmonicBlend) {
   EXPECT_DOUBLE_EQ(floe::two_phase_coef(0.0, 1.0, 1000.0), 1000.0);
   EXPECT_NEAR(floe::two_phase_coef(0.5, 1.0, 1000.0), 1.0 / (0.5 + 0.0005), 1e-12);
 }
+
+TEST(ContactKernels, Eqs19And20StopTheApproachAndHandTheImpulseToTheBody) {
+  // Fluid at (0, 1, 0) moving (1, -2, 0) toward a solid particle at the origin
+  // moving (0, 1, 0): the normal is +y, the relative normal velocity -3.
+  floe::Vec3d v(1, -2, 0), f;
+  ASSERT_TRUE(floe::stop_penetration(floe::Vec3d(0, 1, 0), v, floe::Vec3d(0, 0, 0),
+                                     floe::Vec3d(0, 1, 0), 0.5, f));
+  EXPECT_DOUBLE_EQ(v.x, 1.0);  // the tangential part stays
+  EXPECT_DOUBLE_EQ(v.y, 1.0);  // the normal part now moves with the solid
+  EXPECT_DOUBLE_EQ(f.y, -1.5);  // m v_n n: the body is pushed away from the fluid
+  EXPECT_DOUBLE_EQ(f.x, 0.0);
+  // Separating: nothing changes.
+  floe::Vec3d w(0, 2, 0), g(7, 7, 7);
+  EXPECT_FALSE(floe::stop_penetration(floe::Vec3d(0, 1, 0), w, floe::Vec3d(0, 0, 0),
+                                      floe::Vec3d(0, 1, 0), 0.5, g));
+  EXPECT_DOUBLE_EQ(w.y, 2.0);
+  EXPECT_DOUBLE_EQ(g.x, 7.0);
+}

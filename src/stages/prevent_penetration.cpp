@@ -6,6 +6,7 @@
 #include "floe/body_sums.hpp"
 #include "floe/scan.hpp"
 #include "floe/stages.hpp"
+#include "kernels/contact_k.hpp"
 #include "kernels/body_frame_k.hpp"
 #include "kernels/obstacles_k.hpp"
 
@@ -146,7 +147,7 @@ void prevent_penetration(Simulation& sim, double) {
   const int* body = sim.particles.body.data();
   const int* bg = ghosts.body.data();
   const int* mat = sim.particles.material.data();
-  MaterialTable mt = material_table(s);
+  const MaterialTable mt = sim.materials;
   double r2 = spacing * spacing;
   parallel_for(
       sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
@@ -169,18 +170,12 @@ void prevent_penetration(Simulation& sim, double) {
               }
             }
         if (hit < 0) return;
-        const Vec3f& xs = hit < nl ? x[hit] : xg[hit - nl];
-        const Vec3f& vs = hit < nl ? vel[hit] : vg[hit - nl];
+        Vec3d xs(hit < nl ? x[hit] : xg[hit - nl]), vs(hit < nl ? vel[hit] : vg[hit - nl]);
         int b = hit < nl ? body[hit] : bg[hit - nl];
-        double len = sqrt(best);
-        double n[3] = {(x[p].x - xs.x) / len, (x[p].y - xs.y) / len, (x[p].z - xs.z) / len};
-        double rel[3] = {double(vel[p].x) - vs.x, double(vel[p].y) - vs.y, double(vel[p].z) - vs.z};
-        double vn = rel[0] * n[0] + rel[1] * n[1] + rel[2] * n[2];
-        if (vn >= 0) return;  // separating: no penetration
-        double m = mt.mass[mat[p]];
-        vel[p] = Vec3f{float(vel[p].x - vn * n[0]), float(vel[p].y - vn * n[1]),
-                       float(vel[p].z - vn * n[2])};                  // Eq. 19
-        double j[3] = {m * vn * n[0], m * vn * n[1], m * vn * n[2]};  // Eq. 20, f dt
+        Vec3d u(vel[p]), f;
+        if (!stop_penetration(Vec3d(x[p]), u, xs, vs, mt.mass[mat[p]], f)) return;  // Eqs. 19-20
+        vel[p] = u.to_float();
+        double j[3] = {f.x, f.y, f.z};
         atomic_add_keyed<3>(J + 3 * b, b, j);
       });
   expel_fluid(sim, 0.5 * spacing, J);
