@@ -1,12 +1,13 @@
-// The point functions of kernels/contact_k.hpp (Eqs. 17-18 and the walls'
-// hold on rigid bodies) and kernels/pressure_k.hpp (the projection of Sec. 3.1
-// with a ghost-fluid free surface), called in plain loops against hand-worked
-// cases.
+// The point functions of kernels/contact_k.hpp (Eqs. 17-20 and the walls'
+// hold on rigid bodies), kernels/pressure_k.hpp (the projection of Sec. 3.1
+// with a ghost-fluid free surface) and kernels/heat_k.hpp (Eq. 21, melting),
+// called in plain loops against hand-worked cases.
 #include <gtest/gtest.h>
 
 #include <vector>
 
 #include "kernels/contact_k.hpp"
+#include "kernels/heat_k.hpp"
 #include "kernels/pressure_k.hpp"
 
 namespace {
@@ -151,4 +152,45 @@ TEST(ContactKernels, Eqs19And20StopTheApproachAndHandTheImpulseToTheBody) {
                                       floe::Vec3d(0, 1, 0), 0.5, g));
   EXPECT_DOUBLE_EQ(w.y, 2.0);
   EXPECT_DOUBLE_EQ(g.x, 7.0);
+}
+
+TEST(HeatKernels, FaceDiffusivityIsTheMeanOrTheFreeSidesNextToASource) {
+  EXPECT_DOUBLE_EQ(floe::face_diffusivity(floe::kLiquid, floe::kLiquid, 1.0, 3.0), 2.0);
+  EXPECT_DOUBLE_EQ(floe::face_diffusivity(floe::kHeldCell, floe::kLiquid, 1.0, 3.0), 3.0);
+  EXPECT_DOUBLE_EQ(floe::face_diffusivity(floe::kLiquid, floe::kHeldCell, 1.0, 3.0), 1.0);
+}
+
+TEST(HeatKernels, Eq21RowOfACellBesideAHeldSource) {
+  SmallGrid g;
+  std::vector<int> kind(g.v.count(), floe::kLiquid);
+  std::vector<double> k0(g.v.count(), 0.5), k1(g.v.count(), 0.5), k2(g.v.count(), 0.5);
+  std::vector<double> held(g.v.count(), 0.0);
+  floe::Index l = g.v.idx(1, 1, 1), src = g.v.idx(2, 1, 1);
+  kind[src] = floe::kHeldCell;
+  held[src] = 100.0;
+  const double* kf[3] = {k0.data(), k1.data(), k2.data()};
+  double diag = 0, rhs = 0;
+  floe::heat_row(g.v, kind.data(), kf, held.data(), 2.0, 10.0, l, diag, rhs);
+  // m + 6 k on the diagonal; m T plus k times the source's 100 on the right.
+  EXPECT_DOUBLE_EQ(diag, 2.0 + 6 * 0.5);
+  EXPECT_DOUBLE_EQ(rhs, 2.0 * 10.0 + 0.5 * 100.0);
+}
+
+TEST(HeatKernels, ParticleTemperatureBlendsLikeEq3) {
+  // FLIP: 20 + 5; PIC: the grid's 30; ratio 0.95.
+  EXPECT_DOUBLE_EQ(floe::blended_temperature(20.0, 5.0, 30.0, 0.95), 0.95 * 25.0 + 0.05 * 30.0);
+  EXPECT_DOUBLE_EQ(floe::blended_temperature(20.0, 5.0, 30.0, 1.0), 25.0);
+  EXPECT_DOUBLE_EQ(floe::blended_temperature(20.0, 5.0, 30.0, 0.0), 30.0);
+}
+
+TEST(HeatKernels, AParticleMeltsAtItsMeltingPointIntoItsMeltMaterial) {
+  floe::MaterialTable t{};
+  t.melting_point[1] = 0.0f, t.melts_into[1] = 0;
+  int body = 3, material = 1;
+  EXPECT_FALSE(floe::melt_particle(t, -0.5f, body, material));
+  EXPECT_EQ(body, 3);
+  EXPECT_TRUE(floe::melt_particle(t, 0.0f, body, material));
+  EXPECT_EQ(body, -1);
+  EXPECT_EQ(material, 0);
+  EXPECT_FALSE(floe::melt_particle(t, 50.0f, body, material));  // already fluid
 }

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "floe/cell_solver.hpp"
+#include "kernels/heat_k.hpp"
 #include "floe/scatter.hpp"
 #include "floe/stages.hpp"
 #include "kernels/faces_k.hpp"
@@ -101,11 +102,6 @@ CellHeat particles_to_cells(Simulation& sim) {
 
 }  // namespace
 
-/// The heat system's cell kinds: unknown (kLiquid: holds particles), out of the
-/// system (kAir), or held at a source's temperature, which enters the
-/// neighbours' right-hand sides (CellSolver takes only kLiquid as unknowns).
-constexpr int kHeldCell = 2;
-
 void diffuse_heat(Simulation& sim, double dt) {
   const Exec& ex = sim.exec;
   MacGrid& g = sim.grid;
@@ -142,8 +138,7 @@ void diffuse_heat(Simulation& sim, double dt) {
             kf[a][l] = 0.0;
             continue;
           }
-          double bf = K[l] == kHeldCell ? b[o] : (K[o] == kHeldCell ? b[l] : 0.5 * (b[l] + b[o]));
-          kf[a][l] = scale * bf;
+          kf[a][l] = scale * face_diffusivity(K[l], K[o], b[l], b[o]);
         }
       });
   parallel_for(
@@ -155,15 +150,7 @@ void diffuse_heat(Simulation& sim, double dt) {
           return;
         }
         const double* kf[3] = {k0, k1, k2};
-        double d = m[l], r = m[l] * T[l];
-        for (int a = 0; a < 3; ++a)
-          for (int s = -1; s <= 1; s += 2) {
-            Index o = l + s * v.stride(a);
-            double kk = kf[a][s < 0 ? l : o];
-            d += kk;
-            if (K[o] == kHeldCell) r += kk * F[o];  // a source's known temperature goes to the rhs
-          }
-        D[l] = d, B[l] = r;
+        heat_row(v, K, kf, F, m[l], T[l], l, D[l], B[l]);  // Eq. 21
       });
   std::vector<int> hk = kind.to_host();
   std::vector<double> hT = c.T.to_host();
@@ -198,8 +185,7 @@ void diffuse_heat(Simulation& sim, double dt) {
   parallel_for(
       ex, sim.particles.size(), FLOE_LAMBDA(Index p) {
         Stencil st = stencil(v, x[p].x, x[p].y, x[p].z, 0.5, 0.5, 0.5);
-        double flip = tp[p] + interpolate(v, st, dT), pic = interpolate(v, st, Tgrid);
-        tp[p] = float(a * flip + (1 - a) * pic);
+        tp[p] = float(blended_temperature(tp[p], interpolate(v, st, dT), interpolate(v, st, Tgrid), a));
       });
 }
 

@@ -3,6 +3,7 @@
 // the members that remain, the same on every rank.
 #include "floe/body_sums.hpp"
 #include "floe/stages.hpp"
+#include "kernels/heat_k.hpp"
 
 namespace floe {
 
@@ -15,11 +16,7 @@ void melt(Simulation& sim, double) {
   int* ch = changed.data();
   parallel_for(
       sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
-        ch[p] = 0;
-        if (body[p] < 0 || temp[p] < t.melting_point[material[p]]) return;
-        body[p] = -1;
-        material[p] = t.melts_into[material[p]];
-        ch[p] = 1;
+        ch[p] = melt_particle(t, temp[p], body[p], material[p]) ? 1 : 0;  // Sec. 5.3
       });
   long long total = members_left(sim, changed);
   if (total == 0) return;
