@@ -15,19 +15,9 @@
 #include "floe/array.hpp"
 #include "floe/exec.hpp"
 
-#if defined(FLOE_HAVE_CUDA)
-#include <cuda_runtime.h>
-#endif
+#include "src/backend/cuda_check.hpp"
 
 namespace floe {
-
-namespace {
-#if defined(FLOE_HAVE_CUDA)
-void check(cudaError_t e, const char* what) {
-  if (e != cudaSuccess) throw std::runtime_error(std::string(what) + ": " + cudaGetErrorString(e));
-}
-#endif
-}  // namespace
 
 namespace memory {
 

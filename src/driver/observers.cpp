@@ -17,13 +17,25 @@ namespace floe {
 
 namespace {
 
-/// diagnostics.csv: one row per step (output.hpp lists the columns).
-class DiagnosticsObserver : public Observer {
+/// A CSV log under OUT, kept in memory and written at each flush; a resumed
+/// run keeps the file's rows up to its step.
+class LogObserver : public Observer {
  public:
-  DiagnosticsObserver(Simulation& sim, const std::string& dir, bool resumed)
-      : log_(dir + "/diagnostics.csv", sim.dec.rank) {
+  LogObserver(Simulation& sim, const std::string& path, std::string columns, bool resumed)
+      : log_(path, sim.dec.rank, std::move(columns)) {
     if (resumed) log_.resume(sim.step);
   }
+  void flush() override { log_.flush(); }
+
+ protected:
+  DiagnosticsLog log_;
+};
+
+/// diagnostics.csv: one row per step (output.hpp lists the columns).
+class DiagnosticsObserver : public LogObserver {
+ public:
+  DiagnosticsObserver(Simulation& sim, const std::string& dir, bool resumed)
+      : LogObserver(sim, dir + "/diagnostics.csv", DiagnosticsLog::header(), resumed) {}
   void step(Simulation& sim, const StepDone& s) override {
     const Totals& t = s.totals;
     std::ostringstream r;
@@ -35,20 +47,14 @@ class DiagnosticsObserver : public Observer {
       << ',' << std::setprecision(9) << t.filled_volume;
     log_.add(r.str());
   }
-  void flush() override { log_.flush(); }
-
- private:
-  DiagnosticsLog log_;
 };
 
 /// bodies.csv: per body per step its members, centre, angular momentum and
 /// kinetic energy.
-class BodyObserver : public Observer {
+class BodyObserver : public LogObserver {
  public:
   BodyObserver(Simulation& sim, const std::string& dir, bool resumed)
-      : log_(dir + "/bodies.csv", sim.dec.rank, DiagnosticsLog::body_header()) {
-    if (resumed) log_.resume(sim.step);
-  }
+      : LogObserver(sim, dir + "/bodies.csv", DiagnosticsLog::body_header(), resumed) {}
   void step(Simulation& sim, const StepDone&) override {
     std::vector<double> motion = body_motion(sim);
     for (size_t b = 0; b < sim.bodies.size(); ++b) {
@@ -61,25 +67,19 @@ class BodyObserver : public Observer {
       log_.add(r.str());
     }
   }
-  void flush() override { log_.flush(); }
-
- private:
-  DiagnosticsLog log_;
 };
 
 /// probes.csv: the scene's probes sampled every step.
-class ProbeObserver : public Observer {
+class ProbeObserver : public LogObserver {
  public:
   ProbeObserver(Simulation& sim, const std::string& dir, bool resumed)
-      : probes_(sim), log_(dir + "/probes.csv", sim.dec.rank, probes_.header()) {
-    if (resumed) log_.resume(sim.step);
-  }
-  void step(Simulation& sim, const StepDone&) override { log_.add(probes_.row(sim)); }
-  void flush() override { log_.flush(); }
+      : ProbeObserver(sim, dir, resumed, std::make_unique<Probes>(sim)) {}
+  void step(Simulation& sim, const StepDone&) override { log_.add(probes_->row(sim)); }
 
  private:
-  Probes probes_;
-  DiagnosticsLog log_;
+  ProbeObserver(Simulation& sim, const std::string& dir, bool resumed, std::unique_ptr<Probes> p)
+      : LogObserver(sim, dir + "/probes.csv", p->header(), resumed), probes_(std::move(p)) {}
+  std::unique_ptr<Probes> probes_;
 };
 
 /// --check: the invariants after every step; the first break stops the run.
