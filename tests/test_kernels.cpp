@@ -1,14 +1,16 @@
 // The point functions of kernels/contact_k.hpp (Eqs. 17-20 and the walls'
 // hold on rigid bodies), kernels/pressure_k.hpp (the projection of Sec. 3.1
-// with a ghost-fluid free surface) and kernels/heat_k.hpp (Eq. 21, melting),
+// with a ghost-fluid free surface) kernels/heat_k.hpp (Eq. 21, melting) and kernels/release_k.hpp (Alg. 2),
 // called in plain loops against hand-worked cases.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <vector>
 
 #include "kernels/contact_k.hpp"
 #include "kernels/heat_k.hpp"
 #include "kernels/pressure_k.hpp"
+#include "kernels/release_k.hpp"
 
 namespace {
 
@@ -193,4 +195,22 @@ TEST(HeatKernels, AParticleMeltsAtItsMeltingPointIntoItsMeltMaterial) {
   EXPECT_EQ(body, -1);
   EXPECT_EQ(material, 0);
   EXPECT_FALSE(floe::melt_particle(t, 50.0f, body, material));  // already fluid
+}
+
+TEST(ReleaseKernels, Alg2ReleasesWhatStraysPastCMeanDistancesAndPutsItNearTheCentre) {
+  floe::ReleaseRow t;
+  t.on = true, t.c = 2.0, t.mean_distance = 0.1, t.com = floe::Vec3d(1, 1, 1);
+  EXPECT_FALSE(floe::strays(t, floe::Vec3d(1.15, 1, 1)));  // 0.15 <= 0.2
+  EXPECT_TRUE(floe::strays(t, floe::Vec3d(1, 1.25, 1)));   // 0.25 > 0.2
+  t.on = false;
+  EXPECT_FALSE(floe::strays(t, floe::Vec3d(5, 5, 5)));
+  t.on = true;
+  double h = 0.05;
+  floe::Vec3d a = floe::released_position(t, 42, 7, h), b = floe::released_position(t, 42, 7, h);
+  floe::Vec3d other = floe::released_position(t, 43, 7, h);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_LE(std::fabs(a[k] - 1.0), 0.5 * h) << k;
+    EXPECT_EQ(a[k], b[k]) << k;  // the same particle and step: the same place
+  }
+  EXPECT_NE(a.x, other.x);  // another particle: another place
 }

@@ -9,14 +9,12 @@
 
 #include "floe/body_sums.hpp"
 #include "floe/stages.hpp"
-#include "kernels/hash_k.hpp"
 #include "kernels/obstacles_k.hpp"
+#include "kernels/release_k.hpp"
 
 namespace floe {
 
 namespace {
-/// Per body: flag (1: immiscible), c, conservative, x_cm (3), mean distance.
-constexpr int kRelease = 7;
 
 /// Geometric centre x_cs and centre of mass x_cm of every body.
 std::vector<double> body_centres(Simulation& sim) {
@@ -49,26 +47,27 @@ std::vector<double> distance_sums(Simulation& sim, const std::vector<double>& cs
 
 void release_immiscible(Simulation& sim, double) {
   int nb = int(sim.bodies.size());
-  std::vector<double> s = body_centres(sim), cs(3 * nb, 0.0), table(kRelease * nb, 0.0);
+  std::vector<double> s = body_centres(sim), cs(3 * nb, 0.0);
+  std::vector<ReleaseRow> table(nb);
   for (int b = 0; b < nb; ++b) {
     double n = s[8 * b], m = s[8 * b + 4];
     for (int a = 0; a < 3; ++a) cs[3 * b + a] = n > 0 ? s[8 * b + 1 + a] / n : 0.0;
-    double* t = table.data() + kRelease * b;
+    ReleaseRow& t = table[b];
     const Body& body = sim.bodies[b];
     const Material& mat = sim.scene.materials[body.material];
-    t[0] = body.immiscible && n > 1 ? 1.0 : 0.0;
-    t[1] = mat.release_distance;
-    t[2] = mat.conservative_release ? 1.0 : 0.0;
-    for (int a = 0; a < 3; ++a) t[3 + a] = m > 0 ? s[8 * b + 5 + a] / m : 0.0;
+    t.on = body.immiscible && n > 1;
+    t.c = mat.release_distance;
+    t.conservative = mat.conservative_release;
+    for (int a = 0; a < 3; ++a) t.com[a] = m > 0 ? s[8 * b + 5 + a] / m : 0.0;
   }
   std::vector<double> dist = distance_sums(sim, cs);
   for (int b = 0; b < nb; ++b) {
     double n = s[8 * b];
-    table[kRelease * b + 6] = n > 0 ? dist[b] / n : 0.0;
+    table[b].mean_distance = n > 0 ? dist[b] / n : 0.0;
   }
-  Array<double> tab(sim.exec, 0);
+  Array<ReleaseRow> tab(sim.exec, 0);
   tab.from_host(table);
-  const double* T = tab.data();
+  const ReleaseRow* T = tab.data();
   Array<int> released(sim.exec, sim.particles.size());
   int* rel = released.data();
   Vec3f* x = sim.particles.x.data();
@@ -82,20 +81,12 @@ void release_immiscible(Simulation& sim, double) {
       sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
         rel[p] = 0;
         int b = body[p];
-        if (b < 0) return;
-        const double* t = T + kRelease * b;
-        if (t[0] == 0) return;
-        double d[3] = {x[p].x - t[3], x[p].y - t[4], x[p].z - t[5]};
-        if (sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) <= t[1] * t[6]) return;
+        if (b < 0 || !strays(T[b], Vec3d(x[p]))) return;
         body[p] = -1;
         rel[p] = 1;
-        if (t[2] != 0) return;
-        // Alg. 2: back to x_cm + random(dx), from a hash of the particle and step.
-        double q[3];
-        for (int a = 0; a < 3; ++a) {
-          std::uint64_t key = (std::uint64_t(id[p]) * 3 + a) ^ (step << 44);
-          q[a] = t[3 + a] + (unit_random(key) - 0.5) * h;
-        }
+        if (T[b].conservative) return;
+        Vec3d at = released_position(T[b], id[p], step, h);  // Alg. 2: back near x_cm
+        double q[3] = {at.x, at.y, at.z};
         box.keep(q);
         x[p] = Vec3f{float(q[0]), float(q[1]), float(q[2])};
         x0[p] = x[p];
