@@ -1,14 +1,17 @@
 #include "decomposition/halo.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <stdexcept>
 #include <cstring>
+#include <vector>
 
 #if __has_include(<mpi-ext.h>)
 #include <mpi-ext.h>
 #endif
 
 #include "floe/comm_clock.hpp"
+#include "floe/for_each.hpp"
 
 namespace floe {
 
@@ -45,10 +48,44 @@ FLOE_HD inline int segment_of(const HaloSegment* s, int n, Index e) {
   return lo;
 }
 
+/// move_segments on the CPU: row by row (each box row is contiguous along x in
+/// the field and in the buffer), the rows spread over the threads. A kernel per
+/// element would find its segment and divide its index into (i, j, k) for every
+/// value: on 2 ranks of the 64^3 dam break that made p2g's one scatter round
+/// 14 ms.
+void move_rows_on_host(const GridView& v, const HaloSegment* seg, int nseg, char* buf, bool pack,
+                       bool add) {
+  std::vector<Index> first(nseg + 1, 0);  // each segment's first row among all
+  for (int s = 0; s < nseg; ++s) {
+    const LocalBox& b = seg[s].box;
+    first[s + 1] = first[s] + Index(b.hi[1] - b.lo[1]) * (b.hi[2] - b.lo[2]);
+  }
+  const Index* f = first.data();
+  host_for(first[nseg], [=](Index r) {
+    int s = int(std::upper_bound(f, f + nseg + 1, r) - f) - 1;
+    const HaloSegment& g = seg[s];
+    Index row = r - f[s];
+    int nx = g.box.hi[0] - g.box.lo[0], ny = g.box.hi[1] - g.box.lo[1];
+    int j = g.box.lo[1] + int(row % ny), k = g.box.lo[2] + int(row / ny);
+    char* field = g.field + g.bytes * ((Index(k) * v.ex[1] + j) * v.ex[0] + g.box.lo[0]);
+    char* at = buf + g.offset + g.bytes * (row * nx);
+    if (pack) {
+      std::memcpy(at, field, size_t(g.bytes) * nx);
+    } else if (!add) {
+      std::memcpy(field, at, size_t(g.bytes) * nx);
+    } else {
+      double* to = reinterpret_cast<double*>(field);
+      const double* from = reinterpret_cast<const double*>(at);
+      for (int i = 0; i < nx; ++i) to[i] += from[i];
+    }
+  });
+}
+
 /// Moves every element of the segments between the fields and the buffer:
 /// out (pack) or in (unpack, adding where asked: doubles only).
 void move_segments(const Exec& ex, const GridView& v, const HaloSegment* seg, int nseg,
                    Index elements, char* buf, bool pack, bool add) {
+  if (!ex.on_device()) return move_rows_on_host(v, seg, nseg, buf, pack, add);
   parallel_for(
       ex, elements, FLOE_LAMBDA(Index e) {
         const HaloSegment& s = seg[segment_of(seg, nseg, e)];

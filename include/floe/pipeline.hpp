@@ -20,6 +20,7 @@ std::vector<Stage> build_pipeline(const Scene& scene, int ranks);
 /// \brief Wall seconds spent in each stage, summed over steps (rank-local).
 struct StageClock {
   std::vector<double> seconds;
+  std::vector<double> halo;  // of which in halo rounds (waiting for the neighbours included)
   double total() const;
 };
 

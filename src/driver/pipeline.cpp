@@ -2,6 +2,7 @@
 
 #include <mpi.h>
 
+#include "floe/comm_clock.hpp"
 #include "floe/stages.hpp"
 
 namespace floe {
@@ -45,12 +46,14 @@ double StageClock::total() const {
 
 void run_substep(Simulation& sim, const std::vector<Stage>& stages, double dt, StageClock& clock) {
   clock.seconds.resize(stages.size(), 0.0);
+  clock.halo.resize(stages.size(), 0.0);
   for (size_t i = 0; i < stages.size(); ++i) {
-    double t0 = MPI_Wtime();
+    double t0 = MPI_Wtime(), h0 = comm::seconds(comm::kHalo);
     memory::set_phase(stages[i].name);
     stages[i].run(sim, dt);
     synchronize(sim.exec);
     clock.seconds[i] += MPI_Wtime() - t0;
+    clock.halo[i] += comm::seconds(comm::kHalo) - h0;
   }
   sim.time += dt;
   sim.report.dt = dt;

@@ -92,6 +92,17 @@ std::string stage_table(Simulation& sim, const RunSummary& s) {
                 comm::calls(comm::kAllreduce) * steps);
   t << row;
   if (sim.dec.size > 1) {
+    // Where the halo time falls, stage by stage (the mean rank's ms/step).
+    std::vector<double> hs(s.clock.halo.size());
+    MPI_Reduce(s.clock.halo.data(), hs.data(), int(hs.size()), MPI_DOUBLE, MPI_SUM, 0, sim.dec.comm);
+    std::string line = "halo by stage (mean rank, ms/step):";
+    for (size_t i = 0; i < hs.size() && i < s.stages.size(); ++i) {
+      if (!(hs[i] > 0)) continue;
+      char part[96];
+      std::snprintf(part, sizeof part, " %s %.3f", s.stages[i].name, per * hs[i] / sim.dec.size);
+      line += part;
+    }
+    t << line << "\n";
     RankBalance b = rank_balance(sim);
     std::snprintf(row, sizeof row,
                   "balance: particles per rank max/mean %.2f (%.0f of %.0f), cells %.2f; "
