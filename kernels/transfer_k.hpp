@@ -122,4 +122,12 @@ FLOE_HD inline void sample_velocity(const GridView& v, ConstFaceFields u, double
   for (int a = 0; a < 3; ++a) out[a] = interpolate(v, s[a], u.c[a]);
 }
 
+/// \brief Eq. 3 on one component: the particle's new velocity, FLIP (its own
+/// plus the grid's change u_new - u_old) blended with PIC (the grid's u_new) by
+/// the FLIP ratio.
+FLOE_HD inline double flip_pic(double vp, double u_new, double u_old, double ratio) {
+  double flip = vp + (u_new - u_old);
+  return ratio * flip + (1 - ratio) * u_new;
+}
+
 }  // namespace floe

@@ -11,6 +11,7 @@
 #include "kernels/heat_k.hpp"
 #include "kernels/pressure_k.hpp"
 #include "kernels/release_k.hpp"
+#include "kernels/transfer_k.hpp"
 
 namespace {
 
@@ -213,4 +214,11 @@ TEST(ReleaseKernels, Alg2ReleasesWhatStraysPastCMeanDistancesAndPutsItNearTheCen
     EXPECT_EQ(a[k], b[k]) << k;  // the same particle and step: the same place
   }
   EXPECT_NE(a.x, other.x);  // another particle: another place
+}
+
+TEST(TransferKernels, Eq3BlendsFlipAndPic) {
+  // The particle moves at 2, the grid went from 1 to 1.5: FLIP 2.5, PIC 1.5.
+  EXPECT_DOUBLE_EQ(floe::flip_pic(2.0, 1.5, 1.0, 1.0), 2.5);
+  EXPECT_DOUBLE_EQ(floe::flip_pic(2.0, 1.5, 1.0, 0.0), 1.5);
+  EXPECT_DOUBLE_EQ(floe::flip_pic(2.0, 1.5, 1.0, 0.95), 0.95 * 2.5 + 0.05 * 1.5);
 }

@@ -36,10 +36,7 @@ void g2p_advect(Simulation& sim, double dt) {
         // force too (body members get it from the constraint, shape_match).
         double lift = body[p] < 0 ? mt.buoyancy[mat[p]] * dt : 0.0;
         float out[3];
-        for (int c = 0; c < 3; ++c) {
-          double flip = vp[c] + (un[c] - uo[c]);
-          out[c] = float(a * flip + (1 - a) * un[c] - lift * grav[c]);  // Eq. 3
-        }
+        for (int c = 0; c < 3; ++c) out[c] = float(flip_pic(vp[c], un[c], uo[c], a) - lift * grav[c]);
         vel[p] = Vec3f{out[0], out[1], out[2]};
         if (x0) x0[p] = x[p];  // start of the step: the shape-matching velocity (Eq. 16) needs it
         double k2[3], mid[3];
