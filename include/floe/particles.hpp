@@ -14,6 +14,19 @@ struct ParticleColumns {
   bool shaped = false;   // the scene has bodies: rest offsets q and start-of-step positions x0
 };
 
+/// \brief The columns of a ParticleSet as pointers, for kernels (a lambda
+/// takes it by value); the optional columns are null where absent.
+struct ParticleView {
+  Vec3f* x;
+  Vec3f* v;
+  int* material;
+  std::int64_t* id;
+  int* body;
+  Vec3f* rest;
+  Vec3f* x0;
+  float* temperature;
+};
+
 /// \brief The FLIP particles this rank owns.
 struct ParticleSet {
   Array<Vec3f> x;            // position
@@ -27,6 +40,10 @@ struct ParticleSet {
   ParticleColumns columns;
 
   Index size() const { return x.size(); }
+  ParticleView view() {
+    return {x.data(), v.data(), material.data(), id.data(), body.data(),
+            rest.data(), x0.data(), temperature.data()};
+  }
   void bind(const Exec& ex);
   void resize(Index n);
 };

@@ -16,31 +16,27 @@ void g2p_advect(Simulation& sim, double dt) {
   // Air particles (MultiFLIP) read their own field.
   ConstFaceFields ua{{g.ua[0].data(), g.ua[1].data(), g.ua[2].data()}};
   ConstFaceFields ua0{{g.ua_old[0].data(), g.ua_old[1].data(), g.ua_old[2].data()}};
-  Vec3f* x = sim.particles.x.data();
-  Vec3f* x0 = sim.particles.x0.data();
-  Vec3f* vel = sim.particles.v.data();
-  const int* mat = sim.particles.material.data();
-  const int* body = sim.particles.body.data();
+  const ParticleView P = sim.particles.view();
   const MaterialTable mt = sim.materials;
   DomainBox box = domain_box(sim.scene);
   double a = sim.scene.flip.ratio;
   double g0 = sim.scene.gravity[0], g1 = sim.scene.gravity[1], g2 = sim.scene.gravity[2];
   parallel_for(
       sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
-        bool air = mt.air[mat[p]] != 0;
+        bool air = mt.air[P.material[p]] != 0;
         ConstFaceFields f = air ? ua : u;
-        double q[3] = {x[p].x, x[p].y, x[p].z}, un[3], uo[3];
+        double q[3] = {P.x[p].x, P.x[p].y, P.x[p].z}, un[3], uo[3];
         sample_velocity_pair(v, f, air ? ua0 : u0, q[0], q[1], q[2], un, uo);
-        double vp[3] = {vel[p].x, vel[p].y, vel[p].z}, grav[3] = {g0, g1, g2};
+        double vp[3] = {P.v[p].x, P.v[p].y, P.v[p].z}, grav[3] = {g0, g1, g2};
         // Sec. 7.2.5: free particles of an immiscible liquid feel its buoyancy
         // force too (body members get it from the constraint, shape_match).
-        double lift = body[p] < 0 ? mt.buoyancy[mat[p]] * dt : 0.0;
+        double lift = P.body[p] < 0 ? mt.buoyancy[P.material[p]] * dt : 0.0;
         float out[3];
         for (int c = 0; c < 3; ++c) out[c] = float(flip_pic(vp[c], un[c], uo[c], a) - lift * grav[c]);
-        vel[p] = Vec3f{out[0], out[1], out[2]};
-        if (x0) x0[p] = x[p];  // start of the step: the shape-matching velocity (Eq. 16) needs it
+        P.v[p] = Vec3f{out[0], out[1], out[2]};
+        if (P.x0) P.x0[p] = P.x[p];  // start of the step: the shape-matching velocity (Eq. 16) needs it
         double k2[3], mid[3];
-        if (body[p] >= 0) {
+        if (P.body[p] >= 0) {
           // Eq. 12: a solid particle predicts x0 + u_p dt with its own velocity,
           // so shape matching (Eqs. 15-16) moves the body without changing its
           // momentum: the goals are centred on its centre of mass.
@@ -51,7 +47,7 @@ void g2p_advect(Simulation& sim, double dt) {
         }
         for (int c = 0; c < 3; ++c) q[c] += dt * k2[c];
         box.keep(q);
-        x[p] = Vec3f{float(q[0]), float(q[1]), float(q[2])};
+        P.x[p] = Vec3f{float(q[0]), float(q[1]), float(q[2])};
       });
 }
 
