@@ -167,11 +167,13 @@ Index migrate_particles(const Exec& ex, const Decomposition& dec, const GridView
   Array<int> code = destination_codes(ex, dec, v, p);
   const int* c = code.data();
   // Only the leavers come to the host (few per step), with where they go.
-  Array<int> leaving = indices_where(ex, p.size(), FLOE_LAMBDA(Index i) { return c[i] != kStay; });
+  Array<int> leaving = indices_where(
+      ex, p.size(), FLOE_LAMBDA(Index i) { return c[i] != kStay; });
   Array<int> where(ex, leaving.size());
   const int* li = leaving.data();
   int* w = where.data();
-  parallel_for(ex, leaving.size(), FLOE_LAMBDA(Index j) { w[j] = c[li[j]]; });
+  parallel_for(
+      ex, leaving.size(), FLOE_LAMBDA(Index j) { w[j] = c[li[j]]; });
   std::vector<int> who = leaving.to_host(), to = where.to_host();
   double local = double(who.size()), total = 0;
   MPI_Allreduce(&local, &total, 1, MPI_DOUBLE, MPI_SUM, dec.comm);

@@ -18,11 +18,11 @@ enum class VelocityRule : int { eq16 = 0, pbd = 1, rigid_motion = 2 };
 
 /// \brief What the shape-matching kernel reads of one body this step.
 struct BodyGoalRow {
-  double C[27] = {};   // Eq. 13: g = C q~ + c, 3 x 9 row-major ([R 0 0] when rigid)
-  Vec3d c;             // the body's centre of mass x_cm
-  double alpha = 0;    // Eq. 15's stiffness; 0 for a body without members
+  double C[27] = {};  // Eq. 13: g = C q~ + c, 3 x 9 row-major ([R 0 0] when rigid)
+  Vec3d c;            // the body's centre of mass x_cm
+  double alpha = 0;   // Eq. 15's stiffness; 0 for a body without members
   VelocityRule rule = VelocityRule::eq16;
-  Vec3d V, omega;      // rigid_motion: the rigid-fluid constraint's velocity and spin
+  Vec3d V, omega;        // rigid_motion: the rigid-fluid constraint's velocity and spin
   bool clamped = false;  // Fig. 9: particles resting in [clamp_lo, clamp_hi] are held
   Vec3d clamp_lo, clamp_hi, rest_com;
 };

@@ -16,11 +16,21 @@ struct Vec3d {
   FLOE_HD Vec3f to_float() const { return Vec3f{float(x), float(y), float(z)}; }
 };
 
-FLOE_HD inline Vec3d operator+(const Vec3d& a, const Vec3d& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-FLOE_HD inline Vec3d operator-(const Vec3d& a, const Vec3d& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-FLOE_HD inline Vec3d operator*(double s, const Vec3d& a) { return {s * a.x, s * a.y, s * a.z}; }
-FLOE_HD inline Vec3d operator/(const Vec3d& a, double s) { return {a.x / s, a.y / s, a.z / s}; }
-FLOE_HD inline double dot(const Vec3d& a, const Vec3d& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+FLOE_HD inline Vec3d operator+(const Vec3d& a, const Vec3d& b) {
+  return {a.x + b.x, a.y + b.y, a.z + b.z};
+}
+FLOE_HD inline Vec3d operator-(const Vec3d& a, const Vec3d& b) {
+  return {a.x - b.x, a.y - b.y, a.z - b.z};
+}
+FLOE_HD inline Vec3d operator*(double s, const Vec3d& a) {
+  return {s * a.x, s * a.y, s * a.z};
+}
+FLOE_HD inline Vec3d operator/(const Vec3d& a, double s) {
+  return {a.x / s, a.y / s, a.z / s};
+}
+FLOE_HD inline double dot(const Vec3d& a, const Vec3d& b) {
+  return a.x * b.x + a.y * b.y + a.z * b.z;
+}
 FLOE_HD inline Vec3d cross(const Vec3d& a, const Vec3d& b) {
   return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }

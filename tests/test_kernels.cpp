@@ -1,7 +1,7 @@
 // The point functions of kernels/contact_k.hpp (Eqs. 17-20 and the walls'
 // hold on rigid bodies), kernels/pressure_k.hpp (the projection of Sec. 3.1
-// with a ghost-fluid free surface) kernels/heat_k.hpp (Eq. 21, melting) and kernels/release_k.hpp (Alg. 2),
-// called in plain loops against hand-worked cases.
+// with a ghost-fluid free surface) kernels/heat_k.hpp (Eq. 21, melting) and kernels/release_k.hpp
+// (Alg. 2), called in plain loops against hand-worked cases.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -22,7 +22,8 @@ struct SmallGrid {
   std::vector<int> solid, cell;
   std::vector<double> frac;
   SmallGrid() {
-    for (int a = 0; a < 3; ++a) v.lo[a] = 0, v.hi[a] = 4, v.n[a] = 4, v.ex[a] = 4 + 2 * floe::kGhost + 1;
+    for (int a = 0; a < 3; ++a)
+      v.lo[a] = 0, v.hi[a] = 4, v.n[a] = 4, v.ex[a] = 4 + 2 * floe::kGhost + 1;
     v.h = 0.25;
     solid.assign(v.count(), 0);
     cell.assign(v.count(), floe::kLiquid);
@@ -145,8 +146,8 @@ TEST(ContactKernels, Eqs19And20StopTheApproachAndHandTheImpulseToTheBody) {
   floe::Vec3d v(1, -2, 0), f;
   ASSERT_TRUE(floe::stop_penetration(floe::Vec3d(0, 1, 0), v, floe::Vec3d(0, 0, 0),
                                      floe::Vec3d(0, 1, 0), 0.5, f));
-  EXPECT_DOUBLE_EQ(v.x, 1.0);  // the tangential part stays
-  EXPECT_DOUBLE_EQ(v.y, 1.0);  // the normal part now moves with the solid
+  EXPECT_DOUBLE_EQ(v.x, 1.0);   // the tangential part stays
+  EXPECT_DOUBLE_EQ(v.y, 1.0);   // the normal part now moves with the solid
   EXPECT_DOUBLE_EQ(f.y, -1.5);  // m v_n n: the body is pushed away from the fluid
   EXPECT_DOUBLE_EQ(f.x, 0.0);
   // Separating: nothing changes.

@@ -155,7 +155,8 @@ class FrameObserver : public Observer {
     if (preview_ <= 0 || (frame / every) % preview_ != 0) return;
     writer_.wait();
     if (sim.dec.rank == 0)
-      write_png(dir_ + "/preview.png", render_frame(writer_.frame_path(frame), dir_, RenderOptions{}));
+      write_png(dir_ + "/preview.png",
+                render_frame(writer_.frame_path(frame), dir_, RenderOptions{}));
   }
 
  private:
@@ -172,7 +173,8 @@ Observers make_observers(Simulation& sim, const RunOptions& opt, const std::stri
   if (opt.write) {
     o.push_back(std::make_unique<DiagnosticsObserver>(sim, dir, opt.resumed));
     if (!sim.bodies.empty()) o.push_back(std::make_unique<BodyObserver>(sim, dir, opt.resumed));
-    if (!sim.scene.probes.empty()) o.push_back(std::make_unique<ProbeObserver>(sim, dir, opt.resumed));
+    if (!sim.scene.probes.empty())
+      o.push_back(std::make_unique<ProbeObserver>(sim, dir, opt.resumed));
   }
   if (opt.check) o.push_back(std::make_unique<InvariantObserver>(sim));
   if (opt.after_step) o.push_back(std::make_unique<HookObserver>(opt.after_step));

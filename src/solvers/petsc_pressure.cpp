@@ -24,7 +24,8 @@ class PetscPressureSolver : public PressureSolver {
       for (int& c : cell) c = c == kSolid ? kSolid : kLiquid;
     std::vector<double> diag = sys.diag->to_host();
     const std::array<Array<double>, 3>& coef = *sys.coef;
-    std::array<std::vector<double>, 3> c = {coef[0].to_host(), coef[1].to_host(), coef[2].to_host()};
+    std::array<std::vector<double>, 3> c = {coef[0].to_host(), coef[1].to_host(),
+                                            coef[2].to_host()};
     std::vector<double> b = rhs.to_host(), p = P.to_host();
     SolveReport r = solver_.solve(view_, cell, diag, c, b, p, sys.closed);
     P.from_host(p);

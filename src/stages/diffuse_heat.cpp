@@ -168,7 +168,8 @@ void diffuse_heat(Simulation& sim, double dt) {
   const double* tn = Tn.data();
   parallel_for(
       ex, n, FLOE_LAMBDA(Index l) {
-        dT[l] = K[l] == kLiquid ? tn[l] - T[l] : (K[l] == kHeldCell && m[l] > 0 ? F[l] - T[l] : 0.0);
+        dT[l] =
+            K[l] == kLiquid ? tn[l] - T[l] : (K[l] == kHeldCell && m[l] > 0 ? F[l] - T[l] : 0.0);
       });
   // T_p + dT (Sec. 5.3), blended with the new grid temperature as Eq. 3 blends
   // velocities, so a particle's offset from its neighbours (a sharp initial
@@ -185,7 +186,8 @@ void diffuse_heat(Simulation& sim, double dt) {
   parallel_for(
       ex, sim.particles.size(), FLOE_LAMBDA(Index p) {
         Stencil st = stencil(v, x[p].x, x[p].y, x[p].z, 0.5, 0.5, 0.5);
-        tp[p] = float(blended_temperature(tp[p], interpolate(v, st, dT), interpolate(v, st, Tgrid), a));
+        tp[p] =
+            float(blended_temperature(tp[p], interpolate(v, st, dT), interpolate(v, st, Tgrid), a));
       });
 }
 

@@ -32,9 +32,11 @@ void g2p_advect(Simulation& sim, double dt) {
         // force too (body members get it from the constraint, shape_match).
         double lift = P.body[p] < 0 ? mt.buoyancy[P.material[p]] * dt : 0.0;
         float out[3];
-        for (int c = 0; c < 3; ++c) out[c] = float(flip_pic(vp[c], un[c], uo[c], a) - lift * grav[c]);
+        for (int c = 0; c < 3; ++c)
+          out[c] = float(flip_pic(vp[c], un[c], uo[c], a) - lift * grav[c]);
         P.v[p] = Vec3f{out[0], out[1], out[2]};
-        if (P.x0) P.x0[p] = P.x[p];  // start of the step: the shape-matching velocity (Eq. 16) needs it
+        if (P.x0)
+          P.x0[p] = P.x[p];  // start of the step: the shape-matching velocity (Eq. 16) needs it
         double k2[3], mid[3];
         if (P.body[p] >= 0) {
           // Eq. 12: a solid particle predicts x0 + u_p dt with its own velocity,

@@ -140,19 +140,14 @@ void prevent_penetration(Simulation& sim, double) {
   const int* start = bins.start.data();
   const int* slot = bins.slot.data();
   Index nl = bins.n_local;
-  Vec3f* x = sim.particles.x.data();
-  Vec3f* vel = sim.particles.v.data();
-  const Vec3f* xg = ghosts.x.data();
-  const Vec3f* vg = ghosts.v.data();
-  const int* body = sim.particles.body.data();
-  const int* bg = ghosts.body.data();
-  const int* mat = sim.particles.material.data();
+  const ParticleView P = sim.particles.view(), G = ghosts.view();
   const MaterialTable mt = sim.materials;
   double r2 = spacing * spacing;
   parallel_for(
       sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
-        if (body[p] >= 0 && mt.solid[mat[p]]) return;
-        int c[3] = {int(floor(x[p].x / v.h)), int(floor(x[p].y / v.h)), int(floor(x[p].z / v.h))};
+        if (P.body[p] >= 0 && mt.solid[P.material[p]]) return;
+        int c[3] = {int(floor(P.x[p].x / v.h)), int(floor(P.x[p].y / v.h)),
+                    int(floor(P.x[p].z / v.h))};
         double best = r2;
         Index hit = -1;
         for (int dz = -1; dz <= 1; ++dz)
@@ -163,18 +158,20 @@ void prevent_penetration(Simulation& sim, double) {
               Index cell = v.idx(i, j, k);
               for (int s2 = start[cell]; s2 < start[cell + 1]; ++s2) {
                 Index q = slot[s2];
-                const Vec3f& xs = q < nl ? x[q] : xg[q - nl];
-                double d2 = (x[p].x - xs.x) * (x[p].x - xs.x) + (x[p].y - xs.y) * (x[p].y - xs.y) +
-                            (x[p].z - xs.z) * (x[p].z - xs.z);
+                const Vec3f& xs = q < nl ? P.x[q] : G.x[q - nl];
+                double d2 = (P.x[p].x - xs.x) * (P.x[p].x - xs.x) +
+                            (P.x[p].y - xs.y) * (P.x[p].y - xs.y) +
+                            (P.x[p].z - xs.z) * (P.x[p].z - xs.z);
                 if (d2 < best && d2 > 0) best = d2, hit = q;
               }
             }
         if (hit < 0) return;
-        Vec3d xs(hit < nl ? x[hit] : xg[hit - nl]), vs(hit < nl ? vel[hit] : vg[hit - nl]);
-        int b = hit < nl ? body[hit] : bg[hit - nl];
-        Vec3d u(vel[p]), f;
-        if (!stop_penetration(Vec3d(x[p]), u, xs, vs, mt.mass[mat[p]], f)) return;  // Eqs. 19-20
-        vel[p] = u.to_float();
+        Vec3d xs(hit < nl ? P.x[hit] : G.x[hit - nl]), vs(hit < nl ? P.v[hit] : G.v[hit - nl]);
+        int b = hit < nl ? P.body[hit] : G.body[hit - nl];
+        Vec3d u(P.v[p]), f;
+        if (!stop_penetration(Vec3d(P.x[p]), u, xs, vs, mt.mass[P.material[p]], f))
+          return;  // Eqs. 19-20
+        P.v[p] = u.to_float();
         double j[3] = {f.x, f.y, f.z};
         atomic_add_keyed<3>(J + 3 * b, b, j);
       });

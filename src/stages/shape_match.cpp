@@ -46,7 +46,7 @@ void shape_match(Simulation& sim, double dt) {
         if (b < 0) return;
         const BodyGoalRow& t = G[b];
         Vec3d q(P.rest[p]);
-        Vec3d xs = toward_goal(Vec3d(P.x[p]), goal_position(t, q), t.alpha);     // Eqs. 13, 15
+        Vec3d xs = toward_goal(Vec3d(P.x[p]), goal_position(t, q), t.alpha);    // Eqs. 13, 15
         Vec3d vs = matched_velocity(t, xs, Vec3d(P.x0[p]), Vec3d(P.v[p]), dt);  // Eq. 16
         vs = vs - (mt.buoyancy[P.material[p]] * dt) * grav;  // Sec. 7.2.3: buoyancy
         hold_clamped(t, q, xs, vs);                          // Fig. 9

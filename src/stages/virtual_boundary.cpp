@@ -167,17 +167,14 @@ ContactSums contact(Simulation& sim, Pass pass) {
   double* D = deep.data();
   const int* rg = rigid.data();
   const BodyFrame* F = frames.data();
-  Vec3f* x = sim.particles.x.data();
-  Vec3f* v = sim.particles.v.data();
-  const int* body = sim.particles.body.data();
-  const int* mat = sim.particles.material.data();
+  const ParticleView pt = sim.particles.view();
   parallel_for(
       sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
-        int b = body[p];
+        int b = pt.body[p];
         if (b < 0) return;
-        int m = mat[p];
+        int m = pt.material[p];
         if (!w.solid[m]) return;
-        double q[3] = {x[p].x, x[p].y, x[p].z}, u[3] = {v[p].x, v[p].y, v[p].z};
+        double q[3] = {pt.x[p].x, pt.x[p].y, pt.x[p].z}, u[3] = {pt.v[p].x, pt.v[p].y, pt.v[p].z};
         double start[3] = {q[0], q[1], q[2]}, pushed[3] = {0, 0, 0};
         bool touched = false;
         // Other bodies' volumes: each pair counts its contacts and sums the
@@ -199,8 +196,8 @@ ContactSums contact(Simulation& sim, Pass pass) {
             for (int a = 0; a < 3; ++a)
               if (pushed[a] == 0) u[a] *= 1.0 - w.d[m];
           }
-          if (pass.velocities) v[p] = Vec3f{float(u[0]), float(u[1]), float(u[2])};
-          x[p] = Vec3f{float(q[0]), float(q[1]), float(q[2])};
+          if (pass.velocities) pt.v[p] = Vec3f{float(u[0]), float(u[1]), float(u[2])};
+          pt.x[p] = Vec3f{float(q[0]), float(q[1]), float(q[2])};
           return;
         }
         // A rigid body moves and changes its velocity as a whole (rigid_moves,
