@@ -43,6 +43,14 @@ FLOE_HD inline Index owned_cell_of(const GridView& v, const Vec3f& p) {
   return v.owned(i, j, k) ? v.idx(i, j, k) : -1;
 }
 
+/// \brief True when cell l has a wall or an obstacle (a static solid cell) across
+/// one of its faces.
+FLOE_HD inline bool beside_solid(const GridView& v, const int* solid, Index l) {
+  for (int a = 0; a < 3; ++a)
+    if (solid[l - v.stride(a)] || solid[l + v.stride(a)]) return true;
+  return false;
+}
+
 /// \brief The push of the walls and obstacles (static solid cells) on one of
 /// the n particles in liquid cell l, from the scaled pressure P of l on each of
 /// its solid faces: out[2 a] from the solid below on axis a (along +a),

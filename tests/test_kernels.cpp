@@ -78,6 +78,13 @@ TEST(ContactKernels, OwnedCellOfAPoint) {
   EXPECT_EQ(floe::owned_cell_of(g.v, out), -1);
 }
 
+TEST(ContactKernels, BesideSolidMarksTheCellsNextToAWall) {
+  SmallGrid g;
+  EXPECT_TRUE(floe::beside_solid(g.v, g.solid.data(), g.v.idx(0, 2, 2)));
+  EXPECT_TRUE(floe::beside_solid(g.v, g.solid.data(), g.v.idx(2, 2, 3)));
+  EXPECT_FALSE(floe::beside_solid(g.v, g.solid.data(), g.v.idx(1, 2, 2)));
+}
+
 TEST(ContactKernels, TheWallPushOnAParticleIsItsShareOfTheWallCellsPressure) {
   SmallGrid g;
   double o[6];

@@ -378,6 +378,25 @@ Array<int> particles_per_cell(Simulation& sim) {
 
 /// Per rigid body, the push of each of the six wall directions this step
 /// (wall_push_share over its particles, kg m/s): +x, -x, +y, -y, +z, -z.
+/// Whether any rigid body's particle, over all ranks, is in a cell beside a
+/// wall or an obstacle: most steps none is, and then nothing needs counting.
+bool rigid_beside_walls(Simulation& sim, const Array<int>& rigid) {
+  GridView v = sim.grid.view;
+  const int *solid = sim.grid.solid.data(), *body = sim.particles.body.data();
+  const int* rig = rigid.data();
+  const Vec3f* x0 = sim.particles.x0.data();
+  double local = reduce_sum(
+      sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
+        int b = body[p];
+        if (b < 0 || !rig[b]) return 0.0;
+        Index l = owned_cell_of(v, x0[p]);
+        return l >= 0 && beside_solid(v, solid, l) ? 1.0 : 0.0;
+      });
+  double total = 0;
+  comm::allreduce(&local, &total, 1, MPI_SUM, sim.dec.comm);
+  return total > 0;
+}
+
 std::vector<double> wall_pushes(Simulation& sim, const Array<int>& rigid) {
   GridView v = sim.grid.view;
   Array<int> count = particles_per_cell(sim);
@@ -407,7 +426,9 @@ void hold_against_walls(Simulation& sim, double dt) {
   bool any = false;
   for (int r : rigid) any = any || r;
   if (!any) return;
-  std::vector<double> push = wall_pushes(sim, on_backend(sim, rigid)), mom = body_momentum_sums(sim);
+  Array<int> on = on_backend(sim, rigid);
+  if (!rigid_beside_walls(sim, on)) return;
+  std::vector<double> push = wall_pushes(sim, on), mom = body_momentum_sums(sim);
   int nb = int(sim.bodies.size());
   std::vector<double> kick(3 * nb, 0.0);
   bool moved = false;
