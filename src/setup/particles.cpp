@@ -1,7 +1,6 @@
 #include "floe/particles.hpp"
 
 #include <algorithm>
-
 #include <type_traits>
 
 namespace floe {

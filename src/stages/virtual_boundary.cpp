@@ -15,6 +15,7 @@
 #include "floe/comm_clock.hpp"
 #include "floe/stages.hpp"
 #include "kernels/contact_k.hpp"
+#include "kernels/shape_match_k.hpp"
 
 namespace floe {
 
@@ -258,28 +259,22 @@ void unsqueeze(Simulation& sim, std::vector<int> which) {
       double u[3] = {0, 0, 0}, pushed[3] = {0, 0, 0};
       keep_off_walls(q, u, w.lo[m], w.hi[m], obs, top, w.lo[m], pushed);
     });
-    std::vector<double> sums = body_step_sums(sim), table(Index(nb) * 12, 0.0);
+    std::vector<double> sums = body_step_sums(sim);
+    std::vector<BodyGoalRow> table(nb);
     for (int b = 0; b < nb; ++b) {
       if (!which[b]) continue;
       BodyGoal g = match_body(sim.bodies[b], sums.data() + Index(b) * kBodySums);
-      for (int r = 0; r < 3; ++r) {
-        for (int c = 0; c < 3; ++c) table[12 * b + 3 * r + c] = g.C[9 * r + c];  // rigid: C = [R 0 0]
-        table[12 * b + 9 + r] = g.c[r];
-      }
+      for (int i = 0; i < 27; ++i) table[b].C[i] = g.C[i];  // rigid: C = [R 0 0]
+      table[b].c = Vec3d(g.c[0], g.c[1], g.c[2]);
     }
-    Array<double> goals(sim.exec, 0);
+    Array<BodyGoalRow> goals(sim.exec, 0);
     goals.from_host(table);
-    const double* G = goals.data();
+    const BodyGoalRow* G = goals.data();
     parallel_for(
         sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
           int b = body[p];
           if (b < 0 || !sq[b]) return;
-          const double* t = G + 12 * b;
-          float y[3];
-          for (int r = 0; r < 3; ++r)
-            y[r] = float(t[9 + r] + t[3 * r] * rest[p].x + t[3 * r + 1] * rest[p].y +
-                         t[3 * r + 2] * rest[p].z);
-          x[p] = Vec3f{y[0], y[1], y[2]};
+          x[p] = goal_position(G[b], Vec3d(rest[p])).to_float();  // Eq. 13
         });
     RigidMoves m = rigid_moves(sim, contact(sim, Pass{false, true, false}).deepest);
     translate_rigid_bodies(sim, m.t);
@@ -376,8 +371,6 @@ Array<int> particles_per_cell(Simulation& sim) {
   return n;
 }
 
-/// Per rigid body, the push of each of the six wall directions this step
-/// (wall_push_share over its particles, kg m/s): +x, -x, +y, -y, +z, -z.
 /// Whether any rigid body's particle, over all ranks, is in a cell beside a
 /// wall or an obstacle: most steps none is, and then nothing needs counting.
 bool rigid_beside_walls(Simulation& sim, const Array<int>& rigid) {
@@ -397,6 +390,8 @@ bool rigid_beside_walls(Simulation& sim, const Array<int>& rigid) {
   return total > 0;
 }
 
+/// Per rigid body, the push of each of the six wall directions this step
+/// (wall_push_share over its particles, kg m/s): +x, -x, +y, -y, +z, -z.
 std::vector<double> wall_pushes(Simulation& sim, const Array<int>& rigid) {
   GridView v = sim.grid.view;
   Array<int> count = particles_per_cell(sim);
