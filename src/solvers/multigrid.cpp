@@ -235,8 +235,9 @@ MultigridSolver::Impl::Impl(const Exec& e, const GridView& view, const SolverSet
 
 /// Red-black Gauss-Seidel: `halves` half-sweeps, the colours alternating from
 /// `first`; on a small level that needs no exchange between them, all of them
-/// in one launch.
-void smooth(const Exec& ex, Level& L, int first, int halves) {
+/// in one launch. From x = 0 everywhere, ghost cells too (`from_zero`), the
+/// first half-sweep needs no exchange: across ranks a round fewer per level.
+void smooth(const Exec& ex, Level& L, int first, int halves, bool from_zero = false) {
   LevelSystem s = L.relax;
   double* x = L.x;
   const double* b = L.b;
@@ -252,7 +253,7 @@ void smooth(const Exec& ex, Level& L, int first, int halves) {
   }
   for (int it = 0; it < halves; ++it) {
     int mark = 1 + ((first + it) & 1);
-    if (L.refresh) L.refresh();
+    if (L.refresh && !(it == 0 && from_zero)) L.refresh();
     FLOE_FOR(ex, cells.size(), i, {
           Index l = cells(i);
           if (update[l] == mark) x[l] = relaxed(s, x, b, l);
@@ -397,14 +398,13 @@ void descend(const Exec& ex, std::vector<Level>& levels, size_t to) {
   for (size_t l = 0; l < to; ++l) {
     Level& L = levels[l];
     if (l == 0) {
-      // Only the updated cells: solve() zeroes z off them once and nothing
-      // writes there after (ghost cells are refreshed before each read).
-      CellList cells = L.cells();
-      FLOE_FOR(ex, cells.size(), i, { x0[cells(i)] = 0; });
+      // z, ghost cells too: the neighbours' start at 0 as well, so the
+      // first half-sweep reads the right ghosts without an exchange.
+      FLOE_FOR(ex, L.unk.size(), i, { x0[i] = 0; });
     } else {
       L.x_store.zero();
     }
-    smooth(ex, L, 0, 2 * kSmooth);
+    smooth(ex, L, 0, 2 * kSmooth, true);
     restrict_residual(ex, L, levels[l + 1]);
   }
 }
