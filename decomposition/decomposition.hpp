@@ -5,7 +5,10 @@
 #include <mpi.h>
 
 #include <array>
+#include <memory>
 #include <vector>
+
+#include "floe/comm_clock.hpp"
 
 namespace floe {
 
@@ -20,6 +23,13 @@ struct Decomposition {
   Int3 cells{0, 0, 0};                     // global cells per axis
   std::array<std::vector<int>, 3> counts;  // cells owned per rank coordinate, per axis
   Int3 lo{0, 0, 0}, hi{0, 0, 0};           // owned cells [lo, hi)
+  // The time this rank spends communicating over comm; kept through a re-cut.
+  std::shared_ptr<comm::Clock> clock = std::make_shared<comm::Clock>();
+
+  /// \brief MPI_Allreduce of doubles over comm, timed on clock.
+  void allreduce(const double* in, double* out, int n, MPI_Op op) const {
+    comm::allreduce(in, out, n, op, comm, clock.get());
+  }
 
   /// \brief The rank at rank-grid coordinates c, or MPI_PROC_NULL outside the grid.
   int rank_at(const Int3& c) const;

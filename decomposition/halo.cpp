@@ -109,7 +109,7 @@ void move_segments(const Exec& ex, const GridView& v, const HaloSegment* seg, in
 }  // namespace
 
 Halo::Halo(const Exec& ex, const Decomposition& dec, const GridView& view)
-    : ex_(ex), comm_(dec.comm), view_(view) {
+    : ex_(ex), comm_(dec.comm), clock_(dec.clock), view_(view) {
   dev_send_.bind(ex);
   dev_recv_.bind(ex);
   segments_.bind(ex);
@@ -119,7 +119,7 @@ Halo::Halo(const Exec& ex, const Decomposition& dec, const GridView& view)
 
 Halo Halo::faces(const Exec& ex, const Decomposition& dec, const GridView& view, int ghost) {
   Halo h;
-  h.ex_ = ex, h.comm_ = dec.comm, h.view_ = view;
+  h.ex_ = ex, h.comm_ = dec.comm, h.clock_ = dec.clock, h.view_ = view;
   h.dev_send_.bind(ex);
   h.dev_recv_.bind(ex);
   h.segments_.bind(ex);
@@ -180,7 +180,7 @@ void Halo::build(const Decomposition& dec, int ghost, bool deep) {
 void Halo::round(const std::vector<Link>& links, std::initializer_list<HaloField> fields,
                  bool add) {
   if (links.empty() || fields.size() == 0) return;
-  comm::Timed timed(comm::kHalo);
+  comm::Timed timed(clock_.get(), comm::kHalo);
   // The buffers: per neighbour, every field's box, 8-byte aligned; the send
   // segments first, then the receive segments.
   std::vector<HaloSegment> seg;

@@ -17,6 +17,7 @@
 #include <mpi.h>
 
 #include <initializer_list>
+#include <memory>
 #include <vector>
 
 #include "decomposition/decomposition.hpp"
@@ -92,6 +93,7 @@ class Halo {
 
   Exec ex_;
   MPI_Comm comm_ = MPI_COMM_NULL;
+  std::shared_ptr<comm::Clock> clock_;  // the decomposition's
   GridView view_{};
   bool staged_ = false;
   std::vector<Link> gather_, scatter_, faces_;

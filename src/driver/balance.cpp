@@ -59,6 +59,7 @@ std::array<std::vector<double>, 3> work_planes(Simulation& sim) {
 
 void apply_cuts(Simulation& sim, const Cuts& cuts) {
   Decomposition d = decompose(sim.dec.comm, sim.dec.cells, sim.dec.dims, cuts);
+  d.clock = sim.dec.clock;  // the run's communication time goes on
   redistribute_particles(sim.exec, d, sim.scene.h, sim.particles);
   sim.dec = d;
   sim.grid = make_grid(sim.exec, sim.scene, sim.dec);

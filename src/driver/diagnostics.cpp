@@ -101,7 +101,7 @@ double choose_dt(Simulation& sim, double until) {
                          double(v[p].z) * v[p].z);
       });
   double umax = 0;
-  comm::allreduce(&local, &umax, 1, MPI_MAX, sim.dec.comm);
+  sim.dec.allreduce(&local, &umax, 1, MPI_MAX);
   if (!std::isfinite(umax))
     throw std::runtime_error("non-finite particle velocity at step " + std::to_string(sim.step));
   const Scene& s = sim.scene;

@@ -48,12 +48,12 @@ void run_substep(Simulation& sim, const std::vector<Stage>& stages, double dt, S
   clock.seconds.resize(stages.size(), 0.0);
   clock.halo.resize(stages.size(), 0.0);
   for (size_t i = 0; i < stages.size(); ++i) {
-    double t0 = MPI_Wtime(), h0 = comm::seconds(comm::kHalo);
+    double t0 = MPI_Wtime(), h0 = sim.dec.clock->seconds[comm::kHalo];
     memory::set_phase(stages[i].name);
     stages[i].run(sim, dt);
     synchronize(sim.exec);
     clock.seconds[i] += MPI_Wtime() - t0;
-    clock.halo[i] += comm::seconds(comm::kHalo) - h0;
+    clock.halo[i] += sim.dec.clock->seconds[comm::kHalo] - h0;
   }
   sim.time += dt;
   sim.report.dt = dt;

@@ -82,14 +82,15 @@ std::string stage_table(Simulation& sim, const RunSummary& s) {
                 s.steps ? 1e3 * total / s.steps : 0.0);
   t << row;
   // Inside the stages: what the slowest rank spent communicating.
-  double c[comm::kKinds] = {comm::seconds(comm::kHalo), comm::seconds(comm::kAllreduce)}, cm[2];
-  MPI_Reduce(c, cm, comm::kKinds, MPI_DOUBLE, MPI_MAX, 0, sim.dec.comm);
+  const comm::Clock& clock = *sim.dec.clock;
+  double cm[comm::kKinds];
+  MPI_Reduce(clock.seconds, cm, comm::kKinds, MPI_DOUBLE, MPI_MAX, 0, sim.dec.comm);
   double steps = s.steps ? 1.0 / s.steps : 0.0;
   std::snprintf(row, sizeof row,
                 "%-24s %-20s %9s %9.3f   (%.0f rounds per step)\n%-24s %-20s %9s %9.3f   (%.0f per step)\n",
-                "  of which halo", "", "", 1e3 * cm[0] * steps, comm::calls(comm::kHalo) * steps,
+                "  of which halo", "", "", 1e3 * cm[0] * steps, clock.calls[comm::kHalo] * steps,
                 "  of which allreduce", "", "", 1e3 * cm[1] * steps,
-                comm::calls(comm::kAllreduce) * steps);
+                clock.calls[comm::kAllreduce] * steps);
   t << row;
   if (sim.dec.size > 1) {
     // Where the halo time falls, stage by stage (the mean rank's ms/step).
@@ -188,8 +189,7 @@ void finish(Simulation& sim, RunSummary& sum, FrameWriter* writer, double wall0,
 RunSummary run(Simulation& sim, const RunOptions& opt) {
   RunSummary sum;
   sum.stages = build_pipeline(sim.scene, sim.dec.size);
-  for (int k = 0; k < comm::kKinds; ++k)
-    comm::seconds(comm::Kind(k)) = 0, comm::calls(comm::Kind(k)) = 0;
+  sim.dec.clock->reset();
   std::string dir = opt.out.empty() ? sim.scene.output.directory : opt.out;
   std::unique_ptr<FrameWriter> writer;
   if (opt.write) {

@@ -53,7 +53,7 @@ Array<double> body_centres(const Simulation& sim) {
 
 std::vector<double> sum_over_ranks(const Simulation& sim, const Array<double>& local) {
   std::vector<double> l = local.to_host(), g(l.size());
-  comm::allreduce(l.data(), g.data(), int(l.size()), MPI_SUM, sim.dec.comm);
+  sim.dec.allreduce(l.data(), g.data(), int(l.size()), MPI_SUM);
   return g;
 }
 
@@ -135,7 +135,7 @@ long long members_left(Simulation& sim, const Array<int>& left) {
   double local = reduce_sum(
       sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) { return double(l[p]); });
   double total = 0;
-  comm::allreduce(&local, &total, 1, MPI_SUM, sim.dec.comm);
+  sim.dec.allreduce(&local, &total, 1, MPI_SUM);
   return (long long)total;
 }
 

@@ -93,6 +93,7 @@ struct Fine {
   CellList own;
   double unknowns;
   MPI_Comm comm;
+  comm::Clock* clock;
 };
 
 }  // namespace
@@ -338,7 +339,7 @@ FLOE_HD inline int holder(const int* table, int ranks, Index e) {
 /// `put(storage index in the whole domain's level, global i + j + k, values)`.
 template <int width, class Pack, class Put>
 void allgather_level(const Exec& ex, Gathered& g, const Level& mine, const Level& whole,
-                     MPI_Comm comm, Pack pack, Put put) {
+                     const Decomposition& dec, Pack pack, Put put) {
   LevelView lv = mine.lv, wv = whole.lv;
   int ranks = int(g.counts.size());
   Index total = g.displs.back() + g.counts.back();
@@ -353,11 +354,11 @@ void allgather_level(const Exec& ex, Gathered& g, const Level& mine, const Level
   std::vector<int> counts(ranks), displs(ranks);
   for (int r = 0; r < ranks; ++r) counts[r] = width * g.counts[r], displs[r] = width * g.displs[r];
   {
-    comm::Timed t(comm::kAllreduce);  // the collectives of the step
+    comm::Timed t(dec.clock.get(), comm::kAllreduce);  // the collectives of the step
     g.host_mine = g.mine.to_host();
     g.host_all.resize(total * width);
     MPI_Allgatherv(g.host_mine.data(), int(g.host_mine.size()), MPI_DOUBLE, g.host_all.data(),
-                   counts.data(), displs.data(), MPI_DOUBLE, comm);
+                   counts.data(), displs.data(), MPI_DOUBLE, dec.comm);
     g.all.from_host(g.host_all);
   }
   const int* tab = g.table.data();
@@ -373,7 +374,8 @@ void allgather_level(const Exec& ex, Gathered& g, const Level& mine, const Level
 
 /// The gathered level's system (marks, diagonal, low-face coefficients) onto
 /// every rank's level over the whole domain, coloured by its global cells.
-void gather_system(const Exec& ex, Gathered& g, const Level& mine, Level& whole, MPI_Comm comm) {
+void gather_system(const Exec& ex, Gathered& g, const Level& mine, Level& whole,
+                   const Decomposition& dec) {
   const int* unk = mine.unk.data();
   const double* diag = mine.diag.data();
   const double *c0 = mine.c[0].data(), *c1 = mine.c[1].data(), *c2 = mine.c[2].data();
@@ -381,7 +383,7 @@ void gather_system(const Exec& ex, Gathered& g, const Level& mine, Level& whole,
   double* wd = whole.diag.data();
   double *w0 = whole.c[0].data(), *w1 = whole.c[1].data(), *w2 = whole.c[2].data();
   allgather_level<5>(
-      ex, g, mine, whole, comm,
+      ex, g, mine, whole, dec,
       FLOE_LAMBDA(Index l, double* o) {
         o[0] = unk[l] ? 1.0 : 0.0, o[1] = diag[l], o[2] = c0[l], o[3] = c1[l], o[4] = c2[l];
       },
@@ -435,13 +437,13 @@ void vcycle(const Exec& ex, std::vector<Level>& levels) {
 /// right-hand side every rank gathers; the whole domain's hierarchy below it on
 /// every rank alike; back up through the rank's boxes. Symmetric like vcycle.
 void vcycle_across(const Exec& ex, std::vector<Level>& levels, size_t gather,
-                   std::vector<Level>& whole, Gathered& g, MPI_Comm comm) {
+                   std::vector<Level>& whole, Gathered& g, const Decomposition& dec) {
   descend(ex, levels, gather);
   Level &mine = levels[gather], &top = whole[0];
   const double* b = mine.b;
   double* wb = top.b_store.data();
   allgather_level<1>(
-      ex, g, mine, top, comm, FLOE_LAMBDA(Index l, double* o) { o[0] = b[l]; },
+      ex, g, mine, top, dec, FLOE_LAMBDA(Index l, double* o) { o[0] = b[l]; },
       FLOE_LAMBDA(Index l, int, const double* v) { wb[l] = v[0]; });
   vcycle(ex, whole);
   // This rank's box of the whole domain's correction.
@@ -464,7 +466,7 @@ double dot(const Fine& f, const double* a, const double* b) {
         return a[l] * b[l];
       });
   double global = 0;
-  comm::allreduce(&local, &global, 1, MPI_SUM, f.comm);
+  comm::allreduce(&local, &global, 1, MPI_SUM, f.comm, f.clock);
   return global;
 }
 
@@ -473,7 +475,7 @@ void remove_mean(const Fine& f, double* x) {
   CellList own = f.own;
   double local = FLOE_SUM(f.ex, own.size(), i, { return x[own(i)]; });
   double sum = 0;
-  comm::allreduce(&local, &sum, 1, MPI_SUM, f.comm);
+  comm::allreduce(&local, &sum, 1, MPI_SUM, f.comm, f.clock);
   double mean = f.unknowns > 0 ? sum / f.unknowns : 0.0;
   FLOE_FOR(f.ex, own.size(), i, { x[own(i)] -= mean; });
 }
@@ -526,7 +528,7 @@ void build_coarse_levels(MultigridSolver::Impl& m) {
     if (l < m.gather) L.refresh = [lp] { lp->halo.gather_faces({lp->x_store}); };
   }
   if (m.whole.empty()) return;
-  gather_system(ex, m.g, m.levels[m.gather], m.whole[0], m.comm);
+  gather_system(ex, m.g, m.levels[m.gather], m.whole[0], m.dec);
   m.whole[0].list_cells(ex);
   for (size_t l = 1; l < m.whole.size(); ++l) {
     coarsen(ex, m.whole[l - 1], m.whole[l]);
@@ -599,7 +601,7 @@ int iterate(MultigridSolver::Impl& m, const Fine& f, const LevelSystem& all, Arr
     if (m.whole.empty())
       vcycle(ex, m.levels);
     else
-      vcycle_across(ex, m.levels, m.gather, m.whole, m.g, m.comm);
+      vcycle_across(ex, m.levels, m.gather, m.whole, m.g, m.dec);
   };
   Replay precondition(ex, cycle, !L0.refresh);
   double rz = 0;
@@ -625,7 +627,7 @@ int iterate(MultigridSolver::Impl& m, const Fine& f, const LevelSystem& all, Arr
           return rp[l] * rp[l];
         });
     double global = 0;
-    comm::allreduce(&local, &global, 1, MPI_SUM, m.comm);
+    m.dec.allreduce(&local, &global, 1, MPI_SUM);
     rnorm = std::sqrt(global);
   }
   return it;
@@ -644,9 +646,9 @@ SolveReport MultigridSolver::solve(const CellSystem& sys, const Array<double>& r
   double unknowns = 0;  // what remove_mean divides by (the closed box only)
   if (closed) {
     double owned = double(m.levels[0].cells().size());
-    comm::allreduce(&owned, &unknowns, 1, MPI_SUM, m.comm);
+    m.dec.allreduce(&owned, &unknowns, 1, MPI_SUM);
   }
-  Fine f{ex, m.levels[0].cells(), unknowns, m.comm};
+  Fine f{ex, m.levels[0].cells(), unknowns, m.comm, m.dec.clock.get()};
   double *x = P.data(), *r = m.r.data(), *z = m.z.data(), *q = m.q.data();
   const double* b = rhs.data();
   true_residual(f, all, b, P, q, r, closed, halo);

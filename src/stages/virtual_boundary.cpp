@@ -83,7 +83,7 @@ std::vector<double> room(Simulation& sim, const std::vector<int>& which) {
               return body[p] == b ? sign * double((&x[p].x)[a]) : -1e300;
             });
       }
-  comm::allreduce(local.data(), out.data(), 6 * nb, MPI_MAX, sim.dec.comm);
+  sim.dec.allreduce(local.data(), out.data(), 6 * nb, MPI_MAX);
   return out;
 }
 
@@ -214,7 +214,7 @@ ContactSums contact(Simulation& sim, Pass pass) {
   out.pushed.assign(total.begin(), total.begin() + 3 * nb);
   out.pairs.assign(total.begin() + 3 * nb, total.end());
   out.deepest.resize(6 * nb);
-  comm::allreduce(local.data(), out.deepest.data(), 6 * nb, MPI_MAX, sim.dec.comm);
+  sim.dec.allreduce(local.data(), out.deepest.data(), 6 * nb, MPI_MAX);
   return out;
 }
 
@@ -386,7 +386,7 @@ bool rigid_beside_walls(Simulation& sim, const Array<int>& rigid) {
         return l >= 0 && beside_solid(v, solid, l) ? 1.0 : 0.0;
       });
   double total = 0;
-  comm::allreduce(&local, &total, 1, MPI_SUM, sim.dec.comm);
+  sim.dec.allreduce(&local, &total, 1, MPI_SUM);
   return total > 0;
 }
 
