@@ -16,12 +16,9 @@ void release(Backend where, void* p);
 /// Copies bytes between spaces; each side says whether it is device memory.
 void copy(void* dst, bool dst_device, const void* src, bool src_device, std::size_t bytes);
 void zero(Backend where, void* p, std::size_t bytes);
-/// Most bytes held at once in a space by floe's arrays on this rank.
+/// Most bytes held at once in a space by floe's arrays on this rank (the
+/// pipeline's StageClock says in which stage it was reached).
 std::size_t peak_bytes(Backend where);
-/// Names what runs now (a stage), for peak_phase; a string literal or one that outlives the run.
-void set_phase(const char* name);
-/// What was running when a space's peak was reached ("setup" before any stage).
-const char* peak_phase(Backend where);
 }  // namespace memory
 
 template <class T>

@@ -28,8 +28,6 @@ struct Ledger {
   std::mutex lock;
   std::unordered_map<void*, std::size_t> size;
   std::size_t now[2] = {0, 0}, peak[2] = {0, 0};
-  const char* phase = "setup";
-  const char* peak_phase[2] = {"setup", "setup"};
 };
 Ledger& ledger() {
   static Ledger l;
@@ -41,7 +39,7 @@ void note(Backend where, void* p, std::size_t bytes) {
   int s = where == Backend::cuda;
   l.size[p] = bytes;
   l.now[s] += bytes;
-  if (l.now[s] > l.peak[s]) l.peak[s] = l.now[s], l.peak_phase[s] = l.phase;
+  l.peak[s] = std::max(l.peak[s], l.now[s]);
 }
 void forget(Backend where, void* p) {
   Ledger& l = ledger();
@@ -57,18 +55,6 @@ std::size_t peak_bytes(Backend where) {
   Ledger& l = ledger();
   std::lock_guard<std::mutex> g(l.lock);
   return l.peak[where == Backend::cuda];
-}
-
-void set_phase(const char* name) {
-  Ledger& l = ledger();
-  std::lock_guard<std::mutex> g(l.lock);
-  l.phase = name;
-}
-
-const char* peak_phase(Backend where) {
-  Ledger& l = ledger();
-  std::lock_guard<std::mutex> g(l.lock);
-  return l.peak_phase[where == Backend::cuda];
 }
 
 #if defined(FLOE_HAVE_CUDA)

@@ -268,7 +268,7 @@ int run_command(const Args& args, int rank) {
   if (rank == 0)
     std::printf("memory: peak %.1f MiB of %s memory on rank 0 (%.0f bytes per particle), in %s\n",
                 peak / (1 << 20), ex.on_device() ? "device" : "host", peak / n,
-                floe::memory::peak_phase(ex.backend));
+                s.clock.peak_stage.c_str());
   return 0;
 }
 

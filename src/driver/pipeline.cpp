@@ -49,9 +49,10 @@ void run_substep(Simulation& sim, const std::vector<Stage>& stages, double dt, S
   clock.halo.resize(stages.size(), 0.0);
   for (size_t i = 0; i < stages.size(); ++i) {
     double t0 = MPI_Wtime(), h0 = sim.dec.clock->seconds[comm::kHalo];
-    memory::set_phase(stages[i].name);
+    std::size_t peak = memory::peak_bytes(sim.exec.backend);
     stages[i].run(sim, dt);
     synchronize(sim.exec);
+    if (memory::peak_bytes(sim.exec.backend) > peak) clock.peak_stage = stages[i].name;
     clock.seconds[i] += MPI_Wtime() - t0;
     clock.halo[i] += sim.dec.clock->seconds[comm::kHalo] - h0;
   }
