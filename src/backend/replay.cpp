@@ -14,8 +14,13 @@ namespace floe {
 #if defined(__CUDACC__)
 namespace detail {
 namespace {
+/// The stream this thread launches on: the default stream, or the capture
+/// stream while record() runs. Per thread, as the capture is
+/// (cudaStreamCaptureModeThreadLocal): the background frame writer's copies
+/// stay on the default stream while the step thread records. Not an Exec
+/// member, because Array::zero and the memory copies have no Exec.
 cudaStream_t& current_stream() {
-  static cudaStream_t s = 0;
+  thread_local cudaStream_t s = 0;
   return s;
 }
 
