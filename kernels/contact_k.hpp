@@ -63,6 +63,66 @@ FLOE_HD inline void wall_push_share(const GridView& v, const int* solid, double 
       out[2 * a + s] = n > 0 && solid[l + (s ? 1 : -1) * v.stride(a)] ? P / n : 0.0;
 }
 
+/// Per wall direction of wall_push_share, what a wall's contact row holds:
+/// the push (kg m/s), its moment about the body's centre (3), and over the
+/// particles it pushes their count, their offsets from the centre along the
+/// wall's two other axes, and those offsets squared (the patch it touches).
+constexpr int kWallRow = 9;
+
+/// \brief Adds one particle's share of the six walls' pushes (wall_push_share's
+/// out) at offset r from its body's centre to the six contact rows.
+FLOE_HD inline void wall_contact_rows(const double push[6], const Vec3d& r, double out[6 * kWallRow]) {
+  for (int w = 0; w < 6; ++w) {
+    int a = w / 2, t1 = (a + 1) % 3, t2 = (a + 2) % 3;
+    double* o = out + kWallRow * w;
+    Vec3d f;
+    f[a] = (w % 2 ? -1.0 : 1.0) * push[w];
+    Vec3d m = cross(r, f);
+    double on = push[w] > 0 ? 1.0 : 0.0;
+    o[0] = push[w], o[1] = m.x, o[2] = m.y, o[3] = m.z;
+    o[4] = on, o[5] = on * r[t1], o[6] = on * r[t2];
+    o[7] = on * r[t1] * r[t1], o[8] = on * r[t2] * r[t2];
+  }
+}
+
+/// \brief The angular impulse with which wall w holds a rigid body resting on
+/// it against turning. The wall's push `kept` (kg m/s along its normal, this
+/// step) may act anywhere in its contact patch (row, summed over the body; on
+/// each axis along the wall its offsets' mean +- sqrt(3) deviations, a uniform
+/// strip's ends), not only where the pressure put it: moved from there towards
+/// where it cancels the body's angular momentum L along the wall, as far as
+/// the patch reaches. A body flat on a wall with its centre over the patch
+/// stops turning under any torque less than tips it; a body on an edge (a
+/// patch of no width) still turns about the edge.
+FLOE_HD inline Vec3d patch_turn(const double row[kWallRow], int w, double kept, const Vec3d& L) {
+  int a = w / 2, t1 = (a + 1) % 3, t2 = (a + 2) % 3;
+  double n = row[4], sk = (w % 2 ? -1.0 : 1.0) * kept, sp = (w % 2 ? -1.0 : 1.0) * row[0];
+  if (!(n > 0) || !(kept > 0) || !(row[0] > 0)) return Vec3d{};
+  // A push s P e_a at offset d along (t1, t2) has the moment s P (d2 e_t1 - d1 e_t2).
+  double from[2] = {-row[1 + t2] / sp, row[1 + t1] / sp};  // the centre of pressure
+  double want[2] = {from[0] + L[t2] / sk, from[1] - L[t1] / sk};
+  double d[2];
+  for (int k = 0; k < 2; ++k) {
+    double mean = row[5 + k] / n, var = row[7 + k] / n - mean * mean;
+    double half = sqrt(3.0 * (var > 0 ? var : 0.0));
+    double at = want[k] < mean - half ? mean - half : (want[k] > mean + half ? mean + half : want[k]);
+    d[k] = at - from[k];
+  }
+  Vec3d turn;
+  turn[t1] = sk * d[1], turn[t2] = -sk * d[0];
+  return turn;
+}
+
+/// \brief r turned by the rotation vector theta (its axis, its angle in
+/// radians): Rodrigues' formula.
+FLOE_HD inline Vec3d turned(const Vec3d& theta, const Vec3d& r) {
+  double angle = sqrt(dot(theta, theta));
+  if (!(angle > 0)) return r;
+  Vec3d k = theta / angle;
+  double c = cos(angle), s = sin(angle);
+  return c * r + s * cross(k, r) + ((1 - c) * dot(k, r)) * k;
+}
+
 /// \brief If world point x of a solid lies inside the volume of the body of
 /// frame f, moves it out by half the depth (the other body's particles move
 /// out of this one by the other half) and returns true with the outward

@@ -142,12 +142,13 @@ TEST(Contact, RigidCubeStaysRigidAgainstWallFloorObstacleAndBody) {
 
 TEST(Contact, ABodyPlacedAgainstTheWallsStaysWhereItWasPut) {
   FLOE_REQUIRE_BACKEND();
-  // Flush against the walls x = 0, y = 0 and z = 0, and nothing pushes it: it
-  // stays to 1 % of h. Under gravity the walls no longer push it off
-  // (hold_against_walls) and it no longer hops on the floor, but the pressure
-  // solve, which sees the body as a liquid column spreading from the corner,
-  // still turns it a little and the walls then move it by its corners: 0.09 h
-  // in 20 steps (0.30 h before either), held here to 0.15 h.
+  // Flush against the walls x = 0, y = 0 and z = 0: with nothing pushing it,
+  // and resting in the corner under gravity, it stays to 1 % of h for 2 s
+  // (28 and 69 steps). Under gravity the pressure solve sees the body as a liquid
+  // column spreading from the corner: the walls' pushes would slide it off
+  // them and the spreading would turn it and lift it by its corners (0.30 h
+  // in 20 steps once); hold_against_walls keeps of each wall's push what stops
+  // motion into the wall, and the floor's push holds it against turning.
   for (const char* gravity : {"[0, 0, 0]", "[0, -9.81, 0]"}) {
     floe::Scene s = floe::test::scene_from(std::string(R"(
 domain: {size: [1, 0.5, 0.5], cell_size: 0.03125}
@@ -155,7 +156,7 @@ gravity: )") + gravity + R"(
 materials:
   steel: {density: 2000, mode: rigid, alpha: 1.0, bounce: 0.5}
 bodies: [{shape: box, material: steel, min: [0, 0, 0], max: [0.3125, 0.3125, 0.3125]}]
-time: {frames: 1, fps: 10, cfl: 1.0}
+time: {frames: 20, fps: 10, cfl: 1.0}
 flip: {ratio: 0.95, particles_per_cell: 8, seed: 1}
 )");
     floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
@@ -164,13 +165,14 @@ flip: {ratio: 0.95, particles_per_cell: 8, seed: 1}
     floe::RunOptions opt;
     opt.write = false;
     opt.quiet = true;
-    opt.max_steps = 20;
+    int steps = 0;
     opt.after_step = [&](floe::Simulation& sm) {
       worst = std::max(worst, (rigid_fit(sm, 0).com - start).norm());
+      ++steps;
     };
     floe::run(sim, opt);
-    double allowed = std::string(gravity) == "[0, 0, 0]" ? 0.01 * s.h : 0.15 * s.h;
-    EXPECT_LT(worst, allowed) << "gravity " << gravity << ": moved from where it was put, m";
+    EXPECT_GE(steps, 20) << "gravity " << gravity << ": steps in the 2 s";
+    EXPECT_LT(worst, 0.01 * s.h) << "gravity " << gravity << ": moved from where it was put, m";
   }
 }
 

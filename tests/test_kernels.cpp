@@ -101,6 +101,71 @@ TEST(ContactKernels, TheWallPushOnAParticleIsItsShareOfTheWallCellsPressure) {
   for (int w = 0; w < 6; ++w) EXPECT_DOUBLE_EQ(o[w], 0.0) << w;
 }
 
+TEST(ContactKernels, AWallsContactRowHoldsItsPushMomentAndPatch) {
+  // A push of 2 along +y (the floor, w = 2) on a particle at r from the centre.
+  double push[6] = {0, 0, 2, 0, 0, 0}, row[6 * floe::kWallRow] = {};
+  floe::wall_contact_rows(push, floe::Vec3d(0.1, -0.2, 0.3), row);
+  const double* f = row + 2 * floe::kWallRow;
+  EXPECT_DOUBLE_EQ(f[0], 2.0);
+  EXPECT_DOUBLE_EQ(f[1], -0.6);  // r x (0, 2, 0)
+  EXPECT_DOUBLE_EQ(f[2], 0.0);
+  EXPECT_DOUBLE_EQ(f[3], 0.2);
+  EXPECT_DOUBLE_EQ(f[4], 1.0);
+  EXPECT_DOUBLE_EQ(f[5], 0.3);  // along z, then x (the axes after y)
+  EXPECT_DOUBLE_EQ(f[6], 0.1);
+  EXPECT_DOUBLE_EQ(f[7], 0.09);
+  EXPECT_DOUBLE_EQ(f[8], 0.01);
+  for (int w : {0, 1, 3, 4, 5})
+    for (int k = 0; k < floe::kWallRow; ++k) EXPECT_EQ(row[floe::kWallRow * w + k], 0.0) << w;
+}
+
+namespace {
+/// The floor's contact row of a body touching it with particles at x, z in
+/// {-0.45, -0.35, ..., 0.45} (or x = 0.45 alone: an edge), y = -0.5, each pushed by 1.
+std::vector<double> floor_row(bool edge) {
+  std::vector<double> row(6 * floe::kWallRow, 0.0);
+  double push[6] = {0, 0, 1, 0, 0, 0};
+  for (int i = 0; i < 10; ++i)
+    for (int k = 0; k < 10; ++k) {
+      if (edge && i != 9) continue;
+      double one[6 * floe::kWallRow] = {};
+      floe::wall_contact_rows(push, floe::Vec3d(-0.45 + 0.1 * i, -0.5, -0.45 + 0.1 * k), one);
+      for (size_t j = 0; j < row.size(); ++j) row[j] += one[j];
+    }
+  return std::vector<double>(row.begin() + 2 * floe::kWallRow, row.begin() + 3 * floe::kWallRow);
+}
+}  // namespace
+
+TEST(ContactKernels, AFloorHoldsABodyFlatOnItAgainstTurningUntilItWouldTip) {
+  std::vector<double> flat = floor_row(false);
+  // A small turn about x and z: cancelled; the floor cannot hold a turn about y.
+  floe::Vec3d t = floe::patch_turn(flat.data(), 2, 100.0, floe::Vec3d(0.3, 0.05, -0.2));
+  EXPECT_NEAR(t.x, -0.3, 1e-12);
+  EXPECT_NEAR(t.y, 0.0, 1e-12);
+  EXPECT_NEAR(t.z, 0.2, 1e-12);
+  // Past what the push can do at the patch's edge (its offsets' mean + sqrt(3)
+  // deviations, sqrt(3 * 0.01 * 99 / 12) = 0.4975): no more than that.
+  t = floe::patch_turn(flat.data(), 2, 100.0, floe::Vec3d(100, 0, 0));
+  EXPECT_NEAR(t.x, -100 * std::sqrt(3 * 0.01 * 99 / 12), 1e-9);
+  // Nothing kept, nothing held.
+  t = floe::patch_turn(flat.data(), 2, 0.0, floe::Vec3d(0.3, 0, 0));
+  EXPECT_EQ(t.x, 0.0);
+  // On an edge along z at x = 0.45 it still turns about the edge (z), but not across it.
+  std::vector<double> edge = floor_row(true);
+  t = floe::patch_turn(edge.data(), 2, 10.0, floe::Vec3d(0.3, 0, -0.2));
+  EXPECT_NEAR(t.x, -0.3, 1e-12);
+  EXPECT_NEAR(t.z, 0.0, 1e-6);  // the line's deviation across it is rounding
+}
+
+TEST(ContactKernels, TurnedRotatesByTheAngleAboutTheAxis) {
+  floe::Vec3d r = floe::turned(floe::Vec3d(0, 0, 0.5 * M_PI), floe::Vec3d(1, 0, 2));
+  EXPECT_NEAR(r.x, 0.0, 1e-12);
+  EXPECT_NEAR(r.y, 1.0, 1e-12);
+  EXPECT_NEAR(r.z, 2.0, 1e-12);
+  r = floe::turned(floe::Vec3d(), floe::Vec3d(1, 2, 3));
+  EXPECT_EQ(r.y, 2.0);
+}
+
 TEST(PressureKernels, GhostFluidThetaPlacesTheSurfaceWhereTheFractionIsHalf) {
   EXPECT_DOUBLE_EQ(floe::ghost_theta(1.0, 0.0), 0.5);
   EXPECT_DOUBLE_EQ(floe::ghost_theta(0.8, 0.2), 0.5);

@@ -34,6 +34,10 @@ std::vector<double> body_momentum_sums(Simulation& sim);
 constexpr int kMotionSums = 4;
 std::vector<double> body_motion(Simulation& sim);
 
+/// \brief The bodies' current centres of mass (the sums' reference points), on
+/// the backend.
+Array<double> body_centres(const Simulation& sim);
+
 /// \brief The element-wise sum of a backend array over all ranks, on the host.
 std::vector<double> sum_over_ranks(const Simulation& sim, const Array<double>& local);
 

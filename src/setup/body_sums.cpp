@@ -39,7 +39,8 @@ void rest_data(Simulation& sim) {
   }
 }
 
-/// The bodies' current centres of mass (the sums' reference points), on the backend.
+}  // namespace
+
 Array<double> body_centres(const Simulation& sim) {
   std::vector<double> ref(3 * sim.bodies.size());
   for (size_t b = 0; b < sim.bodies.size(); ++b)
@@ -48,8 +49,6 @@ Array<double> body_centres(const Simulation& sim) {
   r.from_host(ref);
   return r;
 }
-
-}  // namespace
 
 std::vector<double> sum_over_ranks(const Simulation& sim, const Array<double>& local) {
   std::vector<double> l = local.to_host(), g(l.size());

@@ -6,6 +6,8 @@
 // motion through every contact.
 #include <mpi.h>
 
+#include <Eigen/Dense>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -23,6 +25,13 @@ namespace {
 /// Passes of body-body contact per step (each halves what overlap is left where
 /// one of the two cannot move).
 constexpr int kContactPasses = 8;
+/// A wall's push on a rigid body is estimated from the pressure of the cells
+/// beside it (wall_push_share). Measured on a cube flush in a corner under
+/// gravity, which nothing else pushes: the body's velocity away from a side
+/// wall exceeds that estimate by 1-3 % of it, FLIP carries the excess on and
+/// each step adds to it, and the cube crept 0.25 h off the walls in 2 s. The
+/// push is taken with this much to spare (hold_against_walls): 0.01 h in 2 s.
+constexpr double kWallPushSpare = 1.05;
 
 /// Per material: the shrunk walls P_min, P_max (Eq. 17) and the damping d.
 struct Walls {
@@ -390,32 +399,73 @@ bool rigid_beside_walls(Simulation& sim, const Array<int>& rigid) {
   return total > 0;
 }
 
-/// Per rigid body, the push of each of the six wall directions this step
-/// (wall_push_share over its particles, kg m/s): +x, -x, +y, -y, +z, -z.
-std::vector<double> wall_pushes(Simulation& sim, const Array<int>& rigid) {
+/// Per rigid body, the contact row (wall_contact_rows) of each of the six wall
+/// directions this step: +x, -x, +y, -y, +z, -z.
+std::vector<double> wall_contacts(Simulation& sim, const Array<int>& rigid) {
   GridView v = sim.grid.view;
   Array<int> count = particles_per_cell(sim);
+  Array<double> centres = body_centres(sim);
   const int *n = count.data(), *solid = sim.grid.solid.data(), *body = sim.particles.body.data();
   const int* rig = rigid.data();
-  const double* P = sim.grid.pressure.data();
+  const double *P = sim.grid.pressure.data(), *c = centres.data();
   const Vec3f* x0 = sim.particles.x0.data();
   double unit = sim.materials.density[0] * v.h * v.h * v.h;  // rho_ref h^3
-  return sum_over_bodies<6>(
+  return sum_over_bodies<6 * kWallRow>(
       sim, FLOE_LAMBDA(Index p, double* o) {
-        for (int w = 0; w < 6; ++w) o[w] = 0;
+        double push[6] = {0, 0, 0, 0, 0, 0};
+        int b = body[p];
         Index l = owned_cell_of(v, x0[p]);
-        if (!rig[body[p]] || l < 0) return;
-        wall_push_share(v, solid, P[l] * unit, n[l], l, o);
+        if (rig[b] && l >= 0) wall_push_share(v, solid, P[l] * unit, n[l], l, push);
+        Vec3d r = Vec3d(x0[p]) - Vec3d(c[3 * b], c[3 * b + 1], c[3 * b + 2]);
+        wall_contact_rows(push, r, o);
+      });
+}
+
+/// Moves the particles of each body b by kick[3 b..] dt and turns them by
+/// spin[3 b..] dt about its centre; their velocities gain the kick and the
+/// spin's, as the body's centre and frame do.
+void move_rigidly(Simulation& sim, const std::vector<double>& kick, const std::vector<double>& spin,
+                  double dt) {
+  int nb = int(sim.bodies.size());
+  std::vector<double> row(9 * nb);  // kick, spin, centre after the move
+  for (int b = 0; b < nb; ++b) {
+    Body& body = sim.bodies[b];
+    Vec3d w(spin[3 * b], spin[3 * b + 1], spin[3 * b + 2]);
+    for (int a = 0; a < 3; ++a) {
+      body.velocity[a] += kick[3 * b + a], body.com[a] += kick[3 * b + a] * dt;
+      row[9 * b + a] = kick[3 * b + a], row[9 * b + 3 + a] = w[a], row[9 * b + 6 + a] = body.com[a];
+    }
+    for (int k = 0; k < 3; ++k) {  // R <- turn(w dt) R, column by column
+      Vec3d col = turned(dt * w, Vec3d(body.rotation[k], body.rotation[3 + k], body.rotation[6 + k]));
+      body.rotation[k] = col.x, body.rotation[3 + k] = col.y, body.rotation[6 + k] = col.z;
+    }
+  }
+  Array<double> rows(sim.exec, 0);
+  rows.from_host(row);
+  const double* R = rows.data();
+  const ParticleView pt = sim.particles.view();
+  parallel_for(
+      sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
+        int b = pt.body[p];
+        if (b < 0) return;
+        const double* t = R + 9 * b;
+        Vec3d kick(t[0], t[1], t[2]), w(t[3], t[4], t[5]), c(t[6], t[7], t[8]);
+        if (dot(kick, kick) == 0 && dot(w, w) == 0) return;  // a body the walls left alone
+        Vec3d r = turned(dt * w, Vec3d(pt.x[p]) + dt * kick - c);
+        pt.x[p] = (c + r).to_float();
+        pt.v[p] = (Vec3d(pt.v[p]) + kick + cross(w, r)).to_float();
       });
 }
 
 /// The pressure solve sees a rigid body as liquid: against a wall the body's own
 /// pressure pushes on the wall, and the wall pushes back as it would on a liquid
-/// column that spreads, so a body resting against a side wall slides off it. A
-/// wall holds a rigid body but does not push it away (Eq. 18 with gamma 0; the
-/// bounce is rigid_wall_impulses'): each wall's push on the body this step is
-/// kept only as far as it stops the body moving into the wall. The particles
-/// lose the velocity, and the distance it moved them this step.
+/// column that spreads, so a body resting against a side wall slides off it, and
+/// the spreading turns it. A wall holds a rigid body but does not push it away
+/// (Eq. 18 with gamma 0; the bounce is rigid_wall_impulses'): each wall's push
+/// on the body this step is kept only as far as it stops the body moving into
+/// the wall, and what it keeps holds the body against turning as far as its
+/// contact patch reaches (patch_turn). The particles lose the velocity and
+/// the spin, and the distance and the turn they made this step.
 void hold_against_walls(Simulation& sim, double dt) {
   std::vector<int> rigid = rigid_bodies(sim);
   bool any = false;
@@ -423,27 +473,31 @@ void hold_against_walls(Simulation& sim, double dt) {
   if (!any) return;
   Array<int> on = on_backend(sim, rigid);
   if (!rigid_beside_walls(sim, on)) return;
-  std::vector<double> push = wall_pushes(sim, on), mom = body_momentum_sums(sim);
+  std::vector<double> rows = wall_contacts(sim, on), mom = body_momentum_sums(sim);
   int nb = int(sim.bodies.size());
-  std::vector<double> kick(3 * nb, 0.0);
+  std::vector<double> kick(3 * nb, 0.0), spin(3 * nb, 0.0);
   bool moved = false;
   for (int b = 0; b < nb; ++b) {
-    const double* m = &mom[Index(b) * kMomentumSums];  // mass, momentum, ...
+    const double* m = &mom[Index(b) * kMomentumSums];  // mass, momentum, L, inertia
     if (!rigid[b] || !(m[0] > 0)) continue;
+    Vec3d L(m[4], m[5], m[6]), turn;
     for (int w = 0; w < 6; ++w) {
+      const double* row = &rows[Index(b) * 6 * kWallRow + kWallRow * w];
       int a = w / 2;
-      double sign = w % 2 ? -1.0 : 1.0, dv = push[6 * b + w] / m[0];
+      double sign = w % 2 ? -1.0 : 1.0, dv = row[0] / m[0];
       double away = sign * (m[1 + a] / m[0] + kick[3 * b + a]);
-      if (!(dv > 0) || !(away > 0)) continue;
-      kick[3 * b + a] -= sign * std::min(dv, away);
-      moved = true;
+      double taken = dv > 0 && away > 0 ? std::min(kWallPushSpare * dv, away) : 0.0;
+      kick[3 * b + a] -= sign * taken;
+      turn = turn + patch_turn(row, w, row[0] - taken * m[0], L + turn);
     }
-    for (int a = 0; a < 3; ++a) sim.bodies[b].velocity[a] += kick[3 * b + a];
+    Eigen::Matrix3d I = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(m + 7);
+    if (I.determinant() > 0) {  // a line of particles has no turn to hold
+      Eigen::Vector3d w = I.inverse() * Eigen::Vector3d(turn.x, turn.y, turn.z);
+      for (int a = 0; a < 3; ++a) spin[3 * b + a] = w(a);
+    }
+    for (int a = 0; a < 3; ++a) moved = moved || kick[3 * b + a] != 0 || spin[3 * b + a] != 0;
   }
-  if (!moved) return;
-  add_body_velocity(sim, kick);
-  for (double& k : kick) k *= dt;
-  translate_rigid_bodies(sim, kick);
+  if (moved) move_rigidly(sim, kick, spin, dt);
 }
 
 }  // namespace
