@@ -3,6 +3,7 @@
 #pragma once
 #include "floe/exec.hpp"
 #include "floe/grid.hpp"
+#include "kernels/faces_k.hpp"
 
 namespace floe {
 
@@ -43,6 +44,35 @@ FLOE_HD inline double side_pressure(const int* cell, const double* frac, const d
                                     Index l) {
   if (cell[m] == kLiquid) return P[m];
   return P[l] * (1.0 - 1.0 / ghost_theta(frac[l], frac[m]));
+}
+
+/// \brief The outflow asked of a liquid cell of fraction frac (the target of
+/// its divergence): over-full cells (fraction > 1, particles bunched by FLIP
+/// drift) give back the share `expand` of their excess per step, so the liquid
+/// keeps its volume.
+FLOE_HD inline double expansion(double frac, double expand) {
+  return frac > 1.0 ? expand * (frac - 1.0) : 0.0;
+}
+
+/// \brief Sec. 3.1 on face `axis` at l (between cells l - stride and l): a wall
+/// face takes the wall's velocity 0; a face beside liquid loses the scaled
+/// pressure difference, u -= coef (P_1 - P_0), each side's pressure its own if
+/// liquid, its ghost-fluid value if air. Returns whether the face holds a
+/// value now (the extrapolation fills the others).
+FLOE_HD inline bool projected_face(const GridView& v, const int* solid, const int* cell,
+                                   const double* frac, const double* P, double coef, int axis,
+                                   Index l, double& u) {
+  if (!has_low_cell(v, axis, l)) return false;
+  Index m = l - v.stride(axis);
+  if (boundary_face(v, solid, axis, l)) {
+    u = 0;
+    return true;
+  }
+  if (!fluid_face(v, cell, axis, l)) return false;
+  double p1 = cell[l] == kLiquid ? P[l] : side_pressure(cell, frac, P, l, m);
+  double p0 = cell[m] == kLiquid ? P[m] : side_pressure(cell, frac, P, m, l);
+  u -= coef * (p1 - p0);
+  return true;
 }
 
 // The combined solve of the two-phase (MultiFLIP) run: every open cell is an

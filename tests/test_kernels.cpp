@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "kernels/contact_k.hpp"
+#include "kernels/extrapolate_k.hpp"
 #include "kernels/heat_k.hpp"
 #include "kernels/pressure_k.hpp"
 #include "kernels/release_k.hpp"
@@ -204,6 +205,57 @@ TEST(PressureKernels, DivergenceOfAUniformAndALinearFlow) {
   }
   const double* u[3] = {u0.data(), u1.data(), u2.data()};
   EXPECT_DOUBLE_EQ(floe::cell_divergence(g.v, u, g.v.idx(2, 1, 3)), 0.5);
+}
+
+TEST(PressureKernels, OverFullCellsAskForTheirExcessBackAsOutflow) {
+  EXPECT_DOUBLE_EQ(floe::expansion(1.2, 0.5), 0.1);
+  EXPECT_EQ(floe::expansion(0.9, 0.5), 0.0);
+}
+
+TEST(PressureKernels, AProjectedFaceLosesThePressureDifferenceAndAWallFaceStops) {
+  SmallGrid g;
+  std::vector<double> P(g.v.count(), 0.0);
+  floe::Index l = g.v.idx(2, 1, 1), m = g.v.idx(1, 1, 1);  // x face between m and l
+  P[l] = 3.0, P[m] = 5.0;
+  double u = 1.0;
+  EXPECT_TRUE(floe::projected_face(g.v, g.solid.data(), g.cell.data(), g.frac.data(), P.data(),
+                                   0.5, 0, l, u));
+  EXPECT_DOUBLE_EQ(u, 1.0 - 0.5 * (3.0 - 5.0));  // u -= coef (P_1 - P_0)
+  // Beside air at the surface (theta 1/2): the air side takes the ghost P_m (1 - 1/theta).
+  g.cell[l] = floe::kAir, g.frac[l] = 0.0;
+  u = 0.0;
+  EXPECT_TRUE(floe::projected_face(g.v, g.solid.data(), g.cell.data(), g.frac.data(), P.data(),
+                                   1.0, 0, l, u));
+  EXPECT_DOUBLE_EQ(u, -(5.0 * (1.0 - 2.0) - 5.0));
+  // A wall face takes the wall's velocity; a face between air cells holds nothing.
+  u = 7.0;
+  EXPECT_TRUE(floe::projected_face(g.v, g.solid.data(), g.cell.data(), g.frac.data(), P.data(),
+                                   1.0, 0, g.v.idx(0, 1, 1), u));
+  EXPECT_EQ(u, 0.0);
+  g.cell[m] = floe::kAir;
+  u = 7.0;
+  EXPECT_FALSE(floe::projected_face(g.v, g.solid.data(), g.cell.data(), g.frac.data(), P.data(),
+                                    1.0, 0, l, u));
+  EXPECT_EQ(u, 7.0);
+}
+
+TEST(ExtrapolateKernels, AFaceOfALayerTakesTheMeanOfTheNeighboursValidBeforeIt) {
+  // A 5 x 5 x 5 block of faces; the centre (2, 2, 2) has valid neighbours at
+  // -x (1, value 2) and +y (1, value 4) and one of this layer at +z (mark 3).
+  const floe::Index sy = 5, sz = 25;
+  std::vector<double> u(125, 0.0);
+  std::vector<int> valid(125, 0);
+  floe::Index c = 2 + 2 * sy + 2 * sz;
+  valid[c - 1] = 1, u[c - 1] = 2.0;
+  valid[c + sy] = 1, u[c + sy] = 4.0;
+  valid[c + sz] = 3, u[c + sz] = 100.0;
+  double out = 0;
+  EXPECT_TRUE(floe::grown_face(u.data(), valid.data(), c, sy, sz, 3, out));
+  EXPECT_DOUBLE_EQ(out, 3.0);
+  valid[c] = 1;  // a valid face keeps its value
+  EXPECT_FALSE(floe::grown_face(u.data(), valid.data(), c, sy, sz, 3, out));
+  // No valid neighbour: nothing.
+  EXPECT_FALSE(floe::grown_face(u.data(), valid.data(), 1 + sy + sz, sy, sz, 3, out));
 }
 
 TEST(PressureKernels, TwoPhaseFaceDensityIsTheHarmonicBlend) {

@@ -11,13 +11,6 @@ namespace floe {
 
 namespace {
 
-/// Share of a cell's excess liquid fraction given back as outflow per step.
-FLOE_HD inline double expansion(double frac, double expand) {
-  // Over-full cells (fraction > 1, particles bunched by FLIP drift) get a
-  // small outflow so the liquid keeps its volume.
-  return frac > 1.0 ? expand * (frac - 1.0) : 0.0;
-}
-
 /// rhs = -h div u and the diagonal of every unknown cell (both stored on the
 /// grid), from face velocities u and coefficients coef. Free surface: the
 /// liquid cells are the unknowns, ghost fluid at the surface. Closed
@@ -67,21 +60,7 @@ void subtract_gradient(const Exec& ex, MacGrid& g) {
     int* valid = g.valid[a].data();
     parallel_for(
         ex, v.count(), FLOE_LAMBDA(Index l) {
-          if (!has_low_cell(v, a, l)) {
-            valid[l] = 0;
-            return;
-          }
-          Index m = l - v.stride(a);
-          if (boundary_face(v, solid, a, l)) {
-            u[l] = 0, valid[l] = 1;
-          } else if (fluid_face(v, cell, a, l)) {
-            double p1 = cell[l] == kLiquid ? P[l] : side_pressure(cell, frac, P, l, m);
-            double p0 = cell[m] == kLiquid ? P[m] : side_pressure(cell, frac, P, m, l);
-            u[l] -= coef[l] * (p1 - p0);
-            valid[l] = 1;
-          } else {
-            valid[l] = 0;
-          }
+          valid[l] = projected_face(v, solid, cell, frac, P, coef[l], a, l, u[l]) ? 1 : 0;
         });
   }
 }
