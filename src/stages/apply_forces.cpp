@@ -1,3 +1,4 @@
+#include "floe/for_each.hpp"
 #include "floe/stages.hpp"
 #include "kernels/faces_k.hpp"
 
@@ -14,10 +15,9 @@ void apply_forces(Simulation& sim, double dt) {
     for (Array<double>* field : {&g.u[a], &g.ua[a]}) {
       if (field->size() == 0) continue;
       double* u = field->data();
-      parallel_for(
-          sim.exec, v.count(), FLOE_LAMBDA(Index l) {
-            if (has_low_cell(v, a, l) && !boundary_face(v, solid, a, l)) u[l] += dv;
-          });
+      FLOE_FOR(sim.exec, v.count(), l, {
+        if (has_low_cell(v, a, l) && !boundary_face(v, solid, a, l)) u[l] += dv;
+      });
     }
   }
 }

@@ -2,6 +2,7 @@
 // the velocity the move starts from (RK2's first stage) is the grid velocity
 // g2p has just read at the same point, so it is not sampled twice, and each
 // particle is read and written once.
+#include "floe/for_each.hpp"
 #include "floe/stages.hpp"
 #include "kernels/obstacles_k.hpp"
 #include "kernels/transfer_k.hpp"
@@ -21,36 +22,33 @@ void g2p_advect(Simulation& sim, double dt) {
   DomainBox box = domain_box(sim.scene);
   double a = sim.scene.flip.ratio;
   double g0 = sim.scene.gravity[0], g1 = sim.scene.gravity[1], g2 = sim.scene.gravity[2];
-  parallel_for(
-      sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
-        bool air = mt.air[P.material[p]] != 0;
-        ConstFaceFields f = air ? ua : u;
-        double q[3] = {P.x[p].x, P.x[p].y, P.x[p].z}, un[3], uo[3];
-        sample_velocity_pair(v, f, air ? ua0 : u0, q[0], q[1], q[2], un, uo);
-        double vp[3] = {P.v[p].x, P.v[p].y, P.v[p].z}, grav[3] = {g0, g1, g2};
-        // Sec. 7.2.5: free particles of an immiscible liquid feel its buoyancy
-        // force too (body members get it from the constraint, shape_match).
-        double lift = P.body[p] < 0 ? mt.buoyancy[P.material[p]] * dt : 0.0;
-        float out[3];
-        for (int c = 0; c < 3; ++c)
-          out[c] = float(flip_pic(vp[c], un[c], uo[c], a) - lift * grav[c]);
-        P.v[p] = Vec3f{out[0], out[1], out[2]};
-        if (P.x0)
-          P.x0[p] = P.x[p];  // start of the step: the shape-matching velocity (Eq. 16) needs it
-        double k2[3], mid[3];
-        if (P.body[p] >= 0) {
-          // Eq. 12: a solid particle predicts x0 + u_p dt with its own velocity,
-          // so shape matching (Eqs. 15-16) moves the body without changing its
-          // momentum: the goals are centred on its centre of mass.
-          for (int c = 0; c < 3; ++c) k2[c] = out[c];
-        } else {  // RK2 through the grid velocity; its first stage is un
-          for (int c = 0; c < 3; ++c) mid[c] = q[c] + 0.5 * dt * un[c];
-          sample_velocity(v, f, mid[0], mid[1], mid[2], k2);
-        }
-        for (int c = 0; c < 3; ++c) q[c] += dt * k2[c];
-        box.keep(q);
-        P.x[p] = Vec3f{float(q[0]), float(q[1]), float(q[2])};
-      });
+  FLOE_FOR(sim.exec, sim.particles.size(), p, {
+    bool air = mt.air[P.material[p]] != 0;
+    ConstFaceFields f = air ? ua : u;
+    double q[3] = {P.x[p].x, P.x[p].y, P.x[p].z}, un[3], uo[3];
+    sample_velocity_pair(v, f, air ? ua0 : u0, q[0], q[1], q[2], un, uo);
+    double vp[3] = {P.v[p].x, P.v[p].y, P.v[p].z}, grav[3] = {g0, g1, g2};
+    // Sec. 7.2.5: free particles of an immiscible liquid feel its buoyancy
+    // force too (body members get it from the constraint, shape_match).
+    double lift = P.body[p] < 0 ? mt.buoyancy[P.material[p]] * dt : 0.0;
+    float out[3];
+    for (int c = 0; c < 3; ++c) out[c] = float(flip_pic(vp[c], un[c], uo[c], a) - lift * grav[c]);
+    P.v[p] = Vec3f{out[0], out[1], out[2]};
+    if (P.x0) P.x0[p] = P.x[p];  // start of the step: the shape-matching velocity (Eq. 16) needs it
+    double k2[3], mid[3];
+    if (P.body[p] >= 0) {
+      // Eq. 12: a solid particle predicts x0 + u_p dt with its own velocity,
+      // so shape matching (Eqs. 15-16) moves the body without changing its
+      // momentum: the goals are centred on its centre of mass.
+      for (int c = 0; c < 3; ++c) k2[c] = out[c];
+    } else {  // RK2 through the grid velocity; its first stage is un
+      for (int c = 0; c < 3; ++c) mid[c] = q[c] + 0.5 * dt * un[c];
+      sample_velocity(v, f, mid[0], mid[1], mid[2], k2);
+    }
+    for (int c = 0; c < 3; ++c) q[c] += dt * k2[c];
+    box.keep(q);
+    P.x[p] = Vec3f{float(q[0]), float(q[1]), float(q[2])};
+  });
 }
 
 }  // namespace floe

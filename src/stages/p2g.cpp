@@ -1,3 +1,4 @@
+#include "floe/for_each.hpp"
 #include "floe/scatter.hpp"
 #include "floe/stages.hpp"
 #include "kernels/faces_k.hpp"
@@ -25,20 +26,19 @@ void normalise_faces(const Exec& ex, const MacGrid& g, int a, double* u, const d
                      double* coef, int* valid, double rho_ref, double density) {
   GridView v = g.view;
   const int* solid = g.solid.data();
-  parallel_for(
-      ex, v.count(), FLOE_LAMBDA(Index l) {
-        bool low = has_low_cell(v, a, l);
-        if (!low || boundary_face(v, solid, a, l)) {
-          u[l] = 0, valid[l] = low;  // past the extent no value; on a wall, zero
-          if (coef) coef[l] = 0;     // neither takes part in the solve
-        } else {
-          bool ok = w[l] > 0 && !buried_face(v, solid, a, l);
-          u[l] = ok ? u[l] / w[l] : 0.0;
-          if (coef && density > 0) coef[l] = ok ? rho_ref / density : 1.0;
-          if (coef && density <= 0) coef[l] = ok && coef[l] > 0 ? rho_ref * coef[l] / w[l] : 1.0;
-          valid[l] = ok;
-        }
-      });
+  FLOE_FOR(ex, v.count(), l, {
+    bool low = has_low_cell(v, a, l);
+    if (!low || boundary_face(v, solid, a, l)) {
+      u[l] = 0, valid[l] = low;  // past the extent no value; on a wall, zero
+      if (coef) coef[l] = 0;     // neither takes part in the solve
+    } else {
+      bool ok = w[l] > 0 && !buried_face(v, solid, a, l);
+      u[l] = ok ? u[l] / w[l] : 0.0;
+      if (coef && density > 0) coef[l] = ok ? rho_ref / density : 1.0;
+      if (coef && density <= 0) coef[l] = ok && coef[l] > 0 ? rho_ref * coef[l] / w[l] : 1.0;
+      valid[l] = ok;
+    }
+  });
 }
 
 /// The splat's targets: field f of face grid a is the a-th array of the f-th argument.
@@ -64,7 +64,7 @@ void splat_phase(Simulation& sim, bool air, SplatTarget<3, F> fields) {
   const MaterialTable mt = sim.materials;
   splat_particles(
       sim.exec, v, sim.particles.x,
-      FLOE_LAMBDA(Index p, Splat<3, F> & s) {
+      FLOE_KERNEL((Index p, Splat<3, F> & s), {
         if ((mt.air[mat[p]] != 0) != air) return false;
         double rho = mt.density[mat[p]];
         double vp[3] = {vel[p].x, vel[p].y, vel[p].z};
@@ -75,7 +75,7 @@ void splat_phase(Simulation& sim, bool air, SplatTarget<3, F> fields) {
           if (F > 2) s.val[a][F - 1] = 1;
         }
         return true;
-      },
+      }),
       fields);
 }
 }  // namespace
@@ -102,13 +102,13 @@ void p2g(Simulation& sim, double) {
   if (density > 0)
     sim.halo.scatter_add({g.u[0], g.u[1], g.u[2], g.weight[0], g.weight[1], g.weight[2]});
   else
-    sim.halo.scatter_add({g.u[0], g.u[1], g.u[2], g.weight[0], g.weight[1], g.weight[2],
-                          g.coef[0], g.coef[1], g.coef[2]});
+    sim.halo.scatter_add({g.u[0], g.u[1], g.u[2], g.weight[0], g.weight[1], g.weight[2], g.coef[0],
+                          g.coef[1], g.coef[2]});
   for (int a = 0; a < 3; ++a)
     normalise_faces(sim.exec, g, a, g.u[a].data(), g.weight[a].data(), g.coef[a].data(),
                     g.valid[a].data(), rho_ref, density);
-  sim.halo.gather({g.coef[0], g.coef[1], g.coef[2], g.u[0], g.u[1], g.u[2], g.valid[0],
-                   g.valid[1], g.valid[2]});
+  sim.halo.gather({g.coef[0], g.coef[1], g.coef[2], g.u[0], g.u[1], g.u[2], g.valid[0], g.valid[1],
+                   g.valid[2]});
   extrapolate_faces(sim, g.u, g.valid, kGhost);
   for (int a = 0; a < 3; ++a) g.u_old[a].assign(g.u[a]);
 }

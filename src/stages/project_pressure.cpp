@@ -3,6 +3,7 @@
 
 #include "floe/cell_solver.hpp"
 #include "floe/pressure_solver.hpp"
+#include "floe/for_each.hpp"
 #include "floe/stages.hpp"
 #include "kernels/faces_k.hpp"
 #include "kernels/pressure_k.hpp"
@@ -29,22 +30,21 @@ void assemble_cells(const Exec& ex, MacGrid& g, const std::array<Array<double>, 
   const double* frac = g.fraction.data();
   double* rhs = g.rhs.data();
   double* diag = g.weight[0].data();  // scratch until the next p2g
-  parallel_for(
-      ex, v.count(), FLOE_LAMBDA(Index l) {
-        int i, j, k;
-        v.ijk(l, i, j, k);
-        bool own = v.owned(i, j, k) && (closed ? cell[l] != kSolid : cell[l] == kLiquid);
-        const double* uu[3] = {u0, u1, u2};
-        const double* cc[3] = {c0, c1, c2};
-        double target = cell[l] == kLiquid ? expansion(frac[l], expand) : 0.0;
-        double d = 0;
-        if (closed)
-          for (int a = 0; a < 3; ++a) d += cc[a][l] + cc[a][l + v.stride(a)];
-        else if (own)
-          d = pressure_diagonal(v, cell, frac, cc, l);
-        rhs[l] = own ? target - cell_divergence(v, uu, l) : 0.0;
-        diag[l] = own ? d : 0.0;
-      });
+  FLOE_FOR(ex, v.count(), l, {
+    int i, j, k;
+    v.ijk(l, i, j, k);
+    bool own = v.owned(i, j, k) && (closed ? cell[l] != kSolid : cell[l] == kLiquid);
+    const double* uu[3] = {u0, u1, u2};
+    const double* cc[3] = {c0, c1, c2};
+    double target = cell[l] == kLiquid ? expansion(frac[l], expand) : 0.0;
+    double d = 0;
+    if (closed)
+      for (int a = 0; a < 3; ++a) d += cc[a][l] + cc[a][l + v.stride(a)];
+    else if (own)
+      d = pressure_diagonal(v, cell, frac, cc, l);
+    rhs[l] = own ? target - cell_divergence(v, uu, l) : 0.0;
+    diag[l] = own ? d : 0.0;
+  });
 }
 
 /// u -= grad P on faces next to liquid; marks which faces now hold a value.
@@ -58,10 +58,8 @@ void subtract_gradient(const Exec& ex, MacGrid& g) {
     double* u = g.u[a].data();
     const double* coef = g.coef[a].data();
     int* valid = g.valid[a].data();
-    parallel_for(
-        ex, v.count(), FLOE_LAMBDA(Index l) {
-          valid[l] = projected_face(v, solid, cell, frac, P, coef[l], a, l, u[l]) ? 1 : 0;
-        });
+    FLOE_FOR(ex, v.count(), l,
+             { valid[l] = projected_face(v, solid, cell, frac, P, coef[l], a, l, u[l]) ? 1 : 0; });
   }
 }
 
@@ -80,14 +78,13 @@ void two_phase_faces(const Exec& ex, MacGrid& g, double air_coef,
     const double* coef = g.coef[a].data();
     double* mix = g.mix[a].data();
     double* out = um[a].data();
-    parallel_for(
-        ex, v.count(), FLOE_LAMBDA(Index l) {
-          mix[l] = 0, out[l] = 0;
-          if (!has_low_cell(v, a, l) || solid[l] || solid[l - v.stride(a)]) return;
-          double share = liquid_share(cell, frac, l - v.stride(a), l);
-          mix[l] = two_phase_coef(share, coef[l], air_coef);
-          out[l] = share >= 0.5 ? ul[l] : ua[l];
-        });
+    FLOE_FOR(ex, v.count(), l, {
+      mix[l] = 0, out[l] = 0;
+      if (!has_low_cell(v, a, l) || solid[l] || solid[l - v.stride(a)]) return;
+      double share = liquid_share(cell, frac, l - v.stride(a), l);
+      mix[l] = two_phase_coef(share, coef[l], air_coef);
+      out[l] = share >= 0.5 ? ul[l] : ua[l];
+    });
   }
 }
 
@@ -106,22 +103,21 @@ void subtract_two_phase(const Exec& ex, MacGrid& g, const std::array<Array<doubl
     int* va = g.valid_a[a].data();
     const double* mix = g.mix[a].data();
     const double* sel = um[a].data();
-    parallel_for(
-        ex, v.count(), FLOE_LAMBDA(Index l) {
-          vl[l] = 0, va[l] = 0;
-          if (!has_low_cell(v, a, l)) return;
-          Index m = l - v.stride(a);
-          if (boundary_face(v, solid, a, l)) {
-            ul[l] = 0, ua[l] = 0, vl[l] = 1, va[l] = 1;
-            return;
-          }
-          if (solid[l]) return;  // buried
-          double u = sel[l] - mix[l] * (P[l] - P[m]);
-          bool liquid = cell[l] == kLiquid || cell[m] == kLiquid;
-          bool air = cell[l] == kAir || cell[m] == kAir;
-          if (liquid) ul[l] = u, vl[l] = 1;
-          if (air) ua[l] = u, va[l] = 1;
-        });
+    FLOE_FOR(ex, v.count(), l, {
+      vl[l] = 0, va[l] = 0;
+      if (!has_low_cell(v, a, l)) return;
+      Index m = l - v.stride(a);
+      if (boundary_face(v, solid, a, l)) {
+        ul[l] = 0, ua[l] = 0, vl[l] = 1, va[l] = 1;
+        return;
+      }
+      if (solid[l]) return;  // buried
+      double u = sel[l] - mix[l] * (P[l] - P[m]);
+      bool liquid = cell[l] == kLiquid || cell[m] == kLiquid;
+      bool air = cell[l] == kAir || cell[m] == kAir;
+      if (liquid) ul[l] = u, vl[l] = 1;
+      if (air) ua[l] = u, va[l] = 1;
+    });
   }
 }
 
@@ -129,8 +125,8 @@ void subtract_two_phase(const Exec& ex, MacGrid& g, const std::array<Array<doubl
 /// weight[0], from assemble_cells) and reports; throws if it did not converge.
 void solve(Simulation& sim, const std::array<Array<double>, 3>& coef, bool closed) {
   MacGrid& g = sim.grid;
-  SolveReport r = sim.pressure->solve({&g.cell, &g.weight[0], &coef, closed}, g.rhs, g.pressure,
-                                      sim.halo);
+  SolveReport r =
+      sim.pressure->solve({&g.cell, &g.weight[0], &coef, closed}, g.rhs, g.pressure, sim.halo);
   sim.report.pressure_iterations = r.iterations;
   sim.report.pressure_residual = r.residual;
   sim.report.pressure_converged = r.converged;

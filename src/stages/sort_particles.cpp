@@ -11,6 +11,7 @@
 #endif
 
 #include "floe/scatter.hpp"
+#include "floe/for_each.hpp"
 #include "floe/stages.hpp"
 #include "kernels/transfer_k.hpp"
 
@@ -51,8 +52,7 @@ void sort_by_key(const Exec& ex, Array<int>& key, Index keys_end, Array<Index>& 
     // particle at the step's memory peak).
     Array<Index> iota(ex, n);
     Index* io = iota.data();
-    parallel_for(
-        ex, n, FLOE_LAMBDA(Index i) { io[i] = i; });
+    FLOE_FOR(ex, n, i, { io[i] = i; });
     Array<int> spare(ex, n);
     cub::DoubleBuffer<int> keys(key.data(), spare.data());
     cub::DoubleBuffer<Index> values(io, o);
@@ -80,11 +80,10 @@ void sort_particles(Simulation& sim, double) {
   Array<int> key(sim.exec, n);
   int* k = key.data();
   const Vec3f* x = sim.particles.x.data();
-  parallel_for(
-      sim.exec, n, FLOE_LAMBDA(Index p) {
-        Stencil s = stencil(v, x[p].x, x[p].y, x[p].z, 0.0, 0.0, 0.0);
-        k[p] = brick_key(v, s.b);
-      });
+  FLOE_FOR(sim.exec, n, p, {
+    Stencil s = stencil(v, x[p].x, x[p].y, x[p].z, 0.0, 0.0, 0.0);
+    k[p] = brick_key(v, s.b);
+  });
   Array<Index> order;
   Index keys = Index(bricks(v, 0)) * bricks(v, 1) * bricks(v, 2) * kBrickCells;
   sort_by_key(sim.exec, key, keys, order);
