@@ -1,5 +1,5 @@
-// FLOE_FOR(ex, n, i, { body }) and FLOE_SUM(ex, n, i, { return term; }):
-// parallel_for and reduce_sum with the body compiled twice (FLOE_KERNEL gives
+// FLOE_FOR(ex, n, i, { body }), FLOE_SUM(ex, n, i, { return term; }) and FLOE_MAX:
+// parallel_for, reduce_sum and reduce_max with the body compiled twice (FLOE_KERNEL gives
 // the pair to the APIs that take one, splat_particles), as a
 // device lambda for the GPU and as a plain lambda for the CPU threads. nvcc
 // calls the host side of an extended __host__ __device__ lambda (FLOE_LAMBDA)
@@ -31,6 +31,18 @@ double host_sum(Index n, F f) {
   return v;
 }
 
+/// \brief The CPU backend's max of reduce_max, for a plain lambda (-1e300 when n == 0).
+template <class F>
+double host_max(Index n, F f) {
+  double v = -1e300;
+#pragma omp parallel for reduction(max : v) schedule(static) if (n >= kParallelFrom)
+  for (Index i = 0; i < n; ++i) {
+    double x = f(i);
+    v = x > v ? x : v;
+  }
+  return v;
+}
+
 }  // namespace floe
 
 #if defined(__CUDACC__)
@@ -39,6 +51,9 @@ double host_sum(Index n, F f) {
 #define FLOE_SUM(ex, n, i, ...)                                                        \
   ((ex).on_device() ? ::floe::reduce_sum((ex), (n), [=] __device__(::floe::Index i) __VA_ARGS__) \
                     : ::floe::host_sum((n), [=](::floe::Index i) __VA_ARGS__))
+#define FLOE_MAX(ex, n, i, ...)                                                        \
+  ((ex).on_device() ? ::floe::reduce_max((ex), (n), [=] __device__(::floe::Index i) __VA_ARGS__) \
+                    : ::floe::host_max((n), [=](::floe::Index i) __VA_ARGS__))
 #define FLOE_FOR(ex, n, i, ...)                                                     \
   do {                                                                              \
     if ((ex).on_device())                                                           \
@@ -49,6 +64,7 @@ double host_sum(Index n, F f) {
 #else
 #define FLOE_KERNEL(params, ...) [=] params __VA_ARGS__, [=] params __VA_ARGS__
 #define FLOE_SUM(ex, n, i, ...) ::floe::reduce_sum((ex), (n), [=](::floe::Index i) __VA_ARGS__)
+#define FLOE_MAX(ex, n, i, ...) ::floe::reduce_max((ex), (n), [=](::floe::Index i) __VA_ARGS__)
 #define FLOE_FOR(ex, n, i, ...)                                                   \
   do {                                                                            \
     if ((ex).on_device())                                                         \

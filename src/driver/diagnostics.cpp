@@ -2,6 +2,7 @@
 #include <cmath>
 
 #include "floe/comm_clock.hpp"
+#include "floe/for_each.hpp"
 #include "floe/simulation.hpp"
 
 namespace floe {
@@ -41,44 +42,36 @@ Totals measure(Simulation& sim) {
   double local[5];
   local[0] = double(n);
   const float* tp = sim.particles.temperature.data();
-  local[3] = sim.particles.columns.thermal ? reduce_sum(
-                                         ex, n, FLOE_LAMBDA(Index p) { return double(tp[p]); })
-                                   : 0.0;
-  local[1] = reduce_sum(
-      ex, n, FLOE_LAMBDA(Index p) {
-        double s2 = double(v[p].x) * v[p].x + double(v[p].y) * v[p].y + double(v[p].z) * v[p].z;
-        return 0.5 * mt.mass[mat[p]] * s2;
-      });
+  local[3] = sim.particles.columns.thermal ? FLOE_SUM(ex, n, p, { return double(tp[p]); }) : 0.0;
+  local[1] = FLOE_SUM(ex, n, p, {
+    double s2 = double(v[p].x) * v[p].x + double(v[p].y) * v[p].y + double(v[p].z) * v[p].z;
+    return 0.5 * mt.mass[mat[p]] * s2;
+  });
   GridView gv = sim.grid.view;
   const double* frac = sim.grid.fraction.data();
   double cell_volume = gv.h * gv.h * gv.h;
-  local[2] = reduce_sum(
-      ex, gv.count(), FLOE_LAMBDA(Index l) {
-        int i, j, k;
-        gv.ijk(l, i, j, k);
-        return gv.owned(i, j, k) ? (frac[l] < 1.0 ? frac[l] : 1.0) * cell_volume : 0.0;
-      });
+  local[2] = FLOE_SUM(ex, gv.count(), l, {
+    int i, j, k;
+    gv.ijk(l, i, j, k);
+    return gv.owned(i, j, k) ? (frac[l] < 1.0 ? frac[l] : 1.0) * cell_volume : 0.0;
+  });
   // The liquid: every particle that is neither air nor part of a solid body.
   const int* body = sim.particles.body.data();
   double particle_volume = cell_volume / sim.scene.flip.particles_per_cell;
-  local[4] = particle_volume * reduce_sum(
-                                   ex, n, FLOE_LAMBDA(Index p) {
-                                     int m = mat[p];
-                                     bool solid = body && body[p] >= 0 && mt.solid[m];
-                                     return mt.air[m] || solid ? 0.0 : 1.0;
-                                   });
+  local[4] = particle_volume * FLOE_SUM(ex, n, p, {
+               int m = mat[p];
+               bool solid = body && body[p] >= 0 && mt.solid[m];
+               return mt.air[m] || solid ? 0.0 : 1.0;
+             });
   double lmax[2];
-  lmax[0] = reduce_max(
-      ex, n, FLOE_LAMBDA(Index p) {
-        return std::sqrt(double(v[p].x) * v[p].x + double(v[p].y) * v[p].y +
-                         double(v[p].z) * v[p].z);
-      });
+  lmax[0] = FLOE_MAX(ex, n, p, {
+    return std::sqrt(double(v[p].x) * v[p].x + double(v[p].y) * v[p].y + double(v[p].z) * v[p].z);
+  });
   // 1 where any coordinate or component is not finite (NaN compares false).
-  lmax[1] = reduce_max(
-      ex, n, FLOE_LAMBDA(Index p) {
-        double s = double(x[p].x) + x[p].y + x[p].z + v[p].x + v[p].y + v[p].z;
-        return (s - s == 0.0) ? 0.0 : 1.0;
-      });
+  lmax[1] = FLOE_MAX(ex, n, p, {
+    double s = double(x[p].x) + x[p].y + x[p].z + v[p].x + v[p].y + v[p].z;
+    return (s - s == 0.0) ? 0.0 : 1.0;
+  });
   double global[5], gmax[2];
   MPI_Allreduce(local, global, 5, MPI_DOUBLE, MPI_SUM, sim.dec.comm);
   MPI_Allreduce(lmax, gmax, 2, MPI_DOUBLE, MPI_MAX, sim.dec.comm);
@@ -95,11 +88,9 @@ Totals measure(Simulation& sim) {
 
 double choose_dt(Simulation& sim, double until) {
   const Vec3f* v = sim.particles.v.data();
-  double local = reduce_max(
-      sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
-        return std::sqrt(double(v[p].x) * v[p].x + double(v[p].y) * v[p].y +
-                         double(v[p].z) * v[p].z);
-      });
+  double local = FLOE_MAX(sim.exec, sim.particles.size(), p, {
+    return std::sqrt(double(v[p].x) * v[p].x + double(v[p].y) * v[p].y + double(v[p].z) * v[p].z);
+  });
   double umax = 0;
   sim.dec.allreduce(&local, &umax, 1, MPI_MAX);
   if (!std::isfinite(umax))
