@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "decomposition/migrate.hpp"
+#include "floe/for_each.hpp"
 #include "floe/stages.hpp"
 
 namespace floe {
@@ -35,16 +36,15 @@ std::array<std::vector<double>, 3> work_planes(Simulation& sim) {
   const Vec3f* x = sim.particles.x.data();
   double h = sim.scene.h;
   int n0 = n[0], n1 = n[1], n2 = n[2];
-  parallel_for(
-      sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
-        int c[3] = {int(floor(x[p].x / h)), int(floor(x[p].y / h)), int(floor(x[p].z / h))};
-        int top[3] = {n0, n1, n2}, at = 0;
-        for (int a = 0; a < 3; ++a) {
-          int i = c[a] < 0 ? 0 : (c[a] >= top[a] ? top[a] - 1 : c[a]);
-          atomic_add(w + at + i, 1.0);
-          at += top[a];
-        }
-      });
+  FLOE_FOR(sim.exec, sim.particles.size(), p, {
+    int c[3] = {int(floor(x[p].x / h)), int(floor(x[p].y / h)), int(floor(x[p].z / h))};
+    int top[3] = {n0, n1, n2}, at = 0;
+    for (int a = 0; a < 3; ++a) {
+      int i = c[a] < 0 ? 0 : (c[a] >= top[a] ? top[a] - 1 : c[a]);
+      atomic_add(w + at + i, 1.0);
+      at += top[a];
+    }
+  });
   std::vector<double> local = planes.to_host(), all(local.size());
   MPI_Allreduce(local.data(), all.data(), int(all.size()), MPI_DOUBLE, MPI_SUM, sim.dec.comm);
   std::array<std::vector<double>, 3> out;

@@ -4,6 +4,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "floe/for_each.hpp"
 #include "kernels/sample_k.hpp"
 
 namespace floe {
@@ -65,15 +66,14 @@ std::string Probes::row(Simulation& sim) {
   const double* X = at_.data();
   double* O = out_.data();
   // A point's owner reads it; every other rank gives zeros, so the sum is the value.
-  parallel_for(
-      sim.exec, points_, FLOE_LAMBDA(Index p) {
-        double frac[3];
-        int c[3];
-        for (int a = 0; a < 3; ++a) c[a] = cell_of(v, a, X[3 * p + a], frac[a]);
-        double* o = O + p * kSampleValues;
-        for (int q = 0; q < kSampleValues; ++q) o[q] = 0.0;
-        if (v.owned(c[0], c[1], c[2])) sample_cell(v, f, c[0], c[1], c[2], frac, o);
-      });
+  FLOE_FOR(sim.exec, points_, p, {
+    double frac[3];
+    int c[3];
+    for (int a = 0; a < 3; ++a) c[a] = cell_of(v, a, X[3 * p + a], frac[a]);
+    double* o = O + p * kSampleValues;
+    for (int q = 0; q < kSampleValues; ++q) o[q] = 0.0;
+    if (v.owned(c[0], c[1], c[2])) sample_cell(v, f, c[0], c[1], c[2], frac, o);
+  });
   std::vector<double> local = out_.to_host(), sum(local.size());
   MPI_Reduce(local.data(), sum.data(), int(local.size()), MPI_DOUBLE, MPI_SUM, 0, sim.dec.comm);
   if (sim.dec.rank != 0) return "";
@@ -88,23 +88,24 @@ CellField cell_field(Simulation& sim, const std::string& name) {
   const Exec& ex = sim.exec;
   const GridView v = sim.grid.view;
   const SampleFields f = sample_fields(sim);
-  int q = name == "pressure" ? 0 : name == "velocity" ? 1 : name == "fraction" ? 4
-          : name == "temperature"                     ? 5
-                                                      : -1;
+  int q = name == "pressure"      ? 0
+          : name == "velocity"    ? 1
+          : name == "fraction"    ? 4
+          : name == "temperature" ? 5
+                                  : -1;
   if (q < 0) throw std::invalid_argument("cell_field: no field '" + name + "'");
   CellField c{name, name == "velocity" ? 3 : 1, {}};
   const int nc = c.components;
   const int nx = v.hi[0] - v.lo[0], ny = v.hi[1] - v.lo[1];
   Array<float> out(ex, v.owned_count() * nc);
   float* O = out.data();
-  parallel_for(
-      ex, v.owned_count(), FLOE_LAMBDA(Index o) {
-        int i = v.lo[0] + int(o % nx), j = v.lo[1] + int(o / nx % ny), k = v.lo[2] + int(o / nx / ny);
-        const double centre[3] = {0.5, 0.5, 0.5};
-        double s[kSampleValues];
-        sample_cell(v, f, i, j, k, centre, s);
-        for (int m = 0; m < nc; ++m) O[o * nc + m] = float(s[q + m]);
-      });
+  FLOE_FOR(ex, v.owned_count(), o, {
+    int i = v.lo[0] + int(o % nx), j = v.lo[1] + int(o / nx % ny), k = v.lo[2] + int(o / nx / ny);
+    const double centre[3] = {0.5, 0.5, 0.5};
+    double s[kSampleValues];
+    sample_cell(v, f, i, j, k, centre, s);
+    for (int m = 0; m < nc; ++m) O[o * nc + m] = float(s[q + m]);
+  });
   c.values = out.to_host();
   return c;
 }

@@ -5,6 +5,7 @@
 
 #include <vector>
 
+#include "floe/for_each.hpp"
 #include "floe/bodies.hpp"
 #include "floe/body_sums.hpp"
 #include "floe/comm_clock.hpp"
@@ -62,13 +63,12 @@ void add_body_velocity(Simulation& sim, const std::vector<double>& dv) {
   const double* k = d.data();
   Vec3f* v = sim.particles.v.data();
   const int* body = sim.particles.body.data();
-  parallel_for(
-      sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
-        int b = body[p];
-        if (b < 0) return;
-        v[p] = Vec3f{float(v[p].x + k[3 * b]), float(v[p].y + k[3 * b + 1]),
-                     float(v[p].z + k[3 * b + 2])};
-      });
+  FLOE_FOR(sim.exec, sim.particles.size(), p, {
+    int b = body[p];
+    if (b < 0) return;
+    v[p] =
+        Vec3f{float(v[p].x + k[3 * b]), float(v[p].y + k[3 * b + 1]), float(v[p].z + k[3 * b + 2])};
+  });
 }
 
 void build_body_rest(Simulation& sim) {
@@ -97,13 +97,12 @@ void build_body_rest(Simulation& sim) {
   const double* c = rc.data();
   Vec3f* rest = sim.particles.rest.data();
   const int* body = sim.particles.body.data();
-  parallel_for(
-      sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
-        int b = body[p];
-        if (b < 0) return;
-        rest[p] = Vec3f{float(x[p].x - c[3 * b]), float(x[p].y - c[3 * b + 1]),
-                        float(x[p].z - c[3 * b + 2])};
-      });
+  FLOE_FOR(sim.exec, sim.particles.size(), p, {
+    int b = body[p];
+    if (b < 0) return;
+    rest[p] =
+        Vec3f{float(x[p].x - c[3 * b]), float(x[p].y - c[3 * b + 1]), float(x[p].z - c[3 * b + 2])};
+  });
   rest_data(sim);
   for (Body& b : sim.bodies) b.seeded = b.members;
 }
@@ -131,8 +130,7 @@ std::vector<double> body_step_sums(Simulation& sim) {
 
 long long members_left(Simulation& sim, const Array<int>& left) {
   const int* l = left.data();
-  double local = reduce_sum(
-      sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) { return double(l[p]); });
+  double local = FLOE_SUM(sim.exec, sim.particles.size(), p, { return double(l[p]); });
   double total = 0;
   sim.dec.allreduce(&local, &total, 1, MPI_SUM);
   return (long long)total;
@@ -165,13 +163,12 @@ void rebuild_body_rest(Simulation& sim) {
   Array<double> sh(sim.exec, 0);
   sh.from_host(shift);
   const double* d = sh.data();
-  parallel_for(
-      sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
-        int b = body[p];
-        if (b < 0) return;
-        rest[p] = Vec3f{float(rest[p].x - d[3 * b]), float(rest[p].y - d[3 * b + 1]),
-                        float(rest[p].z - d[3 * b + 2])};
-      });
+  FLOE_FOR(sim.exec, sim.particles.size(), p, {
+    int b = body[p];
+    if (b < 0) return;
+    rest[p] = Vec3f{float(rest[p].x - d[3 * b]), float(rest[p].y - d[3 * b + 1]),
+                    float(rest[p].z - d[3 * b + 2])};
+  });
   rest_data(sim);
 }
 

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "decomposition/decomposition.hpp"
+#include "floe/for_each.hpp"
 #include "floe/scene.hpp"
 #include "kernels/obstacles_k.hpp"
 
@@ -77,41 +78,39 @@ MacGrid make_grid(const Exec& ex, const Scene& scene, const Decomposition& dec) 
   ObstacleList obs = obstacle_list(scene);
   int* solid = g.solid.data();
   // A cell is solid outside the domain, or when its centre lies in an obstacle.
-  parallel_for(
-      ex, n, FLOE_LAMBDA(Index l) {
-        int c[3];
-        v.ijk(l, c[0], c[1], c[2]);
-        int s = 0;
-        for (int a = 0; a < 3; ++a)
-          if (c[a] < 0 || c[a] >= v.n[a]) s = 1;
-        double centre[3] = {(c[0] + 0.5) * v.h, (c[1] + 0.5) * v.h, (c[2] + 0.5) * v.h};
-        for (int o = 0; o < obs.n; ++o)
-          if (obs.inside(o, centre)) s = 1;
-        solid[l] = s;
-      });
+  FLOE_FOR(ex, n, l, {
+    int c[3];
+    v.ijk(l, c[0], c[1], c[2]);
+    int s = 0;
+    for (int a = 0; a < 3; ++a)
+      if (c[a] < 0 || c[a] >= v.n[a]) s = 1;
+    double centre[3] = {(c[0] + 0.5) * v.h, (c[1] + 0.5) * v.h, (c[2] + 0.5) * v.h};
+    for (int o = 0; o < obs.n; ++o)
+      if (obs.inside(o, centre)) s = 1;
+    solid[l] = s;
+  });
   g.fill = Array<double>(ex, n);
   double* fill = g.fill.data();
   // Particles filling the open space evenly put, through the trilinear kernel,
   // 0.75 of a cell's weight in the cell and 0.125 in each face neighbour per
   // axis; next to a wall part of that lands in the solid. `fill` is what
   // remains, so the liquid fraction of a full cell is 1 beside walls too.
-  parallel_for(
-      ex, n, FLOE_LAMBDA(Index l) {
-        int c[3];
-        v.ijk(l, c[0], c[1], c[2]);
-        if (!v.interior(c[0], c[1], c[2])) {
-          fill[l] = 1.0;
-          return;
+  FLOE_FOR(ex, n, l, {
+    int c[3];
+    v.ijk(l, c[0], c[1], c[2]);
+    if (!v.interior(c[0], c[1], c[2])) {
+      fill[l] = 1.0;
+      return;
+    }
+    double f = 0;
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          double k = (dx ? 0.125 : 0.75) * (dy ? 0.125 : 0.75) * (dz ? 0.125 : 0.75);
+          if (!solid[l + dx * v.stride(0) + dy * v.stride(1) + dz * v.stride(2)]) f += k;
         }
-        double f = 0;
-        for (int dz = -1; dz <= 1; ++dz)
-          for (int dy = -1; dy <= 1; ++dy)
-            for (int dx = -1; dx <= 1; ++dx) {
-              double k = (dx ? 0.125 : 0.75) * (dy ? 0.125 : 0.75) * (dz ? 0.125 : 0.75);
-              if (!solid[l + dx * v.stride(0) + dy * v.stride(1) + dz * v.stride(2)]) f += k;
-            }
-        fill[l] = f > 0 ? f : 1.0;
-      });
+    fill[l] = f > 0 ? f : 1.0;
+  });
   return g;
 }
 

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <type_traits>
 
+#include "floe/for_each.hpp"
+
 namespace floe {
 
 void ParticleSet::bind(const Exec& ex) {
@@ -20,8 +22,7 @@ void gather_column(const Exec& ex, Array<T>& dst, const Array<T>& src, const Arr
   T* d = dst.data();
   const T* s = src.data();
   const Index* w = which.data();
-  parallel_for(
-      ex, which.size(), FLOE_LAMBDA(Index i) { d[i] = s[w[i]]; });
+  FLOE_FOR(ex, which.size(), i, { d[i] = s[w[i]]; });
 }
 
 /// column[to] = column[from] for the (to, from) pairs of m. (A named function:
@@ -29,8 +30,7 @@ void gather_column(const Exec& ex, Array<T>& dst, const Array<T>& src, const Arr
 template <class T>
 void move_elements(const Exec& ex, Array<T>& column, const Index* m, Index pairs) {
   T* c = column.data();
-  parallel_for(
-      ex, pairs, FLOE_LAMBDA(Index i) { c[m[2 * i]] = c[m[2 * i + 1]]; });
+  FLOE_FOR(ex, pairs, i, { c[m[2 * i]] = c[m[2 * i + 1]]; });
 }
 
 ParticleSet gathered(const Exec& ex, ParticleSet& p, const Array<Index>& which) {

@@ -9,6 +9,7 @@
 #include "floe/cell_solver.hpp"
 #include "kernels/heat_k.hpp"
 #include "floe/scatter.hpp"
+#include "floe/for_each.hpp"
 #include "floe/stages.hpp"
 #include "kernels/faces_k.hpp"
 #include "kernels/transfer_k.hpp"
@@ -89,13 +90,12 @@ CellHeat particles_to_cells(Simulation& sim) {
       SplatTarget<1, 3>{{{T, m, b}}});
   sim.halo.scatter_add({c.m, c.T, c.b});
   double inv_ppc = 1.0 / sim.scene.flip.particles_per_cell;
-  parallel_for(
-      ex, v.count(), FLOE_LAMBDA(Index l) {
-        double w = m[l];
-        T[l] = w > 0 ? T[l] / w : 0.0;
-        b[l] = w > 0 ? b[l] / w : 0.0;
-        m[l] = w * inv_ppc;
-      });
+  FLOE_FOR(ex, v.count(), l, {
+    double w = m[l];
+    T[l] = w > 0 ? T[l] / w : 0.0;
+    b[l] = w > 0 ? b[l] / w : 0.0;
+    m[l] = w * inv_ppc;
+  });
   sim.halo.gather({c.m, c.T, c.b});
   return c;
 }
@@ -118,40 +118,37 @@ void diffuse_heat(Simulation& sim, double dt) {
   double *k0 = g.coef[0].data(), *k1 = g.coef[1].data(), *k2 = g.coef[2].data();
   double scale = dt / (v.h * v.h);
   // Cells: unknown (holds particles), fixed (in a source), or out of the system.
-  parallel_for(
-      ex, n, FLOE_LAMBDA(Index l) {
-        int i, j, k;
-        v.ijk(l, i, j, k);
-        double p[3] = {(i + 0.5) * v.h, (j + 0.5) * v.h, (k + 0.5) * v.h}, t = 0;
-        bool is_fixed = !solid[l] && src.at(p, t);
-        F[l] = is_fixed ? t : 0.0;
-        K[l] = is_fixed ? kHeldCell : (m[l] > 0 && !solid[l] ? kLiquid : kAir);
-      });
+  FLOE_FOR(ex, n, l, {
+    int i, j, k;
+    v.ijk(l, i, j, k);
+    double p[3] = {(i + 0.5) * v.h, (j + 0.5) * v.h, (k + 0.5) * v.h}, t = 0;
+    bool is_fixed = !solid[l] && src.at(p, t);
+    F[l] = is_fixed ? t : 0.0;
+    K[l] = is_fixed ? kHeldCell : (m[l] > 0 && !solid[l] ? kLiquid : kAir);
+  });
   // Faces: conductance dt b_f / h^2 with the mean diffusivity of the two cells.
-  parallel_for(
-      ex, n, FLOE_LAMBDA(Index l) {
-        double* kf[3] = {k0, k1, k2};
-        for (int a = 0; a < 3; ++a) {
-          // o exists only where l has a low cell (the first layer has none).
-          Index o = l - v.stride(a);
-          if (!(has_low_cell(v, a, l) && K[l] != kAir && K[o] != kAir)) {
-            kf[a][l] = 0.0;
-            continue;
-          }
-          kf[a][l] = scale * face_diffusivity(K[l], K[o], b[l], b[o]);
-        }
-      });
-  parallel_for(
-      ex, n, FLOE_LAMBDA(Index l) {
-        int i, j, k;
-        v.ijk(l, i, j, k);
-        if (K[l] != kLiquid || !v.interior(i, j, k)) {
-          D[l] = 1, B[l] = 0;
-          return;
-        }
-        const double* kf[3] = {k0, k1, k2};
-        heat_row(v, K, kf, F, m[l], T[l], l, D[l], B[l]);  // Eq. 21
-      });
+  FLOE_FOR(ex, n, l, {
+    double* kf[3] = {k0, k1, k2};
+    for (int a = 0; a < 3; ++a) {
+      // o exists only where l has a low cell (the first layer has none).
+      Index o = l - v.stride(a);
+      if (!(has_low_cell(v, a, l) && K[l] != kAir && K[o] != kAir)) {
+        kf[a][l] = 0.0;
+        continue;
+      }
+      kf[a][l] = scale * face_diffusivity(K[l], K[o], b[l], b[o]);
+    }
+  });
+  FLOE_FOR(ex, n, l, {
+    int i, j, k;
+    v.ijk(l, i, j, k);
+    if (K[l] != kLiquid || !v.interior(i, j, k)) {
+      D[l] = 1, B[l] = 0;
+      return;
+    }
+    const double* kf[3] = {k0, k1, k2};
+    heat_row(v, K, kf, F, m[l], T[l], l, D[l], B[l]);  // Eq. 21
+  });
   std::vector<int> hk = kind.to_host();
   std::vector<double> hT = c.T.to_host();
   std::array<std::vector<double>, 3> hc = {g.coef[0].to_host(), g.coef[1].to_host(),
@@ -166,29 +163,24 @@ void diffuse_heat(Simulation& sim, double dt) {
   // dT on the cells; source cells pull their particles to the source temperature.
   double* dT = diag.data();
   const double* tn = Tn.data();
-  parallel_for(
-      ex, n, FLOE_LAMBDA(Index l) {
-        dT[l] =
-            K[l] == kLiquid ? tn[l] - T[l] : (K[l] == kHeldCell && m[l] > 0 ? F[l] - T[l] : 0.0);
-      });
+  FLOE_FOR(ex, n, l, {
+    dT[l] = K[l] == kLiquid ? tn[l] - T[l] : (K[l] == kHeldCell && m[l] > 0 ? F[l] - T[l] : 0.0);
+  });
   // T_p + dT (Sec. 5.3), blended with the new grid temperature as Eq. 3 blends
   // velocities, so a particle's offset from its neighbours (a sharp initial
   // front) fades instead of staying forever. Both parts carry the same total
   // heat: sum_p w_pc T_p = W_c T_c, so the blend keeps it.
   double* Tgrid = rhs.data();
-  parallel_for(
-      ex, n, FLOE_LAMBDA(Index l) { Tgrid[l] = T[l] + dT[l]; });
+  FLOE_FOR(ex, n, l, { Tgrid[l] = T[l] + dT[l]; });
   if (g.temperature.size() != n) g.temperature = Array<double>(ex, n);
   g.temperature.assign(rhs);  // for probes and frames
   float* tp = sim.particles.temperature.data();
   const Vec3f* x = sim.particles.x.data();
   double a = sim.scene.flip.ratio;
-  parallel_for(
-      ex, sim.particles.size(), FLOE_LAMBDA(Index p) {
-        Stencil st = stencil(v, x[p].x, x[p].y, x[p].z, 0.5, 0.5, 0.5);
-        tp[p] =
-            float(blended_temperature(tp[p], interpolate(v, st, dT), interpolate(v, st, Tgrid), a));
-      });
+  FLOE_FOR(ex, sim.particles.size(), p, {
+    Stencil st = stencil(v, x[p].x, x[p].y, x[p].z, 0.5, 0.5, 0.5);
+    tp[p] = float(blended_temperature(tp[p], interpolate(v, st, dT), interpolate(v, st, Tgrid), a));
+  });
 }
 
 }  // namespace floe

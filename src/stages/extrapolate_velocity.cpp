@@ -2,6 +2,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "floe/for_each.hpp"
 #include "floe/stages.hpp"
 #include "kernels/extrapolate_k.hpp"
 
@@ -13,17 +14,16 @@ namespace {
 void grow_layer(const Exec& ex, const GridView v, double* u, int* valid, int s) {
   int mark = 2 + s;
   Index sy = v.stride(1), sz = v.stride(2);
-  parallel_for(
-      ex, v.count(), FLOE_LAMBDA(Index l) {
-        if (l < sz || l + sz >= v.count()) return;  // keeps the neighbours in the storage
-        double value;
-        if (!grown_face(u, valid, l, sy, sz, mark, value)) return;
-        int i, j, k;
-        v.ijk(l, i, j, k);
-        if (!v.interior(i, j, k)) return;
-        u[l] = value;
-        valid[l] = mark;
-      });
+  FLOE_FOR(ex, v.count(), l, {
+    if (l < sz || l + sz >= v.count()) return;  // keeps the neighbours in the storage
+    double value;
+    if (!grown_face(u, valid, l, sy, sz, mark, value)) return;
+    int i, j, k;
+    v.ijk(l, i, j, k);
+    if (!v.interior(i, j, k)) return;
+    u[l] = value;
+    valid[l] = mark;
+  });
 }
 
 /// Where a row of x faces (fixed local j, k) has valid faces: bit b of a

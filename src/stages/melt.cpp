@@ -2,6 +2,7 @@
 // becomes fluid of the melt material; the bodies' rest data are rebuilt from
 // the members that remain, the same on every rank.
 #include "floe/body_sums.hpp"
+#include "floe/for_each.hpp"
 #include "floe/stages.hpp"
 #include "kernels/heat_k.hpp"
 
@@ -14,10 +15,9 @@ void melt(Simulation& sim, double) {
   const float* temp = sim.particles.temperature.data();
   Array<int> changed(sim.exec, sim.particles.size());
   int* ch = changed.data();
-  parallel_for(
-      sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
-        ch[p] = melt_particle(t, temp[p], body[p], material[p]) ? 1 : 0;  // Sec. 5.3
-      });
+  FLOE_FOR(sim.exec, sim.particles.size(), p, {
+    ch[p] = melt_particle(t, temp[p], body[p], material[p]) ? 1 : 0;  // Sec. 5.3
+  });
   long long total = members_left(sim, changed);
   if (total == 0) return;
   sim.report.melted += total;

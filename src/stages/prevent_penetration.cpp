@@ -5,6 +5,7 @@
 #include "decomposition/migrate.hpp"
 #include "floe/body_sums.hpp"
 #include "floe/scan.hpp"
+#include "floe/for_each.hpp"
 #include "floe/stages.hpp"
 #include "kernels/contact_k.hpp"
 #include "kernels/body_frame_k.hpp"
@@ -50,11 +51,10 @@ SolidBins bin_solids(Simulation& sim, ParticleSet& ghosts) {
     }
     return v.idx(c[0], c[1], c[2]);
   };
-  parallel_for(
-      ex, n, FLOE_LAMBDA(Index i) {
-        if (!is_solid(i)) return;
-        atomic_add(cnt + cell_of(i < nl ? xl[i] : xg[i - nl]), 1);
-      });
+  FLOE_FOR(ex, n, i, {
+    if (!is_solid(i)) return;
+    atomic_add(cnt + cell_of(i < nl ? xl[i] : xg[i - nl]), 1);
+  });
   Index total = exclusive_scan(ex, count);
   bins.slot = Array<int>(ex, total);
   Array<int> cursor(ex, 0);
@@ -62,6 +62,8 @@ SolidBins bin_solids(Simulation& sim, ParticleSet& ghosts) {
   bins.start = std::move(count);
   int* cur = cursor.data();
   int* slot = bins.slot.data();
+  // A loop with preprocessor lines in it: parallel_for over FLOE_LAMBDA (a
+  // macro argument cannot hold them).
   parallel_for(
       ex, n, FLOE_LAMBDA(Index i) {
         if (!is_solid(i)) return;
@@ -71,7 +73,7 @@ SolidBins bin_solids(Simulation& sim, ParticleSet& ghosts) {
         at = atomicAdd(cur + cell_of(local ? xl[i] : xg[i - nl]), 1);
 #else
 #pragma omp atomic capture
-    at = cur[cell_of(local ? xl[i] : xg[i - nl])]++;
+        at = cur[cell_of(local ? xl[i] : xg[i - nl])]++;
 #endif
         slot[at] = int(i);
       });
@@ -92,35 +94,34 @@ void expel_fluid(Simulation& sim, double margin, double* J) {
   const int* mat = sim.particles.material.data();
   const MaterialTable mt = sim.materials;
   DomainBox box = domain_box(sim.scene);
-  parallel_for(
-      sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
-        if (body[p] >= 0 && mt.solid[mat[p]]) return;
-        for (int b = 0; b < nb; ++b) {
-          if (b == body[p]) continue;
-          const BodyFrame& f = F[b];
-          double d[3] = {x[p].x - f.c[0], x[p].y - f.c[1], x[p].z - f.c[2]}, q[3], n[3];
-          for (int r = 0; r < 3; ++r)  // rest space: q = R^T (x - c) + x_cm^0
-            q[r] = f.R[r] * d[0] + f.R[3 + r] * d[1] + f.R[6 + r] * d[2] + f.rest_com[r];
-          if (!push_to_surface(f, q, margin, n)) continue;
-          double xn[3], nw[3];
-          for (int r = 0; r < 3; ++r) {
-            double qr[3] = {q[0] - f.rest_com[0], q[1] - f.rest_com[1], q[2] - f.rest_com[2]};
-            xn[r] = f.c[r] + f.R[3 * r] * qr[0] + f.R[3 * r + 1] * qr[1] + f.R[3 * r + 2] * qr[2];
-            nw[r] = f.R[3 * r] * n[0] + f.R[3 * r + 1] * n[1] + f.R[3 * r + 2] * n[2];
-          }
-          box.keep(xn);  // a body beside a wall has its surface past the wall
-          x[p] = Vec3f{float(xn[0]), float(xn[1]), float(xn[2])};
-          double rel[3] = {vel[p].x - f.v[0], vel[p].y - f.v[1], vel[p].z - f.v[2]};
-          double vn = rel[0] * nw[0] + rel[1] * nw[1] + rel[2] * nw[2];
-          if (vn < 0) {
-            double m = mt.mass[mat[p]];
-            vel[p] = Vec3f{float(vel[p].x - vn * nw[0]), float(vel[p].y - vn * nw[1]),
-                           float(vel[p].z - vn * nw[2])};
-            double j[3] = {m * vn * nw[0], m * vn * nw[1], m * vn * nw[2]};
-            atomic_add_keyed<3>(J + 3 * b, b, j);
-          }
-        }
-      });
+  FLOE_FOR(sim.exec, sim.particles.size(), p, {
+    if (body[p] >= 0 && mt.solid[mat[p]]) return;
+    for (int b = 0; b < nb; ++b) {
+      if (b == body[p]) continue;
+      const BodyFrame& f = F[b];
+      double d[3] = {x[p].x - f.c[0], x[p].y - f.c[1], x[p].z - f.c[2]}, q[3], n[3];
+      for (int r = 0; r < 3; ++r)  // rest space: q = R^T (x - c) + x_cm^0
+        q[r] = f.R[r] * d[0] + f.R[3 + r] * d[1] + f.R[6 + r] * d[2] + f.rest_com[r];
+      if (!push_to_surface(f, q, margin, n)) continue;
+      double xn[3], nw[3];
+      for (int r = 0; r < 3; ++r) {
+        double qr[3] = {q[0] - f.rest_com[0], q[1] - f.rest_com[1], q[2] - f.rest_com[2]};
+        xn[r] = f.c[r] + f.R[3 * r] * qr[0] + f.R[3 * r + 1] * qr[1] + f.R[3 * r + 2] * qr[2];
+        nw[r] = f.R[3 * r] * n[0] + f.R[3 * r + 1] * n[1] + f.R[3 * r + 2] * n[2];
+      }
+      box.keep(xn);  // a body beside a wall has its surface past the wall
+      x[p] = Vec3f{float(xn[0]), float(xn[1]), float(xn[2])};
+      double rel[3] = {vel[p].x - f.v[0], vel[p].y - f.v[1], vel[p].z - f.v[2]};
+      double vn = rel[0] * nw[0] + rel[1] * nw[1] + rel[2] * nw[2];
+      if (vn < 0) {
+        double m = mt.mass[mat[p]];
+        vel[p] = Vec3f{float(vel[p].x - vn * nw[0]), float(vel[p].y - vn * nw[1]),
+                       float(vel[p].z - vn * nw[2])};
+        double j[3] = {m * vn * nw[0], m * vn * nw[1], m * vn * nw[2]};
+        atomic_add_keyed<3>(J + 3 * b, b, j);
+      }
+    }
+  });
 }
 
 }  // namespace
@@ -143,38 +144,36 @@ void prevent_penetration(Simulation& sim, double) {
   const ParticleView P = sim.particles.view(), G = ghosts.view();
   const MaterialTable mt = sim.materials;
   double r2 = spacing * spacing;
-  parallel_for(
-      sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
-        if (P.body[p] >= 0 && mt.solid[P.material[p]]) return;
-        int c[3] = {int(floor(P.x[p].x / v.h)), int(floor(P.x[p].y / v.h)),
-                    int(floor(P.x[p].z / v.h))};
-        double best = r2;
-        Index hit = -1;
-        for (int dz = -1; dz <= 1; ++dz)
-          for (int dy = -1; dy <= 1; ++dy)
-            for (int dx = -1; dx <= 1; ++dx) {
-              int i = c[0] + dx, j = c[1] + dy, k = c[2] + dz;
-              if (!v.interior(i, j, k)) continue;
-              Index cell = v.idx(i, j, k);
-              for (int s2 = start[cell]; s2 < start[cell + 1]; ++s2) {
-                Index q = slot[s2];
-                const Vec3f& xs = q < nl ? P.x[q] : G.x[q - nl];
-                double d2 = (P.x[p].x - xs.x) * (P.x[p].x - xs.x) +
-                            (P.x[p].y - xs.y) * (P.x[p].y - xs.y) +
-                            (P.x[p].z - xs.z) * (P.x[p].z - xs.z);
-                if (d2 < best && d2 > 0) best = d2, hit = q;
-              }
-            }
-        if (hit < 0) return;
-        Vec3d xs(hit < nl ? P.x[hit] : G.x[hit - nl]), vs(hit < nl ? P.v[hit] : G.v[hit - nl]);
-        int b = hit < nl ? P.body[hit] : G.body[hit - nl];
-        Vec3d u(P.v[p]), f;
-        if (!stop_penetration(Vec3d(P.x[p]), u, xs, vs, mt.mass[P.material[p]], f))
-          return;  // Eqs. 19-20
-        P.v[p] = u.to_float();
-        double j[3] = {f.x, f.y, f.z};
-        atomic_add_keyed<3>(J + 3 * b, b, j);
-      });
+  FLOE_FOR(sim.exec, sim.particles.size(), p, {
+    if (P.body[p] >= 0 && mt.solid[P.material[p]]) return;
+    int c[3] = {int(floor(P.x[p].x / v.h)), int(floor(P.x[p].y / v.h)), int(floor(P.x[p].z / v.h))};
+    double best = r2;
+    Index hit = -1;
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          int i = c[0] + dx, j = c[1] + dy, k = c[2] + dz;
+          if (!v.interior(i, j, k)) continue;
+          Index cell = v.idx(i, j, k);
+          for (int s2 = start[cell]; s2 < start[cell + 1]; ++s2) {
+            Index q = slot[s2];
+            const Vec3f& xs = q < nl ? P.x[q] : G.x[q - nl];
+            double d2 = (P.x[p].x - xs.x) * (P.x[p].x - xs.x) +
+                        (P.x[p].y - xs.y) * (P.x[p].y - xs.y) +
+                        (P.x[p].z - xs.z) * (P.x[p].z - xs.z);
+            if (d2 < best && d2 > 0) best = d2, hit = q;
+          }
+        }
+    if (hit < 0) return;
+    Vec3d xs(hit < nl ? P.x[hit] : G.x[hit - nl]), vs(hit < nl ? P.v[hit] : G.v[hit - nl]);
+    int b = hit < nl ? P.body[hit] : G.body[hit - nl];
+    Vec3d u(P.v[p]), f;
+    if (!stop_penetration(Vec3d(P.x[p]), u, xs, vs, mt.mass[P.material[p]], f))
+      return;  // Eqs. 19-20
+    P.v[p] = u.to_float();
+    double j[3] = {f.x, f.y, f.z};
+    atomic_add_keyed<3>(J + 3 * b, b, j);
+  });
   expel_fluid(sim, 0.5 * spacing, J);
   // The body takes the impulse the fluid lost, spread over its mass.
   std::vector<double> total = sum_over_ranks(sim, impulse), dv(3 * nb, 0.0);

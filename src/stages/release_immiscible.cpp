@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "floe/body_sums.hpp"
+#include "floe/for_each.hpp"
 #include "floe/stages.hpp"
 #include "kernels/obstacles_k.hpp"
 #include "kernels/release_k.hpp"
@@ -77,20 +78,19 @@ void release_immiscible(Simulation& sim, double) {
   double h = sim.scene.h;
   DomainBox box = domain_box(sim.scene);
   std::uint64_t step = std::uint64_t(sim.step);
-  parallel_for(
-      sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
-        rel[p] = 0;
-        int b = body[p];
-        if (b < 0 || !strays(T[b], Vec3d(x[p]))) return;
-        body[p] = -1;
-        rel[p] = 1;
-        if (T[b].conservative) return;
-        Vec3d at = released_position(T[b], id[p], step, h);  // Alg. 2: back near x_cm
-        double q[3] = {at.x, at.y, at.z};
-        box.keep(q);
-        x[p] = Vec3f{float(q[0]), float(q[1]), float(q[2])};
-        x0[p] = x[p];
-      });
+  FLOE_FOR(sim.exec, sim.particles.size(), p, {
+    rel[p] = 0;
+    int b = body[p];
+    if (b < 0 || !strays(T[b], Vec3d(x[p]))) return;
+    body[p] = -1;
+    rel[p] = 1;
+    if (T[b].conservative) return;
+    Vec3d at = released_position(T[b], id[p], step, h);  // Alg. 2: back near x_cm
+    double q[3] = {at.x, at.y, at.z};
+    box.keep(q);
+    x[p] = Vec3f{float(q[0]), float(q[1]), float(q[2])};
+    x0[p] = x[p];
+  });
   long long total = members_left(sim, released);
   if (total == 0) return;
   sim.report.released += total;

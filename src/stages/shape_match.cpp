@@ -1,4 +1,5 @@
 #include "floe/body_sums.hpp"
+#include "floe/for_each.hpp"
 #include "floe/stages.hpp"
 #include "kernels/obstacles_k.hpp"
 #include "kernels/shape_match_k.hpp"
@@ -40,26 +41,25 @@ void shape_match(Simulation& sim, double dt) {
   DomainBox box = domain_box(sim.scene);
   Vec3d grav(sim.scene.gravity[0], sim.scene.gravity[1], sim.scene.gravity[2]);
   const ParticleView P = sim.particles.view();
-  parallel_for(
-      sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
-        int b = P.body[p];
-        if (b < 0) return;
-        const BodyGoalRow& t = G[b];
-        Vec3d q(P.rest[p]);
-        Vec3d xs = toward_goal(Vec3d(P.x[p]), goal_position(t, q), t.alpha);    // Eqs. 13, 15
-        Vec3d vs = matched_velocity(t, xs, Vec3d(P.x0[p]), Vec3d(P.v[p]), dt);  // Eq. 16
-        vs = vs - (mt.buoyancy[P.material[p]] * dt) * grav;  // Sec. 7.2.3: buoyancy
-        hold_clamped(t, q, xs, vs);                          // Fig. 9
-        // Solids meet the walls in virtual_boundary (Eqs. 17-18); an immiscible
-        // liquid meets them as fluid does, here.
-        if (!mt.solid[P.material[p]]) {
-          double k[3] = {xs.x, xs.y, xs.z};
-          box.keep(k);
-          xs = Vec3d(k[0], k[1], k[2]);
-        }
-        P.x[p] = xs.to_float();
-        P.v[p] = vs.to_float();
-      });
+  FLOE_FOR(sim.exec, sim.particles.size(), p, {
+    int b = P.body[p];
+    if (b < 0) return;
+    const BodyGoalRow& t = G[b];
+    Vec3d q(P.rest[p]);
+    Vec3d xs = toward_goal(Vec3d(P.x[p]), goal_position(t, q), t.alpha);    // Eqs. 13, 15
+    Vec3d vs = matched_velocity(t, xs, Vec3d(P.x0[p]), Vec3d(P.v[p]), dt);  // Eq. 16
+    vs = vs - (mt.buoyancy[P.material[p]] * dt) * grav;                     // Sec. 7.2.3: buoyancy
+    hold_clamped(t, q, xs, vs);                                             // Fig. 9
+    // Solids meet the walls in virtual_boundary (Eqs. 17-18); an immiscible
+    // liquid meets them as fluid does, here.
+    if (!mt.solid[P.material[p]]) {
+      double k[3] = {xs.x, xs.y, xs.z};
+      box.keep(k);
+      xs = Vec3d(k[0], k[1], k[2]);
+    }
+    P.x[p] = xs.to_float();
+    P.v[p] = vs.to_float();
+  });
 }
 
 }  // namespace floe

@@ -15,6 +15,7 @@
 #include "floe/bodies.hpp"
 #include "floe/body_sums.hpp"
 #include "floe/comm_clock.hpp"
+#include "floe/for_each.hpp"
 #include "floe/stages.hpp"
 #include "kernels/contact_k.hpp"
 #include "kernels/shape_match_k.hpp"
@@ -73,7 +74,9 @@ Array<int> on_backend(const Simulation& sim, const std::vector<int>& flags) {
 }
 
 /// How far inside the walls every particle stays (DomainBox::eps).
-double box_eps(const Scene& s) { return domain_box(s).eps; }
+double box_eps(const Scene& s) {
+  return domain_box(s).eps;
+}
 
 /// Where a rigid body may go on each axis: its particles' lowest and highest
 /// coordinates against the walls shrunk by lambda h. Measured only for the
@@ -87,10 +90,9 @@ std::vector<double> room(Simulation& sim, const std::vector<int>& which) {
     for (int a = 0; a < 3 && which[b]; ++a)
       for (int side = 0; side < 2; ++side) {
         double sign = side ? -1.0 : 1.0;  // the highest coordinate, and minus the lowest
-        local[6 * b + 3 * side + a] = reduce_max(
-            sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
-              return body[p] == b ? sign * double((&x[p].x)[a]) : -1e300;
-            });
+        local[6 * b + 3 * side + a] = FLOE_MAX(sim.exec, sim.particles.size(), p, {
+          return body[p] == b ? sign * double((&x[p].x)[a]) : -1e300;
+        });
       }
   sim.dec.allreduce(local.data(), out.data(), 6 * nb, MPI_MAX);
   return out;
@@ -145,13 +147,12 @@ void translate_rigid_bodies(Simulation& sim, const std::vector<double>& t) {
     for (int a = 0; a < 3; ++a) sim.bodies[b].com[a] += t[3 * b + a];
   Array<int> rigid = on_backend(sim, rigid_bodies(sim));
   const int* rg = rigid.data();
-  parallel_for(
-      sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
-        int b = body[p];
-        if (b < 0 || !rg[b]) return;
-        x[p] = Vec3f{float(x[p].x + T[3 * b]), float(x[p].y + T[3 * b + 1]),
-                     float(x[p].z + T[3 * b + 2])};
-      });
+  FLOE_FOR(sim.exec, sim.particles.size(), p, {
+    int b = body[p];
+    if (b < 0 || !rg[b]) return;
+    x[p] =
+        Vec3f{float(x[p].x + T[3 * b]), float(x[p].y + T[3 * b + 1]), float(x[p].z + T[3 * b + 2])};
+  });
 }
 
 /// What one contact pass meets and does.
@@ -178,46 +179,45 @@ ContactSums contact(Simulation& sim, Pass pass) {
   const int* rg = rigid.data();
   const BodyFrame* F = frames.data();
   const ParticleView pt = sim.particles.view();
-  parallel_for(
-      sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
-        int b = pt.body[p];
-        if (b < 0) return;
-        int m = pt.material[p];
-        if (!w.solid[m]) return;
-        double q[3] = {pt.x[p].x, pt.x[p].y, pt.x[p].z}, u[3] = {pt.v[p].x, pt.v[p].y, pt.v[p].z};
-        double start[3] = {q[0], q[1], q[2]}, pushed[3] = {0, 0, 0};
-        bool touched = false;
-        // Other bodies' volumes: each pair counts its contacts and sums the
-        // normals, for the one impulse the pair exchanges (pair_impulses).
-        for (int o = 0; o < nb && pass.bodies; ++o) {
-          if (o == b) continue;
-          double n[4] = {0, 0, 0, 1};
-          if (!leave_body(F[o], q, F[b].c, n)) continue;
-          touched = true;
-          atomic_add_keyed<4>(C + 4 * (Index(b) * nb + o), b * nb + o, n);
-        }
-        if (pass.walls) keep_off_walls(q, u, w.lo[m], w.hi[m], obs, top, w.lo[m], pushed);
-        bool walled = pushed[0] != 0 || pushed[1] != 0 || pushed[2] != 0;
-        if (!touched && !walled) return;
-        if (!rg[b]) {  // a soft body: this particle alone
-          if (walled && pass.velocities) {
-            atomic_add_keyed<3>(P + 3 * b, b, pushed);  // summed over the body, Eq. 18
-            // Friction: the velocity along the wall loses the share d (Fig. 4a).
-            for (int a = 0; a < 3; ++a)
-              if (pushed[a] == 0) u[a] *= 1.0 - w.d[m];
-          }
-          if (pass.velocities) pt.v[p] = Vec3f{float(u[0]), float(u[1]), float(u[2])};
-          pt.x[p] = Vec3f{float(q[0]), float(q[1]), float(q[2])};
-          return;
-        }
-        // A rigid body moves and changes its velocity as a whole (rigid_moves,
-        // rigid_wall_impulses).
-        for (int a = 0; a < 3; ++a) {
-          double d = q[a] - start[a];
-          if (d > 0) atomic_max_nonneg(D + 6 * b + a, d);
-          if (d < 0) atomic_max_nonneg(D + 6 * b + 3 + a, -d);
-        }
-      });
+  FLOE_FOR(sim.exec, sim.particles.size(), p, {
+    int b = pt.body[p];
+    if (b < 0) return;
+    int m = pt.material[p];
+    if (!w.solid[m]) return;
+    double q[3] = {pt.x[p].x, pt.x[p].y, pt.x[p].z}, u[3] = {pt.v[p].x, pt.v[p].y, pt.v[p].z};
+    double start[3] = {q[0], q[1], q[2]}, pushed[3] = {0, 0, 0};
+    bool touched = false;
+    // Other bodies' volumes: each pair counts its contacts and sums the
+    // normals, for the one impulse the pair exchanges (pair_impulses).
+    for (int o = 0; o < nb && pass.bodies; ++o) {
+      if (o == b) continue;
+      double n[4] = {0, 0, 0, 1};
+      if (!leave_body(F[o], q, F[b].c, n)) continue;
+      touched = true;
+      atomic_add_keyed<4>(C + 4 * (Index(b) * nb + o), b * nb + o, n);
+    }
+    if (pass.walls) keep_off_walls(q, u, w.lo[m], w.hi[m], obs, top, w.lo[m], pushed);
+    bool walled = pushed[0] != 0 || pushed[1] != 0 || pushed[2] != 0;
+    if (!touched && !walled) return;
+    if (!rg[b]) {  // a soft body: this particle alone
+      if (walled && pass.velocities) {
+        atomic_add_keyed<3>(P + 3 * b, b, pushed);  // summed over the body, Eq. 18
+        // Friction: the velocity along the wall loses the share d (Fig. 4a).
+        for (int a = 0; a < 3; ++a)
+          if (pushed[a] == 0) u[a] *= 1.0 - w.d[m];
+      }
+      if (pass.velocities) pt.v[p] = Vec3f{float(u[0]), float(u[1]), float(u[2])};
+      pt.x[p] = Vec3f{float(q[0]), float(q[1]), float(q[2])};
+      return;
+    }
+    // A rigid body moves and changes its velocity as a whole (rigid_moves,
+    // rigid_wall_impulses).
+    for (int a = 0; a < 3; ++a) {
+      double d = q[a] - start[a];
+      if (d > 0) atomic_max_nonneg(D + 6 * b + a, d);
+      if (d < 0) atomic_max_nonneg(D + 6 * b + 3 + a, -d);
+    }
+  });
   ContactSums out;
   std::vector<double> total = sum_over_ranks(sim, sums), local = deep.to_host();
   out.pushed.assign(total.begin(), total.begin() + 3 * nb);
@@ -233,14 +233,13 @@ void move_members(Simulation& sim, const Array<int>& flagged, Move move) {
   Vec3f* x = sim.particles.x.data();
   const int* body = sim.particles.body.data();
   const int* on = flagged.data();
-  parallel_for(
-      sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
-        int b = body[p];
-        if (b < 0 || !on[b]) return;
-        double q[3] = {x[p].x, x[p].y, x[p].z};
-        move(p, q);
-        x[p] = Vec3f{float(q[0]), float(q[1]), float(q[2])};
-      });
+  FLOE_FOR(sim.exec, sim.particles.size(), p, {
+    int b = body[p];
+    if (b < 0 || !on[b]) return;
+    double q[3] = {x[p].x, x[p].y, x[p].z};
+    move(p, q);
+    x[p] = Vec3f{float(q[0]), float(q[1]), float(q[2])};
+  });
 }
 
 /// A rigid body squeezed between two walls (turned so that it is wider than
@@ -263,11 +262,12 @@ void unsqueeze(Simulation& sim, std::vector<int> which) {
     if (!any) return;
     Array<int> on = on_backend(sim, which);
     const int* sq = on.data();
-    move_members(sim, on, FLOE_LAMBDA(Index p, double q[3]) {
-      int m = mat[p];
-      double u[3] = {0, 0, 0}, pushed[3] = {0, 0, 0};
-      keep_off_walls(q, u, w.lo[m], w.hi[m], obs, top, w.lo[m], pushed);
-    });
+    move_members(
+        sim, on, FLOE_LAMBDA(Index p, double q[3]) {
+          int m = mat[p];
+          double u[3] = {0, 0, 0}, pushed[3] = {0, 0, 0};
+          keep_off_walls(q, u, w.lo[m], w.hi[m], obs, top, w.lo[m], pushed);
+        });
     std::vector<double> sums = body_step_sums(sim);
     std::vector<BodyGoalRow> table(nb);
     for (int b = 0; b < nb; ++b) {
@@ -279,12 +279,11 @@ void unsqueeze(Simulation& sim, std::vector<int> which) {
     Array<BodyGoalRow> goals(sim.exec, 0);
     goals.from_host(table);
     const BodyGoalRow* G = goals.data();
-    parallel_for(
-        sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
-          int b = body[p];
-          if (b < 0 || !sq[b]) return;
-          x[p] = goal_position(G[b], Vec3d(rest[p])).to_float();  // Eq. 13
-        });
+    FLOE_FOR(sim.exec, sim.particles.size(), p, {
+      int b = body[p];
+      if (b < 0 || !sq[b]) return;
+      x[p] = goal_position(G[b], Vec3d(rest[p])).to_float();  // Eq. 13
+    });
     RigidMoves m = rigid_moves(sim, contact(sim, Pass{false, true, false}).deepest);
     translate_rigid_bodies(sim, m.t);
     which = m.squeezed;
@@ -292,12 +291,15 @@ void unsqueeze(Simulation& sim, std::vector<int> which) {
   // Still wider than the box: its particles stay inside the walls one by one
   // this step (the only case where contact bends a rigid body), and the run log
   // says so.
-  move_members(sim, on_backend(sim, which), FLOE_LAMBDA(Index, double q[3]) { box.keep(q); });
+  move_members(
+      sim, on_backend(sim, which), FLOE_LAMBDA(Index, double q[3]) { box.keep(q); });
   int rank = 0;
   MPI_Comm_rank(sim.dec.comm, &rank);
   for (size_t b = 0; b < which.size() && rank == 0; ++b)
     if (which[b])
-      std::fprintf(stderr, "floe: step %lld: rigid body %zu is wider than the box; kept inside it particle by particle\n",
+      std::fprintf(stderr,
+                   "floe: step %lld: rigid body %zu is wider than the box; kept inside it particle "
+                   "by particle\n",
                    (long long)sim.step, b);
 }
 
@@ -317,9 +319,11 @@ void pair_impulses(const Simulation& sim, const std::vector<double>& pairs,
       double n[3], len = 0, vn = 0;  // from o towards b
       for (int a = 0; a < 3; ++a) n[a] = bo[a] - ob[a], len += n[a] * n[a];
       if (!(len > 0)) continue;
-      for (int a = 0; a < 3; ++a) n[a] /= std::sqrt(len), vn += (B.velocity[a] - O.velocity[a]) * n[a];
+      for (int a = 0; a < 3; ++a)
+        n[a] /= std::sqrt(len), vn += (B.velocity[a] - O.velocity[a]) * n[a];
       if (vn >= 0) continue;  // separating
-      double e = 0.5 * (sim.scene.materials[B.material].bounce + sim.scene.materials[O.material].bounce);
+      double e =
+          0.5 * (sim.scene.materials[B.material].bounce + sim.scene.materials[O.material].bounce);
       double j = -(1 + e) * vn / (1 / B.mass + 1 / O.mass);
       for (int a = 0; a < 3; ++a) {
         kick[3 * b + a] += j * n[a] / B.mass;
@@ -359,7 +363,8 @@ void rigid_wall_impulses(Simulation& sim, const std::vector<double>& t, double d
       double V = now[1 + a] / now[0];
       bool normal = t[3 * b + a] * into[a] < 0;
       double bounce = std::fabs(into[a]) > resting ? mtl.bounce : 0.0;
-      kick[3 * b + a] += normal ? -bounce * into[a] - V : (t[3 * b + a] == 0 ? -mtl.damping * V : 0.0);
+      kick[3 * b + a] +=
+          normal ? -bounce * into[a] - V : (t[3 * b + a] == 0 ? -mtl.damping * V : 0.0);
     }
   }
 }
@@ -372,11 +377,10 @@ Array<int> particles_per_cell(Simulation& sim) {
   n.zero();
   int* c = n.data();
   const Vec3f* x0 = sim.particles.x0.data();
-  parallel_for(
-      sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
-        Index l = owned_cell_of(v, x0[p]);
-        if (l >= 0) atomic_add(c + l, 1);
-      });
+  FLOE_FOR(sim.exec, sim.particles.size(), p, {
+    Index l = owned_cell_of(v, x0[p]);
+    if (l >= 0) atomic_add(c + l, 1);
+  });
   return n;
 }
 
@@ -387,13 +391,12 @@ bool rigid_beside_walls(Simulation& sim, const Array<int>& rigid) {
   const int *solid = sim.grid.solid.data(), *body = sim.particles.body.data();
   const int* rig = rigid.data();
   const Vec3f* x0 = sim.particles.x0.data();
-  double local = reduce_sum(
-      sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
-        int b = body[p];
-        if (b < 0 || !rig[b]) return 0.0;
-        Index l = owned_cell_of(v, x0[p]);
-        return l >= 0 && beside_solid(v, solid, l) ? 1.0 : 0.0;
-      });
+  double local = FLOE_SUM(sim.exec, sim.particles.size(), p, {
+    int b = body[p];
+    if (b < 0 || !rig[b]) return 0.0;
+    Index l = owned_cell_of(v, x0[p]);
+    return l >= 0 && beside_solid(v, solid, l) ? 1.0 : 0.0;
+  });
   double total = 0;
   sim.dec.allreduce(&local, &total, 1, MPI_SUM);
   return total > 0;
@@ -436,7 +439,8 @@ void move_rigidly(Simulation& sim, const std::vector<double>& kick, const std::v
       row[9 * b + a] = kick[3 * b + a], row[9 * b + 3 + a] = w[a], row[9 * b + 6 + a] = body.com[a];
     }
     for (int k = 0; k < 3; ++k) {  // R <- turn(w dt) R, column by column
-      Vec3d col = turned(dt * w, Vec3d(body.rotation[k], body.rotation[3 + k], body.rotation[6 + k]));
+      Vec3d col =
+          turned(dt * w, Vec3d(body.rotation[k], body.rotation[3 + k], body.rotation[6 + k]));
       body.rotation[k] = col.x, body.rotation[3 + k] = col.y, body.rotation[6 + k] = col.z;
     }
   }
@@ -444,17 +448,16 @@ void move_rigidly(Simulation& sim, const std::vector<double>& kick, const std::v
   rows.from_host(row);
   const double* R = rows.data();
   const ParticleView pt = sim.particles.view();
-  parallel_for(
-      sim.exec, sim.particles.size(), FLOE_LAMBDA(Index p) {
-        int b = pt.body[p];
-        if (b < 0) return;
-        const double* t = R + 9 * b;
-        Vec3d kick(t[0], t[1], t[2]), w(t[3], t[4], t[5]), c(t[6], t[7], t[8]);
-        if (dot(kick, kick) == 0 && dot(w, w) == 0) return;  // a body the walls left alone
-        Vec3d r = turned(dt * w, Vec3d(pt.x[p]) + dt * kick - c);
-        pt.x[p] = (c + r).to_float();
-        pt.v[p] = (Vec3d(pt.v[p]) + kick + cross(w, r)).to_float();
-      });
+  FLOE_FOR(sim.exec, sim.particles.size(), p, {
+    int b = pt.body[p];
+    if (b < 0) return;
+    const double* t = R + 9 * b;
+    Vec3d kick(t[0], t[1], t[2]), w(t[3], t[4], t[5]), c(t[6], t[7], t[8]);
+    if (dot(kick, kick) == 0 && dot(w, w) == 0) return;  // a body the walls left alone
+    Vec3d r = turned(dt * w, Vec3d(pt.x[p]) + dt * kick - c);
+    pt.x[p] = (c + r).to_float();
+    pt.v[p] = (Vec3d(pt.v[p]) + kick + cross(w, r)).to_float();
+  });
 }
 
 /// The pressure solve sees a rigid body as liquid: against a wall the body's own
