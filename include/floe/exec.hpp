@@ -92,6 +92,34 @@ double* reduce_scratch();
 /// costs more than the work (the coarse multigrid levels, per-body tables).
 constexpr Index kParallelFrom = 4096;
 
+/// \brief The CPU backend's loop of parallel_for.
+template <class F>
+void host_for(Index n, F f) {
+#pragma omp parallel for schedule(static) if (n >= kParallelFrom)
+  for (Index i = 0; i < n; ++i) f(i);
+}
+
+/// \brief The CPU backend's sum of reduce_sum.
+template <class F>
+double host_sum(Index n, F f) {
+  double v = 0;
+#pragma omp parallel for reduction(+ : v) schedule(static) if (n >= kParallelFrom)
+  for (Index i = 0; i < n; ++i) v += f(i);
+  return v;
+}
+
+/// \brief The CPU backend's max of reduce_max (-1e300 when n == 0).
+template <class F>
+double host_max(Index n, F f) {
+  double v = -1e300;
+#pragma omp parallel for reduction(max : v) schedule(static) if (n >= kParallelFrom)
+  for (Index i = 0; i < n; ++i) {
+    double x = f(i);
+    v = x > v ? x : v;
+  }
+  return v;
+}
+
 /// \brief Runs f(i) for i in [0, n) on the backend of ex.
 template <class F>
 void parallel_for(const Exec& ex, Index n, F f) {
@@ -107,8 +135,7 @@ void parallel_for(const Exec& ex, Index n, F f) {
 #else
   if (ex.on_device()) throw std::logic_error("parallel_for: cuda launch from a host-only file");
 #endif
-#pragma omp parallel for schedule(static) if (n >= kParallelFrom)
-  for (Index i = 0; i < n; ++i) f(i);
+  host_for(n, f);
 }
 
 /// \brief Runs f(s, i) for s = 0 .. steps - 1 in order and i in [0, n), every
@@ -167,18 +194,7 @@ double reduce(const Exec& ex, Index n, F f, int op) {
 #else
   if (ex.on_device()) throw std::logic_error("reduce: cuda launch from a host-only file");
 #endif
-  double v = op == 0 ? 0.0 : -1e300;
-  if (op == 0) {
-#pragma omp parallel for reduction(+ : v) schedule(static) if (n >= kParallelFrom)
-    for (Index i = 0; i < n; ++i) v += f(i);
-  } else {
-#pragma omp parallel for reduction(max : v) schedule(static) if (n >= kParallelFrom)
-    for (Index i = 0; i < n; ++i) {
-      double x = f(i);
-      v = x > v ? x : v;
-    }
-  }
-  return v;
+  return op == 0 ? host_sum(n, f) : host_max(n, f);
 }
 }  // namespace detail
 

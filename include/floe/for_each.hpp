@@ -13,38 +13,7 @@
 
 #include "floe/exec.hpp"
 
-namespace floe {
-
-/// \brief The CPU backend's loop of parallel_for, for a plain lambda.
-template <class F>
-void host_for(Index n, F f) {
-#pragma omp parallel for schedule(static) if (n >= kParallelFrom)
-  for (Index i = 0; i < n; ++i) f(i);
-}
-
-/// \brief The CPU backend's sum of reduce_sum, for a plain lambda.
-template <class F>
-double host_sum(Index n, F f) {
-  double v = 0;
-#pragma omp parallel for reduction(+ : v) schedule(static) if (n >= kParallelFrom)
-  for (Index i = 0; i < n; ++i) v += f(i);
-  return v;
-}
-
-/// \brief The CPU backend's max of reduce_max, for a plain lambda (-1e300 when n == 0).
-template <class F>
-double host_max(Index n, F f) {
-  double v = -1e300;
-#pragma omp parallel for reduction(max : v) schedule(static) if (n >= kParallelFrom)
-  for (Index i = 0; i < n; ++i) {
-    double x = f(i);
-    v = x > v ? x : v;
-  }
-  return v;
-}
-
-}  // namespace floe
-
+// The CPU loops (host_for, host_sum, host_max) are exec.hpp's.
 #if defined(__CUDACC__)
 /// Two arguments: the body as a device lambda, then as a plain one.
 #define FLOE_KERNEL(params, ...) [=] __device__ params __VA_ARGS__, [=] params __VA_ARGS__
