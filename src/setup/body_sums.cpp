@@ -20,13 +20,12 @@ namespace {
 /// Aqq, Aqq~, sum m q~ and the member count of every body from the offsets q.
 void rest_data(Simulation& sim) {
   const MaterialTable mt = sim.materials;
-  const Vec3f* rest = sim.particles.rest.data();
-  const int* mat = sim.particles.material.data();
+  const ParticleView P = sim.particles.view();
   int nb = int(sim.bodies.size());
   std::vector<double> rs = sum_over_bodies<kRestSums>(
       sim, FLOE_LAMBDA(Index p, double* o) {
-        double m = mt.mass[mat[p]], t[9];
-        quadratic_terms(rest[p].x, rest[p].y, rest[p].z, t);
+        double m = mt.mass[P.material[p]], t[9];
+        quadratic_terms(P.rest[p].x, P.rest[p].y, P.rest[p].z, t);
         o[0] = m;
         for (int i = 0; i < 9; ++i) o[1 + i] = m * t[i];
         for (int i = 0; i < 9; ++i)
@@ -176,16 +175,13 @@ std::vector<double> body_momentum_sums(Simulation& sim) {
   const MaterialTable mt = sim.materials;
   Array<double> r = body_centres(sim);
   const double* rp = r.data();
-  const Vec3f* x0 = sim.particles.x0.data();
-  const Vec3f* v = sim.particles.v.data();
-  const int* mat = sim.particles.material.data();
-  const int* body = sim.particles.body.data();
+  const ParticleView P = sim.particles.view();
   return sum_over_bodies<kMomentumSums>(
       sim, FLOE_LAMBDA(Index p, double* o) {
-        int b = body[p];
-        double m = mt.mass[mat[p]];
-        double d[3] = {x0[p].x - rp[3 * b], x0[p].y - rp[3 * b + 1], x0[p].z - rp[3 * b + 2]};
-        double u[3] = {v[p].x, v[p].y, v[p].z}, rr = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+        int b = P.body[p];
+        double m = mt.mass[P.material[p]];
+        double d[3] = {P.x0[p].x - rp[3 * b], P.x0[p].y - rp[3 * b + 1], P.x0[p].z - rp[3 * b + 2]};
+        double u[3] = {P.v[p].x, P.v[p].y, P.v[p].z}, rr = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
         o[0] = m;
         for (int a = 0; a < 3; ++a) o[1 + a] = m * u[a];
         o[4] = m * (d[1] * u[2] - d[2] * u[1]);

@@ -31,17 +31,16 @@ SolidBins bin_solids(Simulation& sim, ParticleSet& ghosts) {
   Array<int> count(ex, v.count() + 1);
   count.zero();
   int* cnt = count.data();
-  const Vec3f* xl = sim.particles.x.data();
+  const ParticleView P = sim.particles.view();
   const Vec3f* xg = ghosts.x.data();
-  const int* bl = sim.particles.body.data();
   const int* bg = ghosts.body.data();
-  const int* ml = sim.particles.material.data();
   const int* mg = ghosts.material.data();
   const MaterialTable mt = sim.materials;
   Index nl = bins.n_local, n = nl + ghosts.size();
   // Only solids are obstacles; an immiscible liquid's particles are fluid here.
   auto is_solid = [=] FLOE_HD(Index i) {
-    return i < nl ? bl[i] >= 0 && mt.solid[ml[i]] : bg[i - nl] >= 0 && mt.solid[mg[i - nl]];
+    return i < nl ? P.body[i] >= 0 && mt.solid[P.material[i]]
+                  : bg[i - nl] >= 0 && mt.solid[mg[i - nl]];
   };
   auto cell_of = [=] FLOE_HD(const Vec3f& x) {
     int c[3] = {int(floor(x.x / v.h)), int(floor(x.y / v.h)), int(floor(x.z / v.h))};
@@ -53,7 +52,7 @@ SolidBins bin_solids(Simulation& sim, ParticleSet& ghosts) {
   };
   FLOE_FOR(ex, n, i, {
     if (!is_solid(i)) return;
-    atomic_add(cnt + cell_of(i < nl ? xl[i] : xg[i - nl]), 1);
+    atomic_add(cnt + cell_of(i < nl ? P.x[i] : xg[i - nl]), 1);
   });
   Index total = exclusive_scan(ex, count);
   bins.slot = Array<int>(ex, total);
@@ -70,10 +69,10 @@ SolidBins bin_solids(Simulation& sim, ParticleSet& ghosts) {
         bool local = i < nl;
         int at;
 #if defined(__CUDA_ARCH__)
-        at = atomicAdd(cur + cell_of(local ? xl[i] : xg[i - nl]), 1);
+        at = atomicAdd(cur + cell_of(local ? P.x[i] : xg[i - nl]), 1);
 #else
 #pragma omp atomic capture
-        at = cur[cell_of(local ? xl[i] : xg[i - nl])]++;
+        at = cur[cell_of(local ? P.x[i] : xg[i - nl])]++;
 #endif
         slot[at] = int(i);
       });
