@@ -60,13 +60,12 @@ void add_body_velocity(Simulation& sim, const std::vector<double>& dv) {
   Array<double> d(sim.exec, 0);
   d.from_host(dv);
   const double* k = d.data();
-  Vec3f* v = sim.particles.v.data();
-  const int* body = sim.particles.body.data();
+  const ParticleView P = sim.particles.view();
   FLOE_FOR(sim.exec, sim.particles.size(), p, {
-    int b = body[p];
+    int b = P.body[p];
     if (b < 0) return;
-    v[p] =
-        Vec3f{float(v[p].x + k[3 * b]), float(v[p].y + k[3 * b + 1]), float(v[p].z + k[3 * b + 2])};
+    P.v[p] = Vec3f{float(P.v[p].x + k[3 * b]), float(P.v[p].y + k[3 * b + 1]),
+                   float(P.v[p].z + k[3 * b + 2])};
   });
 }
 
@@ -110,16 +109,13 @@ std::vector<double> body_step_sums(Simulation& sim) {
   const MaterialTable mt = sim.materials;
   Array<double> r = body_centres(sim);
   const double* rp = r.data();
-  const Vec3f* x = sim.particles.x.data();
-  const Vec3f* rest = sim.particles.rest.data();
-  const int* mat = sim.particles.material.data();
-  const int* body = sim.particles.body.data();
+  const ParticleView P = sim.particles.view();
   return sum_over_bodies<kBodySums>(
       sim, FLOE_LAMBDA(Index p, double* o) {
-        int b = body[p];
-        double m = mt.mass[mat[p]], t[9];
-        double d[3] = {x[p].x - rp[3 * b], x[p].y - rp[3 * b + 1], x[p].z - rp[3 * b + 2]};
-        quadratic_terms(rest[p].x, rest[p].y, rest[p].z, t);
+        int b = P.body[p];
+        double m = mt.mass[P.material[p]], t[9];
+        double d[3] = {P.x[p].x - rp[3 * b], P.x[p].y - rp[3 * b + 1], P.x[p].z - rp[3 * b + 2]};
+        quadratic_terms(P.rest[p].x, P.rest[p].y, P.rest[p].z, t);
         o[0] = m;
         for (int a = 0; a < 3; ++a) o[1 + a] = m * d[a];
         for (int a = 0; a < 3; ++a)
@@ -139,15 +135,12 @@ void rebuild_body_rest(Simulation& sim) {
   int nb = int(sim.bodies.size());
   if (nb == 0) return;
   const MaterialTable mt = sim.materials;
-  const Vec3f* x = sim.particles.x.data();
-  Vec3f* rest = sim.particles.rest.data();
-  const int* mat = sim.particles.material.data();
-  const int* body = sim.particles.body.data();
+  const ParticleView P = sim.particles.view();
   std::vector<double> s = sum_over_bodies<7>(
       sim, FLOE_LAMBDA(Index p, double* o) {
-        double m = mt.mass[mat[p]];
-        o[0] = m, o[1] = m * rest[p].x, o[2] = m * rest[p].y, o[3] = m * rest[p].z;
-        o[4] = m * x[p].x, o[5] = m * x[p].y, o[6] = m * x[p].z;
+        double m = mt.mass[P.material[p]];
+        o[0] = m, o[1] = m * P.rest[p].x, o[2] = m * P.rest[p].y, o[3] = m * P.rest[p].z;
+        o[4] = m * P.x[p].x, o[5] = m * P.x[p].y, o[6] = m * P.x[p].z;
       });
   std::vector<double> shift(3 * nb, 0.0);
   for (int b = 0; b < nb; ++b) {
@@ -163,10 +156,10 @@ void rebuild_body_rest(Simulation& sim) {
   sh.from_host(shift);
   const double* d = sh.data();
   FLOE_FOR(sim.exec, sim.particles.size(), p, {
-    int b = body[p];
+    int b = P.body[p];
     if (b < 0) return;
-    rest[p] = Vec3f{float(rest[p].x - d[3 * b]), float(rest[p].y - d[3 * b + 1]),
-                    float(rest[p].z - d[3 * b + 2])};
+    P.rest[p] = Vec3f{float(P.rest[p].x - d[3 * b]), float(P.rest[p].y - d[3 * b + 1]),
+                      float(P.rest[p].z - d[3 * b + 2])};
   });
   rest_data(sim);
 }
@@ -196,16 +189,13 @@ std::vector<double> body_motion(Simulation& sim) {
   Array<double> r = body_centres(sim);
   const double* rp = r.data();
   const MaterialTable mt = sim.materials;
-  const Vec3f* x = sim.particles.x.data();
-  const Vec3f* v = sim.particles.v.data();
-  const int* mat = sim.particles.material.data();
-  const int* body = sim.particles.body.data();
+  const ParticleView P = sim.particles.view();
   return sum_over_bodies<kMotionSums>(
       sim, FLOE_LAMBDA(Index p, double* o) {
-        int b = body[p];
-        double m = mt.mass[mat[p]];
-        double d[3] = {x[p].x - rp[3 * b], x[p].y - rp[3 * b + 1], x[p].z - rp[3 * b + 2]};
-        double u[3] = {v[p].x, v[p].y, v[p].z};
+        int b = P.body[p];
+        double m = mt.mass[P.material[p]];
+        double d[3] = {P.x[p].x - rp[3 * b], P.x[p].y - rp[3 * b + 1], P.x[p].z - rp[3 * b + 2]};
+        double u[3] = {P.v[p].x, P.v[p].y, P.v[p].z};
         o[0] = m * (d[1] * u[2] - d[2] * u[1]);
         o[1] = m * (d[2] * u[0] - d[0] * u[2]);
         o[2] = m * (d[0] * u[1] - d[1] * u[0]);

@@ -10,21 +10,20 @@ void build_level_set(Simulation& sim, double) {
   GridView v = g.view;
   g.fraction.zero();
   double* frac = g.fraction.data();
-  const Vec3f* x = sim.particles.x.data();
-  const int* mat = sim.particles.material.data();
+  const ParticleView P = sim.particles.view();
   const MaterialTable mt = sim.materials;
   // Each liquid (or solid) particle spreads its share of a cell's volume over
   // the 8 nearest cell centres; a full cell holds particles_per_cell of them.
   // Air particles do not count: the level set is the liquid's.
-  splat_particles(
-      sim.exec, v, sim.particles.x,
-      FLOE_KERNEL((Index p, Splat<1, 1> & s), {
-        if (mt.air[mat[p]]) return false;
-        s.st[0] = stencil(v, x[p].x, x[p].y, x[p].z, 0.5, 0.5, 0.5);
-        s.val[0][0] = 1;
-        return true;
-      }),
-      SplatTarget<1, 1>{{{frac}}});
+  splat_particles(sim.exec, v, sim.particles.x,
+                  FLOE_KERNEL((Index p, Splat<1, 1> & s),
+                              {
+                                if (mt.air[P.material[p]]) return false;
+                                s.st[0] = stencil(v, P.x[p].x, P.x[p].y, P.x[p].z, 0.5, 0.5, 0.5);
+                                s.val[0][0] = 1;
+                                return true;
+                              }),
+                  SplatTarget<1, 1>{{{frac}}});
   sim.halo.scatter_add({g.fraction});
   double inv_ppc = 1.0 / sim.scene.flip.particles_per_cell;
   int* cell = g.cell.data();
@@ -33,7 +32,8 @@ void build_level_set(Simulation& sim, double) {
   FLOE_FOR(sim.exec, v.count(), l, { frac[l] = solid[l] ? 0.0 : frac[l] * inv_ppc / fill[l]; });
   sim.halo.gather({g.fraction});
   // The liquid surface is the 1/2 contour of the fraction.
-  FLOE_FOR(sim.exec, v.count(), l, { cell[l] = solid[l] ? kSolid : (frac[l] > 0.5 ? kLiquid : kAir); });
+  FLOE_FOR(sim.exec, v.count(), l,
+           { cell[l] = solid[l] ? kSolid : (frac[l] > 0.5 ? kLiquid : kAir); });
 }
 
 }  // namespace floe

@@ -74,17 +74,15 @@ CellHeat particles_to_cells(Simulation& sim) {
              Array<double>(ex, v.count())};
   c.m.zero(), c.T.zero(), c.b.zero();
   double *m = c.m.data(), *T = c.T.data(), *b = c.b.data();
-  const Vec3f* x = sim.particles.x.data();
-  const float* tp = sim.particles.temperature.data();
-  const int* mat = sim.particles.material.data();
+  const ParticleView P = sim.particles.view();
   const MaterialTable mt = sim.materials;
   splat_particles(
       ex, v, sim.particles.x,
       FLOE_LAMBDA(Index p, Splat<1, 3> & s) {
-        s.st[0] = stencil(v, x[p].x, x[p].y, x[p].z, 0.5, 0.5, 0.5);
-        s.val[0][0] = tp[p];
+        s.st[0] = stencil(v, P.x[p].x, P.x[p].y, P.x[p].z, 0.5, 0.5, 0.5);
+        s.val[0][0] = P.temperature[p];
         s.val[0][1] = 1;
-        s.val[0][2] = mt.diffusivity[mat[p]];
+        s.val[0][2] = mt.diffusivity[P.material[p]];
         return true;
       },
       SplatTarget<1, 3>{{{T, m, b}}});
@@ -174,12 +172,12 @@ void diffuse_heat(Simulation& sim, double dt) {
   FLOE_FOR(ex, n, l, { Tgrid[l] = T[l] + dT[l]; });
   if (g.temperature.size() != n) g.temperature = Array<double>(ex, n);
   g.temperature.assign(rhs);  // for probes and frames
-  float* tp = sim.particles.temperature.data();
-  const Vec3f* x = sim.particles.x.data();
+  const ParticleView P = sim.particles.view();
   double a = sim.scene.flip.ratio;
   FLOE_FOR(ex, sim.particles.size(), p, {
-    Stencil st = stencil(v, x[p].x, x[p].y, x[p].z, 0.5, 0.5, 0.5);
-    tp[p] = float(blended_temperature(tp[p], interpolate(v, st, dT), interpolate(v, st, Tgrid), a));
+    Stencil st = stencil(v, P.x[p].x, P.x[p].y, P.x[p].z, 0.5, 0.5, 0.5);
+    P.temperature[p] = float(blended_temperature(P.temperature[p], interpolate(v, st, dT),
+                                                 interpolate(v, st, Tgrid), a));
   });
 }
 

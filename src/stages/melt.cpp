@@ -10,13 +10,11 @@ namespace floe {
 
 void melt(Simulation& sim, double) {
   MaterialTable t = sim.materials;
-  int* body = sim.particles.body.data();
-  int* material = sim.particles.material.data();
-  const float* temp = sim.particles.temperature.data();
+  const ParticleView P = sim.particles.view();
   Array<int> changed(sim.exec, sim.particles.size());
   int* ch = changed.data();
   FLOE_FOR(sim.exec, sim.particles.size(), p, {
-    ch[p] = melt_particle(t, temp[p], body[p], material[p]) ? 1 : 0;  // Sec. 5.3
+    ch[p] = melt_particle(t, P.temperature[p], P.body[p], P.material[p]) ? 1 : 0;  // Sec. 5.3
   });
   long long total = members_left(sim, changed);
   if (total == 0) return;

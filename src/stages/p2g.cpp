@@ -58,17 +58,15 @@ SplatTarget<3, sizeof...(Fields)> face_targets(Fields&... fields) {
 template <int F>
 void splat_phase(Simulation& sim, bool air, SplatTarget<3, F> fields) {
   GridView v = sim.grid.view;
-  const Vec3f* x = sim.particles.x.data();
-  const Vec3f* vel = sim.particles.v.data();
-  const int* mat = sim.particles.material.data();
+  const ParticleView P = sim.particles.view();
   const MaterialTable mt = sim.materials;
   splat_particles(
       sim.exec, v, sim.particles.x,
       FLOE_KERNEL((Index p, Splat<3, F> & s), {
-        if ((mt.air[mat[p]] != 0) != air) return false;
-        double rho = mt.density[mat[p]];
-        double vp[3] = {vel[p].x, vel[p].y, vel[p].z};
-        face_stencils(v, x[p].x, x[p].y, x[p].z, s.st);
+        if ((mt.air[P.material[p]] != 0) != air) return false;
+        double rho = mt.density[P.material[p]];
+        double vp[3] = {P.v[p].x, P.v[p].y, P.v[p].z};
+        face_stencils(v, P.x[p].x, P.x[p].y, P.x[p].z, s.st);
         for (int a = 0; a < 3; ++a) {
           s.val[a][0] = rho * vp[a];
           s.val[a][1] = rho;

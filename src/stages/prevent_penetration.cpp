@@ -87,19 +87,16 @@ void expel_fluid(Simulation& sim, double margin, double* J) {
   Array<BodyFrame> frames = body_frames(sim);
   const BodyFrame* F = frames.data();
   int nb = int(sim.bodies.size());
-  Vec3f* x = sim.particles.x.data();
-  Vec3f* vel = sim.particles.v.data();
-  const int* body = sim.particles.body.data();
-  const int* mat = sim.particles.material.data();
+  const ParticleView P = sim.particles.view();
   const MaterialTable mt = sim.materials;
   DomainBox box = domain_box(sim.scene);
   FLOE_FOR(sim.exec, sim.particles.size(), p, {
-    if (body[p] >= 0 && mt.solid[mat[p]]) return;
+    if (P.body[p] >= 0 && mt.solid[P.material[p]]) return;
     for (int b = 0; b < nb; ++b) {
-      if (b == body[p]) continue;
+      if (b == P.body[p]) continue;
       const BodyFrame& f = F[b];
-      double d[3] = {x[p].x - f.c[0], x[p].y - f.c[1], x[p].z - f.c[2]}, q[3], n[3];
-      for (int r = 0; r < 3; ++r)  // rest space: q = R^T (x - c) + x_cm^0
+      double d[3] = {P.x[p].x - f.c[0], P.x[p].y - f.c[1], P.x[p].z - f.c[2]}, q[3], n[3];
+      for (int r = 0; r < 3; ++r)  // rest space: q = R^T (P.x - c) + x_cm^0
         q[r] = f.R[r] * d[0] + f.R[3 + r] * d[1] + f.R[6 + r] * d[2] + f.rest_com[r];
       if (!push_to_surface(f, q, margin, n)) continue;
       double xn[3], nw[3];
@@ -108,14 +105,14 @@ void expel_fluid(Simulation& sim, double margin, double* J) {
         xn[r] = f.c[r] + f.R[3 * r] * qr[0] + f.R[3 * r + 1] * qr[1] + f.R[3 * r + 2] * qr[2];
         nw[r] = f.R[3 * r] * n[0] + f.R[3 * r + 1] * n[1] + f.R[3 * r + 2] * n[2];
       }
-      box.keep(xn);  // a body beside a wall has its surface past the wall
-      x[p] = Vec3f{float(xn[0]), float(xn[1]), float(xn[2])};
-      double rel[3] = {vel[p].x - f.v[0], vel[p].y - f.v[1], vel[p].z - f.v[2]};
+      box.keep(xn);  // a P.body beside a wall has its surface past the wall
+      P.x[p] = Vec3f{float(xn[0]), float(xn[1]), float(xn[2])};
+      double rel[3] = {P.v[p].x - f.v[0], P.v[p].y - f.v[1], P.v[p].z - f.v[2]};
       double vn = rel[0] * nw[0] + rel[1] * nw[1] + rel[2] * nw[2];
       if (vn < 0) {
-        double m = mt.mass[mat[p]];
-        vel[p] = Vec3f{float(vel[p].x - vn * nw[0]), float(vel[p].y - vn * nw[1]),
-                       float(vel[p].z - vn * nw[2])};
+        double m = mt.mass[P.material[p]];
+        P.v[p] = Vec3f{float(P.v[p].x - vn * nw[0]), float(P.v[p].y - vn * nw[1]),
+                       float(P.v[p].z - vn * nw[2])};
         double j[3] = {m * vn * nw[0], m * vn * nw[1], m * vn * nw[2]};
         atomic_add_keyed<3>(J + 3 * b, b, j);
       }

@@ -20,13 +20,12 @@ namespace {
 /// Geometric centre x_cs and centre of mass x_cm of every body.
 std::vector<double> body_centres(Simulation& sim) {
   const MaterialTable mt = sim.materials;
-  const Vec3f* x = sim.particles.x.data();
-  const int* mat = sim.particles.material.data();
+  const ParticleView P = sim.particles.view();
   return sum_over_bodies<8>(
       sim, FLOE_LAMBDA(Index p, double* o) {
-        double m = mt.mass[mat[p]];
-        o[0] = 1, o[1] = x[p].x, o[2] = x[p].y, o[3] = x[p].z;
-        o[4] = m, o[5] = m * x[p].x, o[6] = m * x[p].y, o[7] = m * x[p].z;
+        double m = mt.mass[P.material[p]];
+        o[0] = 1, o[1] = P.x[p].x, o[2] = P.x[p].y, o[3] = P.x[p].z;
+        o[4] = m, o[5] = m * P.x[p].x, o[6] = m * P.x[p].y, o[7] = m * P.x[p].z;
       });
 }
 
@@ -35,12 +34,11 @@ std::vector<double> distance_sums(Simulation& sim, const std::vector<double>& cs
   Array<double> centres(sim.exec, 0);
   centres.from_host(cs);
   const double* c = centres.data();
-  const Vec3f* x = sim.particles.x.data();
-  const int* body = sim.particles.body.data();
+  const ParticleView P = sim.particles.view();
   return sum_over_bodies<1>(
       sim, FLOE_LAMBDA(Index p, double* o) {
-        const double* k = c + 3 * body[p];
-        double d[3] = {x[p].x - k[0], x[p].y - k[1], x[p].z - k[2]};
+        const double* k = c + 3 * P.body[p];
+        double d[3] = {P.x[p].x - k[0], P.x[p].y - k[1], P.x[p].z - k[2]};
         o[0] = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
       });
 }
@@ -71,25 +69,22 @@ void release_immiscible(Simulation& sim, double) {
   const ReleaseRow* T = tab.data();
   Array<int> released(sim.exec, sim.particles.size());
   int* rel = released.data();
-  Vec3f* x = sim.particles.x.data();
-  Vec3f* x0 = sim.particles.x0.data();
-  int* body = sim.particles.body.data();
-  const std::int64_t* id = sim.particles.id.data();
+  const ParticleView P = sim.particles.view();
   double h = sim.scene.h;
   DomainBox box = domain_box(sim.scene);
   std::uint64_t step = std::uint64_t(sim.step);
   FLOE_FOR(sim.exec, sim.particles.size(), p, {
     rel[p] = 0;
-    int b = body[p];
-    if (b < 0 || !strays(T[b], Vec3d(x[p]))) return;
-    body[p] = -1;
+    int b = P.body[p];
+    if (b < 0 || !strays(T[b], Vec3d(P.x[p]))) return;
+    P.body[p] = -1;
     rel[p] = 1;
     if (T[b].conservative) return;
-    Vec3d at = released_position(T[b], id[p], step, h);  // Alg. 2: back near x_cm
+    Vec3d at = released_position(T[b], P.id[p], step, h);  // Alg. 2: back near x_cm
     double q[3] = {at.x, at.y, at.z};
     box.keep(q);
-    x[p] = Vec3f{float(q[0]), float(q[1]), float(q[2])};
-    x0[p] = x[p];
+    P.x[p] = Vec3f{float(q[0]), float(q[1]), float(q[2])};
+    P.x0[p] = P.x[p];
   });
   long long total = members_left(sim, released);
   if (total == 0) return;

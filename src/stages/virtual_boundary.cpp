@@ -141,17 +141,16 @@ void translate_rigid_bodies(Simulation& sim, const std::vector<double>& t) {
   Array<double> shift(sim.exec, 0);
   shift.from_host(t);
   const double* T = shift.data();
-  Vec3f* x = sim.particles.x.data();
-  const int* body = sim.particles.body.data();
+  const ParticleView P = sim.particles.view();
   for (size_t b = 0; b < sim.bodies.size(); ++b)
     for (int a = 0; a < 3; ++a) sim.bodies[b].com[a] += t[3 * b + a];
   Array<int> rigid = on_backend(sim, rigid_bodies(sim));
   const int* rg = rigid.data();
   FLOE_FOR(sim.exec, sim.particles.size(), p, {
-    int b = body[p];
+    int b = P.body[p];
     if (b < 0 || !rg[b]) return;
-    x[p] =
-        Vec3f{float(x[p].x + T[3 * b]), float(x[p].y + T[3 * b + 1]), float(x[p].z + T[3 * b + 2])};
+    P.x[p] = Vec3f{float(P.x[p].x + T[3 * b]), float(P.x[p].y + T[3 * b + 1]),
+                   float(P.x[p].z + T[3 * b + 2])};
   });
 }
 
@@ -230,15 +229,14 @@ ContactSums contact(Simulation& sim, Pass pass) {
 /// Moves the particles of the flagged bodies by move(p, q) on their positions q.
 template <class Move>
 void move_members(Simulation& sim, const Array<int>& flagged, Move move) {
-  Vec3f* x = sim.particles.x.data();
-  const int* body = sim.particles.body.data();
+  const ParticleView P = sim.particles.view();
   const int* on = flagged.data();
   FLOE_FOR(sim.exec, sim.particles.size(), p, {
-    int b = body[p];
+    int b = P.body[p];
     if (b < 0 || !on[b]) return;
-    double q[3] = {x[p].x, x[p].y, x[p].z};
+    double q[3] = {P.x[p].x, P.x[p].y, P.x[p].z};
     move(p, q);
-    x[p] = Vec3f{float(q[0]), float(q[1]), float(q[2])};
+    P.x[p] = Vec3f{float(q[0]), float(q[1]), float(q[2])};
   });
 }
 
@@ -252,10 +250,7 @@ void unsqueeze(Simulation& sim, std::vector<int> which) {
   DomainBox box = domain_box(sim.scene);
   ObstacleList obs = box.obs;
   double top[3] = {box.hi[0], box.hi[1], box.hi[2]};
-  Vec3f* x = sim.particles.x.data();
-  const Vec3f* rest = sim.particles.rest.data();
-  const int* body = sim.particles.body.data();
-  const int* mat = sim.particles.material.data();
+  const ParticleView P = sim.particles.view();
   for (int round = 0; round <= kContactPasses; ++round) {
     bool any = false;
     for (int s : which) any = any || s;
@@ -264,7 +259,7 @@ void unsqueeze(Simulation& sim, std::vector<int> which) {
     const int* sq = on.data();
     move_members(
         sim, on, FLOE_LAMBDA(Index p, double q[3]) {
-          int m = mat[p];
+          int m = P.material[p];
           double u[3] = {0, 0, 0}, pushed[3] = {0, 0, 0};
           keep_off_walls(q, u, w.lo[m], w.hi[m], obs, top, w.lo[m], pushed);
         });
@@ -280,16 +275,16 @@ void unsqueeze(Simulation& sim, std::vector<int> which) {
     goals.from_host(table);
     const BodyGoalRow* G = goals.data();
     FLOE_FOR(sim.exec, sim.particles.size(), p, {
-      int b = body[p];
+      int b = P.body[p];
       if (b < 0 || !sq[b]) return;
-      x[p] = goal_position(G[b], Vec3d(rest[p])).to_float();  // Eq. 13
+      P.x[p] = goal_position(G[b], Vec3d(P.rest[p])).to_float();  // Eq. 13
     });
     RigidMoves m = rigid_moves(sim, contact(sim, Pass{false, true, false}).deepest);
     translate_rigid_bodies(sim, m.t);
     which = m.squeezed;
   }
   // Still wider than the box: its particles stay inside the walls one by one
-  // this step (the only case where contact bends a rigid body), and the run log
+  // this step (the only case where contact bends a rigid P.body), and the run log
   // says so.
   move_members(
       sim, on_backend(sim, which), FLOE_LAMBDA(Index, double q[3]) { box.keep(q); });
@@ -297,10 +292,11 @@ void unsqueeze(Simulation& sim, std::vector<int> which) {
   MPI_Comm_rank(sim.dec.comm, &rank);
   for (size_t b = 0; b < which.size() && rank == 0; ++b)
     if (which[b])
-      std::fprintf(stderr,
-                   "floe: step %lld: rigid body %zu is wider than the box; kept inside it particle "
-                   "by particle\n",
-                   (long long)sim.step, b);
+      std::fprintf(
+          stderr,
+          "floe: step %lld: rigid P.body %zu is wider than the box; kept inside it particle "
+          "by particle\n",
+          (long long)sim.step, b);
 }
 
 /// Two bodies in contact exchange one impulse along the pair's mean normal,
