@@ -97,26 +97,24 @@ CellHeat particles_to_cells(Simulation& sim) {
   sim.halo.gather({c.m, c.T, c.b});
   return c;
 }
+/// The Eq. 21 system on this rank's cells: each cell's kind (an unknown where it
+/// holds particles, held in a source, or out of the system), a held cell's
+/// temperature, and the rows' diagonal and right-hand side; the faces'
+/// conductances go to the grid's coef fields.
+struct HeatSystem {
+  Array<int> kind;
+  Array<double> fixed, diag, rhs;
+};
 
-}  // namespace
-
-void diffuse_heat(Simulation& sim, double dt) {
-  const Exec& ex = sim.exec;
-  MacGrid& g = sim.grid;
-  GridView v = g.view;
-  CellHeat c = particles_to_cells(sim);
+/// Cells: unknown (holds particles), held (in a source), or out of the system.
+void mark_heat_cells(Simulation& sim, const CellHeat& c, HeatSystem& h) {
+  GridView v = sim.grid.view;
   SourceList src = source_list(sim.scene);
-  Index n = v.count();
-  Array<int> kind(ex, n);
-  Array<double> diag(ex, n), rhs(ex, n), fixed(ex, n);
-  int* K = kind.data();
-  double *D = diag.data(), *B = rhs.data(), *F = fixed.data();
-  const double *m = c.m.data(), *T = c.T.data(), *b = c.b.data();
-  const int* solid = g.solid.data();
-  double *k0 = g.coef[0].data(), *k1 = g.coef[1].data(), *k2 = g.coef[2].data();
-  double scale = dt / (v.h * v.h);
-  // Cells: unknown (holds particles), fixed (in a source), or out of the system.
-  FLOE_FOR(ex, n, l, {
+  int* K = h.kind.data();
+  double* F = h.fixed.data();
+  const double* m = c.m.data();
+  const int* solid = sim.grid.solid.data();
+  FLOE_FOR(sim.exec, v.count(), l, {
     int i, j, k;
     v.ijk(l, i, j, k);
     double p[3] = {(i + 0.5) * v.h, (j + 0.5) * v.h, (k + 0.5) * v.h}, t = 0;
@@ -124,8 +122,17 @@ void diffuse_heat(Simulation& sim, double dt) {
     F[l] = is_fixed ? t : 0.0;
     K[l] = is_fixed ? kHeldCell : (m[l] > 0 && !solid[l] ? kLiquid : kAir);
   });
-  // Faces: conductance dt b_f / h^2 with the mean diffusivity of the two cells.
-  FLOE_FOR(ex, n, l, {
+}
+
+/// Faces: conductance dt b_f / h^2 with the mean diffusivity of the two cells.
+void heat_faces(Simulation& sim, const CellHeat& c, const HeatSystem& h, double dt) {
+  GridView v = sim.grid.view;
+  const int* K = h.kind.data();
+  const double* b = c.b.data();
+  double *k0 = sim.grid.coef[0].data(), *k1 = sim.grid.coef[1].data(),
+         *k2 = sim.grid.coef[2].data();
+  double scale = dt / (v.h * v.h);
+  FLOE_FOR(sim.exec, v.count(), l, {
     double* kf[3] = {k0, k1, k2};
     for (int a = 0; a < 3; ++a) {
       // o exists only where l has a low cell (the first layer has none).
@@ -137,7 +144,17 @@ void diffuse_heat(Simulation& sim, double dt) {
       kf[a][l] = scale * face_diffusivity(K[l], K[o], b[l], b[o]);
     }
   });
-  FLOE_FOR(ex, n, l, {
+}
+
+/// The rows of Eq. 21 (heat_row); cells out of the system get the identity.
+void heat_rows(Simulation& sim, const CellHeat& c, HeatSystem& h) {
+  GridView v = sim.grid.view;
+  const int* K = h.kind.data();
+  const double *F = h.fixed.data(), *m = c.m.data(), *T = c.T.data();
+  double *D = h.diag.data(), *B = h.rhs.data();
+  const double *k0 = sim.grid.coef[0].data(), *k1 = sim.grid.coef[1].data(),
+               *k2 = sim.grid.coef[2].data();
+  FLOE_FOR(sim.exec, v.count(), l, {
     int i, j, k;
     v.ijk(l, i, j, k);
     if (K[l] != kLiquid || !v.interior(i, j, k)) {
@@ -147,38 +164,65 @@ void diffuse_heat(Simulation& sim, double dt) {
     const double* kf[3] = {k0, k1, k2};
     heat_row(v, K, kf, F, m[l], T[l], l, D[l], B[l]);  // Eq. 21
   });
-  std::vector<int> hk = kind.to_host();
+}
+
+/// The new cell temperatures (the heat solver, PETSc), ghost cells filled.
+Array<double> solve_heat(Simulation& sim, const CellHeat& c, const HeatSystem& h) {
+  MacGrid& g = sim.grid;
+  std::vector<int> hk = h.kind.to_host();
   std::vector<double> hT = c.T.to_host();
   std::array<std::vector<double>, 3> hc = {g.coef[0].to_host(), g.coef[1].to_host(),
                                            g.coef[2].to_host()};
-  SolveReport r = sim.heat->solve(v, hk, diag.to_host(), hc, rhs.to_host(), hT);
+  SolveReport r = sim.heat->solve(g.view, hk, h.diag.to_host(), hc, h.rhs.to_host(), hT);
   if (!r.converged)
     throw std::runtime_error("heat solve did not converge at step " + std::to_string(sim.step + 1) +
                              " (" + r.reason + ")");
-  Array<double> Tn(ex, 0);
+  Array<double> Tn(sim.exec, 0);
   Tn.from_host(hT);
   sim.halo.gather({Tn});
-  // dT on the cells; source cells pull their particles to the source temperature.
-  double* dT = diag.data();
-  const double* tn = Tn.data();
-  FLOE_FOR(ex, n, l, {
+  return Tn;
+}
+
+/// dT on the cells (source cells pull their particles to the source
+/// temperature), then T_p + dT (Sec. 5.3) blended with the new grid
+/// temperature as Eq. 3 blends velocities, so a particle's offset from its
+/// neighbours (a sharp initial front) fades instead of staying forever. Both
+/// parts carry the same total heat: sum_p w_pc T_p = W_c T_c, so the blend
+/// keeps it. The grid temperature stays for probes and frames.
+void heat_to_particles(Simulation& sim, const CellHeat& c, HeatSystem& h, const Array<double>& Tn) {
+  MacGrid& g = sim.grid;
+  GridView v = g.view;
+  Index n = v.count();
+  const int* K = h.kind.data();
+  const double *F = h.fixed.data(), *m = c.m.data(), *T = c.T.data(), *tn = Tn.data();
+  double* dT = h.diag.data();  // the rows are solved: their storage is free
+  double* Tgrid = h.rhs.data();
+  FLOE_FOR(sim.exec, n, l, {
     dT[l] = K[l] == kLiquid ? tn[l] - T[l] : (K[l] == kHeldCell && m[l] > 0 ? F[l] - T[l] : 0.0);
+    Tgrid[l] = T[l] + dT[l];
   });
-  // T_p + dT (Sec. 5.3), blended with the new grid temperature as Eq. 3 blends
-  // velocities, so a particle's offset from its neighbours (a sharp initial
-  // front) fades instead of staying forever. Both parts carry the same total
-  // heat: sum_p w_pc T_p = W_c T_c, so the blend keeps it.
-  double* Tgrid = rhs.data();
-  FLOE_FOR(ex, n, l, { Tgrid[l] = T[l] + dT[l]; });
-  if (g.temperature.size() != n) g.temperature = Array<double>(ex, n);
-  g.temperature.assign(rhs);  // for probes and frames
+  if (g.temperature.size() != n) g.temperature = Array<double>(sim.exec, n);
+  g.temperature.assign(h.rhs);
   const ParticleView P = sim.particles.view();
   double a = sim.scene.flip.ratio;
-  FLOE_FOR(ex, sim.particles.size(), p, {
+  FLOE_FOR(sim.exec, sim.particles.size(), p, {
     Stencil st = stencil(v, P.x[p].x, P.x[p].y, P.x[p].z, 0.5, 0.5, 0.5);
     P.temperature[p] = float(blended_temperature(P.temperature[p], interpolate(v, st, dT),
                                                  interpolate(v, st, Tgrid), a));
   });
+}
+
+}  // namespace
+
+void diffuse_heat(Simulation& sim, double dt) {
+  CellHeat c = particles_to_cells(sim);
+  Index n = sim.grid.view.count();
+  HeatSystem h{Array<int>(sim.exec, n), Array<double>(sim.exec, n), Array<double>(sim.exec, n),
+               Array<double>(sim.exec, n)};
+  mark_heat_cells(sim, c, h);
+  heat_faces(sim, c, h, dt);
+  heat_rows(sim, c, h);
+  heat_to_particles(sim, c, h, solve_heat(sim, c, h));
 }
 
 }  // namespace floe
