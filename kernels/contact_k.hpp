@@ -36,6 +36,14 @@ FLOE_HD inline void keep_off_walls(double q[3], double u[3], double lo, const do
   }
 }
 
+/// \brief Fig. 4a's friction on a soft body's particle the walls moved by
+/// `pushed` (keep_off_walls): its velocity along the wall, on every axis it
+/// was not pushed along, loses the share d.
+FLOE_HD inline void wall_friction(double u[3], const double pushed[3], double d) {
+  for (int a = 0; a < 3; ++a)
+    if (pushed[a] == 0) u[a] *= 1.0 - d;
+}
+
 /// \brief Index of the owned cell that holds point p, or -1 where this rank
 /// does not own it.
 FLOE_HD inline Index owned_cell_of(const GridView& v, const Vec3f& p) {

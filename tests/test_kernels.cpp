@@ -72,6 +72,14 @@ TEST(ContactKernels, AnObstacleGrownByLambdaHPushesOutThroughItsNearestOpenFace)
   EXPECT_DOUBLE_EQ(u[2], 0.0);
 }
 
+TEST(ContactKernels, Fig4aFrictionTakesTheShareDOfTheVelocityAlongTheWall) {
+  double u[3] = {1.0, -2.0, 4.0}, pushed[3] = {0.0, 0.01, 0.0};  // pushed up off the floor
+  floe::wall_friction(u, pushed, 0.25);
+  EXPECT_DOUBLE_EQ(u[0], 0.75);
+  EXPECT_DOUBLE_EQ(u[1], -2.0);  // the normal component is the contact's (Eq. 18)
+  EXPECT_DOUBLE_EQ(u[2], 3.0);
+}
+
 TEST(ContactKernels, OwnedCellOfAPoint) {
   SmallGrid g;
   floe::Vec3f in{0.3f, 0.6f, 0.9f}, out{1.1f, 0.5f, 0.5f};

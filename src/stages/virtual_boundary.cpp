@@ -201,9 +201,7 @@ ContactSums contact(Simulation& sim, Pass pass) {
     if (!rg[b]) {  // a soft body: this particle alone
       if (walled && pass.velocities) {
         atomic_add_keyed<3>(P + 3 * b, b, pushed);  // summed over the body, Eq. 18
-        // Friction: the velocity along the wall loses the share d (Fig. 4a).
-        for (int a = 0; a < 3; ++a)
-          if (pushed[a] == 0) u[a] *= 1.0 - w.d[m];
+        wall_friction(u, pushed, w.d[m]);            // Fig. 4a
       }
       if (pass.velocities) pt.v[p] = Vec3f{float(u[0]), float(u[1]), float(u[2])};
       pt.x[p] = Vec3f{float(q[0]), float(q[1]), float(q[2])};
