@@ -1,7 +1,5 @@
 #include "floe/checkpoint.hpp"
 
-#include "floe/balance.hpp"
-
 #include <algorithm>
 #include <filesystem>
 
@@ -191,7 +189,8 @@ void write_checkpoint(Simulation& sim, const std::string& out, int keep) {
   // Where the cut planes were (they follow the work): a restart on as many
   // ranks takes the same boxes, and so continues bit for bit.
   std::vector<int> cuts;
-  for (int a = 0; a < 3; ++a) cuts.insert(cuts.end(), sim.dec.counts[a].begin(), sim.dec.counts[a].end());
+  for (int a = 0; a < 3; ++a)
+    cuts.insert(cuts.end(), sim.dec.counts[a].begin(), sim.dec.counts[a].end());
   long long nc = (long long)cuts.size();
   h5::write_rows(g, "cuts", H5T_NATIVE_INT, cuts.data(), nc, 0, first ? nc : 0, 1, dxpl);
   H5Gclose(g);
@@ -229,81 +228,118 @@ void write_checkpoint(Simulation& sim, const std::string& out, int keep) {
   reset_solvers(sim);
 }
 
-void read_checkpoint(Simulation& sim, const std::string& path) {
-  MPI_Comm comm = sim.dec.comm;
-  auto fail = [&](const std::string& why) {
-    throw CheckpointError("checkpoint " + path + ": " + why);
-  };
-  if (!fs::is_regular_file(path)) fail("no such file");
-  // The HDF5 library prints its own error stack on a bad file; ours says it better.
+namespace {
+
+[[noreturn]] void bad_checkpoint(const std::string& path, const std::string& why) {
+  throw CheckpointError("checkpoint " + path + ": " + why);
+}
+
+/// Opens the file on every rank; HDF5's own error stack is silenced while it
+/// tries (on a bad file ours says it better).
+hid_t open_checkpoint(const std::string& path, MPI_Comm comm) {
+  if (!fs::is_regular_file(path)) bad_checkpoint(path, "no such file");
   H5E_auto2_t old_func;
   void* old_data;
   H5Eget_auto2(H5E_DEFAULT, &old_func, &old_data);
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   hid_t file = h5::open_parallel(path, comm, false);
   H5Eset_auto2(H5E_DEFAULT, old_func, old_data);
-  if (file < 0) fail("not a readable HDF5 file (truncated or foreign)");
+  if (file < 0) bad_checkpoint(path, "not a readable HDF5 file (truncated or foreign)");
+  return file;
+}
+
+/// The run's clock and counters as the checkpoint holds them.
+struct CheckpointHeader {
+  double time = 0;
+  long long step = 0, melted = 0, released = 0;
+  int frame = 0, ranks = 0;
+};
+
+/// The header, checked: a floe checkpoint of this format version, written for
+/// this scene (and its --set), every attribute there.
+CheckpointHeader read_header(hid_t file, const Simulation& sim, const std::string& path) {
+  std::string format, hash;
+  int version = 0;
+  if (!h5::read_string(file, "format", format) || format != kFormat)
+    bad_checkpoint(path, "not a floe checkpoint");
+  if (!h5::read_attribute(file, "format_version", H5T_NATIVE_INT, &version) ||
+      version != kFormatVersion)
+    bad_checkpoint(path, "format version " + std::to_string(version) + ", this floe reads " +
+                             std::to_string(kFormatVersion));
+  if (!h5::read_string(file, "scene_hash", hash) || hash != sim.scene.text_hash)
+    bad_checkpoint(path, "written for another scene (hash " + hash + ", this scene and its --set " +
+                             sim.scene.text_hash + ")");
+  CheckpointHeader h;
+  bool ok = h5::read_attribute(file, "time", H5T_NATIVE_DOUBLE, &h.time) &&
+            h5::read_attribute(file, "step", H5T_NATIVE_INT64, &h.step) &&
+            h5::read_attribute(file, "frame", H5T_NATIVE_INT, &h.frame) &&
+            h5::read_attribute(file, "ranks", H5T_NATIVE_INT, &h.ranks) &&
+            h5::read_attribute(file, "melted", H5T_NATIVE_INT64, &h.melted) &&
+            h5::read_attribute(file, "released", H5T_NATIVE_INT64, &h.released);
+  if (!ok) bad_checkpoint(path, "an attribute is missing");
+  return h;
+}
+
+/// On the rank count that wrote it, the cut planes it stored (the boxes re-cut
+/// to them), so that each rank's rows are its own again.
+void take_cuts(Simulation& sim, hid_t file, const std::string& path) {
+  if (H5Lexists(file, "/particles/cuts", H5P_DEFAULT) <= 0) return;
+  const Int3& dims = sim.dec.dims;
+  std::vector<int> flat(dims[0] + dims[1] + dims[2]);
+  if (h5::rows(file, "/particles/cuts") != (long long)flat.size())
+    bad_checkpoint(path, "its cut planes are for another rank grid");
+  h5::read_rows(file, "/particles/cuts", H5T_NATIVE_INT, flat.data(), 0, (long long)flat.size(), 1);
+  Cuts cuts;
+  for (int a = 0, at = 0; a < 3; at += dims[a], ++a)
+    cuts[a].assign(flat.begin() + at, flat.begin() + at + dims[a]);
+  if (cuts != sim.dec.counts) apply_cuts(sim, cuts);
+}
+
+/// This rank's particles: its own rows on the rank count that wrote them;
+/// on another, every rank reads all rows a block at a time and keeps its own.
+/// Checked to add up to the file's rows over all ranks.
+HostParticles read_my_particles(Simulation& sim, hid_t file, int ranks, const std::string& path) {
+  long long total = h5::rows(file, "/particles/x");
+  HostParticles mine;
+  if (ranks == sim.dec.size) {
+    take_cuts(sim, file, path);
+    std::vector<long long> counts(ranks);
+    h5::read_rows(file, "/particles/rank_counts", H5T_NATIVE_INT64, counts.data(), 0, ranks, 1);
+    long long offset = 0;
+    for (int r = 0; r < sim.dec.rank; ++r) offset += counts[r];
+    mine = read_slice(file, sim.particles.columns, offset, counts[sim.dec.rank]);
+  } else {
+    mine.columns = sim.particles.columns;
+    const long long block = 1 << 20;
+    for (long long at = 0; at < total; at += block) {
+      HostParticles part =
+          keep_owned(sim, read_slice(file, sim.particles.columns, at, std::min(block, total - at)));
+      zip_columns(mine, part, [](auto& col, const auto& src) {
+        col.insert(col.end(), src.begin(), src.end());
+      });
+    }
+  }
+  long long n = mine.size(), sum = 0;
+  MPI_Allreduce(&n, &sum, 1, MPI_LONG_LONG, MPI_SUM, sim.dec.comm);
+  if (sum != total)
+    bad_checkpoint(path, "its particles do not add up (" + std::to_string(sum) + " of " +
+                             std::to_string(total) + ")");
+  return mine;
+}
+
+}  // namespace
+
+void read_checkpoint(Simulation& sim, const std::string& path) {
+  hid_t file = open_checkpoint(path, sim.dec.comm);
   struct Closer {
     hid_t f;
     ~Closer() { H5Fclose(f); }
   } closer{file};
-  std::string format, hash;
-  int version = 0, frame = 0, ranks = 0;
-  long long step = 0, melted = 0, released = 0;
-  if (!h5::read_string(file, "format", format) || format != kFormat) fail("not a floe checkpoint");
-  if (!h5::read_attribute(file, "format_version", H5T_NATIVE_INT, &version) ||
-      version != kFormatVersion)
-    fail("format version " + std::to_string(version) + ", this floe reads " +
-         std::to_string(kFormatVersion));
-  if (!h5::read_string(file, "scene_hash", hash) || hash != sim.scene.text_hash)
-    fail("written for another scene (hash " + hash + ", this scene and its --set " +
-         sim.scene.text_hash + ")");
-  bool ok = h5::read_attribute(file, "time", H5T_NATIVE_DOUBLE, &sim.time) &&
-            h5::read_attribute(file, "step", H5T_NATIVE_INT64, &step) &&
-            h5::read_attribute(file, "frame", H5T_NATIVE_INT, &frame) &&
-            h5::read_attribute(file, "ranks", H5T_NATIVE_INT, &ranks) &&
-            h5::read_attribute(file, "melted", H5T_NATIVE_INT64, &melted) &&
-            h5::read_attribute(file, "released", H5T_NATIVE_INT64, &released);
-  if (!ok) fail("an attribute is missing");
+  CheckpointHeader h = read_header(file, sim, path);
   try {
-    long long total = h5::rows(file, "/particles/x");
-    HostParticles mine;
-    if (ranks == sim.dec.size && H5Lexists(file, "/particles/cuts", H5P_DEFAULT) > 0) {
-      const Int3& dims = sim.dec.dims;
-      std::vector<int> flat(dims[0] + dims[1] + dims[2]);
-      if (h5::rows(file, "/particles/cuts") != (long long)flat.size())
-        fail("its cut planes are for another rank grid");
-      h5::read_rows(file, "/particles/cuts", H5T_NATIVE_INT, flat.data(), 0, (long long)flat.size(), 1);
-      Cuts cuts;
-      for (int a = 0, at = 0; a < 3; at += dims[a], ++a)
-        cuts[a].assign(flat.begin() + at, flat.begin() + at + dims[a]);
-      if (cuts != sim.dec.counts) apply_cuts(sim, cuts);
-    }
-    if (ranks == sim.dec.size) {
-      std::vector<long long> counts(ranks);
-      h5::read_rows(file, "/particles/rank_counts", H5T_NATIVE_INT64, counts.data(), 0, ranks, 1);
-      long long offset = 0;
-      for (int r = 0; r < sim.dec.rank; ++r) offset += counts[r];
-      mine = read_slice(file, sim.particles.columns, offset, counts[sim.dec.rank]);
-    } else {
-      // Another rank count: every rank reads all rows, a block at a time, and keeps its own.
-      mine.columns = sim.particles.columns;
-      const long long block = 1 << 20;
-      for (long long at = 0; at < total; at += block) {
-        HostParticles part = keep_owned(
-            sim, read_slice(file, sim.particles.columns, at, std::min(block, total - at)));
-        zip_columns(mine, part, [](auto& col, const auto& src) {
-          col.insert(col.end(), src.begin(), src.end());
-        });
-      }
-    }
-    long long n = mine.size(), sum = 0;
-    MPI_Allreduce(&n, &sum, 1, MPI_LONG_LONG, MPI_SUM, comm);
-    if (sum != total)
-      fail("its particles do not add up (" + std::to_string(sum) + " of " + std::to_string(total) +
-           ")");
+    HostParticles mine = read_my_particles(sim, file, h.ranks, path);
     long long nb = h5::rows(file, "/bodies");
-    if (nb != (long long)sim.bodies.size()) fail("it has another number of bodies");
+    if (nb != (long long)sim.bodies.size()) bad_checkpoint(path, "it has another number of bodies");
     std::vector<double> bodies(nb * kBodyState);
     h5::read_rows(file, "/bodies", H5T_NATIVE_DOUBLE, bodies.data(), 0, nb, kBodyState);
     hid_t dxpl = H5Pcreate(H5P_DATASET_XFER);
@@ -315,12 +351,13 @@ void read_checkpoint(Simulation& sim, const std::string& path) {
   } catch (const CheckpointError&) {
     throw;
   } catch (const std::exception& e) {
-    fail(e.what());
+    bad_checkpoint(path, e.what());
   }
-  sim.step = step;
-  sim.frame = frame;
-  sim.report.melted = melted;
-  sim.report.released = released;
+  sim.time = h.time;
+  sim.step = h.step;
+  sim.frame = h.frame;
+  sim.report.melted = h.melted;
+  sim.report.released = h.released;
   reset_solvers(sim);
   build_level_set(sim, 0.0);
 }
