@@ -211,10 +211,8 @@ void Halo::round(const std::vector<Link>& links, std::initializer_list<HaloField
   char* send = dev_send_.data();
   char* recv = dev_recv_.data();
   if (staged_) {
-    host_send_.resize(bytes[0]);
-    host_recv_.resize(bytes[1]);
-    memory::copy(host_send_.data(), false, send, dev_send_.on_device(), bytes[0]);
-    send = host_send_.data(), recv = host_recv_.data();
+    send = host_send_.reserve(bytes[0]), recv = host_recv_.reserve(bytes[1]);
+    memory::copy(send, false, dev_send_.data(), dev_send_.on_device(), bytes[0]);
   }
   std::vector<MPI_Request> req;
   req.reserve(2 * links.size());

@@ -99,7 +99,7 @@ class Halo {
   std::vector<Link> gather_, scatter_, faces_;
   Array<char> dev_send_, dev_recv_;
   Array<HaloSegment> segments_;
-  std::vector<char> host_send_, host_recv_;
+  PinnedBuffer host_send_, host_recv_;  // staging (staged_ only)
 };
 
 }  // namespace floe

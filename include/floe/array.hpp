@@ -16,10 +16,43 @@ void release(Backend where, void* p);
 /// Copies bytes between spaces; each side says whether it is device memory.
 void copy(void* dst, bool dst_device, const void* src, bool src_device, std::size_t bytes);
 void zero(Backend where, void* p, std::size_t bytes);
+/// Host memory the device copies reach by DMA (page-locked; plain host memory in a
+/// build without CUDA or where the driver refuses), for staging buffers.
+void* allocate_pinned(std::size_t bytes);
+void release_pinned(void* p);
 /// Most bytes held at once in a space by floe's arrays on this rank (the
 /// pipeline's StageClock says in which stage it was reached).
 std::size_t peak_bytes(Backend where);
 }  // namespace memory
+
+/// \brief A growable host buffer of pinned memory (memory::allocate_pinned):
+/// the halo's staging between device buffers and MPI.
+class PinnedBuffer {
+ public:
+  PinnedBuffer() = default;
+  PinnedBuffer(const PinnedBuffer&) = delete;
+  PinnedBuffer& operator=(const PinnedBuffer&) = delete;
+  PinnedBuffer(PinnedBuffer&& o) noexcept { std::swap(data_, o.data_), std::swap(size_, o.size_); }
+  PinnedBuffer& operator=(PinnedBuffer&& o) noexcept {
+    std::swap(data_, o.data_), std::swap(size_, o.size_);
+    return *this;
+  }
+  ~PinnedBuffer() { memory::release_pinned(data_); }
+  /// \brief At least `bytes` (the contents go when it grows).
+  char* reserve(std::size_t bytes) {
+    if (bytes > size_) {
+      memory::release_pinned(data_);
+      data_ = static_cast<char*>(memory::allocate_pinned(bytes));
+      size_ = bytes;
+    }
+    return data_;
+  }
+  char* data() { return data_; }
+
+ private:
+  char* data_ = nullptr;
+  std::size_t size_ = 0;
+};
 
 template <class T>
 class Array {

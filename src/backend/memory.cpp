@@ -139,6 +139,36 @@ void copy(void* dst, bool dst_device, const void* src, bool src_device, std::siz
   in_parts(bytes, [&](std::size_t at, std::size_t part) { std::memcpy(d + at, from + at, part); });
 }
 
+void* allocate_pinned(std::size_t bytes) {
+  if (bytes == 0) return nullptr;
+  void* p = nullptr;
+#if defined(FLOE_HAVE_CUDA)
+  if (cudaMallocHost(&p, bytes) == cudaSuccess) {
+    note(Backend::cpu, p, bytes);
+    return p;
+  }
+  cudaGetLastError();  // no device here: plain host memory does
+#endif
+  p = std::malloc(bytes);
+  if (!p) throw std::bad_alloc();
+  note(Backend::cpu, p, bytes);
+  return p;
+}
+
+void release_pinned(void* p) {
+  if (!p) return;
+  forget(Backend::cpu, p);
+#if defined(FLOE_HAVE_CUDA)
+  cudaPointerAttributes a{};
+  if (cudaPointerGetAttributes(&a, p) == cudaSuccess && a.type == cudaMemoryTypeHost) {
+    cudaFreeHost(p);
+    return;
+  }
+  cudaGetLastError();
+#endif
+  std::free(p);
+}
+
 void zero(Backend where, void* p, std::size_t bytes) {
 #if defined(FLOE_HAVE_CUDA)
   if (where == Backend::cuda) {
