@@ -32,21 +32,27 @@ double pressure_to_pascals(const Simulation& sim) {
   return sim.report.dt > 0 ? rho * sim.scene.h / sim.report.dt : 0.0;
 }
 
+namespace {
+/// |v|^2 and |v| of a particle, in double.
+FLOE_HD inline double squared_speed(const Vec3f& v) {
+  return double(v.x) * v.x + double(v.y) * v.y + double(v.z) * v.z;
+}
+FLOE_HD inline double particle_speed(const Vec3f& v) {
+  return sqrt(squared_speed(v));
+}
+}  // namespace
+
 Totals measure(Simulation& sim) {
   const Exec& ex = sim.exec;
-  const Vec3f* v = sim.particles.v.data();
-  const Vec3f* x = sim.particles.x.data();
-  const int* mat = sim.particles.material.data();
+  const ParticleView P = sim.particles.view();
   const MaterialTable mt = sim.materials;
   Index n = sim.particles.size();
   double local[5];
   local[0] = double(n);
-  const float* tp = sim.particles.temperature.data();
-  local[3] = sim.particles.columns.thermal ? FLOE_SUM(ex, n, p, { return double(tp[p]); }) : 0.0;
-  local[1] = FLOE_SUM(ex, n, p, {
-    double s2 = double(v[p].x) * v[p].x + double(v[p].y) * v[p].y + double(v[p].z) * v[p].z;
-    return 0.5 * mt.mass[mat[p]] * s2;
-  });
+  local[3] = sim.particles.columns.thermal
+                 ? FLOE_SUM(ex, n, p, { return double(P.temperature[p]); })
+                 : 0.0;
+  local[1] = FLOE_SUM(ex, n, p, { return 0.5 * mt.mass[P.material[p]] * squared_speed(P.v[p]); });
   GridView gv = sim.grid.view;
   const double* frac = sim.grid.fraction.data();
   double cell_volume = gv.h * gv.h * gv.h;
@@ -56,20 +62,18 @@ Totals measure(Simulation& sim) {
     return gv.owned(i, j, k) ? (frac[l] < 1.0 ? frac[l] : 1.0) * cell_volume : 0.0;
   });
   // The liquid: every particle that is neither air nor part of a solid body.
-  const int* body = sim.particles.body.data();
   double particle_volume = cell_volume / sim.scene.flip.particles_per_cell;
   local[4] = particle_volume * FLOE_SUM(ex, n, p, {
-               int m = mat[p];
-               bool solid = body && body[p] >= 0 && mt.solid[m];
+               int m = P.material[p];
+               bool solid = P.body && P.body[p] >= 0 && mt.solid[m];
                return mt.air[m] || solid ? 0.0 : 1.0;
              });
   double lmax[2];
-  lmax[0] = FLOE_MAX(ex, n, p, {
-    return std::sqrt(double(v[p].x) * v[p].x + double(v[p].y) * v[p].y + double(v[p].z) * v[p].z);
-  });
+  lmax[0] = FLOE_MAX(ex, n, p, { return particle_speed(P.v[p]); });
   // 1 where any coordinate or component is not finite (NaN compares false).
   lmax[1] = FLOE_MAX(ex, n, p, {
-    double s = double(x[p].x) + x[p].y + x[p].z + v[p].x + v[p].y + v[p].z;
+    const Vec3f &x = P.x[p], &v = P.v[p];
+    double s = double(x.x) + x.y + x.z + v.x + v.y + v.z;
     return (s - s == 0.0) ? 0.0 : 1.0;
   });
   double global[5], gmax[2];
@@ -88,9 +92,7 @@ Totals measure(Simulation& sim) {
 
 double choose_dt(Simulation& sim, double until) {
   const Vec3f* v = sim.particles.v.data();
-  double local = FLOE_MAX(sim.exec, sim.particles.size(), p, {
-    return std::sqrt(double(v[p].x) * v[p].x + double(v[p].y) * v[p].y + double(v[p].z) * v[p].z);
-  });
+  double local = FLOE_MAX(sim.exec, sim.particles.size(), p, { return particle_speed(v[p]); });
   double umax = 0;
   sim.dec.allreduce(&local, &umax, 1, MPI_MAX);
   if (!std::isfinite(umax))
