@@ -84,14 +84,13 @@ double box_eps(const Scene& s) {
 std::vector<double> room(Simulation& sim, const std::vector<int>& which) {
   int nb = int(sim.bodies.size());
   std::vector<double> local(6 * nb, -1e300), out(6 * nb);
-  const Vec3f* x = sim.particles.x.data();
-  const int* body = sim.particles.body.data();
+  const ParticleView pt = sim.particles.view();
   for (int b = 0; b < nb; ++b)
     for (int a = 0; a < 3 && which[b]; ++a)
       for (int side = 0; side < 2; ++side) {
         double sign = side ? -1.0 : 1.0;  // the highest coordinate, and minus the lowest
         local[6 * b + 3 * side + a] = FLOE_MAX(sim.exec, sim.particles.size(), p, {
-          return body[p] == b ? sign * double((&x[p].x)[a]) : -1e300;
+          return pt.body[p] == b ? sign * double((&pt.x[p].x)[a]) : -1e300;
         });
       }
   sim.dec.allreduce(local.data(), out.data(), 6 * nb, MPI_MAX);
@@ -201,7 +200,7 @@ ContactSums contact(Simulation& sim, Pass pass) {
     if (!rg[b]) {  // a soft body: this particle alone
       if (walled && pass.velocities) {
         atomic_add_keyed<3>(P + 3 * b, b, pushed);  // summed over the body, Eq. 18
-        wall_friction(u, pushed, w.d[m]);            // Fig. 4a
+        wall_friction(u, pushed, w.d[m]);           // Fig. 4a
       }
       if (pass.velocities) pt.v[p] = Vec3f{float(u[0]), float(u[1]), float(u[2])};
       pt.x[p] = Vec3f{float(q[0]), float(q[1]), float(q[2])};
@@ -370,9 +369,9 @@ Array<int> particles_per_cell(Simulation& sim) {
   Array<int> n(sim.exec, v.count());
   n.zero();
   int* c = n.data();
-  const Vec3f* x0 = sim.particles.x0.data();
+  const ParticleView pt = sim.particles.view();
   FLOE_FOR(sim.exec, sim.particles.size(), p, {
-    Index l = owned_cell_of(v, x0[p]);
+    Index l = owned_cell_of(v, pt.x0[p]);
     if (l >= 0) atomic_add(c + l, 1);
   });
   return n;
@@ -382,13 +381,12 @@ Array<int> particles_per_cell(Simulation& sim) {
 /// wall or an obstacle: most steps none is, and then nothing needs counting.
 bool rigid_beside_walls(Simulation& sim, const Array<int>& rigid) {
   GridView v = sim.grid.view;
-  const int *solid = sim.grid.solid.data(), *body = sim.particles.body.data();
-  const int* rig = rigid.data();
-  const Vec3f* x0 = sim.particles.x0.data();
+  const int *solid = sim.grid.solid.data(), *rig = rigid.data();
+  const ParticleView pt = sim.particles.view();
   double local = FLOE_SUM(sim.exec, sim.particles.size(), p, {
-    int b = body[p];
+    int b = pt.body[p];
     if (b < 0 || !rig[b]) return 0.0;
-    Index l = owned_cell_of(v, x0[p]);
+    Index l = owned_cell_of(v, pt.x0[p]);
     return l >= 0 && beside_solid(v, solid, l) ? 1.0 : 0.0;
   });
   double total = 0;
@@ -402,18 +400,17 @@ std::vector<double> wall_contacts(Simulation& sim, const Array<int>& rigid) {
   GridView v = sim.grid.view;
   Array<int> count = particles_per_cell(sim);
   Array<double> centres = body_centres(sim);
-  const int *n = count.data(), *solid = sim.grid.solid.data(), *body = sim.particles.body.data();
-  const int* rig = rigid.data();
+  const int *n = count.data(), *solid = sim.grid.solid.data(), *rig = rigid.data();
   const double *P = sim.grid.pressure.data(), *c = centres.data();
-  const Vec3f* x0 = sim.particles.x0.data();
+  const ParticleView pt = sim.particles.view();
   double unit = sim.materials.density[0] * v.h * v.h * v.h;  // rho_ref h^3
   return sum_over_bodies<6 * kWallRow>(
       sim, FLOE_LAMBDA(Index p, double* o) {
         double push[6] = {0, 0, 0, 0, 0, 0};
-        int b = body[p];
-        Index l = owned_cell_of(v, x0[p]);
+        int b = pt.body[p];
+        Index l = owned_cell_of(v, pt.x0[p]);
         if (rig[b] && l >= 0) wall_push_share(v, solid, P[l] * unit, n[l], l, push);
-        Vec3d r = Vec3d(x0[p]) - Vec3d(c[3 * b], c[3 * b + 1], c[3 * b + 2]);
+        Vec3d r = Vec3d(pt.x0[p]) - Vec3d(c[3 * b], c[3 * b + 1], c[3 * b + 2]);
         wall_contact_rows(push, r, o);
       });
 }
