@@ -23,6 +23,25 @@ struct SolidBins {
   Index n_local = 0;
 };
 
+/// The cell of point x, clamped into the rank's extent (ghost layers included).
+FLOE_HD inline Index clamped_cell(const GridView& v, const Vec3f& x) {
+  int c[3] = {int(floor(x.x / v.h)), int(floor(x.y / v.h)), int(floor(x.z / v.h))};
+  for (int a = 0; a < 3; ++a) {
+    int lo = v.lo[a] - kGhost, hi = v.lo[a] - kGhost + v.ex[a] - 1;
+    c[a] = c[a] < lo ? lo : (c[a] > hi ? hi : c[a]);
+  }
+  return v.idx(c[0], c[1], c[2]);
+}
+
+/// Whether particle i of the local particles P (i < nl) and then the ghosts
+/// (bodies bg, materials mg) is a solid's: only solids are obstacles; an
+/// immiscible liquid's particles are fluid here.
+FLOE_HD inline bool solid_particle(const ParticleView& P, const int* bg, const int* mg,
+                                   const MaterialTable& mt, Index nl, Index i) {
+  return i < nl ? P.body[i] >= 0 && mt.solid[P.material[i]]
+                : bg[i - nl] >= 0 && mt.solid[mg[i - nl]];
+}
+
 SolidBins bin_solids(Simulation& sim, ParticleSet& ghosts) {
   const Exec& ex = sim.exec;
   GridView v = sim.grid.view;
@@ -37,22 +56,9 @@ SolidBins bin_solids(Simulation& sim, ParticleSet& ghosts) {
   const int* mg = ghosts.material.data();
   const MaterialTable mt = sim.materials;
   Index nl = bins.n_local, n = nl + ghosts.size();
-  // Only solids are obstacles; an immiscible liquid's particles are fluid here.
-  auto is_solid = [=] FLOE_HD(Index i) {
-    return i < nl ? P.body[i] >= 0 && mt.solid[P.material[i]]
-                  : bg[i - nl] >= 0 && mt.solid[mg[i - nl]];
-  };
-  auto cell_of = [=] FLOE_HD(const Vec3f& x) {
-    int c[3] = {int(floor(x.x / v.h)), int(floor(x.y / v.h)), int(floor(x.z / v.h))};
-    for (int a = 0; a < 3; ++a) {
-      int lo = v.lo[a] - kGhost, hi = v.lo[a] - kGhost + v.ex[a] - 1;
-      c[a] = c[a] < lo ? lo : (c[a] > hi ? hi : c[a]);
-    }
-    return v.idx(c[0], c[1], c[2]);
-  };
   FLOE_FOR(ex, n, i, {
-    if (!is_solid(i)) return;
-    atomic_add(cnt + cell_of(i < nl ? P.x[i] : xg[i - nl]), 1);
+    if (!solid_particle(P, bg, mg, mt, nl, i)) return;
+    atomic_add(cnt + clamped_cell(v, i < nl ? P.x[i] : xg[i - nl]), 1);
   });
   Index total = exclusive_scan(ex, count);
   bins.slot = Array<int>(ex, total);
@@ -65,14 +71,14 @@ SolidBins bin_solids(Simulation& sim, ParticleSet& ghosts) {
   // macro argument cannot hold them).
   parallel_for(
       ex, n, FLOE_LAMBDA(Index i) {
-        if (!is_solid(i)) return;
+        if (!solid_particle(P, bg, mg, mt, nl, i)) return;
         bool local = i < nl;
         int at;
 #if defined(__CUDA_ARCH__)
-        at = atomicAdd(cur + cell_of(local ? P.x[i] : xg[i - nl]), 1);
+        at = atomicAdd(cur + clamped_cell(v, local ? P.x[i] : xg[i - nl]), 1);
 #else
 #pragma omp atomic capture
-        at = cur[cell_of(local ? P.x[i] : xg[i - nl])]++;
+        at = cur[clamped_cell(v, local ? P.x[i] : xg[i - nl])]++;
 #endif
         slot[at] = int(i);
       });
