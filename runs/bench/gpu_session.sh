@@ -4,7 +4,7 @@
 #   bash .device/run.sh bash runs/bench/gpu_session.sh suite   # CUDA suite on 1 and 2
 #        ranks; a 10M-particle frame written in and beside the step loop
 #   bash .device/run.sh bash runs/bench/gpu_session.sh quick   # the suite on 1 rank and
-#        the frame timing alone (about 5 minutes)
+#        the frame timing alone (about 5 minutes); `frames`: the frame timing first
 #   bash .device/run.sh bash runs/bench/gpu_session.sh scaling # 1, 2, 4 ranks sharing the
 #        GPU (scaling.sh, weak, 128^3 columns); the CPU backend on 1-16 host cores
 # Logs and tables go to $OUT (at most 8 files come back).
@@ -45,6 +45,14 @@ suite)
   { echo "== in the step loop"; frame_10m false; echo "== background"; frame_10m true; } \
     2>&1 | tee "$out/frame_10m.log"
   elapsed
+  ;;
+frames)
+  { echo "== in the step loop"; frame_10m false; echo "== background"; frame_10m true; } \
+    2>&1 | tee "$out/frame_10m.log"
+  elapsed
+  FLOE_TEST_BACKEND=cuda timeout 120 floe_tests --gtest_brief=1 > "$out/cuda_1rank.log" 2>&1
+  echo "rc $?" >> "$out/cuda_1rank.log"
+  summary "$out/cuda_1rank.log"; elapsed
   ;;
 quick)
   FLOE_TEST_BACKEND=cuda timeout 150 floe_tests --gtest_brief=1 > "$out/cuda_1rank.log" 2>&1
