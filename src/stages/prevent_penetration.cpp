@@ -102,7 +102,7 @@ void expel_fluid(Simulation& sim, double margin, double* J) {
       if (b == P.body[p]) continue;
       const BodyFrame& f = F[b];
       double d[3] = {P.x[p].x - f.c[0], P.x[p].y - f.c[1], P.x[p].z - f.c[2]}, q[3], n[3];
-      for (int r = 0; r < 3; ++r)  // rest space: q = R^T (P.x - c) + x_cm^0
+      for (int r = 0; r < 3; ++r)  // rest space: q = R^T (x - c) + x_cm^0
         q[r] = f.R[r] * d[0] + f.R[3 + r] * d[1] + f.R[6 + r] * d[2] + f.rest_com[r];
       if (!push_to_surface(f, q, margin, n)) continue;
       double xn[3], nw[3];
@@ -111,7 +111,7 @@ void expel_fluid(Simulation& sim, double margin, double* J) {
         xn[r] = f.c[r] + f.R[3 * r] * qr[0] + f.R[3 * r + 1] * qr[1] + f.R[3 * r + 2] * qr[2];
         nw[r] = f.R[3 * r] * n[0] + f.R[3 * r + 1] * n[1] + f.R[3 * r + 2] * n[2];
       }
-      box.keep(xn);  // a P.body beside a wall has its surface past the wall
+      box.keep(xn);  // a body beside a wall has its surface past the wall
       P.x[p] = Vec3f{float(xn[0]), float(xn[1]), float(xn[2])};
       double rel[3] = {P.v[p].x - f.v[0], P.v[p].y - f.v[1], P.v[p].z - f.v[2]};
       double vn = rel[0] * nw[0] + rel[1] * nw[1] + rel[2] * nw[2];

@@ -281,7 +281,7 @@ void unsqueeze(Simulation& sim, std::vector<int> which) {
     which = m.squeezed;
   }
   // Still wider than the box: its particles stay inside the walls one by one
-  // this step (the only case where contact bends a rigid P.body), and the run log
+  // this step (the only case where contact bends a rigid body), and the run log
   // says so.
   move_members(
       sim, on_backend(sim, which), FLOE_LAMBDA(Index, double q[3]) { box.keep(q); });
@@ -291,7 +291,7 @@ void unsqueeze(Simulation& sim, std::vector<int> which) {
     if (which[b])
       std::fprintf(
           stderr,
-          "floe: step %lld: rigid P.body %zu is wider than the box; kept inside it particle "
+          "floe: step %lld: rigid body %zu is wider than the box; kept inside it particle "
           "by particle\n",
           (long long)sim.step, b);
 }
