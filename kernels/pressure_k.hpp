@@ -69,9 +69,7 @@ FLOE_HD inline bool projected_face(const GridView& v, const int* solid, const in
     return true;
   }
   if (!fluid_face(v, cell, axis, l)) return false;
-  double p1 = cell[l] == kLiquid ? P[l] : side_pressure(cell, frac, P, l, m);
-  double p0 = cell[m] == kLiquid ? P[m] : side_pressure(cell, frac, P, m, l);
-  u -= coef * (p1 - p0);
+  u -= coef * (side_pressure(cell, frac, P, l, m) - side_pressure(cell, frac, P, m, l));
   return true;
 }
 

@@ -140,33 +140,28 @@ void copy(void* dst, bool dst_device, const void* src, bool src_device, std::siz
 }
 
 void* allocate_pinned(std::size_t bytes) {
-  if (bytes == 0) return nullptr;
-  void* p = nullptr;
 #if defined(FLOE_HAVE_CUDA)
-  if (cudaMallocHost(&p, bytes) == cudaSuccess) {
+  void* p = nullptr;
+  if (bytes > 0 && cudaMallocHost(&p, bytes) == cudaSuccess) {
     note(Backend::cpu, p, bytes);
     return p;
   }
   cudaGetLastError();  // no device here: plain host memory does
 #endif
-  p = std::malloc(bytes);
-  if (!p) throw std::bad_alloc();
-  note(Backend::cpu, p, bytes);
-  return p;
+  return allocate(Backend::cpu, bytes);
 }
 
 void release_pinned(void* p) {
-  if (!p) return;
-  forget(Backend::cpu, p);
 #if defined(FLOE_HAVE_CUDA)
   cudaPointerAttributes a{};
-  if (cudaPointerGetAttributes(&a, p) == cudaSuccess && a.type == cudaMemoryTypeHost) {
+  if (p && cudaPointerGetAttributes(&a, p) == cudaSuccess && a.type == cudaMemoryTypeHost) {
+    forget(Backend::cpu, p);
     cudaFreeHost(p);
     return;
   }
   cudaGetLastError();
 #endif
-  std::free(p);
+  release(Backend::cpu, p);
 }
 
 void zero(Backend where, void* p, std::size_t bytes) {

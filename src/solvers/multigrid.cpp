@@ -92,8 +92,7 @@ struct Fine {
   Exec ex;
   CellList own;
   double unknowns;
-  MPI_Comm comm;
-  comm::Clock* clock;
+  const Decomposition* dec;
 };
 
 }  // namespace
@@ -466,7 +465,7 @@ double dot(const Fine& f, const double* a, const double* b) {
         return a[l] * b[l];
       });
   double global = 0;
-  comm::allreduce(&local, &global, 1, MPI_SUM, f.comm, f.clock);
+  f.dec->allreduce(&local, &global, 1, MPI_SUM);
   return global;
 }
 
@@ -475,7 +474,7 @@ void remove_mean(const Fine& f, double* x) {
   CellList own = f.own;
   double local = FLOE_SUM(f.ex, own.size(), i, { return x[own(i)]; });
   double sum = 0;
-  comm::allreduce(&local, &sum, 1, MPI_SUM, f.comm, f.clock);
+  f.dec->allreduce(&local, &sum, 1, MPI_SUM);
   double mean = f.unknowns > 0 ? sum / f.unknowns : 0.0;
   FLOE_FOR(f.ex, own.size(), i, { x[own(i)] -= mean; });
 }
@@ -648,7 +647,7 @@ SolveReport MultigridSolver::solve(const CellSystem& sys, const Array<double>& r
     double owned = double(m.levels[0].cells().size());
     m.dec.allreduce(&owned, &unknowns, 1, MPI_SUM);
   }
-  Fine f{ex, m.levels[0].cells(), unknowns, m.comm, m.dec.clock.get()};
+  Fine f{ex, m.levels[0].cells(), unknowns, &m.dec};
   double *x = P.data(), *r = m.r.data(), *z = m.z.data(), *q = m.q.data();
   const double* b = rhs.data();
   true_residual(f, all, b, P, q, r, closed, halo);
