@@ -33,11 +33,11 @@ std::array<std::vector<double>, 3> work_planes(Simulation& sim) {
   Array<double> planes(sim.exec, Index(n[0]) + n[1] + n[2]);
   planes.zero();
   double* w = planes.data();
-  const Vec3f* x = sim.particles.x.data();
+  const ParticleView P = sim.particles.view();
   double h = sim.scene.h;
   int n0 = n[0], n1 = n[1], n2 = n[2];
   FLOE_FOR(sim.exec, sim.particles.size(), p, {
-    int c[3] = {int(floor(x[p].x / h)), int(floor(x[p].y / h)), int(floor(x[p].z / h))};
+    int c[3] = {int(floor(P.x[p].x / h)), int(floor(P.x[p].y / h)), int(floor(P.x[p].z / h))};
     int top[3] = {n0, n1, n2}, at = 0;
     for (int a = 0; a < 3; ++a) {
       int i = c[a] < 0 ? 0 : (c[a] >= top[a] ? top[a] - 1 : c[a]);

@@ -91,8 +91,8 @@ Totals measure(Simulation& sim) {
 }
 
 double choose_dt(Simulation& sim, double until) {
-  const Vec3f* v = sim.particles.v.data();
-  double local = FLOE_MAX(sim.exec, sim.particles.size(), p, { return particle_speed(v[p]); });
+  const ParticleView P = sim.particles.view();
+  double local = FLOE_MAX(sim.exec, sim.particles.size(), p, { return particle_speed(P.v[p]); });
   double umax = 0;
   sim.dec.allreduce(&local, &umax, 1, MPI_MAX);
   if (!std::isfinite(umax))

@@ -181,58 +181,55 @@ floe::RenderOptions render_options(const Args& a) {
   return o;
 }
 
-int run_command(const Args& args, int rank) {
-  if (args.command == "study") return study_command(args, rank);
-  if (args.command == "mesh") {
-    int n = floe::mesh_frames(args.scene, MPI_COMM_WORLD, args.smooth);
-    if (rank == 0) std::printf("floe mesh: %d surfaces in %s/meshes\n", n, args.scene.c_str());
-    return 0;
+int mesh_command(const Args& args, int rank) {
+  int n = floe::mesh_frames(args.scene, MPI_COMM_WORLD, args.smooth);
+  if (rank == 0) std::printf("floe mesh: %d surfaces in %s/meshes\n", n, args.scene.c_str());
+  return 0;
+}
+
+int render_command(const Args& args, int rank) {
+  int n = floe::render_frames(args.scene, render_options(args), MPI_COMM_WORLD);
+  if (rank == 0) std::printf("floe render: %d pictures in %s/render\n", n, args.scene.c_str());
+  return 0;
+}
+
+/// --dry-run: the scene checked and the stage list printed.
+void print_dry_run(const floe::Scene& scene, int size) {
+  std::printf("scene %s: %d x %d x %d cells of %g m, %d material(s), %d fluid block(s)\n",
+              scene.file.c_str(), scene.cells[0], scene.cells[1], scene.cells[2], scene.h,
+              int(scene.materials.size()), int(scene.fluids.size()));
+  std::printf("stages of one substep on %d rank(s):\n", size);
+  int n = 1;
+  for (const floe::Stage& s : floe::build_pipeline(scene, size))
+    std::printf("  %2d  %-22s %s\n", n++, s.name, s.paper);
+}
+
+/// --restart: a checkpoint file, or the newest in a directory's checkpoints/.
+void restart_from(floe::Simulation& sim, const std::string& given, int rank) {
+  std::string path = given;
+  if (std::filesystem::is_directory(path)) {
+    path = floe::latest_checkpoint(path);
+    if (path.empty()) throw floe::CheckpointError("no checkpoint in " + given + "/checkpoints");
   }
-  if (args.command == "render") {
-    int n = floe::render_frames(args.scene, render_options(args), MPI_COMM_WORLD);
-    if (rank == 0) std::printf("floe render: %d pictures in %s/render\n", n, args.scene.c_str());
-    return 0;
-  }
-  floe::Scene scene = floe::load_scene(args.scene, args.sets);
-  int size = 1;
-  MPI_Comm_size(MPI_COMM_WORLD, &size);
-  floe::check_rank_grid(scene, size, floe::kGhost + 1);
-  if (args.dry_run) {
-    if (rank == 0) {
-      std::printf("scene %s: %d x %d x %d cells of %g m, %d material(s), %d fluid block(s)\n",
-                  scene.file.c_str(), scene.cells[0], scene.cells[1], scene.cells[2], scene.h,
-                  int(scene.materials.size()), int(scene.fluids.size()));
-      std::printf("stages of one substep on %d rank(s):\n", size);
-      int n = 1;
-      for (const floe::Stage& s : floe::build_pipeline(scene, size))
-        std::printf("  %2d  %-22s %s\n", n++, s.name, s.paper);
-    }
-    return 0;
-  }
-  floe::Exec ex = floe::make_exec(args.backend, local_rank());
-  floe::Simulation sim = floe::make_simulation(scene, MPI_COMM_WORLD, ex);
-  std::string dir = args.out.empty() ? scene.output.directory : args.out;
-  if (!args.restart.empty()) {
-    std::string path = args.restart;
-    if (std::filesystem::is_directory(path)) {
-      path = floe::latest_checkpoint(path);
-      if (path.empty())
-        throw floe::CheckpointError("no checkpoint in " + args.restart + "/checkpoints");
-    }
-    floe::read_checkpoint(sim, path);
-    if (rank == 0)
-      std::printf("floe: restarting from %s at step %lld, t = %g s\n", path.c_str(),
-                  (long long)sim.step, sim.time);
-  }
-  floe::Totals t0 = floe::measure(sim);
-  if (rank == 0) std::fputs(floe::provenance().c_str(), stdout);  // the log says what made it
+  floe::read_checkpoint(sim, path);
   if (rank == 0)
-    std::printf(
-        "floe: %s, %lld particles, %d x %d x %d cells, %d rank(s) as %d x %d x %d, "
-        "backend %s, pressure CG + %s\n",
-        scene.file.c_str(), (long long)t0.particles, scene.cells[0], scene.cells[1], scene.cells[2],
-        size, sim.dec.dims[0], sim.dec.dims[1], sim.dec.dims[2],
-        floe::backend_name(ex.backend).c_str(), scene.pressure.solver.c_str());
+    std::printf("floe: restarting from %s at step %lld, t = %g s\n", path.c_str(),
+                (long long)sim.step, sim.time);
+}
+
+/// The head of the log: what made the run (provenance), then what it runs.
+void print_header(const floe::Simulation& sim, long long particles) {
+  const floe::Scene& scene = sim.scene;
+  std::fputs(floe::provenance().c_str(), stdout);
+  std::printf(
+      "floe: %s, %lld particles, %d x %d x %d cells, %d rank(s) as %d x %d x %d, "
+      "backend %s, pressure CG + %s\n",
+      scene.file.c_str(), particles, scene.cells[0], scene.cells[1], scene.cells[2],
+      sim.dec.size, sim.dec.dims[0], sim.dec.dims[1], sim.dec.dims[2],
+      floe::backend_name(sim.exec.backend).c_str(), scene.pressure.solver.c_str());
+}
+
+floe::RunOptions run_options(const Args& args) {
   floe::RunOptions opt;
   opt.out = args.out;
   opt.quiet = args.quiet;
@@ -241,35 +238,62 @@ int run_command(const Args& args, int rank) {
   opt.max_steps = args.steps;
   opt.resumed = !args.restart.empty();
   opt.preview = args.preview;
-  floe::RunSummary s = floe::run(sim, opt);
+  return opt;
+}
+
+/// The end of the log: volumes, the stage table, the frames' cost, the memory peak.
+void print_summary(const floe::Simulation& sim, const floe::RunSummary& s,
+                   const std::string& table) {
+  std::printf(
+      "done: %lld steps in %.2f s; liquid volume %.6g -> %.6g m^3, filled %.6g -> %.6g m^3 "
+      "(%+.3f %%)\n",
+      (long long)s.steps, s.wall_seconds, s.start.liquid_volume, s.end.liquid_volume,
+      s.start.filled_volume, s.end.filled_volume,
+      s.start.filled_volume > 0 ? 100 * (s.end.filled_volume / s.start.filled_volume - 1) : 0.0);
+  std::printf("%s", table.c_str());
+  if (s.frames_written > 0)
+    std::printf("frames: %d written, %.3f s each %s; the steps waited %.3f s a frame\n",
+                s.frames_written, s.frame_seconds / s.frames_written,
+                s.frames_in_background ? "in the background" : "in the step loop",
+                s.frame_wait_seconds / s.frames_written);
+  double peak = double(floe::memory::peak_bytes(sim.exec.backend));
+  double n = double(s.end.particles > 0 ? s.end.particles : 1) / sim.dec.size;
+  std::printf("memory: peak %.1f MiB of %s memory on rank 0 (%.0f bytes per particle), in %s\n",
+              peak / (1 << 20), sim.exec.on_device() ? "device" : "host", peak / n,
+              s.clock.peak_stage.c_str());
+}
+
+int simulate_command(const Args& args, int rank) {
+  floe::Scene scene = floe::load_scene(args.scene, args.sets);
+  int size = 1;
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  floe::check_rank_grid(scene, size, floe::kGhost + 1);
+  if (args.dry_run) {
+    if (rank == 0) print_dry_run(scene, size);
+    return 0;
+  }
+  floe::Exec ex = floe::make_exec(args.backend, local_rank());
+  floe::Simulation sim = floe::make_simulation(scene, MPI_COMM_WORLD, ex);
+  if (!args.restart.empty()) restart_from(sim, args.restart, rank);
+  floe::Totals t0 = floe::measure(sim);
+  if (rank == 0) print_header(sim, (long long)t0.particles);
+  floe::RunSummary s = floe::run(sim, run_options(args));
   if (s.stopped_by) {
     if (rank == 0)
       std::printf("floe: stopped by signal %d after step %lld; checkpoint %s\n", s.stopped_by,
                   (long long)sim.step, s.checkpoint.c_str());
     return kStoppedWithCheckpoint;
   }
-  std::string table = floe::stage_table(sim, s);
-  if (rank == 0) {
-    std::printf(
-        "done: %lld steps in %.2f s; liquid volume %.6g -> %.6g m^3, filled %.6g -> %.6g m^3 "
-        "(%+.3f %%)\n",
-        (long long)s.steps, s.wall_seconds, s.start.liquid_volume, s.end.liquid_volume,
-        s.start.filled_volume, s.end.filled_volume,
-        s.start.filled_volume > 0 ? 100 * (s.end.filled_volume / s.start.filled_volume - 1) : 0.0);
-    std::printf("%s", table.c_str());
-    if (s.frames_written > 0)
-      std::printf("frames: %d written, %.3f s each %s; the steps waited %.3f s a frame\n",
-                  s.frames_written, s.frame_seconds / s.frames_written,
-                  s.frames_in_background ? "in the background" : "in the step loop",
-                  s.frame_wait_seconds / s.frames_written);
-  }
-  double peak = double(floe::memory::peak_bytes(ex.backend));
-  double n = double(s.end.particles > 0 ? s.end.particles : 1) / sim.dec.size;
-  if (rank == 0)
-    std::printf("memory: peak %.1f MiB of %s memory on rank 0 (%.0f bytes per particle), in %s\n",
-                peak / (1 << 20), ex.on_device() ? "device" : "host", peak / n,
-                s.clock.peak_stage.c_str());
+  std::string table = floe::stage_table(sim, s);  // collective: every rank takes part
+  if (rank == 0) print_summary(sim, s, table);
   return 0;
+}
+
+int run_command(const Args& args, int rank) {
+  if (args.command == "study") return study_command(args, rank);
+  if (args.command == "mesh") return mesh_command(args, rank);
+  if (args.command == "render") return render_command(args, rank);
+  return simulate_command(args, rank);
 }
 
 }  // namespace

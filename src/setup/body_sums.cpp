@@ -73,13 +73,12 @@ void build_body_rest(Simulation& sim) {
   int nb = int(sim.bodies.size());
   if (nb == 0) return;
   const MaterialTable mt = sim.materials;
-  const Vec3f* x = sim.particles.x.data();
-  const int* mat = sim.particles.material.data();
+  const ParticleView P = sim.particles.view();
   // Rest centre of mass (Eq. 8), then the offsets q from it.
   std::vector<double> com = sum_over_bodies<4>(
       sim, FLOE_LAMBDA(Index p, double* o) {
-        double m = mt.mass[mat[p]];
-        o[0] = m, o[1] = m * x[p].x, o[2] = m * x[p].y, o[3] = m * x[p].z;
+        double m = mt.mass[P.material[p]];
+        o[0] = m, o[1] = m * P.x[p].x, o[2] = m * P.x[p].y, o[3] = m * P.x[p].z;
       });
   Array<double> rc(sim.exec, 3 * nb);
   std::vector<double> h(3 * nb);
@@ -93,13 +92,11 @@ void build_body_rest(Simulation& sim) {
   }
   rc.from_host(h);
   const double* c = rc.data();
-  Vec3f* rest = sim.particles.rest.data();
-  const int* body = sim.particles.body.data();
   FLOE_FOR(sim.exec, sim.particles.size(), p, {
-    int b = body[p];
+    int b = P.body[p];
     if (b < 0) return;
-    rest[p] =
-        Vec3f{float(x[p].x - c[3 * b]), float(x[p].y - c[3 * b + 1]), float(x[p].z - c[3 * b + 2])};
+    P.rest[p] = Vec3f{float(P.x[p].x - c[3 * b]), float(P.x[p].y - c[3 * b + 1]),
+                      float(P.x[p].z - c[3 * b + 2])};
   });
   rest_data(sim);
   for (Body& b : sim.bodies) b.seeded = b.members;

@@ -251,80 +251,81 @@ void read_domain(const Reader& r, Scene& s) {
   }
 }
 
-void read_materials(const Reader& r, Scene& s) {
-  if (!r.node().IsMap() || r.node().size() == 0) r.fail("expected a map of named materials");
-  for (auto it = r.node().begin(); it != r.node().end(); ++it) {
-    Material m;
-    m.name = r.key_name(it->first);
-    Reader mr = r[m.name];
-    mr.allow({"density", "mode", "constraint", "alpha", "beta", "damping", "bounce", "shrink",
-              "buoyancy", "diffusivity", "melting_point", "melts_into", "immiscible",
-              "release_distance", "release"});
-    m.density = mr["density"].positive();
-    if (m.name == "air") mr.fail("'air' is the air phase's name; give it under the key air");
-    if (mr.has("diffusivity")) m.diffusivity = mr["diffusivity"].number(0, 1e3);
-    if (mr.has("immiscible")) m.immiscible = mr["immiscible"].boolean();
-    if (mr.has("mode")) {
-      if (m.immiscible) mr["mode"].fail("an immiscible liquid is matched linearly (Sec. 6)");
-      m.solid = true;
-      std::string mode = mr["mode"].text();
-      if (mode == "rigid")
-        m.mode = MatchMode::rigid;
-      else if (mode == "linear")
-        m.mode = MatchMode::linear;
-      else if (mode == "quadratic")
-        m.mode = MatchMode::quadratic;
-      else
-        mr["mode"].fail("unknown mode '" + mode + "' (rigid, linear or quadratic)");
-    }
-    if (m.immiscible) {  // Sec. 6: soft (alpha 0.05) and mostly linear (beta 0.8)
-      m.mode = MatchMode::linear;
-      m.alpha = 0.05;
-      m.beta = 0.8;
-    }
-    if (mr.has("constraint")) {
-      std::string c = mr["constraint"].text();
-      if (c == "shape_matching")
-        m.constraint = Constraint::shape_matching;
-      else if (c == "macklin")
-        m.constraint = Constraint::macklin;
-      else if (c == "rigid_fluid")
-        m.constraint = Constraint::rigid_fluid;
-      else
-        mr["constraint"].fail("unknown constraint '" + c +
-                              "' (shape_matching, macklin, rigid_fluid)");
-    }
-    for (const char* k : {"constraint", "damping", "bounce", "shrink"})
-      if (mr.has(k) && !m.solid) mr[k].fail("only solid materials (with a mode) take this key");
-    for (const char* k : {"alpha", "beta", "buoyancy"})
-      if (mr.has(k) && !m.matched())
-        mr[k].fail("only solids (with a mode) and immiscible liquids take this key");
-    for (const char* k : {"release_distance", "release"})
-      if (mr.has(k) && !m.immiscible) mr[k].fail("only immiscible liquids take this key");
-    if (mr.has("alpha")) m.alpha = mr["alpha"].number(0, 1);
-    if (mr.has("beta")) m.beta = mr["beta"].number(0, 1);
-    if (mr.has("damping")) m.damping = mr["damping"].number(0, 1);
-    if (mr.has("bounce")) m.bounce = mr["bounce"].number(0, 1);
-    if (mr.has("shrink")) m.shrink = mr["shrink"].number(0, 1);
-    if (mr.has("buoyancy")) m.buoyancy = mr["buoyancy"].number(0, 1);
-    if (mr.has("release_distance")) m.release_distance = mr["release_distance"].number(1, 3);
-    if (mr.has("release")) {
-      std::string rule = mr["release"].text();
-      if (rule != "paper" && rule != "conservative")
-        mr["release"].fail("unknown release rule '" + rule + "' (paper or conservative)");
-      m.conservative_release = rule == "conservative";
-    }
-    if (mr.has("melting_point") != mr.has("melts_into"))
-      mr.fail("a melting solid needs both melting_point and melts_into");
-    if (mr.has("melting_point")) {
-      if (!m.solid) mr["melting_point"].fail("only solid materials (with a mode) melt");
-      m.melts = true;
-      m.melting_point = mr["melting_point"].number();
-    }
-    s.materials.push_back(m);
+/// The value of an enumerated key: the index of its text among \p names.
+int choice(const Reader& r, const std::vector<std::string>& names, const std::string& what) {
+  std::string t = r.text();
+  for (size_t i = 0; i < names.size(); ++i)
+    if (t == names[i]) return int(i);
+  std::string list;
+  for (size_t i = 0; i < names.size(); ++i)
+    list += (i ? (i + 1 == names.size() ? " or " : ", ") : "") + names[i];
+  r.fail("unknown " + what + " '" + t + "' (" + list + ")");
+}
+
+/// Which keys a material takes follows from what it is: solids (with a mode) and
+/// immiscible liquids are shape-matched; only solids collide; only immiscible liquids
+/// are released (Sec. 6).
+void check_material_keys(const Reader& mr, const Material& m) {
+  for (const char* k : {"constraint", "damping", "bounce", "shrink"})
+    if (mr.has(k) && !m.solid) mr[k].fail("only solid materials (with a mode) take this key");
+  for (const char* k : {"alpha", "beta", "buoyancy"})
+    if (mr.has(k) && !m.matched())
+      mr[k].fail("only solids (with a mode) and immiscible liquids take this key");
+  for (const char* k : {"release_distance", "release"})
+    if (mr.has(k) && !m.immiscible) mr[k].fail("only immiscible liquids take this key");
+  if (mr.has("melting_point") != mr.has("melts_into"))
+    mr.fail("a melting solid needs both melting_point and melts_into");
+  if (mr.has("melting_point") && !m.solid)
+    mr["melting_point"].fail("only solid materials (with a mode) melt");
+}
+
+Material read_material(const Reader& mr, const std::string& name) {
+  Material m;
+  m.name = name;
+  mr.allow({"density", "mode", "constraint", "alpha", "beta", "damping", "bounce", "shrink",
+            "buoyancy", "diffusivity", "melting_point", "melts_into", "immiscible",
+            "release_distance", "release"});
+  m.density = mr["density"].positive();
+  if (m.name == "air") mr.fail("'air' is the air phase's name; give it under the key air");
+  if (mr.has("diffusivity")) m.diffusivity = mr["diffusivity"].number(0, 1e3);
+  if (mr.has("immiscible")) m.immiscible = mr["immiscible"].boolean();
+  if (mr.has("mode")) {
+    if (m.immiscible) mr["mode"].fail("an immiscible liquid is matched linearly (Sec. 6)");
+    m.solid = true;
+    const MatchMode modes[] = {MatchMode::rigid, MatchMode::linear, MatchMode::quadratic};
+    m.mode = modes[choice(mr["mode"], {"rigid", "linear", "quadratic"}, "mode")];
   }
-  if (s.materials.size() > 32) r.fail("at most 32 materials");
-  // melts_into names a fluid material, which may come later in the map.
+  if (m.immiscible) {  // Sec. 6: soft (alpha 0.05) and mostly linear (beta 0.8)
+    m.mode = MatchMode::linear;
+    m.alpha = 0.05;
+    m.beta = 0.8;
+  }
+  if (mr.has("constraint")) {
+    const Constraint kinds[] = {Constraint::shape_matching, Constraint::macklin,
+                                Constraint::rigid_fluid};
+    m.constraint = kinds[choice(mr["constraint"], {"shape_matching", "macklin", "rigid_fluid"},
+                                "constraint")];
+  }
+  check_material_keys(mr, m);
+  if (mr.has("alpha")) m.alpha = mr["alpha"].number(0, 1);
+  if (mr.has("beta")) m.beta = mr["beta"].number(0, 1);
+  if (mr.has("damping")) m.damping = mr["damping"].number(0, 1);
+  if (mr.has("bounce")) m.bounce = mr["bounce"].number(0, 1);
+  if (mr.has("shrink")) m.shrink = mr["shrink"].number(0, 1);
+  if (mr.has("buoyancy")) m.buoyancy = mr["buoyancy"].number(0, 1);
+  if (mr.has("release_distance")) m.release_distance = mr["release_distance"].number(1, 3);
+  if (mr.has("release"))
+    m.conservative_release =
+        choice(mr["release"], {"paper", "conservative"}, "release rule") == 1;
+  if (mr.has("melting_point")) {
+    m.melts = true;
+    m.melting_point = mr["melting_point"].number();
+  }
+  return m;
+}
+
+/// melts_into names a fluid material, which may come later in the map.
+void link_melting(const Reader& r, Scene& s) {
   for (auto it = r.node().begin(); it != r.node().end(); ++it) {
     std::string name = r.key_name(it->first);
     Reader mr = r[name];
@@ -341,6 +342,16 @@ void read_materials(const Reader& r, Scene& s) {
       mr["melts_into"].fail("'" + into + "' must have the density of the melting solid (" +
                             Reader::fmt(m.density) + " kg/m^3), so melting keeps the mass");
   }
+}
+
+void read_materials(const Reader& r, Scene& s) {
+  if (!r.node().IsMap() || r.node().size() == 0) r.fail("expected a map of named materials");
+  for (auto it = r.node().begin(); it != r.node().end(); ++it) {
+    std::string name = r.key_name(it->first);
+    s.materials.push_back(read_material(r[name], name));
+  }
+  if (s.materials.size() > 32) r.fail("at most 32 materials");
+  link_melting(r, s);
 }
 
 /// Shapes with a material and a velocity: fluid blocks, or bodies (solid materials).

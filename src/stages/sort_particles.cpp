@@ -79,9 +79,9 @@ void sort_particles(Simulation& sim, double) {
   Index n = sim.particles.size();
   Array<int> key(sim.exec, n);
   int* k = key.data();
-  const Vec3f* x = sim.particles.x.data();
+  const ParticleView P = sim.particles.view();
   FLOE_FOR(sim.exec, n, p, {
-    Stencil s = stencil(v, x[p].x, x[p].y, x[p].z, 0.0, 0.0, 0.0);
+    Stencil s = stencil(v, P.x[p].x, P.x[p].y, P.x[p].z, 0.0, 0.0, 0.0);
     k[p] = brick_key(v, s.b);
   });
   Array<Index> order;
