@@ -56,17 +56,28 @@ std::vector<double> sum_over_ranks(const Simulation& sim, const Array<double>& l
   return g;
 }
 
-void add_body_velocity(Simulation& sim, const std::vector<double>& dv) {
-  Array<double> d(sim.exec, 0);
-  d.from_host(dv);
-  const double* k = d.data();
-  const ParticleView P = sim.particles.view();
+namespace {
+
+/// to[p] = from[p] + sign d_b for every particle p of a body b (d: 3 values a body).
+void offset_members(Simulation& sim, Vec3f* to, const Vec3f* from, const std::vector<double>& d,
+                    double sign) {
+  Array<double> dd(sim.exec, 0);
+  dd.from_host(d);
+  const double* k = dd.data();
+  const int* body = sim.particles.body.data();
   FLOE_FOR(sim.exec, sim.particles.size(), p, {
-    int b = P.body[p];
+    int b = body[p];
     if (b < 0) return;
-    P.v[p] = Vec3f{float(P.v[p].x + k[3 * b]), float(P.v[p].y + k[3 * b + 1]),
-                   float(P.v[p].z + k[3 * b + 2])};
+    to[p] = Vec3f{float(from[p].x + sign * k[3 * b]), float(from[p].y + sign * k[3 * b + 1]),
+                  float(from[p].z + sign * k[3 * b + 2])};
   });
+}
+
+}  // namespace
+
+void add_body_velocity(Simulation& sim, const std::vector<double>& dv) {
+  const ParticleView P = sim.particles.view();
+  offset_members(sim, P.v, P.v, dv, 1.0);
 }
 
 void build_body_rest(Simulation& sim) {
@@ -80,7 +91,6 @@ void build_body_rest(Simulation& sim) {
         double m = mt.mass[P.material[p]];
         o[0] = m, o[1] = m * P.x[p].x, o[2] = m * P.x[p].y, o[3] = m * P.x[p].z;
       });
-  Array<double> rc(sim.exec, 3 * nb);
   std::vector<double> h(3 * nb);
   for (int b = 0; b < nb; ++b) {
     Body& body = sim.bodies[b];
@@ -90,14 +100,7 @@ void build_body_rest(Simulation& sim) {
       body.com[a] = h[3 * b + a] = body.rest_com[a];
     }
   }
-  rc.from_host(h);
-  const double* c = rc.data();
-  FLOE_FOR(sim.exec, sim.particles.size(), p, {
-    int b = P.body[p];
-    if (b < 0) return;
-    P.rest[p] = Vec3f{float(P.x[p].x - c[3 * b]), float(P.x[p].y - c[3 * b + 1]),
-                      float(P.x[p].z - c[3 * b + 2])};
-  });
+  offset_members(sim, P.rest, P.x, h, -1.0);
   rest_data(sim);
   for (Body& b : sim.bodies) b.seeded = b.members;
 }
@@ -149,15 +152,7 @@ void rebuild_body_rest(Simulation& sim) {
       if (M > 0) body_b.com[a] = s[7 * b + 4 + a] / M;
     }
   }
-  Array<double> sh(sim.exec, 0);
-  sh.from_host(shift);
-  const double* d = sh.data();
-  FLOE_FOR(sim.exec, sim.particles.size(), p, {
-    int b = P.body[p];
-    if (b < 0) return;
-    P.rest[p] = Vec3f{float(P.rest[p].x - d[3 * b]), float(P.rest[p].y - d[3 * b + 1]),
-                      float(P.rest[p].z - d[3 * b + 2])};
-  });
+  offset_members(sim, P.rest, P.rest, shift, -1.0);
   rest_data(sim);
 }
 
