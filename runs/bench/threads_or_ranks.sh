@@ -1,0 +1,62 @@
+#!/usr/bin/env bash
+# The same cores used as threads of one rank or as ranks of one thread each
+# (the issue of batched exchanges: 2 ranks x 1 thread within 1.15x of 1 rank x 2
+# threads, halo <= 10 % of the step), alternating so that the machine's drift
+# falls on both alike. Per round and in the median over the rounds: the step
+# (sum of the stages, the slowest rank's means), the halo's ms and share, rounds
+# per step. Builds nothing: give it the binary.
+#   runs/bench/threads_or_ranks.sh ROUNDS BACKEND BINARY [-- SCENE [STEPS] [GRID]]
+# Default: the 64^3 dam break, 15 steps, the balanced split 1,1,2 of 2 ranks.
+set -euo pipefail
+[ $# -ge 3 ] || { echo "usage: $0 ROUNDS BACKEND BINARY [-- SCENE [STEPS] [GRID]]" >&2; exit 2; }
+here=$(cd "$(dirname "$0")" && pwd)
+root=$(cd "$here/../.." && pwd)
+source "$here/common.sh"
+rounds=$1 backend=$2 bin=$3
+shift 3
+[ $# -gt 0 ] && shift
+scene=${1:-$root/runs/bench/dam_break_64.yaml}
+steps=${2:-15}
+grid=${3:-1,1,2}
+n=$(echo "$grid" | awk -F, '{print $1 * $2 * $3}')
+out="$here/results/threads_or_ranks_${tag}_${backend}.md"
+tmp=$(mktemp -d)
+
+# run LABEL RANKS LAUNCHER...: one run; appends "LABEL step halo rounds" to the rows.
+run() {
+  local label=$1 ranks=$2
+  shift 2
+  rm -rf "$tmp/out"
+  "$@" "$bin" run "$scene" --backend "$backend" --quiet --no-frames --steps "$steps" \
+    --set "domain.ranks=[${ranks}]" --out "$tmp/out" > "$tmp/log" 2>&1 ||
+    { echo "$label failed: $(tail -n 1 "$tmp/log")" >&2; exit 1; }
+  awk -v l="$label" '/^step \(sum of stages\)/{s=$NF}
+    /of which halo/{h=$4; r=$5; sub(/\(/, "", r)}
+    END{print l, s, (h == "" ? 0 : h), (r == "" ? 0 : r)}' "$tmp/log" >> "$tmp/rows"
+}
+
+[ "$n" -gt 1 ] || { echo "GRID must have more than one rank" >&2; exit 2; }
+for r in $(seq "$rounds"); do
+  OMP_NUM_THREADS=$n run "1x$n" 1,1,1 env
+  OMP_NUM_THREADS=1 run "${n}x1" "$grid" mpirun -n "$n"
+done
+{
+  echo "# Threads or ranks: $(basename "$scene") on $device, backend $backend ($(date -u +%Y-%m-%d))"
+  echo
+  echo "$rounds rounds alternating 1 rank x $n threads and $n ranks ($grid) x 1 thread, $steps steps;"
+  echo "ms/step: the sum of the stages (slowest rank's means); halo: its ms, share and rounds per step."
+  echo
+  echo "| round | 1 x $n step | $n x 1 step | ratio | halo ms | halo share | rounds |"
+  echo "|---|---|---|---|---|---|---|"
+  awk 'NR % 2 == 1 {a = $2} NR % 2 == 0 {printf "| %d | %.1f | %.1f | %.2f | %.1f | %.1f %% | %d |\n",
+       NR / 2, a, $2, $2 / a, $3, 100 * $3 / $2, $4}' "$tmp/rows"
+  med() { sort -g | awk '{a[NR]=$1} END{print (NR%2 ? a[(NR+1)/2] : (a[NR/2]+a[NR/2+1])/2)}'; }
+  one=$(awk 'NR % 2 == 1 {print $2}' "$tmp/rows" | med)
+  many=$(awk 'NR % 2 == 0 {print $2}' "$tmp/rows" | med)
+  share=$(awk 'NR % 2 == 0 {print 100 * $3 / $2}' "$tmp/rows" | med)
+  ratio=$(awk 'NR % 2 == 0 {print $2 / a} NR % 2 == 1 {a = $2}' "$tmp/rows" | med)
+  echo
+  printf 'Medians: 1 x %d %.1f ms, %d x 1 %.1f ms (%.2fx of the medians; the median of the rounds'"'"' ratios %.2fx); halo %.1f %% of the step.\n' \
+    "$n" "$one" "$n" "$many" "$(echo "$many $one" | awk '{print $1 / $2}')" "$ratio" "$share"
+} | tee "$out"
+rm -rf "$tmp"
