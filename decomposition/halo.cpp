@@ -33,6 +33,9 @@ bool mpi_takes_device_memory() {
 #endif
 }
 
+/// Layouts a halo keeps: the rounds of one step use about a dozen field sets.
+constexpr size_t kLayouts = 32;
+
 /// Tag of the direction d in {-1, 0, 1}^3: what a rank sends towards d its
 /// neighbour receives from -d.
 int direction_tag(int dx, int dy, int dz) { return 300 + (dx + 1) + 3 * (dy + 1) + 9 * (dz + 1); }
@@ -112,7 +115,6 @@ Halo::Halo(const Exec& ex, const Decomposition& dec, const GridView& view)
     : ex_(ex), comm_(dec.comm), clock_(dec.clock), view_(view) {
   dev_send_.bind(ex);
   dev_recv_.bind(ex);
-  segments_.bind(ex);
   staged_ = ex.on_device() && !mpi_takes_device_memory();
   build(dec, kGhost, true);
 }
@@ -122,7 +124,6 @@ Halo Halo::faces(const Exec& ex, const Decomposition& dec, const GridView& view,
   h.ex_ = ex, h.comm_ = dec.comm, h.clock_ = dec.clock, h.view_ = view;
   h.dev_send_.bind(ex);
   h.dev_recv_.bind(ex);
-  h.segments_.bind(ex);
   h.staged_ = ex.on_device() && !mpi_takes_device_memory();
   h.build(dec, ghost, false);
   return h;
@@ -177,70 +178,92 @@ void Halo::build(const Decomposition& dec, int ghost, bool deep) {
       }
 }
 
-void Halo::round(const std::vector<Link>& links, std::initializer_list<HaloField> fields,
-                 bool add) {
-  if (links.empty() || fields.size() == 0) return;
-  comm::Timed timed(clock_.get(), comm::kHalo);
-  // The buffers: per neighbour, every field's box, 8-byte aligned; the send
-  // segments first, then the receive segments.
+const Halo::Layout& Halo::layout(Plan plan, std::initializer_list<HaloField> fields) {
+  for (const Layout& l : layouts_) {
+    bool same = l.plan == plan && l.fields.size() == fields.size();
+    size_t i = 0;
+    for (const HaloField& f : fields)
+      same = same && l.fields[i].first == f.data && l.fields[i].second == f.bytes, ++i;
+    if (same) return l;
+  }
+  // A field reallocated makes a new layout; the oldest goes.
+  if (layouts_.size() >= kLayouts) layouts_.erase(layouts_.begin());
+  const std::vector<Link>& links =
+      plan == kGather ? gather_ : (plan == kScatter ? scatter_ : faces_);
+  Layout l;
+  l.plan = plan;
+  for (const HaloField& f : fields) l.fields.emplace_back(f.data, f.bytes);
   std::vector<HaloSegment> seg;
-  std::vector<Index> send_at, recv_at;
-  Index elements[2] = {0, 0}, bytes[2] = {0, 0};
-  int nsend = 0;
   for (int side = 0; side < 2; ++side) {
-    std::vector<Index>& at = side == 0 ? send_at : recv_at;
+    std::vector<Index>& at = side == 0 ? l.send_at : l.recv_at;
     for (const Link& k : links) {
-      at.push_back(bytes[side]);
+      at.push_back(l.bytes[side]);
       const LocalBox& box = side == 0 ? k.send : k.recv;
       for (const HaloField& f : fields) {
         Index n = box.count();
         if (n == 0) continue;
-        seg.push_back({elements[side], n, bytes[side], box, f.data, f.bytes});
-        elements[side] += n;
-        bytes[side] += (n * f.bytes + 7) / 8 * 8;
+        seg.push_back({l.elements[side], n, l.bytes[side], box, f.data, f.bytes});
+        l.elements[side] += n;
+        l.bytes[side] += (n * f.bytes + 7) / 8 * 8;
       }
     }
-    at.push_back(bytes[side]);
-    if (side == 0) nsend = int(seg.size());
+    at.push_back(l.bytes[side]);
+    if (side == 0) l.nsend = int(seg.size());
   }
-  segments_.from_host(seg);
-  dev_send_.resize(bytes[0]);
-  dev_recv_.resize(bytes[1]);
-  move_segments(ex_, view_, segments_.data(), nsend, elements[0], dev_send_.data(), true, false);
-  synchronize(ex_);  // MPI or the copy reads what the kernel wrote
+  l.nseg = int(seg.size());
+  l.segments = Array<HaloSegment>(ex_, 0);
+  l.segments.from_host(seg);
+  layouts_.push_back(std::move(l));
+  return layouts_.back();
+}
+
+void Halo::round(Plan plan, std::initializer_list<HaloField> fields, bool add) {
+  const std::vector<Link>& links =
+      plan == kGather ? gather_ : (plan == kScatter ? scatter_ : faces_);
+  if (links.empty() || fields.size() == 0) return;
+  comm::Timed timed(clock_.get(), comm::kHalo);
+  const Layout& l = layout(plan, fields);
+  dev_send_.resize(l.bytes[0]);
+  dev_recv_.resize(l.bytes[1]);
+  const HaloSegment* seg = l.segments.data();
+  move_segments(ex_, view_, seg, l.nsend, l.elements[0], dev_send_.data(), true, false);
   char* send = dev_send_.data();
   char* recv = dev_recv_.data();
   if (staged_) {
-    send = host_send_.reserve(bytes[0]), recv = host_recv_.reserve(bytes[1]);
-    memory::copy(send, false, dev_send_.data(), dev_send_.on_device(), bytes[0]);
+    send = host_send_.reserve(l.bytes[0]), recv = host_recv_.reserve(l.bytes[1]);
+    memory::copy_async(send, false, dev_send_.data(), dev_send_.on_device(), l.bytes[0]);
   }
+  synchronize(ex_);  // MPI reads what the pack kernel (and the copy after it) wrote
   std::vector<MPI_Request> req;
   req.reserve(2 * links.size());
   for (size_t k = 0; k < links.size(); ++k) {
     req.emplace_back();
-    MPI_Irecv(recv + recv_at[k], int(recv_at[k + 1] - recv_at[k]), MPI_BYTE, links[k].peer,
-              links[k].recv_tag, comm_, &req.back());
+    MPI_Irecv(recv + l.recv_at[k], int(l.recv_at[k + 1] - l.recv_at[k]), MPI_BYTE,
+              links[k].peer, links[k].recv_tag, comm_, &req.back());
   }
   for (size_t k = 0; k < links.size(); ++k) {
     req.emplace_back();
-    MPI_Isend(send + send_at[k], int(send_at[k + 1] - send_at[k]), MPI_BYTE, links[k].peer,
-              links[k].send_tag, comm_, &req.back());
+    MPI_Isend(send + l.send_at[k], int(l.send_at[k + 1] - l.send_at[k]), MPI_BYTE,
+              links[k].peer, links[k].send_tag, comm_, &req.back());
   }
   MPI_Waitall(int(req.size()), req.data(), MPI_STATUSES_IGNORE);
+  // The copy in and the unpack queue behind each other on the launch stream;
+  // the next round's synchronize comes before MPI writes the staging again.
   if (staged_)
-    memory::copy(dev_recv_.data(), dev_recv_.on_device(), host_recv_.data(), false, bytes[1]);
-  move_segments(ex_, view_, segments_.data() + nsend, int(seg.size()) - nsend, elements[1],
-                dev_recv_.data(), false, add);
+    memory::copy_async(dev_recv_.data(), dev_recv_.on_device(), host_recv_.data(), false,
+                       l.bytes[1]);
+  move_segments(ex_, view_, seg + l.nsend, l.nseg - l.nsend, l.elements[1], dev_recv_.data(),
+                false, add);
 }
 
-void Halo::gather(std::initializer_list<HaloField> fields) { round(gather_, fields, false); }
+void Halo::gather(std::initializer_list<HaloField> fields) { round(kGather, fields, false); }
 
 void Halo::scatter_add(std::initializer_list<HaloField> fields) {
   for (const HaloField& f : fields)
     if (f.bytes != 8) throw std::logic_error("Halo::scatter_add: doubles only");
-  round(scatter_, fields, true);
+  round(kScatter, fields, true);
 }
 
-void Halo::gather_faces(std::initializer_list<HaloField> fields) { round(faces_, fields, false); }
+void Halo::gather_faces(std::initializer_list<HaloField> fields) { round(kFaces, fields, false); }
 
 }  // namespace floe

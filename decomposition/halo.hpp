@@ -18,6 +18,7 @@
 
 #include <initializer_list>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "decomposition/decomposition.hpp"
@@ -88,8 +89,22 @@ class Halo {
     int send_tag = 0, recv_tag = 0;
     LocalBox send, recv;
   };
+  enum Plan { kGather, kScatter, kFaces };
+  /// Where a round's fields go in its buffers: per neighbour, every field's
+  /// box, 8-byte aligned; the send segments first, then the receive segments.
+  /// Built once per plan and set of fields, and kept (on the GPU a round then
+  /// starts with no upload).
+  struct Layout {
+    Plan plan;
+    std::vector<std::pair<const char*, int>> fields;  // data and element size
+    Array<HaloSegment> segments;
+    std::vector<Index> send_at, recv_at;  // each neighbour's first byte, then the end
+    Index elements[2] = {0, 0}, bytes[2] = {0, 0};
+    int nsend = 0, nseg = 0;
+  };
   void build(const Decomposition& dec, int ghost, bool deep);
-  void round(const std::vector<Link>& links, std::initializer_list<HaloField> fields, bool add);
+  const Layout& layout(Plan plan, std::initializer_list<HaloField> fields);
+  void round(Plan plan, std::initializer_list<HaloField> fields, bool add);
 
   Exec ex_;
   MPI_Comm comm_ = MPI_COMM_NULL;
@@ -97,8 +112,8 @@ class Halo {
   GridView view_{};
   bool staged_ = false;
   std::vector<Link> gather_, scatter_, faces_;
+  std::vector<Layout> layouts_;  // the newest last; at most kLayouts
   Array<char> dev_send_, dev_recv_;
-  Array<HaloSegment> segments_;
   PinnedBuffer host_send_, host_recv_;  // staging (staged_ only)
 };
 

@@ -15,6 +15,11 @@ void* allocate(Backend where, std::size_t bytes);
 void release(Backend where, void* p);
 /// Copies bytes between spaces; each side says whether it is device memory.
 void copy(void* dst, bool dst_device, const void* src, bool src_device, std::size_t bytes);
+/// The same, queued on the launch stream behind the kernels before it where a
+/// side is device memory (the host waits at the next synchronize); on the host
+/// at once. From pinned host memory the host may reuse the source only after
+/// that synchronize.
+void copy_async(void* dst, bool dst_device, const void* src, bool src_device, std::size_t bytes);
 void zero(Backend where, void* p, std::size_t bytes);
 /// Host memory the device copies reach by DMA (page-locked; plain host memory in a
 /// build without CUDA or where the driver refuses), for staging buffers.

@@ -139,6 +139,17 @@ void copy(void* dst, bool dst_device, const void* src, bool src_device, std::siz
   in_parts(bytes, [&](std::size_t at, std::size_t part) { std::memcpy(d + at, from + at, part); });
 }
 
+void copy_async(void* dst, bool dst_device, const void* src, bool src_device, std::size_t bytes) {
+#if defined(FLOE_HAVE_CUDA)
+  if (bytes > 0 && (dst_device || src_device)) {
+    check(cudaMemcpyAsync(dst, src, bytes, cudaMemcpyDefault, detail::launch_stream()),
+          "cudaMemcpyAsync");
+    return;
+  }
+#endif
+  copy(dst, dst_device, src, src_device, bytes);
+}
+
 void* allocate_pinned(std::size_t bytes) {
 #if defined(FLOE_HAVE_CUDA)
   void* p = nullptr;
