@@ -6,7 +6,8 @@
 #   bash .device/run.sh bash runs/bench/gpu_session.sh quick   # the suite on 1 rank and
 #        the frame timing alone (about 5 minutes); `frames`: the frame timing first
 #   bash .device/run.sh bash runs/bench/gpu_session.sh scaling # 1, 2, 4 ranks sharing the
-#        GPU (scaling.sh, weak, 128^3 columns); the CPU backend on 1-16 host cores
+#        GPU (scaling.sh, weak, 128^3 columns); weak (64^3 columns) and strong (the 64^3
+#        and 128^3 dam breaks) scaling of the CPU backend on 1-16 host cores
 # Logs and tables go to $OUT (at most 8 files come back).
 set -u
 part=${1:-suite}
@@ -63,12 +64,11 @@ quick)
   elapsed
   ;;
 scaling)
-  timeout 200 bash "$here/scaling.sh" "$floe" cuda "1 2 4" 128 no > "$out/scaling_gpu.log" 2>&1
-  tail -n 8 "$out/scaling_gpu.log"; elapsed
-  timeout 300 bash "$here/ranks.sh" cpu "$floe" -- "$here/dam_break_64.yaml" 16 \
-    "1,1,1 2,1,1 2,2,1 2,2,2 4,2,2" > "$out/ranks_cpu16.log" 2>&1
-  tail -n 10 "$out/ranks_cpu16.log"; elapsed
-  cp "$here"/results/scaling_NVIDIA*cuda.md "$here"/results/ranks_NVIDIA*cpu.md "$out/" 2>/dev/null
+  timeout 170 bash "$here/scaling.sh" "$floe" cuda "1 2 4" 128 no > "$out/scaling_gpu.log" 2>&1
+  tail -n 5 "$out/scaling_gpu.log"; elapsed
+  timeout 380 bash "$here/scaling.sh" "$floe" cpu "1 2 4 8 16" 64 cpu > "$out/scaling_cpu16.log" 2>&1
+  tail -n 17 "$out/scaling_cpu16.log"; elapsed
+  cp "$here"/results/scaling_NVIDIA*.md "$out/" 2>/dev/null
   ;;
 *) echo "gpu_session.sh: unknown part '$part' (suite, quick or scaling)" >&2; exit 2 ;;
 esac

@@ -45,16 +45,17 @@ row() {
   local name=$1 r=$2 scene=$3 log="$tmp/$1_$2.log"
   shift 3
   if ! OMP_NUM_THREADS=$threads mpirun -n "$r" "$floe" run "$scene" --backend "$backend" \
-    --quiet --no-frames --steps $steps --out "$tmp/$1_$2" "$@" > "$log" 2>&1; then
-    echo "| $name | $r | failed: $(grep -m1 'floe' "$log") ||||||||"
+    --quiet --no-frames --steps $steps --out "$tmp/${name}_$r" "$@" > "$log" 2>&1; then
+    echo "| $name | $r | failed: $(grep -m1 'floe' "$log") |||||||||"
     return
   fi
-  local csv="$tmp/$1_$2/diagnostics.csv"
+  local csv="$tmp/${name}_$r/diagnostics.csv"
   # Stage lines: name, paper reference, mean rank ms, slowest rank ms, share, "%".
   stage() { awk -v s="$1" '$1==s{print $(NF-3) " / " $(NF-2)}' "$log"; }
   local part=$(awk '$1=="p2g"||$1=="g2p_advect"{m+=$(NF-3); s+=$(NF-2)} END{printf "%.2f / %.2f", m, s}' "$log")
   echo "| $name | $r | $(awk -F, 'NR==2{print $4}' "$csv") | $(median "$csv" 9 $warm) | $part |" \
     "$(stage project_pressure) | $(awk '/of which halo/{print $4}' "$log") |" \
+    "$(awk '/of which halo/{r=$5; sub(/\(/, "", r); print r}' "$log") |" \
     "$(awk '/of which allreduce/{print $4}' "$log") | $(median "$csv" 7 $warm) | $(median "$csv" 14 $warm) |"
 }
 
@@ -67,8 +68,8 @@ row() {
   echo
   echo "Stage columns: the mean rank's ms / the slowest rank's; imbalance: particles max/mean."
   echo
-  echo "| run | ranks | particles | ms/step | p2g+g2p_advect ms | pressure ms | halo ms | allreduce ms | CG iterations | imbalance |"
-  echo "|---|---|---|---|---|---|---|---|---|---|"
+  echo "| run | ranks | particles | ms/step | p2g+g2p_advect ms | pressure ms | halo ms | halo rounds | allreduce ms | CG iterations | imbalance |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|"
   for r in $counts; do row weak "$r" "$(weak_scene "$r")"; done
   if [ "$strong" = yes ]; then
     for r in $counts; do row strong "$r" "$root/runs/bench/dam_break_256_bodies.yaml"; done
