@@ -223,6 +223,7 @@ void Halo::round(Plan plan, std::initializer_list<HaloField> fields, bool add) {
   if (links.empty() || fields.size() == 0) return;
   comm::Timed timed(clock_.get(), comm::kHalo);
   const Layout& l = layout(plan, fields);
+  if (clock_) clock_->halo_bytes += l.bytes[0], clock_->halo_messages += Index(links.size());
   dev_send_.resize(l.bytes[0]);
   dev_recv_.resize(l.bytes[1]);
   const HaloSegment* seg = l.segments.data();

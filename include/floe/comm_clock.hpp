@@ -17,6 +17,9 @@ enum Kind { kHalo = 0, kAllreduce = 1, kKinds = 2 };
 struct Clock {
   double seconds[kKinds] = {0, 0};
   long long calls[kKinds] = {0, 0};
+  // What the halo rounds sent: bytes and messages (one a neighbour a round),
+  // the counts docs/scaling.md's model of a step on a cluster is checked against.
+  long long halo_bytes = 0, halo_messages = 0;
   void reset() { *this = Clock{}; }
 };
 

@@ -85,12 +85,15 @@ std::string stage_table(Simulation& sim, const RunSummary& s) {
   const comm::Clock& clock = *sim.dec.clock;
   double cm[comm::kKinds];
   MPI_Reduce(clock.seconds, cm, comm::kKinds, MPI_DOUBLE, MPI_MAX, 0, sim.dec.comm);
+  long long sent[2] = {clock.halo_bytes, clock.halo_messages}, most[2] = {0, 0};
+  MPI_Reduce(sent, most, 2, MPI_LONG_LONG, MPI_MAX, 0, sim.dec.comm);
   double steps = s.steps ? 1.0 / s.steps : 0.0;
   std::snprintf(row, sizeof row,
-                "%-24s %-20s %9s %9.3f   (%.0f rounds per step)\n%-24s %-20s %9s %9.3f   (%.0f per step)\n",
+                "%-24s %-20s %9s %9.3f   (%.0f rounds per step; the busiest rank sent %.3f MB "
+                "in %.0f messages a step)\n%-24s %-20s %9s %9.3f   (%.0f per step)\n",
                 "  of which halo", "", "", 1e3 * cm[0] * steps, clock.calls[comm::kHalo] * steps,
-                "  of which allreduce", "", "", 1e3 * cm[1] * steps,
-                clock.calls[comm::kAllreduce] * steps);
+                1e-6 * double(most[0]) * steps, double(most[1]) * steps, "  of which allreduce", "",
+                "", 1e3 * cm[1] * steps, clock.calls[comm::kAllreduce] * steps);
   t << row;
   if (sim.dec.size > 1) {
     // Where the halo time falls, stage by stage (the mean rank's ms/step).
