@@ -129,6 +129,31 @@ TEST(Halo, OneRoundMovesEveryFieldToEdgesAndCornersOnBothPaths) {
     }
 }
 
+TEST(Halo, KeptLayoutsFollowFieldsThatMoveOrComeInAnotherOrder) {
+  FLOE_REQUIRE_BACKEND();
+  // One halo, many rounds: the same fields again, in another order, a field
+  // reallocated (a new address), and more field sets than the halo keeps.
+  for (const floe::Int3& dims : rank_grids()) {
+    HaloFixture f(dims);
+    std::string what = grid_name(dims);
+    floe::Array<double> a = owned_field<double>(f, 1.0), b = owned_field<double>(f, -2.0);
+    f.halo.gather({a, b});
+    f.halo.gather({b, a});
+    EXPECT_EQ(wrong_ghosts(f, a, 1.0, floe::kGhost, 3), 0) << what;
+    EXPECT_EQ(wrong_ghosts(f, b, -2.0, floe::kGhost, 3), 0) << what;
+    std::vector<floe::Array<double>> many;
+    for (int n = 0; n < 40; ++n) {
+      many.push_back(owned_field<double>(f, 1.0 + n));
+      f.halo.gather({many.back()});
+      f.halo.gather_faces({many.back()});
+    }
+    for (int n = 0; n < 40; ++n) EXPECT_EQ(wrong_ghosts(f, many[n], 1.0 + n, floe::kGhost, 3), 0);
+    a = owned_field<double>(f, 5.0);  // the old address may come back for another field
+    f.halo.gather({a, b});
+    EXPECT_EQ(wrong_ghosts(f, a, 5.0, floe::kGhost, 3), 0) << what << " reallocated";
+  }
+}
+
 TEST(Halo, FaceRoundFillsTheLayerASevenPointStencilReads) {
   FLOE_REQUIRE_BACKEND();
   for (const floe::Int3& dims : rank_grids()) {
