@@ -8,6 +8,8 @@
 #   bash .device/run.sh bash runs/bench/gpu_session.sh scaling # 1, 2, 4 ranks sharing the
 #        GPU (scaling.sh, weak, 128^3 columns); weak (64^3 columns) and strong (the 64^3
 #        and 128^3 dam breaks) scaling of the CPU backend on 1-16 host cores
+#   bash .device/run.sh bash runs/bench/gpu_session.sh all     # the 1-rank suite, the shared
+#        GPU's weak rows, the frame timing, the CPU scaling: each while it fits 10 minutes
 # Logs and tables go to $OUT (at most 8 files come back).
 set -u
 part=${1:-suite}
@@ -70,5 +72,28 @@ scaling)
   tail -n 17 "$out/scaling_cpu16.log"; elapsed
   cp "$here"/results/scaling_NVIDIA*.md "$out/" 2>/dev/null
   ;;
-*) echo "gpu_session.sh: unknown part '$part' (suite, quick or scaling)" >&2; exit 2 ;;
+all)
+  # One call of at most 10 minutes: each part runs only while its time limit fits.
+  fits() { [ $(( $(date +%s) - t0 + $1 )) -le "${GPU_SESSION_LIMIT:-590}" ]; }
+  FLOE_TEST_BACKEND=cuda timeout 120 floe_tests --gtest_brief=1 > "$out/cuda_1rank.log" 2>&1
+  echo "rc $?" >> "$out/cuda_1rank.log"
+  summary "$out/cuda_1rank.log"; elapsed
+  if fits 150; then
+    timeout 150 bash "$here/scaling.sh" "$floe" cuda "1 2 4" 128 no > "$out/scaling_gpu.log" 2>&1
+    tail -n 5 "$out/scaling_gpu.log"; elapsed
+  fi
+  if fits 140; then
+    { echo "== in the step loop"; frame_10m false; echo "== background"; frame_10m true; } \
+      2>&1 | tee "$out/frame_10m.log"
+    elapsed
+  fi
+  if fits 120; then
+    left=$(( ${GPU_SESSION_LIMIT:-590} - $(date +%s) + t0 - 5 ))
+    timeout "$left" bash "$here/scaling.sh" "$floe" cpu "1 2 4 8 16" 64 cpu \
+      > "$out/scaling_cpu16.log" 2>&1
+    tail -n 17 "$out/scaling_cpu16.log"; elapsed
+  fi
+  cp "$here"/results/scaling_NVIDIA*.md "$out/" 2>/dev/null
+  ;;
+*) echo "gpu_session.sh: unknown part '$part' (suite, quick, frames, scaling or all)" >&2; exit 2 ;;
 esac
