@@ -188,15 +188,14 @@ const Halo::Layout& Halo::layout(Plan plan, std::initializer_list<HaloField> fie
   }
   // A field reallocated makes a new layout; the oldest goes.
   if (layouts_.size() >= kLayouts) layouts_.erase(layouts_.begin());
-  const std::vector<Link>& links =
-      plan == kGather ? gather_ : (plan == kScatter ? scatter_ : faces_);
+  const std::vector<Link>& to = links(plan);
   Layout l;
   l.plan = plan;
   for (const HaloField& f : fields) l.fields.emplace_back(f.data, f.bytes);
   std::vector<HaloSegment> seg;
   for (int side = 0; side < 2; ++side) {
     std::vector<Index>& at = side == 0 ? l.send_at : l.recv_at;
-    for (const Link& k : links) {
+    for (const Link& k : to) {
       at.push_back(l.bytes[side]);
       const LocalBox& box = side == 0 ? k.send : k.recv;
       for (const HaloField& f : fields) {
@@ -218,16 +217,21 @@ const Halo::Layout& Halo::layout(Plan plan, std::initializer_list<HaloField> fie
 }
 
 void Halo::round(Plan plan, std::initializer_list<HaloField> fields, bool add) {
-  const std::vector<Link>& links =
-      plan == kGather ? gather_ : (plan == kScatter ? scatter_ : faces_);
-  if (links.empty() || fields.size() == 0) return;
-  comm::Timed timed(clock_.get(), comm::kHalo);
+  start(plan, fields, add);
+  finish();
+}
+
+void Halo::start(Plan plan, std::initializer_list<HaloField> fields, bool add) {
+  if (pending_) throw std::logic_error("Halo: a round started before the last one finished");
+  const std::vector<Link>& to = links(plan);
+  if (to.empty() || fields.size() == 0) return;
+  double t0 = MPI_Wtime();
   const Layout& l = layout(plan, fields);
-  if (clock_) clock_->halo_bytes += l.bytes[0], clock_->halo_messages += Index(links.size());
+  if (clock_) clock_->halo_bytes += l.bytes[0], clock_->halo_messages += Index(to.size());
   dev_send_.resize(l.bytes[0]);
   dev_recv_.resize(l.bytes[1]);
-  const HaloSegment* seg = l.segments.data();
-  move_segments(ex_, view_, seg, l.nsend, l.elements[0], dev_send_.data(), true, false);
+  move_segments(ex_, view_, l.segments.data(), l.nsend, l.elements[0], dev_send_.data(), true,
+                false);
   char* send = dev_send_.data();
   char* recv = dev_recv_.data();
   if (staged_) {
@@ -235,26 +239,31 @@ void Halo::round(Plan plan, std::initializer_list<HaloField> fields, bool add) {
     memory::copy_async(send, false, dev_send_.data(), dev_send_.on_device(), l.bytes[0]);
   }
   synchronize(ex_);  // MPI reads what the pack kernel (and the copy after it) wrote
-  std::vector<MPI_Request> req;
-  req.reserve(2 * links.size());
-  for (size_t k = 0; k < links.size(); ++k) {
-    req.emplace_back();
-    MPI_Irecv(recv + l.recv_at[k], int(l.recv_at[k + 1] - l.recv_at[k]), MPI_BYTE,
-              links[k].peer, links[k].recv_tag, comm_, &req.back());
-  }
-  for (size_t k = 0; k < links.size(); ++k) {
-    req.emplace_back();
-    MPI_Isend(send + l.send_at[k], int(l.send_at[k + 1] - l.send_at[k]), MPI_BYTE,
-              links[k].peer, links[k].send_tag, comm_, &req.back());
-  }
-  MPI_Waitall(int(req.size()), req.data(), MPI_STATUSES_IGNORE);
+  requests_.assign(2 * to.size(), MPI_REQUEST_NULL);
+  for (size_t k = 0; k < to.size(); ++k)
+    MPI_Irecv(recv + l.recv_at[k], int(l.recv_at[k + 1] - l.recv_at[k]), MPI_BYTE, to[k].peer,
+              to[k].recv_tag, comm_, &requests_[k]);
+  for (size_t k = 0; k < to.size(); ++k)
+    MPI_Isend(send + l.send_at[k], int(l.send_at[k + 1] - l.send_at[k]), MPI_BYTE, to[k].peer,
+              to[k].send_tag, comm_, &requests_[to.size() + k]);
+  pending_ = &l;
+  pending_add_ = add;
+  if (clock_) clock_->seconds[comm::kHalo] += MPI_Wtime() - t0;
+}
+
+void Halo::finish() {
+  if (!pending_) return;
+  comm::Timed timed(clock_.get(), comm::kHalo);  // the round counts once, here
+  const Layout& l = *pending_;
+  pending_ = nullptr;
+  MPI_Waitall(int(requests_.size()), requests_.data(), MPI_STATUSES_IGNORE);
   // The copy in and the unpack queue behind each other on the launch stream;
   // the next round's synchronize comes before MPI writes the staging again.
   if (staged_)
     memory::copy_async(dev_recv_.data(), dev_recv_.on_device(), host_recv_.data(), false,
                        l.bytes[1]);
-  move_segments(ex_, view_, seg + l.nsend, l.nseg - l.nsend, l.elements[1], dev_recv_.data(),
-                false, add);
+  move_segments(ex_, view_, l.segments.data() + l.nsend, l.nseg - l.nsend, l.elements[1],
+                dev_recv_.data(), false, pending_add_);
 }
 
 void Halo::gather(std::initializer_list<HaloField> fields) { round(kGather, fields, false); }
@@ -266,5 +275,7 @@ void Halo::scatter_add(std::initializer_list<HaloField> fields) {
 }
 
 void Halo::gather_faces(std::initializer_list<HaloField> fields) { round(kFaces, fields, false); }
+
+void Halo::start_faces(std::initializer_list<HaloField> fields) { start(kFaces, fields, false); }
 
 }  // namespace floe

@@ -77,6 +77,12 @@ class Halo {
   /// neighbours: all that a 7-point stencil reads (one round).
   void gather_faces(std::initializer_list<HaloField> fields);
 
+  /// \brief gather_faces in two halves, so that work that reads no ghost cell
+  /// runs while the round travels: start packs and sends (the receives posted),
+  /// finish waits and unpacks. One round in flight at a time.
+  void start_faces(std::initializer_list<HaloField> fields);
+  void finish();
+
   /// \brief Staging through host memory (false: MPI reads the pack buffers).
   bool staged() const { return staged_; }
   /// \brief Forces the staged or the direct path (tests: both give the same ghosts).
@@ -105,6 +111,10 @@ class Halo {
   void build(const Decomposition& dec, int ghost, bool deep);
   const Layout& layout(Plan plan, std::initializer_list<HaloField> fields);
   void round(Plan plan, std::initializer_list<HaloField> fields, bool add);
+  void start(Plan plan, std::initializer_list<HaloField> fields, bool add);
+  const std::vector<Link>& links(Plan plan) const {
+    return plan == kGather ? gather_ : (plan == kScatter ? scatter_ : faces_);
+  }
 
   Exec ex_;
   MPI_Comm comm_ = MPI_COMM_NULL;
@@ -113,6 +123,10 @@ class Halo {
   bool staged_ = false;
   std::vector<Link> gather_, scatter_, faces_;
   std::vector<Layout> layouts_;  // the newest last; at most kLayouts
+  // The round in flight between start and finish.
+  const Layout* pending_ = nullptr;
+  bool pending_add_ = false;
+  std::vector<MPI_Request> requests_;
   Array<char> dev_send_, dev_recv_;
   PinnedBuffer host_send_, host_recv_;  // staging (staged_ only)
 };

@@ -58,6 +58,14 @@ struct CellList {
   FLOE_HD Index size() const { return n; }
 };
 
+/// \brief Whether storage index l is in the outer layer of the level's box
+/// (where a 7-point stencil reads a ghost cell).
+FLOE_HD inline bool on_box_face(const LevelView& lv, Index l) {
+  int i, j, k;
+  lv.coords(l, i, j, k);
+  return i == 0 || j == 0 || k == 0 || i == lv.n[0] - 1 || j == lv.n[1] - 1 || k == lv.n[2] - 1;
+}
+
 /// \brief Sum over the unknown neighbours m of cell l of coef(l, m) x[m].
 FLOE_HD inline double neighbour_sum(const LevelSystem& s, const double* x, Index l) {
   double sum = 0;

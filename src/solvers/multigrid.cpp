@@ -38,6 +38,17 @@ constexpr Index kGatherCells = 8192;
 
 }  // namespace
 
+/// x's ghost layer from the neighbours' boxes: one face round, whole or in two
+/// halves around the work that reads no ghost cell.
+struct Refresh {
+  Halo* halo = nullptr;
+  Array<double>* x = nullptr;
+  explicit operator bool() const { return halo != nullptr; }
+  void operator()() const { halo->gather_faces({*x}); }
+  void start() const { halo->start_faces({*x}); }
+  void finish() const { halo->finish(); }
+};
+
 struct Level {
   LevelView lv;
   Array<int> unk;
@@ -55,7 +66,10 @@ struct Level {
   // skips the other colour (one list to build per solve and level, each line
   // read once per loop).
   Array<int> all;
-  std::function<void()> refresh;
+  // Across ranks, the same cells apart: those on the box's outer layer, which
+  // read ghost cells, and the rest, swept while the refresh travels.
+  Array<int> inner, edge;
+  Refresh refresh;
   // Coarse levels spread over ranks: the unknowns with the neighbours' ghost
   // layer (what relax reads), the exchange of that layer, and the parity of
   // the box's global origin (the colours alternate across ranks).
@@ -66,11 +80,22 @@ struct Level {
   const double* b = nullptr;
 
   CellList cells() const { return CellList{all.data(), all.size()}; }
+  CellList inner_cells() const { return CellList{inner.data(), inner.size()}; }
+  CellList edge_cells() const { return CellList{edge.data(), edge.size()}; }
   /// Lists the update cells.
   void list_cells(const Exec& ex) {
     const int* u = update;
     all = indices_where(
         ex, unk.size(), FLOE_LAMBDA(Index l) { return u[l] != 0; });
+  }
+  /// Lists them apart by whether they read ghost cells (a level with a refresh).
+  void split_cells(const Exec& ex) {
+    const int* u = update;
+    LevelView v = lv;
+    inner = indices_where(
+        ex, unk.size(), FLOE_LAMBDA(Index l) { return u[l] != 0 && !on_box_face(v, l); });
+    edge = indices_where(
+        ex, unk.size(), FLOE_LAMBDA(Index l) { return u[l] != 0 && on_box_face(v, l); });
   }
 };
 
@@ -233,6 +258,15 @@ MultigridSolver::Impl::Impl(const Exec& e, const GridView& view, const SolverSet
   coarsen_down(ex, whole);
 }
 
+/// One colour (`mark`) of red-black Gauss-Seidel over the listed cells.
+void half_sweep(const Exec& ex, const LevelSystem& s, double* x, const double* b,
+                const int* update, CellList cells, int mark) {
+  FLOE_FOR(ex, cells.size(), i, {
+    Index l = cells(i);
+    if (update[l] == mark) x[l] = relaxed(s, x, b, l);
+  });
+}
+
 /// Red-black Gauss-Seidel: `halves` half-sweeps, the colours alternating from
 /// `first`; on a small level that needs no exchange between them, all of them
 /// in one launch. From x = 0 everywhere, ghost cells too (`from_zero`), the
@@ -253,11 +287,15 @@ void smooth(const Exec& ex, Level& L, int first, int halves, bool from_zero = fa
   }
   for (int it = 0; it < halves; ++it) {
     int mark = 1 + ((first + it) & 1);
-    if (L.refresh && !(it == 0 && from_zero)) L.refresh();
-    FLOE_FOR(ex, cells.size(), i, {
-          Index l = cells(i);
-          if (update[l] == mark) x[l] = relaxed(s, x, b, l);
-        });
+    if (!L.refresh || (it == 0 && from_zero)) {
+      half_sweep(ex, s, x, b, update, cells, mark);
+      continue;
+    }
+    // The cells inside the box read no ghost: swept while the round travels.
+    L.refresh.start();
+    half_sweep(ex, s, x, b, update, L.inner_cells(), mark);
+    L.refresh.finish();
+    half_sweep(ex, s, x, b, update, L.edge_cells(), mark);
   }
 }
 
@@ -523,8 +561,10 @@ void build_coarse_levels(MultigridSolver::Impl& m) {
     L.halo.gather_faces({L.unk_all, L.c[0], L.c[1], L.c[2]});
     L.relax = LevelSystem{L.lv, L.unk_all.data(), L.diag.data(),
                           {L.c[0].data(), L.c[1].data(), L.c[2].data()}};
-    Level* lp = &L;
-    if (l < m.gather) L.refresh = [lp] { lp->halo.gather_faces({lp->x_store}); };
+    if (l < m.gather) {
+      L.refresh = Refresh{&L.halo, &L.x_store};
+      L.split_cells(ex);
+    }
   }
   if (m.whole.empty()) return;
   gather_system(ex, m.g, m.levels[m.gather], m.whole[0], m.dec);
@@ -575,10 +615,10 @@ LevelSystem set_up(MultigridSolver::Impl& m, const CellSystem& sys, Array<double
   L0.relax = ranks > 1 ? all : L0.sys;
   L0.update = own;
   L0.list_cells(ex);
-  L0.refresh = nullptr;
+  L0.refresh = Refresh{};
   if (ranks > 1) {
-    Array<double>* zp = &m.z;
-    L0.refresh = [zp, &halo] { halo.gather_faces({*zp}); };
+    L0.refresh = Refresh{&halo, &m.z};
+    L0.split_cells(ex);
   }
   build_coarse_levels(m);
   return all;
