@@ -79,6 +79,83 @@ TEST(Balance, CutsSplitTheWorkAsEvenlyAsPlanesAllow) {
   EXPECT_EQ(c[0], (std::vector<int>{4, 4, 16}));
 }
 
+namespace {
+
+/// The busiest box's work under `cuts` (block 1).
+double busiest(const floe::WorkGrid& g, const floe::Cuts& cuts) {
+  double most = 0;
+  int z0 = 0;
+  for (int cz : cuts[2]) {
+    int y0 = 0;
+    for (int cy : cuts[1]) {
+      int x0 = 0;
+      for (int cx : cuts[0]) {
+        double w = 0;
+        for (int k = z0; k < z0 + cz; ++k)
+          for (int j = y0; j < y0 + cy; ++j)
+            for (int i = x0; i < x0 + cx; ++i)
+              w += g.work[(size_t(k) * g.bins[1] + j) * g.bins[0] + i];
+        most = std::max(most, w);
+        x0 += cx;
+      }
+      y0 += cy;
+    }
+    z0 += cz;
+  }
+  return most;
+}
+
+}  // namespace
+
+TEST(Balance, RefinedCutsEvenBoxesWhereTheWorkDoesNotSeparateByAxis) {
+  // An L of work on a 32 x 32 x 4 grid (x < 8 or y < 8), cut 2 x 2 x 1: the
+  // planes that even each axis's slabs leave the corner box the busiest; the
+  // refined planes give the busiest box what the best pair of planes gives
+  // (found by trying every pair).
+  floe::WorkGrid g;
+  g.bins = {32, 32, 4};
+  g.work.assign(32 * 32 * 4, 0.0);
+  std::array<std::vector<double>, 3> planes;
+  planes[0].assign(32, 0.0), planes[1].assign(32, 0.0), planes[2].assign(4, 0.0);
+  for (int k = 0; k < 4; ++k)
+    for (int j = 0; j < 32; ++j)
+      for (int i = 0; i < 32; ++i) {
+        double w = (i < 8 || j < 8) ? 1.0 : 0.0;
+        g.work[(size_t(k) * 32 + j) * 32 + i] = w;
+        planes[0][i] += w, planes[1][j] += w, planes[2][k] += w;
+      }
+  floe::Int3 cells{32, 32, 4};
+  floe::Cuts marginal = floe::cuts_by_work(planes, {2, 2, 1}, 4);
+  floe::Cuts refined = floe::refine_cuts(marginal, g, cells, 4);
+  double best = 1e300;
+  for (int x = 4; x <= 28; ++x)
+    for (int y = 4; y <= 28; ++y)
+      best = std::min(best, busiest(g, {std::vector<int>{x, 32 - x}, {y, 32 - y}, {4}}));
+  double before = busiest(g, marginal), after = busiest(g, refined);
+  EXPECT_LT(after, 0.9 * before);
+  EXPECT_DOUBLE_EQ(after, best);
+  for (int a = 0; a < 3; ++a) {
+    int sum = 0;
+    for (int c : refined[a]) {
+      sum += c;
+      EXPECT_GE(c, 4);
+    }
+    EXPECT_EQ(sum, cells[a]);
+  }
+  // Blocks of 4 cells: the planes stay on block boundaries, still no worse.
+  floe::WorkGrid coarse;
+  coarse.bins = {8, 8, 1}, coarse.block = 4;
+  coarse.work.assign(64, 0.0);
+  for (int k = 0; k < 4; ++k)
+    for (int j = 0; j < 32; ++j)
+      for (int i = 0; i < 32; ++i)
+        coarse.work[size_t(j / 4) * 8 + i / 4] += g.work[(size_t(k) * 32 + j) * 32 + i];
+  floe::Cuts blocky = floe::refine_cuts(marginal, coarse, cells, 4);
+  EXPECT_EQ(blocky[0][0] % 4, 0);
+  EXPECT_EQ(blocky[1][0] % 4, 0);
+  EXPECT_LE(busiest(g, blocky), before);
+}
+
 TEST(Balance, ARecutKeepsEveryParticleWhereItWasAndEvensTheRanks) {
   FLOE_REQUIRE_BACKEND();
   if (floe::test::world_size() < 2) GTEST_SKIP() << "needs 2 ranks";
