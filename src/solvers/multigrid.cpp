@@ -118,6 +118,7 @@ struct Fine {
   CellList own;
   double unknowns;
   const Decomposition* dec;
+  CellList inner, edge;  // across ranks, own apart by whether a row reads ghost cells
 };
 
 }  // namespace
@@ -517,20 +518,33 @@ void remove_mean(const Fine& f, double* x) {
   FLOE_FOR(f.ex, own.size(), i, { x[own(i)] -= mean; });
 }
 
+/// y = A x on the listed rows.
+void apply_rows(const Exec& ex, const LevelSystem& all, const double* x, double* y,
+                CellList cells) {
+  FLOE_FOR(ex, cells.size(), i, {
+    Index l = cells(i);
+    y[l] = apply_row(all, x, l);
+  });
+}
+
 /// y = A x on the owned unknowns; the one ghost layer of x it reads is filled
 /// first (all kGhost layers where `deep`: the pressure as the stages read it).
+/// Across ranks the rows inside the box go while the face round travels.
 void apply(const Fine& f, const LevelSystem& all, Array<double>& xa, double* y, Halo& halo,
            bool deep = false) {
+  const double* x = xa.data();
+  if (!deep && f.dec->size > 1) {
+    halo.start_faces({xa});
+    apply_rows(f.ex, all, x, y, f.inner);
+    halo.finish();
+    apply_rows(f.ex, all, x, y, f.edge);
+    return;
+  }
   if (deep)
     halo.gather({xa});
   else
     halo.gather_faces({xa});
-  const double* x = xa.data();
-  CellList own = f.own;
-  FLOE_FOR(f.ex, own.size(), i, {
-        Index l = own(i);
-        y[l] = apply_row(all, x, l);
-      });
+  apply_rows(f.ex, all, x, y, f.own);
 }
 
 /// r = b - A x on the owned unknowns (q is scratch), without the null space
@@ -687,7 +701,8 @@ SolveReport MultigridSolver::solve(const CellSystem& sys, const Array<double>& r
     double owned = double(m.levels[0].cells().size());
     m.dec.allreduce(&owned, &unknowns, 1, MPI_SUM);
   }
-  Fine f{ex, m.levels[0].cells(), unknowns, &m.dec};
+  Fine f{ex, m.levels[0].cells(), unknowns, &m.dec, m.levels[0].inner_cells(),
+         m.levels[0].edge_cells()};
   double *x = P.data(), *r = m.r.data(), *z = m.z.data(), *q = m.q.data();
   const double* b = rhs.data();
   true_residual(f, all, b, P, q, r, closed, halo);
