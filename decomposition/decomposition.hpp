@@ -62,21 +62,4 @@ Decomposition decompose(MPI_Comm comm, const Int3& cells, const Int3& dims, cons
 /// each part at least `min_cells` planes thick.
 Cuts cuts_by_work(const std::array<std::vector<double>, 3>& work, const Int3& dims, int min_cells);
 
-/// \brief Work summed over blocks of `block`^3 cells (the last on an axis may
-/// be partial): bins[a] blocks per axis, x-fastest.
-struct WorkGrid {
-  Int3 bins{0, 0, 0};
-  int block = 1;
-  std::vector<double> work;
-};
-
-/// \brief The planes of `start` moved to lower the work of the busiest box
-/// (then the spread of the rest): planes that even each axis's slabs (cuts_by_work)
-/// leave boxes uneven where the work does not separate by axis, as a dam break's
-/// spreading column does not. Coordinate descent: each plane in turn tried at
-/// every block boundary between its neighbours (parts at least min_cells thick),
-/// until no plane moves. Never worse on the busiest box than `start` with its
-/// planes at the nearest block boundaries.
-Cuts refine_cuts(const Cuts& start, const WorkGrid& work, const Int3& cells, int min_cells);
-
 }  // namespace floe

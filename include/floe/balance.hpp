@@ -20,17 +20,12 @@ RankBalance rank_balance(Simulation& sim);
 /// a fifth of one per cell (the grid stages visit every cell), over all ranks.
 std::array<std::vector<double>, 3> work_planes(Simulation& sim);
 
-/// \brief The same work (particles, and a fifth of one a cell) in blocks of
-/// cells over the whole grid, over all ranks: what refine_cuts weighs boxes by.
-WorkGrid work_grid(Simulation& sim);
-
 /// \brief Moves the cut planes to `cuts`: particles go to their new owners; the
 /// grid, the halo and the solvers are built anew on the new boxes (the
 /// pressure's warm start with them); the level set is rebuilt.
 void apply_cuts(Simulation& sim, const Cuts& cuts);
 
-/// \brief Re-cuts by work (cuts_by_work on work_planes, then refine_cuts on
-/// work_grid); true when the planes moved.
+/// \brief Re-cuts by work (cuts_by_work on work_planes); true when the planes moved.
 bool rebalance(Simulation& sim);
 
 }  // namespace floe

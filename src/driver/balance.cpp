@@ -1,6 +1,5 @@
 #include "floe/balance.hpp"
 
-#include <algorithm>
 #include <cmath>
 
 #include "decomposition/migrate.hpp"
@@ -14,9 +13,6 @@ namespace {
 // rank's box (level set, extrapolation, clearing), cheaply; a liquid cell holds
 // 8 particles by default.
 constexpr double kCellWork = 0.2;
-// The work grid's bins at most (2 MB of doubles to sum over the ranks per
-// re-cut): a 64^3 grid is binned by the cell, larger ones by blocks.
-constexpr Index kMaxBins = Index(1) << 18;
 }  // namespace
 
 RankBalance rank_balance(Simulation& sim) {
@@ -61,41 +57,6 @@ std::array<std::vector<double>, 3> work_planes(Simulation& sim) {
   return out;
 }
 
-WorkGrid work_grid(Simulation& sim) {
-  const Int3& n = sim.dec.cells;
-  WorkGrid g;
-  auto bins = [&](int b) {
-    for (int a = 0; a < 3; ++a) g.bins[a] = (n[a] + b - 1) / b;
-    return Index(g.bins[0]) * g.bins[1] * g.bins[2];
-  };
-  while (bins(g.block) > kMaxBins) ++g.block;
-  Array<double> w(sim.exec, bins(g.block));
-  w.zero();
-  double* to = w.data();
-  const ParticleView P = sim.particles.view();
-  double hb = sim.scene.h * g.block;
-  int b0 = g.bins[0], b1 = g.bins[1], b2 = g.bins[2];
-  FLOE_FOR(sim.exec, sim.particles.size(), p, {
-    int c[3] = {int(floor(P.x[p].x / hb)), int(floor(P.x[p].y / hb)), int(floor(P.x[p].z / hb))};
-    int top[3] = {b0, b1, b2};
-    for (int a = 0; a < 3; ++a) c[a] = c[a] < 0 ? 0 : (c[a] >= top[a] ? top[a] - 1 : c[a]);
-    atomic_add(to + (Index(c[2]) * b1 + c[1]) * b0 + c[0], 1.0);
-  });
-  std::vector<double> local = w.to_host();
-  g.work.resize(local.size());
-  MPI_Allreduce(local.data(), g.work.data(), int(local.size()), MPI_DOUBLE, MPI_SUM, sim.dec.comm);
-  // Each bin's cells, a fifth of a particle each (the last bin on an axis may be partial).
-  for (int k = 0; k < b2; ++k)
-    for (int j = 0; j < b1; ++j)
-      for (int i = 0; i < b0; ++i) {
-        int idx[3] = {i, j, k};
-        double cells = 1;
-        for (int a = 0; a < 3; ++a) cells *= std::min(g.block, n[a] - idx[a] * g.block);
-        g.work[(Index(k) * b1 + j) * b0 + i] += kCellWork * cells;
-      }
-  return g;
-}
-
 void apply_cuts(Simulation& sim, const Cuts& cuts) {
   Decomposition d = decompose(sim.dec.comm, sim.dec.cells, sim.dec.dims, cuts);
   d.clock = sim.dec.clock;  // the run's communication time goes on
@@ -110,7 +71,6 @@ void apply_cuts(Simulation& sim, const Cuts& cuts) {
 bool rebalance(Simulation& sim) {
   if (sim.dec.size == 1) return false;
   Cuts cuts = cuts_by_work(work_planes(sim), sim.dec.dims, kGhost + 1);
-  cuts = refine_cuts(cuts, work_grid(sim), sim.dec.cells, kGhost + 1);
   if (cuts == sim.dec.counts) return false;
   apply_cuts(sim, cuts);
   ++sim.recuts;
