@@ -39,6 +39,21 @@ void rest_data(Simulation& sim) {
   }
 }
 
+/// to[p] = from[p] + sign d_b for every particle p of a body b (d: 3 values a body).
+void offset_members(Simulation& sim, Vec3f* to, const Vec3f* from, const std::vector<double>& d,
+                    double sign) {
+  Array<double> dd(sim.exec, 0);
+  dd.from_host(d);
+  const double* k = dd.data();
+  const ParticleView P = sim.particles.view();
+  FLOE_FOR(sim.exec, sim.particles.size(), p, {
+    int b = P.body[p];
+    if (b < 0) return;
+    to[p] = Vec3f{float(from[p].x + sign * k[3 * b]), float(from[p].y + sign * k[3 * b + 1]),
+                  float(from[p].z + sign * k[3 * b + 2])};
+  });
+}
+
 }  // namespace
 
 Array<double> body_centres(const Simulation& sim) {
@@ -55,25 +70,6 @@ std::vector<double> sum_over_ranks(const Simulation& sim, const Array<double>& l
   sim.dec.allreduce(l.data(), g.data(), int(l.size()), MPI_SUM);
   return g;
 }
-
-namespace {
-
-/// to[p] = from[p] + sign d_b for every particle p of a body b (d: 3 values a body).
-void offset_members(Simulation& sim, Vec3f* to, const Vec3f* from, const std::vector<double>& d,
-                    double sign) {
-  Array<double> dd(sim.exec, 0);
-  dd.from_host(d);
-  const double* k = dd.data();
-  const int* body = sim.particles.body.data();
-  FLOE_FOR(sim.exec, sim.particles.size(), p, {
-    int b = body[p];
-    if (b < 0) return;
-    to[p] = Vec3f{float(from[p].x + sign * k[3 * b]), float(from[p].y + sign * k[3 * b + 1]),
-                  float(from[p].z + sign * k[3 * b + 2])};
-  });
-}
-
-}  // namespace
 
 void add_body_velocity(Simulation& sim, const std::vector<double>& dv) {
   const ParticleView P = sim.particles.view();
