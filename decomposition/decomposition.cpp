@@ -67,10 +67,21 @@ Int3 rank_grid(const Int3& cells, int ranks, const Int3& want, int min_cells) {
             std::to_string(std::max(1, cells[a] / min_cells)) + " ranks on that axis)");
     return want;
   }
-  // Every grid of `ranks` that fits; the one whose cut planes cross the fewest
-  // cell faces (the least halo), ties to the one that cuts the longest axes.
-  Int3 best{0, 0, 0};
-  double best_cut = 1e300;
+  std::vector<Int3> least = least_cut_grids(cells, ranks, min_cells);
+  if (least.empty())
+    throw std::invalid_argument(
+        "the grid " + grid_text(cells) + " is too small for " + std::to_string(ranks) +
+        " ranks (each rank needs " + std::to_string(min_cells) +
+        " cells on every axis that is split): at most " +
+        std::to_string(most_ranks_that_fit(cells, ranks, min_cells)) + " ranks fit");
+  return least.front();
+}
+
+std::vector<Int3> least_cut_grids(const Int3& cells, int ranks, int min_cells) {
+  // Every grid of `ranks` that fits, kept while its cut planes cross the fewest
+  // cell faces (the least halo); the one that cuts the longest axes first.
+  std::vector<Int3> least;
+  double least_cut = 1e300;
   for (int px = ranks; px >= 1; --px)
     for (int py = ranks / px; py >= 1; --py) {
       if (ranks % (px * py) != 0) continue;
@@ -79,15 +90,10 @@ Int3 rank_grid(const Int3& cells, int ranks, const Int3& want, int min_cells) {
       double cut = 0;
       for (int a = 0; a < 3; ++a)
         cut += double(d[a] - 1) * cells[(a + 1) % 3] * cells[(a + 2) % 3];
-      if (cut < best_cut) best_cut = cut, best = d;
+      if (cut < least_cut) least_cut = cut, least.clear();
+      if (cut == least_cut) least.push_back(d);
     }
-  if (best[0] == 0)
-    throw std::invalid_argument(
-        "the grid " + grid_text(cells) + " is too small for " + std::to_string(ranks) +
-        " ranks (each rank needs " + std::to_string(min_cells) +
-        " cells on every axis that is split): at most " +
-        std::to_string(most_ranks_that_fit(cells, ranks, min_cells)) + " ranks fit");
-  return best;
+  return least;
 }
 
 void check_rank_grid(const Scene& scene, int ranks, int min_cells) {

@@ -45,6 +45,11 @@ struct Decomposition {
 /// cell thick); throws std::invalid_argument saying what would work.
 Int3 rank_grid(const Int3& cells, int ranks, const Int3& want, int min_cells);
 
+/// \brief The rank grids of `ranks` that fit with the least cut faces (equal
+/// cuts where the grid's axes are alike), rank_grid's choice first; empty when
+/// none fits.
+std::vector<Int3> least_cut_grids(const Int3& cells, int ranks, int min_cells);
+
 /// \brief rank_grid for the scene on `ranks` ranks, its error a SceneError
 /// naming domain.ranks (or domain, where the grid is chosen).
 void check_rank_grid(const Scene& scene, int ranks, int min_cells);

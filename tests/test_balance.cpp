@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 
 #include "floe/balance.hpp"
 #include "floe/checkpoint.hpp"
@@ -138,41 +139,101 @@ TEST(Balance, RunsWithAndWithoutRecutsAgree) {
   EXPECT_LT(worst / moving.h, 1e-3) << "cells apart after 4 frames";
 }
 
-TEST(Balance, ARestartAfterRecutsContinuesBitForBit) {
-  FLOE_REQUIRE_BACKEND();
-  if (floe::test::world_size() < 2) GTEST_SKIP() << "needs 2 ranks";
-  if (floe::test::backend().backend != floe::Backend::cpu)
-    GTEST_SKIP() << "GPU atomics add in no fixed order: bit-identity holds on the CPU backend";
+/// Runs `scene` 6 frames with a checkpoint every 3 and re-cuts after every
+/// step, then again from frame 3's checkpoint into a simulation that `before`
+/// may re-cut first: the second run must end bit for bit where the first did.
+/// Gives the first run's re-cuts.
+int expect_restart_bit_for_bit(const floe::Scene& scene, const std::string& tag,
+                               const std::function<void(floe::Simulation&)>& before) {
   int threads = omp_get_max_threads();
   omp_set_num_threads(1);
   long long pid = getpid();
   MPI_Bcast(&pid, 1, MPI_LONG_LONG, 0, MPI_COMM_WORLD);
-  std::string dir = (fs::temp_directory_path() / ("floe_recut_" + std::to_string(pid))).string();
+  std::string dir = (fs::temp_directory_path() / ("floe_" + tag + std::to_string(pid))).string();
   if (floe::test::world_rank() == 0) fs::remove_all(dir);
   MPI_Barrier(MPI_COMM_WORLD);
-  floe::Scene s = dam_break({"domain.balance.above=1.0", "time.frames=6",
-                             "output.checkpoint_every=3", "output.checkpoint_minutes=0",
-                             "output.checkpoint_keep=5"});
-  floe::Simulation a = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
+  floe::Simulation a = floe::make_simulation(scene, MPI_COMM_WORLD, floe::test::backend());
   floe::RunOptions opt;
   opt.out = dir + "/a";
   opt.quiet = true;
   floe::run(a, opt);
-  EXPECT_GE(a.recuts, 3) << "re-cuts before and after the checkpoint of frame 3";
   std::string at3;
   for (const auto& e : fs::directory_iterator(dir + "/a/checkpoints"))
     at3 = at3.empty() ? e.path().string() : std::min(at3, e.path().string());
-  floe::Simulation b = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
+  floe::Simulation b = floe::make_simulation(scene, MPI_COMM_WORLD, floe::test::backend());
+  before(b);
   floe::read_checkpoint(b, at3);
   opt.out = dir + "/b";
   opt.resumed = true;
   floe::run(b, opt);
   omp_set_num_threads(threads);
+  EXPECT_EQ(b.dec.dims, a.dec.dims);
   EXPECT_EQ(b.dec.counts, a.dec.counts);
   Census ca = census(a), cb = census(b);
   if (floe::test::world_rank() == 0) {
-    ASSERT_EQ(ca.by_id.size(), cb.by_id.size());
-    EXPECT_EQ(std::memcmp(ca.by_id.data(), cb.by_id.data(), ca.by_id.size() * sizeof(ca.by_id[0])),
-              0);
+    EXPECT_EQ(ca.by_id.size(), cb.by_id.size());
+    if (ca.by_id.size() == cb.by_id.size())
+      EXPECT_EQ(std::memcmp(ca.by_id.data(), cb.by_id.data(), ca.by_id.size() * sizeof(ca.by_id[0])),
+                0);
+    fs::remove_all(dir);
   }
+  return a.recuts;
+}
+
+const std::vector<std::string> kRestartSets = {
+    "domain.balance.above=1.0", "time.frames=6", "output.checkpoint_every=3",
+    "output.checkpoint_minutes=0", "output.checkpoint_keep=5"};
+
+TEST(Balance, ARestartAfterRecutsContinuesBitForBit) {
+  FLOE_REQUIRE_BACKEND();
+  if (floe::test::world_size() < 2) GTEST_SKIP() << "needs 2 ranks";
+  if (floe::test::backend().backend != floe::Backend::cpu)
+    GTEST_SKIP() << "GPU atomics add in no fixed order: bit-identity holds on the CPU backend";
+  int recuts = expect_restart_bit_for_bit(dam_break(kRestartSets), "recut_", [](floe::Simulation&) {});
+  EXPECT_GE(recuts, 3) << "re-cuts before and after the checkpoint of frame 3";
+}
+
+TEST(Balance, TheRankGridCutsMostAcrossTheAxisTheWorkLiesEvenlyAlong) {
+  // 16 ranks on a cube: three grids cut as many faces; the first is rank_grid's.
+  std::vector<floe::Int3> alike = floe::least_cut_grids({64, 64, 64}, 16, 4);
+  ASSERT_EQ(alike.size(), 3u);
+  EXPECT_EQ(alike[0], (floe::Int3{4, 2, 2}));
+  EXPECT_EQ(alike[0], floe::rank_grid({64, 64, 64}, 16, {0, 0, 0}, 4));
+  EXPECT_EQ(floe::least_cut_grids({64, 64, 64}, 8, 4), (std::vector<floe::Int3>{{2, 2, 2}}));
+  // A column over the first 0.4 of x and 0.6 of y, the whole of z: z is cut 4 times.
+  std::array<std::vector<double>, 3> w;
+  w[0].assign(64, 0.2), w[1].assign(64, 0.2), w[2].assign(64, 1.0);
+  for (int i = 0; i < 26; ++i) w[0][i] = 1;
+  for (int i = 0; i < 38; ++i) w[1][i] = 1;
+  EXPECT_EQ(floe::evenest_grid(alike, w), (floe::Int3{2, 2, 4}));
+  // Work even along y alone: y is cut 4 times.
+  w[1].assign(64, 1.0), w[2].assign(64, 0.2);
+  for (int i = 0; i < 20; ++i) w[2][i] = 1;
+  EXPECT_EQ(floe::evenest_grid(alike, w), (floe::Int3{2, 4, 2}));
+  // Even everywhere: the first, as rank_grid chose it.
+  w[0].assign(64, 1.0), w[2].assign(64, 1.0);
+  EXPECT_EQ(floe::evenest_grid(alike, w), alike[0]);
+}
+
+TEST(Balance, ARestartTakesTheRankGridItWasWrittenOn) {
+  FLOE_REQUIRE_BACKEND();
+  if (floe::test::world_size() < 2) GTEST_SKIP() << "needs 2 ranks";
+  if (floe::test::backend().backend != floe::Backend::cpu)
+    GTEST_SKIP() << "GPU atomics add in no fixed order: bit-identity holds on the CPU backend";
+  // A cube, the column the whole of z: on 2 or 4 ranks the grid chosen for the
+  // work (1 x 1 x 2, 1 x 2 x 2) is not the one rank_grid alone gives.
+  floe::Scene cube = floe::test::scene_from(floe::test::dam_break_yaml(16, 16, 16), kRestartSets);
+  floe::Int3 plain = floe::rank_grid(cube.cells, floe::test::world_size(), {0, 0, 0}, floe::kGhost + 1);
+  floe::Simulation a = floe::make_simulation(cube, MPI_COMM_WORLD, floe::test::backend());
+  if (floe::test::world_size() == 2 || floe::test::world_size() == 4) {
+    EXPECT_EQ(a.dec.dims[0], 1);
+    EXPECT_EQ(a.dec.dims[2], 2);
+    EXPECT_NE(a.dec.dims, plain);
+  }
+  // The restart's simulation on rank_grid's grid, cut evenly, as a start that
+  // chose otherwise would have it: the checkpoint's grid must win.
+  expect_restart_bit_for_bit(cube, "rank_grid_", [&](floe::Simulation& b) {
+    floe::Decomposition even = floe::decompose(MPI_COMM_WORLD, b.dec.cells, plain, floe::kGhost + 1);
+    floe::apply_cuts(b, even.dims, even.counts);
+  });
 }

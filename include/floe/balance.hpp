@@ -20,12 +20,21 @@ RankBalance rank_balance(Simulation& sim);
 /// a fifth of one per cell (the grid stages visit every cell), over all ranks.
 std::array<std::vector<double>, 3> work_planes(Simulation& sim);
 
-/// \brief Moves the cut planes to `cuts`: particles go to their new owners; the
-/// grid, the halo and the solvers are built anew on the new boxes (the
-/// pressure's warm start with them); the level set is rebuilt.
-void apply_cuts(Simulation& sim, const Cuts& cuts);
+/// \brief Moves the cut planes to `cuts` on the rank grid `dims`: particles go
+/// to their new owners; the grid, the halo and the solvers are built anew on
+/// the new boxes (the pressure's warm start with them); the level set is rebuilt.
+void apply_cuts(Simulation& sim, const Int3& dims, const Cuts& cuts);
+
+/// \brief Of rank grids alike in halo (least_cut_grids), the one that cuts most
+/// often across the axes along which `work` (work_planes) lies most evenly.
+Int3 evenest_grid(const std::vector<Int3>& grids, const std::array<std::vector<double>, 3>& work);
 
 /// \brief Re-cuts by work (cuts_by_work on work_planes); true when the planes moved.
 bool rebalance(Simulation& sim);
+
+/// \brief The first cut (domain.balance.start): where domain.ranks leaves the
+/// rank grid open, the evenest of the least-halo grids for the seeded work, and
+/// its planes by work.
+void balance_at_start(Simulation& sim);
 
 }  // namespace floe

@@ -1,5 +1,6 @@
 #include "floe/balance.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "decomposition/migrate.hpp"
@@ -57,8 +58,8 @@ std::array<std::vector<double>, 3> work_planes(Simulation& sim) {
   return out;
 }
 
-void apply_cuts(Simulation& sim, const Cuts& cuts) {
-  Decomposition d = decompose(sim.dec.comm, sim.dec.cells, sim.dec.dims, cuts);
+void apply_cuts(Simulation& sim, const Int3& dims, const Cuts& cuts) {
+  Decomposition d = decompose(sim.dec.comm, sim.dec.cells, dims, cuts);
   d.clock = sim.dec.clock;  // the run's communication time goes on
   redistribute_particles(sim.exec, d, sim.scene.h, sim.particles);
   sim.dec = d;
@@ -68,13 +69,49 @@ void apply_cuts(Simulation& sim, const Cuts& cuts) {
   build_level_set(sim, 0.0);
 }
 
+Int3 evenest_grid(const std::vector<Int3>& grids, const std::array<std::vector<double>, 3>& work) {
+  // A cut across an axis along which the work lies evenly (a scene drawn out
+  // along it) stays balanced wherever the work moves along the others; a cut
+  // across an axis where it gathers must chase it. Each axis is scored by the
+  // spread of its planes' work (standard deviation over mean), each grid by
+  // that spread times how many times it halves the axis.
+  double spread[3];
+  for (int a = 0; a < 3; ++a) {
+    double sum = 0, squares = 0, n = double(work[a].size());
+    for (double w : work[a]) sum += w, squares += w * w;
+    double mean = sum / n;
+    spread[a] = mean > 0 ? std::sqrt(std::max(0.0, squares / n - mean * mean)) / mean : 0;
+  }
+  Int3 best = grids.front();
+  double best_score = 1e300;
+  for (const Int3& d : grids) {
+    double score = 0;
+    for (int a = 0; a < 3; ++a) score += std::log2(double(d[a])) * spread[a];
+    if (score < best_score - 1e-12) best_score = score, best = d;
+  }
+  return best;
+}
+
 bool rebalance(Simulation& sim) {
   if (sim.dec.size == 1) return false;
   Cuts cuts = cuts_by_work(work_planes(sim), sim.dec.dims, kGhost + 1);
   if (cuts == sim.dec.counts) return false;
-  apply_cuts(sim, cuts);
+  apply_cuts(sim, sim.dec.dims, cuts);
   ++sim.recuts;
   return true;
+}
+
+void balance_at_start(Simulation& sim) {
+  if (sim.dec.size == 1) return;
+  std::array<std::vector<double>, 3> work = work_planes(sim);
+  Int3 dims = sim.dec.dims;
+  const Int3& want = sim.scene.ranks;
+  if (want[0] * want[1] * want[2] == 0)
+    dims = evenest_grid(least_cut_grids(sim.dec.cells, sim.dec.size, kGhost + 1), work);
+  Cuts cuts = cuts_by_work(work, dims, kGhost + 1);
+  if (dims == sim.dec.dims && cuts == sim.dec.counts) return;
+  apply_cuts(sim, dims, cuts);
+  ++sim.recuts;
 }
 
 }  // namespace floe

@@ -193,6 +193,7 @@ void write_checkpoint(Simulation& sim, const std::string& out, int keep) {
     cuts.insert(cuts.end(), sim.dec.counts[a].begin(), sim.dec.counts[a].end());
   long long nc = (long long)cuts.size();
   h5::write_rows(g, "cuts", H5T_NATIVE_INT, cuts.data(), nc, 0, first ? nc : 0, 1, dxpl);
+  h5::write_rows(g, "rank_grid", H5T_NATIVE_INT, sim.dec.dims.data(), 3, 0, first ? 3 : 0, 1, dxpl);
   H5Gclose(g);
   g = H5Gcreate2(file, "grid", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   H5Gclose(g);
@@ -280,19 +281,30 @@ CheckpointHeader read_header(hid_t file, const Simulation& sim, const std::strin
   return h;
 }
 
-/// On the rank count that wrote it, the cut planes it stored (the boxes re-cut
-/// to them), so that each rank's rows are its own again.
+/// On the rank count that wrote it, the rank grid and cut planes it stored (the
+/// boxes re-cut to them), so that each rank's rows are its own again. A file
+/// without its rank grid (floe 0.1) was written on the grid the scene gives.
 void take_cuts(Simulation& sim, hid_t file, const std::string& path) {
   if (H5Lexists(file, "/particles/cuts", H5P_DEFAULT) <= 0) return;
-  const Int3& dims = sim.dec.dims;
+  Int3 dims = sim.dec.dims;
+  if (H5Lexists(file, "/particles/rank_grid", H5P_DEFAULT) > 0) {
+    if (h5::rows(file, "/particles/rank_grid") != 3) bad_checkpoint(path, "its rank grid is not 3 numbers");
+    h5::read_rows(file, "/particles/rank_grid", H5T_NATIVE_INT, dims.data(), 0, 3, 1);
+    if (dims[0] < 1 || dims[1] < 1 || dims[2] < 1 || dims[0] * dims[1] * dims[2] != sim.dec.size)
+      bad_checkpoint(path, "its rank grid is not one of " + std::to_string(sim.dec.size) + " ranks");
+  }
   std::vector<int> flat(dims[0] + dims[1] + dims[2]);
   if (h5::rows(file, "/particles/cuts") != (long long)flat.size())
     bad_checkpoint(path, "its cut planes are for another rank grid");
   h5::read_rows(file, "/particles/cuts", H5T_NATIVE_INT, flat.data(), 0, (long long)flat.size(), 1);
   Cuts cuts;
-  for (int a = 0, at = 0; a < 3; at += dims[a], ++a)
+  for (int a = 0, at = 0; a < 3; at += dims[a], ++a) {
     cuts[a].assign(flat.begin() + at, flat.begin() + at + dims[a]);
-  if (cuts != sim.dec.counts) apply_cuts(sim, cuts);
+    int sum = 0;
+    for (int c : cuts[a]) sum += c < 1 ? -(1 << 30) : c;
+    if (sum != sim.dec.cells[a]) bad_checkpoint(path, "its cut planes do not span the grid");
+  }
+  if (dims != sim.dec.dims || cuts != sim.dec.counts) apply_cuts(sim, dims, cuts);
 }
 
 /// This rank's particles: its own rows on the rank count that wrote them;

@@ -48,9 +48,9 @@ Simulation make_simulation(const Scene& scene, MPI_Comm comm, const Exec& ex) {
     sim.bodies.push_back(body);
   }
   seed_particles(sim);
-  // The cut planes where the particles are (domain.balance), before anything
-  // is built from them.
-  if (sim.dec.size > 1 && scene.balance.start) rebalance(sim);
+  // The rank grid and cut planes where the particles are (domain.balance),
+  // before anything is built from them.
+  if (scene.balance.start) balance_at_start(sim);
   build_body_rest(sim);
   build_level_set(sim, 0.0);  // so the initial state is measured like every later one
   return sim;
