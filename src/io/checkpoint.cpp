@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <numeric>
 
 #include "floe/balance.hpp"
 #include "floe/pressure_solver.hpp"
@@ -281,18 +282,23 @@ CheckpointHeader read_header(hid_t file, const Simulation& sim, const std::strin
   return h;
 }
 
+/// The rank grid a checkpoint was written on: its own record, or (floe 0.1
+/// files have none) the grid this run's scene gives.
+Int3 stored_rank_grid(const Simulation& sim, hid_t file, const std::string& path) {
+  if (H5Lexists(file, "/particles/rank_grid", H5P_DEFAULT) <= 0) return sim.dec.dims;
+  Int3 dims{0, 0, 0};
+  if (h5::rows(file, "/particles/rank_grid") != 3) bad_checkpoint(path, "its rank grid is not 3 numbers");
+  h5::read_rows(file, "/particles/rank_grid", H5T_NATIVE_INT, dims.data(), 0, 3, 1);
+  if (std::min({dims[0], dims[1], dims[2]}) < 1 || dims[0] * dims[1] * dims[2] != sim.dec.size)
+    bad_checkpoint(path, "its rank grid is not one of " + std::to_string(sim.dec.size) + " ranks");
+  return dims;
+}
+
 /// On the rank count that wrote it, the rank grid and cut planes it stored (the
-/// boxes re-cut to them), so that each rank's rows are its own again. A file
-/// without its rank grid (floe 0.1) was written on the grid the scene gives.
+/// boxes re-cut to them), so that each rank's rows are its own again.
 void take_cuts(Simulation& sim, hid_t file, const std::string& path) {
   if (H5Lexists(file, "/particles/cuts", H5P_DEFAULT) <= 0) return;
-  Int3 dims = sim.dec.dims;
-  if (H5Lexists(file, "/particles/rank_grid", H5P_DEFAULT) > 0) {
-    if (h5::rows(file, "/particles/rank_grid") != 3) bad_checkpoint(path, "its rank grid is not 3 numbers");
-    h5::read_rows(file, "/particles/rank_grid", H5T_NATIVE_INT, dims.data(), 0, 3, 1);
-    if (dims[0] < 1 || dims[1] < 1 || dims[2] < 1 || dims[0] * dims[1] * dims[2] != sim.dec.size)
-      bad_checkpoint(path, "its rank grid is not one of " + std::to_string(sim.dec.size) + " ranks");
-  }
+  Int3 dims = stored_rank_grid(sim, file, path);
   std::vector<int> flat(dims[0] + dims[1] + dims[2]);
   if (h5::rows(file, "/particles/cuts") != (long long)flat.size())
     bad_checkpoint(path, "its cut planes are for another rank grid");
@@ -300,9 +306,9 @@ void take_cuts(Simulation& sim, hid_t file, const std::string& path) {
   Cuts cuts;
   for (int a = 0, at = 0; a < 3; at += dims[a], ++a) {
     cuts[a].assign(flat.begin() + at, flat.begin() + at + dims[a]);
-    int sum = 0;
-    for (int c : cuts[a]) sum += c < 1 ? -(1 << 30) : c;
-    if (sum != sim.dec.cells[a]) bad_checkpoint(path, "its cut planes do not span the grid");
+    bool spans = *std::min_element(cuts[a].begin(), cuts[a].end()) >= 1 &&
+                 std::accumulate(cuts[a].begin(), cuts[a].end(), 0) == sim.dec.cells[a];
+    if (!spans) bad_checkpoint(path, "its cut planes do not span the grid");
   }
   if (dims != sim.dec.dims || cuts != sim.dec.counts) apply_cuts(sim, dims, cuts);
 }
