@@ -9,6 +9,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include <hdf5.h>
+
 #include "floe/checkpoint.hpp"
 #include "floe/run.hpp"
 #include "helpers.hpp"
@@ -99,6 +101,21 @@ TEST(Checkpoint, ARunOnTwoRanksRestartsOnOne) {
   EXPECT_TRUE(floe::measure(one).finite);
 }
 
+namespace {
+
+/// Sets every entry of the integer dataset `name` in the HDF5 file `path` to `value`.
+void overwrite_ints(const std::string& path, const char* name, int value) {
+  hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  hid_t d = H5Dopen2(f, name, H5P_DEFAULT), space = H5Dget_space(d);
+  std::vector<int> v(H5Sget_simple_extent_npoints(space), value);
+  H5Dwrite(d, H5T_NATIVE_INT, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+  H5Sclose(space);
+  H5Dclose(d);
+  H5Fclose(f);
+}
+
+}  // namespace
+
 TEST(Checkpoint, BadFilesAreRefusedWithTheReason) {
   FLOE_REQUIRE_BACKEND();
   std::string dir = shared_dir("bad");
@@ -107,11 +124,17 @@ TEST(Checkpoint, BadFilesAreRefusedWithTheReason) {
   floe::run(sim, quiet_to(dir));
   std::string good = floe::latest_checkpoint(dir);
   std::string truncated = dir + "/truncated.h5", text = dir + "/text.h5";
+  std::string grid = dir + "/rank_grid.h5", planes = dir + "/planes.h5";
   if (floe::test::world_rank() == 0) {
     std::ifstream in(good, std::ios::binary);
     std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     std::ofstream(truncated, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
     std::ofstream(text) << "not a checkpoint\n";
+    // A rank grid of another rank count; cut planes that leave cells out.
+    fs::copy_file(good, grid, fs::copy_options::overwrite_existing);
+    fs::copy_file(good, planes, fs::copy_options::overwrite_existing);
+    overwrite_ints(grid, "/particles/rank_grid", 3);
+    overwrite_ints(planes, "/particles/cuts", 1);
   }
   MPI_Barrier(MPI_COMM_WORLD);
   auto refused = [&](const floe::Scene& scene, const std::string& path, const std::string& why) {
@@ -130,6 +153,8 @@ TEST(Checkpoint, BadFilesAreRefusedWithTheReason) {
   refused(s, dir + "/frames/frame_000001.h5", "not a floe checkpoint");
   floe::Scene other = oil_drop(4);
   refused(other, good, "written for another scene");
+  refused(s, grid, "its rank grid is not one of");
+  refused(s, planes, "its cut planes do not span the grid");
   floe::Simulation ok = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
   EXPECT_NO_THROW(floe::read_checkpoint(ok, good));
 }
