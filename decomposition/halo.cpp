@@ -225,7 +225,7 @@ void Halo::start(Plan plan, std::initializer_list<HaloField> fields, bool add) {
   if (pending_) throw std::logic_error("Halo: a round started before the last one finished");
   const std::vector<Link>& to = links(plan);
   if (to.empty() || fields.size() == 0) return;
-  double t0 = MPI_Wtime();
+  comm::Timed timed(clock_.get(), comm::kHalo, false);  // finish counts the round
   const Layout& l = layout(plan, fields);
   if (clock_) clock_->halo_bytes += l.bytes[0], clock_->halo_messages += Index(to.size());
   dev_send_.resize(l.bytes[0]);
@@ -248,7 +248,6 @@ void Halo::start(Plan plan, std::initializer_list<HaloField> fields, bool add) {
               to[k].send_tag, comm_, &requests_[to.size() + k]);
   pending_ = &l;
   pending_add_ = add;
-  if (clock_) clock_->seconds[comm::kHalo] += MPI_Wtime() - t0;
 }
 
 void Halo::finish() {

@@ -23,14 +23,17 @@ struct Clock {
   void reset() { *this = Clock{}; }
 };
 
-/// \brief Adds the lifetime of the scope to clock's kind k (none when clock is null).
+/// \brief Adds the lifetime of the scope to clock's kind k (none when clock is
+/// null), and one call unless `counts` is false (the first half of a halo
+/// round, whose second half counts it).
 class Timed {
  public:
-  Timed(Clock* clock, Kind k) : clock_(clock), k_(k), t0_(MPI_Wtime()) {}
+  Timed(Clock* clock, Kind k, bool counts = true)
+      : clock_(clock), k_(k), counts_(counts), t0_(MPI_Wtime()) {}
   ~Timed() {
     if (!clock_) return;
     clock_->seconds[k_] += MPI_Wtime() - t0_;
-    ++clock_->calls[k_];
+    if (counts_) ++clock_->calls[k_];
   }
   Timed(const Timed&) = delete;
   Timed& operator=(const Timed&) = delete;
@@ -38,6 +41,7 @@ class Timed {
  private:
   Clock* clock_;
   Kind k_;
+  bool counts_;
   double t0_;
 };
 
