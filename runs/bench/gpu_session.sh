@@ -36,34 +36,36 @@ frame_10m() {
   rm -rf /tmp/frame_10m_$1
 }
 
-case $part in
-suite)
-  FLOE_TEST_BACKEND=cuda timeout 150 floe_tests --gtest_brief=1 > "$out/cuda_1rank.log" 2>&1
+# frames: the 10M-particle frame written in the step loop, then from the background thread.
+frames() {
+  { echo "== in the step loop"; frame_10m false; echo "== background"; frame_10m true; } \
+    2>&1 | tee "$out/frame_10m.log"
+  elapsed
+}
+
+# cuda_suite SECONDS: the CUDA suite on one rank, its log and summary.
+cuda_suite() {
+  FLOE_TEST_BACKEND=cuda timeout "$1" floe_tests --gtest_brief=1 > "$out/cuda_1rank.log" 2>&1
   echo "rc $?" >> "$out/cuda_1rank.log"
   summary "$out/cuda_1rank.log"; elapsed
+}
+
+case $part in
+suite)
+  cuda_suite 150
   FLOE_TEST_BACKEND=cuda OMP_NUM_THREADS=4 timeout 150 mpirun -n 2 floe_tests --gtest_brief=1 \
     > "$out/cuda_2ranks.log" 2>&1
   echo "rc $?" >> "$out/cuda_2ranks.log"
   summary "$out/cuda_2ranks.log"; elapsed
-  { echo "== in the step loop"; frame_10m false; echo "== background"; frame_10m true; } \
-    2>&1 | tee "$out/frame_10m.log"
-  elapsed
+  frames
   ;;
 frames)
-  { echo "== in the step loop"; frame_10m false; echo "== background"; frame_10m true; } \
-    2>&1 | tee "$out/frame_10m.log"
-  elapsed
-  FLOE_TEST_BACKEND=cuda timeout 120 floe_tests --gtest_brief=1 > "$out/cuda_1rank.log" 2>&1
-  echo "rc $?" >> "$out/cuda_1rank.log"
-  summary "$out/cuda_1rank.log"; elapsed
+  frames
+  cuda_suite 120
   ;;
 quick)
-  FLOE_TEST_BACKEND=cuda timeout 150 floe_tests --gtest_brief=1 > "$out/cuda_1rank.log" 2>&1
-  echo "rc $?" >> "$out/cuda_1rank.log"
-  summary "$out/cuda_1rank.log"; elapsed
-  { echo "== in the step loop"; frame_10m false; echo "== background"; frame_10m true; } \
-    2>&1 | tee "$out/frame_10m.log"
-  elapsed
+  cuda_suite 150
+  frames
   ;;
 scaling)
   timeout 170 bash "$here/scaling.sh" "$floe" cuda "1 2 4" 128 no > "$out/scaling_gpu.log" 2>&1
@@ -75,18 +77,12 @@ scaling)
 all)
   # One call of at most 10 minutes: each part runs only while its time limit fits.
   fits() { [ $(( $(date +%s) - t0 + $1 )) -le "${GPU_SESSION_LIMIT:-590}" ]; }
-  FLOE_TEST_BACKEND=cuda timeout 120 floe_tests --gtest_brief=1 > "$out/cuda_1rank.log" 2>&1
-  echo "rc $?" >> "$out/cuda_1rank.log"
-  summary "$out/cuda_1rank.log"; elapsed
+  cuda_suite 120
   if fits 150; then
     timeout 150 bash "$here/scaling.sh" "$floe" cuda "1 2 4" 128 no > "$out/scaling_gpu.log" 2>&1
     tail -n 5 "$out/scaling_gpu.log"; elapsed
   fi
-  if fits 140; then
-    { echo "== in the step loop"; frame_10m false; echo "== background"; frame_10m true; } \
-      2>&1 | tee "$out/frame_10m.log"
-    elapsed
-  fi
+  if fits 140; then frames; fi
   if fits 120; then
     left=$(( ${GPU_SESSION_LIMIT:-590} - $(date +%s) + t0 - 5 ))
     timeout "$left" bash "$here/scaling.sh" "$floe" cpu "1 2 4 8 16" 64 cpu \
