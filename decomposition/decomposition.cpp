@@ -67,33 +67,33 @@ Int3 rank_grid(const Int3& cells, int ranks, const Int3& want, int min_cells) {
             std::to_string(std::max(1, cells[a] / min_cells)) + " ranks on that axis)");
     return want;
   }
-  std::vector<Int3> least = least_cut_grids(cells, ranks, min_cells);
-  if (least.empty())
+  std::vector<Int3> grids = grids_by_halo(cells, ranks, min_cells);
+  if (grids.empty())
     throw std::invalid_argument(
         "the grid " + grid_text(cells) + " is too small for " + std::to_string(ranks) +
         " ranks (each rank needs " + std::to_string(min_cells) +
         " cells on every axis that is split): at most " +
         std::to_string(most_ranks_that_fit(cells, ranks, min_cells)) + " ranks fit");
-  return least.front();
+  return grids.front();
 }
 
-std::vector<Int3> least_cut_grids(const Int3& cells, int ranks, int min_cells) {
-  // Every grid of `ranks` that fits, kept while its cut planes cross the fewest
-  // cell faces (the least halo); the one that cuts the longest axes first.
-  std::vector<Int3> least;
-  double least_cut = 1e300;
+double cut_faces(const Int3& cells, const Int3& dims) {
+  double cut = 0;
+  for (int a = 0; a < 3; ++a) cut += double(dims[a] - 1) * cells[(a + 1) % 3] * cells[(a + 2) % 3];
+  return cut;
+}
+
+std::vector<Int3> grids_by_halo(const Int3& cells, int ranks, int min_cells) {
+  // Among grids of equal halo, the one that cuts the longest axes first.
+  std::vector<Int3> grids;
   for (int px = ranks; px >= 1; --px)
-    for (int py = ranks / px; py >= 1; --py) {
-      if (ranks % (px * py) != 0) continue;
-      Int3 d{px, py, ranks / (px * py)};
-      if (!fits(cells, d, min_cells)) continue;
-      double cut = 0;
-      for (int a = 0; a < 3; ++a)
-        cut += double(d[a] - 1) * cells[(a + 1) % 3] * cells[(a + 2) % 3];
-      if (cut < least_cut) least_cut = cut, least.clear();
-      if (cut == least_cut) least.push_back(d);
-    }
-  return least;
+    for (int py = ranks / px; py >= 1; --py)
+      if (ranks % (px * py) == 0 && fits(cells, {px, py, ranks / (px * py)}, min_cells))
+        grids.push_back({px, py, ranks / (px * py)});
+  std::stable_sort(grids.begin(), grids.end(), [&](const Int3& a, const Int3& b) {
+    return cut_faces(cells, a) < cut_faces(cells, b);
+  });
+  return grids;
 }
 
 void check_rank_grid(const Scene& scene, int ranks, int min_cells) {

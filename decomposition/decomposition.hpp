@@ -45,10 +45,13 @@ struct Decomposition {
 /// cell thick); throws std::invalid_argument saying what would work.
 Int3 rank_grid(const Int3& cells, int ranks, const Int3& want, int min_cells);
 
-/// \brief The rank grids of `ranks` that fit with the least cut faces (equal
-/// cuts where the grid's axes are alike), rank_grid's choice first; empty when
-/// none fits.
-std::vector<Int3> least_cut_grids(const Int3& cells, int ranks, int min_cells);
+/// \brief The cell faces the cut planes of the rank grid `dims` cross: its halo.
+double cut_faces(const Int3& cells, const Int3& dims);
+
+/// \brief Every rank grid of `ranks` that fits, by the cell faces its cut
+/// planes cross (the least halo first; among equals the one that cuts the
+/// longest axes first): rank_grid's choice first; empty when none fits.
+std::vector<Int3> grids_by_halo(const Int3& cells, int ranks, int min_cells);
 
 /// \brief rank_grid for the scene on `ranks` ranks, its error a SceneError
 /// naming domain.ranks (or domain, where the grid is chosen).

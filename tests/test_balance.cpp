@@ -61,6 +61,15 @@ floe::Scene dam_break(std::vector<std::string> sets) {
   return floe::test::scene_from(floe::test::dam_break_yaml(24, 16, 8), sets);
 }
 
+/// `sets` with the rank grid fixed at rank_grid's for dam_break: on the grid
+/// chosen for the work (1 x 1 x n, the column spans z) the planes would rarely move.
+std::vector<std::string> on_fixed_grid(std::vector<std::string> sets) {
+  floe::Int3 d = floe::rank_grid({24, 16, 8}, floe::test::world_size(), {0, 0, 0}, floe::kGhost + 1);
+  sets.push_back("domain.ranks=[" + std::to_string(d[0]) + ", " + std::to_string(d[1]) + ", " +
+                 std::to_string(d[2]) + "]");
+  return sets;
+}
+
 }  // namespace
 
 TEST(Balance, CutsSplitTheWorkAsEvenlyAsPlanesAllow) {
@@ -78,6 +87,26 @@ TEST(Balance, CutsSplitTheWorkAsEvenlyAsPlanesAllow) {
   w[0][0] = 100;
   c = floe::cuts_by_work(w, {3, 1, 1}, 4);
   EXPECT_EQ(c[0], (std::vector<int>{4, 4, 16}));
+}
+
+TEST(Balance, TheImbalanceAheadIsThatOfTheParticlesMovedOn) {
+  // The re-cut looks a step ahead: the particles moved on by their velocities
+  // must count as if they stood there. Any rank count: the planes are a 2 x 2 x 1 grid's.
+  FLOE_REQUIRE_BACKEND();
+  floe::Simulation sim = floe::make_simulation(dam_break({"domain.balance.start=false"}),
+                                               MPI_COMM_WORLD, floe::test::backend());
+  floe::Int3 dims{2, 2, 1};
+  floe::Cuts cuts = {std::vector<int>{6, 18}, std::vector<int>{8, 8}, std::vector<int>{8}};
+  floe::HostParticles hp = floe::to_host(sim.particles);
+  for (auto& v : hp.v) v = {2.0f, -1.0f, 0.0f};
+  sim.particles.v.from_host(hp.v);
+  double ahead = floe::particle_imbalance(sim, dims, cuts, 0.05);
+  for (auto& x : hp.x) x = {x.x + 2.0f * 0.05f, x.y - 1.0f * 0.05f, x.z};
+  sim.particles.x.from_host(hp.x);
+  double there = floe::particle_imbalance(sim, dims, cuts);
+  EXPECT_NEAR(ahead, there, 1e-3);  // float positions moved on against double sums
+  EXPECT_GT(std::abs(ahead - floe::particle_imbalance(sim, dims, cuts, -0.05)), 0.05)
+      << "the move must change the count for the comparison to test anything";
 }
 
 TEST(Balance, ARecutKeepsEveryParticleWhereItWasAndEvensTheRanks) {
@@ -99,6 +128,7 @@ TEST(Balance, ARecutKeepsEveryParticleWhereItWasAndEvensTheRanks) {
               0);
   }
   double even = floe::rank_balance(sim).particle_ratio();
+  EXPECT_DOUBLE_EQ(floe::particle_imbalance(sim, sim.dec.dims, sim.dec.counts), even);
   EXPECT_GT(uneven, 1.5);
   // Up to 4 ranks the planes even them out; on 8 (4 x 2 x 1 on these 24 x 16 x 8
   // cells) the 4 cells a rank needs on a cut axis hold a box on x back.
@@ -112,7 +142,7 @@ TEST(Balance, RunsWithAndWithoutRecutsAgree) {
   FLOE_REQUIRE_BACKEND();
   if (floe::test::world_size() < 2) GTEST_SKIP() << "needs 2 ranks";
   // The planes re-cut after every step where the work moved them, against planes that never move.
-  floe::Scene moving = dam_break({"domain.balance.above=1.0"});
+  floe::Scene moving = dam_break(on_fixed_grid({"domain.balance.above=1.0"}));
   floe::Scene fixed = dam_break({"domain.balance.start=false", "domain.balance.above=1e6"});
   std::vector<Census> end;
   std::vector<int> recuts;
@@ -180,39 +210,99 @@ int expect_restart_bit_for_bit(const floe::Scene& scene, const std::string& tag,
   return a.recuts;
 }
 
-const std::vector<std::string> kRestartSets = {
-    "domain.balance.above=1.0", "time.frames=6", "output.checkpoint_every=3",
-    "output.checkpoint_minutes=0", "output.checkpoint_keep=5"};
+const std::vector<std::string> kCheckpointSets = {"time.frames=6", "output.checkpoint_every=3",
+                                                  "output.checkpoint_minutes=0",
+                                                  "output.checkpoint_keep=5"};
 
 TEST(Balance, ARestartAfterRecutsContinuesBitForBit) {
   FLOE_REQUIRE_BACKEND();
   if (floe::test::world_size() < 2) GTEST_SKIP() << "needs 2 ranks";
   if (floe::test::backend().backend != floe::Backend::cpu)
     GTEST_SKIP() << "GPU atomics add in no fixed order: bit-identity holds on the CPU backend";
-  int recuts = expect_restart_bit_for_bit(dam_break(kRestartSets), "recut_", [](floe::Simulation&) {});
+  std::vector<std::string> sets = kCheckpointSets;
+  sets.push_back("domain.balance.above=1.0");  // a re-cut after every step the work moved
+  int recuts = expect_restart_bit_for_bit(dam_break(on_fixed_grid(sets)), "recut_", [](floe::Simulation&) {});
   EXPECT_GE(recuts, 3) << "re-cuts before and after the checkpoint of frame 3";
 }
 
-TEST(Balance, TheRankGridCutsMostAcrossTheAxisTheWorkLiesEvenlyAlong) {
-  // 16 ranks on a cube: three grids cut as many faces; the first is rank_grid's.
-  std::vector<floe::Int3> alike = floe::least_cut_grids({64, 64, 64}, 16, 4);
-  ASSERT_EQ(alike.size(), 3u);
-  EXPECT_EQ(alike[0], (floe::Int3{4, 2, 2}));
-  EXPECT_EQ(alike[0], floe::rank_grid({64, 64, 64}, 16, {0, 0, 0}, 4));
-  EXPECT_EQ(floe::least_cut_grids({64, 64, 64}, 8, 4), (std::vector<floe::Int3>{{2, 2, 2}}));
-  // A column over the first 0.4 of x and 0.6 of y, the whole of z: z is cut 4 times.
-  std::array<std::vector<double>, 3> w;
-  w[0].assign(64, 0.2), w[1].assign(64, 0.2), w[2].assign(64, 1.0);
-  for (int i = 0; i < 26; ++i) w[0][i] = 1;
-  for (int i = 0; i < 38; ++i) w[1][i] = 1;
-  EXPECT_EQ(floe::evenest_grid(alike, w), (floe::Int3{2, 2, 4}));
-  // Work even along y alone: y is cut 4 times.
-  w[1].assign(64, 1.0), w[2].assign(64, 0.2);
-  for (int i = 0; i < 20; ++i) w[2][i] = 1;
-  EXPECT_EQ(floe::evenest_grid(alike, w), (floe::Int3{2, 4, 2}));
-  // Even everywhere: the first, as rank_grid chose it.
-  w[0].assign(64, 1.0), w[2].assign(64, 1.0);
-  EXPECT_EQ(floe::evenest_grid(alike, w), alike[0]);
+namespace {
+
+/// The 64^3 dam break's column (the first 26 planes of x, 38 of y, all of z):
+/// particles per cell, and the imbalance a grid's planes leave, counted here.
+struct Column {
+  int n = 64;
+  std::vector<double> particles = std::vector<double>(64 * 64 * 64, 0.0);
+  Column() {
+    for (int z = 0; z < n; ++z)
+      for (int y = 0; y < 38; ++y)
+        for (int x = 0; x < 26; ++x) particles[x + n * (y + n * z)] = 8;
+  }
+  std::array<std::vector<double>, 3> work() const {
+    std::array<std::vector<double>, 3> w;
+    for (int a = 0; a < 3; ++a) w[a].assign(n, 0.2 * n * n);
+    for (int z = 0; z < n; ++z)
+      for (int y = 0; y < n; ++y)
+        for (int x = 0; x < n; ++x) {
+          double p = particles[x + n * (y + n * z)];
+          w[0][x] += p, w[1][y] += p, w[2][z] += p;
+        }
+    return w;
+  }
+  double imbalance(const floe::Int3& dims, const floe::Cuts& cuts) const {
+    std::vector<double> box(dims[0] * dims[1] * dims[2], 0.0);
+    auto coord = [&](int a, int cell) {
+      int r = 0;
+      for (int at = cuts[a][0]; cell >= at; at += cuts[a][++r]) {}
+      return r;
+    };
+    for (int z = 0; z < n; ++z)
+      for (int y = 0; y < n; ++y)
+        for (int x = 0; x < n; ++x)
+          box[coord(0, x) + dims[0] * (coord(1, y) + dims[1] * coord(2, z))] +=
+              particles[x + n * (y + n * z)];
+    double most = *std::max_element(box.begin(), box.end()), sum = 0;
+    for (double b : box) sum += b;
+    return most * box.size() / sum;
+  }
+};
+
+}  // namespace
+
+TEST(Balance, TheRankGridIsTheLeastHaloThatLeavesTheRanksEven) {
+  // 16 ranks on a cube: three grids cut 5 planes of faces; the first is rank_grid's.
+  floe::Int3 cube{64, 64, 64};
+  std::vector<floe::Int3> grids = floe::grids_by_halo(cube, 16, 4);
+  ASSERT_GE(grids.size(), 4u);
+  EXPECT_EQ(grids[0], (floe::Int3{4, 2, 2}));
+  EXPECT_EQ(grids[0], floe::rank_grid(cube, 16, {0, 0, 0}, 4));
+  for (size_t i = 0; i < 3; ++i) EXPECT_EQ(floe::cut_faces(cube, grids[i]), 5.0 * 64 * 64);
+  for (size_t i = 1; i < grids.size(); ++i)
+    EXPECT_LE(floe::cut_faces(cube, grids[i - 1]), floe::cut_faces(cube, grids[i]));
+  EXPECT_EQ(grids.back(), (floe::Int3{1, 1, 16}));
+
+  Column col;
+  std::array<std::vector<double>, 3> w = col.work();
+  auto measure = [&](const floe::Int3& d, const floe::Cuts& c) { return col.imbalance(d, c); };
+  for (int ranks : {8, 16}) {
+    std::vector<floe::Int3> all = floe::grids_by_halo(cube, ranks, 4);
+    floe::GridCut g = floe::grid_for_work(cube, all, all[0], w, 1.075, measure);
+    // Within 1.075 of the mean, and every grid of less halo is not.
+    EXPECT_LE(g.imbalance, 1.075) << ranks << " ranks";
+    EXPECT_DOUBLE_EQ(g.imbalance, col.imbalance(g.dims, g.cuts));
+    EXPECT_EQ(g.cuts, floe::cuts_by_work(w, g.dims, floe::kGhost + 1));
+    for (const floe::Int3& d : all)
+      if (floe::cut_faces(cube, d) < floe::cut_faces(cube, g.dims))
+        EXPECT_GT(col.imbalance(d, floe::cuts_by_work(w, d, floe::kGhost + 1)), 1.075)
+            << d[0] << " x " << d[1] << " x " << d[2];
+    // Any imbalance will do: the least halo. None will: the evenest grid.
+    EXPECT_EQ(floe::grid_for_work(cube, all, all[0], w, 1e6, measure).dims, all[0]);
+    floe::GridCut evenest = floe::grid_for_work(cube, all, all[0], w, 1.0 - 1e-9, measure);
+    for (const floe::Int3& d : all)
+      EXPECT_LE(evenest.imbalance, col.imbalance(d, floe::cuts_by_work(w, d, floe::kGhost + 1)));
+  }
+  // Among grids of equal halo the one in use goes first.
+  std::vector<floe::Int3> all = floe::grids_by_halo(cube, 16, 4);
+  EXPECT_EQ(floe::grid_for_work(cube, all, {2, 2, 4}, w, 1e6, measure).dims, (floe::Int3{2, 2, 4}));
 }
 
 TEST(Balance, ARestartTakesTheRankGridItWasWrittenOn) {
@@ -220,15 +310,14 @@ TEST(Balance, ARestartTakesTheRankGridItWasWrittenOn) {
   if (floe::test::world_size() < 2) GTEST_SKIP() << "needs 2 ranks";
   if (floe::test::backend().backend != floe::Backend::cpu)
     GTEST_SKIP() << "GPU atomics add in no fixed order: bit-identity holds on the CPU backend";
-  // A cube, the column the whole of z: on 2 or 4 ranks the grid chosen for the
-  // work (1 x 1 x 2, 1 x 2 x 2) is not the one rank_grid alone gives.
-  floe::Scene cube = floe::test::scene_from(floe::test::dam_break_yaml(16, 16, 16), kRestartSets);
+  // A cube, the column in the first 0.4 of x: on 2 or 4 ranks the grid chosen
+  // for the work does not cut x, as rank_grid alone would.
+  floe::Scene cube = floe::test::scene_from(floe::test::dam_break_yaml(16, 16, 16), kCheckpointSets);
   floe::Int3 plain = floe::rank_grid(cube.cells, floe::test::world_size(), {0, 0, 0}, floe::kGhost + 1);
   floe::Simulation a = floe::make_simulation(cube, MPI_COMM_WORLD, floe::test::backend());
   if (floe::test::world_size() == 2 || floe::test::world_size() == 4) {
     EXPECT_EQ(a.dec.dims[0], 1);
-    EXPECT_EQ(a.dec.dims[2], 2);
-    EXPECT_NE(a.dec.dims, plain);
+    EXPECT_GT(plain[0], 1);
   }
   // The restart's simulation on rank_grid's grid, cut evenly, as a start that
   // chose otherwise would have it: the checkpoint's grid must win.

@@ -3,6 +3,8 @@
 // planes allow, and the re-cut that moves them (particles to their new owners,
 // the grid, halos and solvers rebuilt on the new boxes).
 #pragma once
+#include <functional>
+
 #include "floe/simulation.hpp"
 
 namespace floe {
@@ -25,16 +27,30 @@ std::array<std::vector<double>, 3> work_planes(Simulation& sim);
 /// the new boxes (the pressure's warm start with them); the level set is rebuilt.
 void apply_cuts(Simulation& sim, const Int3& dims, const Cuts& cuts);
 
-/// \brief Of rank grids alike in halo (least_cut_grids), the one that cuts most
-/// often across the axes along which `work` (work_planes) lies most evenly.
-Int3 evenest_grid(const std::vector<Int3>& grids, const std::array<std::vector<double>, 3>& work);
+/// \brief The busiest rank's particles over the mean were the planes `cuts` of
+/// the rank grid `dims` in place, with the particles where their velocities
+/// take them in `ahead` seconds: one pass over the particles, one allreduce.
+double particle_imbalance(Simulation& sim, const Int3& dims, const Cuts& cuts, double ahead = 0);
 
-/// \brief Re-cuts by work (cuts_by_work on work_planes); true when the planes moved.
-bool rebalance(Simulation& sim);
+/// \brief A rank grid with its planes by work, and the particle imbalance they leave.
+struct GridCut {
+  Int3 dims{1, 1, 1};
+  Cuts cuts;
+  double imbalance = -1;
+};
 
-/// \brief The first cut (domain.balance.start): where domain.ranks leaves the
-/// rank grid open, the evenest of the least-halo grids for the seeded work, and
-/// its planes by work.
-void balance_at_start(Simulation& sim);
+/// \brief Of `grids` (those that fit), the one of least halo whose planes by
+/// `work` leave the busiest rank at most `good` times the mean particles, as
+/// `imbalance` measures it; where none does, the evenest. The grid in use (`now`)
+/// goes first among grids of equal halo.
+GridCut grid_for_work(const Int3& cells, const std::vector<Int3>& grids, const Int3& now,
+                      const std::array<std::vector<double>, 3>& work, double good,
+                      const std::function<double(const Int3&, const Cuts&)>& imbalance);
+
+/// \brief Cuts for the work now (domain.balance): on the scene's rank grid where
+/// domain.ranks gives one, else on grid_for_work's, halfway from an even share
+/// to `above` with the particles `ahead` seconds on; true when the grid or its
+/// planes moved.
+bool rebalance(Simulation& sim, double ahead = 0);
 
 }  // namespace floe

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include "decomposition/migrate.hpp"
 #include "floe/for_each.hpp"
@@ -69,49 +70,84 @@ void apply_cuts(Simulation& sim, const Int3& dims, const Cuts& cuts) {
   build_level_set(sim, 0.0);
 }
 
-Int3 evenest_grid(const std::vector<Int3>& grids, const std::array<std::vector<double>, 3>& work) {
-  // A cut across an axis along which the work lies evenly (a scene drawn out
-  // along it) stays balanced wherever the work moves along the others; a cut
-  // across an axis where it gathers must chase it. Each axis is scored by the
-  // spread of its planes' work (standard deviation over mean), each grid by
-  // that spread times how many times it halves the axis.
-  double spread[3];
-  for (int a = 0; a < 3; ++a) {
-    double sum = 0, squares = 0, n = double(work[a].size());
-    for (double w : work[a]) sum += w, squares += w * w;
-    double mean = sum / n;
-    spread[a] = mean > 0 ? std::sqrt(std::max(0.0, squares / n - mean * mean)) / mean : 0;
-  }
-  Int3 best = grids.front();
-  double best_score = 1e300;
-  for (const Int3& d : grids) {
-    double score = 0;
-    for (int a = 0; a < 3; ++a) score += std::log2(double(d[a])) * spread[a];
-    if (score < best_score - 1e-12) best_score = score, best = d;
+double particle_imbalance(Simulation& sim, const Int3& dims, const Cuts& cuts, double ahead) {
+  // Each axis's planes as the first cell of every rank coordinate after the
+  // first; a particle's coordinate is how many of them lie at or below its cell.
+  std::vector<int> host_planes;
+  for (int a = 0; a < 3; ++a)
+    for (int r = 0, at = 0; r + 1 < dims[a]; ++r) host_planes.push_back(at += cuts[a][r]);
+  Array<int> planes(sim.exec, Index(host_planes.size()));
+  planes.from_host(host_planes);
+  int boxes = dims[0] * dims[1] * dims[2];
+  Array<double> count(sim.exec, boxes);
+  count.zero();
+  const int* pl = planes.data();
+  const ParticleView P = sim.particles.view();
+  double h = sim.scene.h;
+  int d0 = dims[0], d1 = dims[1], d2 = dims[2];
+  sum_by_key<1>(
+      sim.exec, sim.particles.size(), boxes,
+      FLOE_LAMBDA(Index p) {
+        // Where the particle will be `ahead` seconds on at its velocity.
+        double q[3] = {(P.x[p].x + ahead * P.v[p].x) / h, (P.x[p].y + ahead * P.v[p].y) / h,
+                       (P.x[p].z + ahead * P.v[p].z) / h};
+        int d[3] = {d0, d1, d2}, c[3], at = 0;
+        for (int a = 0; a < 3; ++a) {
+          c[a] = 0;
+          for (int r = 0; r + 1 < d[a]; ++r) c[a] += floor(q[a]) >= pl[at + r] ? 1 : 0;
+          at += d[a] - 1;
+        }
+        return c[0] + d0 * (c[1] + d1 * c[2]);
+      },
+      FLOE_LAMBDA(Index, double* v) { v[0] = 1.0; }, count.data());
+  std::vector<double> local = count.to_host(), all(local.size());
+  MPI_Allreduce(local.data(), all.data(), int(all.size()), MPI_DOUBLE, MPI_SUM, sim.dec.comm);
+  double most = 0, sum = 0;
+  for (double n : all) most = std::max(most, n), sum += n;
+  return sum > 0 ? most * double(all.size()) / sum : 1.0;
+}
+
+GridCut grid_for_work(const Int3& cells, const std::vector<Int3>& grids, const Int3& now,
+                      const std::array<std::vector<double>, 3>& work, double good,
+                      const std::function<double(const Int3&, const Cuts&)>& imbalance) {
+  // A rank grid that cuts more faces costs every step its halo; one whose busiest
+  // rank holds more than its share costs every step the wait for that rank. The
+  // least halo that keeps the wait small wins: the first grid, by halo, whose
+  // planes by work bring the busiest rank within `good` of the mean. Among grids
+  // of equal halo the one in use goes first, so equals do not trade places.
+  std::vector<Int3> order = grids;
+  std::stable_partition(order.begin(), order.end(), [&](const Int3& d) { return d == now; });
+  std::stable_sort(order.begin(), order.end(), [&](const Int3& a, const Int3& b) {
+    return cut_faces(cells, a) < cut_faces(cells, b);
+  });
+  GridCut best;
+  for (const Int3& d : order) {
+    GridCut g{d, cuts_by_work(work, d, kGhost + 1), 0};
+    g.imbalance = imbalance(g.dims, g.cuts);
+    if (g.imbalance <= good) return g;
+    if (best.imbalance < 0 || g.imbalance < best.imbalance) best = g;
   }
   return best;
 }
 
-bool rebalance(Simulation& sim) {
+bool rebalance(Simulation& sim, double ahead) {
   if (sim.dec.size == 1) return false;
-  Cuts cuts = cuts_by_work(work_planes(sim), sim.dec.dims, kGhost + 1);
-  if (cuts == sim.dec.counts) return false;
-  apply_cuts(sim, sim.dec.dims, cuts);
+  std::array<std::vector<double>, 3> work = work_planes(sim);
+  GridCut g{sim.dec.dims, cuts_by_work(work, sim.dec.dims, kGhost + 1), 0};
+  const Int3& want = sim.scene.ranks;
+  if (want[0] * want[1] * want[2] == 0) {
+    // Halfway from an even share to the imbalance that calls the next re-cut:
+    // the flow drifts a while before it does.
+    double good = 1 + 0.5 * (sim.scene.balance.above - 1);
+    g = grid_for_work(sim.dec.cells, grids_by_halo(sim.dec.cells, sim.dec.size, kGhost + 1),
+                      sim.dec.dims, work, good, [&](const Int3& d, const Cuts& c) {
+                        return particle_imbalance(sim, d, c, ahead);
+                      });
+  }
+  if (g.dims == sim.dec.dims && g.cuts == sim.dec.counts) return false;
+  apply_cuts(sim, g.dims, g.cuts);
   ++sim.recuts;
   return true;
-}
-
-void balance_at_start(Simulation& sim) {
-  if (sim.dec.size == 1) return;
-  std::array<std::vector<double>, 3> work = work_planes(sim);
-  Int3 dims = sim.dec.dims;
-  const Int3& want = sim.scene.ranks;
-  if (want[0] * want[1] * want[2] == 0)
-    dims = evenest_grid(least_cut_grids(sim.dec.cells, sim.dec.size, kGhost + 1), work);
-  Cuts cuts = cuts_by_work(work, dims, kGhost + 1);
-  if (dims == sim.dec.dims && cuts == sim.dec.counts) return;
-  apply_cuts(sim, dims, cuts);
-  ++sim.recuts;
 }
 
 }  // namespace floe

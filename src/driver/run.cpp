@@ -43,16 +43,16 @@ void substep_with_retries(Simulation& sim, const std::vector<Stage>& stages, dou
   }
 }
 
-/// Before a step: moves the cut planes (domain.balance) when the busiest rank
-/// holds more than `above` times the mean particles, or when the step opens a
-/// frame after every `every`-th (`periodic`). Before, not after: the step then
-/// rebuilds the level set it measures, and a restart decides the same.
-/// `ratio` is that particle ratio now, as the last step's diagnostics measured
-/// it (negative: not measured yet).
-void recut_if_due(Simulation& sim, bool periodic, double ratio) {
+/// Before a step of `dt`: moves the cut planes (domain.balance) when the busiest
+/// rank would hold more than `above` times the mean particles at its end, were
+/// the particles to move at their velocities, or when the step opens a frame
+/// after every `every`-th (`periodic`). Looking a step ahead keeps the ratio the
+/// step ends with within `above`; deciding from the state alone (no history)
+/// lets a restart decide the same.
+void recut_if_due(Simulation& sim, bool periodic, double dt) {
   if (sim.dec.size == 1) return;
-  if (ratio < 0) ratio = rank_balance(sim).particle_ratio();
-  if (periodic || ratio > sim.scene.balance.above) rebalance(sim);
+  if (periodic || particle_imbalance(sim, sim.dec.dims, sim.dec.counts, dt) > sim.scene.balance.above)
+    rebalance(sim, dt);
 }
 
 }  // namespace
@@ -110,8 +110,9 @@ std::string stage_table(Simulation& sim, const RunSummary& s) {
     RankBalance b = rank_balance(sim);
     std::snprintf(row, sizeof row,
                   "balance: particles per rank max/mean %.2f (%.0f of %.0f), cells %.2f; "
-                  "cut planes moved %d times\n",
-                  b.particle_ratio(), b.particles_max, b.particles_mean, b.cell_ratio(), sim.recuts);
+                  "cut planes moved %d times; rank grid %d x %d x %d at the end\n",
+                  b.particle_ratio(), b.particles_max, b.particles_mean, b.cell_ratio(), sim.recuts,
+                  sim.dec.dims[0], sim.dec.dims[1], sim.dec.dims[2]);
     t << row;
   }
   return t.str();
@@ -215,15 +216,16 @@ RunSummary run(Simulation& sim, const RunOptions& opt) {
   double wall0 = MPI_Wtime();
   bool stop = false;
   StepDone done;
-  done.imbalance = -1;  // not measured yet: the first re-cut decision measures it
   for (int frame = sim.frame + 1; frame <= sim.scene.time.frames && !stop; ++frame) {
     const double t_end = frame / sim.scene.time.fps;
     const int every = sim.scene.balance.every;
     bool periodic = every > 0 && frame > 1 && (frame - 1) % every == 0;
     while (sim.time < t_end - 1e-12 * t_end) {
-      recut_if_due(sim, periodic, done.imbalance);
+      // The step's dt does not depend on the cut (a max over all particles).
+      double dt = choose_dt(sim, t_end);
+      recut_if_due(sim, periodic, dt);
       periodic = false;
-      double dt = choose_dt(sim, t_end), t0 = MPI_Wtime();
+      double t0 = MPI_Wtime();
       step_or_stop(sim, sum, dt, opt.write, checkpoint, obs);
       ++sum.steps;
       done = StepDone{frame, dt, 1e3 * (MPI_Wtime() - t0), MPI_Wtime() - wall0,

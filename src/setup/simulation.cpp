@@ -50,7 +50,7 @@ Simulation make_simulation(const Scene& scene, MPI_Comm comm, const Exec& ex) {
   seed_particles(sim);
   // The rank grid and cut planes where the particles are (domain.balance),
   // before anything is built from them.
-  if (scene.balance.start) balance_at_start(sim);
+  if (scene.balance.start) rebalance(sim);
   build_body_rest(sim);
   build_level_set(sim, 0.0);  // so the initial state is measured like every later one
   return sim;
