@@ -180,8 +180,9 @@ struct Scene {
   std::vector<ProbeSpec> probes;
   std::array<int, 3> ranks{0, 0, 0};  // 0: chosen by rank_grid
   /// Where the cut planes between ranks go (domain.balance): by the work, at the
-  /// start, after any step whose busiest rank holds more than `above` times the
-  /// mean particles, and at the end of every `every`-th frame (0: never).
+  /// start, before any step whose busiest rank would end it holding more than
+  /// `above` times the mean particles, and at the end of every `every`-th frame
+  /// (0: never); on another rank grid where domain.ranks leaves it open.
   struct Balance {
     bool start = true;
     int every = 0;
