@@ -26,6 +26,12 @@ ParticleSet ghost_copies(const Exec& ex, const Decomposition& dec, const GridVie
 /// as they were. `h`: the cell size.
 void redistribute_particles(const Exec& ex, const Decomposition& dec, double h, ParticleSet& p);
 
+/// \brief The owned cells of `in` (on `from`'s boxes, laid out as `vin`) written
+/// into `out` (on `to`'s boxes, as `vout`), each cell sent to its new owner,
+/// any rank (after the cut planes moved). Ghost cells of `out` are left as they are.
+void redistribute_cells(const Decomposition& from, const GridView& vin, const Array<double>& in,
+                        const Decomposition& to, const GridView& vout, Array<double>& out);
+
 /// \brief Moves particles to their owning neighbours; returns how many moved on all ranks.
 /// Counts the leavers first (one allreduce) and returns at once when none leave.
 Index migrate_particles(const Exec& ex, const Decomposition& dec, const GridView& v,

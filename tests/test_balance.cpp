@@ -138,6 +138,44 @@ TEST(Balance, ARecutKeepsEveryParticleWhereItWasAndEvensTheRanks) {
     EXPECT_LT(even, uneven / 1.5);
 }
 
+TEST(Balance, ARecutMovesThePressureWithItsCells) {
+  // The pressure is the next solve's first guess: after the planes move, every
+  // owned cell (and ghost) holds what its cell held before, whoever owns it now.
+  FLOE_REQUIRE_BACKEND();
+  if (floe::test::world_size() < 2) GTEST_SKIP() << "needs 2 ranks";
+  floe::Simulation sim = floe::make_simulation(dam_break({"domain.balance.start=false"}),
+                                               MPI_COMM_WORLD, floe::test::backend());
+  auto value = [](int i, int j, int k) { return 1.0 + i + 100.0 * j + 10000.0 * k; };
+  auto fill = [&](floe::Simulation& s) {
+    const floe::GridView& v = s.grid.view;
+    std::vector<double> p(v.count(), -1.0);
+    for (int k = v.lo[2]; k < v.hi[2]; ++k)
+      for (int j = v.lo[1]; j < v.hi[1]; ++j)
+        for (int i = v.lo[0]; i < v.hi[0]; ++i) p[v.idx(i, j, k)] = value(i, j, k);
+    s.grid.pressure.from_host(p);
+  };
+  fill(sim);
+  floe::Int3 before = sim.dec.lo;
+  ASSERT_TRUE(floe::rebalance(sim));
+  const floe::GridView& v = sim.grid.view;
+  std::vector<double> p = sim.grid.pressure.to_host();
+  int wrong = 0, ghosts = 0;
+  for (int k = v.lo[2] - 1; k <= v.hi[2]; ++k)
+    for (int j = v.lo[1] - 1; j <= v.hi[1]; ++j)
+      for (int i = v.lo[0] - 1; i <= v.hi[0]; ++i) {
+        bool inside = i >= 0 && j >= 0 && k >= 0 && i < v.n[0] && j < v.n[1] && k < v.n[2];
+        if (!inside) continue;
+        ghosts += v.owned(i, j, k) ? 0 : 1;
+        wrong += p[v.idx(i, j, k)] == value(i, j, k) ? 0 : 1;
+      }
+  EXPECT_EQ(wrong, 0) << "cells of [" << v.lo[0] << ", " << v.hi[0] << ") x [" << v.lo[1] << ", "
+                      << v.hi[1] << ") x [" << v.lo[2] << ", " << v.hi[2] << ")";
+  int moved = sim.dec.lo != before ? 1 : 0, any = 0;
+  MPI_Allreduce(&moved, &any, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+  EXPECT_EQ(any, 1) << "some rank's box must have moved for the test to test anything";
+  EXPECT_GT(ghosts, 0);
+}
+
 TEST(Balance, RunsWithAndWithoutRecutsAgree) {
   FLOE_REQUIRE_BACKEND();
   if (floe::test::world_size() < 2) GTEST_SKIP() << "needs 2 ranks";
