@@ -64,7 +64,8 @@ floe::Scene dam_break(std::vector<std::string> sets) {
 /// `sets` with the rank grid fixed at rank_grid's for dam_break: on the grid
 /// chosen for the work (1 x 1 x n, the column spans z) the planes would rarely move.
 std::vector<std::string> on_fixed_grid(std::vector<std::string> sets) {
-  floe::Int3 d = floe::rank_grid({24, 16, 8}, floe::test::world_size(), {0, 0, 0}, floe::kGhost + 1);
+  floe::Int3 d =
+      floe::rank_grid({24, 16, 8}, floe::test::world_size(), {0, 0, 0}, floe::kGhost + 1);
   sets.push_back("domain.ranks=[" + std::to_string(d[0]) + ", " + std::to_string(d[1]) + ", " +
                  std::to_string(d[2]) + "]");
   return sets;
@@ -241,8 +242,8 @@ int expect_restart_bit_for_bit(const floe::Scene& scene, const std::string& tag,
   if (floe::test::world_rank() == 0) {
     EXPECT_EQ(ca.by_id.size(), cb.by_id.size());
     if (ca.by_id.size() == cb.by_id.size())
-      EXPECT_EQ(std::memcmp(ca.by_id.data(), cb.by_id.data(), ca.by_id.size() * sizeof(ca.by_id[0])),
-                0);
+      EXPECT_EQ(
+          std::memcmp(ca.by_id.data(), cb.by_id.data(), ca.by_id.size() * sizeof(ca.by_id[0])), 0);
     fs::remove_all(dir);
   }
   return a.recuts;
@@ -259,7 +260,8 @@ TEST(Balance, ARestartAfterRecutsContinuesBitForBit) {
     GTEST_SKIP() << "GPU atomics add in no fixed order: bit-identity holds on the CPU backend";
   std::vector<std::string> sets = kCheckpointSets;
   sets.push_back("domain.balance.above=1.0");  // a re-cut after every step the work moved
-  int recuts = expect_restart_bit_for_bit(dam_break(on_fixed_grid(sets)), "recut_", [](floe::Simulation&) {});
+  int recuts = expect_restart_bit_for_bit(dam_break(on_fixed_grid(sets)), "recut_",
+                                          [](floe::Simulation&) {});
   EXPECT_GE(recuts, 3) << "re-cuts before and after the checkpoint of frame 3";
 }
 
@@ -289,8 +291,8 @@ struct Column {
   double imbalance(const floe::Int3& dims, const floe::Cuts& cuts) const {
     std::vector<double> box(dims[0] * dims[1] * dims[2], 0.0);
     auto coord = [&](int a, int cell) {
-      int r = 0;
-      for (int at = cuts[a][0]; cell >= at; at += cuts[a][++r]) {}
+      int r = 0, end = cuts[a][0];
+      while (cell >= end) end += cuts[a][++r];
       return r;
     };
     for (int z = 0; z < n; ++z)
@@ -350,8 +352,10 @@ TEST(Balance, ARestartTakesTheRankGridItWasWrittenOn) {
     GTEST_SKIP() << "GPU atomics add in no fixed order: bit-identity holds on the CPU backend";
   // A cube, the column in the first 0.4 of x: on 2 or 4 ranks the grid chosen
   // for the work does not cut x, as rank_grid alone would.
-  floe::Scene cube = floe::test::scene_from(floe::test::dam_break_yaml(16, 16, 16), kCheckpointSets);
-  floe::Int3 plain = floe::rank_grid(cube.cells, floe::test::world_size(), {0, 0, 0}, floe::kGhost + 1);
+  floe::Scene cube =
+      floe::test::scene_from(floe::test::dam_break_yaml(16, 16, 16), kCheckpointSets);
+  floe::Int3 plain =
+      floe::rank_grid(cube.cells, floe::test::world_size(), {0, 0, 0}, floe::kGhost + 1);
   floe::Simulation a = floe::make_simulation(cube, MPI_COMM_WORLD, floe::test::backend());
   if (floe::test::world_size() == 2 || floe::test::world_size() == 4) {
     EXPECT_EQ(a.dec.dims[0], 1);
@@ -360,7 +364,8 @@ TEST(Balance, ARestartTakesTheRankGridItWasWrittenOn) {
   // The restart's simulation on rank_grid's grid, cut evenly, as a start that
   // chose otherwise would have it: the checkpoint's grid must win.
   expect_restart_bit_for_bit(cube, "rank_grid_", [&](floe::Simulation& b) {
-    floe::Decomposition even = floe::decompose(MPI_COMM_WORLD, b.dec.cells, plain, floe::kGhost + 1);
+    floe::Decomposition even =
+        floe::decompose(MPI_COMM_WORLD, b.dec.cells, plain, floe::kGhost + 1);
     floe::apply_cuts(b, even.dims, even.counts);
   });
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 
 #include "decomposition/migrate.hpp"
@@ -144,12 +145,17 @@ bool rebalance(Simulation& sim, double ahead) {
     // Halfway from an even share to the imbalance that calls the next re-cut:
     // the flow drifts a while before it does.
     double good = 1 + 0.5 * (sim.scene.balance.above - 1);
-    g = grid_for_work(sim.dec.cells, grids_by_halo(sim.dec.cells, sim.dec.size, kGhost + 1),
-                      sim.dec.dims, work, good, [&](const Int3& d, const Cuts& c) {
-                        return particle_imbalance(sim, d, c, ahead);
-                      });
+    g = grid_for_work(
+        sim.dec.cells, grids_by_halo(sim.dec.cells, sim.dec.size, kGhost + 1), sim.dec.dims, work,
+        good, [&](const Int3& d, const Cuts& c) { return particle_imbalance(sim, d, c, ahead); });
   }
   if (g.dims == sim.dec.dims && g.cuts == sim.dec.counts) return false;
+  if (g.dims != sim.dec.dims && sim.step > 0 && sim.dec.rank == 0)
+    std::fprintf(
+        stderr,
+        "floe: step %lld: rank grid %d x %d x %d -> %d x %d x %d (busiest rank %.3f of the mean)\n",
+        (long long)sim.step + 1, sim.dec.dims[0], sim.dec.dims[1], sim.dec.dims[2], g.dims[0],
+        g.dims[1], g.dims[2], g.imbalance);
   apply_cuts(sim, g.dims, g.cuts);
   ++sim.recuts;
   return true;

@@ -51,8 +51,8 @@ void substep_with_retries(Simulation& sim, const std::vector<Stage>& stages, dou
 /// lets a restart decide the same.
 void recut_if_due(Simulation& sim, bool periodic, double dt) {
   if (sim.dec.size == 1) return;
-  if (periodic || particle_imbalance(sim, sim.dec.dims, sim.dec.counts, dt) > sim.scene.balance.above)
-    rebalance(sim, dt);
+  double ahead = particle_imbalance(sim, sim.dec.dims, sim.dec.counts, dt);
+  if (periodic || ahead > sim.scene.balance.above) rebalance(sim, dt);
 }
 
 }  // namespace
