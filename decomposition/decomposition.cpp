@@ -19,6 +19,15 @@ int Decomposition::neighbour(int dx, int dy, int dz) const {
   return rank_at({coords[0] + dx, coords[1] + dy, coords[2] + dz});
 }
 
+void Decomposition::box_of(int r, Int3& lo, Int3& hi) const {
+  Int3 c = coords_of(r);
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = 0;
+    for (int q = 0; q < c[a]; ++q) lo[a] += counts[a][q];
+    hi[a] = lo[a] + counts[a][c[a]];
+  }
+}
+
 int Decomposition::owner_coord(int axis, int cell) const {
   int start = 0;
   for (int r = 0; r < dims[axis]; ++r) {
@@ -113,14 +122,9 @@ Decomposition decompose(MPI_Comm comm, const Int3& cells, const Int3& dims, cons
   MPI_Comm_size(comm, &d.size);
   d.cells = cells;
   d.dims = dims;
-  d.coords = {d.rank % d.dims[0], (d.rank / d.dims[0]) % d.dims[1],
-              d.rank / (d.dims[0] * d.dims[1])};
+  d.coords = d.coords_of(d.rank);
   d.counts = cuts;
-  for (int a = 0; a < 3; ++a) {
-    d.lo[a] = 0;
-    for (int r = 0; r < d.coords[a]; ++r) d.lo[a] += d.counts[a][r];
-    d.hi[a] = d.lo[a] + d.counts[a][d.coords[a]];
-  }
+  d.box_of(d.rank, d.lo, d.hi);
   return d;
 }
 

@@ -35,6 +35,12 @@ struct Decomposition {
   int rank_at(const Int3& c) const;
   /// \brief The neighbour at offset (dx, dy, dz) in {-1, 0, 1}^3, or MPI_PROC_NULL.
   int neighbour(int dx, int dy, int dz) const;
+  /// \brief The rank-grid coordinates of rank r (x fastest).
+  Int3 coords_of(int r) const {
+    return {r % dims[0], (r / dims[0]) % dims[1], r / (dims[0] * dims[1])};
+  }
+  /// \brief The cells rank r owns: [lo, hi).
+  void box_of(int r, Int3& lo, Int3& hi) const;
   /// \brief Rank-grid coordinate along `axis` of the rank owning global cell `cell`.
   int owner_coord(int axis, int cell) const;
 };

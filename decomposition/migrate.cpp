@@ -241,16 +241,6 @@ void redistribute_particles(const Exec& ex, const Decomposition& dec, double h, 
 
 namespace {
 
-/// The cells rank `r` owns under `d`: [lo, hi).
-void box_of(const Decomposition& d, int r, Int3& lo, Int3& hi) {
-  Int3 c{r % d.dims[0], (r / d.dims[0]) % d.dims[1], r / (d.dims[0] * d.dims[1])};
-  for (int a = 0; a < 3; ++a) {
-    lo[a] = 0;
-    for (int q = 0; q < c[a]; ++q) lo[a] += d.counts[a][q];
-    hi[a] = lo[a] + d.counts[a][c[a]];
-  }
-}
-
 /// Calls f(index in v) for each cell of the overlap of [alo, ahi) and [blo, bhi),
 /// x fastest: the order both ends of a message agree on.
 template <class F>
@@ -271,17 +261,17 @@ void redistribute_cells(const Decomposition& from, const GridView& vin, const Ar
   int n = from.size;
   std::vector<int> sn(n), sdispl(n), rn(n), rdispl(n);
   Int3 mine_lo, mine_hi, lo, hi;
-  box_of(from, from.rank, mine_lo, mine_hi);
+  from.box_of(from.rank, mine_lo, mine_hi);
   for (int r = 0; r < n; ++r) {
-    box_of(to, r, lo, hi);
+    to.box_of(r, lo, hi);
     sdispl[r] = int(send.size());
     for_overlap(vin, mine_lo, mine_hi, lo, hi, [&](Index l) { send.push_back(src[l]); });
     sn[r] = int(send.size()) - sdispl[r];
   }
-  box_of(to, to.rank, mine_lo, mine_hi);
+  to.box_of(to.rank, mine_lo, mine_hi);
   int total = 0;
   for (int r = 0; r < n; ++r) {
-    box_of(from, r, lo, hi);
+    from.box_of(r, lo, hi);
     rdispl[r] = total;
     for_overlap(vout, mine_lo, mine_hi, lo, hi, [&](Index) { ++total; });
     rn[r] = total - rdispl[r];
@@ -290,7 +280,7 @@ void redistribute_cells(const Decomposition& from, const GridView& vin, const Ar
   MPI_Alltoallv(send.data(), sn.data(), sdispl.data(), MPI_DOUBLE, recv.data(), rn.data(),
                 rdispl.data(), MPI_DOUBLE, from.comm);
   for (int r = 0, at = 0; r < n; ++r) {
-    box_of(from, r, lo, hi);
+    from.box_of(r, lo, hi);
     for_overlap(vout, mine_lo, mine_hi, lo, hi, [&](Index l) { dst[l] = recv[at++]; });
   }
   out.from_host(dst);

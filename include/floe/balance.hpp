@@ -24,7 +24,8 @@ std::array<std::vector<double>, 3> work_planes(Simulation& sim);
 
 /// \brief Moves the cut planes to `cuts` on the rank grid `dims`: particles go
 /// to their new owners; the grid, the halo and the solvers are built anew on
-/// the new boxes (the pressure's warm start with them); the level set is rebuilt.
+/// the new boxes, the pressure (the next solve's first guess) moved to its cells'
+/// new owners; the level set is rebuilt.
 void apply_cuts(Simulation& sim, const Int3& dims, const Cuts& cuts);
 
 /// \brief The busiest rank's particles over the mean were the planes `cuts` of

@@ -241,7 +241,7 @@ MultigridSolver::Impl::Impl(const Exec& e, const GridView& view, const SolverSet
     for (int c : counts[a]) whole_n[a] += c;
   }
   for (int r = 0; r < d.size; ++r) {
-    Int3 rc{r % d.dims[0], (r / d.dims[0]) % d.dims[1], r / (d.dims[0] * d.dims[1])};
+    Int3 rc = d.coords_of(r);
     int o[3], n[3], cells = 1;
     for (int a = 0; a < 3; ++a) {
       n[a] = counts[a][rc[a]], cells *= n[a], o[a] = 0;
