@@ -325,24 +325,33 @@ TEST(Balance, TheRankGridIsTheLeastHaloThatLeavesTheRanksEven) {
   auto measure = [&](const floe::Int3& d, const floe::Cuts& c) { return col.imbalance(d, c); };
   for (int ranks : {8, 16}) {
     std::vector<floe::Int3> all = floe::grids_by_halo(cube, ranks, 4);
-    floe::GridCut g = floe::grid_for_work(cube, all, all[0], w, 1.075, measure);
-    // Within 1.075 of the mean, and every grid of less halo is not.
+    floe::GridCut g = floe::grid_for_work(cube, all, w, 1.075, measure);
+    // Within 1.075 of the mean, every grid of less halo is not, and none of as
+    // much halo is evener.
     EXPECT_LE(g.imbalance, 1.075) << ranks << " ranks";
     EXPECT_DOUBLE_EQ(g.imbalance, col.imbalance(g.dims, g.cuts));
     EXPECT_EQ(g.cuts, floe::cuts_by_work(w, g.dims, floe::kGhost + 1));
-    for (const floe::Int3& d : all)
+    for (const floe::Int3& d : all) {
+      double r = col.imbalance(d, floe::cuts_by_work(w, d, floe::kGhost + 1));
       if (floe::cut_faces(cube, d) < floe::cut_faces(cube, g.dims))
-        EXPECT_GT(col.imbalance(d, floe::cuts_by_work(w, d, floe::kGhost + 1)), 1.075)
-            << d[0] << " x " << d[1] << " x " << d[2];
-    // Any imbalance will do: the least halo. None will: the evenest grid.
-    EXPECT_EQ(floe::grid_for_work(cube, all, all[0], w, 1e6, measure).dims, all[0]);
-    floe::GridCut evenest = floe::grid_for_work(cube, all, all[0], w, 1.0 - 1e-9, measure);
-    for (const floe::Int3& d : all)
-      EXPECT_LE(evenest.imbalance, col.imbalance(d, floe::cuts_by_work(w, d, floe::kGhost + 1)));
+        EXPECT_GT(r, 1.075) << d[0] << " x " << d[1] << " x " << d[2];
+      if (floe::cut_faces(cube, d) == floe::cut_faces(cube, g.dims))
+        EXPECT_LE(g.imbalance, r) << d[0] << " x " << d[1] << " x " << d[2];
+    }
+    // Any imbalance will do: the evenest of the least halo. None will: the evenest grid.
+    floe::GridCut least = floe::grid_for_work(cube, all, w, 1e6, measure);
+    EXPECT_EQ(floe::cut_faces(cube, least.dims), floe::cut_faces(cube, all[0]));
+    floe::GridCut evenest = floe::grid_for_work(cube, all, w, 1.0 - 1e-9, measure);
+    for (const floe::Int3& d : all) {
+      double r = col.imbalance(d, floe::cuts_by_work(w, d, floe::kGhost + 1));
+      EXPECT_LE(evenest.imbalance, r);
+      if (floe::cut_faces(cube, d) == floe::cut_faces(cube, all[0])) EXPECT_LE(least.imbalance, r);
+    }
   }
-  // Among grids of equal halo the one in use goes first.
-  std::vector<floe::Int3> all = floe::grids_by_halo(cube, 16, 4);
-  EXPECT_EQ(floe::grid_for_work(cube, all, {2, 2, 4}, w, 1e6, measure).dims, (floe::Int3{2, 2, 4}));
+  // 2 ranks: the three grids of one cut plane are alike in halo; the one across z,
+  // along which the column lies evenly, though 1 x 2 x 1 passes the bound too.
+  std::vector<floe::Int3> two = floe::grids_by_halo(cube, 2, 4);
+  EXPECT_EQ(floe::grid_for_work(cube, two, w, 1.075, measure).dims, (floe::Int3{1, 1, 2}));
 }
 
 TEST(Balance, ARestartTakesTheRankGridItWasWrittenOn) {

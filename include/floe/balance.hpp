@@ -40,11 +40,11 @@ struct GridCut {
   double imbalance = -1;
 };
 
-/// \brief Of `grids` (those that fit), the one of least halo whose planes by
-/// `work` leave the busiest rank at most `good` times the mean particles, as
-/// `imbalance` measures it; where none does, the evenest. The grid in use (`now`)
-/// goes first among grids of equal halo.
-GridCut grid_for_work(const Int3& cells, const std::vector<Int3>& grids, const Int3& now,
+/// \brief Of `grids` (those that fit, by halo: grids_by_halo), the evenest of
+/// the least halo whose planes by `work` leave the busiest rank at most `good`
+/// times the mean particles, as `imbalance` measures it; where none does, the
+/// evenest of all.
+GridCut grid_for_work(const Int3& cells, const std::vector<Int3>& grids,
                       const std::array<std::vector<double>, 3>& work, double good,
                       const std::function<double(const Int3&, const Cuts&)>& imbalance);
 

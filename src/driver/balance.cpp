@@ -113,25 +113,27 @@ double particle_imbalance(Simulation& sim, const Int3& dims, const Cuts& cuts, d
   return sum > 0 ? most * double(all.size()) / sum : 1.0;
 }
 
-GridCut grid_for_work(const Int3& cells, const std::vector<Int3>& grids, const Int3& now,
+GridCut grid_for_work(const Int3& cells, const std::vector<Int3>& grids,
                       const std::array<std::vector<double>, 3>& work, double good,
                       const std::function<double(const Int3&, const Cuts&)>& imbalance) {
   // A rank grid that cuts more faces costs every step its halo; one whose busiest
   // rank holds more than its share costs every step the wait for that rank. The
-  // least halo that keeps the wait small wins: the first grid, by halo, whose
-  // planes by work bring the busiest rank within `good` of the mean. Among grids
-  // of equal halo the one in use goes first, so equals do not trade places.
-  std::vector<Int3> order = grids;
-  std::stable_partition(order.begin(), order.end(), [&](const Int3& d) { return d == now; });
-  std::stable_sort(order.begin(), order.end(), [&](const Int3& a, const Int3& b) {
-    return cut_faces(cells, a) < cut_faces(cells, b);
-  });
-  GridCut best;
-  for (const Int3& d : order) {
-    GridCut g{d, cuts_by_work(work, d, kGhost + 1), 0};
+  // least halo that keeps the wait small wins: of each run of grids alike in halo
+  // (grids come by halo), the evenest, taken when it brings the busiest rank
+  // within `good` of the mean. Among equals the evenest, not the first that
+  // passes: 1 x 2 x 1 passes on the 64^3 dam break's 2 ranks, but leaves the
+  // lower rank 1.44 times the mean cells.
+  GridCut best, evenest;
+  for (size_t i = 0; i < grids.size(); ++i) {
+    GridCut g{grids[i], cuts_by_work(work, grids[i], kGhost + 1), 0};
     g.imbalance = imbalance(g.dims, g.cuts);
-    if (g.imbalance <= good) return g;
-    if (best.imbalance < 0 || g.imbalance < best.imbalance) best = g;
+    if (evenest.imbalance < 0 || g.imbalance < evenest.imbalance) evenest = g;
+    bool last_alike =
+        i + 1 == grids.size() || cut_faces(cells, grids[i + 1]) > cut_faces(cells, grids[i]);
+    if (!last_alike) continue;
+    if (evenest.imbalance <= good) return evenest;
+    if (best.imbalance < 0 || evenest.imbalance < best.imbalance) best = evenest;
+    evenest = GridCut{};
   }
   return best;
 }
@@ -139,15 +141,17 @@ GridCut grid_for_work(const Int3& cells, const std::vector<Int3>& grids, const I
 bool rebalance(Simulation& sim, double ahead) {
   if (sim.dec.size == 1) return false;
   std::array<std::vector<double>, 3> work = work_planes(sim);
-  GridCut g{sim.dec.dims, cuts_by_work(work, sim.dec.dims, kGhost + 1), 0};
   const Int3& want = sim.scene.ranks;
+  GridCut g{sim.dec.dims, {}, 0};
   if (want[0] * want[1] * want[2] == 0) {
     // Halfway from an even share to the imbalance that calls the next re-cut:
     // the flow drifts a while before it does.
     double good = 1 + 0.5 * (sim.scene.balance.above - 1);
     g = grid_for_work(
-        sim.dec.cells, grids_by_halo(sim.dec.cells, sim.dec.size, kGhost + 1), sim.dec.dims, work,
-        good, [&](const Int3& d, const Cuts& c) { return particle_imbalance(sim, d, c, ahead); });
+        sim.dec.cells, grids_by_halo(sim.dec.cells, sim.dec.size, kGhost + 1), work, good,
+        [&](const Int3& d, const Cuts& c) { return particle_imbalance(sim, d, c, ahead); });
+  } else {
+    g.cuts = cuts_by_work(work, g.dims, kGhost + 1);
   }
   if (g.dims == sim.dec.dims && g.cuts == sim.dec.counts) return false;
   if (g.dims != sim.dec.dims && sim.step > 0 && sim.dec.rank == 0)
