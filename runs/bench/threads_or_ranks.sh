@@ -6,7 +6,8 @@
 # (sum of the stages, the slowest rank's means), the halo's ms and share, rounds
 # per step. Builds nothing: give it the binary.
 #   runs/bench/threads_or_ranks.sh ROUNDS BACKEND BINARY [-- SCENE [STEPS] [GRID]]
-# Default: the 64^3 dam break, 15 steps, the balanced split 1,1,2 of 2 ranks.
+# Default: the 64^3 dam break, 15 steps, the balanced split 1,1,2 of 2 ranks; a
+# GRID of one number N runs N ranks on the grid floe chooses (domain.ranks open).
 set -euo pipefail
 [ $# -ge 3 ] || { echo "usage: $0 ROUNDS BACKEND BINARY [-- SCENE [STEPS] [GRID]]" >&2; exit 2; }
 here=$(cd "$(dirname "$0")" && pwd)
@@ -18,7 +19,7 @@ shift 3
 scene=${1:-$root/runs/bench/dam_break_64.yaml}
 steps=${2:-15}
 grid=${3:-1,1,2}
-n=$(echo "$grid" | awk -F, '{print $1 * $2 * $3}')
+n=$(echo "$grid" | awk -F, '{print NF == 3 ? $1 * $2 * $3 : $1}')
 out="$here/results/threads_or_ranks_${tag}_${backend}.md"
 tmp=$(mktemp -d)
 
@@ -28,17 +29,20 @@ run() {
   shift 2
   rm -rf "$tmp/out"
   "$@" "$bin" run "$scene" --backend "$backend" --quiet --no-frames --steps "$steps" \
-    --set "domain.ranks=[${ranks}]" --out "$tmp/out" > "$tmp/log" 2>&1 ||
+    ${ranks:+--set "domain.ranks=[${ranks}]"} --out "$tmp/out" > "$tmp/log" 2>&1 ||
     { echo "$label failed: $(tail -n 1 "$tmp/log")" >&2; exit 1; }
   awk -v l="$label" '/^step \(sum of stages\)/{s=$NF}
     /of which halo/{h=$4; r=$5; sub(/\(/, "", r)}
     END{print l, s, (h == "" ? 0 : h), (r == "" ? 0 : r)}' "$tmp/log" >> "$tmp/rows"
+  grep -o 'rank grid [0-9]* x [0-9]* x [0-9]* at the end' "$tmp/log" >> "$tmp/grids" || true
 }
 
 [ "$n" -gt 1 ] || { echo "GRID must have more than one rank" >&2; exit 2; }
+fixed=$grid  # domain.ranks for the N-rank runs; none where floe chooses the grid
+[[ $grid == *,* ]] || { fixed=; grid="chosen by floe"; out=${out%.md}_chosen.md; }
 for r in $(seq "$rounds"); do
   OMP_NUM_THREADS=$n run "1x$n" 1,1,1 env
-  OMP_NUM_THREADS=1 run "${n}x1" "$grid" mpirun -n "$n"
+  OMP_NUM_THREADS=1 run "${n}x1" "$fixed" mpirun -n "$n"
 done
 {
   echo "# Threads or ranks: $(basename "$scene") on $device, backend $backend ($(date -u +%Y-%m-%d))"
@@ -58,5 +62,6 @@ done
   echo
   printf 'Medians: 1 x %d %.1f ms, %d x 1 %.1f ms (%.2fx of the medians; the median of the rounds'"'"' ratios %.2fx); halo %.1f %% of the step.\n' \
     "$n" "$one" "$n" "$many" "$(echo "$many $one" | awk '{print $1 / $2}')" "$ratio" "$share"
+  [ -s "$tmp/grids" ] && echo "The $n-rank runs ended on: $(sort "$tmp/grids" | uniq -c | sed 's/^ *//' | paste -sd ';' -)."
 } | tee "$out"
 rm -rf "$tmp"
