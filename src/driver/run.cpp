@@ -51,8 +51,15 @@ void substep_with_retries(Simulation& sim, const std::vector<Stage>& stages, dou
 /// lets a restart decide the same.
 void recut_if_due(Simulation& sim, bool periodic, double dt) {
   if (sim.dec.size == 1) return;
-  double ahead = particle_imbalance(sim, sim.dec.dims, sim.dec.counts, dt);
-  if (periodic || ahead > sim.scene.balance.above) rebalance(sim, dt);
+  if (periodic) {
+    rebalance(sim, dt);
+    return;
+  }
+  // No rank can hold more than all the particles, `size` times the mean: an
+  // `above` that high turns the trigger off, and the count a step ahead with it.
+  if (sim.scene.balance.above >= sim.dec.size) return;
+  if (particle_imbalance(sim, sim.dec.dims, sim.dec.counts, dt) > sim.scene.balance.above)
+    rebalance(sim, dt);
 }
 
 }  // namespace
