@@ -62,6 +62,8 @@ done
   echo
   printf 'Medians: 1 x %d %.1f ms, %d x 1 %.1f ms (%.2fx of the medians; the median of the rounds'"'"' ratios %.2fx); halo %.1f %% of the step.\n' \
     "$n" "$one" "$n" "$many" "$(echo "$many $one" | awk '{print $1 / $2}')" "$ratio" "$share"
-  [ -s "$tmp/grids" ] && echo "The $n-rank runs ended on: $(sort "$tmp/grids" | uniq -c | sed 's/^ *//' | paste -sd ';' -)."
+  if [ -s "$tmp/grids" ]; then
+    echo "The $n-rank runs ended on: $(sort "$tmp/grids" | uniq -c | sed 's/^ *//' | paste -sd ';' -)."
+  fi
 } | tee "$out"
 rm -rf "$tmp"
