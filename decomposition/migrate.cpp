@@ -260,20 +260,18 @@ void redistribute_cells(const Decomposition& from, const GridView& vin, const Ar
   std::vector<double> src = in.to_host(), dst = out.to_host(), send, recv;
   int n = from.size;
   std::vector<int> sn(n), sdispl(n), rn(n), rdispl(n);
-  Int3 mine_lo, mine_hi, lo, hi;
-  from.box_of(from.rank, mine_lo, mine_hi);
+  Int3 lo, hi;
   for (int r = 0; r < n; ++r) {
     to.box_of(r, lo, hi);
     sdispl[r] = int(send.size());
-    for_overlap(vin, mine_lo, mine_hi, lo, hi, [&](Index l) { send.push_back(src[l]); });
+    for_overlap(vin, from.lo, from.hi, lo, hi, [&](Index l) { send.push_back(src[l]); });
     sn[r] = int(send.size()) - sdispl[r];
   }
-  to.box_of(to.rank, mine_lo, mine_hi);
   int total = 0;
   for (int r = 0; r < n; ++r) {
     from.box_of(r, lo, hi);
     rdispl[r] = total;
-    for_overlap(vout, mine_lo, mine_hi, lo, hi, [&](Index) { ++total; });
+    for_overlap(vout, to.lo, to.hi, lo, hi, [&](Index) { ++total; });
     rn[r] = total - rdispl[r];
   }
   recv.resize(total);
@@ -281,7 +279,7 @@ void redistribute_cells(const Decomposition& from, const GridView& vin, const Ar
                 rdispl.data(), MPI_DOUBLE, from.comm);
   for (int r = 0, at = 0; r < n; ++r) {
     from.box_of(r, lo, hi);
-    for_overlap(vout, mine_lo, mine_hi, lo, hi, [&](Index l) { dst[l] = recv[at++]; });
+    for_overlap(vout, to.lo, to.hi, lo, hi, [&](Index l) { dst[l] = recv[at++]; });
   }
   out.from_host(dst);
 }
