@@ -19,8 +19,7 @@ int Decomposition::neighbour(int dx, int dy, int dz) const {
   return rank_at({coords[0] + dx, coords[1] + dy, coords[2] + dz});
 }
 
-void Decomposition::box_of(int r, Int3& lo, Int3& hi) const {
-  Int3 c = coords_of(r);
+void box_at(const Cuts& counts, const Int3& c, Int3& lo, Int3& hi) {
   for (int a = 0; a < 3; ++a) {
     lo[a] = 0;
     for (int q = 0; q < c[a]; ++q) lo[a] += counts[a][q];

@@ -15,6 +15,13 @@ namespace floe {
 struct Scene;
 using Int3 = std::array<int, 3>;
 
+/// \brief Cells per rank coordinate on each axis: where the cut planes are.
+using Cuts = std::array<std::vector<int>, 3>;
+
+/// \brief The cells [lo, hi) of the box at rank-grid coordinates `c` of the
+/// planes `counts` (the ranks' boxes, or a coarse level's).
+void box_at(const Cuts& counts, const Int3& c, Int3& lo, Int3& hi);
+
 struct Decomposition {
   MPI_Comm comm = MPI_COMM_NULL;
   int rank = 0, size = 1;
@@ -40,7 +47,7 @@ struct Decomposition {
     return {r % dims[0], (r / dims[0]) % dims[1], r / (dims[0] * dims[1])};
   }
   /// \brief The cells rank r owns: [lo, hi).
-  void box_of(int r, Int3& lo, Int3& hi) const;
+  void box_of(int r, Int3& lo, Int3& hi) const { box_at(counts, coords_of(r), lo, hi); }
   /// \brief Rank-grid coordinate along `axis` of the rank owning global cell `cell`.
   int owner_coord(int axis, int cell) const;
 };
@@ -62,9 +69,6 @@ std::vector<Int3> grids_by_halo(const Int3& cells, int ranks, int min_cells);
 /// \brief rank_grid for the scene on `ranks` ranks, its error a SceneError
 /// naming domain.ranks (or domain, where the grid is chosen).
 void check_rank_grid(const Scene& scene, int ranks, int min_cells);
-
-/// \brief Cells per rank coordinate on each axis: where the cut planes are.
-using Cuts = std::array<std::vector<int>, 3>;
 
 /// \brief Splits `cells` over the ranks of comm on rank_grid's grid, evenly.
 Decomposition decompose(MPI_Comm comm, const Int3& cells, const Int3& want, int min_cells);

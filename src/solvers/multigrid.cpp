@@ -210,13 +210,13 @@ MultigridSolver::Impl::Impl(const Exec& e, const GridView& view, const SolverSet
   std::array<std::vector<int>, 3> counts = d.counts;
   for (;;) {
     counts = coarser(counts);
-    int n[3], origin[3];
+    Int3 origin, end;
+    box_at(counts, d.coords, origin, end);
+    int n[3];
     Index total = 1;
     int widest = 0;
     for (int a = 0; a < 3; ++a) {
-      n[a] = counts[a][d.coords[a]];
-      origin[a] = 0;
-      for (int r = 0; r < d.coords[a]; ++r) origin[a] += counts[a][r];
+      n[a] = end[a] - origin[a];
       int all = 0;
       for (int c : counts[a]) all += c;
       total *= all;
@@ -241,12 +241,10 @@ MultigridSolver::Impl::Impl(const Exec& e, const GridView& view, const SolverSet
     for (int c : counts[a]) whole_n[a] += c;
   }
   for (int r = 0; r < d.size; ++r) {
-    Int3 rc = d.coords_of(r);
-    int o[3], n[3], cells = 1;
-    for (int a = 0; a < 3; ++a) {
-      n[a] = counts[a][rc[a]], cells *= n[a], o[a] = 0;
-      for (int q = 0; q < rc[a]; ++q) o[a] += counts[a][q];
-    }
+    Int3 o, end;
+    box_at(counts, d.coords_of(r), o, end);
+    int n[3], cells = 1;
+    for (int a = 0; a < 3; ++a) n[a] = end[a] - o[a], cells *= n[a];
     if (r == d.rank)
       for (int a = 0; a < 3; ++a) g.origin[a] = o[a];
     g.displs.push_back(r == 0 ? 0 : g.displs.back() + g.counts.back());
