@@ -85,15 +85,20 @@ void move_rows_on_host(const GridView& v, const HaloSegment* seg, int nseg, char
 }
 
 /// Moves every element of the segments between the fields and the buffer:
-/// out (pack) or in (unpack, adding where asked: doubles only).
+/// out (pack) or in (unpack, adding where asked: doubles only). A coloured
+/// round's elements are slots, some of them empty (LocalBox::colour_index).
 void move_segments(const Exec& ex, const GridView& v, const HaloSegment* seg, int nseg,
-                   Index elements, char* buf, bool pack, bool add) {
-  if (!ex.on_device()) return move_rows_on_host(v, seg, nseg, buf, pack, add);
+                   Index elements, char* buf, bool pack, bool add, bool coloured) {
+  if (!ex.on_device() && !coloured) return move_rows_on_host(v, seg, nseg, buf, pack, add);
   parallel_for(
       ex, elements, FLOE_LAMBDA(Index e) {
         const HaloSegment& s = seg[segment_of(seg, nseg, e)];
-        Index l = e - s.first;
-        char* field = s.field + s.bytes * s.box.field_index(v, l);
+        Index l = e - s.first, cell = 0;
+        if (s.colour < 0)
+          cell = s.box.field_index(v, l);
+        else if (!s.box.colour_index(v, l, s.colour, cell))
+          return;
+        char* field = s.field + s.bytes * cell;
         char* at = buf + s.offset + s.bytes * l;
         if (s.bytes == 8) {
           double* f = reinterpret_cast<double*>(field);
@@ -116,12 +121,15 @@ Halo::Halo(const Exec& ex, const Decomposition& dec, const GridView& view)
   dev_send_.bind(ex);
   dev_recv_.bind(ex);
   staged_ = ex.on_device() && !mpi_takes_device_memory();
+  parity_ = (view.lo[0] + view.lo[1] + view.lo[2] - 3 * kGhost) & 1;
   build(dec, kGhost, true);
 }
 
-Halo Halo::faces(const Exec& ex, const Decomposition& dec, const GridView& view, int ghost) {
+Halo Halo::faces(const Exec& ex, const Decomposition& dec, const GridView& view, int ghost,
+                 int parity) {
   Halo h;
   h.ex_ = ex, h.comm_ = dec.comm, h.clock_ = dec.clock, h.view_ = view;
+  h.parity_ = (parity - 3 * ghost) & 1;
   h.dev_send_.bind(ex);
   h.dev_recv_.bind(ex);
   h.staged_ = ex.on_device() && !mpi_takes_device_memory();
@@ -178,9 +186,9 @@ void Halo::build(const Decomposition& dec, int ghost, bool deep) {
       }
 }
 
-const Halo::Layout& Halo::layout(Plan plan, std::initializer_list<HaloField> fields) {
+const Halo::Layout& Halo::layout(Plan plan, std::initializer_list<HaloField> fields, int colour) {
   for (const Layout& l : layouts_) {
-    bool same = l.plan == plan && l.fields.size() == fields.size();
+    bool same = l.plan == plan && l.colour == colour && l.fields.size() == fields.size();
     size_t i = 0;
     for (const HaloField& f : fields)
       same = same && l.fields[i].first == f.data && l.fields[i].second == f.bytes, ++i;
@@ -191,6 +199,9 @@ const Halo::Layout& Halo::layout(Plan plan, std::initializer_list<HaloField> fie
   const std::vector<Link>& to = links(plan);
   Layout l;
   l.plan = plan;
+  l.colour = colour;
+  // The colour in local indices, which every segment's slots are counted in.
+  int local = colour < 0 ? -1 : (colour + parity_) & 1;
   for (const HaloField& f : fields) l.fields.emplace_back(f.data, f.bytes);
   std::vector<HaloSegment> seg;
   for (int side = 0; side < 2; ++side) {
@@ -199,9 +210,9 @@ const Halo::Layout& Halo::layout(Plan plan, std::initializer_list<HaloField> fie
       at.push_back(l.bytes[side]);
       const LocalBox& box = side == 0 ? k.send : k.recv;
       for (const HaloField& f : fields) {
-        Index n = box.count();
+        Index n = colour < 0 ? box.count() : box.colour_slots();
         if (n == 0) continue;
-        seg.push_back({l.elements[side], n, l.bytes[side], box, f.data, f.bytes});
+        seg.push_back({l.elements[side], n, l.bytes[side], box, f.data, f.bytes, local});
         l.elements[side] += n;
         l.bytes[side] += (n * f.bytes + 7) / 8 * 8;
       }
@@ -216,22 +227,22 @@ const Halo::Layout& Halo::layout(Plan plan, std::initializer_list<HaloField> fie
   return layouts_.back();
 }
 
-void Halo::round(Plan plan, std::initializer_list<HaloField> fields, bool add) {
-  start(plan, fields, add);
+void Halo::round(Plan plan, std::initializer_list<HaloField> fields, bool add, int colour) {
+  start(plan, fields, add, colour);
   finish();
 }
 
-void Halo::start(Plan plan, std::initializer_list<HaloField> fields, bool add) {
+void Halo::start(Plan plan, std::initializer_list<HaloField> fields, bool add, int colour) {
   if (pending_) throw std::logic_error("Halo: a round started before the last one finished");
   const std::vector<Link>& to = links(plan);
   if (to.empty() || fields.size() == 0) return;
   comm::Timed timed(clock_.get(), comm::kHalo, false);  // finish counts the round
-  const Layout& l = layout(plan, fields);
+  const Layout& l = layout(plan, fields, colour);
   if (clock_) clock_->halo_bytes += l.bytes[0], clock_->halo_messages += Index(to.size());
   dev_send_.resize(l.bytes[0]);
   dev_recv_.resize(l.bytes[1]);
   move_segments(ex_, view_, l.segments.data(), l.nsend, l.elements[0], dev_send_.data(), true,
-                false);
+                false, colour >= 0);
   char* send = dev_send_.data();
   char* recv = dev_recv_.data();
   if (staged_) {
@@ -262,7 +273,7 @@ void Halo::finish() {
     memory::copy_async(dev_recv_.data(), dev_recv_.on_device(), host_recv_.data(), false,
                        l.bytes[1]);
   move_segments(ex_, view_, l.segments.data() + l.nsend, l.nseg - l.nsend, l.elements[1],
-                dev_recv_.data(), false, pending_add_);
+                dev_recv_.data(), false, pending_add_, l.colour >= 0);
 }
 
 void Halo::gather(std::initializer_list<HaloField> fields) { round(kGather, fields, false); }
@@ -273,8 +284,12 @@ void Halo::scatter_add(std::initializer_list<HaloField> fields) {
   round(kScatter, fields, true);
 }
 
-void Halo::gather_faces(std::initializer_list<HaloField> fields) { round(kFaces, fields, false); }
+void Halo::gather_faces(std::initializer_list<HaloField> fields, int colour) {
+  round(kFaces, fields, false, colour);
+}
 
-void Halo::start_faces(std::initializer_list<HaloField> fields) { start(kFaces, fields, false); }
+void Halo::start_faces(std::initializer_list<HaloField> fields, int colour) {
+  start(kFaces, fields, false, colour);
+}
 
 }  // namespace floe

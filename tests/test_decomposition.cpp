@@ -73,10 +73,11 @@ floe::Array<T> owned_field(const HaloFixture& f, double scale) {
 }
 
 /// Cells of the domain within `depth` of this rank's box (depth along at most
-/// `axes` axes at once: 1 for the face layer) that do not hold scale * field_value.
+/// `axes` axes at once: 1 for the face layer) that do not hold scale * field_value;
+/// with a `colour`, ghost cells of the other colour ((i + j + k) & 1) must hold -1.
 template <class T>
-long wrong_ghosts(const HaloFixture& f, const floe::Array<T>& a, double scale, int depth,
-                  int axes) {
+long wrong_ghosts(const HaloFixture& f, const floe::Array<T>& a, double scale, int depth, int axes,
+                  int colour = -1) {
   std::vector<T> h = a.to_host();
   long bad = 0;
   for (floe::Index l = 0; l < f.v.count(); ++l) {
@@ -92,7 +93,8 @@ long wrong_ghosts(const HaloFixture& f, const floe::Array<T>& a, double scale, i
       out += off > 0;
     }
     if (!inside || !near || out > axes) continue;  // outside the domain nobody owns the cell
-    if (h[l] != T(scale * field_value(i, j, k))) ++bad;
+    bool moved = colour < 0 || out == 0 || ((i + j + k) & 1) == colour;
+    if (h[l] != (moved ? T(scale * field_value(i, j, k)) : T(-1))) ++bad;
   }
   return bad;
 }
@@ -162,6 +164,30 @@ TEST(Halo, FaceRoundFillsTheLayerASevenPointStencilReads) {
     f.halo.gather_faces({a});
     EXPECT_EQ(wrong_ghosts(f, a, 1.0, 1, 1), 0) << grid_name(dims);
   }
+}
+
+TEST(Halo, ColouredFaceRoundMovesThatColourOnlyOnBothPaths) {
+  FLOE_REQUIRE_BACKEND();
+  // Boxes of odd and even sizes and origins (13 x 9 x 8 cells, even and uneven
+  // cuts), so rows start on either colour and some end a cell short.
+  for (const floe::Int3& dims : rank_grids())
+    for (bool uneven : {false, true})
+      for (int colour : {0, 1})
+        for (bool staged : {false, true}) {
+          if (uneven && std::max({dims[0], dims[1], dims[2]}) > 2) continue;
+          HaloFixture f(dims, uneven);
+          f.halo.set_staged(staged);
+          floe::Array<double> a = owned_field<double>(f, 1.0), b = owned_field<double>(f, 2.0);
+          f.halo.gather_faces({a, b}, colour);
+          std::string what = grid_name(dims) + (uneven ? " uneven" : "") + " colour " +
+                             std::to_string(colour) + (staged ? " staged" : " direct");
+          EXPECT_EQ(wrong_ghosts(f, a, 1.0, 1, 1, colour), 0) << what;
+          EXPECT_EQ(wrong_ghosts(f, b, 2.0, 1, 1, colour), 0) << what;
+          f.halo.start_faces({a, b}, 1 - colour);  // the other colour completes the layer
+          f.halo.finish();
+          EXPECT_EQ(wrong_ghosts(f, a, 1.0, 1, 1), 0) << what << ", then the other";
+          EXPECT_EQ(wrong_ghosts(f, b, 2.0, 1, 1), 0) << what << ", then the other";
+        }
 }
 
 TEST(Halo, ScatterAddSumsEveryRanksContribution) {

@@ -39,13 +39,13 @@ constexpr Index kGatherCells = 8192;
 }  // namespace
 
 /// x's ghost layer from the neighbours' boxes: one face round, whole or in two
-/// halves around the work that reads no ghost cell.
+/// halves around the work that reads no ghost cell, the halves of one colour.
 struct Refresh {
   Halo* halo = nullptr;
   Array<double>* x = nullptr;
   explicit operator bool() const { return halo != nullptr; }
   void operator()() const { halo->gather_faces({*x}); }
-  void start() const { halo->start_faces({*x}); }
+  void start(int colour) const { halo->start_faces({*x}, colour); }
   void finish() const { halo->finish(); }
 };
 
@@ -227,8 +227,8 @@ MultigridSolver::Impl::Impl(const Exec& e, const GridView& view, const SolverSet
     L.unk_all.zero();
     GridView lv{};
     for (int a = 0; a < 3; ++a) lv.lo[a] = 0, lv.hi[a] = n[a], lv.ex[a] = n[a] + 2;
-    L.halo = Halo::faces(ex, d, lv, 1);
     L.parity = (origin[0] + origin[1] + origin[2]) & 1;
+    L.halo = Halo::faces(ex, d, lv, 1, L.parity);
     levels.push_back(std::move(L));
     if (total <= kGatherCells || widest <= kCoarsestSide) break;
   }
@@ -291,7 +291,10 @@ void smooth(const Exec& ex, Level& L, int first, int halves, bool from_zero = fa
       continue;
     }
     // The cells inside the box read no ghost: swept while the round travels.
-    L.refresh.start();
+    // A cell of colour mark - 1 reads only the other colour's neighbours, all
+    // the round needs to bring (of x updated by the last half-sweep, or by the
+    // prolongation).
+    L.refresh.start(2 - mark);
     half_sweep(ex, s, x, b, update, L.inner_cells(), mark);
     L.refresh.finish();
     half_sweep(ex, s, x, b, update, L.edge_cells(), mark);
