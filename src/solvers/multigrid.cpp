@@ -44,7 +44,7 @@ struct Refresh {
   Halo* halo = nullptr;
   Array<double>* x = nullptr;
   explicit operator bool() const { return halo != nullptr; }
-  void operator()() const { halo->gather_faces({*x}); }
+  void operator()(int colour = -1) const { halo->gather_faces({*x}, colour); }
   void start(int colour) const { halo->start_faces({*x}, colour); }
   void finish() const { halo->finish(); }
 };
@@ -270,7 +270,9 @@ void half_sweep(const Exec& ex, const LevelSystem& s, double* x, const double* b
 /// `first`; on a small level that needs no exchange between them, all of them
 /// in one launch. From x = 0 everywhere, ghost cells too (`from_zero`), the
 /// first half-sweep needs no exchange: across ranks a round fewer per level.
-void smooth(const Exec& ex, Level& L, int first, int halves, bool from_zero = false) {
+/// Returns the colour ((i + j + k) & 1) the last half-sweep updated: the other
+/// colour's ghost cells are current after it (brought before it, or zero).
+int smooth(const Exec& ex, Level& L, int first, int halves, bool from_zero = false) {
   LevelSystem s = L.relax;
   double* x = L.x;
   const double* b = L.b;
@@ -282,7 +284,7 @@ void smooth(const Exec& ex, Level& L, int first, int halves, bool from_zero = fa
           Index l = cells(i);
           if (update[l] == 1 + ((first + step) & 1)) x[l] = relaxed(s, x, b, l);
         });
-    return;
+    return (first + halves - 1) & 1;
   }
   for (int it = 0; it < halves; ++it) {
     int mark = 1 + ((first + it) & 1);
@@ -299,13 +301,15 @@ void smooth(const Exec& ex, Level& L, int first, int halves, bool from_zero = fa
     L.refresh.finish();
     half_sweep(ex, s, x, b, update, L.edge_cells(), mark);
   }
+  return (first + halves - 1) & 1;
 }
 
 /// b of the coarse level = P^T (b - A x) of the fine: each coarse unknown sums
 /// the residuals of its unknown children, computed there (the fine residual is
 /// never stored). A coarse cell without unknown children is no unknown, and
-/// nothing reads b there.
-void restrict_residual(const Exec& ex, Level& fine, Level& coarse) {
+/// nothing reads b there. Across ranks only the `changed` colour's ghost cells
+/// are stale (the smoothing's last half-sweep): the round brings that one.
+void restrict_residual(const Exec& ex, Level& fine, Level& coarse, int changed) {
   LevelView f = fine.lv, cv = coarse.lv;
   LevelSystem s = fine.relax;
   const int* update = fine.update;
@@ -313,7 +317,7 @@ void restrict_residual(const Exec& ex, Level& fine, Level& coarse) {
   const double* r = fine.b;
   double* b = coarse.b_store.data();
   CellList cells = coarse.cells();
-  if (fine.refresh) fine.refresh();
+  if (fine.refresh) fine.refresh(changed);
   FLOE_FOR(ex, cells.size(), c, {
         Index L = cells(c);
         int I, J, K;
@@ -445,8 +449,8 @@ void descend(const Exec& ex, std::vector<Level>& levels, size_t to) {
     } else {
       L.x_store.zero();
     }
-    smooth(ex, L, 0, 2 * kSmooth, true);
-    restrict_residual(ex, L, levels[l + 1]);
+    int changed = smooth(ex, L, 0, 2 * kSmooth, true);
+    restrict_residual(ex, L, levels[l + 1], changed);
   }
 }
 
