@@ -39,7 +39,7 @@ constexpr Index kGatherCells = 8192;
 }  // namespace
 
 /// x's ghost layer from the neighbours' boxes: one face round, whole or in two
-/// halves around the work that reads no ghost cell, the halves of one colour.
+/// halves around the work that reads no ghost cell; of one colour where asked.
 struct Refresh {
   Halo* halo = nullptr;
   Array<double>* x = nullptr;
