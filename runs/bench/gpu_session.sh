@@ -8,8 +8,11 @@
 #   bash .device/run.sh bash runs/bench/gpu_session.sh scaling # 1, 2, 4 ranks sharing the
 #        GPU (scaling.sh, weak, 128^3 columns); weak (64^3 columns) and strong (the 64^3
 #        and 128^3 dam breaks) scaling of the CPU backend on 1-16 host cores
+#   bash .device/run.sh bash runs/bench/gpu_session.sh mps     # the shared GPU's weak rows
+#        without and with an MPS server (about 5 minutes)
 #   bash .device/run.sh bash runs/bench/gpu_session.sh all     # the 1-rank suite, the shared
-#        GPU's weak rows, the frame timing, the CPU scaling: each while it fits 10 minutes
+#        GPU's weak rows, the frame timing, the CPU scaling, the weak rows under MPS: each
+#        while it fits GPU_SESSION_LIMIT seconds (590)
 # Logs and tables go to $OUT (at most 8 files come back).
 set -u
 part=${1:-suite}
@@ -50,6 +53,27 @@ cuda_suite() {
   summary "$out/cuda_1rank.log"; elapsed
 }
 
+# weak: 1, 2, 4 ranks sharing the GPU, one 128^3 column each (issue targets: 2 ranks
+# within 2.3x of one rank's step, 4 within 4.6x).
+weak() {
+  timeout 150 bash "$here/scaling.sh" "$floe" cuda "1 2 4" 128 no > "$out/scaling_gpu.log" 2>&1
+  tail -n 5 "$out/scaling_gpu.log"; elapsed
+}
+
+# weak_mps: the shared GPU's weak rows again with the ranks' kernels under one MPS
+# server (ranks sharing a GPU otherwise take turns in time slices of the GPU); the
+# server is stopped after. Its log beside the rows without it.
+weak_mps() {
+  command -v nvidia-cuda-mps-control > /dev/null || { echo "no nvidia-cuda-mps-control"; return; }
+  export CUDA_MPS_PIPE_DIRECTORY=/tmp/floe_mps/pipe CUDA_MPS_LOG_DIRECTORY=/tmp/floe_mps/log
+  mkdir -p "$CUDA_MPS_PIPE_DIRECTORY" "$CUDA_MPS_LOG_DIRECTORY"
+  nvidia-cuda-mps-control -d || { echo "the MPS server did not start"; return; }
+  timeout 150 bash "$here/scaling.sh" "$floe" cuda "1 2 4" 128 no > "$out/scaling_gpu_mps.log" 2>&1
+  echo quit | nvidia-cuda-mps-control
+  unset CUDA_MPS_PIPE_DIRECTORY CUDA_MPS_LOG_DIRECTORY
+  echo "== under MPS"; tail -n 5 "$out/scaling_gpu_mps.log"; elapsed
+}
+
 case $part in
 suite)
   cuda_suite 150
@@ -67,9 +91,12 @@ quick)
   cuda_suite 150
   frames
   ;;
+mps)
+  weak
+  weak_mps
+  ;;
 scaling)
-  timeout 170 bash "$here/scaling.sh" "$floe" cuda "1 2 4" 128 no > "$out/scaling_gpu.log" 2>&1
-  tail -n 5 "$out/scaling_gpu.log"; elapsed
+  weak
   timeout 380 bash "$here/scaling.sh" "$floe" cpu "1 2 4 8 16" 64 cpu > "$out/scaling_cpu16.log" 2>&1
   tail -n 17 "$out/scaling_cpu16.log"; elapsed
   cp "$here"/results/scaling_NVIDIA*.md "$out/" 2>/dev/null
@@ -78,10 +105,7 @@ all)
   # One call of at most 10 minutes: each part runs only while its time limit fits.
   fits() { [ $(( $(date +%s) - t0 + $1 )) -le "${GPU_SESSION_LIMIT:-590}" ]; }
   cuda_suite 120
-  if fits 150; then
-    timeout 150 bash "$here/scaling.sh" "$floe" cuda "1 2 4" 128 no > "$out/scaling_gpu.log" 2>&1
-    tail -n 5 "$out/scaling_gpu.log"; elapsed
-  fi
+  if fits 150; then weak; fi
   if fits 140; then frames; fi
   if fits 120; then
     left=$(( ${GPU_SESSION_LIMIT:-590} - $(date +%s) + t0 - 5 ))
@@ -89,7 +113,8 @@ all)
       > "$out/scaling_cpu16.log" 2>&1
     tail -n 17 "$out/scaling_cpu16.log"; elapsed
   fi
+  if fits 160; then weak_mps; fi
   cp "$here"/results/scaling_NVIDIA*.md "$out/" 2>/dev/null
   ;;
-*) echo "gpu_session.sh: unknown part '$part' (suite, quick, frames, scaling or all)" >&2; exit 2 ;;
+*) echo "gpu_session.sh: unknown part '$part' (suite, quick, frames, mps, scaling or all)" >&2; exit 2 ;;
 esac
