@@ -15,21 +15,40 @@ struct Projected {
   std::vector<double> u[3];
   std::vector<int> valid[3];
   floe::StepReport report;
+  long long rounds = 0;  // halo rounds of the projection
 };
 
 /// The face velocities after one projection of a swirling, compressive field.
-Projected project_with(const std::string& yaml, const std::string& solver) {
+Projected project_with(const std::string& yaml, const std::string& solver,
+                       const std::string& extra = "pressure.rtol=1.0e-10") {
   floe::Scene s =
-      floe::test::scene_from(yaml, {"pressure.solver=" + solver, "pressure.rtol=1.0e-10"});
+      floe::test::scene_from(yaml, {"pressure.solver=" + solver, "pressure.rtol=1.0e-10", extra});
   floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
+  long long before = sim.dec.clock->calls[floe::comm::kHalo];
   floe::test::project_swirl(sim, 0.01);
   Projected r;
+  r.rounds = sim.dec.clock->calls[floe::comm::kHalo] - before;
   for (int a = 0; a < 3; ++a) {
     r.u[a] = sim.grid.u[a].to_host();
     r.valid[a] = sim.grid.valid[a].to_host();
   }
   r.report = sim.report;
   return r;
+}
+
+/// The largest face speed of a (over all ranks) and the largest difference from b.
+void largest_speed_and_difference(const Projected& a, const Projected& b, double all[2]) {
+  double scale = 0, diff = 0;
+  for (int d = 0; d < 3; ++d) {
+    ASSERT_EQ(a.valid[d], b.valid[d]);
+    for (size_t l = 0; l < a.u[d].size(); ++l) {
+      if (!a.valid[d][l]) continue;
+      scale = std::max(scale, std::abs(a.u[d][l]));
+      diff = std::max(diff, std::abs(a.u[d][l] - b.u[d][l]));
+    }
+  }
+  double local[2] = {scale, diff};
+  MPI_Allreduce(local, all, 2, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
 }
 
 struct Case {
@@ -72,17 +91,8 @@ TEST_P(MultigridAgainstPetsc, GivesTheSameProjectedVelocities) {
   ASSERT_TRUE(ref.report.pressure_converged);
   ASSERT_TRUE(mg.report.pressure_converged);
   EXPECT_LE(mg.report.pressure_residual, 1e-10);
-  double scale = 0, diff = 0;
-  for (int a = 0; a < 3; ++a) {
-    ASSERT_EQ(ref.valid[a], mg.valid[a]);
-    for (size_t l = 0; l < ref.u[a].size(); ++l) {
-      if (!ref.valid[a][l]) continue;
-      scale = std::max(scale, std::abs(ref.u[a][l]));
-      diff = std::max(diff, std::abs(ref.u[a][l] - mg.u[a][l]));
-    }
-  }
-  double all[2] = {0, 0}, local[2] = {scale, diff};
-  MPI_Allreduce(local, all, 2, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+  double all[2];
+  largest_speed_and_difference(ref, mg, all);
   ASSERT_GT(all[0], 0.1);
   // Both solves reach 1e-10 of ||rhs||: the fields may differ by about that.
   EXPECT_LT(all[1], 1e-7 * all[0]) << "largest face speed " << all[0] << " m/s";
@@ -93,3 +103,22 @@ TEST_P(MultigridAgainstPetsc, GivesTheSameProjectedVelocities) {
 
 INSTANTIATE_TEST_SUITE_P(Systems, MultigridAgainstPetsc, testing::ValuesIn(kCases),
                          [](const testing::TestParamInfo<Case>& i) { return i.param.name; });
+
+TEST(Multigrid, GatheringEarlierAcrossRanksTakesFewerRoundsForTheSameProjection) {
+  FLOE_REQUIRE_BACKEND();
+  if (floe::test::world_size() < 2) GTEST_SKIP() << "gathers coarse levels across ranks";
+  // 32 x 16 x 16 cells: by default the first coarse level (about 16 x 8 x 8 over
+  // the ranks' boxes) is gathered; at most 128 cells keeps it on the ranks' boxes.
+  const char* yaml = kCases[0].yaml;
+  Projected early = project_with(yaml, "mgpcg");
+  Projected late = project_with(yaml, "mgpcg", "pressure.gather_cells=128");
+  ASSERT_TRUE(early.report.pressure_converged);
+  ASSERT_TRUE(late.report.pressure_converged);
+  double all[2];
+  largest_speed_and_difference(early, late, all);
+  ASSERT_GT(all[0], 0.1);
+  EXPECT_LT(all[1], 1e-7 * all[0]) << "largest face speed " << all[0] << " m/s";
+  EXPECT_LE(std::abs(early.report.pressure_iterations - late.report.pressure_iterations), 1);
+  // Each level kept on the ranks' boxes exchanges before every half-sweep.
+  EXPECT_LT(early.rounds, late.rounds) << early.report.pressure_iterations << " iterations";
+}

@@ -104,6 +104,10 @@ struct SolverSettings {
   std::string solver = "mgpcg";  // mgpcg (floe's own) | gamg | hypre | jacobi (PETSc)
   double rtol = 1e-6;
   int max_iterations = 500;
+  // mgpcg across ranks: the first coarse level of at most this many cells (all
+  // ranks') is gathered onto every rank. Larger: fewer rounds a cycle, more
+  // work done alike on every rank and a larger allgather.
+  int gather_cells = 8192;
 };
 
 /// \brief A region held at a fixed temperature (a hot wall, a heater).

@@ -433,8 +433,11 @@ void read_flip(const Reader& r, Scene& s) {
   if (r.has("seed")) s.flip.seed = unsigned(r["seed"].integer(0, 1 << 30));
 }
 
-void read_solver(const Reader& r, SolverSettings& out) {
-  r.allow({"solver", "rtol", "max_iterations"});
+void read_solver(const Reader& r, SolverSettings& out, bool pressure = false) {
+  if (pressure)
+    r.allow({"solver", "rtol", "max_iterations", "gather_cells"});
+  else
+    r.allow({"solver", "rtol", "max_iterations"});
   if (r.has("solver")) {
     out.solver = r["solver"].text();
     const std::set<std::string> ok{"gamg", "hypre", "jacobi", "mgpcg"};
@@ -443,6 +446,7 @@ void read_solver(const Reader& r, SolverSettings& out) {
   }
   if (r.has("rtol")) out.rtol = r["rtol"].number(1e-14, 0.5);
   if (r.has("max_iterations")) out.max_iterations = r["max_iterations"].integer(1, 100000);
+  if (r.has("gather_cells")) out.gather_cells = r["gather_cells"].integer(1, 1 << 24);
 }
 
 void read_heat(const Reader& r, Scene& s) {
@@ -464,7 +468,7 @@ void read_heat(const Reader& r, Scene& s) {
 }
 
 void read_pressure(const Reader& r, Scene& s) {
-  read_solver(r, s.pressure);
+  read_solver(r, s.pressure, true);
 }
 
 /// The grid fields a frame can hold (output.fields).

@@ -29,12 +29,12 @@ constexpr int kCoarsest = 16;
 constexpr Index kOneLaunch = 2048;
 // Coarsen while a level has more than this many cells along some axis.
 constexpr int kCoarsestSide = 4;
-// Across ranks, the first coarse level of at most this many cells (over all
-// ranks) is gathered onto every rank, which then runs the rest of the V-cycle
-// on it alone and all alike: the coarse correction is the one of the whole
-// domain whatever the rank count, for one allgather per cycle where the
-// exchanges of every smaller level would be many rounds each.
-constexpr Index kGatherCells = 8192;
+// Across ranks, the first coarse level of at most settings.gather_cells cells
+// (over all ranks, 8192 unless the scene says) is gathered onto every rank,
+// which then runs the rest of the V-cycle on it alone and all alike: the coarse
+// correction is the one of the whole domain whatever the rank count, for one
+// allgather per cycle where the exchanges of every smaller level would be many
+// rounds each.
 
 }  // namespace
 
@@ -230,7 +230,7 @@ MultigridSolver::Impl::Impl(const Exec& e, const GridView& view, const SolverSet
     L.parity = (origin[0] + origin[1] + origin[2]) & 1;
     L.halo = Halo::faces(ex, d, lv, 1, L.parity);
     levels.push_back(std::move(L));
-    if (total <= kGatherCells || widest <= kCoarsestSide) break;
+    if (total <= settings.gather_cells || widest <= kCoarsestSide) break;
   }
   gather = levels.size() - 1;
   // The gathered level over the whole domain, and its hierarchy.
