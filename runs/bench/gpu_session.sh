@@ -10,6 +10,8 @@
 #        and 128^3 dam breaks) scaling of the CPU backend on 1-16 host cores
 #   bash .device/run.sh bash runs/bench/gpu_session.sh mps     # the shared GPU's weak rows
 #        without and with an MPS server (about 5 minutes)
+#   bash .device/run.sh bash runs/bench/gpu_session.sh gather  # pressure.gather_cells 8192
+#        against 32768 on 2 ranks sharing the GPU, then on 2 host cores (about 2 minutes)
 #   bash .device/run.sh bash runs/bench/gpu_session.sh all     # the 1-rank suite, the shared
 #        GPU's weak rows, the frame timing, the CPU scaling, the weak rows under MPS: each
 #        while it fits GPU_SESSION_LIMIT seconds (590)
@@ -74,6 +76,24 @@ weak_mps() {
   echo "== under MPS"; tail -n 5 "$out/scaling_gpu_mps.log"; elapsed
 }
 
+# gather BACKEND THREADS: the 64^3 dam break on 2 ranks (1,1,2) with the gathered level at 8192
+# cells (the default) and 32768, alternated twice: ms/step (the sum of the stages),
+# project_pressure, halo ms and rounds, CG iterations per step (mean).
+gather() {
+  for r in 1 2; do
+    for g in 8192 32768; do
+      OMP_NUM_THREADS=$2 timeout 60 mpirun -n 2 "$floe" run "$here/dam_break_64.yaml" --backend "$1" --out /tmp/gather_$g \
+        --steps 15 --no-frames --quiet --set "domain.ranks=[1, 1, 2]" --set pressure.gather_cells=$g \
+        > /tmp/gather.log 2>&1 || { echo "gather_cells $g failed: $(grep -m1 floe /tmp/gather.log)"; continue; }
+      echo "round $r gather_cells $g: step $(awk '/step \(sum/{print $NF}' /tmp/gather.log)" \
+        "project_pressure $(awk '$1=="project_pressure"{print $(NF-2)}' /tmp/gather.log)" \
+        "halo $(awk '/of which halo/{r=$5; sub(/\(/, "", r); print $4 " ms, " r}' /tmp/gather.log) rounds;" \
+        "CG $(awk -F, 'NR>1{s+=$7;n++}END{printf "%.2f", s/n}' /tmp/gather_$g/diagnostics.csv)"
+    done
+  done 2>&1 | tee "$out/gather_$1.log"
+  elapsed
+}
+
 case $part in
 suite)
   cuda_suite 150
@@ -94,6 +114,10 @@ quick)
 mps)
   weak
   weak_mps
+  ;;
+gather)
+  gather cuda 4
+  gather cpu 1
   ;;
 scaling)
   weak
@@ -116,5 +140,5 @@ all)
   if fits 160; then weak_mps; fi
   cp "$here"/results/scaling_NVIDIA*.md "$out/" 2>/dev/null
   ;;
-*) echo "gpu_session.sh: unknown part '$part' (suite, quick, frames, mps, scaling or all)" >&2; exit 2 ;;
+*) echo "gpu_session.sh: unknown part '$part' (suite, quick, frames, mps, gather, scaling or all)" >&2; exit 2 ;;
 esac
