@@ -190,6 +190,57 @@ TEST(Halo, ColouredFaceRoundMovesThatColourOnlyOnBothPaths) {
         }
 }
 
+TEST(Halo, ColouredRoundOfACoarseLevelKnowsItsBoxOrigin) {
+  FLOE_REQUIRE_BACKEND();
+  // A storage of one ghost layer whose local indices start at 0 (the solver's
+  // coarse levels): the colours are those of the global cells, given by the
+  // parity of the box's origin, which uneven cuts make odd.
+  for (const floe::Int3& dims : rank_grids())
+    for (bool uneven : {false, true})
+      for (int colour : {0, 1}) {
+        if (uneven && std::max({dims[0], dims[1], dims[2]}) > 2) continue;
+        HaloFixture f(dims, uneven);
+        floe::GridView lv{};
+        int n[3];
+        for (int a = 0; a < 3; ++a)
+          n[a] = f.v.hi[a] - f.v.lo[a], lv.hi[a] = n[a], lv.ex[a] = n[a] + 2;
+        floe::Halo h =
+            floe::Halo::faces(f.ex, f.dec, lv, 1, (f.v.lo[0] + f.v.lo[1] + f.v.lo[2]) & 1);
+        auto global = [&](floe::Index l, int g[3]) {
+          floe::Index s[3] = {l % lv.ex[0], (l / lv.ex[0]) % lv.ex[1], l / (lv.ex[0] * lv.ex[1])};
+          int outside = 0;
+          for (int a = 0; a < 3; ++a) {
+            g[a] = f.v.lo[a] + int(s[a]) - 1;
+            outside += s[a] < 1 || s[a] > n[a];
+          }
+          return outside;
+        };
+        std::vector<double> init(size_t(lv.ex[0]) * lv.ex[1] * lv.ex[2], -1.0);
+        for (floe::Index l = 0; l < floe::Index(init.size()); ++l) {
+          int g[3];
+          if (global(l, g) == 0) init[l] = field_value(g[0], g[1], g[2]);
+        }
+        floe::Array<double> a(f.ex, 0);
+        a.from_host(init);
+        h.gather_faces({a}, colour);
+        std::vector<double> got = a.to_host();
+        long bad = 0, moved = 0;
+        for (floe::Index l = 0; l < floe::Index(got.size()); ++l) {
+          int g[3];
+          int outside = global(l, g);
+          bool in_domain = g[0] >= 0 && g[0] < 13 && g[1] >= 0 && g[1] < 9 && g[2] >= 0 && g[2] < 8;
+          bool want =
+              outside == 0 || (outside == 1 && in_domain && ((g[0] + g[1] + g[2]) & 1) == colour);
+          if (outside == 1 && want) ++moved;
+          if (got[l] != (want ? field_value(g[0], g[1], g[2]) : -1.0)) ++bad;
+        }
+        std::string what =
+            grid_name(dims) + (uneven ? " uneven" : "") + " colour " + std::to_string(colour);
+        EXPECT_EQ(bad, 0) << what;
+        if (f.dec.size > 1) EXPECT_GT(moved, 0) << what;
+      }
+}
+
 TEST(Halo, ScatterAddSumsEveryRanksContribution) {
   FLOE_REQUIRE_BACKEND();
   for (const floe::Int3& dims : rank_grids())
