@@ -29,12 +29,6 @@ constexpr int kCoarsest = 16;
 constexpr Index kOneLaunch = 2048;
 // Coarsen while a level has more than this many cells along some axis.
 constexpr int kCoarsestSide = 4;
-// Across ranks, the first coarse level of at most settings.gather_cells cells
-// (over all ranks, 8192 unless the scene says) is gathered onto every rank,
-// which then runs the rest of the V-cycle on it alone and all alike: the coarse
-// correction is the one of the whole domain whatever the rank count, for one
-// allgather per cycle where the exchanges of every smaller level would be many
-// rounds each.
 
 }  // namespace
 
@@ -206,8 +200,14 @@ MultigridSolver::Impl::Impl(const Exec& e, const GridView& view, const SolverSet
     return;
   }
   // Across ranks: coarse levels on the ranks' boxes, exchanging their ghost
-  // layer, down to the first that is small enough to gather.
+  // layer, down to the first that is small enough to gather: of at most
+  // settings.gather_cells cells over all ranks (8192 unless the scene says), it
+  // is gathered onto every rank, which then runs the rest of the V-cycle on it
+  // alone and all alike. The coarse correction is the one of the whole domain
+  // whatever the rank count, for one allgather per cycle where the exchanges of
+  // every smaller level would be many rounds each.
   std::array<std::vector<int>, 3> counts = d.counts;
+  int whole_n[3];  // the last level's cells over all ranks: the gathered level's
   for (;;) {
     counts = coarser(counts);
     Int3 origin, end;
@@ -217,10 +217,10 @@ MultigridSolver::Impl::Impl(const Exec& e, const GridView& view, const SolverSet
     int widest = 0;
     for (int a = 0; a < 3; ++a) {
       n[a] = end[a] - origin[a];
-      int all = 0;
-      for (int c : counts[a]) all += c;
-      total *= all;
-      widest = std::max(widest, all);
+      whole_n[a] = 0;
+      for (int c : counts[a]) whole_n[a] += c;
+      total *= whole_n[a];
+      widest = std::max(widest, whole_n[a]);
     }
     Level L = coarse_level(ex, n);
     L.unk_all = Array<int>(ex, L.unk.size());
@@ -234,12 +234,7 @@ MultigridSolver::Impl::Impl(const Exec& e, const GridView& view, const SolverSet
   }
   gather = levels.size() - 1;
   // The gathered level over the whole domain, and its hierarchy.
-  int whole_n[3];
   std::vector<int> table;
-  for (int a = 0; a < 3; ++a) {
-    whole_n[a] = 0;
-    for (int c : counts[a]) whole_n[a] += c;
-  }
   for (int r = 0; r < d.size; ++r) {
     Int3 o, end;
     box_at(counts, d.coords_of(r), o, end);
@@ -273,6 +268,7 @@ void half_sweep(const Exec& ex, const LevelSystem& s, double* x, const double* b
 /// Returns the colour ((i + j + k) & 1) the last half-sweep updated: the other
 /// colour's ghost cells are current after it (brought before it, or zero).
 int smooth(const Exec& ex, Level& L, int first, int halves, bool from_zero = false) {
+  const int last = (first + halves - 1) & 1;
   LevelSystem s = L.relax;
   double* x = L.x;
   const double* b = L.b;
@@ -284,7 +280,7 @@ int smooth(const Exec& ex, Level& L, int first, int halves, bool from_zero = fal
           Index l = cells(i);
           if (update[l] == 1 + ((first + step) & 1)) x[l] = relaxed(s, x, b, l);
         });
-    return (first + halves - 1) & 1;
+    return last;
   }
   for (int it = 0; it < halves; ++it) {
     int mark = 1 + ((first + it) & 1);
@@ -301,7 +297,7 @@ int smooth(const Exec& ex, Level& L, int first, int halves, bool from_zero = fal
     L.refresh.finish();
     half_sweep(ex, s, x, b, update, L.edge_cells(), mark);
   }
-  return (first + halves - 1) & 1;
+  return last;
 }
 
 /// b of the coarse level = P^T (b - A x) of the fine: each coarse unknown sums
