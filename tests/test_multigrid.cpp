@@ -20,9 +20,9 @@ struct Projected {
 
 /// The face velocities after one projection of a swirling, compressive field.
 Projected project_with(const std::string& yaml, const std::string& solver,
-                       const std::string& extra = "pressure.rtol=1.0e-10") {
-  floe::Scene s =
-      floe::test::scene_from(yaml, {"pressure.solver=" + solver, "pressure.rtol=1.0e-10", extra});
+                       std::vector<std::string> sets = {}) {
+  sets.insert(sets.begin(), {"pressure.solver=" + solver, "pressure.rtol=1.0e-10"});
+  floe::Scene s = floe::test::scene_from(yaml, sets);
   floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
   long long before = sim.dec.clock->calls[floe::comm::kHalo];
   floe::test::project_swirl(sim, 0.01);
@@ -111,7 +111,7 @@ TEST(Multigrid, GatheringEarlierAcrossRanksTakesFewerRoundsForTheSameProjection)
   // the ranks' boxes) is gathered; at most 128 cells keeps it on the ranks' boxes.
   const char* yaml = kCases[0].yaml;
   Projected early = project_with(yaml, "mgpcg");
-  Projected late = project_with(yaml, "mgpcg", "pressure.gather_cells=128");
+  Projected late = project_with(yaml, "mgpcg", {"pressure.gather_cells=128"});
   ASSERT_TRUE(early.report.pressure_converged);
   ASSERT_TRUE(late.report.pressure_converged);
   double all[2];

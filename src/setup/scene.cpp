@@ -434,10 +434,9 @@ void read_flip(const Reader& r, Scene& s) {
 }
 
 void read_solver(const Reader& r, SolverSettings& out, bool pressure = false) {
-  if (pressure)
-    r.allow({"solver", "rtol", "max_iterations", "gather_cells"});
-  else
-    r.allow({"solver", "rtol", "max_iterations"});
+  std::vector<std::string> keys{"solver", "rtol", "max_iterations"};
+  if (pressure) keys.push_back("gather_cells");  // mgpcg across ranks
+  r.allow(keys);
   if (r.has("solver")) {
     out.solver = r["solver"].text();
     const std::set<std::string> ok{"gamg", "hypre", "jacobi", "mgpcg"};
