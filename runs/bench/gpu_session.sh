@@ -55,11 +55,12 @@ cuda_suite() {
   summary "$out/cuda_1rank.log"; elapsed
 }
 
-# weak: 1, 2, 4 ranks sharing the GPU, one 128^3 column each (issue targets: 2 ranks
-# within 2.3x of one rank's step, 4 within 4.6x).
+# weak [LOG]: 1, 2, 4 ranks sharing the GPU, one 128^3 column each (issue targets: 2
+# ranks within 2.3x of one rank's step, 4 within 4.6x), logged to $out/LOG.
 weak() {
-  timeout 150 bash "$here/scaling.sh" "$floe" cuda "1 2 4" 128 no > "$out/scaling_gpu.log" 2>&1
-  tail -n 5 "$out/scaling_gpu.log"; elapsed
+  local log="$out/${1:-scaling_gpu.log}"
+  timeout 150 bash "$here/scaling.sh" "$floe" cuda "1 2 4" 128 no > "$log" 2>&1
+  tail -n 5 "$log"; elapsed
 }
 
 # weak_mps: the shared GPU's weak rows again with the ranks' kernels under one MPS
@@ -70,10 +71,10 @@ weak_mps() {
   export CUDA_MPS_PIPE_DIRECTORY=/tmp/floe_mps/pipe CUDA_MPS_LOG_DIRECTORY=/tmp/floe_mps/log
   mkdir -p "$CUDA_MPS_PIPE_DIRECTORY" "$CUDA_MPS_LOG_DIRECTORY"
   nvidia-cuda-mps-control -d || { echo "the MPS server did not start"; return; }
-  timeout 150 bash "$here/scaling.sh" "$floe" cuda "1 2 4" 128 no > "$out/scaling_gpu_mps.log" 2>&1
+  echo "== under MPS"
+  weak scaling_gpu_mps.log
   echo quit | nvidia-cuda-mps-control
   unset CUDA_MPS_PIPE_DIRECTORY CUDA_MPS_LOG_DIRECTORY
-  echo "== under MPS"; tail -n 5 "$out/scaling_gpu_mps.log"; elapsed
 }
 
 # gather BACKEND THREADS: the 64^3 dam break on 2 ranks (1,1,2) with the gathered level at 8192
