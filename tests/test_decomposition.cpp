@@ -11,6 +11,9 @@
 
 namespace {
 
+/// The domain every halo test cuts: odd and even sizes.
+const floe::Int3 kCells{13, 9, 8};
+
 double field_value(int i, int j, int k) {
   return 1 + i + 100.0 * j + 10000.0 * k;
 }
@@ -18,19 +21,18 @@ double field_value(int i, int j, int k) {
 /// Cut planes as uneven as the halo allows: the first box on each cut axis
 /// kGhost + 1 cells thick (cuts that follow the work come out so).
 floe::Cuts uneven_cuts(const floe::Int3& dims) {
-  floe::Int3 n{13, 9, 8};
   floe::Cuts c;
   for (int a = 0; a < 3; ++a) {
-    if (dims[a] == 1) c[a] = {n[a]};
-    else c[a] = {floe::kGhost + 1, n[a] - floe::kGhost - 1};
+    if (dims[a] == 1) c[a] = {kCells[a]};
+    else c[a] = {floe::kGhost + 1, kCells[a] - floe::kGhost - 1};
   }
   return c;
 }
 
 struct HaloFixture {
   explicit HaloFixture(const floe::Int3& dims = {0, 0, 0}, bool uneven = false)
-      : dec(uneven ? floe::decompose(MPI_COMM_WORLD, {13, 9, 8}, dims, uneven_cuts(dims))
-                   : floe::decompose(MPI_COMM_WORLD, {13, 9, 8}, dims, floe::kGhost + 1)),
+      : dec(uneven ? floe::decompose(MPI_COMM_WORLD, kCells, dims, uneven_cuts(dims))
+                   : floe::decompose(MPI_COMM_WORLD, kCells, dims, floe::kGhost + 1)),
         v(floe::view_of(dec, 0.1)),
         halo(ex, dec, v) {}
   floe::Exec ex = floe::test::backend();
@@ -49,7 +51,8 @@ std::vector<floe::Int3> rank_grids() {
     for (int py = 1; px * py <= n; ++py)
       if (n % (px * py) == 0) {
         floe::Int3 d{px, py, n / (px * py)};
-        if (13 / d[0] >= 4 && 9 / d[1] >= 4 && 8 / d[2] >= 4) out.push_back(d);
+        if (kCells[0] / d[0] >= 4 && kCells[1] / d[1] >= 4 && kCells[2] / d[2] >= 4)
+          out.push_back(d);
       }
   return out;
 }
@@ -84,10 +87,10 @@ long wrong_ghosts(const HaloFixture& f, const floe::Array<T>& a, double scale, i
     int i, j, k, c[3];
     f.v.ijk(l, i, j, k);
     c[0] = i, c[1] = j, c[2] = k;
-    int n[3] = {13, 9, 8}, out = 0;
+    int out = 0;
     bool inside = true, near = true;
     for (int d = 0; d < 3; ++d) {
-      inside = inside && c[d] >= 0 && c[d] < n[d];
+      inside = inside && c[d] >= 0 && c[d] < kCells[d];
       int off = c[d] < f.v.lo[d] ? f.v.lo[d] - c[d] : (c[d] >= f.v.hi[d] ? c[d] - f.v.hi[d] + 1 : 0);
       near = near && off <= depth;
       out += off > 0;
@@ -228,7 +231,8 @@ TEST(Halo, ColouredRoundOfACoarseLevelKnowsItsBoxOrigin) {
         for (floe::Index l = 0; l < floe::Index(got.size()); ++l) {
           int g[3];
           int outside = global(l, g);
-          bool in_domain = g[0] >= 0 && g[0] < 13 && g[1] >= 0 && g[1] < 9 && g[2] >= 0 && g[2] < 8;
+          bool in_domain = true;
+          for (int a = 0; a < 3; ++a) in_domain = in_domain && g[a] >= 0 && g[a] < kCells[a];
           bool want =
               outside == 0 || (outside == 1 && in_domain && ((g[0] + g[1] + g[2]) & 1) == colour);
           if (outside == 1 && want) ++moved;
