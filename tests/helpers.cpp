@@ -57,6 +57,14 @@ RunOptions quiet_to(const std::string& dir) {
   return opt;
 }
 
+RunOptions unwritten(Index max_steps) {
+  RunOptions opt;
+  opt.write = false;
+  opt.quiet = true;
+  opt.max_steps = max_steps;
+  return opt;
+}
+
 Scene scene_from(const std::string& yaml, const std::vector<std::string>& sets) {
   return parse_scene(yaml, "test.yaml", sets);
 }

@@ -28,6 +28,9 @@ std::string shared_dir(const std::string& name);
 
 /// \brief Run options that write to `dir` and print nothing.
 RunOptions quiet_to(const std::string& dir);
+/// \brief Run options that write and print nothing, for at most `max_steps` steps
+/// (0: every frame of the scene).
+RunOptions unwritten(Index max_steps = 0);
 
 /// \brief A closed tank of `cells` cells per axis of size 1/cells... built from text.
 Scene scene_from(const std::string& yaml, const std::vector<std::string>& sets = {});

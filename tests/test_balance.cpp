@@ -188,9 +188,7 @@ TEST(Balance, RunsWithAndWithoutRecutsAgree) {
   for (floe::Scene* s : {&moving, &fixed}) {
     s->time.frames = 4;
     floe::Simulation sim = floe::make_simulation(*s, MPI_COMM_WORLD, floe::test::backend());
-    floe::RunOptions opt;
-    opt.write = false;
-    opt.quiet = true;
+    floe::RunOptions opt = floe::test::unwritten();
     floe::run(sim, opt);
     end.push_back(census(sim));
     recuts.push_back(sim.recuts);

@@ -95,9 +95,7 @@ TEST(Bodies, SphereThrownIntoAPoolKeepsTheHorizontalMomentum) {
   floe::Scene s = floe::test::scene_from(kThrow);
   floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
   double p0 = momentum_x(sim);
-  floe::RunOptions opt;
-  opt.write = false;
-  opt.quiet = true;
+  floe::RunOptions opt = floe::test::unwritten();
   floe::run(sim, opt);
   double p1 = momentum_x(sim);
   EXPECT_GT(p0, 1.0);
@@ -108,10 +106,7 @@ TEST(Bodies, ABodyAcrossTheRankBoundaryMovesTheSameOnOneAndTwoRanks) {
   FLOE_REQUIRE_BACKEND();
   if (floe::test::world_size() != 2) GTEST_SKIP() << "compares a 2-rank run with a 1-rank run";
   floe::Scene s = floe::test::scene_from(kThrow);
-  floe::RunOptions opt;
-  opt.write = false;
-  opt.quiet = true;
-  opt.max_steps = 20;
+  floe::RunOptions opt = floe::test::unwritten(20);
   floe::Simulation two = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
   floe::run(two, opt);
   double c[3] = {0, 0, 0};
@@ -130,10 +125,7 @@ TEST(Bodies, ShapeMatchingSumsEqualAPlainLoopOverTheParticles) {
   // sums on the CPU) against one loop on the host, term by term (Eq. 11).
   floe::Scene s = floe::test::scene_from(kThrow);
   floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
-  floe::RunOptions opt;
-  opt.write = false;
-  opt.quiet = true;
-  opt.max_steps = 5;  // the sphere has moved off its rest pose
+  floe::RunOptions opt = floe::test::unwritten(5);  // the sphere has moved off its rest pose
   floe::run(sim, opt);
   std::vector<double> got = floe::body_step_sums(sim);
   floe::HostParticles hp = floe::to_host(sim.particles);
@@ -165,10 +157,7 @@ TEST(Bodies, CpuAndCudaMoveTheThrownSphereTheSame) {
   // differ only by the order of floating-point sums, so the centres of mass
   // must agree to a small part of a cell.
   floe::Scene s = floe::test::scene_from(kThrow);
-  floe::RunOptions opt;
-  opt.write = false;
-  opt.quiet = true;
-  opt.max_steps = 20;
+  floe::RunOptions opt = floe::test::unwritten(20);
   floe::Simulation cpu = floe::make_simulation(s, MPI_COMM_WORLD, floe::Exec{});
   floe::Simulation gpu =
       floe::make_simulation(s, MPI_COMM_WORLD, floe::make_exec("cuda", floe::test::world_rank()));
@@ -189,9 +178,7 @@ TEST(Bodies, NoWaterEndsInsideTheWallOfTheThinPipe) {
   floe::Scene s =
       floe::load_scene(floe::test::source_dir() + "/runs/fig09_pipe.yaml", {"time.frames=15"});
   floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
-  floe::RunOptions opt;
-  opt.write = false;
-  opt.quiet = true;
+  floe::RunOptions opt = floe::test::unwritten();
   floe::run(sim, opt);
   const floe::Body& b = sim.bodies[0];
   const floe::Shape& tube = b.shape;

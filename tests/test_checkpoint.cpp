@@ -92,10 +92,7 @@ TEST(Checkpoint, ARunOnTwoRanksRestartsOnOne) {
   EXPECT_EQ(one.bodies[0].members, two.bodies[0].members);
   // It goes on from there.
   one.scene.time.frames = 5;
-  floe::RunOptions opt;
-  opt.write = false;
-  opt.quiet = true;
-  opt.max_steps = 5;
+  floe::RunOptions opt = floe::test::unwritten(5);
   floe::RunSummary r = floe::run(one, opt);
   EXPECT_EQ(r.steps, 5);
   EXPECT_TRUE(floe::measure(one).finite);

@@ -103,10 +103,7 @@ Contact run_contact(const std::string& yaml, int steps) {
   const double edge = 0.3125;
   double v0 = rigid_fit(sim, 0).volume;
   Contact c;
-  floe::RunOptions opt;
-  opt.write = false;
-  opt.quiet = true;
-  opt.max_steps = steps;
+  floe::RunOptions opt = floe::test::unwritten(steps);
   opt.after_step = [&](floe::Simulation& sm) {
     std::vector<RigidFit> fits;
     for (size_t b = 0; b < sm.bodies.size(); ++b) {
@@ -162,9 +159,7 @@ flip: {ratio: 0.95, particles_per_cell: 8, seed: 1}
     floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
     Vector3d start = rigid_fit(sim, 0).com;
     double worst = 0;
-    floe::RunOptions opt;
-    opt.write = false;
-    opt.quiet = true;
+    floe::RunOptions opt = floe::test::unwritten();
     int steps = 0;
     opt.after_step = [&](floe::Simulation& sm) {
       worst = std::max(worst, (rigid_fit(sm, 0).com - start).norm());
@@ -190,9 +185,7 @@ bodies: [{shape: box, material: steel, min: [0.4, 0.15, 0.15], max: [0.6, 0.35, 
 time: {frames: 20, fps: 30}
 )");
     floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
-    floe::RunOptions opt;
-    opt.write = false;
-    opt.quiet = true;
+    floe::RunOptions opt = floe::test::unwritten();
     std::vector<std::pair<double, double>> track;  // time, centre x
     opt.after_step = [&](floe::Simulation& sm) { track.push_back({sm.time, rigid_fit(sm, 0).com(0)}); };
     floe::run(sim, opt);

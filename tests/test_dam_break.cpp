@@ -54,10 +54,7 @@ double max_separation(const Positions& a, const Positions& b, double h) {
 }
 
 floe::RunSummary steps(floe::Simulation& sim, int n, std::vector<int>* iterations = nullptr) {
-  floe::RunOptions opt;
-  opt.write = false;
-  opt.quiet = true;
-  opt.max_steps = n;
+  floe::RunOptions opt = floe::test::unwritten(n);
   if (iterations)
     opt.after_step = [iterations](floe::Simulation& s) {
       iterations->push_back(s.report.pressure_iterations);
@@ -116,9 +113,7 @@ TEST(DamBreak, DefaultSceneKeepsItsVolumeOverTwoSeconds) {
   floe::Scene s = floe::load_scene(floe::test::source_dir() + "/runs/default.yaml");
   ASSERT_NEAR(s.time.frames / s.time.fps, 2.0, 1e-12);
   floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
-  floe::RunOptions opt;
-  opt.write = false;
-  opt.quiet = true;
+  floe::RunOptions opt = floe::test::unwritten();
   floe::RunSummary r = floe::run(sim, opt);
   EXPECT_NEAR(sim.time, 2.0, 1e-9);
   EXPECT_EQ(r.end.particles, r.start.particles);

@@ -44,9 +44,7 @@ SlabResult run_slab(int nx) {
   };
   SlabResult r;
   r.heat_start = total_heat();
-  floe::RunOptions opt;
-  opt.write = false;
-  opt.quiet = true;
+  floe::RunOptions opt = floe::test::unwritten();
   floe::run(sim, opt);
   r.heat_end = total_heat();
   // The erf solution of two half-spaces brought into contact at x = 1/2.
@@ -90,9 +88,7 @@ time: {frames: 4, fps: 10}
   floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
   floe::Totals before = floe::measure(sim);
   long long members0 = sim.bodies[0].members;
-  floe::RunOptions opt;
-  opt.write = false;
-  opt.quiet = true;
+  floe::RunOptions opt = floe::test::unwritten();
   floe::RunSummary r = floe::run(sim, opt);
   const floe::Body& b = sim.bodies[0];
   EXPECT_EQ(r.end.particles, before.particles);
@@ -131,9 +127,7 @@ heat:
   sources: [{shape: box, min: [0.6, 0, 0], max: [1, 0.5, 0.5], temperature: 2}]
 time: {frames: 3, fps: 10}
 )");
-  floe::RunOptions opt;
-  opt.write = false;
-  opt.quiet = true;
+  floe::RunOptions opt = floe::test::unwritten();
   floe::Simulation two = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
   floe::run(two, opt);
   long long one_melted = 0;
@@ -168,9 +162,7 @@ TEST(Heat, IceMeltingInHotWaterStaysBounded) {
   floe::Scene s = floe::load_scene(floe::test::source_dir() + "/runs/ice_in_hot_water.yaml",
                                    {"time.frames=40"});
   floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
-  floe::RunOptions opt;
-  opt.write = false;
-  opt.quiet = true;
+  floe::RunOptions opt = floe::test::unwritten();
   floe::RunSummary r = floe::run(sim, opt);  // throws on NaN or Inf
   EXPECT_GT(sim.report.melted, sim.bodies[0].seeded / 4);
   // Velocities that run away show first as a collapsing CFL step (about 90

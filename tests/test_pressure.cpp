@@ -111,9 +111,7 @@ TEST(Pressure, AFailingSolveIsRetriedWithSmallerStepsThenReported) {
   floe::Scene s = floe::test::scene_from(floe::test::dam_break_yaml(16, 8, 8),
                                          {"pressure.solver=jacobi", "pressure.max_iterations=2"});
   floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
-  floe::RunOptions opt;
-  opt.write = false;
-  opt.quiet = true;
+  floe::RunOptions opt = floe::test::unwritten();
   try {
     floe::run(sim, opt);
     FAIL() << "a solve that cannot converge was not reported";

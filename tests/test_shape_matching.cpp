@@ -232,10 +232,7 @@ time: {frames: 1, fps: 10}
 )",
                                            {std::string("materials.wood.constraint=") + c});
     floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
-    floe::RunOptions opt;
-    opt.write = false;
-    opt.quiet = true;
-    opt.max_steps = 15;
+    floe::RunOptions opt = floe::test::unwritten(15);
     floe::run(sim, opt);
     // RMS distance of the body particles from the best rigid motion of the rest shape.
     floe::HostParticles hp = floe::to_host(sim.particles);

@@ -34,9 +34,7 @@ TEST_P(Stability, EveryInvariantHoldsAfterEveryStep) {
   FLOE_REQUIRE_BACKEND();
   floe::Scene s = stability(GetParam());
   floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
-  floe::RunOptions opt;
-  opt.write = false;
-  opt.quiet = true;
+  floe::RunOptions opt = floe::test::unwritten();
   opt.check = true;
   try {
     floe::RunSummary r = floe::run(sim, opt);
@@ -65,9 +63,7 @@ TEST(StabilityScenes, AreWhatTheySay) {
   // The whole block melts.
   floe::Scene m = stability("melt_whole_body");
   floe::Simulation melt = floe::make_simulation(m, MPI_COMM_WORLD, floe::test::backend());
-  floe::RunOptions opt;
-  opt.write = false;
-  opt.quiet = true;
+  floe::RunOptions opt = floe::test::unwritten();
   long long seeded = melt.bodies[0].members;
   floe::run(melt, opt);
   EXPECT_EQ(melt.bodies[0].members, 0);

@@ -120,10 +120,7 @@ TEST(TwoPhase, AirBubbleRises) {
   };
   double y0 = bubble_height();
   floe::Totals before = floe::measure(sim);
-  floe::RunOptions opt;
-  opt.write = false;
-  opt.quiet = true;
-  opt.max_steps = 0;
+  floe::RunOptions opt = floe::test::unwritten(0);
   sim.scene.time.frames = 6;  // 0.2 s
   floe::run(sim, opt);
   double y1 = bubble_height();
@@ -143,9 +140,7 @@ TEST(TwoPhase, OilDropFloatsAndSeparatesFromWater) {
   floe::Scene s = validation("oil_drop.yaml");
   floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
   ByMaterial start = by_material(sim);
-  floe::RunOptions opt;
-  opt.write = false;
-  opt.quiet = true;
+  floe::RunOptions opt = floe::test::unwritten();
   floe::run(sim, opt);  // 2 s
   int water = s.material_index("water"), oil = s.material_index("oil");
   ByMaterial end = by_material(sim);
@@ -207,10 +202,7 @@ TEST(TwoPhase, OneAndTwoRanksAgree) {
   if (floe::test::world_size() != 2) GTEST_SKIP() << "needs 2 ranks";
   // An oil drop falling through air into water: both new parts at once.
   floe::Scene s = validation("oil_drop.yaml", {"air.density=1.2"});
-  floe::RunOptions opt;
-  opt.write = false;
-  opt.quiet = true;
-  opt.max_steps = 20;
+  floe::RunOptions opt = floe::test::unwritten(20);
   floe::Simulation two = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
   floe::run(two, opt);
   ByMaterial t = by_material(two);
