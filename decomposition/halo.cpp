@@ -117,24 +117,21 @@ void move_segments(const Exec& ex, const GridView& v, const HaloSegment* seg, in
 }  // namespace
 
 Halo::Halo(const Exec& ex, const Decomposition& dec, const GridView& view)
+    : Halo(ex, dec, view, kGhost, view.lo[0] + view.lo[1] + view.lo[2], true) {}
+
+Halo Halo::faces(const Exec& ex, const Decomposition& dec, const GridView& view, int ghost,
+                 int parity) {
+  return Halo(ex, dec, view, ghost, parity, false);
+}
+
+Halo::Halo(const Exec& ex, const Decomposition& dec, const GridView& view, int ghost, int parity,
+           bool deep)
     : ex_(ex), comm_(dec.comm), clock_(dec.clock), view_(view) {
   dev_send_.bind(ex);
   dev_recv_.bind(ex);
   staged_ = ex.on_device() && !mpi_takes_device_memory();
-  parity_ = (view.lo[0] + view.lo[1] + view.lo[2] - 3 * kGhost) & 1;
-  build(dec, kGhost, true);
-}
-
-Halo Halo::faces(const Exec& ex, const Decomposition& dec, const GridView& view, int ghost,
-                 int parity) {
-  Halo h;
-  h.ex_ = ex, h.comm_ = dec.comm, h.clock_ = dec.clock, h.view_ = view;
-  h.parity_ = (parity - 3 * ghost) & 1;
-  h.dev_send_.bind(ex);
-  h.dev_recv_.bind(ex);
-  h.staged_ = ex.on_device() && !mpi_takes_device_memory();
-  h.build(dec, ghost, false);
-  return h;
+  parity_ = (parity - 3 * ghost) & 1;  // local cell (0, 0, 0) lies `ghost` cells before on each axis
+  build(dec, ghost, deep);
 }
 
 /// The plans: gather and scatter over the grid's kGhost layers (deep), and the

@@ -137,6 +137,10 @@ class Halo {
     Index elements[2] = {0, 0}, bytes[2] = {0, 0};
     int nsend = 0, nseg = 0;
   };
+  /// Both plans over kGhost layers (deep) or the face plan alone over `ghost`
+  /// layers; `parity` as in faces, of the box's first owned cell.
+  Halo(const Exec& ex, const Decomposition& dec, const GridView& view, int ghost, int parity,
+       bool deep);
   void build(const Decomposition& dec, int ghost, bool deep);
   const Layout& layout(Plan plan, std::initializer_list<HaloField> fields, int colour);
   void round(Plan plan, std::initializer_list<HaloField> fields, bool add, int colour = -1);
