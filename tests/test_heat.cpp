@@ -11,6 +11,24 @@
 
 namespace {
 
+/// A rigid ice block (at T = 0, melting at 0.5) across the middle of a 1 x 0.5 x 0.5
+/// domain, zero gravity, the part beyond x = heater_from inside a heater at T = 2.
+std::string ice_in_heater(double ice_diffusivity, double heater_from, int frames) {
+  std::ostringstream s;
+  s << "domain: {size: [1, 0.5, 0.5], cell_size: 0.0625}\n"
+    << "gravity: [0, 0, 0]\n"
+    << "materials:\n"
+    << "  water: {density: 1000, diffusivity: 1.0e-4}\n"
+    << "  ice: {density: 1000, mode: rigid, diffusivity: " << ice_diffusivity
+    << ", melting_point: 0.5, melts_into: water}\n"
+    << "bodies: [{shape: box, material: ice, min: [0.25, 0.125, 0.125], max: [0.75, 0.375, 0.375],"
+    << " temperature: 0}]\n"
+    << "heat:\n"
+    << "  sources: [{shape: box, min: [" << heater_from << ", 0, 0], max: [1, 0.5, 0.5], temperature: 2}]\n"
+    << "time: {frames: " << frames << ", fps: 10}\n";
+  return s.str();
+}
+
 /// A bar along x of nx cells (4 x 4 across), left half at T = 1, right at 0, at rest.
 std::string slab(int nx) {
   std::ostringstream s;
@@ -74,17 +92,7 @@ TEST(Heat, HalfMeltedRigidBodyKeepsItsRestShapeAndTheRunItsMass) {
   FLOE_REQUIRE_BACKEND();
   // An ice block across the middle of the domain (where a rank boundary falls),
   // its right half inside a heater: that half melts, the rest stays a rigid body.
-  floe::Scene s = floe::test::scene_from(R"(
-domain: {size: [1, 0.5, 0.5], cell_size: 0.0625}
-gravity: [0, 0, 0]
-materials:
-  water: {density: 1000, diffusivity: 1.0e-4}
-  ice: {density: 1000, mode: rigid, diffusivity: 1.0e-4, melting_point: 0.5, melts_into: water}
-bodies: [{shape: box, material: ice, min: [0.25, 0.125, 0.125], max: [0.75, 0.375, 0.375], temperature: 0}]
-heat:
-  sources: [{shape: box, min: [0.5, 0, 0], max: [1, 0.5, 0.5], temperature: 2}]
-time: {frames: 4, fps: 10}
-)");
+  floe::Scene s = floe::test::scene_from(ice_in_heater(1.0e-4, 0.5, 4));
   floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
   floe::Totals before = floe::measure(sim);
   long long members0 = sim.bodies[0].members;
@@ -116,17 +124,7 @@ time: {frames: 4, fps: 10}
 TEST(Heat, MeltingIsTheSameOnOneAndTwoRanks) {
   FLOE_REQUIRE_BACKEND();
   if (floe::test::world_size() != 2) GTEST_SKIP() << "compares a 2-rank run with a 1-rank run";
-  floe::Scene s = floe::test::scene_from(R"(
-domain: {size: [1, 0.5, 0.5], cell_size: 0.0625}
-gravity: [0, 0, 0]
-materials:
-  water: {density: 1000, diffusivity: 1.0e-4}
-  ice: {density: 1000, mode: rigid, diffusivity: 1.0e-3, melting_point: 0.5, melts_into: water}
-bodies: [{shape: box, material: ice, min: [0.25, 0.125, 0.125], max: [0.75, 0.375, 0.375], temperature: 0}]
-heat:
-  sources: [{shape: box, min: [0.6, 0, 0], max: [1, 0.5, 0.5], temperature: 2}]
-time: {frames: 3, fps: 10}
-)");
+  floe::Scene s = floe::test::scene_from(ice_in_heater(1.0e-3, 0.6, 3));
   floe::RunOptions opt = floe::test::unwritten();
   floe::Simulation two = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
   floe::run(two, opt);
