@@ -69,6 +69,17 @@ Scene scene_from(const std::string& yaml, const std::vector<std::string>& sets) 
   return parse_scene(yaml, "test.yaml", sets);
 }
 
+std::string free_block_yaml(double vx, double vy, double vz) {
+  std::ostringstream s;
+  s << "domain: {size: [1, 1, 1], cell_size: 0.0625}\n"
+    << "gravity: [0, 0, 0]\n"
+    << "materials: {water: {density: 1000}}\n"
+    << "fluids: [{shape: box, material: water, min: [0.25, 0.25, 0.25], max: [0.75, 0.75, 0.75],\n"
+    << "          velocity: [" << vx << ", " << vy << ", " << vz << "]}]\n"
+    << "time: {frames: 1, fps: 30}\n";
+  return s.str();
+}
+
 std::string dam_break_yaml(int nx, int ny, int nz) {
   std::ostringstream s;
   s.precision(17);

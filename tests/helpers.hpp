@@ -35,6 +35,10 @@ RunOptions unwritten(Index max_steps = 0);
 /// \brief A closed tank of `cells` cells per axis of size 1/cells... built from text.
 Scene scene_from(const std::string& yaml, const std::vector<std::string>& sets = {});
 
+/// \brief A block of water flying free at (vx, vy, vz) in zero gravity, clear of the
+/// walls of a unit box of 16^3 cells, one frame at 30 fps.
+std::string free_block_yaml(double vx, double vy, double vz);
+
 /// \brief The small dam break the MPI and backend comparisons run.
 std::string dam_break_yaml(int nx, int ny, int nz);
 

@@ -111,15 +111,9 @@ TEST(Probes, ATankAtRestReadsRhoGDepthInProbesAndFields) {
 TEST(Probes, AUniformFlowReadsItsVelocity) {
   FLOE_REQUIRE_BACKEND();
   // A block of water flying free in zero gravity: its velocity is uniform and its pressure zero.
-  floe::Scene s = floe::test::scene_from(R"(
-domain: {size: [1, 1, 1], cell_size: 0.0625}
-gravity: [0, 0, 0]
-materials: {water: {density: 1000}}
-fluids: [{shape: box, material: water, min: [0.25, 0.25, 0.25], max: [0.75, 0.75, 0.75],
-          velocity: [0.3, -0.2, 0.1]}]
-time: {frames: 1, fps: 30}
-probes: [{name: c, at: [0.5, 0.5, 0.5]}, {name: off, at: [0.53, 0.41, 0.6]}]
-)");
+  floe::Scene s = floe::test::scene_from(
+      floe::test::free_block_yaml(0.3, -0.2, 0.1) +
+      "probes: [{name: c, at: [0.5, 0.5, 0.5]}, {name: off, at: [0.53, 0.41, 0.6]}]\n");
   std::string dir = shared_dir("probe_flow");
   floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
   floe::run(sim, quiet_to(dir));

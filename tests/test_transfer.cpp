@@ -178,15 +178,8 @@ TEST(Transfer, InterpolationIsExactForLinearFields) {
 TEST(Transfer, UniformFlowIsReproducedByP2gAndG2p) {
   FLOE_REQUIRE_BACKEND();
   // A pure-PIC transfer (a = 0) of a block clear of the walls, no gravity.
-  floe::Scene s = floe::test::scene_from(R"(
-domain: {size: [1, 1, 1], cell_size: 0.0625}
-gravity: [0, 0, 0]
-materials: {water: {density: 1000}}
-fluids: [{shape: box, material: water, min: [0.25, 0.25, 0.25], max: [0.75, 0.75, 0.75],
-          velocity: [0.5, -1.0, 0.25]}]
-time: {frames: 1, fps: 30}
-flip: {ratio: 0.0}
-)");
+  floe::Scene s =
+      floe::test::scene_from(floe::test::free_block_yaml(0.5, -1.0, 0.25) + "flip: {ratio: 0.0}\n");
   floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
   floe::p2g(sim, 0.01);
   floe::g2p_advect(sim, 0.01);
