@@ -32,7 +32,8 @@ RunOptions quiet_to(const std::string& dir);
 /// (0: every frame of the scene).
 RunOptions unwritten(Index max_steps = 0);
 
-/// \brief A closed tank of `cells` cells per axis of size 1/cells... built from text.
+/// \brief A scene parsed from text (named test.yaml in its errors), then the `sets`
+/// (key=value, as --set).
 Scene scene_from(const std::string& yaml, const std::vector<std::string>& sets = {});
 
 /// \brief A block of water flying free at (vx, vy, vz) in zero gravity, clear of the
