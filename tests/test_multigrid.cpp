@@ -38,6 +38,7 @@ Projected project_with(const std::string& yaml, const std::string& solver,
 
 /// The largest face speed of a (over all ranks) and the largest difference from b.
 void largest_speed_and_difference(const Projected& a, const Projected& b, double all[2]) {
+  all[0] = all[1] = 0;  // what the caller reads if the assertion below returns early
   double scale = 0, diff = 0;
   for (int d = 0; d < 3; ++d) {
     ASSERT_EQ(a.valid[d], b.valid[d]);
