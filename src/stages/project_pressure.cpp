@@ -37,8 +37,10 @@ void assemble_cells(const Exec& ex, MacGrid& g, const std::array<Array<double>, 
     const double* uu[3] = {u0, u1, u2};
     const double* cc[3] = {c0, c1, c2};
     double target = cell[l] == kLiquid ? expansion(frac[l], expand) : 0.0;
+    // Only an unknown's faces are read: the far ghost layer's upper faces lie
+    // past the arrays' end.
     double d = 0;
-    if (closed)
+    if (own && closed)
       for (int a = 0; a < 3; ++a) d += cc[a][l] + cc[a][l + v.stride(a)];
     else if (own)
       d = pressure_diagonal(v, cell, frac, cc, l);
