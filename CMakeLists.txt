@@ -25,6 +25,18 @@ if(FLOE_CUDA)
   find_package(CUDAToolkit REQUIRED)
 endif()
 
+# --- sanitizers: tests/sanitize.sh ---------------------------------------------
+# AddressSanitizer and UndefinedBehaviorSanitizer on the host code, every finding
+# fatal. The CUDA kernels have compute-sanitizer instead.
+option(FLOE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer (CPU backend)" OFF)
+if(FLOE_SANITIZE)
+  if(FLOE_CUDA)
+    message(FATAL_ERROR "FLOE_SANITIZE builds the CPU backend only: add -DFLOE_CUDA=OFF")
+  endif()
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # --- dependencies (Debian packages, see README.md) ----------------------------
 find_package(MPI REQUIRED COMPONENTS C CXX)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
