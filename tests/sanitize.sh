@@ -2,7 +2,7 @@
 # The test suite under AddressSanitizer and UndefinedBehaviorSanitizer (CPU
 # backend, every finding fatal): ctest's own entries in a sanitizer build, the
 # whole suite on 1 and 2 ranks and the exchanges and the decomposition on 4 and 8.
-# Too slow for CI (on a 2-core machine about 40 minutes for the 1-rank entry);
+# A build of its own (the four entries take about 10 minutes on 2 cores);
 # run it after a change to indexing, halos or buffers.
 #   tests/sanitize.sh [BUILD_DIR, default build-sanitize]
 # Open MPI's own allocations that it keeps until exit are not reported
