@@ -51,35 +51,60 @@ FLOE_HD inline int segment_of(const HaloSegment* s, int n, Index e) {
   return lo;
 }
 
-/// move_segments on the CPU: row by row (each box row is contiguous along x in
-/// the field and in the buffer), the rows spread over the threads. A kernel per
+/// `cells` elements between a field (`stride` apart) and a buffer (adjacent):
+/// out to the buffer (pack) or back.
+template <class T>
+void copy_strided(T* field, T* slot, int cells, Index stride, bool pack) {
+  if (pack)
+    for (int i = 0; i < cells; ++i) slot[i] = field[i * stride];
+  else
+    for (int i = 0; i < cells; ++i) field[i * stride] = slot[i];
+}
+
+/// move_segments on the CPU: row by row, the rows spread over the threads. A
+/// row runs along the box's colour_axis (x unless the box is one cell thick in
+/// x), in the buffer's order; a coloured segment's row takes every other cell,
+/// starting at the first of its colour, into the row's slots. A kernel per
 /// element would find its segment and divide its index into (i, j, k) for every
 /// value: on 2 ranks of the 64^3 dam break that made p2g's one scatter round
-/// 14 ms.
+/// 14 ms, and the smoother's coloured rounds about 3.5 ms a step.
 void move_rows_on_host(const GridView& v, const HaloSegment* seg, int nseg, char* buf, bool pack,
                        bool add) {
   std::vector<Index> first(nseg + 1, 0);  // each segment's first row among all
   for (int s = 0; s < nseg; ++s) {
     const LocalBox& b = seg[s].box;
-    first[s + 1] = first[s] + Index(b.hi[1] - b.lo[1]) * (b.hi[2] - b.lo[2]);
+    int a = b.colour_axis();
+    first[s + 1] = first[s] + (b.hi[a] > b.lo[a] ? b.count() / (b.hi[a] - b.lo[a]) : 0);
   }
   const Index* f = first.data();
   host_for(first[nseg], [=](Index r) {
     int s = int(std::upper_bound(f, f + nseg + 1, r) - f) - 1;
     const HaloSegment& g = seg[s];
+    const LocalBox& box = g.box;
     Index row = r - f[s];
-    int nx = g.box.hi[0] - g.box.lo[0], ny = g.box.hi[1] - g.box.lo[1];
-    int j = g.box.lo[1] + int(row % ny), k = g.box.lo[2] + int(row / ny);
-    char* field = g.field + g.bytes * ((Index(k) * v.ex[1] + j) * v.ex[0] + g.box.lo[0]);
-    char* at = buf + g.offset + g.bytes * (row * nx);
-    if (pack) {
-      std::memcpy(at, field, size_t(g.bytes) * nx);
-    } else if (!add) {
-      std::memcpy(field, at, size_t(g.bytes) * nx);
-    } else {
+    int a = box.colour_axis(), b = a == 0 ? 1 : 0, c = a == 2 ? 1 : 2;
+    int n = box.hi[a] - box.lo[a], nb = box.hi[b] - box.lo[b];
+    int at[3];
+    at[a] = box.lo[a], at[b] = box.lo[b] + int(row % nb), at[c] = box.lo[c] + int(row / nb);
+    int step = 1, slots = n;
+    if (g.colour >= 0) step = 2, slots = (n + 1) / 2, at[a] += (g.colour - at[0] - at[1] - at[2]) & 1;
+    int cells = (box.hi[a] - at[a] + step - 1) / step;  // a colour may hold one fewer
+    Index stride = step * (a == 0 ? 1 : (a == 1 ? Index(v.ex[0]) : Index(v.ex[0]) * v.ex[1]));
+    char* field = g.field + g.bytes * ((Index(at[2]) * v.ex[1] + at[1]) * v.ex[0] + at[0]);
+    char* slot = buf + g.offset + g.bytes * (row * slots);
+    if (stride == 1 && !add) {
+      if (pack) std::memcpy(slot, field, size_t(g.bytes) * cells);
+      else std::memcpy(field, slot, size_t(g.bytes) * cells);
+    } else if (add) {  // scatter_add: doubles, uncoloured
       double* to = reinterpret_cast<double*>(field);
-      const double* from = reinterpret_cast<const double*>(at);
-      for (int i = 0; i < nx; ++i) to[i] += from[i];
+      const double* from = reinterpret_cast<const double*>(slot);
+      for (int i = 0; i < cells; ++i) to[i * stride] += from[i];
+    } else if (g.bytes == 8) {
+      copy_strided(reinterpret_cast<double*>(field), reinterpret_cast<double*>(slot), cells,
+                   stride, pack);
+    } else {
+      copy_strided(reinterpret_cast<int*>(field), reinterpret_cast<int*>(slot), cells, stride,
+                   pack);
     }
   });
 }
@@ -88,8 +113,8 @@ void move_rows_on_host(const GridView& v, const HaloSegment* seg, int nseg, char
 /// out (pack) or in (unpack, adding where asked: doubles only). A coloured
 /// round's elements are slots, some of them empty (LocalBox::colour_index).
 void move_segments(const Exec& ex, const GridView& v, const HaloSegment* seg, int nseg,
-                   Index elements, char* buf, bool pack, bool add, bool coloured) {
-  if (!ex.on_device() && !coloured) return move_rows_on_host(v, seg, nseg, buf, pack, add);
+                   Index elements, char* buf, bool pack, bool add) {
+  if (!ex.on_device()) return move_rows_on_host(v, seg, nseg, buf, pack, add);
   parallel_for(
       ex, elements, FLOE_LAMBDA(Index e) {
         const HaloSegment& s = seg[segment_of(seg, nseg, e)];
@@ -239,7 +264,7 @@ void Halo::start(Plan plan, std::initializer_list<HaloField> fields, bool add, i
   dev_send_.resize(l.bytes[0]);
   dev_recv_.resize(l.bytes[1]);
   move_segments(ex_, view_, l.segments.data(), l.nsend, l.elements[0], dev_send_.data(), true,
-                false, colour >= 0);
+                false);
   char* send = dev_send_.data();
   char* recv = dev_recv_.data();
   if (staged_) {
@@ -270,7 +295,7 @@ void Halo::finish() {
     memory::copy_async(dev_recv_.data(), dev_recv_.on_device(), host_recv_.data(), false,
                        l.bytes[1]);
   move_segments(ex_, view_, l.segments.data() + l.nsend, l.nseg - l.nsend, l.elements[1],
-                dev_recv_.data(), false, pending_add_, l.colour >= 0);
+                dev_recv_.data(), false, pending_add_);
 }
 
 void Halo::gather(std::initializer_list<HaloField> fields) { round(kGather, fields, false); }
