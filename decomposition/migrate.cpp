@@ -38,33 +38,28 @@ HostParticles deserialise(const std::vector<char>& in, Index n, ParticleColumns 
   return h;
 }
 
-/// Per particle: which neighbour owns it now (kStay when this rank does, or when
-/// no rank lies that way, which the domain clamp in advect makes impossible).
-Array<int> destination_codes(const Exec& ex, const Decomposition& dec, const GridView& v,
-                             ParticleSet& p) {
-  Array<int> code(ex, p.size());
-  int* c = code.data();
-  const Vec3f* x = p.x.data();
-  int has_lo[3], has_hi[3];
-  for (int a = 0; a < 3; ++a) {
-    has_lo[a] = dec.coords[a] > 0;
-    has_hi[a] = dec.coords[a] < dec.dims[a] - 1;
+/// Which neighbour owns a particle at x now: kStay when this rank does, or when
+/// no rank lies that way (which the domain clamp in advect makes impossible).
+struct Destination {
+  double h;
+  int lo[3], hi[3];
+  int has_lo[3], has_hi[3];  // a neighbour below / above on the axis
+  FLOE_HD int operator()(const Vec3f& x) const {
+    double q[3] = {x.x / h, x.y / h, x.z / h};
+    int d[3];
+    for (int a = 0; a < 3; ++a)
+      d[a] = (q[a] < lo[a] && has_lo[a]) ? -1 : ((q[a] >= hi[a] && has_hi[a]) ? 1 : 0);
+    return (d[0] + 1) + 3 * (d[1] + 1) + 9 * (d[2] + 1);
   }
-  double h = v.h;
-  int lo0 = v.lo[0], lo1 = v.lo[1], lo2 = v.lo[2], hi0 = v.hi[0], hi1 = v.hi[1], hi2 = v.hi[2];
-  int l0 = has_lo[0], l1 = has_lo[1], l2 = has_lo[2], u0 = has_hi[0], u1 = has_hi[1],
-      u2 = has_hi[2];
-  parallel_for(
-      ex, p.size(), FLOE_LAMBDA(Index i) {
-        double q[3] = {x[i].x / h, x[i].y / h, x[i].z / h};
-        int lo[3] = {lo0, lo1, lo2}, hi[3] = {hi0, hi1, hi2}, hl[3] = {l0, l1, l2},
-            hh[3] = {u0, u1, u2};
-        int d[3];
-        for (int a = 0; a < 3; ++a)
-          d[a] = (q[a] < lo[a] && hl[a]) ? -1 : ((q[a] >= hi[a] && hh[a]) ? 1 : 0);
-        c[i] = (d[0] + 1) + 3 * (d[1] + 1) + 9 * (d[2] + 1);
-      });
-  return code;
+};
+
+Destination destination(const Decomposition& dec, const GridView& v) {
+  Destination d{v.h, {v.lo[0], v.lo[1], v.lo[2]}, {v.hi[0], v.hi[1], v.hi[2]}, {}, {}};
+  for (int a = 0; a < 3; ++a) {
+    d.has_lo[a] = dec.coords[a] > 0;
+    d.has_hi[a] = dec.coords[a] < dec.dims[a] - 1;
+  }
+  return d;
 }
 
 }  // namespace
@@ -164,16 +159,17 @@ ParticleSet ghost_copies(const Exec& ex, const Decomposition& dec, const GridVie
 Index migrate_particles(const Exec& ex, const Decomposition& dec, const GridView& v,
                         ParticleSet& p) {
   if (dec.size == 1) return 0;
-  Array<int> code = destination_codes(ex, dec, v, p);
-  const int* c = code.data();
-  // Only the leavers come to the host (few per step), with where they go.
+  // Only the leavers come to the host (few per step), with where they go: the
+  // destination is found in the compaction's test and again for the leavers.
+  Destination to_rank = destination(dec, v);
+  const Vec3f* x = p.x.data();
   Array<int> leaving = indices_where(
-      ex, p.size(), FLOE_LAMBDA(Index i) { return c[i] != kStay; });
+      ex, p.size(), FLOE_LAMBDA(Index i) { return to_rank(x[i]) != kStay; });
   Array<int> where(ex, leaving.size());
   const int* li = leaving.data();
   int* w = where.data();
   parallel_for(
-      ex, leaving.size(), FLOE_LAMBDA(Index j) { w[j] = c[li[j]]; });
+      ex, leaving.size(), FLOE_LAMBDA(Index j) { w[j] = to_rank(x[li[j]]); });
   std::vector<int> who = leaving.to_host(), to = where.to_host();
   double local = double(who.size()), total = 0;
   MPI_Allreduce(&local, &total, 1, MPI_DOUBLE, MPI_SUM, dec.comm);

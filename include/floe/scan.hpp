@@ -29,4 +29,17 @@ Array<int> indices_where(const Exec& ex, Index n, Keep keep) {
   return out;
 }
 
+/// \brief The entries of `list` (indices) whose value c has keep(c), in their
+/// order: a compaction over the list, not over the range its values index.
+template <class Keep>
+Array<int> entries_where(const Exec& ex, const Array<int>& list, Keep keep) {
+  const int* li = list.data();
+  Array<int> out = indices_where(
+      ex, list.size(), FLOE_LAMBDA(Index j) { return keep(Index(li[j])); });
+  int* o = out.data();
+  parallel_for(
+      ex, out.size(), FLOE_LAMBDA(Index j) { o[j] = li[o[j]]; });
+  return out;
+}
+
 }  // namespace floe

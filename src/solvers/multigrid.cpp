@@ -82,14 +82,14 @@ struct Level {
     all = indices_where(
         ex, unk.size(), FLOE_LAMBDA(Index l) { return u[l] != 0; });
   }
-  /// Lists them apart by whether they read ghost cells (a level with a refresh).
+  /// Lists them apart by whether they read ghost cells (a level with a refresh),
+  /// from the update cells' list (list_cells first), not the whole storage.
   void split_cells(const Exec& ex) {
-    const int* u = update;
     LevelView v = lv;
-    inner = indices_where(
-        ex, unk.size(), FLOE_LAMBDA(Index l) { return u[l] != 0 && !on_box_face(v, l); });
-    edge = indices_where(
-        ex, unk.size(), FLOE_LAMBDA(Index l) { return u[l] != 0 && on_box_face(v, l); });
+    inner = entries_where(
+        ex, all, FLOE_LAMBDA(Index l) { return !on_box_face(v, l); });
+    edge = entries_where(
+        ex, all, FLOE_LAMBDA(Index l) { return on_box_face(v, l); });
   }
 };
 
