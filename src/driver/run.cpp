@@ -84,22 +84,27 @@ std::string stage_table(Simulation& sim, const RunSummary& s) {
                   total > 0 ? 100 * mx[i] / total : 0.0);
     t << row;
   }
-  char row[320];
+  char row[400];
   std::snprintf(row, sizeof row, "%-24s %-20s %9s %9.3f\n", "step (sum of stages)", "", "",
                 s.steps ? 1e3 * total / s.steps : 0.0);
   t << row;
   // Inside the stages: what the slowest rank spent communicating.
   const comm::Clock& clock = *sim.dec.clock;
-  double cm[comm::kKinds];
+  // The slowest rank's halo holds its waits for slower neighbours too; the
+  // least of the ranks' is nearer what the exchanges themselves cost.
+  double cm[comm::kKinds], least = 0;
   MPI_Reduce(clock.seconds, cm, comm::kKinds, MPI_DOUBLE, MPI_MAX, 0, sim.dec.comm);
+  MPI_Reduce(&clock.seconds[comm::kHalo], &least, 1, MPI_DOUBLE, MPI_MIN, 0, sim.dec.comm);
   long long sent[2] = {clock.halo_bytes, clock.halo_messages}, most[2] = {0, 0};
   MPI_Reduce(sent, most, 2, MPI_LONG_LONG, MPI_MAX, 0, sim.dec.comm);
   double steps = s.steps ? 1.0 / s.steps : 0.0;
   std::snprintf(row, sizeof row,
                 "%-24s %-20s %9s %9.3f   (%.0f rounds per step; the busiest rank sent %.3f MB "
-                "in %.0f messages a step)\n%-24s %-20s %9s %9.3f   (%.0f per step)\n",
+                "in %.0f messages a step; the rank that waited least %.3f ms)\n"
+                "%-24s %-20s %9s %9.3f   (%.0f per step)\n",
                 "  of which halo", "", "", 1e3 * cm[0] * steps, clock.calls[comm::kHalo] * steps,
-                1e-6 * double(most[0]) * steps, double(most[1]) * steps, "  of which allreduce", "",
+                1e-6 * double(most[0]) * steps, double(most[1]) * steps, 1e3 * least * steps,
+                "  of which allreduce", "",
                 "", 1e3 * cm[1] * steps, clock.calls[comm::kAllreduce] * steps);
   t << row;
   if (sim.dec.size > 1) {
