@@ -4,8 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
+#include <vector>
 
 #include "floe/multigrid.hpp"
+#include "floe/scan.hpp"
 #include "floe/stages.hpp"
 #include "helpers.hpp"
 
@@ -122,4 +125,28 @@ TEST(Multigrid, GatheringEarlierAcrossRanksTakesFewerRoundsForTheSameProjection)
   EXPECT_LE(std::abs(early.report.pressure_iterations - late.report.pressure_iterations), 1);
   // Each level kept on the ranks' boxes exchanges before every half-sweep.
   EXPECT_LT(early.rounds, late.rounds) << early.report.pressure_iterations << " iterations";
+}
+
+// The smoother sweeps a level's cells in two lists apart (the box's outer layer,
+// which reads ghost cells, and the rest), taken from the list of its update
+// cells: together they are that list, each in its order. (CPU backend: a test
+// file is not compiled for the GPU.)
+TEST(Multigrid, EntriesWhereSplitsAListIntoItsKeptValuesInOrder) {
+  floe::Exec cpu;
+  std::mt19937 random(7);
+  std::vector<int> cells;
+  for (int c = 0; c < 5000; ++c)
+    if (random() % 3 == 0) cells.push_back(c);
+  floe::Array<int> list(cpu, 0);
+  list.from_host(cells);
+  auto outer = [](floe::Index c) { return c % 10 == 0 || c % 10 == 9; };
+  std::vector<int> edge = floe::entries_where(cpu, list, outer).to_host();
+  std::vector<int> inner =
+      floe::entries_where(cpu, list, [&](floe::Index c) { return !outer(c); }).to_host();
+  std::vector<int> want_edge, want_inner;
+  for (int c : cells) (outer(c) ? want_edge : want_inner).push_back(c);
+  EXPECT_EQ(edge, want_edge);
+  EXPECT_EQ(inner, want_inner);
+  EXPECT_EQ(edge.size() + inner.size(), cells.size());
+  EXPECT_FALSE(edge.empty());
 }
