@@ -22,6 +22,8 @@ here=$(cd "$(dirname "$0")" && pwd)
 out=${OUT:-/tmp/gpu_session}
 mkdir -p "$out"
 nvidia-smi -L
+source "$here/common.sh"
+echo "host cores, one loop pinned to each: $(core_speeds)"  # the CPU rows wait for the slowest
 export FLOE_SOURCE_DIR=$(cd "$here/../.." && pwd) OMPI_MCA_rmaps_base_oversubscribe=1
 floe=$(command -v floe)
 t0=$(date +%s)
