@@ -218,7 +218,10 @@ TEST(Halo, ColouredRoundOfACoarseLevelKnowsItsBoxOrigin) {
           }
           return outside;
         };
-        std::vector<double> init(size_t(lv.ex[0]) * lv.ex[1] * lv.ex[2], -1.0);
+        // Each rank's own mark in the cells it does not own: a round that moved a
+        // cell of the wrong colour, or one past a row's end, would bring another's.
+        const double mark = -1.0 - f.dec.rank;
+        std::vector<double> init(size_t(lv.ex[0]) * lv.ex[1] * lv.ex[2], mark);
         for (floe::Index l = 0; l < floe::Index(init.size()); ++l) {
           int g[3];
           if (global(l, g) == 0) init[l] = field_value(g[0], g[1], g[2]);
@@ -236,7 +239,7 @@ TEST(Halo, ColouredRoundOfACoarseLevelKnowsItsBoxOrigin) {
           bool want =
               outside == 0 || (outside == 1 && in_domain && ((g[0] + g[1] + g[2]) & 1) == colour);
           if (outside == 1 && want) ++moved;
-          if (got[l] != (want ? field_value(g[0], g[1], g[2]) : -1.0)) ++bad;
+          if (got[l] != (want ? field_value(g[0], g[1], g[2]) : mark)) ++bad;
         }
         std::string what =
             grid_name(dims) + (uneven ? " uneven" : "") + " colour " + std::to_string(colour);
