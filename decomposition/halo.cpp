@@ -64,10 +64,11 @@ void copy_strided(T* field, T* slot, int cells, Index stride, bool pack) {
 /// move_segments on the CPU: row by row, the rows spread over the threads. A
 /// row runs along the box's colour_axis (x unless the box is one cell thick in
 /// x), in the buffer's order; a coloured segment's row takes every other cell,
-/// starting at the first of its colour, into the row's slots. A kernel per
-/// element would find its segment and divide its index into (i, j, k) for every
-/// value: on 2 ranks of the 64^3 dam break that made p2g's one scatter round
-/// 14 ms, and the smoother's coloured rounds about 3.5 ms a step.
+/// from the first of its colour (LocalBox::colour_index gives the row's first
+/// and tells whether its last slot holds a cell). A kernel per element would
+/// find its segment and divide its index into (i, j, k) for every value: on 2
+/// ranks of the 64^3 dam break that made p2g's one scatter round 14 ms, and the
+/// smoother's coloured rounds about 3.5 ms a step.
 void move_rows_on_host(const GridView& v, const HaloSegment* seg, int nseg, char* buf, bool pack,
                        bool add) {
   std::vector<Index> first(nseg + 1, 0);  // each segment's first row among all
@@ -82,15 +83,19 @@ void move_rows_on_host(const GridView& v, const HaloSegment* seg, int nseg, char
     const HaloSegment& g = seg[s];
     const LocalBox& box = g.box;
     Index row = r - f[s];
-    int a = box.colour_axis(), b = a == 0 ? 1 : 0, c = a == 2 ? 1 : 2;
-    int n = box.hi[a] - box.lo[a], nb = box.hi[b] - box.lo[b];
-    int at[3];
-    at[a] = box.lo[a], at[b] = box.lo[b] + int(row % nb), at[c] = box.lo[c] + int(row / nb);
-    int step = 1, slots = n;
-    if (g.colour >= 0) step = 2, slots = (n + 1) / 2, at[a] += (g.colour - at[0] - at[1] - at[2]) & 1;
-    int cells = (box.hi[a] - at[a] + step - 1) / step;  // a colour may hold one fewer
-    Index stride = step * (a == 0 ? 1 : (a == 1 ? Index(v.ex[0]) : Index(v.ex[0]) * v.ex[1]));
-    char* field = g.field + g.bytes * ((Index(at[2]) * v.ex[1] + at[1]) * v.ex[0] + at[0]);
+    int a = box.colour_axis(), n = box.hi[a] - box.lo[a];
+    Index stride = a == 0 ? 1 : (a == 1 ? Index(v.ex[0]) : Index(v.ex[0]) * v.ex[1]);
+    int slots = n, cells = n;
+    Index start = 0, last = 0;
+    if (g.colour < 0) {
+      start = box.field_index(v, row * n);
+    } else {
+      slots = (n + 1) / 2;
+      if (!box.colour_index(v, row * slots, g.colour, start)) return;  // one cell, the other colour
+      cells = slots - (box.colour_index(v, row * slots + slots - 1, g.colour, last) ? 0 : 1);
+      stride *= 2;
+    }
+    char* field = g.field + g.bytes * start;
     char* slot = buf + g.offset + g.bytes * (row * slots);
     if (stride == 1 && !add) {
       if (pack) std::memcpy(slot, field, size_t(g.bytes) * cells);
