@@ -45,7 +45,7 @@ void assemble_cells(const Exec& ex, MacGrid& g, const std::array<Array<double>, 
     else if (own)
       d = pressure_diagonal(v, cell, frac, cc, l);
     rhs[l] = own ? target - cell_divergence(v, uu, l) : 0.0;
-    diag[l] = own ? d : 0.0;
+    diag[l] = d;  // 0 where no unknown
   });
 }
 
