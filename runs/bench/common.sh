@@ -19,12 +19,12 @@ median() {
 # line ("core 0 0.22 s, core 1 0.37 s"): on a shared or virtual machine the
 # cores need not run alike, and ranks wait for the slowest.
 core_speeds() {
-  local c t0 t1 line=()
+  local c t0 t1 line=""
   for c in $(seq 0 $(( $(nproc) - 1 ))); do
     t0=$(date +%s.%N)
     taskset -c "$c" awk 'BEGIN { for (i = 0; i < 1e7; i++) s += i * i }'
     t1=$(date +%s.%N)
-    line+=("core $c $(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.2f", b - a }') s")
+    line="${line:+$line, }core $c $(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.2f", b - a }') s"
   done
-  (IFS=,; echo "${line[*]}" | sed 's/,/, /g')
+  echo "$line"
 }
