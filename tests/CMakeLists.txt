@@ -113,3 +113,13 @@ if(EXISTS /usr/bin/python3)
   set_tests_properties(validation PROPERTIES PASS_REGULAR_EXPRESSION "validation: ok" TIMEOUT 900
     ENVIRONMENT "${FLOE_TEST_ENV};OMP_NUM_THREADS=2")
 endif()
+
+# Every header the build compiled against and every library floe links comes from a
+# Debian package that scripts/setup.sh (without --tests) installs or pulls in: a package
+# that is here for another reason (one of --tests' packages) would hide a fresh
+# machine's failure of command 1.
+if(EXISTS /usr/bin/python3 AND EXISTS /usr/bin/dpkg-query)
+  add_test(NAME packages COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/packages/check_packages.py
+    ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} $<TARGET_FILE:floe> $<TARGET_FILE:floe_tests>)
+  set_tests_properties(packages PROPERTIES PASS_REGULAR_EXPRESSION "packages: ok")
+endif()
