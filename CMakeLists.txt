@@ -106,6 +106,7 @@ set(FLOE_HOST_SOURCES
   src/setup/simulation.cpp
   src/setup/bodies.cpp
   src/io/output.cpp
+  src/io/output_lock.cpp
   src/driver/run.cpp
   src/driver/observers.cpp
   src/io/provenance.cpp

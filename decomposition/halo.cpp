@@ -15,15 +15,6 @@
 
 namespace floe {
 
-namespace {
-
-/// Local index range along one axis.
-struct Span {
-  int lo, hi;
-};
-
-/// Whether MPI may be handed device memory: FLOE_CUDA_AWARE=0/1 forces it,
-/// else the library is asked (Open MPI's extension), else no.
 bool mpi_takes_device_memory() {
   if (const char* f = std::getenv("FLOE_CUDA_AWARE")) return f[0] == '1';
 #if defined(MPIX_CUDA_AWARE_SUPPORT) && MPIX_CUDA_AWARE_SUPPORT
@@ -32,6 +23,13 @@ bool mpi_takes_device_memory() {
   return false;
 #endif
 }
+
+namespace {
+
+/// Local index range along one axis.
+struct Span {
+  int lo, hi;
+};
 
 /// Layouts a halo keeps: the rounds of one step use about a dozen field sets.
 constexpr size_t kLayouts = 32;

@@ -27,6 +27,10 @@
 
 namespace floe {
 
+/// \brief Whether MPI may be handed device memory: FLOE_CUDA_AWARE=0/1 forces it,
+/// else the library is asked (Open MPI's extension), else no.
+bool mpi_takes_device_memory();
+
 /// \brief A box of local indices [lo, hi) of the grid's extent.
 struct LocalBox {
   int lo[3], hi[3];

@@ -123,3 +123,11 @@ if(EXISTS /usr/bin/python3 AND EXISTS /usr/bin/dpkg-query)
     ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} $<TARGET_FILE:floe> $<TARGET_FILE:floe_tests>)
   set_tests_properties(packages PROPERTIES PASS_REGULAR_EXPRESSION "packages: ok")
 endif()
+
+# Faults at the command line: a PETSc option without mpirun, a restart of a run that
+# already finished, two runs on one folder (and the stale lock of a killed one), a bad
+# number, --check's word that it ran.
+add_test(NAME cli_faults COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/faults.sh
+  $<TARGET_FILE:floe> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_faults PROPERTIES ENVIRONMENT "${FLOE_TEST_ENV};OMP_NUM_THREADS=1"
+  PASS_REGULAR_EXPRESSION "faults: ok" TIMEOUT 300)

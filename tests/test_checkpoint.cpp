@@ -1,17 +1,22 @@
 // Checkpoints: a restart continues the run exactly; it works on another rank
-// count; bad files are refused with a clear error.
+// count; bad or damaged files are refused with a clear error. One run a folder.
 #include <gtest/gtest.h>
 #include <omp.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <random>
 
 #include <hdf5.h>
 
 #include "floe/checkpoint.hpp"
+#include "floe/hdf5_io.hpp"
+#include "floe/output_lock.hpp"
 #include "floe/run.hpp"
 #include "helpers.hpp"
 
@@ -100,15 +105,38 @@ TEST(Checkpoint, ARunOnTwoRanksRestartsOnOne) {
 
 namespace {
 
-/// Sets every entry of the integer dataset `name` in the HDF5 file `path` to `value`.
+/// Sets every entry of the integer dataset `name` in the HDF5 file `path` to
+/// `value` and signs it anew (the checksum recomputed), so that what the reader
+/// meets is a well-formed file with a wrong value, not damage.
 void overwrite_ints(const std::string& path, const char* name, int value) {
   hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
   hid_t d = H5Dopen2(f, name, H5P_DEFAULT), space = H5Dget_space(d);
   std::vector<int> v(H5Sget_simple_extent_npoints(space), value);
   H5Dwrite(d, H5T_NATIVE_INT, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+  std::uint64_t sum = floe::h5::row_checksum(v.data(), 0, (long long)v.size(), sizeof(int));
+  hid_t a = H5Aopen(d, "checksum", H5P_DEFAULT);
+  H5Awrite(a, H5T_NATIVE_UINT64, &sum);
+  H5Aclose(a);
   H5Sclose(space);
   H5Dclose(d);
   H5Fclose(f);
+}
+
+/// Overwrites `bytes` bytes of the raw data of dataset `name` (contiguous in the
+/// file) with random ones, from its middle, as a disk or a copy can damage it.
+void damage_dataset(const std::string& path, const char* name, size_t bytes) {
+  hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  hid_t d = H5Dopen2(f, name, H5P_DEFAULT);
+  haddr_t at = H5Dget_offset(d);
+  hsize_t size = H5Dget_storage_size(d);
+  H5Dclose(d);
+  H5Fclose(f);
+  ASSERT_NE(at, HADDR_UNDEF);
+  bytes = std::min<size_t>(bytes, size);
+  std::fstream io(path, std::ios::in | std::ios::out | std::ios::binary);
+  io.seekp(std::streamoff(at + (size - bytes) / 2));
+  std::mt19937 random(7);
+  for (size_t i = 0; i < bytes; ++i) io.put(char(random() & 0xff));
 }
 
 }  // namespace
@@ -156,6 +184,45 @@ TEST(Checkpoint, BadFilesAreRefusedWithTheReason) {
   EXPECT_NO_THROW(floe::read_checkpoint(ok, good));
 }
 
+TEST(Checkpoint, ADamagedCheckpointIsRefusedAndTheOneBeforeItTaken) {
+  FLOE_REQUIRE_BACKEND();
+  std::string dir = shared_dir("damaged");
+  floe::Scene s = oil_drop(9);  // checkpoints at frames 3, 6 and 9
+  floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
+  floe::run(sim, quiet_to(dir));
+  std::vector<std::string> all = floe::checkpoints_newest_first(dir);
+  ASSERT_GE(all.size(), 3u);
+  // The newest: 64 KiB of the positions' bytes (or all of them) overwritten; the
+  // one before it cut to half its length.
+  if (floe::test::world_rank() == 0) {
+    damage_dataset(all[0], "/particles/x", 64 << 10);
+    std::ifstream in(all[1], std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    in.close();
+    std::ofstream(all[1], std::ios::binary | std::ios::trunc) << bytes.substr(0, bytes.size() / 2);
+  }
+  MPI_Barrier(MPI_COMM_WORLD);
+  floe::Simulation one = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
+  try {
+    floe::read_checkpoint(one, all[0]);
+    ADD_FAILURE() << all[0] << " was accepted";
+  } catch (const floe::CheckpointError& e) {
+    EXPECT_NE(std::string(e.what()).find("damaged: /particles/x does not match its checksum"),
+              std::string::npos) << e.what();
+  }
+  // From the folder: both refused with their reasons, the third taken.
+  std::vector<std::string> refused;
+  floe::Simulation back = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
+  EXPECT_EQ(floe::read_newest_checkpoint(back, dir, refused), all[2]);
+  ASSERT_EQ(refused.size(), 2u);
+  EXPECT_NE(refused[0].find(all[0]), std::string::npos) << refused[0];
+  EXPECT_NE(refused[1].find(all[1]), std::string::npos) << refused[1];
+  floe::Simulation direct = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
+  floe::read_checkpoint(direct, all[2]);
+  EXPECT_EQ(back.step, direct.step);
+  EXPECT_EQ(floe::measure(back).kinetic_energy, floe::measure(direct).kinetic_energy);
+}
+
 TEST(Checkpoint, AFailedSolveLeavesTheLastGoodStateInACheckpoint) {
   FLOE_REQUIRE_BACKEND();
   // Two Jacobi-CG iterations cannot reach 1e-6: the first step fails after its retries.
@@ -176,4 +243,75 @@ TEST(Checkpoint, AFailedSolveLeavesTheLastGoodStateInACheckpoint) {
   floe::read_checkpoint(back, path);
   EXPECT_EQ(back.step, 0);
   EXPECT_EQ(state(back), state(sim));  // the particles as they were before the failed step
+}
+
+namespace {
+
+/// Writes a lock file naming `host` and `pid`, last touched `age` seconds ago.
+void plant_lock(const std::string& dir, const std::string& host, long pid, int age) {
+  fs::create_directories(dir);
+  std::string path = dir + "/floe.lock";
+  std::ofstream(path) << host << " " << pid << " 2026-01-01 00:00:00\n";
+  fs::last_write_time(path, fs::last_write_time(path) - std::chrono::seconds(age));
+}
+
+/// The pid of a process that has ended (a child that exited and was reaped).
+long gone_pid() {
+  pid_t child = fork();
+  if (child == 0) _exit(0);
+  int status = 0;
+  waitpid(child, &status, 0);
+  return long(child);
+}
+
+}  // namespace
+
+TEST(OutputLock, ASecondRunOnAFolderInUseIsRefusedAndAStaleLockTakenOver) {
+  FLOE_REQUIRE_BACKEND();
+  std::string dir = shared_dir("lock");
+  floe::Scene s = oil_drop(1);
+  char host[256] = {0};
+  gethostname(host, sizeof host - 1);
+  auto lock_is_gone = [&] {
+    MPI_Barrier(MPI_COMM_WORLD);  // rank 0 releases it
+    return !fs::exists(dir + "/floe.lock");
+  };
+  // A live run on this host (rank 0's process) holds it: refused, nothing written.
+  long pid = long(getpid());
+  MPI_Bcast(&pid, 1, MPI_LONG, 0, MPI_COMM_WORLD);
+  if (floe::test::world_rank() == 0) plant_lock(dir, host, pid, 0);
+  MPI_Barrier(MPI_COMM_WORLD);
+  floe::Simulation a = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
+  try {
+    floe::run(a, quiet_to(dir));
+    ADD_FAILURE() << "a run on a folder in use went ahead";
+  } catch (const floe::OutputBusy& e) {
+    std::string want = "pid " + std::to_string(pid) + " on host " + host;
+    EXPECT_NE(std::string(e.what()).find(want), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(dir + "/diagnostics.csv"));
+  EXPECT_FALSE(fs::exists(dir + "/frames"));
+  // Left by a run whose pid is gone: taken over; released at the end.
+  MPI_Barrier(MPI_COMM_WORLD);
+  if (floe::test::world_rank() == 0) plant_lock(dir, host, gone_pid(), 0);
+  MPI_Barrier(MPI_COMM_WORLD);
+  floe::Simulation b = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
+  EXPECT_NO_THROW(floe::run(b, quiet_to(dir)));
+  EXPECT_TRUE(lock_is_gone());
+  // Another host's lock: live while it is touched, stale once it is not.
+  for (int age : {0, 2 * floe::OutputLock::kStaleSeconds}) {
+    MPI_Barrier(MPI_COMM_WORLD);
+    if (floe::test::world_rank() == 0) plant_lock(dir, "elsewhere.example", 1, age);
+    MPI_Barrier(MPI_COMM_WORLD);
+    floe::Simulation c = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
+    bool refused = false;
+    try {
+      floe::run(c, quiet_to(dir));
+    } catch (const floe::OutputBusy&) {
+      refused = true;
+    }
+    EXPECT_EQ(refused, age == 0) << "lock touched " << age << " s ago";
+  }
+  MPI_Barrier(MPI_COMM_WORLD);
+  if (floe::test::world_rank() == 0) fs::remove(dir + "/floe.lock");
 }

@@ -123,6 +123,7 @@ TEST(Halo, OneRoundMovesEveryFieldToEdgesAndCornersOnBothPaths) {
   for (const floe::Int3& dims : rank_grids())
     for (bool staged : {false, true}) {
       HaloFixture f(dims);
+      if (!staged && f.ex.on_device() && !floe::mpi_takes_device_memory()) continue;
       f.halo.set_staged(staged);
       floe::Array<double> a = owned_field<double>(f, 1.0), b = owned_field<double>(f, -2.0);
       floe::Array<int> c = owned_field<int>(f, 3.0);
@@ -179,6 +180,8 @@ TEST(Halo, ColouredFaceRoundMovesThatColourOnlyOnBothPaths) {
         for (bool staged : {false, true}) {
           if (uneven && std::max({dims[0], dims[1], dims[2]}) > 2) continue;
           HaloFixture f(dims, uneven);
+          // Device memory goes to MPI directly only where MPI is CUDA-aware.
+          if (!staged && f.ex.on_device() && !floe::mpi_takes_device_memory()) continue;
           f.halo.set_staged(staged);
           floe::Array<double> a = owned_field<double>(f, 1.0), b = owned_field<double>(f, 2.0);
           f.halo.gather_faces({a, b}, colour);

@@ -239,9 +239,21 @@ TEST(Frames, WrittenInTheBackgroundTheyAreTheFramesOfTheStepLoop) {
   for (int f = 0; f <= 3; ++f) {
     char name[32];
     std::snprintf(name, sizeof name, "/frames/frame_%06d.h5", f);
-    for (const char* set : {"/particles/position", "/particles/velocity", "/fields/pressure"})
-      EXPECT_EQ(read_floats(dir + "/false" + name, set), read_floats(dir + "/true" + name, set))
-          << name << " " << set;
+    for (const char* set : {"/particles/position", "/particles/velocity", "/fields/pressure"}) {
+      std::vector<float> a = read_floats(dir + "/false" + name, set),
+                         b = read_floats(dir + "/true" + name, set);
+      if (floe::test::backend().backend == floe::Backend::cpu) {
+        EXPECT_EQ(a, b) << name << " " << set;
+        continue;
+      }
+      // GPU atomics add in no fixed order: the two runs part in the last bits,
+      // where a frame of another step, or another field, would part in every value.
+      ASSERT_EQ(a.size(), b.size()) << name << " " << set;
+      float scale = 0, most = 0;
+      for (size_t i = 0; i < a.size(); ++i)
+        scale = std::max(scale, std::abs(a[i])), most = std::max(most, std::abs(a[i] - b[i]));
+      EXPECT_LE(most, 1e-3f * scale) << name << " " << set;
+    }
   }
   std::ifstream a(dir + "/false/floe.xdmf"), b(dir + "/true/floe.xdmf");
   std::string ta((std::istreambuf_iterator<char>(a)), std::istreambuf_iterator<char>()),

@@ -7,13 +7,14 @@
 #pragma once
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "floe/simulation.hpp"
 
 namespace floe {
 
-/// \brief A checkpoint that cannot be used: missing, truncated, foreign, or
-/// from another scene. The message names the file and what is wrong.
+/// \brief A checkpoint that cannot be used: missing, truncated, damaged (a
+/// dataset that does not match its checksum), foreign, or from another scene. The message names the file and what is wrong.
 class CheckpointError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
@@ -29,6 +30,16 @@ std::string latest_checkpoint(const std::string& out);
 /// Resets the solvers' reused multigrid hierarchies, as a restart does, so the
 /// run that goes on and the one restarted from here take the same steps.
 void write_checkpoint(Simulation& sim, const std::string& out, int keep = 2);
+
+/// \brief The checkpoints under OUT/checkpoints, newest first.
+std::vector<std::string> checkpoints_newest_first(const std::string& out);
+
+/// \brief Loads the newest checkpoint under OUT/checkpoints that reads whole
+/// (collective): one refused (damaged, truncated) gives way to the one before it,
+/// each refusal added to `refused` with its reason. Returns the file taken;
+/// throws CheckpointError naming every refusal when none can be read.
+std::string read_newest_checkpoint(Simulation& sim, const std::string& out,
+                                   std::vector<std::string>& refused);
 
 /// \brief Loads a checkpoint into sim, made by make_simulation from the same
 /// scene (collective). Throws CheckpointError on any mismatch.

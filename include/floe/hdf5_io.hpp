@@ -3,6 +3,8 @@
 #pragma once
 #include <hdf5.h>
 
+#include <cstdint>
+
 #include <string>
 #include <vector>
 
@@ -51,6 +53,27 @@ void write_string(hid_t obj, const char* name, const std::string& value);
 /// \brief False when the attribute is missing.
 bool read_attribute(hid_t obj, const char* name, hid_t type, void* value);
 bool read_string(hid_t obj, const char* name, std::string& value);
+
+/// \brief A checksum of rows [offset, offset + n) of a dataset of `row_bytes` bytes a
+/// row, `data` holding those rows: the wrapping sum over the rows of a hash of the
+/// row's bytes and its global index. The sums of any split of a dataset's rows add
+/// up to the whole's, so ranks sum their own rows on any rank count.
+std::uint64_t row_checksum(const void* data, long long offset, long long n, size_t row_bytes);
+
+/// \brief Datasets' checksums summed over the ranks: every rank adds its part of
+/// each dataset in the same order (a rank holding none of it adds 0).
+struct Checksums {
+  std::vector<std::string> names;
+  std::vector<std::uint64_t> sums;
+  void add(const std::string& name, std::uint64_t partial);
+  /// The sums over the ranks of comm (collective).
+  void reduce(MPI_Comm comm);
+  /// Writes each sum as the attribute "checksum" of its dataset (collective).
+  void write(hid_t file) const;
+  /// The first dataset whose stored "checksum" differs from its sum, with both
+  /// in words; "" when all agree (a dataset without the attribute is not checked).
+  std::string mismatch(hid_t file) const;
+};
 
 /// \brief Opens a file for parallel access on comm (create: truncate).
 hid_t open_parallel(const std::string& path, MPI_Comm comm, bool create);

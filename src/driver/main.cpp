@@ -11,6 +11,7 @@
 
 #include "decomposition/decomposition.hpp"
 #include "floe/checkpoint.hpp"
+#include "floe/output_lock.hpp"
 #include "floe/pipeline.hpp"
 #include "floe/provenance.hpp"
 #include "floe/run.hpp"
@@ -81,6 +82,26 @@ void split_args(int argc, char** argv, std::vector<char*>& ours, std::vector<cha
     petsc.push_back(argv[i]);
     if (i + 1 < argc && argv[i + 1][0] != '-') petsc.push_back(argv[++i]);
   }
+  // MPI and PETSc read argv as C does: argv[argc] is a null pointer.
+  petsc.push_back(nullptr);
+}
+
+/// A whole number from the command line, or an error naming the option.
+long long whole_number(const std::string& option, const std::string& text, long long lo,
+                       long long hi) {
+  size_t used = 0;
+  long long v = 0;
+  try {
+    v = std::stoll(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size())
+    throw std::invalid_argument(option + " takes a whole number, not '" + text + "'");
+  if (v < lo || v > hi)
+    throw std::invalid_argument(option + " takes " + std::to_string(lo) + " to " +
+                                std::to_string(hi) + ", not " + text);
+  return v;
 }
 
 Args parse_args(const std::vector<char*>& a) {
@@ -112,17 +133,17 @@ Args parse_args(const std::vector<char*>& a) {
     else if (s == "--surface")
       r.surface = true;
     else if (s == "--preview")
-      r.preview = std::stoi(need(i));
+      r.preview = int(whole_number(s, need(i), 0, 1000000));
     else if (s == "--size")
       r.size = need(i);
     else if (s == "--smooth")
-      r.smooth = std::stoi(need(i));
+      r.smooth = int(whole_number(s, need(i), 0, 1000));
     else if (s == "--fps")
-      r.fps = std::stoi(need(i));
+      r.fps = int(whole_number(s, need(i), 1, 240));
     else if (s == "--camera")
       r.camera = need(i);
     else if (s == "--steps")
-      r.steps = std::stoll(need(i));
+      r.steps = whole_number(s, need(i), 1, 1000000000000LL);
     else if (s.rfind("--", 0) == 0)
       throw std::invalid_argument("unknown option " + s);
     else if (r.command.empty())
@@ -208,10 +229,14 @@ void print_dry_run(const floe::Scene& scene, int size) {
 void restart_from(floe::Simulation& sim, const std::string& given, int rank) {
   std::string path = given;
   if (std::filesystem::is_directory(path)) {
-    path = floe::latest_checkpoint(path);
-    if (path.empty()) throw floe::CheckpointError("no checkpoint in " + given + "/checkpoints");
+    std::vector<std::string> refused;
+    path = floe::read_newest_checkpoint(sim, given, refused);
+    if (rank == 0)
+      for (const std::string& r : refused)
+        std::printf("floe: refused %s; taking the one before it\n", r.c_str());
+  } else {
+    floe::read_checkpoint(sim, path);
   }
-  floe::read_checkpoint(sim, path);
   if (rank == 0)
     std::printf("floe: restarting from %s at step %lld, t = %g s\n", path.c_str(),
                 (long long)sim.step, sim.time);
@@ -275,6 +300,14 @@ int simulate_command(const Args& args, int rank) {
   floe::Exec ex = floe::make_exec(args.backend, local_rank());
   floe::Simulation sim = floe::make_simulation(scene, MPI_COMM_WORLD, ex);
   if (!args.restart.empty()) restart_from(sim, args.restart, rank);
+  if (sim.frame >= scene.time.frames) {
+    // A job chain may requeue a run that already reached its end: nothing to do.
+    if (rank == 0)
+      std::printf("floe: the run already reached its last frame (%d of time.frames = %d) at "
+                  "t = %g s; nothing to do\n",
+                  sim.frame, scene.time.frames, sim.time);
+    return 0;
+  }
   floe::Totals t0 = floe::measure(sim);
   if (rank == 0) print_header(sim, (long long)t0.particles);
   floe::RunSummary s = floe::run(sim, run_options(args));
@@ -312,7 +345,7 @@ int main(int argc, char** argv) {
   for (int i = 0; i < argc; ++i) floe::command_line() += (i ? " " : "") + std::string(argv[i]);
   std::vector<char*> ours, petsc;
   split_args(argc, argv, ours, petsc);
-  int pargc = int(petsc.size());
+  int pargc = int(petsc.size()) - 1;  // the terminating null is not an argument
   char** pargv = petsc.data();
   // Threads may call MPI (frames are written by a thread of their own), and
   // MPI comes up before PETSc so that PETSc does not start it single-threaded.
@@ -328,6 +361,9 @@ int main(int argc, char** argv) {
   try {
     code = run_command(parse_args(ours), rank);
   } catch (const floe::CheckpointError& e) {
+    if (rank == 0) std::fprintf(stderr, "floe: %s\n", e.what());
+    code = 2;
+  } catch (const floe::OutputBusy& e) {
     if (rank == 0) std::fprintf(stderr, "floe: %s\n", e.what());
     code = 2;
   } catch (const floe::SceneError& e) {

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <iomanip>
 #include <sstream>
 
@@ -85,17 +86,32 @@ class ProbeObserver : public LogObserver {
 /// --check: the invariants after every step; the first break stops the run.
 class InvariantObserver : public Observer {
  public:
-  explicit InvariantObserver(Simulation& sim) : base_(take_baseline(sim)) {}
+  explicit InvariantObserver(Simulation& sim)
+      : base_(take_baseline(sim)), rank0_(sim.dec.rank == 0), exceptions_(std::uncaught_exceptions()) {}
   void step(Simulation& sim, const StepDone&) override {
     std::vector<Violation> broken = check_invariants(sim, base_);
-    if (broken.empty()) return;
+    if (broken.empty()) {
+      ++held_;
+      return;
+    }
     std::string text;
     for (const Violation& v : broken) text += (text.empty() ? "" : "; ") + v.message();
     throw std::runtime_error(text);
   }
+  /// At the end of a run that ran to its end: what was checked, how often.
+  ~InvariantObserver() override {
+    if (rank0_ && std::uncaught_exceptions() == exceptions_)
+      std::printf("check: every invariant held after each of %lld steps (no NaN; particles and "
+                  "mass kept; all in the domain and out of obstacles; energy; rigid motion; no "
+                  "fluid inside a rigid body)\n",
+                  (long long)held_);
+  }
 
  private:
   Baseline base_;
+  bool rank0_;
+  int exceptions_;
+  long long held_ = 0;
 };
 
 /// The caller's hook (studies, tests).

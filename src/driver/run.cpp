@@ -16,6 +16,7 @@
 #include "floe/comm_clock.hpp"
 #include "floe/observers.hpp"
 #include "floe/output.hpp"
+#include "floe/output_lock.hpp"
 #include "floe/stages.hpp"
 
 namespace floe {
@@ -67,11 +68,13 @@ void recut_if_due(Simulation& sim, bool periodic, double dt) {
 std::string stage_table(Simulation& sim, const RunSummary& s) {
   // Per stage the slowest rank's time (what the step waits for) and the mean
   // rank's: where they part, the ranks' work is uneven.
-  std::vector<double> mx(s.clock.seconds.size()), sum(s.clock.seconds.size());
-  MPI_Reduce(s.clock.seconds.data(), mx.data(), int(mx.size()), MPI_DOUBLE, MPI_MAX, 0,
-             sim.dec.comm);
-  MPI_Reduce(s.clock.seconds.data(), sum.data(), int(sum.size()), MPI_DOUBLE, MPI_SUM, 0,
-             sim.dec.comm);
+  // A run that took no step (a restart of a finished run) has timed no stage:
+  // every stage's row reads zero.
+  std::vector<double> secs = s.clock.seconds, halo = s.clock.halo;
+  secs.resize(s.stages.size(), 0.0), halo.resize(s.stages.size(), 0.0);
+  std::vector<double> mx(secs.size()), sum(secs.size());
+  MPI_Reduce(secs.data(), mx.data(), int(mx.size()), MPI_DOUBLE, MPI_MAX, 0, sim.dec.comm);
+  MPI_Reduce(secs.data(), sum.data(), int(sum.size()), MPI_DOUBLE, MPI_SUM, 0, sim.dec.comm);
   double total = 0;
   for (double x : mx) total += x;
   double per = s.steps ? 1e3 / s.steps : 0.0;
@@ -109,8 +112,8 @@ std::string stage_table(Simulation& sim, const RunSummary& s) {
   t << row;
   if (sim.dec.size > 1) {
     // Where the halo time falls, stage by stage (the mean rank's ms/step).
-    std::vector<double> hs(s.clock.halo.size());
-    MPI_Reduce(s.clock.halo.data(), hs.data(), int(hs.size()), MPI_DOUBLE, MPI_SUM, 0, sim.dec.comm);
+    std::vector<double> hs(halo.size());
+    MPI_Reduce(halo.data(), hs.data(), int(hs.size()), MPI_DOUBLE, MPI_SUM, 0, sim.dec.comm);
     std::string line = "halo by stage (mean rank, ms/step):";
     for (size_t i = 0; i < hs.size() && i < s.stages.size(); ++i) {
       if (!(hs[i] > 0)) continue;
@@ -207,6 +210,9 @@ RunSummary run(Simulation& sim, const RunOptions& opt) {
   sum.stages = build_pipeline(sim.scene, sim.dec.size);
   sim.dec.clock->reset();
   std::string dir = opt.out.empty() ? sim.scene.output.directory : opt.out;
+  // One run a folder: a second one is refused before it writes anything.
+  std::unique_ptr<OutputLock> lock;
+  if (opt.write) lock = std::make_unique<OutputLock>(dir, sim.dec.comm);
   std::unique_ptr<FrameWriter> writer;
   if (opt.write) {
     writer = std::make_unique<FrameWriter>(sim, dir);

@@ -17,7 +17,10 @@ namespace fs = std::filesystem;
 namespace {
 
 const char* kFormat = "floe checkpoint";
-constexpr int kFormatVersion = 1;
+/// 2: every dataset carries a checksum (h5::Checksums) that a restart verifies;
+/// version 1 files, without them, are still read.
+constexpr int kFormatVersion = 2;
+constexpr int kOldestVersion = 1;
 /// Doubles per body: members, seeded, mass, rest_com, com, aqq_inv, aqq9_inv,
 /// sum_mq9, rotation, velocity.
 constexpr int kBodyState = 3 + 3 + 3 + 9 + 81 + 9 + 9 + 3;
@@ -67,8 +70,19 @@ void for_each_stored_column(P& p, F&& f) {
   if (p.columns.thermal) f("temperature", H5T_NATIVE_FLOAT, 1, p.temperature);
 }
 
+/// The checksum of one rank's box of a global (z, y, x) field, box[] x fastest.
+std::uint64_t box_checksum(const GridView& v, const std::vector<double>& box) {
+  std::uint64_t sum = 0;
+  long long nx = v.hi[0] - v.lo[0], at = 0;
+  for (int k = v.lo[2]; k < v.hi[2]; ++k)
+    for (int j = v.lo[1]; j < v.hi[1]; ++j, at += nx)
+      sum += h5::row_checksum(box.data() + at, (((long long)k * v.n[1]) + j) * v.n[0] + v.lo[0],
+                              nx, sizeof(double));
+  return sum;
+}
+
 /// The pressure of the owned cells, as the global (z, y, x) field's hyperslab.
-void pressure_io(Simulation& sim, hid_t file, hid_t dxpl, bool write) {
+void pressure_io(Simulation& sim, hid_t file, hid_t dxpl, bool write, h5::Checksums& sums) {
   const GridView& v = sim.grid.view;
   hsize_t dims[3] = {hsize_t(v.n[2]), hsize_t(v.n[1]), hsize_t(v.n[0])};
   hsize_t start[3] = {hsize_t(v.lo[2]), hsize_t(v.lo[1]), hsize_t(v.lo[0])};
@@ -99,6 +113,7 @@ void pressure_io(Simulation& sim, hid_t file, hid_t dxpl, bool write) {
   H5Sclose(fspace);
   H5Dclose(ds);
   h5::check(e, "the pressure field");
+  sums.add("/grid/pressure", box_checksum(v, box));
   if (write) return;
   n = 0;
   for (int k = v.lo[2]; k < v.hi[2]; ++k)
@@ -113,13 +128,18 @@ void reset_solvers(Simulation& sim) {
   if (sim.heat) sim.heat->reset();
 }
 
-/// This rank's particles from rows [offset, offset + n) of the file.
-HostParticles read_slice(hid_t file, ParticleColumns columns, long long offset, long long n) {
+/// This rank's particles from rows [offset, offset + n) of the file, their
+/// checksums added to `sums` (in the order of for_each_stored_column).
+HostParticles read_slice(hid_t file, ParticleColumns columns, long long offset, long long n,
+                         std::vector<std::uint64_t>& sums) {
   HostParticles hp;
   hp.columns = columns;
+  size_t c = 0;
   for_each_stored_column(hp, [&](const char* name, hid_t type, int cols, auto& col) {
     col.resize(n);
     h5::read_rows(file, std::string("/particles/") + name, type, col.data(), offset, n, cols);
+    if (sums.size() <= c) sums.resize(c + 1, 0);
+    sums[c++] += h5::row_checksum(col.data(), offset, n, sizeof(col[0]));
   });
   return hp;
 }
@@ -151,15 +171,37 @@ std::string checkpoint_path(const std::string& out, std::int64_t step) {
   return (fs::path(out) / "checkpoints" / name).string();
 }
 
-std::string latest_checkpoint(const std::string& out) {
+std::vector<std::string> checkpoints_newest_first(const std::string& out) {
   fs::path dir = fs::path(out) / "checkpoints";
   std::vector<std::string> found;
   if (fs::is_directory(dir))
     for (const auto& e : fs::directory_iterator(dir))
       if (e.path().extension() == ".h5" && e.path().filename().string().rfind("ckpt_", 0) == 0)
         found.push_back(e.path().string());
-  std::sort(found.begin(), found.end());
-  return found.empty() ? "" : found.back();
+  std::sort(found.rbegin(), found.rend());  // ckpt_<step, 9 digits>: by name is by step
+  return found;
+}
+
+std::string latest_checkpoint(const std::string& out) {
+  std::vector<std::string> found = checkpoints_newest_first(out);
+  return found.empty() ? "" : found.front();
+}
+
+std::string read_newest_checkpoint(Simulation& sim, const std::string& out,
+                                   std::vector<std::string>& refused) {
+  std::vector<std::string> found = checkpoints_newest_first(out);
+  if (found.empty()) throw CheckpointError("no checkpoint in " + out + "/checkpoints");
+  for (const std::string& path : found) {
+    try {
+      read_checkpoint(sim, path);
+      return path;
+    } catch (const CheckpointError& e) {
+      refused.push_back(e.what());
+    }
+  }
+  std::string all = "no checkpoint in " + out + "/checkpoints can be read:";
+  for (const std::string& r : refused) all += "\n  " + r;
+  throw CheckpointError(all);
 }
 
 void write_checkpoint(Simulation& sim, const std::string& out, int keep) {
@@ -180,13 +222,20 @@ void write_checkpoint(Simulation& sim, const std::string& out, int keep) {
   hid_t dxpl = H5Pcreate(H5P_DATASET_XFER);
   H5Pset_dxpl_mpio(dxpl, H5FD_MPIO_COLLECTIVE);
   hid_t g = H5Gcreate2(file, "particles", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  h5::Checksums sums;
   for_each_stored_column(hp, [&](const char* name, hid_t type, int cols, auto& col) {
     h5::write_rows(g, name, type, col.data(), total, offset, n, cols, dxpl);
+    sums.add(std::string("/particles/") + name, h5::row_checksum(col.data(), offset, n, sizeof(col[0])));
   });
-  // Every rank writes the same small tables; rank 0's rows are the ones kept.
+  // Every rank writes the same small tables; rank 0's rows are the ones kept
+  // (and summed).
   bool first = sim.dec.rank == 0;
+  auto table = [&](const char* name, const auto* data, long long rows, size_t row_bytes) {
+    sums.add(name, first ? h5::row_checksum(data, 0, rows, row_bytes) : 0);
+  };
   h5::write_rows(g, "rank_counts", H5T_NATIVE_INT64, counts.data(), sim.dec.size, 0,
                  first ? sim.dec.size : 0, 1, dxpl);
+  table("/particles/rank_counts", counts.data(), sim.dec.size, sizeof(long long));
   // Where the cut planes were (they follow the work): a restart on as many
   // ranks takes the same boxes, and so continues bit for bit.
   std::vector<int> cuts;
@@ -195,14 +244,19 @@ void write_checkpoint(Simulation& sim, const std::string& out, int keep) {
   long long nc = (long long)cuts.size();
   h5::write_rows(g, "cuts", H5T_NATIVE_INT, cuts.data(), nc, 0, first ? nc : 0, 1, dxpl);
   h5::write_rows(g, "rank_grid", H5T_NATIVE_INT, sim.dec.dims.data(), 3, 0, first ? 3 : 0, 1, dxpl);
+  table("/particles/cuts", cuts.data(), nc, sizeof(int));
+  table("/particles/rank_grid", sim.dec.dims.data(), 3, sizeof(int));
   H5Gclose(g);
   g = H5Gcreate2(file, "grid", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   H5Gclose(g);
-  pressure_io(sim, file, dxpl, true);
+  pressure_io(sim, file, dxpl, true, sums);
   std::vector<double> bodies = pack_bodies(sim.bodies);
   long long nb = (long long)sim.bodies.size();
   h5::write_rows(file, "bodies", H5T_NATIVE_DOUBLE, bodies.data(), nb, 0, first ? nb : 0,
                  kBodyState, dxpl);
+  table("/bodies", bodies.data(), nb, kBodyState * sizeof(double));
+  sums.reduce(comm);
+  sums.write(file);
   long long step = sim.step, melted = sim.report.melted, released = sim.report.released;
   int frame = sim.frame, version = kFormatVersion, ranks = sim.dec.size;
   h5::write_string(file, "format", kFormat);
@@ -265,8 +319,9 @@ CheckpointHeader read_header(hid_t file, const Simulation& sim, const std::strin
   if (!h5::read_string(file, "format", format) || format != kFormat)
     bad_checkpoint(path, "not a floe checkpoint");
   if (!h5::read_attribute(file, "format_version", H5T_NATIVE_INT, &version) ||
-      version != kFormatVersion)
+      version < kOldestVersion || version > kFormatVersion)
     bad_checkpoint(path, "format version " + std::to_string(version) + ", this floe reads " +
+                             std::to_string(kOldestVersion) + " to " +
                              std::to_string(kFormatVersion));
   if (!h5::read_string(file, "scene_hash", hash) || hash != sim.scene.text_hash)
     bad_checkpoint(path, "written for another scene (hash " + hash + ", this scene and its --set " +
@@ -282,6 +337,16 @@ CheckpointHeader read_header(hid_t file, const Simulation& sim, const std::strin
   return h;
 }
 
+/// A small table every rank reads whole, held against its stored checksum.
+template <class T>
+void verify_table(hid_t file, const char* name, const T* data, long long rows, size_t row_bytes,
+                  const std::string& path) {
+  h5::Checksums one;
+  one.add(name, h5::row_checksum(data, 0, rows, row_bytes));
+  std::string bad = one.mismatch(file);
+  if (!bad.empty()) bad_checkpoint(path, "damaged: " + bad);
+}
+
 /// The rank grid a checkpoint was written on: its own record, or (floe 0.1
 /// files have none) the grid this run's scene gives.
 Int3 stored_rank_grid(const Simulation& sim, hid_t file, const std::string& path) {
@@ -289,6 +354,7 @@ Int3 stored_rank_grid(const Simulation& sim, hid_t file, const std::string& path
   Int3 dims{0, 0, 0};
   if (h5::rows(file, "/particles/rank_grid") != 3) bad_checkpoint(path, "its rank grid is not 3 numbers");
   h5::read_rows(file, "/particles/rank_grid", H5T_NATIVE_INT, dims.data(), 0, 3, 1);
+  verify_table(file, "/particles/rank_grid", dims.data(), 3, sizeof(int), path);
   if (std::min({dims[0], dims[1], dims[2]}) < 1 || dims[0] * dims[1] * dims[2] != sim.dec.size)
     bad_checkpoint(path, "its rank grid is not one of " + std::to_string(sim.dec.size) + " ranks");
   return dims;
@@ -303,6 +369,7 @@ void take_cuts(Simulation& sim, hid_t file, const std::string& path) {
   if (h5::rows(file, "/particles/cuts") != (long long)flat.size())
     bad_checkpoint(path, "its cut planes are for another rank grid");
   h5::read_rows(file, "/particles/cuts", H5T_NATIVE_INT, flat.data(), 0, (long long)flat.size(), 1);
+  verify_table(file, "/particles/cuts", flat.data(), (long long)flat.size(), sizeof(int), path);
   Cuts cuts;
   for (int a = 0, at = 0; a < 3; at += dims[a], ++a) {
     cuts[a].assign(flat.begin() + at, flat.begin() + at + dims[a]);
@@ -315,28 +382,39 @@ void take_cuts(Simulation& sim, hid_t file, const std::string& path) {
 
 /// This rank's particles: its own rows on the rank count that wrote them;
 /// on another, every rank reads all rows a block at a time and keeps its own.
-/// Checked to add up to the file's rows over all ranks.
-HostParticles read_my_particles(Simulation& sim, hid_t file, int ranks, const std::string& path) {
+/// Checked to add up to the file's rows over all ranks; the columns' checksums
+/// (this rank's share of them) go into `sums`.
+HostParticles read_my_particles(Simulation& sim, hid_t file, int ranks, const std::string& path,
+                                h5::Checksums& sums) {
   long long total = h5::rows(file, "/particles/x");
   HostParticles mine;
+  std::vector<std::uint64_t> partial;
   if (ranks == sim.dec.size) {
     take_cuts(sim, file, path);
     std::vector<long long> counts(ranks);
     h5::read_rows(file, "/particles/rank_counts", H5T_NATIVE_INT64, counts.data(), 0, ranks, 1);
+    verify_table(file, "/particles/rank_counts", counts.data(), ranks, sizeof(long long), path);
     long long offset = 0;
     for (int r = 0; r < sim.dec.rank; ++r) offset += counts[r];
-    mine = read_slice(file, sim.particles.columns, offset, counts[sim.dec.rank]);
+    mine = read_slice(file, sim.particles.columns, offset, counts[sim.dec.rank], partial);
   } else {
     mine.columns = sim.particles.columns;
     const long long block = 1 << 20;
     for (long long at = 0; at < total; at += block) {
-      HostParticles part =
-          keep_owned(sim, read_slice(file, sim.particles.columns, at, std::min(block, total - at)));
+      HostParticles part = keep_owned(
+          sim, read_slice(file, sim.particles.columns, at, std::min(block, total - at), partial));
       zip_columns(mine, part, [](auto& col, const auto& src) {
         col.insert(col.end(), src.begin(), src.end());
       });
     }
+    // Every rank read every row: rank 0's sums are the file's.
+    if (sim.dec.rank != 0) std::fill(partial.begin(), partial.end(), 0);
   }
+  size_t c = 0;
+  for_each_stored_column(mine, [&](const char* name, hid_t, int, auto&) {
+    sums.add(std::string("/particles/") + name, c < partial.size() ? partial[c] : 0);
+    ++c;
+  });
   long long n = mine.size(), sum = 0;
   MPI_Allreduce(&n, &sum, 1, MPI_LONG_LONG, MPI_SUM, sim.dec.comm);
   if (sum != total)
@@ -355,14 +433,20 @@ void read_checkpoint(Simulation& sim, const std::string& path) {
   } closer{file};
   CheckpointHeader h = read_header(file, sim, path);
   try {
-    HostParticles mine = read_my_particles(sim, file, h.ranks, path);
+    h5::Checksums sums;
+    HostParticles mine = read_my_particles(sim, file, h.ranks, path, sums);
     long long nb = h5::rows(file, "/bodies");
     if (nb != (long long)sim.bodies.size()) bad_checkpoint(path, "it has another number of bodies");
     std::vector<double> bodies(nb * kBodyState);
     h5::read_rows(file, "/bodies", H5T_NATIVE_DOUBLE, bodies.data(), 0, nb, kBodyState);
+    verify_table(file, "/bodies", bodies.data(), nb, kBodyState * sizeof(double), path);
     hid_t dxpl = H5Pcreate(H5P_DATASET_XFER);
-    pressure_io(sim, file, dxpl, false);
+    pressure_io(sim, file, dxpl, false, sums);
     H5Pclose(dxpl);
+    // Nothing of the state is taken before every dataset is found whole.
+    sums.reduce(sim.dec.comm);
+    std::string bad = sums.mismatch(file);
+    if (!bad.empty()) bad_checkpoint(path, "damaged: " + bad);
     sim.particles.resize(0);
     append_particles(sim.particles, mine);
     unpack_bodies(bodies, sim.bodies);

@@ -1,5 +1,7 @@
 #include "floe/hdf5_io.hpp"
 
+#include <cstdio>
+#include <cstring>
 #include <stdexcept>
 
 namespace floe::h5 {
@@ -140,6 +142,71 @@ bool read_string(hid_t obj, const char* name, std::string& value) {
   H5Aclose(at);
   value = buf.c_str();
   return e >= 0;
+}
+
+namespace {
+/// SplitMix64's finaliser: every input bit moves every output bit.
+std::uint64_t mix(std::uint64_t z) {
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+}  // namespace
+
+std::uint64_t row_checksum(const void* data, long long offset, long long n, size_t row_bytes) {
+  const unsigned char* b = static_cast<const unsigned char*>(data);
+  std::uint64_t sum = 0;
+  for (long long r = 0; r < n; ++r, b += row_bytes) {
+    std::uint64_t h = mix(std::uint64_t(offset + r) + 0x9e3779b97f4a7c15ULL);
+    size_t at = 0;
+    for (; at + 8 <= row_bytes; at += 8) {
+      std::uint64_t w;
+      std::memcpy(&w, b + at, 8);
+      h = mix(h ^ w);
+    }
+    if (at < row_bytes) {
+      std::uint64_t w = 0;
+      std::memcpy(&w, b + at, row_bytes - at);
+      h = mix(h ^ w ^ (std::uint64_t(row_bytes - at) << 56));
+    }
+    sum += h;
+  }
+  return sum;
+}
+
+void Checksums::add(const std::string& name, std::uint64_t partial) {
+  names.push_back(name);
+  sums.push_back(partial);
+}
+
+void Checksums::reduce(MPI_Comm comm) {
+  MPI_Allreduce(MPI_IN_PLACE, sums.data(), int(sums.size()), MPI_UINT64_T, MPI_SUM, comm);
+}
+
+void Checksums::write(hid_t file) const {
+  for (size_t i = 0; i < names.size(); ++i) {
+    hid_t ds = H5Dopen2(file, names[i].c_str(), H5P_DEFAULT);
+    if (ds < 0) throw std::runtime_error("HDF5: no dataset " + names[i] + " to sign");
+    write_attribute(ds, "checksum", H5T_NATIVE_UINT64, &sums[i]);
+    H5Dclose(ds);
+  }
+}
+
+std::string Checksums::mismatch(hid_t file) const {
+  for (size_t i = 0; i < names.size(); ++i) {
+    hid_t ds = H5Dopen2(file, names[i].c_str(), H5P_DEFAULT);
+    if (ds < 0) return names[i] + " is missing";
+    std::uint64_t stored = 0;
+    bool has = read_attribute(ds, "checksum", H5T_NATIVE_UINT64, &stored);
+    H5Dclose(ds);
+    if (has && stored != sums[i]) {
+      char text[160];
+      std::snprintf(text, sizeof text, "%s does not match its checksum (stored %016llx, read %016llx)",
+                    names[i].c_str(), (unsigned long long)stored, (unsigned long long)sums[i]);
+      return text;
+    }
+  }
+  return "";
 }
 
 hid_t open_parallel(const std::string& path, MPI_Comm comm, bool create) {
