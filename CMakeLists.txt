@@ -66,6 +66,7 @@ set(FLOE_KERNEL_SOURCES
   src/setup/particles.cpp
   src/setup/grid.cpp
   src/setup/seed.cpp
+  src/setup/seed_lattice.cpp
   src/stages/sort_particles.cpp
   src/backend/scan.cpp
   src/backend/replay.cpp

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 
 #include "floe/scene.hpp"
 #include "helpers.hpp"
@@ -93,6 +94,37 @@ TEST(Scene, ImpossibleValuesAreErrors) {
   expect_error(replace(kGood, "time: {frames: 3, fps: 30}", "time: {frames: 3, fps: 30, dt: -0.1}"),
                16, "time.dt");
   expect_error(replace(kGood, "radius: 0.1", "radius: .nan"), 13, "fluids[1].radius");
+}
+
+TEST(Scene, AShapeThatSeedsNothingIsAnError) {
+  // Wholly outside the domain: the sphere moved past x = 1.
+  expect_error(replace(kGood, "center: [0.7, 0.3, 0.12]", "center: [1.7, 0.3, 0.12]"), 13,
+               "fluids[1]");
+  // Thinner than the spacing: one particle a cell at its centre (y = 0.0625 m), a
+  // box that ends below it.
+  std::string one = replace(kGood, "time: {frames: 3, fps: 30}",
+                            "time: {frames: 3, fps: 30}\nflip: {particles_per_cell: 1, jitter: 0}");
+  expect_error(replace(one, "max: [0.5, 0.25, 0.25]", "max: [0.5, 0.05, 0.25]"), 9, "fluids[0]");
+  EXPECT_NO_THROW(scene_from(replace(one, "max: [0.5, 0.25, 0.25]", "max: [0.5, 0.07, 0.25]")));
+  // A flat mesh: a closed box squashed to no thickness holds no point.
+  std::string obj = floe::test::shared_dir("flat_mesh") + "/flat.obj";
+  if (floe::test::world_rank() == 0) {
+    std::ofstream f(obj);
+    for (int v = 0; v < 8; ++v) f << "v " << (v & 1) << " 0.5 " << ((v >> 2) & 1) << "\n";
+    f << "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n";
+  }
+  MPI_Barrier(MPI_COMM_WORLD);
+  expect_error(replace(kGood, "{shape: sphere, material: oil, center: [0.7, 0.3, 0.12], radius: 0.1,",
+                       "{shape: mesh, file: " + obj + ", material: oil, center: [0.7, 0.3, 0.12], "
+                       "size: 0.2,"),
+               13, "fluids[1]");
+  try {
+    scene_from(replace(kGood, "center: [0.7, 0.3, 0.12]", "center: [1.7, 0.3, 0.12]"));
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("holds no particle"), std::string::npos) << e.what();
+  }
+  // A sphere whose centre is outside the domain but that reaches into it seeds.
+  EXPECT_NO_THROW(scene_from(replace(kGood, "center: [0.7, 0.3, 0.12]", "center: [1.05, 0.3, 0.12]")));
 }
 
 TEST(Scene, BadOverrideAndSyntaxAreErrors) {

@@ -2,6 +2,7 @@
 // so every error can name file, line and key; each map's keys are checked
 // against the ones that place allows.
 #include "floe/scene.hpp"
+#include "floe/seed_lattice.hpp"
 
 #include "floe/mesh.hpp"
 
@@ -580,6 +581,29 @@ std::string apply_override(YAML::Node root, const std::string& spec, const std::
 
 }  // namespace
 
+/// A fluid block or body that would seed no particle (outside the domain, or
+/// thinner than the particle spacing) is an error at its own entry. Immiscible
+/// fluid blocks went to s.bodies first, in the order of `fluids`.
+void check_every_shape_seeds(const Reader& r, const Scene& s) {
+  size_t fluid = 0, body = 0;
+  auto check = [&](const Reader& entry, const Shape& shape) {
+    if (seeds_anything(shape, s)) return;
+    std::ostringstream m;
+    m << "this shape holds no particle: it lies outside the domain [0, " << s.size[0] << "] x [0, "
+      << s.size[1] << "] x [0, " << s.size[2] << "] m, or is thinner than the particle spacing ("
+      << s.h / seeds_per_axis(s) << " m)";
+    entry.fail(m.str());
+  };
+  if (r.has("fluids"))
+    for (size_t i = 0; i < r["fluids"].size(); ++i) {
+      Reader f = r["fluids"].at(i);
+      bool immiscible = s.materials[s.material_index(f["material"].text())].immiscible;
+      check(f, immiscible ? s.bodies[body++].shape : s.fluids[fluid++].shape);
+    }
+  if (r.has("bodies"))
+    for (size_t i = 0; i < r["bodies"].size(); ++i) check(r["bodies"].at(i), s.bodies[body++].shape);
+}
+
 Scene parse_scene(const std::string& text, const std::string& name,
                   const std::vector<std::string>& overrides) {
   YAML::Node root;
@@ -614,6 +638,7 @@ Scene parse_scene(const std::string& text, const std::string& name,
   }
   read_time(r["time"], s);
   if (r.has("flip")) read_flip(r["flip"], s);
+  check_every_shape_seeds(r, s);
   if (r.has("pressure")) read_pressure(r["pressure"], s);
   if (r.has("heat")) read_heat(r["heat"], s);
   for (const Material& m : s.materials) s.heat.on = s.heat.on || m.diffusivity > 0 || m.melts;

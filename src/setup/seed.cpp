@@ -1,10 +1,11 @@
-// Particle seeding: k^3 particles per cell (k = cbrt(particles_per_cell)), one
-// per sub-cell, jittered by a hash of the global cell and sub-cell index and the
-// seed, so any rank count seeds the same global set.
+// Particle seeding on the lattice of seed_lattice.hpp: each point goes to the
+// first bubble, body or fluid block that holds it, unless an obstacle does.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 
+#include "floe/seed_lattice.hpp"
 #include "floe/simulation.hpp"
 #include "kernels/hash_k.hpp"
 #include "kernels/obstacles_k.hpp"
@@ -28,8 +29,7 @@ Vec3 block_velocity(const Block& b, const double p[3]) {
 void seed_particles(Simulation& sim) {
   const Scene& s = sim.scene;
   const Decomposition& d = sim.dec;
-  int k = int(std::lround(std::cbrt(double(s.flip.particles_per_cell))));
-  double sub = s.h / k;
+  int k = seeds_per_axis(s);
   ObstacleList obs = obstacle_list(s);
   HostParticles hp;
   hp.columns = sim.particles.columns;
@@ -39,14 +39,8 @@ void seed_particles(Simulation& sim) {
         std::int64_t cell = (std::int64_t(ck) * s.cells[1] + cj) * s.cells[0] + ci;
         for (int q = 0; q < k * k * k; ++q) {
           std::int64_t id = cell * s.flip.particles_per_cell + q;
-          int sq[3] = {q % k, (q / k) % k, q / (k * k)};
-          int c[3] = {ci, cj, ck};
           double p[3];
-          for (int a = 0; a < 3; ++a) {
-            double j =
-                (unit_random(std::uint64_t(id) * 3 + a + (std::uint64_t(s.flip.seed) << 40)) - 0.5);
-            p[a] = c[a] * s.h + (sq[a] + 0.5 + s.flip.jitter * j) * sub;
-          }
+          seed_position(s, {ci, cj, ck}, q, k, p);
           bool blocked = false;
           for (int o = 0; o < obs.n; ++o) blocked = blocked || obs.inside(o, p);
           if (blocked) continue;

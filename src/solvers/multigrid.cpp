@@ -248,6 +248,8 @@ MultigridSolver::Impl::Impl(const Exec& e, const GridView& view, const SolverSet
   }
   g.table = Array<int>(ex, 0);
   g.table.from_host(table);
+  // The packed buffers live where the kernels that fill and read them run.
+  g.mine.bind(ex), g.all.bind(ex);
   whole.push_back(coarse_level(ex, whole_n));
   coarsen_down(ex, whole);
 }

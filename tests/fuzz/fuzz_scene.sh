@@ -9,7 +9,7 @@ root=$(cd "$1" && pwd) build=$(mkdir -p "$2" && cd "$2" && pwd) seconds=${3:-60}
 bin=$build/fuzz_scene
 clang++ -std=c++17 -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
   -I"$root/include" -I"$root" "$root/tests/fuzz/fuzz_scene.cpp" "$root/src/setup/scene.cpp" \
-  "$root/src/tools/mesh.cpp" -lyaml-cpp -o "$bin"
+  "$root/src/tools/mesh.cpp" "$root/src/setup/seed_lattice.cpp" -lyaml-cpp -o "$bin"
 corpus=$build/fuzz_corpus
 mkdir -p "$corpus"
 cp "$root"/runs/*.yaml "$root"/runs/validation/*.yaml "$root"/runs/stability/*.yaml "$corpus"/

@@ -1,0 +1,74 @@
+#include "floe/seed_lattice.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+#include "floe/mesh.hpp"
+#include "kernels/hash_k.hpp"
+
+namespace floe {
+
+namespace {
+
+/// The shape's bounding box.
+void bounds(const Shape& sh, Vec3& lo, Vec3& hi) {
+  for (int a = 0; a < 3; ++a) {
+    double r = sh.kind == ShapeKind::cylinder && a == sh.axis ? 0.5 * sh.height : sh.radius;
+    lo[a] = sh.kind == ShapeKind::box ? sh.lo[a]
+            : sh.kind == ShapeKind::mesh ? sh.mesh->lo[a] : sh.center[a] - r;
+    hi[a] = sh.kind == ShapeKind::box ? sh.hi[a]
+            : sh.kind == ShapeKind::mesh ? sh.mesh->hi[a] : sh.center[a] + r;
+  }
+}
+
+}  // namespace
+
+int seeds_per_axis(const Scene& s) {
+  return int(std::lround(std::cbrt(double(s.flip.particles_per_cell))));
+}
+
+/// Where seeding puts particle q (of k^3) of cell c: its sub-cell's centre, jittered
+/// by a hash of its id and the seed.
+void seed_position(const Scene& s, const std::array<int, 3>& c, int q, int k, double p[3]) {
+  std::int64_t cell = (std::int64_t(c[2]) * s.cells[1] + c[1]) * s.cells[0] + c[0];
+  std::int64_t id = cell * s.flip.particles_per_cell + q;
+  int sq[3] = {q % k, (q / k) % k, q / (k * k)};
+  double sub = s.h / k;
+  for (int a = 0; a < 3; ++a) {
+    double j = (unit_random(std::uint64_t(id) * 3 + a + (std::uint64_t(s.flip.seed) << 40)) - 0.5);
+    p[a] = c[a] * s.h + (sq[a] + 0.5 + s.flip.jitter * j) * sub;
+  }
+}
+
+bool seeds_anything(const Shape& shape, const Scene& s) {
+  int k = seeds_per_axis(s);
+  Vec3 lo, hi;
+  bounds(shape, lo, hi);
+  int c0[3], c1[3];
+  for (int a = 0; a < 3; ++a) {
+    c0[a] = std::max(0, int(std::floor(lo[a] / s.h)));
+    c1[a] = std::min(s.cells[a] - 1, int(std::floor(hi[a] / s.h)));
+    if (c0[a] > c1[a]) return false;  // wholly outside the domain
+  }
+  // The cell at the shape's middle first: most shapes hold it, and the scan ends there.
+  std::array<int, 3> mid;
+  for (int a = 0; a < 3; ++a)
+    mid[a] = std::min(std::max(int(std::floor(shape.middle()[a] / s.h)), c0[a]), c1[a]);
+  auto holds = [&](const std::array<int, 3>& c) {
+    for (int q = 0; q < k * k * k; ++q) {
+      double p[3];
+      seed_position(s, c, q, k, p);
+      if (shape.contains({p[0], p[1], p[2]})) return true;
+    }
+    return false;
+  };
+  if (holds(mid)) return true;
+  for (int ck = c0[2]; ck <= c1[2]; ++ck)
+    for (int cj = c0[1]; cj <= c1[1]; ++cj)
+      for (int ci = c0[0]; ci <= c1[0]; ++ci)
+        if (holds({ci, cj, ck})) return true;
+  return false;
+}
+
+}  // namespace floe
