@@ -110,6 +110,7 @@ set(FLOE_HOST_SOURCES
   src/io/output_lock.cpp
   src/driver/run.cpp
   src/driver/observers.cpp
+  src/driver/preflight.cpp
   src/io/provenance.cpp
   decomposition/decomposition.cpp)
 

@@ -48,14 +48,24 @@ std::string grid_text(const Int3& d) {
   return std::to_string(d[0]) + " x " + std::to_string(d[1]) + " x " + std::to_string(d[2]);
 }
 
-/// The largest rank count up to `ranks` that some rank grid fits.
-int most_ranks_that_fit(const Int3& cells, int ranks, int min_cells) {
-  int most = 1;
-  for (int n = 1; n <= ranks; ++n)
-    for (int px = 1; px <= n; ++px)
-      for (int py = 1; px * py <= n; ++py)
-        if (n % (px * py) == 0 && fits(cells, {px, py, n / (px * py)}, min_cells)) most = n;
-  return most;
+/// Whether some rank grid of n ranks fits the cells.
+bool some_grid_fits(const Int3& cells, int n, int min_cells) {
+  for (int px = 1; px <= n; ++px)
+    for (int py = 1; px * py <= n; ++py)
+      if (n % (px * py) == 0 && fits(cells, {px, py, n / (px * py)}, min_cells)) return true;
+  return false;
+}
+
+/// The rank counts nearest `ranks` that fit, below and above, and the most that can.
+std::string counts_that_fit(const Int3& cells, int ranks, int min_cells) {
+  long long most = 1;
+  for (int a = 0; a < 3; ++a) most *= std::max(1, cells[a] / min_cells);
+  int below = ranks - 1, above = ranks + 1;
+  while (below > 1 && !some_grid_fits(cells, below, min_cells)) --below;
+  while (above <= most && !some_grid_fits(cells, above, min_cells)) ++above;
+  std::string t = std::to_string(std::max(below, 1));
+  if (above <= most) t += " or " + std::to_string(above);
+  return t + " ranks fit (at most " + std::to_string(most) + ")";
 }
 
 }  // namespace
@@ -80,8 +90,7 @@ Int3 rank_grid(const Int3& cells, int ranks, const Int3& want, int min_cells) {
     throw std::invalid_argument(
         "the grid " + grid_text(cells) + " is too small for " + std::to_string(ranks) +
         " ranks (each rank needs " + std::to_string(min_cells) +
-        " cells on every axis that is split): at most " +
-        std::to_string(most_ranks_that_fit(cells, ranks, min_cells)) + " ranks fit");
+        " cells on every axis that is split): " + counts_that_fit(cells, ranks, min_cells));
   return grids.front();
 }
 

@@ -5,6 +5,8 @@
 # - a second run on a folder in use is refused (exit 2, naming the first run's host
 #   and pid) and leaves the first run's output whole;
 # - a bad number on the command line names the option and the text;
+# - a grid past the index or past the machine's memory is refused before any rank
+#   allocates, with the figures;
 # - --check says that it ran.
 #   tests/faults.sh FLOE SOURCE_DIR
 set -uo pipefail
@@ -51,6 +53,16 @@ grep -q "taking over" "$out/third.log" || fail "no word of the stale lock taken 
 rc=$?
 [ $rc -eq 2 ] && grep -q -- "--steps takes a whole number, not 'abc'" "$out/steps.log" ||
   { cat "$out/steps.log"; fail "--steps abc: exit $rc"; }
+
+# Sizes refused before any rank allocates, with the figure: past the index, past memory.
+"$floe" run "$root/runs/default.yaml" --dry-run --set domain.cell_size=0.00001 > "$out/big.log" 2>&1
+rc=$?
+[ $rc -eq 2 ] && grep -q "domain: a rank's box of .* cells (ghost layers included) is over 2^32" "$out/big.log" ||
+  { cat "$out/big.log"; fail "a grid past the index: exit $rc"; }
+"$floe" run "$root/runs/default.yaml" --dry-run --set domain.cell_size=0.000625 > "$out/mem.log" 2>&1
+rc=$?
+[ $rc -eq 2 ] && grep -q "domain: the busiest rank needs about .* GiB .* but has .* GiB of host memory" "$out/mem.log" ||
+  { cat "$out/mem.log"; fail "a grid past memory: exit $rc"; }
 
 "$floe" run "$scene" --out "$out/check" --steps 3 --check > "$out/check.log" 2>&1 ||
   fail "--check run failed"

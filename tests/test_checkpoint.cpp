@@ -16,6 +16,7 @@
 
 #include "floe/checkpoint.hpp"
 #include "floe/hdf5_io.hpp"
+#include "floe/output.hpp"
 #include "floe/output_lock.hpp"
 #include "floe/run.hpp"
 #include "helpers.hpp"
@@ -209,6 +210,19 @@ TEST(Checkpoint, ADamagedCheckpointIsRefusedAndTheOneBeforeItTaken) {
   } catch (const floe::CheckpointError& e) {
     EXPECT_NE(std::string(e.what()).find("damaged: /particles/x does not match its checksum"),
               std::string::npos) << e.what();
+  }
+  // A frame damaged the same way is refused by its reader (floe mesh, floe render).
+  std::string frame = dir + "/frames/frame_000002.h5";
+  if (floe::test::world_rank() == 0) {
+    damage_dataset(frame, "/particles/velocity", 64 << 10);
+    try {
+      floe::read_frame(frame);
+      ADD_FAILURE() << frame << " was read";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("damaged: /particles/velocity"), std::string::npos)
+          << e.what();
+    }
+    EXPECT_NO_THROW(floe::read_frame(dir + "/frames/frame_000001.h5"));
   }
   // From the folder: both refused with their reasons, the third taken.
   std::vector<std::string> refused;

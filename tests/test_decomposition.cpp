@@ -335,7 +335,15 @@ TEST(RankGrid, ThinAxesAreNotCutAndImpossibleSplitsSayWhatFits) {
     floe::rank_grid({16, 8, 1}, 32, {0, 0, 0}, 4);
     ADD_FAILURE() << "32 ranks on 16 x 8 x 1 cells";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("at most 8 ranks fit"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("8 ranks fit (at most 8)"), std::string::npos) << e.what();
+  }
+  // 7 ranks fit no grid of 16 x 8 x 4 cells, though 8 do: both neighbours named.
+  try {
+    floe::rank_grid({16, 8, 4}, 7, {0, 0, 0}, 4);
+    ADD_FAILURE() << "7 ranks on 16 x 8 x 4 cells";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("6 or 8 ranks fit (at most 8)"), std::string::npos)
+        << e.what();
   }
   try {
     floe::rank_grid({16, 8, 1}, 2, {1, 1, 2}, 4);

@@ -107,8 +107,9 @@ TEST(Scene, AShapeThatSeedsNothingIsAnError) {
   expect_error(replace(one, "max: [0.5, 0.25, 0.25]", "max: [0.5, 0.05, 0.25]"), 9, "fluids[0]");
   EXPECT_NO_THROW(scene_from(replace(one, "max: [0.5, 0.25, 0.25]", "max: [0.5, 0.07, 0.25]")));
   // A flat mesh: a closed box squashed to no thickness holds no point.
-  std::string obj = floe::test::shared_dir("flat_mesh") + "/flat.obj";
+  std::string dir = floe::test::shared_dir("flat_mesh"), obj = dir + "/flat.obj";
   if (floe::test::world_rank() == 0) {
+    std::filesystem::create_directories(dir);
     std::ofstream f(obj);
     for (int v = 0; v < 8; ++v) f << "v " << (v & 1) << " 0.5 " << ((v >> 2) & 1) << "\n";
     f << "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n";
@@ -125,6 +126,14 @@ TEST(Scene, AShapeThatSeedsNothingIsAnError) {
   }
   // A sphere whose centre is outside the domain but that reaches into it seeds.
   EXPECT_NO_THROW(scene_from(replace(kGood, "center: [0.7, 0.3, 0.12]", "center: [1.05, 0.3, 0.12]")));
+}
+
+TEST(Scene, ADuplicateKeyAndAnImpossibleSpeedAreErrors) {
+  // yaml-cpp keeps one of two equal keys without a word: floe names the second.
+  expect_error(replace(kGood, "time: {frames: 3, fps: 30}", "time: {frames: 3, fps: 30, frames: 4}"),
+               16, "time.frames");
+  expect_error(replace(kGood, "velocity: [0, -1, 0]", "velocity: [0, -1e39, 0]"), 13,
+               "fluids[1].velocity[1]");
 }
 
 TEST(Scene, BadOverrideAndSyntaxAreErrors) {

@@ -28,6 +28,10 @@ void release_pinned(void* p);
 /// Most bytes held at once in a space by floe's arrays on this rank (the
 /// pipeline's StageClock says in which stage it was reached).
 std::size_t peak_bytes(Backend where);
+/// The current device's free memory in bytes (0 without CUDA or a device).
+double device_free_bytes();
+/// The GPUs this process sees (0 without CUDA).
+int device_count();
 }  // namespace memory
 
 /// \brief A growable host buffer of pinned memory (memory::allocate_pinned):

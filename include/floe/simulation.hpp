@@ -29,6 +29,7 @@ struct StepReport {
   long long melted = 0;    // particles melted so far (Sec. 5.3)
   long long released = 0;  // immiscible particles released so far (Sec. 6, Alg. 2)
   double dt = 0;           // the last step's (to turn the scaled pressure into Pa)
+  bool dt_split_said = false;  // a fixed time.dt above the CFL limit was said to be split
 };
 
 struct Simulation {

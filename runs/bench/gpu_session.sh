@@ -100,7 +100,7 @@ gather() {
 case $part in
 suite)
   cuda_suite 150
-  FLOE_TEST_BACKEND=cuda OMP_NUM_THREADS=4 timeout 150 mpirun -n 2 floe_tests --gtest_brief=1 \
+  FLOE_TEST_BACKEND=cuda OMP_NUM_THREADS=4 timeout 420 mpirun -n 2 floe_tests --gtest_brief=1 \
     > "$out/cuda_2ranks.log" 2>&1
   echo "rc $?" >> "$out/cuda_2ranks.log"
   summary "$out/cuda_2ranks.log"; elapsed

@@ -57,6 +57,26 @@ std::size_t peak_bytes(Backend where) {
   return l.peak[where == Backend::cuda];
 }
 
+double device_free_bytes() {
+#if defined(FLOE_HAVE_CUDA)
+  std::size_t free = 0, total = 0;
+  if (cudaMemGetInfo(&free, &total) != cudaSuccess) return 0;
+  return double(free);
+#else
+  return 0;
+#endif
+}
+
+int device_count() {
+#if defined(FLOE_HAVE_CUDA)
+  int n = 0;
+  if (cudaGetDeviceCount(&n) != cudaSuccess) return 0;
+  return n;
+#else
+  return 0;
+#endif
+}
+
 #if defined(FLOE_HAVE_CUDA)
 namespace {
 // Device arrays come from the stream-ordered pool and go back to it: a step

@@ -1,5 +1,6 @@
 // Global measures of the state (one allreduce each) and the time step.
 #include <cmath>
+#include <cstdio>
 
 #include "floe/comm_clock.hpp"
 #include "floe/for_each.hpp"
@@ -105,8 +106,13 @@ double choose_dt(Simulation& sim, double until) {
   double dt = speed > 0 ? s.time.cfl * s.h / speed : 1.0 / s.time.fps;
   if (s.time.fixed_dt > 0) {
     // A fixed step is split into equal substeps that keep the CFL limit.
-    double parts = std::ceil(s.time.fixed_dt / dt - 1e-9);
-    dt = s.time.fixed_dt / std::max(parts, 1.0);
+    double parts = std::max(std::ceil(s.time.fixed_dt / dt - 1e-9), 1.0);
+    if (parts > 1 && !sim.report.dt_split_said && sim.dec.rank == 0)
+      std::printf("floe: time.dt = %g s is above the CFL limit (%g s at step %lld): each step "
+                  "of it is taken in %d substeps, as many as the limit asks from step to step\n",
+                  s.time.fixed_dt, dt, (long long)sim.step + 1, int(parts));
+    sim.report.dt_split_said = sim.report.dt_split_said || parts > 1;
+    dt = s.time.fixed_dt / parts;
   }
   double cap = s.time.max_dt > 0 ? s.time.max_dt : 1.0 / s.time.fps;
   dt = std::min(dt, cap);

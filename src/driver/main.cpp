@@ -12,6 +12,7 @@
 #include "decomposition/decomposition.hpp"
 #include "floe/checkpoint.hpp"
 #include "floe/output_lock.hpp"
+#include "floe/preflight.hpp"
 #include "floe/pipeline.hpp"
 #include "floe/provenance.hpp"
 #include "floe/run.hpp"
@@ -294,10 +295,12 @@ int simulate_command(const Args& args, int rank) {
   MPI_Comm_size(MPI_COMM_WORLD, &size);
   floe::check_rank_grid(scene, size, floe::kGhost + 1);
   if (args.dry_run) {
+    floe::check_fits(scene, size, floe::make_exec("cpu", 0), MPI_COMM_WORLD);
     if (rank == 0) print_dry_run(scene, size);
     return 0;
   }
   floe::Exec ex = floe::make_exec(args.backend, local_rank());
+  floe::check_fits(scene, size, ex, MPI_COMM_WORLD);  // before any rank allocates
   floe::Simulation sim = floe::make_simulation(scene, MPI_COMM_WORLD, ex);
   if (!args.restart.empty()) restart_from(sim, args.restart, rank);
   if (sim.frame >= scene.time.frames) {

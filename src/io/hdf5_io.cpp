@@ -1,6 +1,7 @@
 #include "floe/hdf5_io.hpp"
 
 #include <cstdio>
+#include <cerrno>
 #include <cstring>
 #include <stdexcept>
 
@@ -22,7 +23,11 @@ hid_t select_rows(hid_t fspace, int rank, long long offset, long long n, int col
 }  // namespace
 
 void check(herr_t e, const std::string& what) {
-  if (e < 0) throw std::runtime_error("HDF5: " + what + " failed");
+  if (e >= 0) return;
+  // HDF5's own stack names its function; the system's error says why (a full
+  // disk, a quota, a vanished file system).
+  std::string why = errno ? std::string(": ") + std::strerror(errno) : "";
+  throw std::runtime_error("HDF5: " + what + " failed" + why);
 }
 
 void write_rows(hid_t group, const char* name, hid_t type, const void* data, long long total,
@@ -153,25 +158,39 @@ std::uint64_t mix(std::uint64_t z) {
 }
 }  // namespace
 
-std::uint64_t row_checksum(const void* data, long long offset, long long n, size_t row_bytes) {
-  const unsigned char* b = static_cast<const unsigned char*>(data);
+namespace {
+/// Each row on its own (rows add in any order): its words folded by a multiply
+/// each, its index and length in, one full mix at the end. `Bytes` fixed (the
+/// common row sizes, unrolled) or 0 (any, from row_bytes).
+template <size_t Bytes>
+std::uint64_t rows_checksum(const unsigned char* b, long long offset, long long n,
+                            size_t row_bytes) {
+  const size_t size = Bytes ? Bytes : row_bytes, words = size / 8, tail = size % 8;
   std::uint64_t sum = 0;
-  for (long long r = 0; r < n; ++r, b += row_bytes) {
-    std::uint64_t h = mix(std::uint64_t(offset + r) + 0x9e3779b97f4a7c15ULL);
-    size_t at = 0;
-    for (; at + 8 <= row_bytes; at += 8) {
-      std::uint64_t w;
-      std::memcpy(&w, b + at, 8);
-      h = mix(h ^ w);
+  for (long long r = 0; r < n; ++r, b += size) {
+    std::uint64_t h = (std::uint64_t(offset + r) + 1) * 0x9e3779b97f4a7c15ULL ^ size;
+    for (size_t w = 0; w < words; ++w) {
+      std::uint64_t x;
+      std::memcpy(&x, b + 8 * w, 8);
+      h = (h ^ x) * 0xff51afd7ed558ccdULL;
+      h ^= h >> 32;
     }
-    if (at < row_bytes) {
-      std::uint64_t w = 0;
-      std::memcpy(&w, b + at, row_bytes - at);
-      h = mix(h ^ w ^ (std::uint64_t(row_bytes - at) << 56));
-    }
-    sum += h;
+    std::uint64_t x = 0;
+    for (size_t t = 0; t < tail; ++t) x |= std::uint64_t(b[8 * words + t]) << (8 * t);
+    sum += mix(h ^ x);
   }
   return sum;
+}
+}  // namespace
+
+std::uint64_t row_checksum(const void* data, long long offset, long long n, size_t row_bytes) {
+  const unsigned char* b = static_cast<const unsigned char*>(data);
+  switch (row_bytes) {
+    case 4: return rows_checksum<4>(b, offset, n, 4);
+    case 8: return rows_checksum<8>(b, offset, n, 8);
+    case 12: return rows_checksum<12>(b, offset, n, 12);
+    default: return rows_checksum<0>(b, offset, n, row_bytes);
+  }
 }
 
 void Checksums::add(const std::string& name, std::uint64_t partial) {

@@ -139,16 +139,25 @@ void FrameWriter::write_snapshot(const Snapshot& shot) {
   hid_t dxpl = H5Pcreate(H5P_DATASET_XFER);
   H5Pset_dxpl_mpio(dxpl, H5FD_MPIO_COLLECTIVE);
   hid_t g = H5Gcreate2(file, "particles", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  h5::write_rows(g, "position", H5T_NATIVE_FLOAT, hp.x.data(), total, offset, n, 3, dxpl);
-  h5::write_rows(g, "velocity", H5T_NATIVE_FLOAT, hp.v.data(), total, offset, n, 3, dxpl);
-  h5::write_rows(g, "material", H5T_NATIVE_INT32, hp.material.data(), total, offset, n, 1, dxpl);
-  h5::write_rows(g, "id", H5T_NATIVE_INT64, hp.id.data(), total, offset, n, 1, dxpl);
-  if (has_bodies_)
-    h5::write_rows(g, "body", H5T_NATIVE_INT32, hp.body.data(), total, offset, n, 1, dxpl);
-  if (has_heat_)
-    h5::write_rows(g, "temperature", H5T_NATIVE_FLOAT, hp.temperature.data(), total, offset, n, 1,
-                   dxpl);
+  // Each particle column with its checksum (h5::Checksums), which read_frame verifies.
+  h5::Checksums sums;
+  auto column = [&](const char* name, hid_t type, const auto& col, int cols) {
+    try {
+      h5::write_rows(g, name, type, col.data(), total, offset, n, cols, dxpl);
+    } catch (const std::runtime_error& e) {
+      throw std::runtime_error("writing frame " + tmp + ": " + e.what());
+    }
+    sums.add(std::string("/particles/") + name, h5::row_checksum(col.data(), offset, n, sizeof(col[0])));
+  };
+  column("position", H5T_NATIVE_FLOAT, hp.x, 3);
+  column("velocity", H5T_NATIVE_FLOAT, hp.v, 3);
+  column("material", H5T_NATIVE_INT32, hp.material, 1);
+  column("id", H5T_NATIVE_INT64, hp.id, 1);
+  if (has_bodies_) column("body", H5T_NATIVE_INT32, hp.body, 1);
+  if (has_heat_) column("temperature", H5T_NATIVE_FLOAT, hp.temperature, 1);
   H5Gclose(g);
+  sums.reduce(comm_);
+  sums.write(file);
   if (!shot.fields.empty()) {
     // Cell-centred fields, each rank its box: ParaView shows them beside the particles.
     g = H5Gcreate2(file, "fields", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
@@ -308,6 +317,7 @@ FrameData read_frame(const std::string& path) {
     throw std::runtime_error(path + ": frame format " + std::to_string(format) + " (" + version +
                              "); this floe reads formats 1 to " + std::to_string(kFrameFormat));
   }
+  h5::Checksums sums;  // frames of floe before checksums carry none: nothing to verify
   auto read = [&](const char* name, hid_t type, auto& vec, int cols) {
     hid_t ds = H5Dopen2(file, name, H5P_DEFAULT);
     if (ds < 0) throw std::runtime_error(path + ": no dataset " + name);
@@ -318,6 +328,7 @@ FrameData read_frame(const std::string& path) {
     if (dims[0] > 0) h5::check(H5Dread(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, vec.data()), name);
     H5Sclose(sp);
     H5Dclose(ds);
+    sums.add(name, h5::row_checksum(vec.data(), 0, (long long)dims[0], cols * sizeof(vec[0])));
   };
   read("/particles/position", H5T_NATIVE_FLOAT, d.position, 3);
   read("/particles/velocity", H5T_NATIVE_FLOAT, d.velocity, 3);
@@ -326,6 +337,11 @@ FrameData read_frame(const std::string& path) {
   if (h5::rows(file, "/particles/body") >= 0) read("/particles/body", H5T_NATIVE_INT32, d.body, 1);
   if (h5::rows(file, "/particles/temperature") >= 0)
     read("/particles/temperature", H5T_NATIVE_FLOAT, d.temperature, 1);
+  std::string bad = sums.mismatch(file);
+  if (!bad.empty()) {
+    H5Fclose(file);
+    throw std::runtime_error(path + ": damaged: " + bad);
+  }
   h5::read_attribute(file, "domain_size", H5T_NATIVE_DOUBLE, d.domain);
   h5::read_attribute(file, "particle_spacing", H5T_NATIVE_DOUBLE, &d.spacing);
   d.obstacles = h5::read_array_attribute<double>(file, "obstacles", H5T_NATIVE_DOUBLE);

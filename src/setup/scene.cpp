@@ -12,6 +12,7 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <set>
 #include <type_traits>
 #include <sstream>
@@ -60,6 +61,11 @@ Vec3 Shape::middle() const {
 
 namespace {
 
+/// The largest velocity component (m/s) or spin (rad/s) a scene may give: far past
+/// any liquid or solid a scene models, where 1e39 would overflow the particles'
+/// single precision and leave the CFL step no length.
+constexpr double kMostSpeed = 1e5;
+
 /// Key paths whose values came from --set, so their errors point there.
 using Overridden = std::set<std::string>;
 
@@ -102,8 +108,14 @@ class Reader {
   void allow(const std::vector<std::string>& allowed) const {
     if (!node_.IsMap()) fail("expected a map");
     std::set<std::string> ok(allowed.begin(), allowed.end());
+    std::map<std::string, int> seen;  // key -> its line (yaml-cpp keeps one of two silently)
     for (auto it = node_.begin(); it != node_.end(); ++it) {
       std::string k = key_name(it->first);
+      int line = it->first.Mark().line + 1;
+      if (seen.count(k))
+        throw SceneError(file_, line, key_.empty() ? k : key_ + "." + k,
+                         "given twice (first on line " + std::to_string(seen[k]) + ")");
+      seen[k] = line;
       if (!ok.count(k)) {
         std::string list;
         for (auto& a : ok) list += (list.empty() ? "" : ", ") + a;
@@ -144,6 +156,11 @@ class Reader {
   Vec3 vec3() const {
     if (!node_.IsSequence() || node_.size() != 3) fail("expected a list of 3 numbers");
     return {at(0).number(), at(1).number(), at(2).number()};
+  }
+  /// Three numbers of magnitude at most `most` each (a velocity, a spin).
+  Vec3 vec3(double most) const {
+    if (!node_.IsSequence() || node_.size() != 3) fail("expected a list of 3 numbers");
+    return {at(0).number(-most, most), at(1).number(-most, most), at(2).number(-most, most)};
   }
   std::string text() const { return as<std::string>("a string"); }
   bool boolean() const { return as<bool>("true or false"); }
@@ -373,8 +390,8 @@ void read_blocks(const Reader& r, Scene& s, bool solid, std::vector<Block>& out)
     if (m.solid != solid)
       f["material"].fail(solid ? "a body needs a solid material (one with a mode)"
                                : "fluids take fluid materials; put solids under bodies");
-    if (f.has("velocity")) b.velocity = f["velocity"].vec3();
-    if (f.has("spin")) b.spin = f["spin"].vec3();
+    if (f.has("velocity")) b.velocity = f["velocity"].vec3(kMostSpeed);
+    if (f.has("spin")) b.spin = f["spin"].vec3(kMostSpeed);
     if (f.has("temperature")) b.temperature = f["temperature"].number();
     if constexpr (std::is_same_v<Block, BodySpec>) {
       if (f.has("clamp")) {
