@@ -111,6 +111,7 @@ set(FLOE_HOST_SOURCES
   src/driver/run.cpp
   src/driver/observers.cpp
   src/driver/preflight.cpp
+  src/driver/args.cpp
   src/io/provenance.cpp
   decomposition/decomposition.cpp)
 

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "decomposition/decomposition.hpp"
+#include "floe/args.hpp"
 #include "floe/checkpoint.hpp"
 #include "floe/output_lock.hpp"
 #include "floe/preflight.hpp"
@@ -60,106 +61,6 @@ void on_signal(int sig) {
   floe::request_stop(sig);
 }
 
-struct Args {
-  std::string command, scene, out, backend = "auto", restart, color = "material", size, camera;
-  int smooth = floe::kDefaultSmooth;  // floe mesh: iterations of mean-curvature flow
-  int fps = 30;                       // floe render: the movie's frame rate
-  bool surface = false;
-  int preview = 0;
-  std::vector<std::string> sets;
-  bool dry_run = false, quiet = false, check = false, no_frames = false;
-  long long steps = 0;
-};
-
-/// Splits argv into floe's arguments and PETSc's (single-dash options and their values).
-void split_args(int argc, char** argv, std::vector<char*>& ours, std::vector<char*>& petsc) {
-  petsc.push_back(argv[0]);
-  for (int i = 1; i < argc; ++i) {
-    bool single = argv[i][0] == '-' && argv[i][1] != '-' && argv[i][1] != '\0';
-    if (!single) {
-      ours.push_back(argv[i]);
-      continue;
-    }
-    petsc.push_back(argv[i]);
-    if (i + 1 < argc && argv[i + 1][0] != '-') petsc.push_back(argv[++i]);
-  }
-  // MPI and PETSc read argv as C does: argv[argc] is a null pointer.
-  petsc.push_back(nullptr);
-}
-
-/// A whole number from the command line, or an error naming the option.
-long long whole_number(const std::string& option, const std::string& text, long long lo,
-                       long long hi) {
-  size_t used = 0;
-  long long v = 0;
-  try {
-    v = std::stoll(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size())
-    throw std::invalid_argument(option + " takes a whole number, not '" + text + "'");
-  if (v < lo || v > hi)
-    throw std::invalid_argument(option + " takes " + std::to_string(lo) + " to " +
-                                std::to_string(hi) + ", not " + text);
-  return v;
-}
-
-Args parse_args(const std::vector<char*>& a) {
-  Args r;
-  auto need = [&](size_t& i) -> std::string {
-    if (i + 1 >= a.size()) throw std::invalid_argument(std::string(a[i]) + " needs a value");
-    return a[++i];
-  };
-  for (size_t i = 0; i < a.size(); ++i) {
-    std::string s = a[i];
-    if (s == "--out")
-      r.out = need(i);
-    else if (s == "--set")
-      r.sets.push_back(need(i));
-    else if (s == "--backend")
-      r.backend = need(i);
-    else if (s == "--dry-run")
-      r.dry_run = true;
-    else if (s == "--quiet")
-      r.quiet = true;
-    else if (s == "--no-frames")
-      r.no_frames = true;
-    else if (s == "--check")
-      r.check = true;
-    else if (s == "--restart")
-      r.restart = need(i);
-    else if (s == "--color")
-      r.color = need(i);
-    else if (s == "--surface")
-      r.surface = true;
-    else if (s == "--preview")
-      r.preview = int(whole_number(s, need(i), 0, 1000000));
-    else if (s == "--size")
-      r.size = need(i);
-    else if (s == "--smooth")
-      r.smooth = int(whole_number(s, need(i), 0, 1000));
-    else if (s == "--fps")
-      r.fps = int(whole_number(s, need(i), 1, 240));
-    else if (s == "--camera")
-      r.camera = need(i);
-    else if (s == "--steps")
-      r.steps = whole_number(s, need(i), 1, 1000000000000LL);
-    else if (s.rfind("--", 0) == 0)
-      throw std::invalid_argument("unknown option " + s);
-    else if (r.command.empty())
-      r.command = s;
-    else if (r.scene.empty())
-      r.scene = s;
-    else
-      throw std::invalid_argument("unexpected argument " + s);
-  }
-  if (r.command != "run" && r.command != "study" && r.command != "mesh" && r.command != "render")
-    throw std::invalid_argument("unknown command '" + r.command + "' (run, study, mesh, render)");
-  if (r.scene.empty()) throw std::invalid_argument("floe " + r.command + " needs a file");
-  return r;
-}
-
 int local_rank() {
   MPI_Comm node;
   MPI_Comm_split_type(MPI_COMM_WORLD, MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &node);
@@ -169,7 +70,7 @@ int local_rank() {
   return r;
 }
 
-int study_command(const Args& args, int rank) {
+int study_command(const floe::Args& args, int rank) {
   floe::StudySpec spec = floe::load_study(args.scene);
   std::string out = args.out.empty() ? "out/study" : args.out;
   if (rank == 0)
@@ -181,14 +82,13 @@ int study_command(const Args& args, int rank) {
 }
 
 /// floe render's options from the command line.
-floe::RenderOptions render_options(const Args& a) {
+floe::RenderOptions render_options(const floe::Args& a) {
   floe::RenderOptions o;
   o.color = a.color;
   if (o.color != "material" && o.color != "body" && o.color != "temperature" && o.color != "speed")
     throw std::invalid_argument("--color takes material, body, temperature or speed");
   o.surface = a.surface;
   o.fps = a.fps;
-  if (a.smooth < 0 || a.smooth > 1000) throw std::invalid_argument("--smooth takes 0 to 1000 iterations");
   if (o.fps < 1 || o.fps > 240) throw std::invalid_argument("--fps takes 1 to 240 frames per second");
   if (!a.size.empty() && std::sscanf(a.size.c_str(), "%dx%d", &o.width, &o.height) != 2)
     throw std::invalid_argument("--size takes WxH, e.g. 1280x720");
@@ -203,13 +103,14 @@ floe::RenderOptions render_options(const Args& a) {
   return o;
 }
 
-int mesh_command(const Args& args, int rank) {
-  int n = floe::mesh_frames(args.scene, MPI_COMM_WORLD, args.smooth);
+int mesh_command(const floe::Args& args, int rank) {
+  int n = floe::mesh_frames(args.scene, MPI_COMM_WORLD,
+                            args.smooth < 0 ? floe::kDefaultSmooth : args.smooth);
   if (rank == 0) std::printf("floe mesh: %d surfaces in %s/meshes\n", n, args.scene.c_str());
   return 0;
 }
 
-int render_command(const Args& args, int rank) {
+int render_command(const floe::Args& args, int rank) {
   int n = floe::render_frames(args.scene, render_options(args), MPI_COMM_WORLD);
   if (rank == 0) std::printf("floe render: %d pictures in %s/render\n", n, args.scene.c_str());
   return 0;
@@ -255,7 +156,7 @@ void print_header(const floe::Simulation& sim, long long particles) {
       floe::backend_name(sim.exec.backend).c_str(), scene.pressure.solver.c_str());
 }
 
-floe::RunOptions run_options(const Args& args) {
+floe::RunOptions run_options(const floe::Args& args) {
   floe::RunOptions opt;
   opt.out = args.out;
   opt.quiet = args.quiet;
@@ -289,7 +190,7 @@ void print_summary(const floe::Simulation& sim, const floe::RunSummary& s,
               s.clock.peak_stage.c_str());
 }
 
-int simulate_command(const Args& args, int rank) {
+int simulate_command(const floe::Args& args, int rank) {
   floe::Scene scene = floe::load_scene(args.scene, args.sets);
   int size = 1;
   MPI_Comm_size(MPI_COMM_WORLD, &size);
@@ -325,7 +226,7 @@ int simulate_command(const Args& args, int rank) {
   return 0;
 }
 
-int run_command(const Args& args, int rank) {
+int run_command(const floe::Args& args, int rank) {
   if (args.command == "study") return study_command(args, rank);
   if (args.command == "mesh") return mesh_command(args, rank);
   if (args.command == "render") return render_command(args, rank);
@@ -347,7 +248,7 @@ int main(int argc, char** argv) {
   }
   for (int i = 0; i < argc; ++i) floe::command_line() += (i ? " " : "") + std::string(argv[i]);
   std::vector<char*> ours, petsc;
-  split_args(argc, argv, ours, petsc);
+  floe::split_args(argc, argv, ours, petsc);
   int pargc = int(petsc.size()) - 1;  // the terminating null is not an argument
   char** pargv = petsc.data();
   // Threads may call MPI (frames are written by a thread of their own), and
@@ -362,7 +263,7 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, on_signal);
   int code = 0;
   try {
-    code = run_command(parse_args(ours), rank);
+    code = run_command(floe::parse_args(ours), rank);
   } catch (const floe::CheckpointError& e) {
     if (rank == 0) std::fprintf(stderr, "floe: %s\n", e.what());
     code = 2;

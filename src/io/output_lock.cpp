@@ -25,15 +25,29 @@ std::string host_name() {
   return h;
 }
 
+/// Whether process pid runs on this host: it exists and is not a zombie (a rank
+/// killed under mpirun stays one until something reaps it, which in a container
+/// may be never).
+bool running(long pid) {
+  if (pid <= 0 || (kill(pid_t(pid), 0) != 0 && errno == ESRCH)) return false;
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string text;
+  std::getline(stat, text);
+  size_t close = text.rfind(')');  // "pid (name) state ...": the name may hold spaces
+  if (close == std::string::npos || close + 2 >= text.size()) return true;
+  char state = text[close + 2];
+  return state != 'Z' && state != 'X';
+}
+
 /// The holder a lock file names, and whether it is gone: on this host its pid
-/// no longer runs; on any host the file has not been touched for kStaleSeconds.
+/// no longer runs (or is a zombie); on any host the file has not been touched for kStaleSeconds.
 struct Holder {
   std::string host, started;
   long pid = 0;
   double idle = 0;  // seconds since the holder last touched the file
   bool stale() const {
     if (idle > OutputLock::kStaleSeconds) return true;
-    return host == host_name() && pid > 0 && kill(pid_t(pid), 0) != 0 && errno == ESRCH;
+    return host == host_name() && !running(pid);
   }
   std::string text() const {
     return "pid " + std::to_string(pid) + " on host " + host + " (started " + started + ")";
