@@ -122,6 +122,37 @@ FLOE_HD inline void sample_velocity(const GridView& v, ConstFaceFields u, double
   for (int a = 0; a < 3; ++a) out[a] = interpolate(v, s[a], u.c[a]);
 }
 
+/// \brief Trilinear interpolation of field at s and its gradient there: the sum
+/// of the samples times grad w_i. For multilinear weights grad w_i = D_p^-1 w_i
+/// (x_i - x_p), so this is APIC's B_p D_p^-1 (Jiang et al. 2015, Sec. 5.3), the
+/// affine part that p2g's splat takes back (`Splat` with an affine field).
+FLOE_HD inline double interpolate_with_gradient(const GridView& v, const Stencil& s,
+                                                const double* field, double grad[3]) {
+  double wx[2] = {1 - s.f[0], s.f[0]}, wy[2] = {1 - s.f[1], s.f[1]}, wz[2] = {1 - s.f[2], s.f[2]};
+  const double dw[2] = {-1.0 / v.h, 1.0 / v.h};
+  double r = 0, g[3] = {0, 0, 0};
+  for (int dz = 0; dz < 2; ++dz)
+    for (int dy = 0; dy < 2; ++dy)
+      for (int dx = 0; dx < 2; ++dx) {
+        double u = field[s.base + dx + dy * v.stride(1) + dz * v.stride(2)];
+        r += wx[dx] * wy[dy] * wz[dz] * u;
+        g[0] += dw[dx] * wy[dy] * wz[dz] * u;
+        g[1] += wx[dx] * dw[dy] * wz[dz] * u;
+        g[2] += wx[dx] * wy[dy] * dw[dz] * u;
+      }
+  for (int k = 0; k < 3; ++k) grad[k] = g[k];
+  return r;
+}
+
+/// \brief The grid velocity at a point and its gradient, a row per component
+/// (APIC's g2p: the particle takes both).
+FLOE_HD inline void sample_velocity_affine(const GridView& v, ConstFaceFields u, double x,
+                                           double y, double z, double out[3], double c[3][3]) {
+  Stencil s[3];
+  face_stencils(v, x, y, z, s);
+  for (int a = 0; a < 3; ++a) out[a] = interpolate_with_gradient(v, s[a], u.c[a], c[a]);
+}
+
 /// \brief Eq. 3 on one component: the particle's new velocity, FLIP (its own
 /// plus the grid's change u_new - u_old) blended with PIC (the grid's u_new) by
 /// the FLIP ratio.

@@ -254,3 +254,69 @@ time: {frames: 1, fps: 30}
     EXPECT_GT(grown, 500) << "axis " << a;  // the layers reached well past the ball
   }
 }
+
+namespace {
+
+/// A block turning at 2 rad/s about z through its centre, no gravity, after one
+/// p2g and g2p with `transfer`: the worst velocity error against the rigid motion
+/// (relative to the largest speed), the worst affine error (APIC), and the
+/// angular momentum about the centre after over before.
+struct TurnAfterTransfer {
+  double velocity = 0, affine = 0, momentum = 0;
+};
+TurnAfterTransfer turn_after_transfer(const std::string& flip) {
+  bool apic = flip.find("apic") != std::string::npos;
+  std::string yaml = floe::test::free_block_yaml(0, 0, 0);
+  yaml.replace(yaml.find("velocity: [0, 0, 0]"), 19, "velocity: [0, 0, 0], spin: [0, 0, 2]");
+  floe::Scene s = floe::test::scene_from(yaml + "flip: {" + flip + "}\n");
+  floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
+  auto momentum = [&] {
+    floe::HostParticles hp = floe::to_host(sim.particles);
+    double l = 0;
+    for (size_t p = 0; p < hp.x.size(); ++p)
+      l += (hp.x[p].x - 0.5) * hp.v[p].y - (hp.x[p].y - 0.5) * hp.v[p].x;
+    double all = 0;
+    MPI_Allreduce(&l, &all, 1, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
+    return all;
+  };
+  double before = momentum();
+  floe::HostParticles start = floe::to_host(sim.particles);
+  floe::p2g(sim, 1e-9);
+  floe::g2p_advect(sim, 1e-9);  // samples where the particles were, then moves them 1e-9 s
+  floe::HostParticles hp = floe::to_host(sim.particles);
+  TurnAfterTransfer r;
+  const double most = 2 * std::sqrt(0.5) * 0.25;  // the corners' speed
+  for (size_t p = 0; p < hp.x.size(); ++p) {
+    double rx = start.x[p].x - 0.5, ry = start.x[p].y - 0.5;
+    double u = hp.v[p].x, v = hp.v[p].y, w = hp.v[p].z;
+    r.velocity = std::max({r.velocity, std::abs(u + 2 * ry) / most, std::abs(v - 2 * rx) / most,
+                           std::abs(w) / most});
+    if (apic)
+      r.affine = std::max({r.affine, std::abs(hp.c[0][p].y + 2.0) / 2, std::abs(hp.c[1][p].x - 2.0) / 2,
+                           std::abs(double(hp.c[0][p].x)) / 2, std::abs(double(hp.c[2][p].z)) / 2});
+  }
+  double worst[2] = {r.velocity, r.affine}, all[2];
+  MPI_Allreduce(worst, all, 2, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+  r.velocity = all[0], r.affine = all[1];
+  r.momentum = momentum() / before;
+  return r;
+}
+
+}  // namespace
+
+TEST(Transfer, ApicCarriesARigidTurnThroughP2gAndG2pWherePicLosesIt) {
+  FLOE_REQUIRE_BACKEND();
+  // APIC's splat reproduces an affine velocity field at every face a particle
+  // reaches, and its gather reads it back with its gradient: a rigid turn comes
+  // back to round-off, its angular momentum kept. PIC averages the turn over each
+  // face's particles and loses some of it, most at the block's rim.
+  TurnAfterTransfer apic = turn_after_transfer("transfer: apic");
+  EXPECT_LT(apic.velocity, 1e-5);
+  EXPECT_LT(apic.affine, 1e-5);
+  EXPECT_NEAR(apic.momentum, 1.0, 1e-6);
+  TurnAfterTransfer pic = turn_after_transfer("transfer: flip, ratio: 0");
+  EXPECT_GT(pic.velocity, 1e-2);
+  EXPECT_LT(pic.momentum, 0.999);
+  std::printf("a rigid turn through p2g and g2p: APIC velocity error %.2e, L %.9f; PIC %.2e, L %.6f\n",
+              apic.velocity, apic.momentum, pic.velocity, pic.momentum);
+}

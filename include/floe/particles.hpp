@@ -12,6 +12,7 @@ namespace floe {
 struct ParticleColumns {
   bool thermal = false;  // the scene has heat: a temperature (Sec. 5.3)
   bool shaped = false;   // the scene has bodies: rest offsets q and start-of-step positions x0
+  bool affine = false;   // flip.transfer apic: the velocity's gradient, a row per component
 };
 
 /// \brief The columns of a ParticleSet as pointers, for kernels (a lambda
@@ -25,6 +26,7 @@ struct ParticleView {
   Vec3f* rest;
   Vec3f* x0;
   float* temperature;
+  Vec3f* c[3];  // c[a] = grad u_a at the particle (apic), null otherwise
 };
 
 /// \brief The FLIP particles this rank owns.
@@ -37,12 +39,13 @@ struct ParticleSet {
   Array<Vec3f> rest;         // q: offset from the body's rest centre of mass (Eq. 9); when shaped
   Array<Vec3f> x0;           // position at the start of the step (Eq. 12); when shaped
   Array<float> temperature;  // Sec. 5.3; when thermal
+  Array<Vec3f> c[3];         // APIC's affine part: c[a] = grad u_a (1/s); when affine
   ParticleColumns columns;
 
   Index size() const { return x.size(); }
   ParticleView view() {
     return {x.data(), v.data(), material.data(), id.data(), body.data(),
-            rest.data(), x0.data(), temperature.data()};
+            rest.data(), x0.data(), temperature.data(), {c[0].data(), c[1].data(), c[2].data()}};
   }
   void bind(const Exec& ex);
   void resize(Index n);
@@ -56,6 +59,7 @@ struct HostParticles {
   std::vector<int> body;
   std::vector<Vec3f> rest, x0;
   std::vector<float> temperature;
+  std::vector<Vec3f> c[3];
   ParticleColumns columns;
   Index size() const { return Index(x.size()); }
 };
@@ -74,6 +78,7 @@ void for_each_column(P& p, F&& f) {
     f(p.x0);
   }
   if (p.columns.thermal) f(p.temperature);
+  if (p.columns.affine) f(p.c[0]), f(p.c[1]), f(p.c[2]);
 }
 
 /// \brief Calls f(a_column, b_column) for each pair of matching columns of two
@@ -90,6 +95,8 @@ void zip_columns(A& a, B& b, F&& f) {
     f(a.x0, b.x0);
   }
   if (a.columns.thermal && b.columns.thermal) f(a.temperature, b.temperature);
+  if (a.columns.affine && b.columns.affine)
+    for (int k = 0; k < 3; ++k) f(a.c[k], b.c[k]);
 }
 
 /// \brief Keeps the particles listed in `keep` (a device/host index array of the

@@ -53,31 +53,72 @@ void scatter_in_slabs(const GridView& v, const Array<Vec3f>& x, F f) {
 
 /// \brief What one particle adds to G grids (the three face grids, or the
 /// cell centres): its stencil on each and F values per grid, each added to its
-/// field with the stencil's trilinear weights.
-template <int G, int F>
+/// field with the stencil's trilinear weights. The first A fields of each grid
+/// are affine (APIC, Jiang et al. 2015): at a sample x_i the value is val +
+/// slope . (x_i - x_p), slope in units of the value per metre.
+template <int G, int F, int A = 0>
 struct Splat {
   Stencil st[G];
   double val[G][F];
+  double slope[G][A > 0 ? A : 1][3];
 };
 
-/// \brief The F fields of each of G grids a splat adds to, passed by value.
-template <int G, int F>
+/// \brief The F fields of each of G grids a splat adds to, passed by value (A:
+/// how many of them take an affine value, as Splat).
+template <int G, int F, int A = 0>
 struct SplatTarget {
   double* c[G][F];
 };
 
+/// \brief Calls add(l, f, w * value) for the 8 corners of grid g's stencil and
+/// the F fields, on an index space whose lowest corner is `base` (strides sy,
+/// sz): value is the field's val, plus for the affine fields slope . (x_i -
+/// x_p) = h slope . (d - frac) at the corner of offset d.
+template <int G, int F, int A, class Add>
+FLOE_HD inline void splat_corners(const Splat<G, F, A>& s, int g, double h, Index base, Index sy,
+                                  Index sz, Add add) {
+  const Stencil& st = s.st[g];
+  double at[F > 0 ? F : 1], step[A > 0 ? A : 1][3];
+  for (int f = 0; f < F; ++f) at[f] = s.val[g][f];
+  for (int f = 0; f < A; ++f)
+    for (int k = 0; k < 3; ++k) {
+      step[f][k] = h * s.slope[g][f][k];
+      at[f] -= step[f][k] * st.f[k];
+    }
+  double wx[2] = {1 - st.f[0], st.f[0]}, wy[2] = {1 - st.f[1], st.f[1]},
+         wz[2] = {1 - st.f[2], st.f[2]};
+  for (int dz = 0; dz < 2; ++dz)
+    for (int dy = 0; dy < 2; ++dy)
+      for (int dx = 0; dx < 2; ++dx) {
+        Index l = base + dx + dy * sy + dz * sz;
+        double w = wx[dx] * wy[dy] * wz[dz];
+        for (int f = 0; f < F; ++f) {
+          double value = at[f];
+          if (f < A) value += step[f][0] * dx + step[f][1] * dy + step[f][2] * dz;
+          add(l, f, w * value);
+        }
+      }
+}
+
+/// \brief The largest magnitude field f of grid g takes at any corner (for the
+/// device's fixed-point sums): |val| plus h |slope|_1 for an affine field.
+template <int G, int F, int A>
+FLOE_HD inline double splat_bound(const Splat<G, F, A>& s, int g, int f, double h) {
+  double b = fabs(s.val[g][f]);
+  if (f < A) b += h * (fabs(s.slope[g][f][0]) + fabs(s.slope[g][f][1]) + fabs(s.slope[g][f][2]));
+  return b;
+}
+
 namespace detail {
 /// Adds one particle's splat on grid g to the fields (atomically or not).
-template <int G, int F>
-FLOE_HD inline void splat_direct(const GridView& v, const Splat<G, F>& s, int g,
-                                 const SplatTarget<G, F>& out, bool atomic) {
-  for_corners(v, s.st[g], [&](Index l, double w) {
-    for (int f = 0; f < F; ++f) {
-      if (atomic)
-        atomic_add(out.c[g][f] + l, w * s.val[g][f]);
-      else
-        out.c[g][f][l] += w * s.val[g][f];
-    }
+template <int G, int F, int A>
+FLOE_HD inline void splat_direct(const GridView& v, const Splat<G, F, A>& s, int g,
+                                 const SplatTarget<G, F, A>& out, bool atomic) {
+  splat_corners(s, g, v.h, s.st[g].base, v.stride(1), v.stride(2), [&](Index l, int f, double x) {
+    if (atomic)
+      atomic_add(out.c[g][f] + l, x);
+    else
+      out.c[g][f][l] += x;
   });
 }
 
@@ -131,8 +172,9 @@ struct FixedSums {
 /// particle of the block takes part), and each field's exponent into acc[f].e.
 /// Begins with a barrier: the box and the sums of the last grid are free once
 /// every thread is here.
-template <int G, int F>
-__device__ void block_box(const Splat<G, F>& s, int g, bool on, int* box, FixedSums* acc) {
+template <int G, int F, int A>
+__device__ void block_box(const Splat<G, F, A>& s, int g, double h, bool on, int* box,
+                          FixedSums* acc) {
   __syncthreads();
   if (threadIdx.x == 0)
     for (int a = 0; a < 3; ++a) box[a] = INT_MAX, box[3 + a] = INT_MIN;
@@ -144,7 +186,7 @@ __device__ void block_box(const Splat<G, F>& s, int g, bool on, int* box, FixedS
     if (threadIdx.x % 32 == 0) atomicMin(box + a, lo), atomicMax(box + 3 + a, hi);
   }
   for (int f = 0; f < F; ++f) {
-    double x = on ? fabs(s.val[g][f]) : 0.0;
+    double x = on ? splat_bound(s, g, f, h) : 0.0;
     int e = __reduce_max_sync(0xffffffffu,
                               x > 0 ? max(ilogb(x), FixedSums::kFloor) : FixedSums::kFloor);
     if (threadIdx.x % 32 == 0) atomicMax(&acc[f].e, e);
@@ -152,8 +194,8 @@ __device__ void block_box(const Splat<G, F>& s, int g, bool on, int* box, FixedS
   __syncthreads();
 }
 
-template <int G, int F, class P>
-__global__ void splat_kernel(GridView v, Index n, P part, SplatTarget<G, F> out) {
+template <int G, int F, int A, class P>
+__global__ void splat_kernel(GridView v, Index n, P part, SplatTarget<G, F, A> out) {
   __shared__ FixedSums acc[F];
   __shared__ int box[6];
   // The lanes of a warp take particles kSplatBlock / 32 apart: sorted, those
@@ -161,13 +203,13 @@ __global__ void splat_kernel(GridView v, Index n, P part, SplatTarget<G, F> out)
   // one sample (8 particles of a cell in one warp would queue 8 deep).
   int lane = threadIdx.x % 32, warp = threadIdx.x / 32;
   Index p = Index(blockIdx.x) * kSplatBlock + lane * (kSplatBlock / 32) + warp;
-  Splat<G, F> s;
+  Splat<G, F, A> s;
   bool on = p < n && part(p, s);
   // Unrolled, s stays in registers (indexed by a loop counter, it went to
   // local memory, whose traffic competes with the shared memory's).
 #pragma unroll
   for (int g = 0; g < G; ++g) {
-    block_box(s, g, on, box, acc);
+    block_box(s, g, v.h, on, box, acc);
     if (box[3] < box[0]) continue;  // no particle of this block (the same for every thread)
     int d0 = box[3] - box[0] + 1, d1 = box[4] - box[1] + 1, d2 = box[5] - box[2] + 1;
     Index vol = Index(d0) * d1 * d2;
@@ -183,9 +225,8 @@ __global__ void splat_kernel(GridView v, Index n, P part, SplatTarget<G, F> out)
     if (on) {
       const Stencil& st = s.st[g];
       Index local = (st.b[0] - box[0]) + d0 * ((st.b[1] - box[1]) + d1 * (st.b[2] - box[2]));
-      for_corners_at(st, local, d0, Index(d0) * d1, [&](Index l, double w) {
-        for (int f = 0; f < F; ++f) acc[f].add(l, w * s.val[g][f], inv[f]);
-      });
+      splat_corners(s, g, v.h, local, d0, Index(d0) * d1,
+                    [&](Index l, int f, double x) { acc[f].add(l, x, inv[f]); });
     }
     __syncthreads();
     for (int t = threadIdx.x; t < vol; t += blockDim.x) {
@@ -203,20 +244,20 @@ __global__ void splat_kernel(GridView v, Index n, P part, SplatTarget<G, F> out)
 
 namespace detail {
 #if defined(__CUDACC__)
-template <int G, int F, class P>
-void splat_on_device(const GridView& v, const Array<Vec3f>& x, P part, SplatTarget<G, F> out) {
+template <int G, int F, int A, class P>
+void splat_on_device(const GridView& v, const Array<Vec3f>& x, P part, SplatTarget<G, F, A> out) {
   Index n = x.size();
   if (n == 0) return;
   const int block = kSplatBlock;
   unsigned grid = unsigned((n + block - 1) / block);
-  splat_kernel<G, F><<<grid, block, 0, launch_stream()>>>(v, n, part, out);
+  splat_kernel<G, F, A><<<grid, block, 0, launch_stream()>>>(v, n, part, out);
   check_launch("splat_particles");
 }
 #endif
-template <int G, int F, class P>
-void splat_on_host(const GridView& v, const Array<Vec3f>& x, P part, SplatTarget<G, F> out) {
+template <int G, int F, int A, class P>
+void splat_on_host(const GridView& v, const Array<Vec3f>& x, P part, SplatTarget<G, F, A> out) {
   scatter_in_slabs(v, x, [=](Index p) {
-    Splat<G, F> s;
+    Splat<G, F, A> s;
     if (!part(p, s)) return;
     for (int g = 0; g < G; ++g) splat_direct(v, s, g, out, false);
   });
@@ -226,9 +267,9 @@ void splat_on_host(const GridView& v, const Array<Vec3f>& x, P part, SplatTarget
 /// \brief splat_particles with the particle's part written once as
 /// FLOE_KERNEL((Index p, Splat<G, F>& s), { ... }): the GPU runs the device
 /// lambda, the CPU threads the plain one (for_each.hpp says why).
-template <int G, int F, class PD, class PH>
+template <int G, int F, int A, class PD, class PH>
 void splat_particles(const Exec& ex, const GridView& v, const Array<Vec3f>& x, PD part_device,
-                     PH part_host, SplatTarget<G, F> out) {
+                     PH part_host, SplatTarget<G, F, A> out) {
 #if defined(__CUDACC__)
   if (ex.on_device()) return detail::splat_on_device(v, x, part_device, out);
 #else
@@ -239,9 +280,9 @@ void splat_particles(const Exec& ex, const GridView& v, const Array<Vec3f>& x, P
 
 /// \brief For every particle p of x for which part(p, s) fills s and returns
 /// true, adds s.val[g][f] times the weights of stencil s.st[g] to out.c[g][f].
-template <int G, int F, class P>
+template <int G, int F, int A, class P>
 void splat_particles(const Exec& ex, const GridView& v, const Array<Vec3f>& x, P part,
-                     SplatTarget<G, F> out) {
+                     SplatTarget<G, F, A> out) {
   splat_particles(ex, v, x, part, part, out);
 }
 

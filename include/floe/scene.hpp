@@ -132,7 +132,10 @@ struct TimeSettings {
 };
 
 struct FlipSettings {
-  double ratio = 0.95;  // a in Eq. 3
+  // flip: Eq. 3's blend of FLIP and PIC; apic: the affine particle-in-cell transfer
+  // (Jiang et al. 2015), each particle carrying its velocity's gradient.
+  bool apic = false;
+  double ratio = 0.95;  // a in Eq. 3 (flip)
   int particles_per_cell = 8;
   double jitter = 1.0;  // fraction of the sub-cell a particle may move
   unsigned seed = 1;

@@ -68,6 +68,11 @@ void for_each_stored_column(P& p, F&& f) {
     f("x0", H5T_NATIVE_FLOAT, 3, p.x0);
   }
   if (p.columns.thermal) f("temperature", H5T_NATIVE_FLOAT, 1, p.temperature);
+  if (p.columns.affine) {
+    f("affine_x", H5T_NATIVE_FLOAT, 3, p.c[0]);
+    f("affine_y", H5T_NATIVE_FLOAT, 3, p.c[1]);
+    f("affine_z", H5T_NATIVE_FLOAT, 3, p.c[2]);
+  }
 }
 
 /// The checksum of one rank's box of a global (z, y, x) field, box[] x fastest.

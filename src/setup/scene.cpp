@@ -438,7 +438,13 @@ void read_time(const Reader& r, Scene& s) {
 }
 
 void read_flip(const Reader& r, Scene& s) {
-  r.allow({"ratio", "particles_per_cell", "jitter", "seed", "volume_correction"});
+  r.allow({"transfer", "ratio", "particles_per_cell", "jitter", "seed", "volume_correction"});
+  if (r.has("transfer")) {
+    std::string t = r["transfer"].text();
+    if (t != "flip" && t != "apic") r["transfer"].fail("is flip or apic, not '" + t + "'");
+    s.flip.apic = t == "apic";
+    if (s.flip.apic && r.has("ratio")) r["ratio"].fail("the FLIP ratio is for transfer: flip");
+  }
   if (r.has("ratio")) s.flip.ratio = r["ratio"].number(0, 1);
   if (r.has("particles_per_cell")) {
     int n = r["particles_per_cell"].integer(1, 64);

@@ -46,7 +46,8 @@ void seed_particles(Simulation& sim) {
           if (blocked) continue;
           // Air bubbles come first, then bodies, then the first fluid block that
           // holds the point; with an air phase, air fills the rest.
-          auto add = [&](const Vec3& vel, int material, int body, double temperature) {
+          auto add = [&](const Vec3& vel, int material, int body, double temperature,
+                         const Vec3& spin) {
             hp.x.push_back({float(p[0]), float(p[1]), float(p[2])});
             hp.v.push_back({float(vel[0]), float(vel[1]), float(vel[2])});
             hp.material.push_back(material);
@@ -57,11 +58,19 @@ void seed_particles(Simulation& sim) {
               hp.x0.push_back(hp.x.back());
             }
             if (hp.columns.thermal) hp.temperature.push_back(float(temperature));
+            // APIC: the block's motion v + w x (x - c) has the gradient [w]x.
+            if (hp.columns.affine)
+              for (int a = 0; a < 3; ++a) {
+                float r[3] = {0, 0, 0};
+                r[(a + 1) % 3] = -float(spin[(a + 2) % 3]);
+                r[(a + 2) % 3] = float(spin[(a + 1) % 3]);
+                hp.c[a].push_back({r[0], r[1], r[2]});
+              }
           };
           bool placed = false;
           for (size_t b = 0; b < s.bubbles.size() && !placed; ++b)
             if (s.bubbles[b].contains({p[0], p[1], p[2]})) {
-              add({0, 0, 0}, s.air, -1, 0.0);
+              add({0, 0, 0}, s.air, -1, 0.0, {0, 0, 0});
               placed = true;
             }
           for (size_t b = 0; b < s.bodies.size() && !placed; ++b)
@@ -73,17 +82,17 @@ void seed_particles(Simulation& sim) {
               for (int a = 0; a < 3 && m.solid; ++a)
                 p[a] = std::min(std::max(p[a], m.shrink * s.h), s.size[a] - m.shrink * s.h);
               add(block_velocity(s.bodies[b], p), s.bodies[b].material, int(b),
-                  s.bodies[b].temperature);
+                  s.bodies[b].temperature, s.bodies[b].spin);
               placed = true;
             }
           for (size_t b = 0; b < s.fluids.size() && !placed; ++b)
             if (s.fluids[b].shape.contains({p[0], p[1], p[2]})) {
               add(block_velocity(s.fluids[b], p), s.fluids[b].material, -1,
-                  s.fluids[b].temperature);
+                  s.fluids[b].temperature, s.fluids[b].spin);
               placed = true;
             }
           // MultiFLIP: air fills whatever is left, at rest.
-          if (!placed && s.air >= 0) add({0, 0, 0}, s.air, -1, 0.0);
+          if (!placed && s.air >= 0) add({0, 0, 0}, s.air, -1, 0.0, {0, 0, 0});
         }
       }
   sim.particles.resize(0);

@@ -21,18 +21,29 @@ void g2p_advect(Simulation& sim, double dt) {
   const MaterialTable mt = sim.materials;
   DomainBox box = domain_box(sim.scene);
   double a = sim.scene.flip.ratio;
+  const bool apic = sim.particles.columns.affine;
   double g0 = sim.scene.gravity[0], g1 = sim.scene.gravity[1], g2 = sim.scene.gravity[2];
   FLOE_FOR(sim.exec, sim.particles.size(), p, {
     bool air = mt.air[P.material[p]] != 0;
     ConstFaceFields f = air ? ua : u;
     double q[3] = {P.x[p].x, P.x[p].y, P.x[p].z}, un[3], uo[3];
-    sample_velocity_pair(v, f, air ? ua0 : u0, q[0], q[1], q[2], un, uo);
     double vp[3] = {P.v[p].x, P.v[p].y, P.v[p].z}, grav[3] = {g0, g1, g2};
     // Sec. 7.2.5: free particles of an immiscible liquid feel its buoyancy
     // force too (body members get it from the constraint, shape_match).
     double lift = P.body[p] < 0 ? mt.buoyancy[P.material[p]] * dt : 0.0;
     float out[3];
-    for (int c = 0; c < 3; ++c) out[c] = float(flip_pic(vp[c], un[c], uo[c], a) - lift * grav[c]);
+    if (apic) {
+      // APIC: the grid's velocity and its gradient (no FLIP increment).
+      double grad[3][3];
+      sample_velocity_affine(v, f, q[0], q[1], q[2], un, grad);
+      for (int c = 0; c < 3; ++c) {
+        out[c] = float(un[c] - lift * grav[c]);
+        P.c[c][p] = Vec3f{float(grad[c][0]), float(grad[c][1]), float(grad[c][2])};
+      }
+    } else {
+      sample_velocity_pair(v, f, air ? ua0 : u0, q[0], q[1], q[2], un, uo);
+      for (int c = 0; c < 3; ++c) out[c] = float(flip_pic(vp[c], un[c], uo[c], a) - lift * grav[c]);
+    }
     P.v[p] = Vec3f{out[0], out[1], out[2]};
     if (P.x0) P.x0[p] = P.x[p];  // start of the step: the shape-matching velocity (Eq. 16) needs it
     double k2[3], mid[3];

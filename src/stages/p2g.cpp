@@ -41,10 +41,11 @@ void normalise_faces(const Exec& ex, const MacGrid& g, int a, double* u, const d
   });
 }
 
-/// The splat's targets: field f of face grid a is the a-th array of the f-th argument.
-template <class... Fields>
-SplatTarget<3, sizeof...(Fields)> face_targets(Fields&... fields) {
-  SplatTarget<3, sizeof...(Fields)> t;
+/// The splat's targets: field f of face grid a is the a-th array of the f-th
+/// argument; the first A take an affine value (APIC).
+template <int A, class... Fields>
+SplatTarget<3, sizeof...(Fields), A> face_targets(Fields&... fields) {
+  SplatTarget<3, sizeof...(Fields), A> t;
   for (int a = 0; a < 3; ++a) {
     double* c[] = {fields[a].data()...};
     for (int f = 0; f < int(sizeof...(Fields)); ++f) t.c[a][f] = c[f];
@@ -54,15 +55,17 @@ SplatTarget<3, sizeof...(Fields)> face_targets(Fields&... fields) {
 
 /// Splats the momentum and mass of one phase's particles (air or not) to the
 /// face grids: rho v into fields[a][0], rho into fields[a][1] and, with F = 3,
-/// 1 into fields[a][2] (the count).
-template <int F>
-void splat_phase(Simulation& sim, bool air, SplatTarget<3, F> fields) {
+/// 1 into fields[a][2] (the count). With A = 1 (APIC) the momentum is affine:
+/// rho (v_a + c_a . (x_i - x_p)) at face i (Jiang et al. 2015, Eq. 8 on the MAC
+/// grid), which keeps the particles' angular momentum through the transfer.
+template <int F, int A>
+void splat_phase(Simulation& sim, bool air, SplatTarget<3, F, A> fields) {
   GridView v = sim.grid.view;
   const ParticleView P = sim.particles.view();
   const MaterialTable mt = sim.materials;
   splat_particles(
       sim.exec, v, sim.particles.x,
-      FLOE_KERNEL((Index p, Splat<3, F> & s), {
+      FLOE_KERNEL((Index p, Splat<3, F, A> & s), {
         if ((mt.air[P.material[p]] != 0) != air) return false;
         double rho = mt.density[P.material[p]];
         double vp[3] = {P.v[p].x, P.v[p].y, P.v[p].z};
@@ -71,10 +74,23 @@ void splat_phase(Simulation& sim, bool air, SplatTarget<3, F> fields) {
           s.val[a][0] = rho * vp[a];
           s.val[a][1] = rho;
           if (F > 2) s.val[a][F - 1] = 1;
+          if (A > 0) {
+            const Vec3f c = P.c[a][p];
+            s.slope[a][0][0] = rho * c.x, s.slope[a][0][1] = rho * c.y, s.slope[a][0][2] = rho * c.z;
+          }
         }
         return true;
       }),
       fields);
+}
+
+/// One phase's splat, with the affine momentum when the particles carry it.
+template <class... Fields>
+void splat_phase_of(Simulation& sim, bool air, Fields&... fields) {
+  if (sim.particles.columns.affine)
+    splat_phase(sim, air, face_targets<1>(fields...));
+  else
+    splat_phase(sim, air, face_targets<0>(fields...));
 }
 }  // namespace
 
@@ -91,9 +107,9 @@ void p2g(Simulation& sim, double) {
     if (density <= 0) g.coef[a].zero();
   }
   if (density > 0)
-    splat_phase(sim, false, face_targets(g.u, g.weight));
+    splat_phase_of(sim, false, g.u, g.weight);
   else
-    splat_phase(sim, false, face_targets(g.u, g.weight, g.coef));
+    splat_phase_of(sim, false, g.u, g.weight, g.coef);
   double rho_ref = sim.materials.reference;
   // One round in, one round out: the sums of all three axes, then what the
   // normalisation made of them.
@@ -115,7 +131,7 @@ void p2g_air(Simulation& sim, double) {
   MacGrid& g = sim.grid;
   for (int a = 0; a < 3; ++a) g.ua[a].zero(), g.mix[a].zero();
   // The air's mass goes to `mix` until the solve needs it for its coefficients.
-  splat_phase(sim, true, face_targets(g.ua, g.mix));
+  splat_phase_of(sim, true, g.ua, g.mix);
   sim.halo.scatter_add({g.ua[0], g.ua[1], g.ua[2], g.mix[0], g.mix[1], g.mix[2]});
   for (int a = 0; a < 3; ++a)
     normalise_faces(sim.exec, g, a, g.ua[a].data(), g.mix[a].data(), nullptr, g.valid_a[a].data(),
