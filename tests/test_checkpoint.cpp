@@ -28,10 +28,11 @@ namespace {
 using floe::test::quiet_to;
 using floe::test::shared_dir;
 
-floe::Scene oil_drop(int frames) {
+floe::Scene oil_drop(int frames, const std::string& transfer = "flip") {
   return floe::load_scene(floe::test::source_dir() + "/runs/validation/oil_drop.yaml",
                           {"time.frames=" + std::to_string(frames), "output.checkpoint_every=3",
-                           "output.checkpoint_minutes=0", "output.checkpoint_keep=5"});
+                           "output.checkpoint_minutes=0", "output.checkpoint_keep=5",
+                           "flip.transfer=" + transfer});
 }
 
 /// Everything of the particles, sorted by id, on the calling rank's share.
@@ -48,15 +49,17 @@ std::vector<std::array<float, 6>> state(floe::Simulation& sim) {
 
 }  // namespace
 
-TEST(Checkpoint, RestartContinuesBitForBit) {
+class RestartTransfers : public testing::TestWithParam<std::string> {};
+
+TEST_P(RestartTransfers, ContinuesBitForBit) {
   FLOE_REQUIRE_BACKEND();
   if (floe::test::backend().backend != floe::Backend::cpu)
     GTEST_SKIP() << "GPU atomics add in no fixed order: bit-identity holds on the CPU backend";
   // OpenMP atomics add in no fixed order either: one thread per rank.
   int threads = omp_get_max_threads();
   omp_set_num_threads(1);
-  std::string dir = shared_dir("restart");
-  floe::Scene s = oil_drop(6);  // checkpoints after frames 3 and 6
+  std::string dir = shared_dir("restart_" + GetParam());
+  floe::Scene s = oil_drop(6, GetParam());  // checkpoints after frames 3 and 6
   floe::Simulation a = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
   floe::run(a, quiet_to(dir + "/a"));
   std::string at3;
@@ -76,7 +79,25 @@ TEST(Checkpoint, RestartContinuesBitForBit) {
   ASSERT_EQ(sa.size(), sb.size());
   EXPECT_EQ(std::memcmp(sa.data(), sb.data(), sa.size() * sizeof(sa[0])), 0);
   for (int k = 0; k < 3; ++k) EXPECT_EQ(a.bodies[0].com[k], b.bodies[0].com[k]);
+  if (GetParam() == "apic") {  // the affine columns came back too
+    floe::HostParticles ha = floe::to_host(a.particles), hb = floe::to_host(b.particles);
+    ASSERT_TRUE(ha.columns.affine);
+    std::vector<std::pair<std::int64_t, std::array<float, 9>>> ra, rb;
+    for (auto* r : {&ra, &rb}) {
+      floe::HostParticles& h = r == &ra ? ha : hb;
+      for (size_t p = 0; p < h.x.size(); ++p) {
+        std::array<float, 9> c;
+        for (int k = 0; k < 3; ++k) c[3 * k] = h.c[k][p].x, c[3 * k + 1] = h.c[k][p].y, c[3 * k + 2] = h.c[k][p].z;
+        r->push_back({h.id[p], c});
+      }
+      std::sort(r->begin(), r->end(), [](auto& x, auto& y) { return x.first < y.first; });
+    }
+    ASSERT_EQ(ra.size(), rb.size());
+    for (size_t p = 0; p < ra.size(); ++p) ASSERT_EQ(ra[p].second, rb[p].second) << "particle " << ra[p].first;
+  }
 }
+
+INSTANTIATE_TEST_SUITE_P(Checkpoint, RestartTransfers, testing::Values("flip", "apic"));
 
 TEST(Checkpoint, ARunOnTwoRanksRestartsOnOne) {
   FLOE_REQUIRE_BACKEND();

@@ -443,7 +443,6 @@ void read_flip(const Reader& r, Scene& s) {
     std::string t = r["transfer"].text();
     if (t != "flip" && t != "apic") r["transfer"].fail("is flip or apic, not '" + t + "'");
     s.flip.apic = t == "apic";
-    if (s.flip.apic && r.has("ratio")) r["ratio"].fail("the FLIP ratio is for transfer: flip");
   }
   if (r.has("ratio")) s.flip.ratio = r["ratio"].number(0, 1);
   if (r.has("particles_per_cell")) {

@@ -41,6 +41,7 @@ void shape_match(Simulation& sim, double dt) {
   DomainBox box = domain_box(sim.scene);
   Vec3d grav(sim.scene.gravity[0], sim.scene.gravity[1], sim.scene.gravity[2]);
   const ParticleView P = sim.particles.view();
+  const bool affine = sim.particles.columns.affine;
   FLOE_FOR(sim.exec, sim.particles.size(), p, {
     int b = P.body[p];
     if (b < 0) return;
@@ -59,6 +60,14 @@ void shape_match(Simulation& sim, double dt) {
     }
     P.x[p] = xs.to_float();
     P.v[p] = vs.to_float();
+    // APIC: a body moving rigidly carries its spin into p2g as the gradient
+    // [omega]x of its velocity; other rules keep the gradient g2p read.
+    if (affine && t.rule == VelocityRule::rigid_motion) {
+      const Vec3d& w = t.omega;
+      P.c[0][p] = Vec3f{0.0f, float(-w.z), float(w.y)};
+      P.c[1][p] = Vec3f{float(w.z), 0.0f, float(-w.x)};
+      P.c[2][p] = Vec3f{float(-w.y), float(w.x), 0.0f};
+    }
   });
 }
 
