@@ -200,3 +200,36 @@ TEST(Bodies, NoWaterEndsInsideTheWallOfTheThinPipe) {
   EXPECT_EQ(global[0], 0) << "fluid particles inside the pipe wall";
   EXPECT_GT(sim.time, 0.49);
 }
+
+class SpinAlone : public testing::TestWithParam<std::string> {};
+
+TEST_P(SpinAlone, ARigidBodyAloneKeepsItsSpinWithApic) {
+  FLOE_REQUIRE_BACKEND();
+  // A rigid box turning once a second in zero gravity, nothing else in the tank,
+  // over one turn at 32 cells: nothing acts on it, so its angular momentum and
+  // kinetic energy stay. With APIC the particles carry the body's motion to the
+  // grid and back (the faces between air cells keep the particles' velocity), and
+  // a rigid body's particles move with its matched motion: kept to 1e-3 with each
+  // constraint, where FLIP with the paper's Eq. 16 keeps 0.46 of L
+  // (docs/validation.md).
+  floe::Scene s = floe::test::scene_from(
+      "domain: {size: [1, 1, 1], cell_size: 0.03125}\ngravity: [0, 0, 0]\n"
+      "materials: {steel: {density: 2000, mode: rigid, alpha: 1.0, constraint: " +
+      GetParam() +
+      "}}\n"
+      "bodies: [{shape: box, material: steel, min: [0.3, 0.35, 0.4], max: [0.7, 0.65, 0.6],\n"
+      "          spin: [0, 0, 6.283185307179586]}]\n"
+      "flip: {transfer: apic}\ntime: {frames: 20, fps: 20}\n");
+  floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
+  std::vector<floe::Stage> stages = floe::build_pipeline(s, sim.dec.size);
+  floe::StageClock clock;
+  floe::run_substep(sim, stages, floe::choose_dt(sim, 1.0), clock);
+  std::vector<double> first = floe::body_motion(sim);
+  while (sim.time < 1.0 - 1e-9) floe::run_substep(sim, stages, floe::choose_dt(sim, 1.0), clock);
+  std::vector<double> last = floe::body_motion(sim);
+  EXPECT_NEAR(last[2] / first[2], 1.0, 1e-3) << "L_z after one turn";
+  EXPECT_NEAR(last[3] / first[3], 1.0, 1e-3) << "kinetic energy after one turn";
+}
+
+INSTANTIATE_TEST_SUITE_P(Bodies, SpinAlone,
+                         testing::Values("shape_matching", "macklin", "rigid_fluid"));

@@ -56,6 +56,12 @@ struct BodyGoal {
 BodyGoal rigid_fluid_step(Body& body, const double* sums, double dt, double v_out[3],
                           double w_out[3]);
 
+/// \brief The spin w (rad/s) of a body whose shape matching turned it from
+/// rotation `before` to `after` in dt (both 3 x 3, the layout of
+/// Body::rotation): about the axis of after before^T, tan(angle) / dt (the
+/// predicted positions of Eq. 12 move along the tangent).
+void body_spin(const double before[9], const double after[9], double dt, double w[3]);
+
 /// \brief Rest data of one body from its reduced rest sums (kRestSums doubles).
 void set_rest(Body& body, const double* sums);
 

@@ -157,4 +157,15 @@ BodyGoal rigid_fluid_step(Body& body, const double* sums, double dt, double v_ou
   return g;
 }
 
+void body_spin(const double before[9], const double after[9], double dt, double w[3]) {
+  Eigen::Matrix3d turn = Eigen::Map<const Mat3>(after) * Eigen::Map<const Mat3>(before).transpose();
+  Eigen::AngleAxisd aa(turn);
+  // The goal's rotation is the polar part of the predicted positions x0 + v dt
+  // (Eq. 12): particles turning at w move along the tangent, which the polar
+  // decomposition reads as a turn of atan(|w| dt); tan undoes it.
+  double angle = std::min(aa.angle(), 1.5);
+  Eigen::Vector3d spin = aa.axis() * (std::tan(angle) / dt);
+  for (int a = 0; a < 3; ++a) w[a] = std::isfinite(spin(a)) ? spin(a) : 0.0;
+}
+
 }  // namespace floe

@@ -50,7 +50,7 @@ void assemble_cells(const Exec& ex, MacGrid& g, const std::array<Array<double>, 
 }
 
 /// u -= grad P on faces next to liquid; marks which faces now hold a value.
-void subtract_gradient(const Exec& ex, MacGrid& g) {
+void subtract_gradient(const Exec& ex, MacGrid& g, bool keep_air_faces) {
   GridView v = g.view;
   const int* cell = g.cell.data();
   const int* solid = g.solid.data();
@@ -60,8 +60,16 @@ void subtract_gradient(const Exec& ex, MacGrid& g) {
     double* u = g.u[a].data();
     const double* coef = g.coef[a].data();
     int* valid = g.valid[a].data();
-    FLOE_FOR(ex, v.count(), l,
-             { valid[l] = projected_face(v, solid, cell, frac, P, coef[l], a, l, u[l]) ? 1 : 0; });
+    // APIC: a face between two air cells feels no pressure (both sides' are
+    // 0), so where particles gave it a velocity (valid 1 from p2g) it keeps
+    // that one and only the faces no particle reached are extrapolated.
+    // Overwriting them from the projected faces took a turning body's spin
+    // (10 % in 20 steps at 32 cells); FLIP keeps the overwrite, which its
+    // tests and scenes were tuned with.
+    FLOE_FOR(ex, v.count(), l, {
+      bool projected = projected_face(v, solid, cell, frac, P, coef[l], a, l, u[l]);
+      valid[l] = projected || (keep_air_faces && valid[l] == 1 && has_low_cell(v, a, l)) ? 1 : 0;
+    });
   }
 }
 
@@ -148,7 +156,7 @@ void project_pressure(Simulation& sim, double dt) {
   if (!g.has_air()) {
     assemble_cells(sim.exec, g, g.u, g.coef, expand, false);
     solve(sim, g.coef, false);
-    subtract_gradient(sim.exec, g);
+    subtract_gradient(sim.exec, g, sim.particles.columns.affine);
     return;
   }
   const MaterialTable mt = sim.materials;

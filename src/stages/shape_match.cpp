@@ -1,3 +1,6 @@
+#include <algorithm>
+
+#include "floe/bodies.hpp"
 #include "floe/body_sums.hpp"
 #include "floe/for_each.hpp"
 #include "floe/stages.hpp"
@@ -19,15 +22,29 @@ void shape_match(Simulation& sim, double dt) {
     Body& body = sim.bodies[b];
     BodyGoalRow& t = table[b];
     double before[3] = {body.com[0], body.com[1], body.com[2]}, V[3] = {0, 0, 0}, w[3] = {0, 0, 0};
+    double turned[9];
+    std::copy(body.rotation, body.rotation + 9, turned);
     BodyGoal g = body.constraint == Constraint::rigid_fluid
                      ? rigid_fluid_step(body, momentum.data() + Index(b) * kMomentumSums, dt, V, w)
                      : match_body(body, sums.data() + Index(b) * kBodySums);
     for (int a = 0; a < 3; ++a) body.velocity[a] = (body.com[a] - before[a]) / dt;
+    // APIC: a rigid body's particles move with the body, V + w x (x - x_cm),
+    // w from this step's turn R R_old^T (Eq. 16's mean of the particle's
+    // velocity and its move lags the turn and takes the spin; the affine
+    // transfer carries the body's motion to the grid and back unchanged).
+    // Soft bodies keep Eq. 16 (a rigid part carried whole beside Eq. 16 on the
+    // deformation was tried and ran away).
+    bool rigid_apic = sim.particles.columns.affine && body.mode == MatchMode::rigid &&
+                      body.constraint != Constraint::rigid_fluid;
+    if (rigid_apic) {
+      body_spin(turned, body.rotation, dt, w);
+      for (int a = 0; a < 3; ++a) V[a] = body.velocity[a];
+    }
     for (int i = 0; i < 27; ++i) t.C[i] = g.C[i];
     t.c = Vec3d(g.c[0], g.c[1], g.c[2]);
     bool ours = body.constraint == Constraint::shape_matching;
     t.alpha = body.members > 0 ? (ours ? body.alpha : 1.0) : 0.0;
-    t.rule = VelocityRule(int(body.constraint));
+    t.rule = rigid_apic ? VelocityRule::rigid_motion : VelocityRule(int(body.constraint));
     t.V = Vec3d(V[0], V[1], V[2]), t.omega = Vec3d(w[0], w[1], w[2]);
     t.clamped = body.clamped;
     t.clamp_lo = Vec3d(body.clamp_lo[0], body.clamp_lo[1], body.clamp_lo[2]);
