@@ -7,12 +7,14 @@
 # - a bad number on the command line names the option and the text;
 # - a grid past the index or past the machine's memory is refused before any rank
 #   allocates, with the figures;
+# - a disk that fills: the failed write names its file and the space, the frames
+#   before it stay; a fixed time.dt above the CFL limit is said once;
 # - --check says that it ran.
 #   tests/faults.sh FLOE SOURCE_DIR
 set -uo pipefail
 floe=$1 root=$2
 out=$(mktemp -d)
-trap 'kill $first 2>/dev/null; rm -rf "$out"' EXIT
+trap 'kill $first 2>/dev/null; umount "$out/full" 2>/dev/null; rm -rf "$out"' EXIT
 first=
 fail() { echo "FAIL: $*"; exit 1; }
 scene=$root/runs/stability/cfl5.yaml
@@ -63,6 +65,26 @@ rc=$?
 rc=$?
 [ $rc -eq 2 ] && grep -q "domain: the busiest rank needs about .* GiB .* but has .* GiB of host memory" "$out/mem.log" ||
   { cat "$out/mem.log"; fail "a grid past memory: exit $rc"; }
+
+# A disk that fills: the write that fails says so and names its file; what was
+# written before stays whole. (Needs a tmpfs mount: root, as CI runs.)
+mkdir -p "$out/full"
+if mount -t tmpfs -o size=400k tmpfs "$out/full" 2> /dev/null; then
+  "$floe" run "$scene" --out "$out/full/run" --quiet > "$out/full.log" 2>&1
+  rc=$?
+  cp "$out/full/run/frames/frame_000000.h5" "$out/frame0.h5" 2> /dev/null
+  umount "$out/full"
+  [ $rc -ne 0 ] && grep -q "writing frame .*full/run/frames/frame_.*no space left on device" "$out/full.log" ||
+    { grep floe "$out/full.log"; fail "a full disk: exit $rc, or no word of the space"; }
+  [ -s "$out/frame0.h5" ] || fail "the first frame was lost when the disk filled"
+else
+  echo "faults: no tmpfs mount here (not root): the full-disk case skipped"
+fi
+
+# A fixed time.dt above the CFL limit is said, once.
+"$floe" run "$root/runs/stability/fixed_dt_too_large.yaml" --out "$out/dt" --steps 4 > "$out/dt.log" 2>&1 ||
+  fail "the fixed-dt run failed"
+[ "$(grep -c "is above the CFL limit" "$out/dt.log")" -eq 1 ] || { cat "$out/dt.log"; fail "the dt split not said once"; }
 
 "$floe" run "$scene" --out "$out/check" --steps 3 --check > "$out/check.log" 2>&1 ||
   fail "--check run failed"

@@ -13,6 +13,10 @@ namespace floe::h5 {
 /// \brief Throws with `what` when an HDF5 call failed.
 void check(herr_t e, const std::string& what);
 
+/// \brief What a failed write's message adds: the free space of the file
+/// system that holds `path`, "no space left on device" when under 1 MiB.
+std::string space_note(const std::string& path);
+
 /// \brief Writes this rank's rows [offset, offset + n) of a global (total x cols)
 /// dataset `name` under `group` (collective through dxpl).
 void write_rows(hid_t group, const char* name, hid_t type, const void* data, long long total,

@@ -368,7 +368,8 @@ class Spin(Case):
         return 1.0 / n
 
     def scene(self, n, variant=("rigid", "rigid_fluid")):
-        mode, constraint = variant
+        mode, constraint = variant[:2]
+        transfer = variant[2] if len(variant) > 2 else "flip"
         return "\n".join([
             "# A box 0.4 x 0.3 x 0.2 m turning once a second about z, nothing else in the tank.",
             "domain: {size: [1, 1, 1], cell_size: %.17g}" % self.h(n),
@@ -376,11 +377,15 @@ class Spin(Case):
             "materials: {steel: {density: 2000, mode: %s, alpha: 1.0, constraint: %s}}" % (mode, constraint),
             "bodies: [{shape: box, material: steel, min: [0.3, 0.35, 0.4], max: [0.7, 0.65, 0.6],",
             "          spin: [0, 0, %.17g]}]" % (2 * math.pi),
+            "flip: {transfer: %s}" % transfer,
             "time: {frames: %d, fps: 20}" % (20 * self.turns)]) + "\n"
 
     def variants(self):
+        # With APIC (flip.transfer: apic) a rigid body keeps L and E with every
+        # constraint (1.0000 after 5 turns at 32 cells, runs/bench/NOTES.md).
         return [("rigid", "shape_matching"), ("rigid", "macklin"), ("linear", "shape_matching"),
-                ("quadratic", "shape_matching")]
+                ("quadratic", "shape_matching"), ("rigid", "rigid_fluid", "apic"),
+                ("rigid", "shape_matching", "apic"), ("rigid", "macklin", "apic")]
 
     def analyse(self, out, n):
         b = read_csv(os.path.join(out, "bodies.csv"))

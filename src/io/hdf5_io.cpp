@@ -1,7 +1,8 @@
 #include "floe/hdf5_io.hpp"
 
 #include <cstdio>
-#include <cerrno>
+#include <sys/statvfs.h>
+
 #include <cstring>
 #include <stdexcept>
 
@@ -23,11 +24,21 @@ hid_t select_rows(hid_t fspace, int rank, long long offset, long long n, int col
 }  // namespace
 
 void check(herr_t e, const std::string& what) {
-  if (e >= 0) return;
-  // HDF5's own stack names its function; the system's error says why (a full
-  // disk, a quota, a vanished file system).
-  std::string why = errno ? std::string(": ") + std::strerror(errno) : "";
-  throw std::runtime_error("HDF5: " + what + " failed" + why);
+  if (e < 0) throw std::runtime_error("HDF5: " + what + " failed");
+}
+
+std::string space_note(const std::string& path) {
+  std::string dir = path.substr(0, path.find_last_of('/') + 1);
+  struct statvfs fs {};
+  if (statvfs(dir.empty() ? "." : dir.c_str(), &fs) != 0) return "";
+  double free = double(fs.f_bavail) * double(fs.f_frsize);
+  char text[160];
+  if (free < double(1 << 20))
+    std::snprintf(text, sizeof text, " (no space left on device: %.0f bytes free in %s)", free,
+                  dir.c_str());
+  else
+    std::snprintf(text, sizeof text, " (%.1f MiB free in %s)", free / (1 << 20), dir.c_str());
+  return text;
 }
 
 void write_rows(hid_t group, const char* name, hid_t type, const void* data, long long total,

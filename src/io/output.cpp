@@ -145,7 +145,8 @@ void FrameWriter::write_snapshot(const Snapshot& shot) {
     try {
       h5::write_rows(g, name, type, col.data(), total, offset, n, cols, dxpl);
     } catch (const std::runtime_error& e) {
-      throw std::runtime_error("writing frame " + tmp + ": " + e.what());
+      throw std::runtime_error("writing frame " + tmp + ": " + e.what() + h5::space_note(tmp) +
+                               "; the frames before it are whole");
     }
     sums.add(std::string("/particles/") + name, h5::row_checksum(col.data(), offset, n, sizeof(col[0])));
   };

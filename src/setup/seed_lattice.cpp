@@ -45,16 +45,25 @@ bool seeds_anything(const Shape& shape, const Scene& s) {
   int k = seeds_per_axis(s);
   Vec3 lo, hi;
   bounds(shape, lo, hi);
+  // Cell indices clamped to the grid in floating point first: a shape may lie
+  // far past any int.
+  auto cell_of = [&](double x, int a) {
+    double c = std::floor(x / s.h);
+    return int(std::min(std::max(c, -1.0), double(s.cells[a])));
+  };
   int c0[3], c1[3];
   for (int a = 0; a < 3; ++a) {
-    c0[a] = std::max(0, int(std::floor(lo[a] / s.h)));
-    c1[a] = std::min(s.cells[a] - 1, int(std::floor(hi[a] / s.h)));
+    if (!(lo[a] <= hi[a])) return false;  // NaN
+    c0[a] = std::max(0, cell_of(lo[a], a));
+    c1[a] = std::min(s.cells[a] - 1, cell_of(hi[a], a));
     if (c0[a] > c1[a]) return false;  // wholly outside the domain
   }
   // The cell at the shape's middle first: most shapes hold it, and the scan ends there.
   std::array<int, 3> mid;
-  for (int a = 0; a < 3; ++a)
-    mid[a] = std::min(std::max(int(std::floor(shape.middle()[a] / s.h)), c0[a]), c1[a]);
+  for (int a = 0; a < 3; ++a) {
+    double m = shape.middle()[a];
+    mid[a] = std::isfinite(m) ? std::min(std::max(cell_of(m, a), c0[a]), c1[a]) : c0[a];
+  }
   auto holds = [&](const std::array<int, 3>& c) {
     for (int q = 0; q < k * k * k; ++q) {
       double p[3];
@@ -64,6 +73,11 @@ bool seeds_anything(const Shape& shape, const Scene& s) {
     return false;
   };
   if (holds(mid)) return true;
+  // A scan past 2^22 cells would cost more than the check is worth (a
+  // mis-sized grid is refused later, before any rank allocates): assume it seeds.
+  double cells = 1;
+  for (int a = 0; a < 3; ++a) cells *= double(c1[a] - c0[a] + 1);
+  if (cells > double(1 << 22)) return true;
   for (int ck = c0[2]; ck <= c1[2]; ++ck)
     for (int cj = c0[1]; cj <= c1[1]; ++cj)
       for (int ci = c0[0]; ci <= c1[0]; ++ci)
