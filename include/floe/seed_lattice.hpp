@@ -9,6 +9,9 @@
 
 namespace floe {
 
+/// \brief The shape's bounding box (what it can seed lies inside).
+void shape_bounds(const Shape& shape, Vec3& lo, Vec3& hi);
+
 /// \brief k, the particles along each axis of a cell.
 int seeds_per_axis(const Scene& s);
 

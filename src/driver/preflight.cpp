@@ -18,7 +18,7 @@
 #include "decomposition/decomposition.hpp"
 #include "floe/array.hpp"
 #include "floe/grid.hpp"
-#include "floe/mesh.hpp"
+#include "floe/seed_lattice.hpp"
 
 namespace floe {
 
@@ -39,20 +39,12 @@ double host_available() {
   return double(sysconf(_SC_PHYS_PAGES)) * double(sysconf(_SC_PAGE_SIZE));
 }
 
-/// The shape's bounding box (conservative: what it can seed lies inside).
-void shape_bounds(const Shape& s, double lo[3], double hi[3]) {
-  for (int a = 0; a < 3; ++a) {
-    double r = s.kind == ShapeKind::cylinder && a == s.axis ? 0.5 * s.height : s.radius;
-    lo[a] = s.kind == ShapeKind::box || s.kind == ShapeKind::mesh ? s.lo[a] : s.center[a] - r;
-    hi[a] = s.kind == ShapeKind::box || s.kind == ShapeKind::mesh ? s.hi[a] : s.center[a] + r;
-  }
-}
-
 /// Particles the scene can seed in the box of cells [lo, hi): an upper bound.
 double particles_in(const Scene& s, const Int3& lo, const Int3& hi) {
   double cells = 0;
   auto add = [&](const Shape& sh) {
-    double a0[3], a1[3], n = 1;
+    Vec3 a0, a1;
+    double n = 1;
     shape_bounds(sh, a0, a1);
     for (int a = 0; a < 3; ++a)
       n *= std::max(0.0, std::min(a1[a], hi[a] * s.h) - std::max(a0[a], lo[a] * s.h)) / s.h;

@@ -4,25 +4,18 @@
 #include <cmath>
 #include <cstdint>
 
-#include "floe/mesh.hpp"
 #include "kernels/hash_k.hpp"
 
 namespace floe {
 
-namespace {
-
-/// The shape's bounding box.
-void bounds(const Shape& sh, Vec3& lo, Vec3& hi) {
+void shape_bounds(const Shape& sh, Vec3& lo, Vec3& hi) {
   for (int a = 0; a < 3; ++a) {
     double r = sh.kind == ShapeKind::cylinder && a == sh.axis ? 0.5 * sh.height : sh.radius;
-    lo[a] = sh.kind == ShapeKind::box ? sh.lo[a]
-            : sh.kind == ShapeKind::mesh ? sh.mesh->lo[a] : sh.center[a] - r;
-    hi[a] = sh.kind == ShapeKind::box ? sh.hi[a]
-            : sh.kind == ShapeKind::mesh ? sh.mesh->hi[a] : sh.center[a] + r;
+    bool boxed = sh.kind == ShapeKind::box || sh.kind == ShapeKind::mesh;  // lo, hi set
+    lo[a] = boxed ? sh.lo[a] : sh.center[a] - r;
+    hi[a] = boxed ? sh.hi[a] : sh.center[a] + r;
   }
 }
-
-}  // namespace
 
 int seeds_per_axis(const Scene& s) {
   return int(std::lround(std::cbrt(double(s.flip.particles_per_cell))));
@@ -44,7 +37,7 @@ void seed_position(const Scene& s, const std::array<int, 3>& c, int q, int k, do
 bool seeds_anything(const Shape& shape, const Scene& s) {
   int k = seeds_per_axis(s);
   Vec3 lo, hi;
-  bounds(shape, lo, hi);
+  shape_bounds(shape, lo, hi);
   // Cell indices clamped to the grid in floating point first: a shape may lie
   // far past any int.
   auto cell_of = [&](double x, int a) {
