@@ -585,6 +585,8 @@ def run_case(args, case, n, variant=None):
     cmd = [args.floe, "run", scene, "--quiet", "--out", out]
     if args.backend:
         cmd += ["--backend", args.backend]
+    for kv in args.set:
+        cmd += ["--set", kv]
     if args.ranks > 1:
         cmd = ["mpirun", "-n", str(args.ranks)] + cmd
     t0 = time.time()
@@ -681,6 +683,8 @@ def main():
     ap.add_argument("--cases", default="")
     ap.add_argument("--ranks", type=int, default=1)
     ap.add_argument("--backend", default="")
+    ap.add_argument("--set", action="append", default=[],
+                    help="KEY=VALUE given to every run (e.g. flip.transfer=apic)")
     ap.add_argument("--work", default="out/validation")
     ap.add_argument("--doc", default=os.path.join(os.path.dirname(__file__), "..", "..", "docs", "validation.md"))
     ap.add_argument("--device", default="")
