@@ -145,11 +145,15 @@ Decomposition decompose(MPI_Comm comm, const Int3& cells, const Int3& want, int 
   } catch (const std::invalid_argument& e) {
     throw std::runtime_error(std::string("domain.ranks: ") + e.what());
   }
+  return decompose(comm, cells, dims, even_cuts(cells, dims));
+}
+
+Cuts even_cuts(const Int3& cells, const Int3& dims) {
   Cuts even;
   for (int a = 0; a < 3; ++a)
     for (int r = 0; r < dims[a]; ++r)
       even[a].push_back(cells[a] / dims[a] + (r < cells[a] % dims[a] ? 1 : 0));
-  return decompose(comm, cells, dims, even);
+  return even;
 }
 
 Cuts cuts_by_work(const std::array<std::vector<double>, 3>& work, const Int3& dims, int min_cells) {

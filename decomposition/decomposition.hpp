@@ -75,6 +75,10 @@ Decomposition decompose(MPI_Comm comm, const Int3& cells, const Int3& want, int 
 /// \brief The same rank grid `dims` with the cut planes at `cuts`.
 Decomposition decompose(MPI_Comm comm, const Int3& cells, const Int3& dims, const Cuts& cuts);
 
+/// \brief The even cuts of the rank grid dims: cells per rank along each axis, the
+/// first cells[a] % dims[a] ranks one more (before any cut follows the work).
+Cuts even_cuts(const Int3& cells, const Int3& dims);
+
 /// \brief Cut planes along each axis that split `work[a]` (the work of each
 /// plane of cells across axis a) into dims[a] parts as evenly as planes allow,
 /// each part at least `min_cells` planes thick.

@@ -1,9 +1,9 @@
 // Before any rank allocates: whether the busiest rank's box fits the grid's index
 // (under 2^32 cells with its ghost layers) and its memory fits the machine's. The
-// estimate is per rank of the even cuts a run starts from: the cells of its box with
-// ghosts at kBytesPerCell and the particles the scene's shapes can seed there (their
-// bounding boxes, an upper bound; the whole box with an air phase) at
-// kBytesPerParticle, both from the run summary's memory peak on the 64^3 dam break
+// estimate is per rank of the even cuts (balance.start then evens the particles
+// further): the cells of its box with ghosts at kBytesPerCell and the particles the
+// scene's shapes can seed there (their bounding boxes, an upper bound; the whole box
+// with an air phase) at kBytesPerParticle, both from the run summary's memory peak on the 64^3 dam break
 // (runs/bench/NOTES.md).
 #include "floe/preflight.hpp"
 
@@ -68,12 +68,12 @@ std::string gib(double bytes) {
 RankNeeds busiest_rank(const Scene& scene, int ranks) {
   Int3 dims = rank_grid(scene.cells, ranks, scene.ranks, kGhost + 1);
   RankNeeds worst;
-  std::array<std::vector<int>, 3> starts;
-  for (int a = 0; a < 3; ++a)
-    for (int r = 0, at = 0; r <= dims[a]; ++r) {
-      starts[a].push_back(at);
-      at += r < dims[a] ? scene.cells[a] / dims[a] + (r < scene.cells[a] % dims[a] ? 1 : 0) : 0;
-    }
+  Cuts even = even_cuts(scene.cells, dims);
+  std::array<std::vector<int>, 3> starts;  // where each rank's box begins, then the end
+  for (int a = 0; a < 3; ++a) {
+    starts[a].push_back(0);
+    for (int count : even[a]) starts[a].push_back(starts[a].back() + count);
+  }
   for (int k = 0; k < dims[2]; ++k)
     for (int j = 0; j < dims[1]; ++j)
       for (int i = 0; i < dims[0]; ++i) {
