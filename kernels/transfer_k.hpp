@@ -153,6 +153,14 @@ FLOE_HD inline void sample_velocity_affine(const GridView& v, ConstFaceFields u,
   for (int a = 0; a < 3; ++a) out[a] = interpolate_with_gradient(v, s[a], u.c[a], c[a]);
 }
 
+/// \brief APIC's affine part of a motion turning at w, v = V + w x (x - c): its
+/// gradient [w]x, a row per velocity component.
+FLOE_HD inline void spin_affine(double wx, double wy, double wz, Vec3f c[3]) {
+  c[0] = Vec3f{0.0f, float(-wz), float(wy)};
+  c[1] = Vec3f{float(wz), 0.0f, float(-wx)};
+  c[2] = Vec3f{float(-wy), float(wx), 0.0f};
+}
+
 /// \brief Eq. 3 on one component: the particle's new velocity, FLIP (its own
 /// plus the grid's change u_new - u_old) blended with PIC (the grid's u_new) by
 /// the FLIP ratio.

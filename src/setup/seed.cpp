@@ -7,8 +7,8 @@
 
 #include "floe/seed_lattice.hpp"
 #include "floe/simulation.hpp"
-#include "kernels/hash_k.hpp"
 #include "kernels/obstacles_k.hpp"
+#include "kernels/transfer_k.hpp"
 
 namespace floe {
 
@@ -59,13 +59,11 @@ void seed_particles(Simulation& sim) {
             }
             if (hp.columns.thermal) hp.temperature.push_back(float(temperature));
             // APIC: the block's motion v + w x (x - c) has the gradient [w]x.
-            if (hp.columns.affine)
-              for (int a = 0; a < 3; ++a) {
-                float r[3] = {0, 0, 0};
-                r[(a + 1) % 3] = -float(spin[(a + 2) % 3]);
-                r[(a + 2) % 3] = float(spin[(a + 1) % 3]);
-                hp.c[a].push_back({r[0], r[1], r[2]});
-              }
+            if (hp.columns.affine) {
+              Vec3f c[3];
+              spin_affine(spin[0], spin[1], spin[2], c);
+              for (int a = 0; a < 3; ++a) hp.c[a].push_back(c[a]);
+            }
           };
           bool placed = false;
           for (size_t b = 0; b < s.bubbles.size() && !placed; ++b)

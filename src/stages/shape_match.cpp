@@ -6,6 +6,7 @@
 #include "floe/stages.hpp"
 #include "kernels/obstacles_k.hpp"
 #include "kernels/shape_match_k.hpp"
+#include "kernels/transfer_k.hpp"
 
 namespace floe {
 
@@ -80,10 +81,9 @@ void shape_match(Simulation& sim, double dt) {
     // APIC: a body moving rigidly carries its spin into p2g as the gradient
     // [omega]x of its velocity; other rules keep the gradient g2p read.
     if (affine && t.rule == VelocityRule::rigid_motion) {
-      const Vec3d& w = t.omega;
-      P.c[0][p] = Vec3f{0.0f, float(-w.z), float(w.y)};
-      P.c[1][p] = Vec3f{float(w.z), 0.0f, float(-w.x)};
-      P.c[2][p] = Vec3f{float(-w.y), float(w.x), 0.0f};
+      Vec3f c[3];
+      spin_affine(t.omega.x, t.omega.y, t.omega.z, c);
+      for (int a = 0; a < 3; ++a) P.c[a][p] = c[a];
     }
   });
 }
