@@ -4,6 +4,7 @@
 #include <hdf5.h>
 
 #include <cstdint>
+#include <stdexcept>
 
 #include <string>
 #include <vector>
@@ -16,6 +17,20 @@ void check(herr_t e, const std::string& what);
 /// \brief What a failed write's message adds: the free space of the file
 /// system that holds `path`, "no space left on device" when under 1 MiB.
 std::string space_note(const std::string& path);
+
+/// \brief Runs write(), every HDF5 call that makes the file `tmp` (a frame or a
+/// checkpoint under its temporary name); when one fails, throws again naming the
+/// kind, the file and the space left, and that the earlier ones are whole (they
+/// were renamed into place before this one began).
+template <class F>
+void writing(const char* kind, const std::string& tmp, F&& write) {
+  try {
+    write();
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(std::string("writing ") + kind + " " + tmp + ": " + e.what() +
+                             space_note(tmp) + "; the " + kind + "s before it are whole");
+  }
+}
 
 /// \brief Writes this rank's rows [offset, offset + n) of a global (total x cols)
 /// dataset `name` under `group` (collective through dxpl).

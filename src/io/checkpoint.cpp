@@ -222,65 +222,62 @@ void write_checkpoint(Simulation& sim, const std::string& out, int keep) {
   std::vector<long long> counts(sim.dec.size);
   MPI_Allgather(&n, 1, MPI_LONG_LONG, counts.data(), 1, MPI_LONG_LONG, comm);
 
-  hid_t file = h5::open_parallel(tmp, comm, true);
-  if (file < 0) throw std::runtime_error("HDF5: cannot create " + tmp);
-  hid_t dxpl = H5Pcreate(H5P_DATASET_XFER);
-  H5Pset_dxpl_mpio(dxpl, H5FD_MPIO_COLLECTIVE);
-  hid_t g = H5Gcreate2(file, "particles", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  h5::Checksums sums;
-  for_each_stored_column(hp, [&](const char* name, hid_t type, int cols, auto& col) {
-    try {
+  h5::writing("checkpoint", tmp, [&] {
+    hid_t file = h5::open_parallel(tmp, comm, true);
+    if (file < 0) throw std::runtime_error("HDF5: cannot create " + tmp);
+    hid_t dxpl = H5Pcreate(H5P_DATASET_XFER);
+    H5Pset_dxpl_mpio(dxpl, H5FD_MPIO_COLLECTIVE);
+    hid_t g = H5Gcreate2(file, "particles", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    h5::Checksums sums;
+    for_each_stored_column(hp, [&](const char* name, hid_t type, int cols, auto& col) {
       h5::write_rows(g, name, type, col.data(), total, offset, n, cols, dxpl);
-    } catch (const std::runtime_error& e) {
-      throw std::runtime_error("writing checkpoint " + tmp + ": " + e.what() +
-                               h5::space_note(tmp) + "; the checkpoints before it are whole");
-    }
-    sums.add(std::string("/particles/") + name, h5::row_checksum(col.data(), offset, n, sizeof(col[0])));
+      sums.add(std::string("/particles/") + name, h5::row_checksum(col.data(), offset, n, sizeof(col[0])));
+    });
+    // Every rank writes the same small tables; rank 0's rows are the ones kept
+    // (and summed).
+    bool first = sim.dec.rank == 0;
+    auto table = [&](const char* name, const auto* data, long long rows, size_t row_bytes) {
+      sums.add(name, first ? h5::row_checksum(data, 0, rows, row_bytes) : 0);
+    };
+    h5::write_rows(g, "rank_counts", H5T_NATIVE_INT64, counts.data(), sim.dec.size, 0,
+                   first ? sim.dec.size : 0, 1, dxpl);
+    table("/particles/rank_counts", counts.data(), sim.dec.size, sizeof(long long));
+    // Where the cut planes were (they follow the work): a restart on as many
+    // ranks takes the same boxes, and so continues bit for bit.
+    std::vector<int> cuts;
+    for (int a = 0; a < 3; ++a)
+      cuts.insert(cuts.end(), sim.dec.counts[a].begin(), sim.dec.counts[a].end());
+    long long nc = (long long)cuts.size();
+    h5::write_rows(g, "cuts", H5T_NATIVE_INT, cuts.data(), nc, 0, first ? nc : 0, 1, dxpl);
+    h5::write_rows(g, "rank_grid", H5T_NATIVE_INT, sim.dec.dims.data(), 3, 0, first ? 3 : 0, 1, dxpl);
+    table("/particles/cuts", cuts.data(), nc, sizeof(int));
+    table("/particles/rank_grid", sim.dec.dims.data(), 3, sizeof(int));
+    H5Gclose(g);
+    g = H5Gcreate2(file, "grid", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    H5Gclose(g);
+    pressure_io(sim, file, dxpl, true, sums);
+    std::vector<double> bodies = pack_bodies(sim.bodies);
+    long long nb = (long long)sim.bodies.size();
+    h5::write_rows(file, "bodies", H5T_NATIVE_DOUBLE, bodies.data(), nb, 0, first ? nb : 0,
+                   kBodyState, dxpl);
+    table("/bodies", bodies.data(), nb, kBodyState * sizeof(double));
+    sums.reduce(comm);
+    sums.write(file);
+    long long step = sim.step, melted = sim.report.melted, released = sim.report.released;
+    int frame = sim.frame, version = kFormatVersion, ranks = sim.dec.size;
+    h5::write_string(file, "format", kFormat);
+    h5::write_attribute(file, "format_version", H5T_NATIVE_INT, &version);
+    h5::write_string(file, "scene_hash", sim.scene.text_hash);
+    write_provenance(file, sim.scene);
+    h5::write_attribute(file, "time", H5T_NATIVE_DOUBLE, &sim.time);
+    h5::write_attribute(file, "step", H5T_NATIVE_INT64, &step);
+    h5::write_attribute(file, "frame", H5T_NATIVE_INT, &frame);
+    h5::write_attribute(file, "ranks", H5T_NATIVE_INT, &ranks);
+    h5::write_attribute(file, "melted", H5T_NATIVE_INT64, &melted);
+    h5::write_attribute(file, "released", H5T_NATIVE_INT64, &released);
+    H5Pclose(dxpl);
+    h5::check(H5Fclose(file), "closing " + tmp);
   });
-  // Every rank writes the same small tables; rank 0's rows are the ones kept
-  // (and summed).
-  bool first = sim.dec.rank == 0;
-  auto table = [&](const char* name, const auto* data, long long rows, size_t row_bytes) {
-    sums.add(name, first ? h5::row_checksum(data, 0, rows, row_bytes) : 0);
-  };
-  h5::write_rows(g, "rank_counts", H5T_NATIVE_INT64, counts.data(), sim.dec.size, 0,
-                 first ? sim.dec.size : 0, 1, dxpl);
-  table("/particles/rank_counts", counts.data(), sim.dec.size, sizeof(long long));
-  // Where the cut planes were (they follow the work): a restart on as many
-  // ranks takes the same boxes, and so continues bit for bit.
-  std::vector<int> cuts;
-  for (int a = 0; a < 3; ++a)
-    cuts.insert(cuts.end(), sim.dec.counts[a].begin(), sim.dec.counts[a].end());
-  long long nc = (long long)cuts.size();
-  h5::write_rows(g, "cuts", H5T_NATIVE_INT, cuts.data(), nc, 0, first ? nc : 0, 1, dxpl);
-  h5::write_rows(g, "rank_grid", H5T_NATIVE_INT, sim.dec.dims.data(), 3, 0, first ? 3 : 0, 1, dxpl);
-  table("/particles/cuts", cuts.data(), nc, sizeof(int));
-  table("/particles/rank_grid", sim.dec.dims.data(), 3, sizeof(int));
-  H5Gclose(g);
-  g = H5Gcreate2(file, "grid", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  H5Gclose(g);
-  pressure_io(sim, file, dxpl, true, sums);
-  std::vector<double> bodies = pack_bodies(sim.bodies);
-  long long nb = (long long)sim.bodies.size();
-  h5::write_rows(file, "bodies", H5T_NATIVE_DOUBLE, bodies.data(), nb, 0, first ? nb : 0,
-                 kBodyState, dxpl);
-  table("/bodies", bodies.data(), nb, kBodyState * sizeof(double));
-  sums.reduce(comm);
-  sums.write(file);
-  long long step = sim.step, melted = sim.report.melted, released = sim.report.released;
-  int frame = sim.frame, version = kFormatVersion, ranks = sim.dec.size;
-  h5::write_string(file, "format", kFormat);
-  h5::write_attribute(file, "format_version", H5T_NATIVE_INT, &version);
-  h5::write_string(file, "scene_hash", sim.scene.text_hash);
-  write_provenance(file, sim.scene);
-  h5::write_attribute(file, "time", H5T_NATIVE_DOUBLE, &sim.time);
-  h5::write_attribute(file, "step", H5T_NATIVE_INT64, &step);
-  h5::write_attribute(file, "frame", H5T_NATIVE_INT, &frame);
-  h5::write_attribute(file, "ranks", H5T_NATIVE_INT, &ranks);
-  h5::write_attribute(file, "melted", H5T_NATIVE_INT64, &melted);
-  h5::write_attribute(file, "released", H5T_NATIVE_INT64, &released);
-  H5Pclose(dxpl);
-  h5::check(H5Fclose(file), "closing " + tmp);
   MPI_Barrier(comm);
   if (sim.dec.rank == 0) {
     fs::rename(tmp, path);

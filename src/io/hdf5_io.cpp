@@ -1,8 +1,8 @@
 #include "floe/hdf5_io.hpp"
 
-#include <cstdio>
 #include <sys/statvfs.h>
 
+#include <cstdio>
 #include <cstring>
 #include <stdexcept>
 
@@ -167,9 +167,7 @@ std::uint64_t mix(std::uint64_t z) {
   z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
   return z ^ (z >> 31);
 }
-}  // namespace
 
-namespace {
 /// Each row on its own (rows add in any order): its words folded by a multiply
 /// each, its index and length in, one full mix at the end. `Bytes` fixed (the
 /// common row sizes, unrolled) or 0 (any, from row_bytes).

@@ -134,50 +134,47 @@ void FrameWriter::write_snapshot(const Snapshot& shot) {
   const HostParticles& hp = shot.particles;
   const long long n = hp.size(), offset = shot.offset, total = shot.total;
   std::string final_path = frame_path(shot.frame), tmp = final_path + ".tmp";
-  hid_t file = h5::open_parallel(tmp, comm_, true);
-  if (file < 0) throw std::runtime_error("HDF5: cannot create " + tmp);
-  hid_t dxpl = H5Pcreate(H5P_DATASET_XFER);
-  H5Pset_dxpl_mpio(dxpl, H5FD_MPIO_COLLECTIVE);
-  hid_t g = H5Gcreate2(file, "particles", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  // Each particle column with its checksum (h5::Checksums), which read_frame verifies.
-  h5::Checksums sums;
-  auto column = [&](const char* name, hid_t type, const auto& col, int cols) {
-    try {
+  h5::writing("frame", tmp, [&] {
+    hid_t file = h5::open_parallel(tmp, comm_, true);
+    if (file < 0) throw std::runtime_error("HDF5: cannot create " + tmp);
+    hid_t dxpl = H5Pcreate(H5P_DATASET_XFER);
+    H5Pset_dxpl_mpio(dxpl, H5FD_MPIO_COLLECTIVE);
+    hid_t g = H5Gcreate2(file, "particles", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    // Each particle column with its checksum (h5::Checksums), which read_frame verifies.
+    h5::Checksums sums;
+    auto column = [&](const char* name, hid_t type, const auto& col, int cols) {
       h5::write_rows(g, name, type, col.data(), total, offset, n, cols, dxpl);
-    } catch (const std::runtime_error& e) {
-      throw std::runtime_error("writing frame " + tmp + ": " + e.what() + h5::space_note(tmp) +
-                               "; the frames before it are whole");
-    }
-    sums.add(std::string("/particles/") + name, h5::row_checksum(col.data(), offset, n, sizeof(col[0])));
-  };
-  column("position", H5T_NATIVE_FLOAT, hp.x, 3);
-  column("velocity", H5T_NATIVE_FLOAT, hp.v, 3);
-  column("material", H5T_NATIVE_INT32, hp.material, 1);
-  column("id", H5T_NATIVE_INT64, hp.id, 1);
-  if (has_bodies_) column("body", H5T_NATIVE_INT32, hp.body, 1);
-  if (has_heat_) column("temperature", H5T_NATIVE_FLOAT, hp.temperature, 1);
-  H5Gclose(g);
-  sums.reduce(comm_);
-  sums.write(file);
-  if (!shot.fields.empty()) {
-    // Cell-centred fields, each rank its box: ParaView shows them beside the particles.
-    g = H5Gcreate2(file, "fields", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    for (const CellField& f : shot.fields)
-      h5::write_box(g, f.name.c_str(), f.values.data(), scene_->cells.data(), shot.lo, shot.count,
-                    f.components, dxpl);
+      sums.add(std::string("/particles/") + name, h5::row_checksum(col.data(), offset, n, sizeof(col[0])));
+    };
+    column("position", H5T_NATIVE_FLOAT, hp.x, 3);
+    column("velocity", H5T_NATIVE_FLOAT, hp.v, 3);
+    column("material", H5T_NATIVE_INT32, hp.material, 1);
+    column("id", H5T_NATIVE_INT64, hp.id, 1);
+    if (has_bodies_) column("body", H5T_NATIVE_INT32, hp.body, 1);
+    if (has_heat_) column("temperature", H5T_NATIVE_FLOAT, hp.temperature, 1);
     H5Gclose(g);
-  }
-  long long step = shot.step;
-  h5::write_attribute(file, "time", H5T_NATIVE_DOUBLE, &shot.time);
-  h5::write_attribute(file, "step", H5T_NATIVE_INT64, &step);
-  h5::write_string(file, "scene_hash", scene_->text_hash);
-  h5::write_string(file, "version", "floe 0.1.0");
-  int format = kFrameFormat;
-  h5::write_attribute(file, "format_version", H5T_NATIVE_INT, &format);
-  write_provenance(file, *scene_);
-  write_scene_facts(file, *scene_);
-  H5Pclose(dxpl);
-  h5::check(H5Fclose(file), "H5Fclose");
+    sums.reduce(comm_);
+    sums.write(file);
+    if (!shot.fields.empty()) {
+      // Cell-centred fields, each rank its box: ParaView shows them beside the particles.
+      g = H5Gcreate2(file, "fields", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+      for (const CellField& f : shot.fields)
+        h5::write_box(g, f.name.c_str(), f.values.data(), scene_->cells.data(), shot.lo, shot.count,
+                      f.components, dxpl);
+      H5Gclose(g);
+    }
+    long long step = shot.step;
+    h5::write_attribute(file, "time", H5T_NATIVE_DOUBLE, &shot.time);
+    h5::write_attribute(file, "step", H5T_NATIVE_INT64, &step);
+    h5::write_string(file, "scene_hash", scene_->text_hash);
+    h5::write_string(file, "version", "floe 0.1.0");
+    int format = kFrameFormat;
+    h5::write_attribute(file, "format_version", H5T_NATIVE_INT, &format);
+    write_provenance(file, *scene_);
+    write_scene_facts(file, *scene_);
+    H5Pclose(dxpl);
+    h5::check(H5Fclose(file), "H5Fclose");
+  });
   MPI_Barrier(comm_);
   if (rank_ == 0) {
     fs::rename(tmp, final_path);
