@@ -59,12 +59,12 @@ find_package(PNG REQUIRED)
 
 # --- the library --------------------------------------------------------------
 # Sources that launch kernels through parallel_for: compiled by nvcc when the
-# CUDA backend is on (the kernels are written once, see include/floe/exec.hpp).
+# CUDA backend is on (the kernels are written once, see src/backend/exec.hpp).
 set(FLOE_KERNEL_SOURCES
   src/backend/memory.cpp
   src/backend/exec.cpp
-  src/setup/particles.cpp
-  src/setup/grid.cpp
+  src/model/particles.cpp
+  src/state/make_grid.cpp
   src/setup/seed.cpp
   src/setup/seed_lattice.cpp
   src/stages/sort_particles.cpp
@@ -77,35 +77,43 @@ set(FLOE_KERNEL_SOURCES
   src/solvers/multigrid.cpp
   src/stages/extrapolate_velocity.cpp
   src/stages/g2p_advect.cpp
-  src/driver/diagnostics.cpp
-  src/setup/body_sums.cpp
+  src/state/measure.cpp
+  src/stages/body_sums.cpp
   src/stages/diffuse_heat.cpp
   src/stages/melt.cpp
   src/stages/shape_match.cpp
-  src/stages/virtual_boundary.cpp
-  src/stages/prevent_penetration.cpp
+  src/stages/contact/virtual_boundary.cpp
+  src/stages/contact/passes.cpp
+  src/stages/contact/walls.cpp
+  src/stages/contact/bodies.cpp
+  src/stages/contact/prevent_penetration.cpp
   src/stages/release_immiscible.cpp
-  src/driver/balance.cpp
+  src/decomposition/balance.cpp
   src/io/probes.cpp
-  decomposition/halo.cpp
-  decomposition/migrate.cpp)
+  src/decomposition/halo.cpp
+  src/decomposition/migrate.cpp)
 set(FLOE_HOST_SOURCES
-  src/setup/scene.cpp
+  src/model/scene.cpp
+  src/setup/scene_file.cpp
+  src/setup/scene_matter.cpp
+  src/setup/scene_settings.cpp
   src/driver/invariants.cpp
   src/io/hdf5_io.cpp
   src/io/checkpoint.cpp
   src/tools/metrics.cpp
   src/tools/study.cpp
   src/tools/surface.cpp
-  src/tools/render.cpp
-  src/tools/mesh.cpp
+  src/io/render.cpp
+  src/model/mesh.cpp
   src/solvers/cell_solver.cpp
   src/solvers/petsc_pressure.cpp
-  src/backend/scatter.cpp
+  src/kernels/scatter.cpp
   src/driver/pipeline.cpp
   src/stages/migrate.cpp
-  src/setup/simulation.cpp
-  src/setup/bodies.cpp
+  src/state/simulation.cpp
+  src/setup/make_simulation.cpp
+  src/setup/rebalance.cpp
+  src/model/bodies.cpp
   src/io/output.cpp
   src/io/output_lock.cpp
   src/driver/run.cpp
@@ -113,11 +121,11 @@ set(FLOE_HOST_SOURCES
   src/driver/preflight.cpp
   src/driver/args.cpp
   src/io/provenance.cpp
-  decomposition/decomposition.cpp)
+  src/decomposition/decomposition.cpp)
 
 # A kernel launched from a host-only source compiles and then throws on the GPU
 # at run time ("cuda launch from a host-only file"): stop here instead.
-foreach(_src ${FLOE_HOST_SOURCES} src/driver/main.cpp)
+foreach(_src ${FLOE_HOST_SOURCES} src/main.cpp)
   file(READ ${_src} _text)
   string(REGEX MATCH "parallel_for\\(|FLOE_LAMBDA|FLOE_FOR\\(|FLOE_SUM\\(|stepped_for\\(|sum_by_key<" _launch "${_text}")
   if(_launch)
@@ -128,7 +136,7 @@ endforeach()
 
 add_library(floe_lib STATIC ${FLOE_KERNEL_SOURCES} ${FLOE_HOST_SOURCES})
 set_target_properties(floe_lib PROPERTIES OUTPUT_NAME floe)
-target_include_directories(floe_lib PUBLIC include ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(floe_lib PUBLIC src)
 target_include_directories(floe_lib PUBLIC ${HDF5_C_INCLUDE_DIRS})
 target_compile_definitions(floe_lib PUBLIC ${HDF5_C_DEFINITIONS})
 # Where floe study finds scripts/plot_study.py (FLOE_SOURCE_DIR overrides it).
@@ -179,7 +187,7 @@ endif()
 set_source_files_properties(src/io/provenance.cpp PROPERTIES COMPILE_DEFINITIONS
   "FLOE_VERSION=\"${PROJECT_VERSION}\";FLOE_HOST_ARCH=\"${FLOE_HOST_ARCH}\";FLOE_CUDA_ARCHITECTURES=\"${_floe_cuda_arch}\"")
 
-add_executable(floe src/driver/main.cpp)
+add_executable(floe src/main.cpp)
 target_link_libraries(floe PRIVATE floe_lib)
 
 # --- tests ----------------------------------------------------------------------

@@ -7,7 +7,8 @@
 #include <filesystem>
 #include <sstream>
 
-#include "floe/stages.hpp"
+#include "setup/scene_file.hpp"
+#include "stages/stages.hpp"
 
 namespace floe::test {
 

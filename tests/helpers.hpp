@@ -5,9 +5,9 @@
 
 #include <string>
 
-#include "floe/run.hpp"
-#include "floe/scene.hpp"
-#include "floe/simulation.hpp"
+#include "driver/run.hpp"
+#include "model/scene.hpp"
+#include "state/simulation.hpp"
 
 namespace floe::test {
 

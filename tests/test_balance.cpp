@@ -11,10 +11,11 @@
 #include <filesystem>
 #include <functional>
 
-#include "floe/balance.hpp"
-#include "floe/checkpoint.hpp"
-#include "floe/run.hpp"
+#include "setup/rebalance.hpp"
+#include "io/checkpoint.hpp"
+#include "driver/run.hpp"
 #include "helpers.hpp"
+#include "setup/make_simulation.hpp"
 
 namespace fs = std::filesystem;
 
@@ -101,12 +102,16 @@ TEST(Balance, TheImbalanceAheadIsThatOfTheParticlesMovedOn) {
   floe::HostParticles hp = floe::to_host(sim.particles);
   for (auto& v : hp.v) v = {2.0f, -1.0f, 0.0f};
   sim.particles.v.from_host(hp.v);
-  double ahead = floe::particle_imbalance(sim, dims, cuts, 0.05);
+  double ahead =
+      floe::particle_imbalance(sim.exec, sim.dec, sim.particles, sim.scene.h, dims, cuts, 0.05);
   for (auto& x : hp.x) x = {x.x + 2.0f * 0.05f, x.y - 1.0f * 0.05f, x.z};
   sim.particles.x.from_host(hp.x);
-  double there = floe::particle_imbalance(sim, dims, cuts);
+  double there =
+      floe::particle_imbalance(sim.exec, sim.dec, sim.particles, sim.scene.h, dims, cuts);
   EXPECT_NEAR(ahead, there, 1e-3);  // float positions moved on against double sums
-  EXPECT_GT(std::abs(ahead - floe::particle_imbalance(sim, dims, cuts, -0.05)), 0.05)
+  EXPECT_GT(std::abs(ahead - floe::particle_imbalance(sim.exec, sim.dec, sim.particles, sim.scene.h,
+                                                      dims, cuts, -0.05)),
+            0.05)
       << "the move must change the count for the comparison to test anything";
 }
 
@@ -116,7 +121,7 @@ TEST(Balance, ARecutKeepsEveryParticleWhereItWasAndEvensTheRanks) {
   floe::Scene s = dam_break({"domain.balance.start=false"});
   floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
   Census before = census(sim);
-  double uneven = floe::rank_balance(sim).particle_ratio();
+  double uneven = floe::rank_balance(sim.dec, sim.particles.size()).particle_ratio();
   ASSERT_TRUE(floe::rebalance(sim));
   Census after = census(sim);
   EXPECT_EQ(after.count, before.count);
@@ -128,8 +133,10 @@ TEST(Balance, ARecutKeepsEveryParticleWhereItWasAndEvensTheRanks) {
                           after.by_id.size() * sizeof(after.by_id[0])),
               0);
   }
-  double even = floe::rank_balance(sim).particle_ratio();
-  EXPECT_DOUBLE_EQ(floe::particle_imbalance(sim, sim.dec.dims, sim.dec.counts), even);
+  double even = floe::rank_balance(sim.dec, sim.particles.size()).particle_ratio();
+  EXPECT_DOUBLE_EQ(floe::particle_imbalance(sim.exec, sim.dec, sim.particles, sim.scene.h,
+                                            sim.dec.dims, sim.dec.counts),
+                   even);
   EXPECT_GT(uneven, 1.5);
   // Up to 4 ranks the planes even them out; on 8 (4 x 2 x 1 on these 24 x 16 x 8
   // cells) the 4 cells a rank needs on a cut axis hold a box on x back.

@@ -4,11 +4,13 @@
 #include <algorithm>
 #include <cmath>
 
-#include "floe/body_sums.hpp"
-#include "floe/pipeline.hpp"
-#include "floe/run.hpp"
+#include "stages/body_sums.hpp"
+#include "driver/pipeline.hpp"
+#include "driver/run.hpp"
 #include "helpers.hpp"
 #include "kernels/shape_match_k.hpp"
+#include "setup/make_simulation.hpp"
+#include "setup/scene_file.hpp"
 
 namespace {
 

@@ -14,12 +14,14 @@
 
 #include <hdf5.h>
 
-#include "floe/checkpoint.hpp"
-#include "floe/hdf5_io.hpp"
-#include "floe/output.hpp"
-#include "floe/output_lock.hpp"
-#include "floe/run.hpp"
+#include "io/checkpoint.hpp"
+#include "io/hdf5_io.hpp"
+#include "io/output.hpp"
+#include "io/output_lock.hpp"
+#include "driver/run.hpp"
 #include "helpers.hpp"
+#include "setup/make_simulation.hpp"
+#include "setup/scene_file.hpp"
 
 namespace fs = std::filesystem;
 

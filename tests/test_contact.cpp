@@ -7,9 +7,10 @@
 #include <Eigen/Dense>
 #include <cmath>
 
-#include "floe/invariants.hpp"
-#include "floe/run.hpp"
+#include "driver/invariants.hpp"
+#include "driver/run.hpp"
 #include "helpers.hpp"
+#include "setup/make_simulation.hpp"
 
 namespace {
 

@@ -7,11 +7,13 @@
 #include <fstream>
 #include <map>
 
-#include "floe/hdf5_io.hpp"
-#include "floe/output.hpp"
-#include "floe/provenance.hpp"
-#include "floe/run.hpp"
+#include "io/hdf5_io.hpp"
+#include "io/output.hpp"
+#include "io/provenance.hpp"
+#include "driver/run.hpp"
 #include "helpers.hpp"
+#include "setup/make_simulation.hpp"
+#include "setup/scene_file.hpp"
 
 namespace {
 

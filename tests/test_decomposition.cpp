@@ -6,8 +6,10 @@
 
 #include "decomposition/halo.hpp"
 #include "decomposition/migrate.hpp"
-#include "floe/stages.hpp"
+#include "setup/make_simulation.hpp"
+#include "stages/stages.hpp"
 #include "helpers.hpp"
+#include "state/make_grid.hpp"
 
 namespace {
 

@@ -5,9 +5,11 @@
 #include <Eigen/Dense>
 #include <sstream>
 
-#include "floe/pipeline.hpp"
-#include "floe/run.hpp"
+#include "driver/pipeline.hpp"
+#include "driver/run.hpp"
 #include "helpers.hpp"
+#include "setup/make_simulation.hpp"
+#include "setup/scene_file.hpp"
 
 namespace {
 

@@ -3,8 +3,8 @@
 
 #include <cmath>
 
-#include "floe/mesh.hpp"
-#include "floe/scene.hpp"
+#include "model/mesh.hpp"
+#include "model/scene.hpp"
 #include "helpers.hpp"
 
 namespace {

@@ -7,9 +7,10 @@
 #include <random>
 #include <vector>
 
-#include "floe/multigrid.hpp"
-#include "floe/scan.hpp"
-#include "floe/stages.hpp"
+#include "solvers/multigrid.hpp"
+#include "backend/scan.hpp"
+#include "setup/make_simulation.hpp"
+#include "stages/stages.hpp"
 #include "helpers.hpp"
 
 namespace {

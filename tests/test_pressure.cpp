@@ -5,9 +5,10 @@
 #include <cmath>
 #include <random>
 
-#include "floe/pipeline.hpp"
-#include "floe/run.hpp"
-#include "floe/stages.hpp"
+#include "driver/pipeline.hpp"
+#include "driver/run.hpp"
+#include "setup/make_simulation.hpp"
+#include "stages/stages.hpp"
 #include "helpers.hpp"
 
 namespace {

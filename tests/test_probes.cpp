@@ -11,11 +11,13 @@
 #include <fstream>
 #include <sstream>
 
-#include "floe/checkpoint.hpp"
-#include "floe/output.hpp"
-#include "floe/probes.hpp"
-#include "floe/run.hpp"
+#include "io/checkpoint.hpp"
+#include "io/output.hpp"
+#include "io/probes.hpp"
+#include "driver/run.hpp"
 #include "helpers.hpp"
+#include "setup/make_simulation.hpp"
+#include "setup/scene_file.hpp"
 
 namespace fs = std::filesystem;
 

@@ -4,8 +4,9 @@
 #include <filesystem>
 #include <fstream>
 
-#include "floe/scene.hpp"
+#include "model/scene.hpp"
 #include "helpers.hpp"
+#include "setup/scene_file.hpp"
 
 using floe::SceneError;
 using floe::test::scene_from;

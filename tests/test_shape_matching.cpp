@@ -4,12 +4,14 @@
 
 #include <random>
 
-#include "floe/bodies.hpp"
-#include "floe/body_sums.hpp"
-#include "floe/pipeline.hpp"
-#include "floe/run.hpp"
-#include "floe/shape_math.hpp"
-#include "floe/stages.hpp"
+#include "model/bodies.hpp"
+#include "setup/make_simulation.hpp"
+#include "setup/scene_file.hpp"
+#include "stages/body_sums.hpp"
+#include "driver/pipeline.hpp"
+#include "driver/run.hpp"
+#include "model/shape_math.hpp"
+#include "stages/stages.hpp"
 #include "helpers.hpp"
 #include "kernels/shape_match_k.hpp"
 

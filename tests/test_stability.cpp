@@ -7,9 +7,11 @@
 #include <cmath>
 #include <filesystem>
 
-#include "floe/invariants.hpp"
-#include "floe/run.hpp"
+#include "driver/invariants.hpp"
+#include "driver/run.hpp"
 #include "helpers.hpp"
+#include "setup/make_simulation.hpp"
+#include "setup/scene_file.hpp"
 
 namespace {
 

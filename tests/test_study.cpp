@@ -7,8 +7,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "floe/scene.hpp"
-#include "floe/study.hpp"
+#include "model/scene.hpp"
+#include "tools/study.hpp"
 #include "helpers.hpp"
 
 namespace fs = std::filesystem;

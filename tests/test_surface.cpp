@@ -6,10 +6,12 @@
 #include <cmath>
 #include <filesystem>
 
-#include "floe/output.hpp"
-#include "floe/render.hpp"
-#include "floe/run.hpp"
-#include "floe/surface.hpp"
+#include "io/output.hpp"
+#include "io/render.hpp"
+#include "driver/run.hpp"
+#include "setup/make_simulation.hpp"
+#include "setup/scene_file.hpp"
+#include "tools/surface.hpp"
 #include "helpers.hpp"
 
 namespace fs = std::filesystem;

@@ -6,8 +6,9 @@
 #include <cmath>
 #include <random>
 
-#include "floe/scatter.hpp"
-#include "floe/stages.hpp"
+#include "kernels/scatter.hpp"
+#include "setup/make_simulation.hpp"
+#include "stages/stages.hpp"
 #include "helpers.hpp"
 #include "kernels/transfer_k.hpp"
 

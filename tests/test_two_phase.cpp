@@ -5,9 +5,11 @@
 #include <algorithm>
 #include <cmath>
 
-#include "floe/pipeline.hpp"
-#include "floe/run.hpp"
-#include "floe/stages.hpp"
+#include "driver/pipeline.hpp"
+#include "driver/run.hpp"
+#include "setup/make_simulation.hpp"
+#include "setup/scene_file.hpp"
+#include "stages/stages.hpp"
 #include "helpers.hpp"
 
 namespace {

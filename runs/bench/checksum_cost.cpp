@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <vector>
 
-#include "floe/hdf5_io.hpp"
+#include "io/hdf5_io.hpp"
 
 int main(int argc, char** argv) {
   long long n = argc > 1 ? std::atoll(argv[1]) : 10000000;

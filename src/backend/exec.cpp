@@ -3,9 +3,9 @@
 #include <stdexcept>
 #include <string>
 
-#include "floe/exec.hpp"
+#include "backend/exec.hpp"
 
-#include "src/backend/cuda_check.hpp"
+#include "backend/cuda_check.hpp"
 
 namespace floe {
 

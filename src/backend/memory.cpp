@@ -12,10 +12,10 @@
 #include <string>
 #include <unordered_map>
 
-#include "floe/array.hpp"
-#include "floe/exec.hpp"
+#include "backend/array.hpp"
+#include "backend/exec.hpp"
 
-#include "src/backend/cuda_check.hpp"
+#include "backend/cuda_check.hpp"
 
 namespace floe {
 

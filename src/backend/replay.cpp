@@ -3,7 +3,7 @@
 #include <cstdlib>
 #include <cstring>
 
-#include "floe/exec.hpp"
+#include "backend/exec.hpp"
 
 #if defined(__CUDACC__)
 #include <cuda_runtime.h>

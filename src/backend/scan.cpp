@@ -1,4 +1,4 @@
-#include "floe/scan.hpp"
+#include "backend/scan.hpp"
 
 #if defined(__CUDACC__)
 #include <cub/device/device_scan.cuh>

@@ -1,4 +1,4 @@
-#include "floe/args.hpp"
+#include "driver/args.hpp"
 
 #include <stdexcept>
 

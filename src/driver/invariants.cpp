@@ -1,11 +1,12 @@
 // The invariants of include/floe/invariants.hpp, on host copies of the
 // particles (a checking mode, not a hot path).
-#include "floe/invariants.hpp"
+#include "driver/invariants.hpp"
 
 #include <cmath>
 #include <sstream>
 
 #include "kernels/obstacles_k.hpp"
+#include "state/make_grid.hpp"
 
 namespace floe {
 

@@ -1,4 +1,4 @@
-#include "floe/observers.hpp"
+#include "driver/observers.hpp"
 
 #include <unistd.h>
 
@@ -8,11 +8,11 @@
 #include <iomanip>
 #include <sstream>
 
-#include "floe/body_sums.hpp"
-#include "floe/invariants.hpp"
-#include "floe/output.hpp"
-#include "floe/probes.hpp"
-#include "floe/render.hpp"
+#include "stages/body_sums.hpp"
+#include "driver/invariants.hpp"
+#include "io/output.hpp"
+#include "io/probes.hpp"
+#include "io/render.hpp"
 
 namespace floe {
 

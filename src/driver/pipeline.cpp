@@ -1,9 +1,9 @@
-#include "floe/pipeline.hpp"
+#include "driver/pipeline.hpp"
 
 #include <mpi.h>
 
-#include "floe/comm_clock.hpp"
-#include "floe/stages.hpp"
+#include "decomposition/comm_clock.hpp"
+#include "stages/stages.hpp"
 
 namespace floe {
 

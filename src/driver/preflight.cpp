@@ -5,7 +5,7 @@
 // scene's shapes can seed there (their bounding boxes, an upper bound; the whole box
 // with an air phase) at kBytesPerParticle, both from the run summary's memory peak on the 64^3 dam break
 // (runs/bench/NOTES.md).
-#include "floe/preflight.hpp"
+#include "driver/preflight.hpp"
 
 #include <unistd.h>
 
@@ -16,9 +16,9 @@
 #include <string>
 
 #include "decomposition/decomposition.hpp"
-#include "floe/array.hpp"
-#include "floe/grid.hpp"
-#include "floe/seed_lattice.hpp"
+#include "backend/array.hpp"
+#include "model/grid.hpp"
+#include "setup/seed_lattice.hpp"
 
 namespace floe {
 

@@ -1,4 +1,4 @@
-#include "floe/run.hpp"
+#include "driver/run.hpp"
 
 #include <unistd.h>
 
@@ -11,13 +11,13 @@
 #include <iostream>
 #include <sstream>
 
-#include "floe/balance.hpp"
-#include "floe/checkpoint.hpp"
-#include "floe/comm_clock.hpp"
-#include "floe/observers.hpp"
-#include "floe/output.hpp"
-#include "floe/output_lock.hpp"
-#include "floe/stages.hpp"
+#include "setup/rebalance.hpp"
+#include "io/checkpoint.hpp"
+#include "decomposition/comm_clock.hpp"
+#include "driver/observers.hpp"
+#include "io/output.hpp"
+#include "io/output_lock.hpp"
+#include "stages/stages.hpp"
 
 namespace floe {
 
@@ -59,7 +59,8 @@ void recut_if_due(Simulation& sim, bool periodic, double dt) {
   // No rank can hold more than all the particles, `size` times the mean: an
   // `above` that high turns the trigger off, and the count a step ahead with it.
   if (sim.scene.balance.above >= sim.dec.size) return;
-  if (particle_imbalance(sim, sim.dec.dims, sim.dec.counts, dt) > sim.scene.balance.above)
+  if (particle_imbalance(sim.exec, sim.dec, sim.particles, sim.scene.h, sim.dec.dims,
+                         sim.dec.counts, dt) > sim.scene.balance.above)
     rebalance(sim, dt);
 }
 
@@ -122,7 +123,7 @@ std::string stage_table(Simulation& sim, const RunSummary& s) {
       line += part;
     }
     t << line << "\n";
-    RankBalance b = rank_balance(sim);
+    RankBalance b = rank_balance(sim.dec, sim.particles.size());
     std::snprintf(row, sizeof row,
                   "balance: particles per rank max/mean %.2f (%.0f of %.0f), cells %.2f; "
                   "cut planes moved %d times; rank grid %d x %d x %d at the end\n",
@@ -246,8 +247,12 @@ RunSummary run(Simulation& sim, const RunOptions& opt) {
       double t0 = MPI_Wtime();
       step_or_stop(sim, sum, dt, opt.write, checkpoint, obs);
       ++sum.steps;
-      done = StepDone{frame, dt, 1e3 * (MPI_Wtime() - t0), MPI_Wtime() - wall0,
-                      rank_balance(sim).particle_ratio(), measure(sim)};
+      done = StepDone{frame,
+                      dt,
+                      1e3 * (MPI_Wtime() - t0),
+                      MPI_Wtime() - wall0,
+                      rank_balance(sim.dec, sim.particles.size()).particle_ratio(),
+                      measure(sim)};
       if (!done.totals.finite)
         throw std::runtime_error("NaN or Inf in the particles after step " +
                                  std::to_string(sim.step));

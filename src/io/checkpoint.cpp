@@ -1,14 +1,14 @@
-#include "floe/checkpoint.hpp"
+#include "io/checkpoint.hpp"
 
 #include <algorithm>
 #include <filesystem>
 #include <numeric>
 
-#include "floe/balance.hpp"
-#include "floe/pressure_solver.hpp"
-#include "floe/hdf5_io.hpp"
-#include "floe/provenance.hpp"
-#include "floe/stages.hpp"
+#include "setup/rebalance.hpp"
+#include "solvers/pressure_solver.hpp"
+#include "io/hdf5_io.hpp"
+#include "io/provenance.hpp"
+#include "stages/stages.hpp"
 
 namespace floe {
 

@@ -1,4 +1,4 @@
-#include "floe/hdf5_io.hpp"
+#include "io/hdf5_io.hpp"
 
 #include <sys/statvfs.h>
 

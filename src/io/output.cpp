@@ -1,8 +1,8 @@
-#include "floe/output.hpp"
+#include "io/output.hpp"
 
-#include "floe/hdf5_io.hpp"
-#include "floe/probes.hpp"
-#include "floe/provenance.hpp"
+#include "io/hdf5_io.hpp"
+#include "io/probes.hpp"
+#include "io/provenance.hpp"
 
 #include <hdf5.h>
 

@@ -1,4 +1,4 @@
-#include "floe/output_lock.hpp"
+#include "io/output_lock.hpp"
 
 #include <fcntl.h>
 #include <signal.h>

@@ -1,10 +1,10 @@
-#include "floe/probes.hpp"
+#include "io/probes.hpp"
 
 #include <iomanip>
 #include <sstream>
 #include <stdexcept>
 
-#include "floe/for_each.hpp"
+#include "backend/for_each.hpp"
 #include "kernels/sample_k.hpp"
 
 namespace floe {

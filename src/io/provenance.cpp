@@ -1,4 +1,4 @@
-#include "floe/provenance.hpp"
+#include "io/provenance.hpp"
 
 #include <hdf5.h>
 #include <mpi.h>
@@ -7,8 +7,8 @@
 
 #include <sstream>
 
-#include "floe/hdf5_io.hpp"
-#include "floe/scene.hpp"
+#include "io/hdf5_io.hpp"
+#include "model/scene.hpp"
 #include "floe_git_version.hpp"
 
 namespace floe {

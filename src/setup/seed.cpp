@@ -5,8 +5,10 @@
 #include <cmath>
 #include <cstdint>
 
-#include "floe/seed_lattice.hpp"
-#include "floe/simulation.hpp"
+#include "setup/seed_lattice.hpp"
+#include "setup/make_simulation.hpp"
+#include "state/make_grid.hpp"
+#include "state/simulation.hpp"
 #include "kernels/obstacles_k.hpp"
 #include "kernels/transfer_k.hpp"
 

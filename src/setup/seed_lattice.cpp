@@ -1,4 +1,4 @@
-#include "floe/seed_lattice.hpp"
+#include "setup/seed_lattice.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "floe/cell_solver.hpp"
+#include "solvers/cell_solver.hpp"
 
 #include <petscdmda.h>
 #include <petscksp.h>

@@ -1,13 +1,13 @@
-#include "floe/multigrid.hpp"
+#include "solvers/multigrid.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <functional>
 
 #include "decomposition/halo.hpp"
-#include "floe/comm_clock.hpp"
-#include "floe/for_each.hpp"
-#include "floe/scan.hpp"
+#include "decomposition/comm_clock.hpp"
+#include "backend/for_each.hpp"
+#include "backend/scan.hpp"
 #include "kernels/multigrid_k.hpp"
 
 namespace floe {

@@ -4,8 +4,8 @@
 #include <vector>
 
 #include "decomposition/halo.hpp"
-#include "floe/multigrid.hpp"
-#include "floe/pressure_solver.hpp"
+#include "solvers/multigrid.hpp"
+#include "solvers/pressure_solver.hpp"
 
 namespace floe {
 

@@ -1,5 +1,5 @@
-#include "floe/for_each.hpp"
-#include "floe/stages.hpp"
+#include "backend/for_each.hpp"
+#include "stages/stages.hpp"
 #include "kernels/faces_k.hpp"
 
 namespace floe {

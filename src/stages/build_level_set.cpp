@@ -1,6 +1,6 @@
-#include "floe/for_each.hpp"
-#include "floe/scatter.hpp"
-#include "floe/stages.hpp"
+#include "backend/for_each.hpp"
+#include "kernels/scatter.hpp"
+#include "stages/stages.hpp"
 #include "kernels/transfer_k.hpp"
 
 namespace floe {

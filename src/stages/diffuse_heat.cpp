@@ -6,11 +6,11 @@
 #include <array>
 #include <stdexcept>
 
-#include "floe/cell_solver.hpp"
+#include "solvers/cell_solver.hpp"
 #include "kernels/heat_k.hpp"
-#include "floe/scatter.hpp"
-#include "floe/for_each.hpp"
-#include "floe/stages.hpp"
+#include "kernels/scatter.hpp"
+#include "backend/for_each.hpp"
+#include "stages/stages.hpp"
 #include "kernels/faces_k.hpp"
 #include "kernels/transfer_k.hpp"
 

@@ -2,8 +2,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "floe/for_each.hpp"
-#include "floe/stages.hpp"
+#include "backend/for_each.hpp"
+#include "stages/stages.hpp"
 #include "kernels/extrapolate_k.hpp"
 
 namespace floe {

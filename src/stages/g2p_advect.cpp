@@ -2,10 +2,11 @@
 // the velocity the move starts from (RK2's first stage) is the grid velocity
 // g2p has just read at the same point, so it is not sampled twice, and each
 // particle is read and written once.
-#include "floe/for_each.hpp"
-#include "floe/stages.hpp"
+#include "backend/for_each.hpp"
+#include "stages/stages.hpp"
 #include "kernels/obstacles_k.hpp"
 #include "kernels/transfer_k.hpp"
+#include "state/make_grid.hpp"
 
 namespace floe {
 

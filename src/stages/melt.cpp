@@ -1,9 +1,9 @@
 // Sec. 5.3: a solid particle at or above its melting point leaves its body and
 // becomes fluid of the melt material; the bodies' rest data are rebuilt from
 // the members that remain, the same on every rank.
-#include "floe/body_sums.hpp"
-#include "floe/for_each.hpp"
-#include "floe/stages.hpp"
+#include "stages/body_sums.hpp"
+#include "backend/for_each.hpp"
+#include "stages/stages.hpp"
 #include "kernels/heat_k.hpp"
 
 namespace floe {

@@ -1,5 +1,5 @@
 #include "decomposition/migrate.hpp"
-#include "floe/stages.hpp"
+#include "stages/stages.hpp"
 
 namespace floe {
 

@@ -1,10 +1,10 @@
 #include <array>
 #include <stdexcept>
 
-#include "floe/cell_solver.hpp"
-#include "floe/pressure_solver.hpp"
-#include "floe/for_each.hpp"
-#include "floe/stages.hpp"
+#include "solvers/cell_solver.hpp"
+#include "solvers/pressure_solver.hpp"
+#include "backend/for_each.hpp"
+#include "stages/stages.hpp"
 #include "kernels/faces_k.hpp"
 #include "kernels/pressure_k.hpp"
 

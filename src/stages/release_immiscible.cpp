@@ -7,11 +7,12 @@
 // x = x_cm + random(dx); the conservative rule leaves it where it is.
 #include <cmath>
 
-#include "floe/body_sums.hpp"
-#include "floe/for_each.hpp"
-#include "floe/stages.hpp"
+#include "stages/body_sums.hpp"
+#include "backend/for_each.hpp"
+#include "stages/stages.hpp"
 #include "kernels/obstacles_k.hpp"
 #include "kernels/release_k.hpp"
+#include "state/make_grid.hpp"
 
 namespace floe {
 

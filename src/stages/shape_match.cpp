@@ -1,12 +1,13 @@
 #include <algorithm>
 
-#include "floe/bodies.hpp"
-#include "floe/body_sums.hpp"
-#include "floe/for_each.hpp"
-#include "floe/stages.hpp"
+#include "model/bodies.hpp"
+#include "stages/body_sums.hpp"
+#include "backend/for_each.hpp"
+#include "stages/stages.hpp"
 #include "kernels/obstacles_k.hpp"
 #include "kernels/shape_match_k.hpp"
 #include "kernels/transfer_k.hpp"
+#include "state/make_grid.hpp"
 
 namespace floe {
 

@@ -10,9 +10,9 @@
 #include <cub/device/device_radix_sort.cuh>
 #endif
 
-#include "floe/scatter.hpp"
-#include "floe/for_each.hpp"
-#include "floe/stages.hpp"
+#include "kernels/scatter.hpp"
+#include "backend/for_each.hpp"
+#include "stages/stages.hpp"
 #include "kernels/transfer_k.hpp"
 
 namespace floe {

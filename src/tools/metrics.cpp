@@ -1,4 +1,4 @@
-#include "floe/metrics.hpp"
+#include "tools/metrics.hpp"
 
 #include <cmath>
 

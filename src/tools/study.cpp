@@ -1,4 +1,4 @@
-#include "floe/study.hpp"
+#include "tools/study.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -11,11 +11,13 @@
 #include <set>
 #include <sstream>
 
-#include "floe/invariants.hpp"
-#include "floe/metrics.hpp"
-#include "floe/output.hpp"
-#include "floe/run.hpp"
-#include "floe/scene.hpp"
+#include "driver/invariants.hpp"
+#include "setup/make_simulation.hpp"
+#include "setup/scene_file.hpp"
+#include "tools/metrics.hpp"
+#include "io/output.hpp"
+#include "driver/run.hpp"
+#include "model/scene.hpp"
 
 namespace floe {
 

@@ -1,4 +1,4 @@
-#include "floe/surface.hpp"
+#include "tools/surface.hpp"
 
 #include <openvdb/openvdb.h>
 #include <openvdb/tools/LevelSetFilter.h>
@@ -13,7 +13,7 @@
 #include <map>
 #include <stdexcept>
 
-#include "floe/output.hpp"
+#include "io/output.hpp"
 
 namespace floe {
 

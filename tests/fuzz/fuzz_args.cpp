@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "floe/args.hpp"
+#include "driver/args.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   std::vector<std::string> words{"floe"};

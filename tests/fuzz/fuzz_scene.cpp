@@ -4,7 +4,9 @@
 #include <cstdint>
 #include <string>
 
-#include "floe/scene.hpp"
+#include "model/scene.hpp"
+
+#include "setup/scene_file.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   std::string text(reinterpret_cast<const char*>(data), size);

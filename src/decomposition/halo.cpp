@@ -1,0 +1,334 @@
+#include "decomposition/halo.hpp"
+
+#include <algorithm>
+#include <cstdlib>
+#include <stdexcept>
+#include <cstring>
+#include <vector>
+
+#if __has_include(<mpi-ext.h>)
+#include <mpi-ext.h>
+#endif
+
+#include "decomposition/comm_clock.hpp"
+#include "backend/for_each.hpp"
+
+namespace floe {
+
+bool mpi_takes_device_memory() {
+  if (const char* f = std::getenv("FLOE_CUDA_AWARE")) return f[0] == '1';
+#if defined(MPIX_CUDA_AWARE_SUPPORT) && MPIX_CUDA_AWARE_SUPPORT
+  return MPIX_Query_cuda_support() == 1;
+#else
+  return false;
+#endif
+}
+
+namespace {
+
+/// Local index range along one axis.
+struct Span {
+  int lo, hi;
+};
+
+/// Layouts a halo keeps: the rounds of one step use about a dozen field sets.
+constexpr size_t kLayouts = 32;
+
+/// Tag of the direction d in {-1, 0, 1}^3: what a rank sends towards d its
+/// neighbour receives from -d.
+int direction_tag(int dx, int dy, int dz) {
+  return 300 + (dx + 1) + 3 * (dy + 1) + 9 * (dz + 1);
+}
+
+/// The segment holding element e of a round (segments sorted by first, none empty).
+FLOE_HD inline int segment_of(const HaloSegment* s, int n, Index e) {
+  int lo = 0, hi = n - 1;
+  while (lo < hi) {
+    int mid = (lo + hi + 1) / 2;
+    if (s[mid].first <= e)
+      lo = mid;
+    else
+      hi = mid - 1;
+  }
+  return lo;
+}
+
+/// `cells` elements between a field (`stride` apart) and a buffer (adjacent):
+/// out to the buffer (pack) or back.
+template <class T>
+void copy_strided(T* field, T* slot, int cells, Index stride, bool pack) {
+  if (pack)
+    for (int i = 0; i < cells; ++i) slot[i] = field[i * stride];
+  else
+    for (int i = 0; i < cells; ++i) field[i * stride] = slot[i];
+}
+
+/// move_segments on the CPU: row by row, the rows spread over the threads. A
+/// row runs along the box's colour_axis (x unless the box is one cell thick in
+/// x), in the buffer's order; a coloured segment's row takes every other cell,
+/// from the first of its colour (LocalBox::colour_index gives the row's first
+/// and tells whether its last slot holds a cell). A kernel per element would
+/// find its segment and divide its index into (i, j, k) for every value: on 2
+/// ranks of the 64^3 dam break that made p2g's one scatter round 14 ms, and the
+/// smoother's coloured rounds about 3.5 ms a step.
+void move_rows_on_host(const GridView& v, const HaloSegment* seg, int nseg, char* buf, bool pack,
+                       bool add) {
+  std::vector<Index> first(nseg + 1, 0);  // each segment's first row among all
+  for (int s = 0; s < nseg; ++s) {
+    const LocalBox& b = seg[s].box;
+    int a = b.colour_axis();
+    first[s + 1] = first[s] + (b.hi[a] > b.lo[a] ? b.count() / (b.hi[a] - b.lo[a]) : 0);
+  }
+  const Index* f = first.data();
+  host_for(first[nseg], [=](Index r) {
+    int s = int(std::upper_bound(f, f + nseg + 1, r) - f) - 1;
+    const HaloSegment& g = seg[s];
+    const LocalBox& box = g.box;
+    Index row = r - f[s];
+    int a = box.colour_axis(), n = box.hi[a] - box.lo[a];
+    Index stride = a == 0 ? 1 : (a == 1 ? Index(v.ex[0]) : Index(v.ex[0]) * v.ex[1]);
+    int slots = n, cells = n;
+    Index start = 0, last = 0;
+    if (g.colour < 0) {
+      start = box.field_index(v, row * n);
+    } else {
+      slots = (n + 1) / 2;
+      if (!box.colour_index(v, row * slots, g.colour, start)) return;  // one cell, the other colour
+      cells = slots - (box.colour_index(v, row * slots + slots - 1, g.colour, last) ? 0 : 1);
+      stride *= 2;
+    }
+    char* field = g.field + g.bytes * start;
+    char* slot = buf + g.offset + g.bytes * (row * slots);
+    if (stride == 1 && !add) {
+      if (pack)
+        std::memcpy(slot, field, size_t(g.bytes) * cells);
+      else
+        std::memcpy(field, slot, size_t(g.bytes) * cells);
+    } else if (add) {  // scatter_add: doubles, uncoloured
+      double* to = reinterpret_cast<double*>(field);
+      const double* from = reinterpret_cast<const double*>(slot);
+      for (int i = 0; i < cells; ++i) to[i * stride] += from[i];
+    } else if (g.bytes == 8) {
+      copy_strided(reinterpret_cast<double*>(field), reinterpret_cast<double*>(slot), cells, stride,
+                   pack);
+    } else {
+      copy_strided(reinterpret_cast<int*>(field), reinterpret_cast<int*>(slot), cells, stride,
+                   pack);
+    }
+  });
+}
+
+/// Moves every element of the segments between the fields and the buffer:
+/// out (pack) or in (unpack, adding where asked: doubles only). A coloured
+/// round's elements are slots, some of them empty (LocalBox::colour_index).
+void move_segments(const Exec& ex, const GridView& v, const HaloSegment* seg, int nseg,
+                   Index elements, char* buf, bool pack, bool add) {
+  if (!ex.on_device()) return move_rows_on_host(v, seg, nseg, buf, pack, add);
+  parallel_for(
+      ex, elements, FLOE_LAMBDA(Index e) {
+        const HaloSegment& s = seg[segment_of(seg, nseg, e)];
+        Index l = e - s.first, cell = 0;
+        if (s.colour < 0)
+          cell = s.box.field_index(v, l);
+        else if (!s.box.colour_index(v, l, s.colour, cell))
+          return;
+        char* field = s.field + s.bytes * cell;
+        char* at = buf + s.offset + s.bytes * l;
+        if (s.bytes == 8) {
+          double* f = reinterpret_cast<double*>(field);
+          double* b = reinterpret_cast<double*>(at);
+          if (pack)
+            *b = *f;
+          else
+            *f = add ? *f + *b : *b;
+        } else {
+          int* f = reinterpret_cast<int*>(field);
+          int* b = reinterpret_cast<int*>(at);
+          if (pack)
+            *b = *f;
+          else
+            *f = *b;
+        }
+      });
+}
+
+}  // namespace
+
+Halo::Halo(const Exec& ex, const Decomposition& dec, const GridView& view)
+    : Halo(ex, dec, view, kGhost, view.lo[0] + view.lo[1] + view.lo[2], true) {}
+
+Halo Halo::faces(const Exec& ex, const Decomposition& dec, const GridView& view, int ghost,
+                 int parity) {
+  return Halo(ex, dec, view, ghost, parity, false);
+}
+
+Halo::Halo(const Exec& ex, const Decomposition& dec, const GridView& view, int ghost, int parity,
+           bool deep)
+    : ex_(ex), comm_(dec.comm), clock_(dec.clock), view_(view) {
+  dev_send_.bind(ex);
+  dev_recv_.bind(ex);
+  staged_ = ex.on_device() && !mpi_takes_device_memory();
+  parity_ =
+      (parity - 3 * ghost) & 1;  // local cell (0, 0, 0) lies `ghost` cells before on each axis
+  build(dec, ghost, deep);
+}
+
+/// The plans: gather and scatter over the grid's kGhost layers (deep), and the
+/// face plan over `ghost` layers.
+void Halo::build(const Decomposition& dec, int ghost, bool deep) {
+  const int G = kGhost;
+  Span own[3], low_ghost[3], high_ghost[3], low_owned[3], high_owned[3];
+  for (int a = 0; a < 3; ++a) {
+    int n = view_.hi[a] - view_.lo[a];
+    int step[3] = {0, 0, 0};
+    step[a] = -1;
+    bool low = dec.neighbour(step[0], step[1], step[2]) != MPI_PROC_NULL;
+    step[a] = 1;
+    bool high = dec.neighbour(step[0], step[1], step[2]) != MPI_PROC_NULL;
+    // Owned along a; at the domain's edge (no neighbour that way) the ghost
+    // layers outside the domain count as this rank's too, so cells there are
+    // summed and mirrored like any other. Neighbours that share this rank's
+    // place on axis a share this span.
+    own[a] = {low ? G : 0, high ? G + n : view_.ex[a]};
+    // Low ghost [0, G), high ghost [G + n, G + n + G + 1): what they mirror of
+    // the neighbours' owned cells.
+    low_ghost[a] = {0, G}, high_ghost[a] = {G + n, view_.ex[a]};
+    low_owned[a] = {G, 2 * G + 1}, high_owned[a] = {n, G + n};
+  }
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        int d[3] = {dx, dy, dz};
+        int peer = dec.neighbour(dx, dy, dz);
+        if ((dx == 0 && dy == 0 && dz == 0) || peer == MPI_PROC_NULL) continue;
+        Link g, s, f;
+        g.peer = s.peer = f.peer = peer;
+        g.send_tag = s.send_tag = f.send_tag = direction_tag(dx, dy, dz);
+        g.recv_tag = s.recv_tag = f.recv_tag = direction_tag(-dx, -dy, -dz);
+        int faces = (dx != 0) + (dy != 0) + (dz != 0);
+        for (int a = 0; a < 3; ++a) {
+          Span gs = own[a], gr = own[a], ss = own[a], sr = own[a];
+          Span fs{ghost, ghost + view_.hi[a] - view_.lo[a]}, fr = fs;
+          if (d[a] < 0) gs = low_owned[a], gr = low_ghost[a], ss = low_ghost[a], sr = low_owned[a];
+          if (d[a] > 0)
+            gs = high_owned[a], gr = high_ghost[a], ss = high_ghost[a], sr = high_owned[a];
+          if (d[a] < 0) fs = {ghost, ghost + 1}, fr = {ghost - 1, ghost};
+          if (d[a] > 0) fs = {fs.hi - 1, fs.hi}, fr = {fr.hi, fr.hi + 1};
+          g.send.lo[a] = gs.lo, g.send.hi[a] = gs.hi, g.recv.lo[a] = gr.lo, g.recv.hi[a] = gr.hi;
+          s.send.lo[a] = ss.lo, s.send.hi[a] = ss.hi, s.recv.lo[a] = sr.lo, s.recv.hi[a] = sr.hi;
+          f.send.lo[a] = fs.lo, f.send.hi[a] = fs.hi, f.recv.lo[a] = fr.lo, f.recv.hi[a] = fr.hi;
+        }
+        if (deep) gather_.push_back(g), scatter_.push_back(s);
+        if (faces == 1) faces_.push_back(f);
+      }
+}
+
+const Halo::Layout& Halo::layout(Plan plan, std::initializer_list<HaloField> fields, int colour) {
+  for (const Layout& l : layouts_) {
+    bool same = l.plan == plan && l.colour == colour && l.fields.size() == fields.size();
+    size_t i = 0;
+    for (const HaloField& f : fields)
+      same = same && l.fields[i].first == f.data && l.fields[i].second == f.bytes, ++i;
+    if (same) return l;
+  }
+  // A field reallocated makes a new layout; the oldest goes.
+  if (layouts_.size() >= kLayouts) layouts_.erase(layouts_.begin());
+  const std::vector<Link>& to = links(plan);
+  Layout l;
+  l.plan = plan;
+  l.colour = colour;
+  // The colour in local indices, which every segment's slots are counted in.
+  int local = colour < 0 ? -1 : (colour + parity_) & 1;
+  for (const HaloField& f : fields) l.fields.emplace_back(f.data, f.bytes);
+  std::vector<HaloSegment> seg;
+  for (int side = 0; side < 2; ++side) {
+    std::vector<Index>& at = side == 0 ? l.send_at : l.recv_at;
+    for (const Link& k : to) {
+      at.push_back(l.bytes[side]);
+      const LocalBox& box = side == 0 ? k.send : k.recv;
+      for (const HaloField& f : fields) {
+        Index n = colour < 0 ? box.count() : box.colour_slots();
+        if (n == 0) continue;
+        seg.push_back({l.elements[side], n, l.bytes[side], box, f.data, f.bytes, local});
+        l.elements[side] += n;
+        l.bytes[side] += (n * f.bytes + 7) / 8 * 8;
+      }
+    }
+    at.push_back(l.bytes[side]);
+    if (side == 0) l.nsend = int(seg.size());
+  }
+  l.nseg = int(seg.size());
+  l.segments = Array<HaloSegment>(ex_, 0);
+  l.segments.from_host(seg);
+  layouts_.push_back(std::move(l));
+  return layouts_.back();
+}
+
+void Halo::round(Plan plan, std::initializer_list<HaloField> fields, bool add, int colour) {
+  start(plan, fields, add, colour);
+  finish();
+}
+
+void Halo::start(Plan plan, std::initializer_list<HaloField> fields, bool add, int colour) {
+  if (pending_) throw std::logic_error("Halo: a round started before the last one finished");
+  const std::vector<Link>& to = links(plan);
+  if (to.empty() || fields.size() == 0) return;
+  comm::Timed timed(clock_.get(), comm::kHalo, false);  // finish counts the round
+  const Layout& l = layout(plan, fields, colour);
+  if (clock_) clock_->halo_bytes += l.bytes[0], clock_->halo_messages += Index(to.size());
+  dev_send_.resize(l.bytes[0]);
+  dev_recv_.resize(l.bytes[1]);
+  move_segments(ex_, view_, l.segments.data(), l.nsend, l.elements[0], dev_send_.data(), true,
+                false);
+  char* send = dev_send_.data();
+  char* recv = dev_recv_.data();
+  if (staged_) {
+    send = host_send_.reserve(l.bytes[0]), recv = host_recv_.reserve(l.bytes[1]);
+    memory::copy_async(send, false, dev_send_.data(), dev_send_.on_device(), l.bytes[0]);
+  }
+  synchronize(ex_);  // MPI reads what the pack kernel (and the copy after it) wrote
+  requests_.assign(2 * to.size(), MPI_REQUEST_NULL);
+  for (size_t k = 0; k < to.size(); ++k)
+    MPI_Irecv(recv + l.recv_at[k], int(l.recv_at[k + 1] - l.recv_at[k]), MPI_BYTE, to[k].peer,
+              to[k].recv_tag, comm_, &requests_[k]);
+  for (size_t k = 0; k < to.size(); ++k)
+    MPI_Isend(send + l.send_at[k], int(l.send_at[k + 1] - l.send_at[k]), MPI_BYTE, to[k].peer,
+              to[k].send_tag, comm_, &requests_[to.size() + k]);
+  pending_ = &l;
+  pending_add_ = add;
+}
+
+void Halo::finish() {
+  if (!pending_) return;
+  comm::Timed timed(clock_.get(), comm::kHalo);  // the round counts once, here
+  const Layout& l = *pending_;
+  pending_ = nullptr;
+  MPI_Waitall(int(requests_.size()), requests_.data(), MPI_STATUSES_IGNORE);
+  // The copy in and the unpack queue behind each other on the launch stream;
+  // the next round's synchronize comes before MPI writes the staging again.
+  if (staged_)
+    memory::copy_async(dev_recv_.data(), dev_recv_.on_device(), host_recv_.data(), false,
+                       l.bytes[1]);
+  move_segments(ex_, view_, l.segments.data() + l.nsend, l.nseg - l.nsend, l.elements[1],
+                dev_recv_.data(), false, pending_add_);
+}
+
+void Halo::gather(std::initializer_list<HaloField> fields) {
+  round(kGather, fields, false);
+}
+
+void Halo::scatter_add(std::initializer_list<HaloField> fields) {
+  for (const HaloField& f : fields)
+    if (f.bytes != 8) throw std::logic_error("Halo::scatter_add: doubles only");
+  round(kScatter, fields, true);
+}
+
+void Halo::gather_faces(std::initializer_list<HaloField> fields, int colour) {
+  round(kFaces, fields, false, colour);
+}
+
+void Halo::start_faces(std::initializer_list<HaloField> fields, int colour) {
+  start(kFaces, fields, false, colour);
+}
+
+}  // namespace floe

@@ -1,0 +1,172 @@
+// Halo exchange of grid fields between neighbouring ranks, in rounds. Built once
+// from the decomposition and the grid's index space. A round moves any number
+// of fields at once: one kernel packs every field's boxes for every neighbour
+// into one buffer, all receives and sends are posted together and waited for
+// once, one kernel unpacks. gather copies owned values into the neighbours'
+// ghost layers, straight to each of the up to 26 neighbours (faces, edges and
+// corners), so no axis waits for another; scatter_add adds ghost contributions
+// (after p2g) into their owners the same way. gather_faces moves the one ghost
+// layer a 7-point stencil reads, to the 6 face neighbours only (the pressure
+// solver's exchanges).
+//
+// On the GPU the buffers go to MPI from host staging (Debian's Open MPI is not
+// CUDA-aware), or straight from device memory where the MPI library says it is
+// CUDA-aware (MPIX_Query_cuda_support); FLOE_CUDA_AWARE=0 or 1 forces either.
+// On the CPU backend MPI reads the pack buffer itself.
+#pragma once
+#include <mpi.h>
+
+#include <initializer_list>
+#include <memory>
+#include <utility>
+#include <vector>
+
+#include "decomposition/decomposition.hpp"
+#include "backend/array.hpp"
+#include "model/grid.hpp"
+
+namespace floe {
+
+/// \brief Whether MPI may be handed device memory: FLOE_CUDA_AWARE=0/1 forces it,
+/// else the library is asked (Open MPI's extension), else no.
+bool mpi_takes_device_memory();
+
+/// \brief A box of local indices [lo, hi) of the grid's extent.
+struct LocalBox {
+  int lo[3], hi[3];
+  FLOE_HD Index count() const { return Index(hi[0] - lo[0]) * (hi[1] - lo[1]) * (hi[2] - lo[2]); }
+  /// \brief The field index of element l of the box packed x-fastest.
+  FLOE_HD Index field_index(const GridView& v, Index l) const {
+    int nx = hi[0] - lo[0], ny = hi[1] - lo[1];
+    int i = lo[0] + int(l % nx), j = lo[1] + int((l / nx) % ny),
+        k = lo[2] + int(l / (Index(nx) * ny));
+    return (Index(k) * v.ex[1] + j) * v.ex[0] + i;
+  }
+  /// \brief The axis a box's cells of one colour are packed along: the first
+  /// longer than one cell (a face layer is one cell thick along its normal).
+  FLOE_HD int colour_axis() const { return hi[0] - lo[0] > 1 ? 0 : (hi[1] - lo[1] > 1 ? 1 : 2); }
+  /// \brief Slots of the box's cells of one colour: along colour_axis every
+  /// other cell of each row is one, so a row of n cells has (n + 1) / 2.
+  FLOE_HD Index colour_slots() const {
+    int a = colour_axis(), n = hi[a] - lo[a];
+    return n <= 0 ? 0 : count() / n * ((n + 1) / 2);
+  }
+  /// \brief The field index of slot l of the box's cells whose local (i + j + k) & 1
+  /// is `colour`; false for the last slot of a row whose colour holds a cell fewer.
+  FLOE_HD bool colour_index(const GridView& v, Index l, int colour, Index& at) const {
+    int a = colour_axis(), b = a == 0 ? 1 : 0, c = a == 2 ? 1 : 2;
+    int slots = (hi[a] - lo[a] + 1) / 2, nb = hi[b] - lo[b];
+    Index row = l / slots;
+    int s[3];
+    s[a] = lo[a], s[b] = lo[b] + int(row % nb), s[c] = lo[c] + int(row / nb);
+    s[a] += 2 * int(l - row * slots) + ((colour - s[0] - s[1] - s[2]) & 1);
+    if (s[a] >= hi[a]) return false;
+    at = (Index(s[2]) * v.ex[1] + s[1]) * v.ex[0] + s[0];
+    return true;
+  }
+};
+
+/// \brief One field of a round: its storage and the size of one element.
+struct HaloField {
+  char* data;
+  int bytes;  // 4 (int) or 8 (double)
+  template <class T>
+  HaloField(Array<T>& a) : data(reinterpret_cast<char*>(a.data())), bytes(int(sizeof(T))) {
+    static_assert(sizeof(T) == 4 || sizeof(T) == 8, "4- or 8-byte elements");
+  }
+};
+
+/// \brief A stretch of a round's buffer: one field's box for one neighbour.
+struct HaloSegment {
+  Index first;  // its first element among all the round's elements
+  Index count;
+  Index offset;  // bytes into the buffer
+  LocalBox box;
+  char* field;
+  int bytes;
+  int colour;  // -1: every cell of the box; else the local (i + j + k) & 1 of those moved
+};
+
+class Halo {
+ public:
+  Halo() = default;
+  Halo(const Exec& ex, const Decomposition& dec, const GridView& view);
+  /// \brief Face rounds only, over a storage of `ghost` layers on every side
+  /// (view.lo = 0, view.hi = the owned counts, view.ex = the storage's): the
+  /// coarse levels of the pressure solver.
+  /// `parity`: the (i + j + k) & 1 of the box's first owned cell in the level's
+  /// global indices, so that a coloured round knows the red-black colours.
+  static Halo faces(const Exec& ex, const Decomposition& dec, const GridView& view, int ghost,
+                    int parity);
+
+  /// \brief Owned values → neighbours' ghost layers (kGhost deep), every field in one round.
+  void gather(std::initializer_list<HaloField> fields);
+  /// \brief Ghost-layer contributions → added into their owners' values (doubles), one round.
+  void scatter_add(std::initializer_list<HaloField> fields);
+  /// \brief The one ghost layer across each face of the box, from the 6 face
+  /// neighbours: all that a 7-point stencil reads (one round). With a `colour`
+  /// (0 or 1, the global (i + j + k) & 1), only the cells of that colour: what
+  /// a red-black half-sweep reads of the other colour's last update (half the bytes).
+  void gather_faces(std::initializer_list<HaloField> fields, int colour = -1);
+
+  /// \brief gather_faces in two halves, so that work that reads no ghost cell
+  /// runs while the round travels: start packs and sends (the receives posted),
+  /// finish waits and unpacks. One round in flight at a time.
+  void start_faces(std::initializer_list<HaloField> fields, int colour = -1);
+  void finish();
+
+  /// \brief Staging through host memory (false: MPI reads the pack buffers).
+  bool staged() const { return staged_; }
+  /// \brief Forces the staged or the direct path (tests: both give the same ghosts).
+  void set_staged(bool s) { staged_ = s; }
+
+ private:
+  /// One neighbour of a plan: what goes to it and where what comes from it goes.
+  struct Link {
+    int peer = MPI_PROC_NULL;
+    int send_tag = 0, recv_tag = 0;
+    LocalBox send, recv;
+  };
+  enum Plan { kGather, kScatter, kFaces };
+  /// Where a round's fields go in its buffers: per neighbour, every field's
+  /// box, 8-byte aligned; the send segments first, then the receive segments.
+  /// Built once per plan and set of fields, and kept (on the GPU a round then
+  /// starts with no upload).
+  struct Layout {
+    Plan plan;
+    int colour;  // -1: all cells; else the global (i + j + k) & 1 of those moved
+    std::vector<std::pair<const char*, int>> fields;  // data and element size
+    Array<HaloSegment> segments;
+    std::vector<Index> send_at, recv_at;  // each neighbour's first byte, then the end
+    Index elements[2] = {0, 0}, bytes[2] = {0, 0};
+    int nsend = 0, nseg = 0;
+  };
+  /// Both plans over kGhost layers (deep) or the face plan alone over `ghost`
+  /// layers; `parity` as in faces, of the box's first owned cell.
+  Halo(const Exec& ex, const Decomposition& dec, const GridView& view, int ghost, int parity,
+       bool deep);
+  void build(const Decomposition& dec, int ghost, bool deep);
+  const Layout& layout(Plan plan, std::initializer_list<HaloField> fields, int colour);
+  void round(Plan plan, std::initializer_list<HaloField> fields, bool add, int colour = -1);
+  void start(Plan plan, std::initializer_list<HaloField> fields, bool add, int colour = -1);
+  const std::vector<Link>& links(Plan plan) const {
+    return plan == kGather ? gather_ : (plan == kScatter ? scatter_ : faces_);
+  }
+
+  Exec ex_;
+  MPI_Comm comm_ = MPI_COMM_NULL;
+  std::shared_ptr<comm::Clock> clock_;  // the decomposition's
+  GridView view_{};
+  int parity_ = 0;  // global (i + j + k) & 1 of local cell (0, 0, 0)
+  bool staged_ = false;
+  std::vector<Link> gather_, scatter_, faces_;
+  std::vector<Layout> layouts_;  // the newest last; at most kLayouts
+  // The round in flight between start and finish.
+  const Layout* pending_ = nullptr;
+  bool pending_add_ = false;
+  std::vector<MPI_Request> requests_;
+  Array<char> dev_send_, dev_recv_;
+  PinnedBuffer host_send_, host_recv_;  // staging (staged_ only)
+};
+
+}  // namespace floe

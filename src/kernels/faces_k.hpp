@@ -1,0 +1,36 @@
+// Classification of MAC faces from the cell kinds on either side.
+#pragma once
+#include "backend/exec.hpp"
+#include "model/grid.hpp"
+
+namespace floe {
+
+/// \brief Face `axis` at linear index l lies between cells l - stride and l.
+/// A face with exactly one solid side carries the solid's velocity (zero for the
+/// static walls): no flow through walls and obstacles. `solid` is non-zero in solid cells.
+FLOE_HD inline bool boundary_face(const GridView& v, const int* solid, int axis, Index l) {
+  return (solid[l - v.stride(axis)] != 0) != (solid[l] != 0);
+}
+
+/// \brief A face inside solid on both sides: no condition, filled by extrapolation.
+FLOE_HD inline bool buried_face(const GridView& v, const int* solid, int axis, Index l) {
+  return solid[l - v.stride(axis)] != 0 && solid[l] != 0;
+}
+
+/// \brief A face the pressure solve updates: no solid side, liquid on at least one.
+FLOE_HD inline bool fluid_face(const GridView& v, const int* cell, int axis, Index l) {
+  int c0 = cell[l - v.stride(axis)], c1 = cell[l];
+  return c0 != kSolid && c1 != kSolid && (c0 == kLiquid || c1 == kLiquid);
+}
+
+/// \brief True when the face's low neighbour cell is inside the local extent.
+FLOE_HD inline bool has_low_cell(const GridView& v, int axis, Index l) {
+  // The local coordinate along `axis` is not 0: one 32-bit remainder at most
+  // (as in GridView::ijk), where (i, j, k) takes two divisions.
+  unsigned u = unsigned(l), plane = unsigned(v.stride(2));
+  if (axis == 2) return u >= plane;
+  if (axis == 1) return u % plane >= unsigned(v.ex[0]);
+  return u % unsigned(v.ex[0]) != 0;
+}
+
+}  // namespace floe

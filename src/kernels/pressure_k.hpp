@@ -1,0 +1,96 @@
+// Point functions of the pressure projection with a ghost-fluid free surface.
+// Scaled pressure P = p dt / (rho h): the face update is u -= P_1 - P_0.
+#pragma once
+#include "backend/exec.hpp"
+#include "model/grid.hpp"
+#include "kernels/faces_k.hpp"
+
+namespace floe {
+
+/// \brief Fraction of the face-normal distance from the liquid cell centre to the
+/// interface, from the liquid fractions of the liquid and the air cell (the
+/// interface sits where the fraction is 1/2). Clamped to keep the system well posed.
+FLOE_HD inline double ghost_theta(double f_liquid, double f_air) {
+  double t = (f_liquid - 0.5) / (f_liquid - f_air);
+  return t < 0.01 ? 0.01 : (t > 1.0 ? 1.0 : t);
+}
+
+/// \brief Diagonal of the pressure row of liquid cell l: the face coefficient
+/// rho_ref / rho of every non-solid face, over theta where the neighbour is air
+/// (the ghost pressure is P (1 - 1/theta)).
+FLOE_HD inline double pressure_diagonal(const GridView& v, const int* cell, const double* frac,
+                                        const double* const coef[3], Index l) {
+  double d = 0;
+  for (int a = 0; a < 3; ++a)
+    for (int s = -1; s <= 1; s += 2) {
+      Index m = l + s * v.stride(a);
+      double c = coef[a][s < 0 ? l : m];
+      if (cell[m] == kLiquid) d += c;
+      if (cell[m] == kAir) d += c / ghost_theta(frac[l], frac[m]);
+    }
+  return d;
+}
+
+/// \brief h times the divergence of the face velocities of cell l (outflow positive).
+FLOE_HD inline double cell_divergence(const GridView& v, const double* const u[3], Index l) {
+  double d = 0;
+  for (int a = 0; a < 3; ++a) d += u[a][l + v.stride(a)] - u[a][l];
+  return d;
+}
+
+/// \brief Scaled pressure of cell m seen from its liquid neighbour l: its own
+/// value if liquid, the ghost-fluid value if air.
+FLOE_HD inline double side_pressure(const int* cell, const double* frac, const double* P, Index m,
+                                    Index l) {
+  if (cell[m] == kLiquid) return P[m];
+  return P[l] * (1.0 - 1.0 / ghost_theta(frac[l], frac[m]));
+}
+
+/// \brief The outflow asked of a liquid cell of fraction frac (the target of
+/// its divergence): over-full cells (fraction > 1, particles bunched by FLIP
+/// drift) give back the share `expand` of their excess per step, so the liquid
+/// keeps its volume.
+FLOE_HD inline double expansion(double frac, double expand) {
+  return frac > 1.0 ? expand * (frac - 1.0) : 0.0;
+}
+
+/// \brief Sec. 3.1 on face `axis` at l (between cells l - stride and l): a wall
+/// face takes the wall's velocity 0; a face beside liquid loses the scaled
+/// pressure difference, u -= coef (P_1 - P_0), each side's pressure its own if
+/// liquid, its ghost-fluid value if air. Returns whether the face holds a
+/// value now (the extrapolation fills the others).
+FLOE_HD inline bool projected_face(const GridView& v, const int* solid, const int* cell,
+                                   const double* frac, const double* P, double coef, int axis,
+                                   Index l, double& u) {
+  if (!has_low_cell(v, axis, l)) return false;
+  Index m = l - v.stride(axis);
+  if (boundary_face(v, solid, axis, l)) {
+    u = 0;
+    return true;
+  }
+  if (!fluid_face(v, cell, axis, l)) return false;
+  u -= coef * (side_pressure(cell, frac, P, l, m) - side_pressure(cell, frac, P, m, l));
+  return true;
+}
+
+// The combined solve of the two-phase (MultiFLIP) run: every open cell is an
+// unknown; the density jumps at the liquid surface (ghost fluid, Kang, Fedkiw
+// & Liu 2000).
+
+/// \brief Share of the span between the centres of cells m and l (neighbours
+/// across one face) that lies in liquid: 1 or 0 away from the surface, theta
+/// across it.
+FLOE_HD inline double liquid_share(const int* cell, const double* frac, Index m, Index l) {
+  bool lm = cell[m] == kLiquid, ll = cell[l] == kLiquid;
+  if (lm == ll) return lm ? 1.0 : 0.0;
+  return lm ? ghost_theta(frac[m], frac[l]) : ghost_theta(frac[l], frac[m]);
+}
+
+/// \brief rho_ref / rho of the face between m and l: the liquid's own face
+/// density (liquid_coef = rho_ref / rho_liquid) blended with the air's by the
+/// liquid share of the span.
+FLOE_HD inline double two_phase_coef(double share, double liquid_coef, double air_coef) {
+  return 1.0 / (share / liquid_coef + (1.0 - share) / air_coef);
+}
+
+}  // namespace floe

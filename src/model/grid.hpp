@@ -1,0 +1,79 @@
+// The MAC grid of one rank: its owned box of cells plus kGhost layers, all
+// fields on one index space. Face a of cell (i,j,k) is the face at the low side
+// of that cell along axis a (u_i sits at x = i h, y = (j+1/2) h, z = (k+1/2) h);
+// the extent has one more layer on the high side so the last face exists.
+#pragma once
+#include <array>
+
+#include "backend/array.hpp"
+#include "backend/exec.hpp"
+
+namespace floe {
+
+constexpr int kGhost = 3;
+
+enum CellKind : int { kAir = 0, kLiquid = 1, kSolid = 2 };
+
+/// \brief Index arithmetic of a rank's grid, passed to kernels by value.
+struct GridView {
+  int lo[3], hi[3];  // owned cells [lo, hi), global indices
+  int n[3];          // global cells
+  int ex[3];         // local extent: hi - lo + 2 kGhost + 1
+  double h;
+
+  FLOE_HD Index idx(int i, int j, int k) const {
+    return (Index(k - lo[2] + kGhost) * ex[1] + (j - lo[1] + kGhost)) * ex[0] +
+           (i - lo[0] + kGhost);
+  }
+  FLOE_HD Index count() const { return Index(ex[0]) * ex[1] * ex[2]; }
+  /// Global (i,j,k) of local linear index l. In 32-bit arithmetic, several
+  /// times faster than 64-bit division on the CPU (view_of keeps a rank's
+  /// extent under 2^32 cells).
+  FLOE_HD void ijk(Index l, int& i, int& j, int& k) const {
+    unsigned u = unsigned(l), x = unsigned(ex[0]), y = unsigned(ex[1]);
+    unsigned row = u / x;
+    i = int(u - row * x) + lo[0] - kGhost;
+    j = int(row % y) + lo[1] - kGhost;
+    k = int(row / y) + lo[2] - kGhost;
+  }
+  /// Linear stride along axis a.
+  FLOE_HD Index stride(int a) const { return a == 0 ? 1 : (a == 1 ? ex[0] : Index(ex[0]) * ex[1]); }
+  /// Local coordinate (0 at the first ghost layer) of global index c along axis a.
+  FLOE_HD int local(int a, int c) const { return c - lo[a] + kGhost; }
+  FLOE_HD bool owned(int i, int j, int k) const {
+    return i >= lo[0] && i < hi[0] && j >= lo[1] && j < hi[1] && k >= lo[2] && k < hi[2];
+  }
+  /// True unless (i,j,k) is on the outermost layer of the extent (whose low neighbour is missing).
+  FLOE_HD bool interior(int i, int j, int k) const {
+    return local(0, i) > 0 && local(1, j) > 0 && local(2, k) > 0 && local(0, i) < ex[0] - 1 &&
+           local(1, j) < ex[1] - 1 && local(2, k) < ex[2] - 1;
+  }
+  Index owned_count() const { return Index(hi[0] - lo[0]) * (hi[1] - lo[1]) * (hi[2] - lo[2]); }
+};
+
+/// \brief The fields of the MAC grid on this rank (device resident on cuda).
+struct MacGrid {
+  GridView view;
+  std::array<Array<double>, 3> u;       // face velocities
+  std::array<Array<double>, 3> u_old;   // face velocities after p2g (FLIP delta base)
+  std::array<Array<double>, 3> weight;  // p2g mass weights; then scratch: weight[0] holds the
+                                        // pressure rows' diagonal from assemble_cells to the solve
+  std::array<Array<double>, 3> coef;    // rho_ref / rho at the face (variable-density solve)
+  std::array<Array<int>, 3> valid;      // face has a value (for extrapolation)
+  Array<double> fraction;               // liquid volume fraction at cells (level set)
+  Array<double> pressure;               // P = p dt / (rho h), scaled pressure
+  Array<double> rhs;                    // -h div u on liquid cells
+  Array<int> cell;                      // CellKind
+  Array<int> solid;                     // 1 where static solid (walls, obstacles)
+  Array<double> fill;                   // fraction a full cell's particles reach here past walls
+  Array<double> temperature;            // cell temperature after the heat step (empty without heat)
+  // The air phase of MultiFLIP (empty without air): its own face velocities,
+  // their FLIP base and valid marks, the face coefficient of the combined
+  // two-phase solve (the air weights during p2g), and the velocity that solve
+  // sees on each face (that of the phase the face lies in).
+  std::array<Array<double>, 3> ua, ua_old, mix, seen;
+  std::array<Array<int>, 3> valid_a;
+  bool has_air() const { return ua[0].size() > 0; }
+};
+
+}  // namespace floe

@@ -1,0 +1,207 @@
+// The scene: everything a run is made of, as setup/scene_file.hpp reads it from
+// one human-written YAML file, each value checked where it is read.
+#pragma once
+#include <cmath>
+#include <array>
+#include <map>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace floe {
+
+using Vec3 = std::array<double, 3>;
+
+/// \brief A scene error: file, line (1-based, 0 when unknown) and key path.
+class SceneError : public std::runtime_error {
+ public:
+  SceneError(const std::string& file, int line, const std::string& key, const std::string& msg);
+  std::string file, key;
+  int line;
+};
+
+enum class MatchMode { rigid = 0, linear = 1, quadratic = 2 };
+
+/// \brief How a body is held together: the paper's shape matching coupled into
+/// FLIP (Eqs. 15-16), or one of the two it is compared with in Table 2.
+enum class Constraint {
+  shape_matching = 0,  // x* = x + alpha (g - x), u* = (u + (x* - x0)/dt) / 2
+  macklin = 1,         // Macklin et al. 2014: rigid goals, u* = (x* - x0)/dt
+  rigid_fluid = 2,     // Carlson et al. 2004: velocities projected to a rigid motion
+};
+
+/// \brief A material; it is a solid when `solid` is set, and its particles are
+/// then held in shape by shape matching (Sec. 3.3, Sec. 4).
+struct Material {
+  std::string name;
+  double density = 1000.0;  // kg/m^3
+  bool solid = false;
+  MatchMode mode = MatchMode::rigid;
+  Constraint constraint = Constraint::shape_matching;
+  double alpha = 1.0;        // stiffness, Eq. 15
+  double beta = 0.0;         // elasticity, Eq. 14
+  double damping = 0.0;      // tangential damping d at the virtual boundary (Sec. 5.1)
+  double bounce = 0.5;       // gamma of Eq. 18
+  double shrink = 0.3;       // lambda of Eq. 17
+  double buoyancy = 0.0;     // upward force per particle, as a fraction of gravity (Sec. 7.2.3)
+  double diffusivity = 0.0;  // thermal diffusivity b of Eq. 21, m^2/s
+  bool melts = false;        // a solid with a melting point (Sec. 5.3)
+  double melting_point = 0;  // temperature at which a solid particle turns fluid
+  int melts_into = -1;       // the fluid material it becomes
+  // Sec. 6: an immiscible liquid is a fluid held by a sparse shape-matching
+  // constraint (alpha 0.05, beta 0.8, linear) with the release rule of Alg. 2.
+  bool immiscible = false;
+  double release_distance = 2.0;      // c of Alg. 2, in [1, 3]
+  bool conservative_release = false;  // released particles keep place and velocity
+  bool air = false;                   // the air phase of MultiFLIP (scene key `air`)
+  /// \brief Held together by shape matching: a solid or an immiscible liquid.
+  bool matched() const { return solid || immiscible; }
+};
+
+enum class ShapeKind { box, sphere, cylinder, mesh };
+
+struct TriangleMesh;
+
+/// \brief A region of space: box (lo, hi), sphere (center, radius), cylinder
+/// (center of its axis, radius, height along `axis`), or a closed triangle mesh
+/// (its bounding box centred at `center`, its largest side `height` long).
+struct Shape {
+  ShapeKind kind = ShapeKind::box;
+  Vec3 lo{}, hi{};
+  Vec3 center{};
+  double radius = 0, height = 0;
+  double inner_radius = 0;  // a cylinder with inner_radius > 0 is a tube
+  int axis = 1;
+  std::shared_ptr<const TriangleMesh> mesh;
+  bool contains(const Vec3& p) const;
+  /// The box's middle, or the centre of a sphere, cylinder or mesh.
+  Vec3 middle() const;
+};
+
+/// \brief Particles seeded inside a shape, of one material, with a velocity
+/// and a temperature.
+struct FluidBlock {
+  Shape shape;
+  int material = 0;
+  Vec3 velocity{};
+  Vec3 spin{};  // angular velocity [rad/s] about the shape's centre, added to velocity
+  double temperature = 0;
+};
+
+/// \brief One body: particles seeded in a shape, held together by shape matching.
+struct BodySpec {
+  Shape shape;
+  int material = 0;
+  Vec3 velocity{};
+  Vec3 spin{};  // angular velocity [rad/s] about the shape's centre, added to velocity
+  double temperature = 0;
+  bool clamped = false;  // particles whose rest position is in clamp stay there
+  Vec3 clamp_lo{}, clamp_hi{};
+};
+
+struct SolverSettings {
+  std::string solver = "mgpcg";  // mgpcg (floe's own) | gamg | hypre | jacobi (PETSc)
+  double rtol = 1e-6;
+  int max_iterations = 500;
+  // mgpcg across ranks: the first coarse level of at most this many cells (all
+  // ranks') is gathered onto every rank. Larger: fewer rounds a cycle, more
+  // work done alike on every rank and a larger allgather.
+  int gather_cells = 8192;
+};
+
+/// \brief A region held at a fixed temperature (a hot wall, a heater).
+struct HeatSource {
+  Shape shape;
+  double temperature = 0;
+};
+
+/// \brief Heat transfer (Eq. 21): on when a material diffuses heat or melts.
+struct HeatSettings {
+  bool on = false;
+  std::vector<HeatSource> sources;
+  SolverSettings solver{"jacobi", 1e-8, 1000};
+};
+
+struct TimeSettings {
+  int frames = 1;
+  double fps = 30;
+  double cfl = 1.0;
+  double max_dt = 0;    // 0: one frame
+  double fixed_dt = 0;  // > 0: use this dt (checked against the CFL limit)
+};
+
+struct FlipSettings {
+  // flip: Eq. 3's blend of FLIP and PIC; apic: the affine particle-in-cell transfer
+  // (Jiang et al. 2015), each particle carrying its velocity's gradient.
+  bool apic = false;
+  double ratio = 0.95;  // a in Eq. 3 (flip)
+  int particles_per_cell = 8;
+  double jitter = 1.0;  // fraction of the sub-cell a particle may move
+  unsigned seed = 1;
+  double volume_correction = 0.0;  // share of a cell's excess liquid fraction undone per step
+};
+
+struct OutputSettings {
+  std::string directory = "out";
+  int every = 1;                   // write every N frames
+  int checkpoint_every = 0;        // a checkpoint every N frames (0: none by frame count)
+  double checkpoint_minutes = 30;  // and one every T minutes of wall time (0: none)
+  int checkpoint_keep = 2;         // the newest K checkpoints are kept
+  /// Grid fields written into every frame beside the particles (output.fields):
+  /// any of pressure, velocity, fraction, temperature.
+  std::vector<std::string> fields;
+  /// Frames written by a thread of their own while the next steps run
+  /// (output.background): for nodes whose host cores idle during the step (a GPU
+  /// per rank); where the ranks' threads fill the cores, the writer's MPI
+  /// competes with them (runs/bench/NOTES.md, 2026-12-17).
+  bool background = false;
+};
+
+/// \brief A sensor sampled every step into probes.csv (probes:): one point, or
+/// `count` points evenly from `from` to `to` (a line), each read in the cell
+/// that holds it.
+struct ProbeSpec {
+  std::string name;
+  Vec3 from{0, 0, 0}, to{0, 0, 0};
+  int count = 1;
+};
+
+struct Scene {
+  std::string file;  // where it came from, for messages
+  Vec3 size{1, 1, 1};
+  std::array<int, 3> cells{32, 32, 32};
+  double h = 1.0 / 32;
+  Vec3 gravity{0, -9.81, 0};
+  std::vector<Material> materials;
+  std::vector<FluidBlock> fluids;
+  std::vector<BodySpec> bodies;  // solids and blocks of immiscible liquid
+  int air = -1;                  // the air material, when the scene has an air phase
+  std::vector<Shape> bubbles;    // air seeded here even inside fluid blocks
+  std::vector<Shape> obstacles;  // static boxes
+  TimeSettings time;
+  FlipSettings flip;
+  SolverSettings pressure;
+  HeatSettings heat;
+  OutputSettings output;
+  std::vector<ProbeSpec> probes;
+  std::array<int, 3> ranks{0, 0, 0};  // 0: chosen by rank_grid
+  /// Where the cut planes between ranks go (domain.balance): by the work, at the
+  /// start, before any step whose busiest rank would end it holding more than
+  /// `above` times the mean particles, and at the end of every `every`-th frame
+  /// (0: never); on another rank grid where domain.ranks leaves it open.
+  struct Balance {
+    bool start = true;
+    int every = 0;
+    double above = 1.15;
+  } balance;
+  int domain_line = 0, ranks_line = 0;  // where domain and domain.ranks are, for messages
+  std::string text_hash;                // hex hash of the file text and overrides
+  std::string text;                     // the file's text, then the overrides as --set lines
+
+  int material_index(const std::string& name) const;
+  /// The particles' mean spacing h / cbrt(particles_per_cell), m.
+  double particle_spacing() const { return h / std::cbrt(double(flip.particles_per_cell)); }
+};
+
+}  // namespace floe

@@ -1,0 +1,40 @@
+// The pressure solver that stays where the grid is (device memory on cuda):
+// conjugate gradients preconditioned by one geometric multigrid V-cycle
+// (McAdams, Sifakis & Teran 2010), matrix-free on the rank's box. CG spans the
+// ranks through the grid's halo and an allreduce per dot product. The V-cycle
+// spans the ranks too: the Gauss-Seidel sweeps of the levels on the ranks'
+// boxes exchange their face layer before each half-sweep, and the first coarse
+// level small enough is gathered onto every rank, which runs the rest of the
+// cycle on the whole domain alike, so the preconditioner is the same operator
+// whatever the rank count.
+#pragma once
+#include <memory>
+#include <vector>
+
+#include <mpi.h>
+
+#include "backend/array.hpp"
+#include "solvers/pressure_solver.hpp"
+
+namespace floe {
+
+class MultigridSolver : public PressureSolver {
+ public:
+  MultigridSolver(const Exec& ex, const GridView& v, const SolverSettings& s,
+                  const Decomposition& dec);
+  ~MultigridSolver() override;
+  MultigridSolver(const MultigridSolver&) = delete;
+  MultigridSolver& operator=(const MultigridSolver&) = delete;
+
+  /// \brief Solves A P = rhs to ||rhs - A P|| <= rtol ||rhs|| from the P given;
+  /// P's ghost cells come back filled through the halo.
+  SolveReport solve(const CellSystem& sys, const Array<double>& rhs, Array<double>& P,
+                    Halo& halo) override;
+
+  struct Impl;  // the levels and vectors (src/solvers/multigrid.cpp)
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace floe

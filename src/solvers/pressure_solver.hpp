@@ -1,0 +1,48 @@
+// The pressure solve the projection calls (Sec. 3.1), whichever solver the
+// scene names: floe's own mgpcg (src/solvers/multigrid.cpp, where the grid is)
+// or PETSc's KSP (src/solvers/petsc_pressure.cpp over cell_solver.hpp, on the
+// host). One interface, chosen once in make_pressure_solver.
+#pragma once
+#include <array>
+#include <memory>
+#include <string>
+
+#include "backend/array.hpp"
+#include "solvers/cell_solver.hpp"
+#include "model/grid.hpp"
+#include "model/scene.hpp"
+
+namespace floe {
+
+class Halo;
+struct Decomposition;
+
+/// \brief One 7-point system on the cells of a rank's grid, in the arrays the
+/// grid holds: the cell kinds (ghost cells included, from the neighbours), the
+/// diagonal of the unknowns, and the coefficient of each cell's low face. The
+/// unknowns are the liquid cells, or every open cell when `closed`.
+struct CellSystem {
+  const Array<int>* cell;
+  const Array<double>* diag;
+  const std::array<Array<double>, 3>* coef;
+  bool closed;  // no fixed value anywhere: P is defined up to a constant
+};
+
+class PressureSolver {
+ public:
+  virtual ~PressureSolver() = default;
+  /// \brief Solves A P = rhs to ||rhs - A P|| <= rtol ||rhs|| from the P given;
+  /// P's ghost cells come back filled through the halo.
+  virtual SolveReport solve(const CellSystem& sys, const Array<double>& rhs, Array<double>& P,
+                            Halo& halo) = 0;
+  /// \brief Drops what the solver reuses between steps (a preconditioner): the
+  /// next solve sets it up afresh, as after a restart.
+  virtual void reset() {}
+};
+
+/// \brief The scene's pressure solver (`pressure.solver`) on this rank's box.
+std::unique_ptr<PressureSolver> make_pressure_solver(const Exec& ex, const GridView& v,
+                                                     const SolverSettings& s,
+                                                     const Decomposition& dec);
+
+}  // namespace floe

@@ -1,0 +1,63 @@
+// The stages of one substep. Each is a free function stage(sim, dt) in the file
+// of the same name; pipeline.cpp lists them in order (docs/design.md, "One step").
+#pragma once
+#include <stdexcept>
+
+#include "state/simulation.hpp"
+
+namespace floe {
+
+/// \brief A linear solve that did not converge. Thrown before any particle has
+/// moved in the step, so the driver can retry the step with a smaller dt.
+class SolveFailure : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// \brief Sends particles that left this rank's box to their new owners.
+void migrate(Simulation& sim, double dt);
+/// \brief Every few steps, puts this rank's particles in the order of their cells.
+void sort_particles(Simulation& sim, double dt);
+/// \brief Particle → MAC faces: momentum and weights, normalised, extrapolated;
+/// keeps a copy as the FLIP base u_old (Alg. 1 line 4).
+void p2g(Simulation& sim, double dt);
+/// \brief MultiFLIP: the air particles to the air's own face velocities (with air only).
+void p2g_air(Simulation& sim, double dt);
+/// \brief Gravity on every face that is not a wall.
+void apply_forces(Simulation& sim, double dt);
+/// \brief Liquid fraction and cell kinds from the particles (Alg. 1 line 5).
+void build_level_set(Simulation& sim, double dt);
+/// \brief Makes the face velocities divergence-free on liquid cells; ghost-fluid
+/// free surface (p = 0 at the interface), solved by the pressure solver.
+void project_pressure(Simulation& sim, double dt);
+/// \brief Extends the velocity a few cells past the liquid, into air and walls.
+void extrapolate_velocity(Simulation& sim, double dt);
+/// \brief MAC faces → particles, PIC/FLIP blend (Eq. 3), then the move through
+/// the grid velocity, RK2 (Alg. 1 line 1, Eq. 12), kept in the domain.
+void g2p_advect(Simulation& sim, double dt);
+
+/// \brief Shape matching of every body: sums, one allreduce, R and goals, then
+/// x* = x + alpha (g - x) and the velocity blend (Alg. 1 l.7-11, Eqs. 8-16).
+void shape_match(Simulation& sim, double dt);
+/// \brief Keeps bodies inside walls shrunk by lambda h and bounces them (Eqs. 17-18).
+void virtual_boundary(Simulation& sim, double dt);
+/// \brief Fluid particles stop moving into bodies; bodies take the impulse (Eqs. 19-20).
+void prevent_penetration(Simulation& sim, double dt);
+
+/// \brief Heat: particle temperatures to the grid, one implicit diffusion step
+/// (Eq. 21), the change back to the particles.
+void diffuse_heat(Simulation& sim, double dt);
+/// \brief Solid particles at their melting point become fluid; bodies rebuild
+/// their rest data from what remains (Sec. 5.3).
+void melt(Simulation& sim, double dt);
+
+/// \brief Alg. 2: particles of an immiscible liquid that strayed too far from
+/// their body leave its constraint as free fluid (Sec. 6).
+void release_immiscible(Simulation& sim, double dt);
+
+/// \brief Extrapolates face velocities u from their valid faces (valid 1),
+/// `layers` cells deep; layer s's faces are left marked 2 + s.
+void extrapolate_faces(Simulation& sim, std::array<Array<double>, 3>& u,
+                       std::array<Array<int>, 3>& valid, int layers);
+
+}  // namespace floe

@@ -1,0 +1,114 @@
+#include "state/make_grid.hpp"
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "backend/for_each.hpp"
+
+namespace floe {
+
+ObstacleList obstacle_list(const Scene& scene) {
+  if (int(scene.obstacles.size()) > kMaxObstacles)
+    throw std::runtime_error("at most " + std::to_string(kMaxObstacles) + " static obstacles");
+  ObstacleList obs{};
+  obs.n = int(scene.obstacles.size());
+  for (int o = 0; o < obs.n; ++o)
+    for (int a = 0; a < 3; ++a) {
+      obs.lo[o][a] = scene.obstacles[o].lo[a];
+      obs.hi[o][a] = scene.obstacles[o].hi[a];
+    }
+  return obs;
+}
+
+DomainBox domain_box(const Scene& scene) {
+  DomainBox box;
+  for (int a = 0; a < 3; ++a) box.hi[a] = scene.cells[a] * scene.h;
+  box.eps = 1e-4 * scene.h;
+  box.obs = obstacle_list(scene);
+  return box;
+}
+
+GridView view_of(const Decomposition& dec, double h) {
+  GridView v;
+  for (int a = 0; a < 3; ++a) {
+    v.lo[a] = dec.lo[a];
+    v.hi[a] = dec.hi[a];
+    v.n[a] = dec.cells[a];
+    v.ex[a] = dec.hi[a] - dec.lo[a] + 2 * kGhost + 1;
+  }
+  v.h = h;
+  if (v.count() >= (Index(1) << 32))
+    throw std::runtime_error("a rank's box of " + std::to_string(v.count()) +
+                             " cells (ghost layers included) is over 2^32: use more ranks");
+  return v;
+}
+
+MacGrid make_grid(const Exec& ex, const Scene& scene, const Decomposition& dec) {
+  MacGrid g;
+  g.view = view_of(dec, scene.h);
+  GridView& v = g.view;
+  Index n = v.count();
+  for (int a = 0; a < 3; ++a) {
+    g.u[a] = Array<double>(ex, n);
+    g.u_old[a] = Array<double>(ex, n);
+    g.weight[a] = Array<double>(ex, n);
+    g.coef[a] = Array<double>(ex, n);
+    g.valid[a] = Array<int>(ex, n);
+    g.u[a].zero();
+    if (scene.air >= 0) {
+      g.ua[a] = Array<double>(ex, n);
+      g.ua_old[a] = Array<double>(ex, n);
+      g.mix[a] = Array<double>(ex, n);
+      g.seen[a] = Array<double>(ex, n);
+      g.valid_a[a] = Array<int>(ex, n);
+      g.ua[a].zero();
+    }
+  }
+  g.fraction = Array<double>(ex, n);
+  g.pressure = Array<double>(ex, n);
+  g.rhs = Array<double>(ex, n);
+  g.cell = Array<int>(ex, n);
+  g.solid = Array<int>(ex, n);
+  g.pressure.zero();
+
+  ObstacleList obs = obstacle_list(scene);
+  int* solid = g.solid.data();
+  // A cell is solid outside the domain, or when its centre lies in an obstacle.
+  FLOE_FOR(ex, n, l, {
+    int c[3];
+    v.ijk(l, c[0], c[1], c[2]);
+    int s = 0;
+    for (int a = 0; a < 3; ++a)
+      if (c[a] < 0 || c[a] >= v.n[a]) s = 1;
+    double centre[3] = {(c[0] + 0.5) * v.h, (c[1] + 0.5) * v.h, (c[2] + 0.5) * v.h};
+    for (int o = 0; o < obs.n; ++o)
+      if (obs.inside(o, centre)) s = 1;
+    solid[l] = s;
+  });
+  g.fill = Array<double>(ex, n);
+  double* fill = g.fill.data();
+  // Particles filling the open space evenly put, through the trilinear kernel,
+  // 0.75 of a cell's weight in the cell and 0.125 in each face neighbour per
+  // axis; next to a wall part of that lands in the solid. `fill` is what
+  // remains, so the liquid fraction of a full cell is 1 beside walls too.
+  FLOE_FOR(ex, n, l, {
+    int c[3];
+    v.ijk(l, c[0], c[1], c[2]);
+    if (!v.interior(c[0], c[1], c[2])) {
+      fill[l] = 1.0;
+      return;
+    }
+    double f = 0;
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          double k = (dx ? 0.125 : 0.75) * (dy ? 0.125 : 0.75) * (dz ? 0.125 : 0.75);
+          if (!solid[l + dx * v.stride(0) + dy * v.stride(1) + dz * v.stride(2)]) f += k;
+        }
+    fill[l] = f > 0 ? f : 1.0;
+  });
+  return g;
+}
+
+}  // namespace floe

@@ -1,0 +1,23 @@
+// The grid of this rank's box as the scene and the decomposition make it, and
+// the scene's walls and obstacles in the form kernels take.
+#pragma once
+
+#include "decomposition/decomposition.hpp"
+#include "kernels/obstacles_k.hpp"
+#include "model/grid.hpp"
+#include "model/scene.hpp"
+
+namespace floe {
+
+/// \brief The index space of this rank's box of cells of size h.
+GridView view_of(const Decomposition& dec, double h);
+
+/// \brief The scene's static boxes in the form kernels take.
+ObstacleList obstacle_list(const Scene& scene);
+/// \brief Walls and obstacles in the form kernels take (particles kept 1e-4 h inside).
+DomainBox domain_box(const Scene& scene);
+
+/// \brief Builds the grid of this rank's box; marks walls and static obstacles solid.
+MacGrid make_grid(const Exec& ex, const Scene& scene, const Decomposition& dec);
+
+}  // namespace floe

@@ -1,0 +1,89 @@
+// The state of a run on one rank: scene, backend, decomposition, grid,
+// particles, and the clock. Stages (stages.hpp) read and change it.
+#pragma once
+#include <mpi.h>
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "decomposition/decomposition.hpp"
+#include "decomposition/halo.hpp"
+#include "model/bodies.hpp"
+#include "model/grid.hpp"
+#include "model/particles.hpp"
+#include "model/scene.hpp"
+#include "kernels/materials_k.hpp"
+
+namespace floe {
+
+class CellSolver;
+class PressureSolver;
+
+/// \brief What the last step's stages did, for the diagnostics.
+struct StepReport {
+  int pressure_iterations = 0;
+  double pressure_residual = 0;  // relative, unpreconditioned
+  bool pressure_converged = true;
+  Index migrated = 0;
+  long long melted = 0;        // particles melted so far (Sec. 5.3)
+  long long released = 0;      // immiscible particles released so far (Sec. 6, Alg. 2)
+  double dt = 0;               // the last step's (to turn the scaled pressure into Pa)
+  bool dt_split_said = false;  // a fixed time.dt above the CFL limit was said to be split
+};
+
+struct Simulation {
+  Scene scene;
+  MaterialTable materials;  // material_table(scene), for kernels: built once with the state
+  Exec exec;
+  Decomposition dec;
+  MacGrid grid;
+  Halo halo;
+  ParticleSet particles;
+  std::vector<Body> bodies;                  // every body of the scene, on every rank
+  std::unique_ptr<PressureSolver> pressure;  // mgpcg or PETSc (pressure_solver.hpp)
+  std::unique_ptr<CellSolver> heat;          // when the scene has heat
+  double time = 0;
+  std::int64_t step = 0;
+  int frame = 0;
+  int recuts = 0;  // times the cut planes moved (balance.hpp), the start's included
+  StepReport report;
+
+  Simulation();
+  ~Simulation();
+  Simulation(Simulation&&) noexcept;
+  Simulation& operator=(Simulation&&) noexcept;
+};
+
+/// \brief The pressure (and heat) solvers for the scene on the current boxes.
+void make_solvers(Simulation& sim);
+
+/// \brief Mass of one particle of material m [kg].
+double particle_mass(const Scene& scene, int m);
+/// \brief Densities and particle masses of the scene's materials, for kernels;
+/// the reference density is the first material's.
+MaterialTable material_table(const Scene& scene);
+
+/// \brief Pascals per unit of the grid's scaled pressure P = p dt / (rho_ref h),
+/// from the last step's dt (0 before the first step).
+double pressure_to_pascals(const Simulation& sim);
+
+/// \brief The time step: CFL on the largest particle speed (one allreduce),
+/// capped by max_dt and by the time left to `until`.
+double choose_dt(Simulation& sim, double until);
+
+/// \brief Global sums of the run's monitored quantities.
+struct Totals {
+  Index particles = 0;
+  double liquid_volume = 0;   // m^3, the liquid particles' (mass over density: h^3 / ppc each)
+  double filled_volume = 0;   // m^3, the cells the liquid and solids fill (fraction capped at 1):
+                              // falls as FLIP bunches particles, reads low on a full box
+                              // (the bunching of the seeding jitter)
+  double kinetic_energy = 0;  // J
+  double max_speed = 0;       // m/s
+  double heat = 0;            // sum of particle temperatures (equal heat capacities)
+  bool finite = true;         // no NaN or Inf in positions and velocities
+};
+Totals measure(Simulation& sim);
+
+}  // namespace floe
