@@ -75,6 +75,8 @@ set(FLOE_KERNEL_SOURCES
   src/stages/build_level_set.cpp
   src/stages/project_pressure.cpp
   src/solvers/multigrid.cpp
+  src/solvers/multigrid_levels.cpp
+  src/solvers/multigrid_cycle.cpp
   src/stages/extrapolate_velocity.cpp
   src/stages/g2p_advect.cpp
   src/state/measure.cpp
@@ -124,10 +126,13 @@ set(FLOE_HOST_SOURCES
   src/decomposition/decomposition.cpp)
 
 # A kernel launched from a host-only source compiles and then throws on the GPU
-# at run time ("cuda launch from a host-only file"): stop here instead.
+# at run time ("cuda launch from a host-only file"): stop here instead. Every
+# macro and function of src/backend/ that launches one (tests/layout checks
+# that the list is whole).
+set(FLOE_LAUNCHES "parallel_for\\(|stepped_for\\(|sum_by_key<|detail::reduce\\(|reduce_sum\\(|reduce_max\\(|FLOE_LAMBDA|FLOE_KERNEL\\(|FLOE_FOR\\(|FLOE_SUM\\(|FLOE_MAX\\(")
 foreach(_src ${FLOE_HOST_SOURCES} src/main.cpp)
   file(READ ${_src} _text)
-  string(REGEX MATCH "parallel_for\\(|FLOE_LAMBDA|FLOE_FOR\\(|FLOE_SUM\\(|stepped_for\\(|sum_by_key<" _launch "${_text}")
+  string(REGEX MATCH "${FLOE_LAUNCHES}" _launch "${_text}")
   if(_launch)
     message(FATAL_ERROR "${_src} launches kernels (${_launch}) but is in FLOE_HOST_SOURCES: "
       "move it to FLOE_KERNEL_SOURCES so that nvcc compiles it in a CUDA build")

@@ -19,7 +19,8 @@ add_executable(floe_tests
   test_contact.cpp
   test_balance.cpp
   test_probes.cpp
-  test_kernels.cpp)
+  test_kernels.cpp
+  test_grid_kernels.cpp)
 target_link_libraries(floe_tests PRIVATE floe_lib GTest::gtest)
 target_compile_definitions(floe_tests PRIVATE FLOE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
@@ -131,3 +132,10 @@ add_test(NAME cli_faults COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/faults.sh
   $<TARGET_FILE:floe> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_faults PROPERTIES ENVIRONMENT "${FLOE_TEST_ENV};OMP_NUM_THREADS=1"
   PASS_REGULAR_EXPRESSION "faults: ok" TIMEOUT 300)
+
+# The house's rules (docs/design.md, "Layout"): layers included only downwards,
+# no C++ file over 500 lines, no MPI in kernels and stages, the launch list of
+# the configure-time check whole, every kernel header reached by a test, and
+# README.md's Layout section naming every folder of src/.
+add_test(NAME layout COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/layout/check_layout.py
+  ${PROJECT_SOURCE_DIR})

@@ -7,7 +7,7 @@ set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 bin=$(mktemp -d)/checksum_cost
-g++ -std=c++17 -O2 -march=x86-64-v3 -I"$root/include" -I/usr/include/hdf5/openmpi \
+g++ -std=c++17 -O2 -march=x86-64-v3 -I"$root/src" -I/usr/include/hdf5/openmpi \
   -I/usr/lib/x86_64-linux-gnu/openmpi/include "$here/checksum_cost.cpp" "$root/src/io/hdf5_io.cpp" \
   -o "$bin" $(pkg-config --libs hdf5-openmpi) -lmpi
 device="CPU $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | sed 's/.*: //; s/ \+/ /g')"

@@ -31,7 +31,7 @@ class MultigridSolver : public PressureSolver {
   SolveReport solve(const CellSystem& sys, const Array<double>& rhs, Array<double>& P,
                     Halo& halo) override;
 
-  struct Impl;  // the levels and vectors (src/solvers/multigrid.cpp)
+  struct Impl;  // the levels and vectors (src/solvers/multigrid_levels.hpp)
 
  private:
   std::unique_ptr<Impl> impl_;

@@ -1,8 +1,6 @@
 // Per-body sums over the particles each rank holds, reduced over all ranks in
 // one MPI_Allreduce: the rest data at creation and the shape-matching sums of
 // every step (Eqs. 8, 9, 11), in double, about a reference point near the body.
-#include <mpi.h>
-
 #include <vector>
 
 #include "backend/for_each.hpp"

@@ -8,8 +8,9 @@ set -euo pipefail
 root=$(cd "$1" && pwd) build=$(mkdir -p "$2" && cd "$2" && pwd) seconds=${3:-60}
 bin=$build/fuzz_scene
 clang++ -std=c++17 -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
-  -I"$root/include" -I"$root" "$root/tests/fuzz/fuzz_scene.cpp" "$root/src/setup/scene.cpp" \
-  "$root/src/tools/mesh.cpp" "$root/src/setup/seed_lattice.cpp" -lyaml-cpp -o "$bin"
+  -I"$root/src" "$root/tests/fuzz/fuzz_scene.cpp" "$root"/src/setup/scene_*.cpp \
+  "$root/src/model/scene.cpp" "$root/src/model/mesh.cpp" "$root/src/setup/seed_lattice.cpp" \
+  -lyaml-cpp -o "$bin"
 corpus=$build/fuzz_corpus
 mkdir -p "$corpus"
 cp "$root"/runs/*.yaml "$root"/runs/validation/*.yaml "$root"/runs/stability/*.yaml "$corpus"/
@@ -19,7 +20,7 @@ cd "$build"
 # The command line the same way, from the README's and the scripts' own commands.
 args=$build/fuzz_args
 clang++ -std=c++17 -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
-  -I"$root/include" -I"$root" "$root/tests/fuzz/fuzz_args.cpp" "$root/src/driver/args.cpp" -o "$args"
+  -I"$root/src" "$root/tests/fuzz/fuzz_args.cpp" "$root/src/driver/args.cpp" -o "$args"
 args_corpus=$build/fuzz_args_corpus
 mkdir -p "$args_corpus"
 printf '%s\0' run runs/default.yaml --out out/a --steps 2 -pressure_ksp_monitor > "$args_corpus/run"
