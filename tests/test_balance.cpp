@@ -1,4 +1,4 @@
-// Cut planes that follow the work (include/floe/balance.hpp): where they go,
+// Cut planes that follow the work (src/decomposition/balance.hpp, src/setup/rebalance.hpp): where they go,
 // that moving them keeps every particle and the run's result, and that a
 // restart after a re-cut continues bit for bit.
 #include <gtest/gtest.h>

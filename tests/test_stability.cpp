@@ -1,5 +1,5 @@
 // The stability suite: every scene in runs/stability runs with the invariants
-// checked after each step (include/floe/invariants.hpp); a break names the
+// checked after each step (src/driver/invariants.hpp); a break names the
 // invariant, the step and the rank.
 #include <gtest/gtest.h>
 

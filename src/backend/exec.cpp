@@ -1,5 +1,5 @@
 // The backend selection, synchronisation, launch checks and reduction
-// scratch declared in include/floe/exec.hpp.
+// scratch declared in src/backend/exec.hpp.
 #include <stdexcept>
 #include <string>
 

@@ -1,4 +1,4 @@
-// The invariants of include/floe/invariants.hpp, on host copies of the
+// The invariants of src/driver/invariants.hpp, on host copies of the
 // particles (a checking mode, not a hot path).
 #include "driver/invariants.hpp"
 

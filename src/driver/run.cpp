@@ -183,6 +183,9 @@ void step_or_stop(Simulation& sim, RunSummary& sum, double& dt, bool write,
 /// The observers after a step; whatever one of them throws (a broken
 /// invariant), the logs are written first.
 void observe_step(Simulation& sim, Observers& obs, const StepDone& done) {
+  for (const std::string& note : sim.report.notes)
+    if (sim.dec.rank == 0) std::fprintf(stderr, "%s\n", note.c_str());
+  sim.report.notes.clear();
   try {
     for (auto& o : obs) o->step(sim, done);
   } catch (...) {

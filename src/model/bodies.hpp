@@ -2,7 +2,7 @@
 // Eqs. 8-14 (centre of mass, polar decomposition, linear and quadratic fits).
 // Every rank holds every body and computes the same result from the same
 // reduced sums. Plain arrays here, so kernel files need no Eigen; the algebra
-// lives in src/setup/bodies.cpp (include/floe/shape_math.hpp).
+// lives in src/model/bodies.cpp (src/model/shape_math.hpp).
 #pragma once
 #include "model/scene.hpp"
 

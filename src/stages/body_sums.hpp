@@ -1,4 +1,4 @@
-// Per-body reductions over all ranks (see src/setup/body_sums.cpp).
+// Per-body reductions over all ranks (see src/stages/body_sums.cpp).
 #pragma once
 #include <vector>
 

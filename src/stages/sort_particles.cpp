@@ -1,7 +1,7 @@
 // Particles in cell order, every few steps: neighbours in memory are
 // neighbours on the grid, so the transfers read and write the same cache lines,
 // and on the GPU a block's particles splat into a small box of the grid
-// (floe/scatter.hpp). The cells are ordered by bricks of 4^3, so that a
+// (src/kernels/scatter.hpp). The cells are ordered by bricks of 4^3, so that a
 // block's 256 particles (about 32 cells) make a box about 6 x 6 x 4 samples
 // instead of a 35 x 3 x 3 run along a row that breaks at each row's end.
 #include <vector>

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "decomposition/decomposition.hpp"
@@ -30,6 +31,9 @@ struct StepReport {
   long long released = 0;      // immiscible particles released so far (Sec. 6, Alg. 2)
   double dt = 0;               // the last step's (to turn the scaled pressure into Pa)
   bool dt_split_said = false;  // a fixed time.dt above the CFL limit was said to be split
+  // What a stage has to tell the user (stages write no output): the driver
+  // prints them on rank 0 after the step and clears them.
+  std::vector<std::string> notes;
 };
 
 struct Simulation {

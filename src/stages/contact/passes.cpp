@@ -237,16 +237,18 @@ void unsqueeze(Simulation& sim, std::vector<int> which) {
   }
   // Still wider than the box: its particles stay inside the walls one by one
   // this step (the only case where contact bends a rigid body), and the run log
-  // says so.
+  // says so (the step's notes, which the driver prints).
   move_members(
       sim, on_backend(sim, which), FLOE_LAMBDA(Index, double q[3]) { box.keep(q); });
-  for (size_t b = 0; b < which.size() && sim.dec.rank == 0; ++b)
-    if (which[b])
-      std::fprintf(
-          stderr,
-          "floe: step %lld: rigid body %zu is wider than the box; kept inside it particle "
-          "by particle\n",
-          (long long)sim.step, b);
+  for (size_t b = 0; b < which.size(); ++b)
+    if (which[b]) {
+      char line[160];
+      std::snprintf(line, sizeof line,
+                    "floe: step %lld: rigid body %zu is wider than the box; kept inside it "
+                    "particle by particle",
+                    (long long)sim.step, b);
+      sim.report.notes.push_back(line);
+    }
 }
 
 }  // namespace floe::contact
