@@ -8,6 +8,9 @@
 #include <sstream>
 
 #include "model/scene.hpp"
+#include "setup/make_simulation.hpp"
+#include "setup/scene_file.hpp"
+#include "tools/metrics.hpp"
 #include "tools/study.hpp"
 #include "helpers.hpp"
 
@@ -81,4 +84,26 @@ TEST(Study, TinyStudyWritesItsPointsAndErrorsShrinkWithTheCells) {
   if (std::system("/usr/bin/python3 -c 'import matplotlib' 2>/dev/null") == 0)
     for (const std::string& m : spec.metrics) EXPECT_TRUE(fs::exists(out + "/" + m + ".png")) << m;
   fs::remove_all(out);
+}
+
+TEST(Study, AngularMomentumIsAboutTheCentreOfMass) {
+  FLOE_REQUIRE_BACKEND();
+  // A block moving as a whole has none about its centre of mass, however far
+  // from the origin it is (about the origin it has M x_cm x V).
+  floe::Scene s = floe::test::scene_from(floe::test::free_block_yaml(1, 2, 3));
+  floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
+  std::array<double, 3> L = floe::angular_momentum(sim);
+  double M = 1000.0 * 0.5 * 0.5 * 0.5, scale = M * std::sqrt(14.0) * 0.5;  // M |V| size
+  for (int a = 0; a < 3; ++a) EXPECT_LT(std::abs(L[a]), 1e-6 * scale) << a;
+  // A box a x b x c turning at w about z: L_z = M (a^2 + b^2) / 12 w, to the
+  // particle lattice's share (spacing h / 2 against sides of 6 to 13 cells).
+  floe::Scene spin = floe::load_scene(floe::test::source_dir() + "/runs/validation/spin.yaml");
+  floe::Simulation sp = floe::make_simulation(spin, MPI_COMM_WORLD, floe::test::backend());
+  std::array<double, 3> Ls = floe::angular_momentum(sp);
+  double Ms = 2000.0 * 0.4 * 0.3 * 0.2, w = 2 * M_PI;
+  double exact = Ms * (0.4 * 0.4 + 0.3 * 0.3) / 12 * w;
+  EXPECT_NEAR(Ls[2] / exact, 1.0, 0.02);
+  // About x and y, only the jittered lattice's products of inertia (I_xz w):
+  // 0.3 % of L_z here.
+  EXPECT_LT(std::abs(Ls[0]) + std::abs(Ls[1]), 1e-2 * exact);
 }

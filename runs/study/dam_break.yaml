@@ -1,6 +1,6 @@
 # What accuracy costs on the default dam break: cell size, particles per cell,
-# the PIC/FLIP ratio, the CFL number, the pressure tolerance and solver, one
-# at a time from the first values. front_error is against the finest point.
+# the PIC/FLIP ratio, the CFL number, the pressure tolerance and solver, the
+# transfer (FLIP or APIC), one at a time from the first values. front_error is against the finest point.
 scene: ../default.yaml
 set: [time.frames=25]
 sweep:
@@ -10,4 +10,5 @@ sweep:
   time.cfl: [1.0, 0.5, 2.0]
   pressure.rtol: [1.0e-6, 1.0e-3, 1.0e-9]
   pressure.solver: [mgpcg, gamg, hypre, jacobi]
+  flip.transfer: [flip, apic]
 metrics: [front_error, volume_drift, energy_drift]

@@ -1,5 +1,6 @@
 # What accuracy costs for a floating rigid block (runs/validation/floating_block.yaml):
-# cell size, particles per cell, the shape-matching mode and the constraint.
+# cell size, particles per cell, the shape-matching mode, the constraint and the
+# transfer (FLIP or APIC).
 scene: ../validation/floating_block.yaml
 set: [time.frames=30]
 sweep:
@@ -7,4 +8,5 @@ sweep:
   flip.particles_per_cell: [8, 27]
   materials.pine.mode: [rigid, linear, quadratic]
   materials.pine.constraint: [shape_matching, macklin, rigid_fluid]
+  flip.transfer: [flip, apic]
 metrics: [rigid_error, penetration, volume_drift, energy_drift]

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Runs the studies of runs/study (dam break, floating body, oil drop) and puts
+# Runs the studies of runs/study (dam break, floating body, oil drop, spin) and puts
 # their tables and plots under docs/accuracy/<study>/, with the device named.
 # Builds nothing: give it the floe binary.
 #   runs/study/run_all.sh [path/to/floe] [backend, default auto] [ranks, default 1]
@@ -10,7 +10,7 @@ ranks=${3:-1}
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 source "$root/runs/bench/common.sh"
-for study in dam_break floating_body oil_drop; do
+for study in dam_break floating_body oil_drop spin; do
   out=$root/docs/accuracy/$study
   mkdir -p "$out"
   start=$(date +%s)

@@ -1,6 +1,7 @@
 #include "tools/metrics.hpp"
 
 #include <cmath>
+#include <vector>
 
 namespace floe {
 
@@ -50,6 +51,34 @@ double front_position(Simulation& sim) {
     if (mean / v.n[2] >= 0.5) front = i;
   }
   return (front + 1) * v.h;
+}
+
+std::array<double, 3> angular_momentum(Simulation& sim) {
+  HostParticles hp = to_host(sim.particles);
+  std::vector<double> mass(sim.scene.materials.size());
+  for (size_t m = 0; m < mass.size(); ++m) mass[m] = particle_mass(sim.scene, int(m));
+  // About the origin and the centre apart: L_cm = L_0 - x_cm x P, in one
+  // allreduce of the mass, its moment, the momentum and L_0.
+  double local[10] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0}, all[10];
+  for (size_t p = 0; p < hp.x.size(); ++p) {
+    double m = mass[hp.material[p]];
+    double x[3] = {hp.x[p].x, hp.x[p].y, hp.x[p].z}, u[3] = {hp.v[p].x, hp.v[p].y, hp.v[p].z};
+    local[0] += m;
+    for (int a = 0; a < 3; ++a) local[1 + a] += m * x[a], local[4 + a] += m * u[a];
+    for (int a = 0; a < 3; ++a) {
+      int b = (a + 1) % 3, c = (a + 2) % 3;
+      local[7 + a] += m * (x[b] * u[c] - x[c] * u[b]);
+    }
+  }
+  MPI_Allreduce(local, all, 10, MPI_DOUBLE, MPI_SUM, sim.dec.comm);
+  std::array<double, 3> L{0, 0, 0};
+  if (!(all[0] > 0)) return L;
+  double cm[3] = {all[1] / all[0], all[2] / all[0], all[3] / all[0]};
+  for (int a = 0; a < 3; ++a) {
+    int b = (a + 1) % 3, c = (a + 2) % 3;
+    L[a] = all[7 + a] - (cm[b] * all[4 + c] - cm[c] * all[4 + b]);
+  }
+  return L;
 }
 
 }  // namespace floe

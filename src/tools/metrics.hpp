@@ -1,6 +1,8 @@
 // Error measures of a state, for studies of what accuracy costs (floe study).
 // Each is collective over the simulation's ranks.
 #pragma once
+#include <array>
+
 #include "state/simulation.hpp"
 
 namespace floe {
@@ -14,5 +16,10 @@ double hydrostatic_error(Simulation& sim);
 /// \brief The dam-break front: the far side (along +x) of the last column of
 /// cells that holds, averaged over z, at least half a cell of liquid [m].
 double front_position(Simulation& sim);
+
+/// \brief The angular momentum of every particle about their common centre of
+/// mass, sum m (x - x_cm) x v [kg m^2/s]: what a closed system in zero gravity
+/// keeps (the spin study's measure).
+std::array<double, 3> angular_momentum(Simulation& sim);
 
 }  // namespace floe

@@ -25,7 +25,8 @@ namespace fs = std::filesystem;
 
 const std::vector<std::string>& study_metrics() {
   static const std::vector<std::string> m = {"volume_drift", "hydrostatic_error", "front_error",
-                                             "rigid_error",  "penetration",       "energy_drift"};
+                                             "rigid_error",  "penetration",       "energy_drift",
+                                             "spin_loss"};
   return m;
 }
 
@@ -59,6 +60,10 @@ std::vector<std::string> text_list(const std::string& file, const YAML::Node& n,
   return out;
 }
 
+double norm(const std::array<double, 3>& v) {
+  return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+}
+
 /// What one point measured; `front` is its front position at every frame.
 struct PointResult {
   bool failed = false;  // the run stopped with an error (printed); no metrics
@@ -76,6 +81,7 @@ PointResult run_point(const StudySpec& spec, const std::vector<std::string>& set
   r.h = scene.h;
   Totals t0 = measure(sim);
   double e0 = mechanical_energy(sim);
+  double l0 = norm(angular_momentum(sim));
   double rigid = 0, inside = 0;
   RunOptions opt;
   opt.write = false;
@@ -105,6 +111,8 @@ PointResult run_point(const StudySpec& spec, const std::vector<std::string>& set
   r.metric["rigid_error"] = has_rigid ? rigid : NAN;
   r.metric["penetration"] = has_rigid ? inside : NAN;
   r.metric["energy_drift"] = e0 > 0 ? std::fabs(mechanical_energy(sim) / e0 - 1) : 0.0;
+  // What a closed system keeps: its angular momentum about its centre of mass.
+  r.metric["spin_loss"] = l0 > 0 ? std::fabs(norm(angular_momentum(sim)) / l0 - 1) : NAN;
   return r;
 }
 
