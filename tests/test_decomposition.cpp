@@ -287,6 +287,51 @@ TEST(Halo, ScatterAddSumsEveryRanksContribution) {
   }
 }
 
+TEST(Halo, NearScatterAddsTheLayerBesideTheBoxAsTheDeepOneDoes) {
+  FLOE_REQUIRE_BACKEND();
+  for (const floe::Int3& dims : rank_grids())
+  for (bool uneven : {false, true}) {
+    if (uneven && std::max({dims[0], dims[1], dims[2]}) > 2) continue;
+    HaloFixture f(dims, uneven);
+    // Every rank adds 1 on its box and the one layer around it (what a splat of
+    // particles in owned cells writes), 0 deeper: an owned cell then holds the
+    // number of ranks whose box or layer covers it, by either round.
+    std::vector<double> ring(f.v.count(), 0.0);
+    for (floe::Index l = 0; l < f.v.count(); ++l) {
+      int c[3];
+      f.v.ijk(l, c[0], c[1], c[2]);
+      bool in = true;
+      for (int a = 0; a < 3; ++a) in = in && c[a] >= f.v.lo[a] - 1 && c[a] <= f.v.hi[a];
+      ring[l] = in ? 1.0 : 0.0;
+    }
+    floe::Array<double> near(f.ex, 0), deep(f.ex, 0);
+    near.from_host(ring);
+    deep.from_host(ring);
+    f.halo.scatter_add_near({near});
+    f.halo.scatter_add({deep});
+    std::vector<double> hn = near.to_host(), hd = deep.to_host();
+    std::vector<int> lo(3 * f.dec.size), hi(3 * f.dec.size);
+    MPI_Allgather(f.v.lo, 3, MPI_INT, lo.data(), 3, MPI_INT, MPI_COMM_WORLD);
+    MPI_Allgather(f.v.hi, 3, MPI_INT, hi.data(), 3, MPI_INT, MPI_COMM_WORLD);
+    long bad = 0, differ = 0;
+    for (int k = f.v.lo[2]; k < f.v.hi[2]; ++k)
+      for (int j = f.v.lo[1]; j < f.v.hi[1]; ++j)
+        for (int i = f.v.lo[0]; i < f.v.hi[0]; ++i) {
+          int c[3] = {i, j, k}, cover = 0;
+          for (int r = 0; r < f.dec.size; ++r) {
+            bool in = true;
+            for (int a = 0; a < 3; ++a) in = in && c[a] >= lo[3 * r + a] - 1 && c[a] <= hi[3 * r + a];
+            cover += in;
+          }
+          floe::Index l = f.v.idx(i, j, k);
+          bad += hn[l] != cover;
+          differ += hn[l] != hd[l];
+        }
+    EXPECT_EQ(bad, 0) << grid_name(dims) << (uneven ? " uneven" : "");
+    EXPECT_EQ(differ, 0) << grid_name(dims) << (uneven ? " uneven" : "");
+  }
+}
+
 TEST(Migration, KeepsEveryParticleAndPutsItWithItsOwner) {
   FLOE_REQUIRE_BACKEND();
   floe::Scene s = floe::test::scene_from(R"(

@@ -201,12 +201,13 @@ void Halo::build(const Decomposition& dec, int ghost, bool deep) {
         int d[3] = {dx, dy, dz};
         int peer = dec.neighbour(dx, dy, dz);
         if ((dx == 0 && dy == 0 && dz == 0) || peer == MPI_PROC_NULL) continue;
-        Link g, s, f;
-        g.peer = s.peer = f.peer = peer;
-        g.send_tag = s.send_tag = f.send_tag = direction_tag(dx, dy, dz);
-        g.recv_tag = s.recv_tag = f.recv_tag = direction_tag(-dx, -dy, -dz);
+        Link g, s, f, near;
+        g.peer = s.peer = f.peer = near.peer = peer;
+        g.send_tag = s.send_tag = f.send_tag = near.send_tag = direction_tag(dx, dy, dz);
+        g.recv_tag = s.recv_tag = f.recv_tag = near.recv_tag = direction_tag(-dx, -dy, -dz);
         int faces = (dx != 0) + (dy != 0) + (dz != 0);
         for (int a = 0; a < 3; ++a) {
+          const int n = view_.hi[a] - view_.lo[a];
           Span gs = own[a], gr = own[a], ss = own[a], sr = own[a];
           Span fs{ghost, ghost + view_.hi[a] - view_.lo[a]}, fr = fs;
           if (d[a] < 0) gs = low_owned[a], gr = low_ghost[a], ss = low_ghost[a], sr = low_owned[a];
@@ -214,11 +215,19 @@ void Halo::build(const Decomposition& dec, int ghost, bool deep) {
             gs = high_owned[a], gr = high_ghost[a], ss = high_ghost[a], sr = high_owned[a];
           if (d[a] < 0) fs = {ghost, ghost + 1}, fr = {ghost - 1, ghost};
           if (d[a] > 0) fs = {fs.hi - 1, fs.hi}, fr = {fr.hi, fr.hi + 1};
+          // The near scatter: the ghost layer next to the box, into the owned
+          // layer it mirrors (along an axis with no step, the span the deep
+          // scatter takes).
+          Span ns = own[a], nr = own[a];
+          if (d[a] < 0) ns = {G - 1, G}, nr = {G, G + 1};
+          if (d[a] > 0) ns = {G + n, G + n + 1}, nr = {G + n - 1, G + n};
+          near.send.lo[a] = ns.lo, near.send.hi[a] = ns.hi;
+          near.recv.lo[a] = nr.lo, near.recv.hi[a] = nr.hi;
           g.send.lo[a] = gs.lo, g.send.hi[a] = gs.hi, g.recv.lo[a] = gr.lo, g.recv.hi[a] = gr.hi;
           s.send.lo[a] = ss.lo, s.send.hi[a] = ss.hi, s.recv.lo[a] = sr.lo, s.recv.hi[a] = sr.hi;
           f.send.lo[a] = fs.lo, f.send.hi[a] = fs.hi, f.recv.lo[a] = fr.lo, f.recv.hi[a] = fr.hi;
         }
-        if (deep) gather_.push_back(g), scatter_.push_back(s);
+        if (deep) gather_.push_back(g), scatter_.push_back(s), scatter_near_.push_back(near);
         if (faces == 1) faces_.push_back(f);
       }
 }
@@ -321,6 +330,12 @@ void Halo::scatter_add(std::initializer_list<HaloField> fields) {
   for (const HaloField& f : fields)
     if (f.bytes != 8) throw std::logic_error("Halo::scatter_add: doubles only");
   round(kScatter, fields, true);
+}
+
+void Halo::scatter_add_near(std::initializer_list<HaloField> fields) {
+  for (const HaloField& f : fields)
+    if (f.bytes != 8) throw std::logic_error("Halo::scatter_add_near: doubles only");
+  round(kScatterNear, fields, true);
 }
 
 void Halo::gather_faces(std::initializer_list<HaloField> fields, int colour) {

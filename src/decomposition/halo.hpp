@@ -103,6 +103,11 @@ class Halo {
   void gather(std::initializer_list<HaloField> fields);
   /// \brief Ghost-layer contributions → added into their owners' values (doubles), one round.
   void scatter_add(std::initializer_list<HaloField> fields);
+  /// \brief scatter_add of the one ghost layer beside the box alone: all that
+  /// a trilinear splat of particles in owned cells writes (a cell centre's
+  /// stencil reaches one cell past the particle's, a face's the face above),
+  /// for a quarter of the bytes. Deeper ghost layers must hold nothing to add.
+  void scatter_add_near(std::initializer_list<HaloField> fields);
   /// \brief The one ghost layer across each face of the box, from the 6 face
   /// neighbours: all that a 7-point stencil reads (one round). With a `colour`
   /// (0 or 1, the global (i + j + k) & 1), only the cells of that colour: what
@@ -127,7 +132,7 @@ class Halo {
     int send_tag = 0, recv_tag = 0;
     LocalBox send, recv;
   };
-  enum Plan { kGather, kScatter, kFaces };
+  enum Plan { kGather, kScatter, kScatterNear, kFaces };
   /// Where a round's fields go in its buffers: per neighbour, every field's
   /// box, 8-byte aligned; the send segments first, then the receive segments.
   /// Built once per plan and set of fields, and kept (on the GPU a round then
@@ -150,7 +155,9 @@ class Halo {
   void round(Plan plan, std::initializer_list<HaloField> fields, bool add, int colour = -1);
   void start(Plan plan, std::initializer_list<HaloField> fields, bool add, int colour = -1);
   const std::vector<Link>& links(Plan plan) const {
-    return plan == kGather ? gather_ : (plan == kScatter ? scatter_ : faces_);
+    if (plan == kGather) return gather_;
+    if (plan == kScatter) return scatter_;
+    return plan == kScatterNear ? scatter_near_ : faces_;
   }
 
   Exec ex_;
@@ -159,7 +166,7 @@ class Halo {
   GridView view_{};
   int parity_ = 0;  // global (i + j + k) & 1 of local cell (0, 0, 0)
   bool staged_ = false;
-  std::vector<Link> gather_, scatter_, faces_;
+  std::vector<Link> gather_, scatter_, scatter_near_, faces_;
   std::vector<Layout> layouts_;  // the newest last; at most kLayouts
   // The round in flight between start and finish.
   const Layout* pending_ = nullptr;

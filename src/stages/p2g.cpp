@@ -112,12 +112,13 @@ void p2g(Simulation& sim, double) {
     splat_phase_of(sim, false, g.u, g.weight, g.coef);
   double rho_ref = sim.materials.reference;
   // One round in, one round out: the sums of all three axes, then what the
-  // normalisation made of them.
+  // normalisation made of them. The particles lie in owned cells here (they
+  // migrated at the step's start), so their splats reach one ghost layer.
   if (density > 0)
-    sim.halo.scatter_add({g.u[0], g.u[1], g.u[2], g.weight[0], g.weight[1], g.weight[2]});
+    sim.halo.scatter_add_near({g.u[0], g.u[1], g.u[2], g.weight[0], g.weight[1], g.weight[2]});
   else
-    sim.halo.scatter_add({g.u[0], g.u[1], g.u[2], g.weight[0], g.weight[1], g.weight[2], g.coef[0],
-                          g.coef[1], g.coef[2]});
+    sim.halo.scatter_add_near({g.u[0], g.u[1], g.u[2], g.weight[0], g.weight[1], g.weight[2],
+                               g.coef[0], g.coef[1], g.coef[2]});
   for (int a = 0; a < 3; ++a)
     normalise_faces(sim.exec, g, a, g.u[a].data(), g.weight[a].data(), g.coef[a].data(),
                     g.valid[a].data(), rho_ref, density);
@@ -132,7 +133,7 @@ void p2g_air(Simulation& sim, double) {
   for (int a = 0; a < 3; ++a) g.ua[a].zero(), g.mix[a].zero();
   // The air's mass goes to `mix` until the solve needs it for its coefficients.
   splat_phase_of(sim, true, g.ua, g.mix);
-  sim.halo.scatter_add({g.ua[0], g.ua[1], g.ua[2], g.mix[0], g.mix[1], g.mix[2]});
+  sim.halo.scatter_add_near({g.ua[0], g.ua[1], g.ua[2], g.mix[0], g.mix[1], g.mix[2]});
   for (int a = 0; a < 3; ++a)
     normalise_faces(sim.exec, g, a, g.ua[a].data(), g.mix[a].data(), nullptr, g.valid_a[a].data(),
                     0, 0);
