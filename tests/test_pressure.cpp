@@ -73,9 +73,10 @@ time: {frames: 1, fps: 30}
 
 INSTANTIATE_TEST_SUITE_P(Pressure, PressureSolvers, testing::Values("gamg", "mgpcg"));
 
-TEST(Pressure, HydrostaticColumnStaysAtRestWithPressureRhoGDepth) {
-  FLOE_REQUIRE_BACKEND();
-  floe::Scene s = floe::test::scene_from(kColumn);
+/// A column of water at rest for 40 steps: slower than free fall by far, and
+/// its pressure rho g depth to 1 % below the surface cell.
+static void expect_hydrostatic_column(const std::vector<std::string>& sets) {
+  floe::Scene s = floe::test::scene_from(kColumn, sets);
   floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
   std::vector<floe::Stage> stages = floe::build_pipeline(s, sim.dec.size);
   floe::StageClock clock;
@@ -104,6 +105,19 @@ TEST(Pressure, HydrostaticColumnStaysAtRestWithPressureRhoGDepth) {
   double all = 0;
   MPI_Allreduce(&worst, &all, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
   EXPECT_LT(all, 0.01);
+}
+
+TEST(Pressure, HydrostaticColumnStaysAtRestWithPressureRhoGDepth) {
+  FLOE_REQUIRE_BACKEND();
+  expect_hydrostatic_column({});
+}
+
+TEST(Pressure, HydrostaticColumnStaysAtRestWithApicToo) {
+  FLOE_REQUIRE_BACKEND();
+  // APIC keeps the air faces p2g gave a velocity, but not beside the liquid:
+  // there they let the particles above the surface fall freely onto it
+  // (0.56 m/s within 2 s, the pressure 1.7 % off).
+  expect_hydrostatic_column({"flip.transfer=apic"});
 }
 
 TEST(Pressure, AFailingSolveIsRetriedWithSmallerStepsThenReported) {

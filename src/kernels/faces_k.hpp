@@ -33,4 +33,23 @@ FLOE_HD inline bool has_low_cell(const GridView& v, int axis, Index l) {
   return u % unsigned(v.ex[0]) != 0;
 }
 
+/// \brief Whether a cell of face (axis, l), or one of their six neighbours each,
+/// is a liquid cell (within the local extent) that holds no body's particle
+/// (`body` may be null: none does): a face at a fluid's surface.
+FLOE_HD inline bool beside_fluid(const GridView& v, const int* cell, const int* body, int axis,
+                                 Index l) {
+  Index e0 = v.ex[0], e1 = v.ex[1];
+  Index sides[2] = {l - v.stride(axis), l};
+  for (Index c : sides) {
+    int at[3] = {int(c % e0), int((c / e0) % e1), int(c / (e0 * e1))};
+    auto fluid = [&](Index m) { return cell[m] == kLiquid && !(body && body[m]); };
+    if (fluid(c)) return true;
+    for (int a = 0; a < 3; ++a) {
+      if (at[a] > 0 && fluid(c - v.stride(a))) return true;
+      if (at[a] + 1 < v.ex[a] && fluid(c + v.stride(a))) return true;
+    }
+  }
+  return false;
+}
+
 }  // namespace floe

@@ -49,10 +49,30 @@ void assemble_cells(const Exec& ex, MacGrid& g, const std::array<Array<double>, 
   });
 }
 
+/// 1 in the cells that hold a solid body's particle, 0 elsewhere (ghost cells
+/// from their owners): where APIC keeps the air faces p2g gave a velocity (an
+/// immiscible liquid's body is a fluid here).
+void mark_body_cells(Simulation& sim) {
+  MacGrid& g = sim.grid;
+  GridView v = g.view;
+  g.body.zero();
+  int* body = g.body.data();
+  const ParticleView P = sim.particles.view();
+  const MaterialTable mt = sim.materials;
+  FLOE_FOR(sim.exec, sim.particles.size(), p, {
+    if (P.body[p] < 0 || !mt.solid[P.material[p]]) return;
+    int i = int(floor(P.x[p].x / v.h)), j = int(floor(P.x[p].y / v.h)),
+        k = int(floor(P.x[p].z / v.h));
+    if (v.owned(i, j, k)) body[v.idx(i, j, k)] = 1;
+  });
+  sim.halo.gather({g.body});
+}
+
 /// u -= grad P on faces next to liquid; marks which faces now hold a value.
 void subtract_gradient(const Exec& ex, MacGrid& g, bool keep_air_faces) {
   GridView v = g.view;
   const int* cell = g.cell.data();
+  const int* body = g.body.size() > 0 ? g.body.data() : nullptr;
   const int* solid = g.solid.data();
   const double* frac = g.fraction.data();
   const double* P = g.pressure.data();
@@ -65,10 +85,16 @@ void subtract_gradient(const Exec& ex, MacGrid& g, bool keep_air_faces) {
     // that one and only the faces no particle reached are extrapolated.
     // Overwriting them from the projected faces took a turning body's spin
     // (10 % in 20 steps at 32 cells); FLIP keeps the overwrite, which its
-    // tests and scenes were tuned with.
+    // tests and scenes were tuned with. Not beside a fluid's own cells: there
+    // the particles above the surface are the liquid's, and a kept face let
+    // them fall freely onto it (0.56 m/s within 2 s over a column at rest, its
+    // pressure 1.7 % off rho g d).
     FLOE_FOR(ex, v.count(), l, {
       bool projected = projected_face(v, solid, cell, frac, P, coef[l], a, l, u[l]);
-      valid[l] = projected || (keep_air_faces && valid[l] == 1 && has_low_cell(v, a, l)) ? 1 : 0;
+      valid[l] = projected || (keep_air_faces && valid[l] == 1 && has_low_cell(v, a, l) &&
+                               !beside_fluid(v, cell, body, a, l))
+                     ? 1
+                     : 0;
     });
   }
 }
@@ -156,6 +182,7 @@ void project_pressure(Simulation& sim, double dt) {
   if (!g.has_air()) {
     assemble_cells(sim.exec, g, g.u, g.coef, expand, false);
     solve(sim, g.coef, false);
+    if (g.body.size() > 0) mark_body_cells(sim);
     subtract_gradient(sim.exec, g, sim.particles.columns.affine);
     return;
   }
