@@ -230,8 +230,7 @@ void write_checkpoint(Simulation& sim, const std::string& out, int keep) {
     hid_t g = H5Gcreate2(file, "particles", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     h5::Checksums sums;
     for_each_stored_column(hp, [&](const char* name, hid_t type, int cols, auto& col) {
-      h5::write_rows(g, name, type, col.data(), total, offset, n, cols, dxpl);
-      sums.add(std::string("/particles/") + name, h5::row_checksum(col.data(), offset, n, sizeof(col[0])));
+      h5::write_checked_rows(g, name, type, col, total, offset, n, cols, dxpl, sums);
     });
     // Every rank writes the same small tables; rank 0's rows are the ones kept
     // (and summed).

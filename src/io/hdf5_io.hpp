@@ -94,6 +94,17 @@ struct Checksums {
   std::string mismatch(hid_t file) const;
 };
 
+/// \brief write_rows of one particle column (a vector of rows) under `group`,
+/// its rows' checksum added to `sums` as "/particles/NAME": what frames and
+/// checkpoints both write, and what their readers verify.
+template <class Column>
+void write_checked_rows(hid_t group, const char* name, hid_t type, const Column& col,
+                        long long total, long long offset, long long n, int cols, hid_t dxpl,
+                        Checksums& sums) {
+  write_rows(group, name, type, col.data(), total, offset, n, cols, dxpl);
+  sums.add(std::string("/particles/") + name, row_checksum(col.data(), offset, n, sizeof(col[0])));
+}
+
 /// \brief Opens a file for parallel access on comm (create: truncate).
 hid_t open_parallel(const std::string& path, MPI_Comm comm, bool create);
 

@@ -143,8 +143,7 @@ void FrameWriter::write_snapshot(const Snapshot& shot) {
     // Each particle column with its checksum (h5::Checksums), which read_frame verifies.
     h5::Checksums sums;
     auto column = [&](const char* name, hid_t type, const auto& col, int cols) {
-      h5::write_rows(g, name, type, col.data(), total, offset, n, cols, dxpl);
-      sums.add(std::string("/particles/") + name, h5::row_checksum(col.data(), offset, n, sizeof(col[0])));
+      h5::write_checked_rows(g, name, type, col, total, offset, n, cols, dxpl, sums);
     };
     column("position", H5T_NATIVE_FLOAT, hp.x, 3);
     column("velocity", H5T_NATIVE_FLOAT, hp.v, 3);
