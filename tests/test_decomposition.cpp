@@ -104,6 +104,27 @@ long wrong_ghosts(const HaloFixture& f, const floe::Array<T>& a, double scale, i
   return bad;
 }
 
+/// For each owned cell (by storage index; 0 elsewhere), how many ranks' boxes
+/// reach it when grown `below` cells down and `above` cells past their last one.
+std::vector<int> ranks_reaching(const HaloFixture& f, int below, int above) {
+  std::vector<int> lo(3 * f.dec.size), hi(3 * f.dec.size), cover(f.v.count(), 0);
+  MPI_Allgather(f.v.lo, 3, MPI_INT, lo.data(), 3, MPI_INT, MPI_COMM_WORLD);
+  MPI_Allgather(f.v.hi, 3, MPI_INT, hi.data(), 3, MPI_INT, MPI_COMM_WORLD);
+  for (int k = f.v.lo[2]; k < f.v.hi[2]; ++k)
+    for (int j = f.v.lo[1]; j < f.v.hi[1]; ++j)
+      for (int i = f.v.lo[0]; i < f.v.hi[0]; ++i) {
+        int c[3] = {i, j, k}, n = 0;
+        for (int r = 0; r < f.dec.size; ++r) {
+          bool in = true;
+          for (int a = 0; a < 3; ++a)
+            in = in && c[a] >= lo[3 * r + a] - below && c[a] < hi[3 * r + a] + above;
+          n += in;
+        }
+        cover[f.v.idx(i, j, k)] = n;
+      }
+  return cover;
+}
+
 }  // namespace
 
 TEST(Halo, GatherFillsGhostsWithOwnersValues) {
@@ -267,21 +288,14 @@ TEST(Halo, ScatterAddSumsEveryRanksContribution) {
     b.from_host(twos);
     f.halo.scatter_add({a, b});
     std::vector<double> h = a.to_host(), h2 = b.to_host();
-    std::vector<int> lo(3 * f.dec.size), hi(3 * f.dec.size);
-    MPI_Allgather(f.v.lo, 3, MPI_INT, lo.data(), 3, MPI_INT, MPI_COMM_WORLD);
-    MPI_Allgather(f.v.hi, 3, MPI_INT, hi.data(), 3, MPI_INT, MPI_COMM_WORLD);
+    // A rank's extent: kGhost layers below its box, kGhost + 1 above.
+    std::vector<int> cover = ranks_reaching(f, floe::kGhost, floe::kGhost + 1);
     long bad = 0;
     for (int k = f.v.lo[2]; k < f.v.hi[2]; ++k)
       for (int j = f.v.lo[1]; j < f.v.hi[1]; ++j)
         for (int i = f.v.lo[0]; i < f.v.hi[0]; ++i) {
-          int c[3] = {i, j, k}, cover = 0;
-          for (int r = 0; r < f.dec.size; ++r) {
-            bool in = true;
-            for (int a = 0; a < 3; ++a)
-              in = in && c[a] >= lo[3 * r + a] - floe::kGhost && c[a] <= hi[3 * r + a] + floe::kGhost;
-            cover += in;
-          }
-          if (h[f.v.idx(i, j, k)] != cover || h2[f.v.idx(i, j, k)] != 2 * cover) ++bad;
+          floe::Index l = f.v.idx(i, j, k);
+          if (h[l] != cover[l] || h2[l] != 2 * cover[l]) ++bad;
         }
     EXPECT_EQ(bad, 0) << grid_name(dims) << (uneven ? " uneven" : "");
   }
@@ -310,21 +324,13 @@ TEST(Halo, NearScatterAddsTheLayerBesideTheBoxAsTheDeepOneDoes) {
     f.halo.scatter_add_near({near});
     f.halo.scatter_add({deep});
     std::vector<double> hn = near.to_host(), hd = deep.to_host();
-    std::vector<int> lo(3 * f.dec.size), hi(3 * f.dec.size);
-    MPI_Allgather(f.v.lo, 3, MPI_INT, lo.data(), 3, MPI_INT, MPI_COMM_WORLD);
-    MPI_Allgather(f.v.hi, 3, MPI_INT, hi.data(), 3, MPI_INT, MPI_COMM_WORLD);
+    std::vector<int> cover = ranks_reaching(f, 1, 1);
     long bad = 0, differ = 0;
     for (int k = f.v.lo[2]; k < f.v.hi[2]; ++k)
       for (int j = f.v.lo[1]; j < f.v.hi[1]; ++j)
         for (int i = f.v.lo[0]; i < f.v.hi[0]; ++i) {
-          int c[3] = {i, j, k}, cover = 0;
-          for (int r = 0; r < f.dec.size; ++r) {
-            bool in = true;
-            for (int a = 0; a < 3; ++a) in = in && c[a] >= lo[3 * r + a] - 1 && c[a] <= hi[3 * r + a];
-            cover += in;
-          }
           floe::Index l = f.v.idx(i, j, k);
-          bad += hn[l] != cover;
+          bad += hn[l] != cover[l];
           differ += hn[l] != hd[l];
         }
     EXPECT_EQ(bad, 0) << grid_name(dims) << (uneven ? " uneven" : "");
