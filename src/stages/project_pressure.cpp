@@ -5,6 +5,7 @@
 #include "solvers/pressure_solver.hpp"
 #include "backend/for_each.hpp"
 #include "stages/stages.hpp"
+#include "kernels/contact_k.hpp"
 #include "kernels/faces_k.hpp"
 #include "kernels/pressure_k.hpp"
 
@@ -61,9 +62,8 @@ void mark_body_cells(Simulation& sim) {
   const MaterialTable mt = sim.materials;
   FLOE_FOR(sim.exec, sim.particles.size(), p, {
     if (P.body[p] < 0 || !mt.solid[P.material[p]]) return;
-    int i = int(floor(P.x[p].x / v.h)), j = int(floor(P.x[p].y / v.h)),
-        k = int(floor(P.x[p].z / v.h));
-    if (v.owned(i, j, k)) body[v.idx(i, j, k)] = 1;
+    Index l = owned_cell_of(v, P.x[p]);
+    if (l >= 0) body[l] = 1;
   });
   sim.halo.gather({g.body});
 }
