@@ -16,6 +16,6 @@ bodies:
   - {shape: box, material: jelly, min: [0.55, 0.25, 0.15], max: [0.69, 0.39, 0.35]}
   - {shape: cylinder, material: putty, center: [0.84, 0.32, 0.25], radius: 0.07, height: 0.14, axis: y}
 time: {frames: 40, fps: 20, cfl: 1.0}
-flip: {ratio: 0.95, particles_per_cell: 8, seed: 1, volume_correction: 0.02}
+flip: {ratio: 0.95, particles_per_cell: 8, seed: 1}
 pressure: {rtol: 1.0e-6}
 output: {directory: out/fig01_soft_bodies}

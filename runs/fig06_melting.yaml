@@ -14,5 +14,5 @@ bodies:
 heat:
   sources: [{shape: box, min: [0.75, 0.0, 0.3], max: [0.9, 0.3, 0.7], temperature: 120}]
 time: {frames: 60, fps: 30, cfl: 1.0}
-flip: {ratio: 0.95, particles_per_cell: 8, seed: 1, volume_correction: 0.02}
+flip: {ratio: 0.95, particles_per_cell: 8, seed: 1}
 output: {directory: out/fig06_melting}

@@ -13,6 +13,6 @@ fluids:
   - {shape: box, material: water, min: [0, 0, 0], max: [1.0, 0.21, 1.0]}
   - {shape: sphere, material: oil, center: [0.5, 0.6, 0.5], radius: 0.15, velocity: [0, -1, 0]}
 time: {frames: 90, fps: 30, cfl: 1.0}
-flip: {ratio: 0.95, particles_per_cell: 8, seed: 1, volume_correction: 0.02}
+flip: {ratio: 0.95, particles_per_cell: 8, seed: 1}
 pressure: {rtol: 1.0e-5}
 output: {directory: out/fig07_oil_drop}

@@ -10,5 +10,5 @@ fluids:
 bodies:
   - {shape: mesh, file: bunny.obj, center: [0.5, 0.2, 0.5], size: 0.4, material: plastic}
 time: {frames: 60, fps: 30, cfl: 1.0}
-flip: {ratio: 0.95, particles_per_cell: 8, seed: 1, volume_correction: 0.02}
+flip: {ratio: 0.95, particles_per_cell: 8, seed: 1}
 output: {directory: out/fig08_bunny_pour}

@@ -14,5 +14,5 @@ bodies:
   - {shape: cylinder, material: film, center: [0.5, 0.6, 0.5], radius: 0.1, inner_radius: 0.06875,
      height: 0.5, axis: y, clamp: {min: [0, 0.8, 0], max: [1, 0.85, 1]}}
 time: {frames: 45, fps: 30, cfl: 1.0}
-flip: {ratio: 0.95, particles_per_cell: 8, seed: 1, volume_correction: 0.02}
+flip: {ratio: 0.95, particles_per_cell: 8, seed: 1}
 output: {directory: out/fig09_pipe}

@@ -13,6 +13,6 @@ fluids:
 bodies:
   - {shape: box, material: wood, min: [0.6, 0.05, 0.4], max: [0.8, 0.25, 0.6]}
 time: {frames: 40, fps: 20, cfl: 1.0}
-flip: {ratio: 0.95, particles_per_cell: 8, seed: 1, volume_correction: 0.02}
+flip: {ratio: 0.95, particles_per_cell: 8, seed: 1}
 pressure: {rtol: 1.0e-5}
 output: {directory: out/fig10_rigid_models}

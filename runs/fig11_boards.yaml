@@ -18,5 +18,5 @@ bodies:
   - {shape: box, material: gel, min: [0.85, 0.02, 0.45], max: [1.0, 0.17, 0.6]}
   - {shape: box, material: plank, min: [1.2, 0.02, 0.25], max: [1.4, 0.08, 0.5]}
 time: {frames: 60, fps: 30, cfl: 1.0}
-flip: {ratio: 0.95, particles_per_cell: 8, seed: 1, volume_correction: 0.02}
+flip: {ratio: 0.95, particles_per_cell: 8, seed: 1}
 output: {directory: out/fig11_boards}

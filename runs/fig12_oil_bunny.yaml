@@ -11,6 +11,6 @@ fluids:
   - {shape: box, material: water, min: [0, 0, 0], max: [0.3, 0.6, 1.0]}
   - {shape: mesh, file: bunny.obj, center: [0.7, 0.17, 0.5], size: 0.35, material: oil}
 time: {frames: 120, fps: 30, cfl: 1.0}
-flip: {ratio: 0.95, particles_per_cell: 8, seed: 1, volume_correction: 0.02}
+flip: {ratio: 0.95, particles_per_cell: 8, seed: 1}
 pressure: {rtol: 1.0e-5}
 output: {directory: out/fig12_oil_bunny}

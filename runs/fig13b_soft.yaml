@@ -10,6 +10,6 @@ fluids:
 bodies:
   - {shape: box, material: solid, min: [0.35, 0.55, 0.35], max: [0.65, 0.85, 0.65]}
 time: {frames: 60, fps: 30, cfl: 1.0}
-flip: {ratio: 0.95, particles_per_cell: 8, seed: 1, volume_correction: 0.02}
+flip: {ratio: 0.95, particles_per_cell: 8, seed: 1}
 pressure: {rtol: 1.0e-5}
 output: {directory: out/fig13b_soft}

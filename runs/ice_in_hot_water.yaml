@@ -12,5 +12,5 @@ bodies:
 heat:
   solver: {solver: jacobi, rtol: 1.0e-8}
 time: {frames: 60, fps: 20, cfl: 1.0}
-flip: {ratio: 0.95, particles_per_cell: 8, seed: 1, volume_correction: 0.02}
+flip: {ratio: 0.95, particles_per_cell: 8, seed: 1}
 output: {directory: out/ice_in_hot_water}

@@ -90,7 +90,7 @@ std::string dam_break_yaml(int nx, int ny, int nz) {
     << "fluids:\n  - {shape: box, material: water, min: [0, 0, 0], max: [0.4, " << 0.75 * ny * h
     << ", " << nz * h << "]}\n"
     << "time: {frames: 10, fps: 25, cfl: 1.0}\n"
-    << "flip: {ratio: 0.95, particles_per_cell: 8, seed: 3, volume_correction: 0.02}\n"
+    << "flip: {ratio: 0.95, particles_per_cell: 8, seed: 3}\n"
     << "pressure: {rtol: 1.0e-8}\n";
   return s.str();
 }

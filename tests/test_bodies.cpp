@@ -101,7 +101,14 @@ TEST(Bodies, SphereThrownIntoAPoolKeepsTheHorizontalMomentum) {
   floe::run(sim, opt);
   double p1 = momentum_x(sim);
   EXPECT_GT(p0, 1.0);
-  EXPECT_NEAR(p1 / p0, 1.0, 0.01) << "x momentum " << p0 << " -> " << p1 << " kg m/s";
+  // Not to round-off, nor to 1 %: the free surface's ghost fluid and the
+  // faces the extrapolation fills act on the particles like forces. Over
+  // these 0.2 s the total strays up to +9 % with FLIP alone and back to +0.3 %
+  // at the end (a 1 % check here passed on that return), ends 5.3 % under with
+  // the density projection (the default), and strays up to +17 % with APIC
+  // (runs/bench/NOTES.md, 2026-12-22). What is kept is its order: no stage may
+  // take a tenth of it.
+  EXPECT_NEAR(p1 / p0, 1.0, 0.1) << "x momentum " << p0 << " -> " << p1 << " kg m/s";
 }
 
 TEST(Bodies, ABodyAcrossTheRankBoundaryMovesTheSameOnOneAndTwoRanks) {

@@ -215,9 +215,17 @@ TEST(PressureKernels, DivergenceOfAUniformAndALinearFlow) {
   EXPECT_DOUBLE_EQ(floe::cell_divergence(g.v, u, g.v.idx(2, 1, 3)), 0.5);
 }
 
-TEST(PressureKernels, OverFullCellsAskForTheirExcessBackAsOutflow) {
-  EXPECT_DOUBLE_EQ(floe::expansion(1.2, 0.5), 0.1);
-  EXPECT_EQ(floe::expansion(0.9, 0.5), 0.0);
+TEST(PressureKernels, TheDensityTargetGivesBackExcessAndFillsHolesAwayFromTheSurface) {
+  SmallGrid g;
+  floe::Index l = g.v.idx(1, 1, 1), m = g.v.idx(1, 2, 1);
+  g.frac[l] = 1.2;
+  EXPECT_DOUBLE_EQ(floe::density_target(g.v, g.cell.data(), g.frac.data(), l, 0.5), 0.1);
+  g.frac[l] = 0.9;  // a hole inside the liquid draws particles in
+  EXPECT_DOUBLE_EQ(floe::density_target(g.v, g.cell.data(), g.frac.data(), l, 0.5), -0.05);
+  g.cell[m] = floe::kAir;  // beside air it is the surface: left partly empty
+  EXPECT_EQ(floe::density_target(g.v, g.cell.data(), g.frac.data(), l, 0.5), 0.0);
+  g.frac[l] = 1.2;  // but an over-full surface cell still gives back its excess
+  EXPECT_DOUBLE_EQ(floe::density_target(g.v, g.cell.data(), g.frac.data(), l, 0.5), 0.1);
 }
 
 TEST(PressureKernels, AProjectedFaceLosesThePressureDifferenceAndAWallFaceStops) {

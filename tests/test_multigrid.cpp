@@ -61,6 +61,8 @@ struct Case {
   const char* yaml;
 };
 
+// Without the density projection: its settling of the seeding would move the
+// particles by each solver's own round-off before the projection compared.
 const Case kCases[] = {
     {"free_surface", R"(
 domain: {size: [1, 0.5, 0.5], cell_size: 0.03125}
@@ -68,6 +70,7 @@ materials: {water: {density: 1000}}
 fluids: [{shape: box, material: water, min: [0.1, 0, 0], max: [0.8, 0.3, 0.5]},
          {shape: sphere, material: water, center: [0.5, 0.4, 0.25], radius: 0.08}]
 time: {frames: 1, fps: 30}
+flip: {density_projection: 0}
 )"},
     {"oil_on_water", R"(
 domain: {size: [0.5, 0.75, 0.5], cell_size: 0.03125}
@@ -75,6 +78,7 @@ materials: {water: {density: 1000}, oil: {density: 800}}
 fluids: [{shape: box, material: water, min: [0, 0, 0], max: [0.5, 0.25, 0.5]},
          {shape: box, material: oil, min: [0, 0.25, 0], max: [0.5, 0.5, 0.5]}]
 time: {frames: 1, fps: 30}
+flip: {density_projection: 0}
 )"},
     {"water_under_air", R"(
 domain: {size: [0.5, 0.75, 0.5], cell_size: 0.03125}
@@ -82,6 +86,7 @@ materials: {water: {density: 1000}}
 fluids: [{shape: box, material: water, min: [0, 0, 0], max: [0.5, 0.3, 0.5]}]
 air: {density: 1.2}
 time: {frames: 1, fps: 30}
+flip: {density_projection: 0}
 )"},
 };
 

@@ -120,6 +120,12 @@ TEST(Pressure, HydrostaticColumnStaysAtRestWithApicToo) {
   expect_hydrostatic_column({"flip.transfer=apic"});
 }
 
+TEST(Pressure, HydrostaticColumnStaysAtRestWithTheDensityProjectionToo) {
+  FLOE_REQUIRE_BACKEND();
+  // The particles' shift must not stir a liquid at rest.
+  expect_hydrostatic_column({"flip.density_projection=1"});
+}
+
 TEST(Pressure, AFailingSolveIsRetriedWithSmallerStepsThenReported) {
   FLOE_REQUIRE_BACKEND();
   // Two Jacobi-CG iterations cannot reach 1e-6: every attempt fails.

@@ -11,6 +11,6 @@ bodies:
   - {shape: box, material: wood, min: [0.6, 0.02, 0.2], max: [0.75, 0.17, 0.35]}
   - {shape: sphere, material: rubber, center: [0.7, 0.12, 0.6], radius: 0.1}
 time: {frames: 50, fps: 25, cfl: 1.0}
-flip: {ratio: 0.95, particles_per_cell: 8, seed: 1, volume_correction: 0.02}
+flip: {ratio: 0.95, particles_per_cell: 8, seed: 1}
 pressure: {rtol: 1.0e-6}
 output: {directory: out/dam_break_256_bodies}

@@ -6,6 +6,6 @@ materials:
 fluids:
   - {shape: box, material: water, min: [0, 0, 0], max: [0.4, 0.6, 1.0]}
 time: {frames: 50, fps: 25, cfl: 1.0}
-flip: {ratio: 0.95, particles_per_cell: 8, seed: 1, volume_correction: 0.02}
+flip: {ratio: 0.95, particles_per_cell: 8, seed: 1}
 pressure: {rtol: 1.0e-6}
 output: {directory: out/dam_break_64}

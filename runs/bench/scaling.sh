@@ -35,7 +35,7 @@ weak_scene() {
       echo "  - {shape: box, material: water, min: [$i, 0, 0], max: [$i.4, 0.6, 1.0]}"
     done
     echo "time: {frames: 50, fps: 25, cfl: 1.0}"
-    echo "flip: {ratio: 0.95, particles_per_cell: 8, seed: 1, volume_correction: 0.02}"
+    echo "flip: {ratio: 0.95, particles_per_cell: 8, seed: 1}"
   } > "$f"
   echo "$f"
 }

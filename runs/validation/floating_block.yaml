@@ -10,6 +10,6 @@ fluids:
 bodies:
   - {shape: box, material: pine, min: [0.25, 0.1875, 0.0625], max: [0.5, 0.4375, 0.3125]}
 time: {frames: 60, fps: 20, cfl: 1.0}
-flip: {ratio: 0.9, particles_per_cell: 8, seed: 2, volume_correction: 0.02}
+flip: {ratio: 0.9, particles_per_cell: 8, seed: 2}
 pressure: {rtol: 1.0e-6}
 output: {directory: out/floating_block}

@@ -10,6 +10,6 @@ fluids:
   - {shape: box, material: water, min: [0, 0, 0], max: [0.5, 0.25, 0.5]}
   - {shape: sphere, material: oil, center: [0.25, 0.45, 0.25], radius: 0.1, velocity: [0, -1, 0]}
 time: {frames: 60, fps: 30, cfl: 1.0}
-flip: {ratio: 0.95, particles_per_cell: 8, seed: 1, volume_correction: 0.02}
+flip: {ratio: 0.95, particles_per_cell: 8, seed: 1}
 pressure: {rtol: 1.0e-6}
 output: {directory: out/validation/oil_drop}

@@ -296,10 +296,11 @@ class Floating(Case):
     resolutions = [16, 24, 32]  # cells along the tank
     threshold = 0.25
     lx, ly, lz, water, size, rho = 0.75, 0.75, 0.375, 0.3, 0.25, 500.0
-    note = ("The water's volume is the particles' (exact); the block's centre sits below the "
-            "level that volume and the block make by about the share of volume the liquid's cells "
-            "lose as FLIP bunches its particles (filled_volume in diagnostics.csv), with "
-            "volume_correction 0.02 as in the other validation scenes. The heave (the plot) has no "
+    note = ("The water's volume is the particles' (exact); without the density projection "
+            "(flip.density_projection 0) the block's centre sinks below the level that volume and "
+            "the block make as FLIP bunches the water's particles and the cells they fill lose "
+            "volume (filled_volume in diagnostics.csv); the projection, on by default, moves the "
+            "particles back to rest density each step. The heave (the plot) has no "
             "formula here: the added mass of a box near walls is not known in closed form, and a "
             "cube of half the water's density also tilts (upright it is unstable). Nor does it "
             "converge to a reference: from its first trough to its second, 0.92 s at 16 cells, "
@@ -324,7 +325,6 @@ class Floating(Case):
             % (self.lx, self.water, self.lz),
             "bodies: [{shape: box, material: pine, min: [%.17g, %.17g, %.17g], max: [%.17g, %.17g, %.17g]}]"
             % (lo[0], lo[1], lo[2], lo[0] + self.size, lo[1] + self.size, lo[2] + self.size),
-            "flip: {volume_correction: 0.02}",
             "time: {frames: 60, fps: 20}"]) + "\n"
 
     def analyse(self, out, n):

@@ -45,7 +45,7 @@ class DiagnosticsObserver : public LogObserver {
       << ',' << sim.report.pressure_residual << ',' << std::setprecision(4) << s.ms << ','
       << sim.report.melted << ',' << std::setprecision(12) << t.heat << ',' << sim.report.released
       << ',' << std::setprecision(6) << t.max_speed << ',' << std::setprecision(4) << s.imbalance
-      << ',' << std::setprecision(9) << t.filled_volume;
+      << ',' << std::setprecision(9) << t.filled_volume << ',' << sim.report.density_iterations;
     log_.add(r.str());
   }
 };

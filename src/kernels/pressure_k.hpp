@@ -46,12 +46,20 @@ FLOE_HD inline double side_pressure(const int* cell, const double* frac, const d
   return P[l] * (1.0 - 1.0 / ghost_theta(frac[l], frac[m]));
 }
 
-/// \brief The outflow asked of a liquid cell of fraction frac (the target of
-/// its divergence): over-full cells (fraction > 1, particles bunched by FLIP
-/// drift) give back the share `expand` of their excess per step, so the liquid
-/// keeps its volume.
-FLOE_HD inline double expansion(double frac, double expand) {
-  return frac > 1.0 ? expand * (frac - 1.0) : 0.0;
+/// \brief The density projection's target for cell l (project_density): the
+/// share s of its deviation from rest, s (f - 1), in cell widths of outflow.
+/// Over-full cells always give it back; an under-full one draws particles in
+/// only away from the surface (no air beside it), since a surface cell is
+/// partly empty by nature. One-sided, the liquid spread into the holes FLIP's
+/// noise leaves and never came back: 13 % over its volume in 3 s of the
+/// floating block.
+FLOE_HD inline double density_target(const GridView& v, const int* cell, const double* frac,
+                                     Index l, double s) {
+  double f = frac[l];
+  if (f < 1.0)
+    for (int a = 0; a < 3; ++a)
+      if (cell[l - v.stride(a)] == kAir || cell[l + v.stride(a)] == kAir) return 0.0;
+  return s * (f - 1.0);
 }
 
 /// \brief Sec. 3.1 on face `axis` at l (between cells l - stride and l): a wall

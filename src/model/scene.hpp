@@ -139,7 +139,9 @@ struct FlipSettings {
   int particles_per_cell = 8;
   double jitter = 1.0;  // fraction of the sub-cell a particle may move
   unsigned seed = 1;
-  double volume_correction = 0.0;  // share of a cell's excess liquid fraction undone per step
+  // Share of each liquid cell's deviation from rest density undone per step by
+  // moving the particles (Kugelstadt et al. 2021; project_density); 0: off.
+  double density_projection = 1.0;
 };
 
 struct OutputSettings {

@@ -7,6 +7,31 @@
 
 namespace floe {
 
+namespace {
+
+/// With the density projection (flip.density_projection), the seeding's
+/// jitter leaves cells a few percent over- and under-full, and the liquid's
+/// filled volume 3 % under its particles' (the default scene): sweeps of the
+/// projection alone, moving no velocity, settle them before the first step,
+/// so the run's first filled volume is the liquid's.
+void settle_seeding(Simulation& sim) {
+  // 8 sweeps: the default scene's first filled volume 0.9963 of its particles'
+  // (0.9707 unsettled; 0.9874, 0.9926, 0.9974 after 1, 2, 4 one-sided sweeps).
+  const int sweeps = 8;
+  for (int i = 0; i < sweeps; ++i) {
+    if (sim.dec.size > 1) migrate(sim, 0.0);  // p2g's sums take the particles in owned cells
+    p2g(sim, 0.0);                             // the faces' coefficients
+    if (sim.scene.air >= 0) p2g_air(sim, 0.0);
+    build_level_set(sim, 0.0);
+    project_density_by(sim, 1.0, 0.0);
+    shift_particles(sim);
+  }
+  if (sim.dec.size > 1) migrate(sim, 0.0);
+  follow_seeded_velocities(sim);
+}
+
+}  // namespace
+
 Simulation make_simulation(const Scene& scene, MPI_Comm comm, const Exec& ex) {
   Simulation sim;
   sim.scene = scene;
@@ -38,6 +63,7 @@ Simulation make_simulation(const Scene& scene, MPI_Comm comm, const Exec& ex) {
   // before anything is built from them.
   if (scene.balance.start) rebalance(sim);
   build_body_rest(sim);
+  if (scene.flip.density_projection > 0) settle_seeding(sim);
   build_level_set(sim, 0.0);  // so the initial state is measured like every later one
   return sim;
 }

@@ -16,4 +16,8 @@ Simulation make_simulation(const Scene& scene, MPI_Comm comm, const Exec& ex);
 /// every fluid block, the same global set on any number of ranks (Sec. 3.1).
 void seed_particles(Simulation& sim);
 
+/// \brief After the seeding's settling moved the free particles: each one's
+/// velocity is its block's where it is now (a spinning block's v + w x (x - c)).
+void follow_seeded_velocities(Simulation& sim);
+
 }  // namespace floe

@@ -13,7 +13,8 @@ void read_time(const Reader& r, Scene& s) {
 }
 
 void read_flip(const Reader& r, Scene& s) {
-  r.allow({"transfer", "ratio", "particles_per_cell", "jitter", "seed", "volume_correction"});
+  r.allow({"transfer", "ratio", "particles_per_cell", "jitter", "seed", "volume_correction",
+           "density_projection"});
   if (r.has("transfer")) {
     std::string t = r["transfer"].text();
     if (t != "flip" && t != "apic") r["transfer"].fail("is flip or apic, not '" + t + "'");
@@ -27,7 +28,12 @@ void read_flip(const Reader& r, Scene& s) {
     s.flip.particles_per_cell = n;
   }
   if (r.has("jitter")) s.flip.jitter = r["jitter"].number(0, 1);
-  if (r.has("volume_correction")) s.flip.volume_correction = r["volume_correction"].number(0, 1);
+  if (r.has("volume_correction"))
+    r["volume_correction"].fail(
+        "is gone: flip.density_projection (on by default) keeps the liquid's volume by moving "
+        "its particles, and measured better on every scene (runs/bench/NOTES.md); remove the key");
+  if (r.has("density_projection"))
+    s.flip.density_projection = r["density_projection"].number(0, 1);
   if (r.has("seed")) s.flip.seed = unsigned(r["seed"].integer(0, 1 << 30));
 }
 

@@ -99,4 +99,32 @@ void seed_particles(Simulation& sim) {
   append_particles(sim.particles, hp);
 }
 
+void follow_seeded_velocities(Simulation& sim) {
+  const Scene& s = sim.scene;
+  bool spins = false;
+  for (const FluidBlock& f : s.fluids) spins = spins || f.spin[0] || f.spin[1] || f.spin[2];
+  if (!spins) return;  // each block's velocity is the same everywhere in it
+  std::vector<Vec3f> x = sim.particles.x.to_host(), v = sim.particles.v.to_host();
+  std::vector<int> body = sim.particles.body.to_host(), material = sim.particles.material.to_host();
+  std::vector<std::int64_t> id = sim.particles.id.to_host();
+  int k = seeds_per_axis(s), ppc = s.flip.particles_per_cell;
+  for (size_t p = 0; p < x.size(); ++p) {
+    if (body[p] >= 0 || material[p] == s.air) continue;
+    // The block is the one that held the particle's lattice point (its id
+    // says which), wherever the settling took it.
+    std::int64_t cell = id[p] / ppc;
+    int c[3] = {int(cell % s.cells[0]), int(cell / s.cells[0] % s.cells[1]),
+                int(cell / (std::int64_t(s.cells[0]) * s.cells[1]))};
+    double seed[3], now[3] = {x[p].x, x[p].y, x[p].z};
+    seed_position(s, {c[0], c[1], c[2]}, int(id[p] % ppc), k, seed);
+    for (const FluidBlock& f : s.fluids)
+      if (f.shape.contains({seed[0], seed[1], seed[2]})) {
+        Vec3 u = block_velocity(f, now);
+        v[p] = Vec3f{float(u[0]), float(u[1]), float(u[2])};
+        break;
+      }
+  }
+  sim.particles.v.from_host(v);
+}
+
 }  // namespace floe

@@ -142,7 +142,8 @@ std::string CellSolver::preconditioner() const {
 SolveReport CellSolver::solve(const GridView& v, const std::vector<int>& cell,
                               const std::vector<double>& diag,
                               const std::array<std::vector<double>, 3>& coef,
-                              const std::vector<double>& rhs, std::vector<double>& P, bool closed) {
+                              const std::vector<double>& rhs, std::vector<double>& P, bool closed,
+                              double rtol) {
   Mat A = impl_->A;
   check(MatZeroEntries(A), "MatZeroEntries");
   PetscScalar*** b;
@@ -194,7 +195,10 @@ SolveReport CellSolver::solve(const GridView& v, const std::vector<int>& cell,
     r.reason = "zero right-hand side";
   } else {
     check(KSPSetOperators(impl_->ksp, A, A), "KSPSetOperators");
+    const SolverSettings& s = impl_->settings;
+    if (rtol > 0) check(KSPSetTolerances(impl_->ksp, rtol, 1e-30, 1e10, s.max_iterations), "rtol");
     check(KSPSolve(impl_->ksp, impl_->b, impl_->x), "KSPSolve");
+    if (rtol > 0) check(KSPSetTolerances(impl_->ksp, s.rtol, 1e-30, 1e10, s.max_iterations), "rtol");
     PetscInt its;
     KSPGetIterationNumber(impl_->ksp, &its);
     KSPConvergedReason why;

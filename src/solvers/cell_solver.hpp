@@ -33,10 +33,12 @@ class CellSolver {
   /// diagonal; unknown neighbours couple with -coef of the face between them.
   /// P gets the owned values. `closed`: no cell holds a fixed value (the
   /// two-phase box), so P is defined up to a constant over the unknowns; that
-  /// null space is given to PETSc and removed from the rhs.
+  /// null space is given to PETSc and removed from the rhs. `rtol` > 0: this
+  /// solve's tolerance in place of the settings'.
   SolveReport solve(const GridView& v, const std::vector<int>& cell,
                     const std::vector<double>& diag, const std::array<std::vector<double>, 3>& coef,
-                    const std::vector<double>& rhs, std::vector<double>& P, bool closed = false);
+                    const std::vector<double>& rhs, std::vector<double>& P, bool closed = false,
+                    double rtol = 0);
   /// \brief Drops the reused preconditioner: the next solve sets it up afresh.
   void reset();
   /// \brief The preconditioner's name as PETSc reports it.

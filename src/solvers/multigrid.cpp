@@ -323,7 +323,7 @@ SolveReport MultigridSolver::solve(const CellSystem& sys, const Array<double>& r
     rep.reason = "zero right-hand side";
     return rep;
   }
-  double goal = m.settings.rtol * bnorm, rnorm = std::sqrt(dot(f, r, r));
+  double goal = (sys.rtol > 0 ? sys.rtol : m.settings.rtol) * bnorm, rnorm = std::sqrt(dot(f, r, r));
   rep.iterations = iterate(m, f, all, P, halo, closed, goal, rnorm);
   if (closed) remove_mean(f, x);
   true_residual(f, all, b, P, q, r, closed, halo);  // as the PETSc path reports it

@@ -27,7 +27,7 @@ class PetscPressureSolver : public PressureSolver {
     std::array<std::vector<double>, 3> c = {coef[0].to_host(), coef[1].to_host(),
                                             coef[2].to_host()};
     std::vector<double> b = rhs.to_host(), p = P.to_host();
-    SolveReport r = solver_.solve(view_, cell, diag, c, b, p, sys.closed);
+    SolveReport r = solver_.solve(view_, cell, diag, c, b, p, sys.closed, sys.rtol);
     P.from_host(p);
     halo.gather({P});
     return r;

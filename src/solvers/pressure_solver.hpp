@@ -26,12 +26,14 @@ struct CellSystem {
   const Array<double>* diag;
   const std::array<Array<double>, 3>* coef;
   bool closed;  // no fixed value anywhere: P is defined up to a constant
+  double rtol = 0;  // > 0: this solve's tolerance in place of the scene's
 };
 
 class PressureSolver {
  public:
   virtual ~PressureSolver() = default;
-  /// \brief Solves A P = rhs to ||rhs - A P|| <= rtol ||rhs|| from the P given;
+  /// \brief Solves A P = rhs to ||rhs - A P|| <= rtol ||rhs|| (sys.rtol, or the
+  /// settings') from the P given;
   /// P's ghost cells come back filled through the halo.
   virtual SolveReport solve(const CellSystem& sys, const Array<double>& rhs, Array<double>& P,
                             Halo& halo) = 0;

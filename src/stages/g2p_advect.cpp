@@ -23,6 +23,10 @@ void g2p_advect(Simulation& sim, double dt) {
   DomainBox box = domain_box(sim.scene);
   double a = sim.scene.flip.ratio;
   const bool apic = sim.particles.columns.affine;
+  // project_density's shift of the particles (in g.weight), when the scene asks for it.
+  const bool shift = g.shift_ready;
+  g.shift_ready = false;  // read once: p2g makes weight its own again
+  ConstFaceFields d{{g.weight[0].data(), g.weight[1].data(), g.weight[2].data()}};
   double g0 = sim.scene.gravity[0], g1 = sim.scene.gravity[1], g2 = sim.scene.gravity[2];
   FLOE_FOR(sim.exec, sim.particles.size(), p, {
     bool air = mt.air[P.material[p]] != 0;
@@ -57,7 +61,11 @@ void g2p_advect(Simulation& sim, double dt) {
       for (int c = 0; c < 3; ++c) mid[c] = q[c] + 0.5 * dt * un[c];
       sample_velocity(v, f, mid[0], mid[1], mid[2], k2);
     }
-    for (int c = 0; c < 3; ++c) q[c] += dt * k2[c];
+    double moved[3] = {0, 0, 0};
+    // The shift out of over-full cells, read where the density was measured
+    // (the step's start); bodies keep the positions shape matching gives them.
+    if (shift && P.body[p] < 0) sample_velocity(v, d, q[0], q[1], q[2], moved);
+    for (int c = 0; c < 3; ++c) q[c] += dt * k2[c] + moved[c];
     box.keep(q);
     P.x[p] = Vec3f{float(q[0]), float(q[1]), float(q[2])};
   });

@@ -71,6 +71,7 @@ MacGrid make_grid(const Exec& ex, const Scene& scene, const Decomposition& dec) 
   g.cell = Array<int>(ex, n);
   g.solid = Array<int>(ex, n);
   if (scene.flip.apic && !scene.bodies.empty()) g.body = Array<int>(ex, n);
+  if (scene.flip.density_projection > 0) g.potential = Array<double>(ex, n);
   g.pressure.zero();
 
   ObstacleList obs = obstacle_list(scene);

@@ -26,6 +26,8 @@ struct StepReport {
   int pressure_iterations = 0;
   double pressure_residual = 0;  // relative, unpreconditioned
   bool pressure_converged = true;
+  int density_iterations = 0;  // the density projection's solve (0 without it)
+  long long density_failures = 0;  // its solves that did not converge, so far
   Index migrated = 0;
   long long melted = 0;        // particles melted so far (Sec. 5.3)
   long long released = 0;      // immiscible particles released so far (Sec. 6, Alg. 2)
