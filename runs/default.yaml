@@ -24,7 +24,7 @@ flip:
   ratio: 0.95                # a of Eq. 3: 0.95 FLIP, 0.05 PIC
   particles_per_cell: 8
   seed: 1
-  density_projection: 1      # particles moved out of over-full cells, into holes (the default)
+  density_projection: 0.75   # particles moved out of over-full cells, into holes (the default)
 
 pressure:
   solver: mgpcg

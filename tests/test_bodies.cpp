@@ -103,11 +103,11 @@ TEST(Bodies, SphereThrownIntoAPoolKeepsTheHorizontalMomentum) {
   EXPECT_GT(p0, 1.0);
   // Not to round-off, nor to 1 %: the free surface's ghost fluid and the
   // faces the extrapolation fills act on the particles like forces. Over
-  // these 0.2 s the total strays up to +9 % with FLIP alone and back to +0.3 %
-  // at the end (a 1 % check here passed on that return), ends 5.3 % under with
-  // the density projection (the default), and strays up to +17 % with APIC
-  // (runs/bench/NOTES.md, 2026-12-22). What is kept is its order: no stage may
-  // take a tenth of it.
+  // these 0.2 s the total strays up to +12 % with FLIP alone and back to
+  // +0.3 % at the end (a 1 % check here passed on that return), up to +4 % and
+  // 5.6 % under at the end with the density projection (the default), up to
+  // +17 % with APIC (runs/bench/NOTES.md, 2026-12-22). What is kept is its
+  // order: nothing may take a tenth of it.
   EXPECT_NEAR(p1 / p0, 1.0, 0.1) << "x momentum " << p0 << " -> " << p1 << " kg m/s";
 }
 

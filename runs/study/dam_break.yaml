@@ -1,6 +1,6 @@
 # What accuracy costs on the default dam break: cell size, particles per cell,
 # the PIC/FLIP ratio, the CFL number, the pressure tolerance and solver, the
-# transfer (FLIP or APIC), one at a time from the first values. front_error is against the finest point.
+# transfer (FLIP or APIC), the density projection's share, one at a time from the first values. front_error is against the finest point.
 scene: ../default.yaml
 set: [time.frames=25]
 sweep:
@@ -11,4 +11,5 @@ sweep:
   pressure.rtol: [1.0e-6, 1.0e-3, 1.0e-9]
   pressure.solver: [mgpcg, gamg, hypre, jacobi]
   flip.transfer: [flip, apic]
+  flip.density_projection: [0.75, 0, 0.5, 1]
 metrics: [front_error, volume_drift, energy_drift]

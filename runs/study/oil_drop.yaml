@@ -7,4 +7,5 @@ sweep:
   materials.oil.release_distance: [2.0, 1.0, 3.0]
   materials.oil.release: [paper, conservative]
   flip.transfer: [flip, apic]
+  flip.density_projection: [0.75, 0, 0.5, 1]
 metrics: [volume_drift, energy_drift]

@@ -294,7 +294,7 @@ class Floating(Case):
                  "water level, whatever its tilt (its centre halves its volume)")
     quantity = "rest height of the block's centre [m] (error: share of the block's height)"
     resolutions = [16, 24, 32]  # cells along the tank
-    threshold = 0.25
+    threshold = 0.07  # 4.6 % at 16 cells with the density projection (16.8 % without)
     lx, ly, lz, water, size, rho = 0.75, 0.75, 0.375, 0.3, 0.25, 500.0
     note = ("The water's volume is the particles' (exact); without the density projection "
             "(flip.density_projection 0) the block's centre sinks below the level that volume and "

@@ -17,16 +17,17 @@ FLOE_HD inline double ghost_theta(double f_liquid, double f_air) {
 
 /// \brief Diagonal of the pressure row of liquid cell l: the face coefficient
 /// rho_ref / rho of every non-solid face, over theta where the neighbour is air
-/// (the ghost pressure is P (1 - 1/theta)).
+/// (the ghost pressure is P (1 - 1/theta)); with `ghost` false theta is 1 (the
+/// value 0 at the air cell's centre: the density projection's).
 FLOE_HD inline double pressure_diagonal(const GridView& v, const int* cell, const double* frac,
-                                        const double* const coef[3], Index l) {
+                                        const double* const coef[3], Index l, bool ghost = true) {
   double d = 0;
   for (int a = 0; a < 3; ++a)
     for (int s = -1; s <= 1; s += 2) {
       Index m = l + s * v.stride(a);
       double c = coef[a][s < 0 ? l : m];
       if (cell[m] == kLiquid) d += c;
-      if (cell[m] == kAir) d += c / ghost_theta(frac[l], frac[m]);
+      if (cell[m] == kAir) d += ghost ? c / ghost_theta(frac[l], frac[m]) : c;
     }
   return d;
 }

@@ -141,7 +141,10 @@ struct FlipSettings {
   unsigned seed = 1;
   // Share of each liquid cell's deviation from rest density undone per step by
   // moving the particles (Kugelstadt et al. 2021; project_density); 0: off.
-  double density_projection = 1.0;
+  // 0.75 measured best of 0.25-1 (runs/bench/NOTES.md, 2026-12-22): the
+  // floating block within 2 % of Archimedes at 24 and 32 cells, and the coarse
+  // dam break's front 16 % fast where 1 made it 33 % (FLIP alone 20 %).
+  double density_projection = 0.75;
 };
 
 struct OutputSettings {

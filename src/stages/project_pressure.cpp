@@ -50,7 +50,7 @@ void assemble_cells(const Exec& ex, MacGrid& g, const std::array<Array<double>, 
     if (own && closed)
       for (int a = 0; a < 3; ++a) d += cc[a][l] + cc[a][l + v.stride(a)];
     else if (own)
-      d = pressure_diagonal(v, cell, frac, cc, l);
+      d = pressure_diagonal(v, cell, frac, cc, l, u0 != nullptr);
     rhs[l] = own ? target - (u0 ? cell_divergence(v, uu, l) : 0.0) : 0.0;
     diag[l] = d;  // 0 where no unknown
   });
@@ -184,26 +184,25 @@ void report_pressure(Simulation& sim, const SolveReport& r) {
 }
 
 /// The particles' shift from the density solve's potential Q on every face:
-/// d = -coef (Q_1 - Q_0), through the free surface's ghost fluid (Q = 0 in
-/// air) or across both phases (closed); 0 on walls and where no unknown is
-/// beside the face.
+/// d = -coef (Q_1 - Q_0), Q 0 in air cells (not at the interface: the ghost
+/// fluid's 1/theta would fling a thin front's excess out of it; a coarse dam
+/// break's front ran 29 % fast with it, 20 % with FLIP alone) or across both
+/// phases (closed); 0 on walls and where no unknown is beside the face.
 void shift_faces(const Exec& ex, MacGrid& g, const std::array<Array<double>, 3>& coef,
                  bool closed) {
   GridView v = g.view;
   const int* cell = g.cell.data();
   const int* solid = g.solid.data();
-  const double* frac = g.fraction.data();
   const double* Q = g.potential.data();
   for (int a = 0; a < 3; ++a) {
     double* d = g.weight[a].data();  // the shift, until g2p_advect reads it
     const double* c = coef[a].data();
     FLOE_FOR(ex, v.count(), l, {
       double s = 0;
-      if (closed) {
-        if (has_low_cell(v, a, l) && !solid[l] && !solid[l - v.stride(a)])
-          s = -c[l] * (Q[l] - Q[l - v.stride(a)]);
-      } else {
-        projected_face(v, solid, cell, frac, Q, c[l], a, l, s);
+      if (has_low_cell(v, a, l) && !solid[l] && !solid[l - v.stride(a)]) {
+        Index m = l - v.stride(a);
+        bool hi = closed || cell[l] == kLiquid, lo = closed || cell[m] == kLiquid;
+        if (hi || lo) s = -c[l] * ((hi ? Q[l] : 0.0) - (lo ? Q[m] : 0.0));
       }
       d[l] = s;
     });
