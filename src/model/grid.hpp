@@ -58,15 +58,13 @@ struct MacGrid {
   std::array<Array<double>, 3> u_old;   // face velocities after p2g (FLIP delta base)
   std::array<Array<double>, 3> weight;  // p2g mass weights; then scratch: weight[0] holds the
                                         // pressure rows' diagonal from assemble_cells to the solve,
-                                        // then all three the particles' shift from project_density
-                                        // to g2p_advect
+                                        // or all three the particles' shift inside project_density
   std::array<Array<double>, 3> coef;    // rho_ref / rho at the face (variable-density solve)
   std::array<Array<int>, 3> valid;      // face has a value (for extrapolation)
   Array<double> fraction;               // liquid volume fraction at cells (level set)
   Array<double> pressure;               // P = p dt / (rho h), scaled pressure
   Array<double> rhs;                    // -h div u on liquid cells
   Array<double> potential;              // the density solve's Q (only with density_projection)
-  bool shift_ready = false;             // weight holds project_density's shift for g2p_advect
   Array<int> cell;                      // CellKind
   Array<int> solid;                     // 1 where static solid (walls, obstacles)
   Array<double> fill;                   // fraction a full cell's particles reach here past walls

@@ -24,7 +24,6 @@ void settle_seeding(Simulation& sim) {
     if (sim.scene.air >= 0) p2g_air(sim, 0.0);
     build_level_set(sim, 0.0);
     project_density_by(sim, 1.0, 0.0);
-    shift_particles(sim);
   }
   if (sim.dec.size > 1) migrate(sim, 0.0);
   follow_seeded_velocities(sim);

@@ -23,10 +23,6 @@ void g2p_advect(Simulation& sim, double dt) {
   DomainBox box = domain_box(sim.scene);
   double a = sim.scene.flip.ratio;
   const bool apic = sim.particles.columns.affine;
-  // project_density's shift of the particles (in g.weight), when the scene asks for it.
-  const bool shift = g.shift_ready;
-  g.shift_ready = false;  // read once: p2g makes weight its own again
-  ConstFaceFields d{{g.weight[0].data(), g.weight[1].data(), g.weight[2].data()}};
   double g0 = sim.scene.gravity[0], g1 = sim.scene.gravity[1], g2 = sim.scene.gravity[2];
   FLOE_FOR(sim.exec, sim.particles.size(), p, {
     bool air = mt.air[P.material[p]] != 0;
@@ -51,7 +47,7 @@ void g2p_advect(Simulation& sim, double dt) {
     }
     P.v[p] = Vec3f{out[0], out[1], out[2]};
     if (P.x0) P.x0[p] = P.x[p];  // start of the step: the shape-matching velocity (Eq. 16) needs it
-    double k2[3], mid[3], moved[3] = {0, 0, 0};
+    double k2[3], mid[3];
     if (P.body[p] >= 0) {
       // Eq. 12: a solid particle predicts x0 + u_p dt with its own velocity,
       // so shape matching (Eqs. 15-16) moves the body without changing its
@@ -59,16 +55,9 @@ void g2p_advect(Simulation& sim, double dt) {
       for (int c = 0; c < 3; ++c) k2[c] = out[c];
     } else {  // RK2 through the grid velocity; its first stage is un
       for (int c = 0; c < 3; ++c) mid[c] = q[c] + 0.5 * dt * un[c];
-      // The density shift from the same stencil, at the move's midpoint (a
-      // smooth field: read at the start instead, it cost a sample more,
-      // 25 % of this stage on the 64^3 dam break).
-      if (shift)
-        sample_velocity_pair(v, f, d, mid[0], mid[1], mid[2], k2, moved);
-      else
-        sample_velocity(v, f, mid[0], mid[1], mid[2], k2);
+      sample_velocity(v, f, mid[0], mid[1], mid[2], k2);
     }
-    // (Bodies keep the positions shape matching gives them: no shift.)
-    for (int c = 0; c < 3; ++c) q[c] += dt * k2[c] + moved[c];
+    for (int c = 0; c < 3; ++c) q[c] += dt * k2[c];
     box.keep(q);
     P.x[p] = Vec3f{float(q[0]), float(q[1]), float(q[2])};
   });

@@ -209,6 +209,24 @@ void shift_faces(const Exec& ex, MacGrid& g, const std::array<Array<double>, 3>&
   }
 }
 
+/// Moves the particles outside bodies by the shift on the faces (in weight);
+/// bodies keep the positions shape matching gives them.
+void shift_particles(Simulation& sim) {
+  GridView v = sim.grid.view;
+  ConstFaceFields d{{sim.grid.weight[0].data(), sim.grid.weight[1].data(),
+                     sim.grid.weight[2].data()}};
+  const ParticleView P = sim.particles.view();
+  DomainBox box = domain_box(sim.scene);
+  FLOE_FOR(sim.exec, sim.particles.size(), p, {
+    if (P.body[p] >= 0) return;
+    double q[3] = {P.x[p].x, P.x[p].y, P.x[p].z}, moved[3];
+    sample_velocity(v, d, q[0], q[1], q[2], moved);
+    for (int c = 0; c < 3; ++c) q[c] += moved[c];
+    box.keep(q);
+    P.x[p] = Vec3f{float(q[0]), float(q[1]), float(q[2])};
+  });
+}
+
 }  // namespace
 
 void project_pressure(Simulation& sim, double dt) {
@@ -247,7 +265,11 @@ void project_density_by(Simulation& sim, double share, double rtol) {
   // move by d = -coef grad Q, whose outflow s h (f - 1) per cell (in cell
   // widths, as the divergence) carries the share s of each cell's deviation
   // across its faces. It moves positions, not velocities: the flow gains no
-  // energy and its divergence stays the projection's.
+  // energy and its divergence stays the projection's. It runs on the level
+  // set of the step's start, before the pressure solve, and rebuilds it: the
+  // solve sees the corrected liquid (after the pressure solve, with the shift
+  // added to g2p's move, the default scene's filled volume strayed 1.27 % from
+  // its first value over 4 s; here 0.91 %).
   double s = share * g.view.h;
   // A liquid that fills the box has no surface to give its excess to: its
   // system is the closed one, solved up to a constant (A's rows sum to 0).
@@ -261,7 +283,7 @@ void project_density_by(Simulation& sim, double share, double rtol) {
   double air_all = 0;
   sim.dec.allreduce(&air, &air_all, 1, MPI_SUM);
   bool closed = g.has_air() || air_all == 0;
-  if (g.has_air()) {  // the two-phase faces' coefficients (as project_pressure's, when it ran first)
+  if (g.has_air()) {  // the two-phase faces' coefficients (project_pressure makes its own)
     const MaterialTable mt = sim.materials;
     two_phase_faces(sim.exec, g, mt.reference / mt.density[sim.scene.air], g.seen);
   }
@@ -272,8 +294,7 @@ void project_density_by(Simulation& sim, double share, double rtol) {
                                       g.potential, sim.halo);
   sim.report.density_iterations = r.iterations;
   // Unlike the pressure's, this solve is a correction the step can do
-  // without: where it fails the particles stay where the flow takes them.
-  g.shift_ready = r.converged;
+  // without: where it fails the particles stay where they are.
   if (!r.converged) {
     if (sim.report.density_failures++ == 0)
       sim.report.notes.push_back("the density projection's solve did not converge at step " +
@@ -283,24 +304,9 @@ void project_density_by(Simulation& sim, double share, double rtol) {
     return;
   }
   shift_faces(sim.exec, g, coef, closed);
+  shift_particles(sim);
+  build_level_set(sim, 0.0);
 }
 
-void shift_particles(Simulation& sim) {
-  if (!sim.grid.shift_ready) return;
-  sim.grid.shift_ready = false;
-  GridView v = sim.grid.view;
-  ConstFaceFields d{{sim.grid.weight[0].data(), sim.grid.weight[1].data(),
-                     sim.grid.weight[2].data()}};
-  const ParticleView P = sim.particles.view();
-  DomainBox box = domain_box(sim.scene);
-  FLOE_FOR(sim.exec, sim.particles.size(), p, {
-    if (P.body[p] >= 0) return;
-    double q[3] = {P.x[p].x, P.x[p].y, P.x[p].z}, moved[3];
-    sample_velocity(v, d, q[0], q[1], q[2], moved);
-    for (int c = 0; c < 3; ++c) q[c] += moved[c];
-    box.keep(q);
-    P.x[p] = Vec3f{float(q[0]), float(q[1]), float(q[2])};
-  });
-}
 
 }  // namespace floe

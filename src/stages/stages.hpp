@@ -30,15 +30,13 @@ void build_level_set(Simulation& sim, double dt);
 /// \brief Makes the face velocities divergence-free on liquid cells; ghost-fluid
 /// free surface (p = 0 at the interface), solved by the pressure solver.
 void project_pressure(Simulation& sim, double dt);
-/// \brief The particles' shift out of over-full cells (flip.density_projection,
-/// Kugelstadt et al. 2021), into g.weight for g2p_advect: a second solve.
+/// \brief Moves the particles outside bodies out of over-full cells and into
+/// holes (flip.density_projection, Kugelstadt et al. 2021: a solve with the
+/// projection's operator), then rebuilds the level set from where they are.
 void project_density(Simulation& sim, double dt);
 /// \brief project_density with the share and the solve's tolerance given (0:
 /// the scene's; the seeding's settling takes share 1 at the scene's tolerance).
 void project_density_by(Simulation& sim, double share, double rtol);
-/// \brief Moves the particles outside bodies by project_density's shift alone
-/// (g2p_advect adds it to the step's move): the seeding's settling.
-void shift_particles(Simulation& sim);
 /// \brief Extends the velocity a few cells past the liquid, into air and walls.
 void extrapolate_velocity(Simulation& sim, double dt);
 /// \brief MAC faces → particles, PIC/FLIP blend (Eq. 3), then the move through
