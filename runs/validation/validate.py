@@ -408,6 +408,59 @@ class Spin(Case):
         ax.set_ylabel("over the first step's value")
 
 
+class LiquidSpin(Case):
+    name = "liquid_spin"
+    title = "A ball of liquid turning in zero gravity"
+    reference = "conservation: nothing acts on it, so its angular momentum is kept"
+    quantity = ("|L / L_0 - 1| after one turn, L about the particles' centre of mass "
+                "(FLIP; APIC below)")
+    resolutions = [64, 128]  # cells across the 2 m box: 6.4 and 12.8 across the ball's radius
+    threshold = 0.25
+    radius, turns = 0.2, 1
+    note = ("A ball of water of radius 0.2 m turning once a second about y in the middle of a "
+            "2 m box, alone: the spin flings it into a disc, and no wall is reached in one turn. "
+            "Most of the loss comes in the first 0.3 s, as the grid's velocity at the free "
+            "surface (extrapolated into the air) is read back by the particles there. Far from "
+            "conserved at these grids: this case does not pass 5 %.")
+
+    def h(self, n):
+        return 2.0 / n
+
+    def scene(self, n, variant=("flip",)):
+        return "\n".join([
+            "# A ball of water turning once a second about y, alone in a 2 m box.",
+            "domain: {size: [2, 2, 2], cell_size: %.17g}" % self.h(n),
+            "gravity: [0, 0, 0]",
+            "materials: {water: {density: 1000}}",
+            "fluids: [{shape: sphere, material: water, center: [1, 1, 1], radius: %g," % self.radius,
+            "          spin: [0, %.17g, 0]}]" % (2 * math.pi),
+            "flip: {transfer: %s}" % variant[0],
+            "time: {frames: %d, fps: 10}" % (10 * self.turns)]) + "\n"
+
+    def variants(self):
+        return [("apic",)]
+
+    def analyse(self, out, n):
+        import h5py
+        t, L = [], []
+        for name in sorted(os.listdir(os.path.join(out, "frames"))):
+            with h5py.File(os.path.join(out, "frames", name), "r") as f:
+                x = np.array(f["particles/position"], dtype=float)
+                v = np.array(f["particles/velocity"], dtype=float)
+                t.append(float(f.attrs["time"]))
+            L.append(np.cross(x - x.mean(axis=0), v).sum(axis=0)[1])  # one material: mass cancels
+        t, L = np.array(t), np.array(L) / L[0]
+        return dict(value=L[-1], reference=1.0, error=abs(L[-1] - 1), t=t, L=L,
+                    extra="L after %.1f s %.3f of the start's" % (t[-1], L[-1]))
+
+    def plot(self, ax, runs):
+        for n, r in runs:
+            ax.plot(r["t"], r["L"], label="%d cells (FLIP)" % n, lw=1)
+        ax.axhline(1.0, color="k", ls="--", lw=1)
+        ax.set_xlabel("time [s] (one turn per second)")
+        ax.set_ylabel("angular momentum over the start's")
+
+
 class HeatSlab(Case):
     name = "heat_slab"
     title = "Heat: 1-D conduction between two half-spaces"
@@ -568,8 +621,8 @@ class DropAtRest(Case):
         ax.set_ylabel("largest particle speed [m/s]")
 
 
-CASES = [Sloshing(), DamBreak(), Torricelli(), Floating(), Spin(), HeatSlab(), HeatSphere(),
-         DropAtRest()]
+CASES = [Sloshing(), DamBreak(), Torricelli(), Floating(), Spin(), LiquidSpin(), HeatSlab(),
+         HeatSphere(), DropAtRest()]
 
 
 # --- running -----------------------------------------------------------------
