@@ -184,10 +184,12 @@ void report_pressure(Simulation& sim, const SolveReport& r) {
 }
 
 /// The particles' shift from the density solve's potential Q on every face:
-/// d = -coef (Q_1 - Q_0), Q 0 in air cells (not at the interface: the ghost
-/// fluid's 1/theta would fling a thin front's excess out of it; a coarse dam
-/// break's front ran 29 % fast with it, 20 % with FLIP alone) or across both
-/// phases (closed); 0 on walls and where no unknown is beside the face.
+/// d = -coef (Q_1 - Q_0), Q 0 at the air cells' centres (theta 1: a surface
+/// cell's excess leaves by its faces' coefficients, not scaled up by the ghost
+/// fluid's 1/theta where the interface nears its centre; the two forms measured
+/// alike on the splash and the floating block, runs/bench/NOTES.md 2026-12-22)
+/// or across both phases (closed); 0 on walls and where no unknown is beside
+/// the face.
 void shift_faces(const Exec& ex, MacGrid& g, const std::array<Array<double>, 3>& coef,
                  bool closed) {
   GridView v = g.view;
@@ -195,7 +197,7 @@ void shift_faces(const Exec& ex, MacGrid& g, const std::array<Array<double>, 3>&
   const int* solid = g.solid.data();
   const double* Q = g.potential.data();
   for (int a = 0; a < 3; ++a) {
-    double* d = g.weight[a].data();  // the shift, until g2p_advect reads it
+    double* d = g.weight[a].data();  // the shift, for shift_particles
     const double* c = coef[a].data();
     FLOE_FOR(ex, v.count(), l, {
       double s = 0;
@@ -307,6 +309,5 @@ void project_density_by(Simulation& sim, double share, double rtol) {
   shift_particles(sim);
   build_level_set(sim, 0.0);
 }
-
 
 }  // namespace floe
