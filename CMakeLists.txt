@@ -74,6 +74,7 @@ set(FLOE_KERNEL_SOURCES
   src/stages/apply_forces.cpp
   src/stages/build_level_set.cpp
   src/stages/project_pressure.cpp
+  src/stages/project_density.cpp
   src/solvers/multigrid.cpp
   src/solvers/multigrid_levels.cpp
   src/solvers/multigrid_cycle.cpp

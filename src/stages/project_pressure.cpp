@@ -1,27 +1,19 @@
+// The pressure projection (Sec. 3.1): the ghost-fluid free-surface solve, or
+// with air one solve over the closed box (MultiFLIP), and the faces' update.
 #include <array>
 #include <stdexcept>
 
 #include "solvers/cell_solver.hpp"
 #include "solvers/pressure_solver.hpp"
 #include "backend/for_each.hpp"
+#include "stages/projection.hpp"
 #include "stages/stages.hpp"
 #include "kernels/contact_k.hpp"
 #include "kernels/faces_k.hpp"
 #include "kernels/pressure_k.hpp"
-#include "kernels/transfer_k.hpp"
-#include "state/make_grid.hpp"
 
 namespace floe {
 
-namespace {
-
-/// rhs = target - h div u and the diagonal of every unknown cell (both stored
-/// on the grid), from face velocities u and coefficients coef; the target is 0
-/// (Sec. 3.1), or without u the density projection's (`share_h`: its share
-/// times h, density_target). Free surface: the
-/// liquid cells are the unknowns, ghost fluid at the surface. Closed
-/// (two-phase): every open cell is, its diagonal the sum of its faces'
-/// coefficients (0 at walls).
 void assemble_cells(const Exec& ex, MacGrid& g, const std::array<Array<double>, 3>* u,
                     const std::array<Array<double>, 3>& coef, double share_h, bool closed) {
   GridView v = g.view;
@@ -55,6 +47,30 @@ void assemble_cells(const Exec& ex, MacGrid& g, const std::array<Array<double>, 
     diag[l] = d;  // 0 where no unknown
   });
 }
+
+void two_phase_faces(const Exec& ex, MacGrid& g, double air_coef,
+                     std::array<Array<double>, 3>& um) {
+  GridView v = g.view;
+  const int* cell = g.cell.data();
+  const int* solid = g.solid.data();
+  const double* frac = g.fraction.data();
+  for (int a = 0; a < 3; ++a) {
+    const double* ul = g.u[a].data();
+    const double* ua = g.ua[a].data();
+    const double* coef = g.coef[a].data();
+    double* mix = g.mix[a].data();
+    double* out = um[a].data();
+    FLOE_FOR(ex, v.count(), l, {
+      mix[l] = 0, out[l] = 0;
+      if (!has_low_cell(v, a, l) || solid[l] || solid[l - v.stride(a)]) return;
+      double share = liquid_share(cell, frac, l - v.stride(a), l);
+      mix[l] = two_phase_coef(share, coef[l], air_coef);
+      out[l] = share >= 0.5 ? ul[l] : ua[l];
+    });
+  }
+}
+
+namespace {
 
 /// 1 in the cells that hold a solid body's particle, 0 elsewhere (ghost cells
 /// from their owners): where APIC keeps the air faces p2g gave a velocity (an
@@ -101,31 +117,6 @@ void subtract_gradient(const Exec& ex, MacGrid& g, bool keep_air_faces) {
                                !beside_fluid(v, cell, body, a, l))
                      ? 1
                      : 0;
-    });
-  }
-}
-
-/// Two-phase faces: the combined coefficient into g.mix, and the velocity the
-/// solve sees, that of the phase the face lies in (liquid where the liquid
-/// share of its span is at least 1/2), into um.
-void two_phase_faces(const Exec& ex, MacGrid& g, double air_coef,
-                     std::array<Array<double>, 3>& um) {
-  GridView v = g.view;
-  const int* cell = g.cell.data();
-  const int* solid = g.solid.data();
-  const double* frac = g.fraction.data();
-  for (int a = 0; a < 3; ++a) {
-    const double* ul = g.u[a].data();
-    const double* ua = g.ua[a].data();
-    const double* coef = g.coef[a].data();
-    double* mix = g.mix[a].data();
-    double* out = um[a].data();
-    FLOE_FOR(ex, v.count(), l, {
-      mix[l] = 0, out[l] = 0;
-      if (!has_low_cell(v, a, l) || solid[l] || solid[l - v.stride(a)]) return;
-      double share = liquid_share(cell, frac, l - v.stride(a), l);
-      mix[l] = two_phase_coef(share, coef[l], air_coef);
-      out[l] = share >= 0.5 ? ul[l] : ua[l];
     });
   }
 }
@@ -183,51 +174,6 @@ void report_pressure(Simulation& sim, const SolveReport& r) {
   sim.report.pressure_converged = r.converged;
 }
 
-/// The particles' shift from the density solve's potential Q on every face:
-/// d = -coef (Q_1 - Q_0), Q 0 at the air cells' centres (theta 1: a surface
-/// cell's excess leaves by its faces' coefficients, not scaled up by the ghost
-/// fluid's 1/theta where the interface nears its centre; the two forms measured
-/// alike on the splash and the floating block, runs/bench/NOTES.md 2026-12-22)
-/// or across both phases (closed); 0 on walls and where no unknown is beside
-/// the face.
-void shift_faces(const Exec& ex, MacGrid& g, const std::array<Array<double>, 3>& coef,
-                 bool closed) {
-  GridView v = g.view;
-  const int* cell = g.cell.data();
-  const int* solid = g.solid.data();
-  const double* Q = g.potential.data();
-  for (int a = 0; a < 3; ++a) {
-    double* d = g.weight[a].data();  // the shift, for shift_particles
-    const double* c = coef[a].data();
-    FLOE_FOR(ex, v.count(), l, {
-      double s = 0;
-      if (has_low_cell(v, a, l) && !solid[l] && !solid[l - v.stride(a)]) {
-        Index m = l - v.stride(a);
-        bool hi = closed || cell[l] == kLiquid, lo = closed || cell[m] == kLiquid;
-        if (hi || lo) s = -c[l] * ((hi ? Q[l] : 0.0) - (lo ? Q[m] : 0.0));
-      }
-      d[l] = s;
-    });
-  }
-}
-
-/// Moves the particles outside bodies by the shift on the faces (in weight);
-/// bodies keep the positions shape matching gives them.
-void shift_particles(Simulation& sim) {
-  GridView v = sim.grid.view;
-  ConstFaceFields d{{sim.grid.weight[0].data(), sim.grid.weight[1].data(),
-                     sim.grid.weight[2].data()}};
-  const ParticleView P = sim.particles.view();
-  DomainBox box = domain_box(sim.scene);
-  FLOE_FOR(sim.exec, sim.particles.size(), p, {
-    if (P.body[p] >= 0) return;
-    double q[3] = {P.x[p].x, P.x[p].y, P.x[p].z}, moved[3];
-    sample_velocity(v, d, q[0], q[1], q[2], moved);
-    for (int c = 0; c < 3; ++c) q[c] += moved[c];
-    box.keep(q);
-    P.x[p] = Vec3f{float(q[0]), float(q[1]), float(q[2])};
-  });
-}
 
 }  // namespace
 
@@ -247,67 +193,6 @@ void project_pressure(Simulation& sim, double dt) {
   assemble_cells(sim.exec, g, &g.seen, g.mix, 0.0, true);
   report_pressure(sim, solve(sim, g.mix, true, g.pressure, "pressure"));
   subtract_two_phase(sim.exec, g, g.seen);
-}
-
-void project_density(Simulation& sim, double) {
-  // To 1e-3 of the target's norm: 3.8 iterations a step on the default scene
-  // (6.7 at the pressure's 1e-6), its filled volume the same to 0.01 % as at
-  // 1e-2 and 1e-6; at 1e-2 the runs on 1 and 2 ranks part by 2.9e-3 cells in
-  // 20 steps (DamBreak.OneAndTwoRanksAgreeAfter20Steps allows 1e-3).
-  project_density_by(sim, sim.scene.flip.density_projection, 1e-3);
-}
-
-void project_density_by(Simulation& sim, double share, double rtol) {
-  MacGrid& g = sim.grid;
-  // The implicit density projection (Kugelstadt et al. 2021): with the
-  // projection's own operator A (its faces' coefficients, its free surface),
-  // A Q = s h (f - 1) in the liquid's cells off their rest fraction 1 (FLIP
-  // bunches its particles: some cells over-full, others holed; the surface's
-  // cells are left to be partly empty, density_target), and the particles
-  // move by d = -coef grad Q, whose outflow s h (f - 1) per cell (in cell
-  // widths, as the divergence) carries the share s of each cell's deviation
-  // across its faces. It moves positions, not velocities: the flow gains no
-  // energy and its divergence stays the projection's. It runs on the level
-  // set of the step's start, before the pressure solve, and rebuilds it: the
-  // solve sees the corrected liquid (after the pressure solve, with the shift
-  // added to g2p's move, the default scene's filled volume strayed 1.27 % from
-  // its first value over 4 s; here 0.91 %).
-  double s = share * g.view.h;
-  // A liquid that fills the box has no surface to give its excess to: its
-  // system is the closed one, solved up to a constant (A's rows sum to 0).
-  GridView v = g.view;
-  const int* cell = g.cell.data();
-  double air = FLOE_SUM(sim.exec, v.count(), l, {
-    int i, j, k;
-    v.ijk(l, i, j, k);
-    return v.owned(i, j, k) && cell[l] == kAir ? 1.0 : 0.0;
-  });
-  double air_all = 0;
-  sim.dec.allreduce(&air, &air_all, 1, MPI_SUM);
-  bool closed = g.has_air() || air_all == 0;
-  if (g.has_air()) {  // the two-phase faces' coefficients (project_pressure makes its own)
-    const MaterialTable mt = sim.materials;
-    two_phase_faces(sim.exec, g, mt.reference / mt.density[sim.scene.air], g.seen);
-  }
-  const std::array<Array<double>, 3>& coef = g.has_air() ? g.mix : g.coef;
-  assemble_cells(sim.exec, g, nullptr, coef, s, closed);
-  g.potential.zero();  // from 0 every step: nothing carries over to a restart
-  SolveReport r = sim.pressure->solve({&g.cell, &g.weight[0], &coef, closed, rtol}, g.rhs,
-                                      g.potential, sim.halo);
-  sim.report.density_iterations = r.iterations;
-  // Unlike the pressure's, this solve is a correction the step can do
-  // without: where it fails the particles stay where they are.
-  if (!r.converged) {
-    if (sim.report.density_failures++ == 0)
-      sim.report.notes.push_back("the density projection's solve did not converge at step " +
-                                 std::to_string(sim.step + 1) + " (" + r.reason + ", residual " +
-                                 std::to_string(r.residual) +
-                                 "): the particles were not shifted (said once a run)");
-    return;
-  }
-  shift_faces(sim.exec, g, coef, closed);
-  shift_particles(sim);
-  build_level_set(sim, 0.0);
 }
 
 }  // namespace floe
