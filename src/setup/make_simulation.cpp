@@ -18,11 +18,11 @@ void settle_seeding(Simulation& sim) {
   // 8 sweeps: the default scene's first filled volume 0.9963 of its particles'
   // (0.9707 unsettled; 0.9874, 0.9926, 0.9974 after 1, 2, 4 one-sided sweeps).
   const int sweeps = 8;
+  build_level_set(sim, 0.0);  // each sweep builds it again from where it left the particles
   for (int i = 0; i < sweeps; ++i) {
     if (sim.dec.size > 1) migrate(sim, 0.0);  // p2g's sums take the particles in owned cells
     p2g(sim, 0.0);                             // the faces' coefficients
     if (sim.scene.air >= 0) p2g_air(sim, 0.0);
-    build_level_set(sim, 0.0);
     project_density_by(sim, 1.0, 0.0);
   }
   if (sim.dec.size > 1) migrate(sim, 0.0);

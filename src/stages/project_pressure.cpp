@@ -155,25 +155,19 @@ void subtract_two_phase(const Exec& ex, MacGrid& g, const std::array<Array<doubl
 }
 
 /// Solves for P with the scene's solver (the system: rhs, and the diagonal in
-/// weight[0], from assemble_cells); throws, naming `what`, if it did not converge.
-SolveReport solve(Simulation& sim, const std::array<Array<double>, 3>& coef, bool closed,
-                  Array<double>& P, const char* what) {
+/// weight[0], from assemble_cells) and reports; throws if it did not converge.
+void solve(Simulation& sim, const std::array<Array<double>, 3>& coef, bool closed) {
   MacGrid& g = sim.grid;
-  SolveReport r = sim.pressure->solve({&g.cell, &g.weight[0], &coef, closed}, g.rhs, P, sim.halo);
-  if (!r.converged)
-    throw SolveFailure(std::string(what) + " solve did not converge at step " +
-                       std::to_string(sim.step + 1) + " (" + r.reason + ", " +
-                       std::to_string(r.iterations) + " iterations, residual " +
-                       std::to_string(r.residual) + ")");
-  return r;
-}
-
-void report_pressure(Simulation& sim, const SolveReport& r) {
+  SolveReport r =
+      sim.pressure->solve({&g.cell, &g.weight[0], &coef, closed}, g.rhs, g.pressure, sim.halo);
   sim.report.pressure_iterations = r.iterations;
   sim.report.pressure_residual = r.residual;
   sim.report.pressure_converged = r.converged;
+  if (!r.converged)
+    throw SolveFailure("pressure solve did not converge at step " + std::to_string(sim.step + 1) +
+                       " (" + r.reason + ", " + std::to_string(r.iterations) +
+                       " iterations, residual " + std::to_string(r.residual) + ")");
 }
-
 
 }  // namespace
 
@@ -182,7 +176,7 @@ void project_pressure(Simulation& sim, double dt) {
   MacGrid& g = sim.grid;
   if (!g.has_air()) {
     assemble_cells(sim.exec, g, &g.u, g.coef, 0.0, false);
-    report_pressure(sim, solve(sim, g.coef, false, g.pressure, "pressure"));
+    solve(sim, g.coef, false);
     if (g.body.size() > 0) mark_body_cells(sim);
     subtract_gradient(sim.exec, g, sim.particles.columns.affine);
     return;
@@ -191,7 +185,7 @@ void project_pressure(Simulation& sim, double dt) {
   double air_coef = mt.reference / mt.density[sim.scene.air];
   two_phase_faces(sim.exec, g, air_coef, g.seen);
   assemble_cells(sim.exec, g, &g.seen, g.mix, 0.0, true);
-  report_pressure(sim, solve(sim, g.mix, true, g.pressure, "pressure"));
+  solve(sim, g.mix, true);
   subtract_two_phase(sim.exec, g, g.seen);
 }
 
