@@ -91,6 +91,8 @@ set(FLOE_KERNEL_SOURCES
   src/stages/contact/bodies.cpp
   src/stages/contact/prevent_penetration.cpp
   src/stages/release_immiscible.cpp
+  src/stages/emit.cpp
+  src/stages/drain.cpp
   src/decomposition/balance.cpp
   src/io/probes.cpp
   src/decomposition/halo.cpp
@@ -99,6 +101,7 @@ set(FLOE_HOST_SOURCES
   src/model/scene.cpp
   src/setup/scene_file.cpp
   src/setup/scene_matter.cpp
+  src/setup/scene_flow.cpp
   src/setup/scene_settings.cpp
   src/driver/invariants.cpp
   src/io/hdf5_io.cpp

@@ -124,6 +124,18 @@ void print_dry_run(const floe::Scene& scene, int size) {
   std::printf("scene %s: %d x %d x %d cells of %g m, %d material(s), %d fluid block(s)\n",
               scene.file.c_str(), scene.cells[0], scene.cells[1], scene.cells[2], scene.h,
               int(scene.materials.size()), int(scene.fluids.size()));
+  const char* faces[] = {"x_min", "x_max", "y_min", "y_max", "z_min", "z_max"};
+  for (size_t i = 0; i < scene.sources.size(); ++i) {
+    const floe::SourceSpec& src = scene.sources[i];
+    std::string rate = src.rate > 0 ? std::to_string(src.rate) + " m^3/s" : "kept full";
+    std::printf("source %zu: %s, %s, velocity (%g, %g, %g) m/s, from %g s%s (stage emit)\n", i,
+                scene.materials[src.material].name.c_str(), rate.c_str(), src.velocity[0],
+                src.velocity[1], src.velocity[2], src.start,
+                src.end < 1e300 ? (" to " + std::to_string(src.end) + " s").c_str() : "");
+  }
+  for (size_t i = 0; i < scene.sinks.size(); ++i) std::printf("sink %zu (stage drain)\n", i);
+  for (int f = 0; f < 6; ++f)
+    if (scene.open[f]) std::printf("open face %s: pressure 0 past it (stage drain)\n", faces[f]);
   std::printf("stages of one substep on %d rank(s):\n", size);
   int n = 1;
   for (const floe::Stage& s : floe::build_pipeline(scene, size))

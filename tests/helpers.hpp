@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <mpi.h>
 
+#include <map>
 #include <string>
 
 #include "driver/run.hpp"
@@ -47,6 +48,14 @@ std::string dam_break_yaml(int nx, int ny, int nz);
 /// once (p2g, forces, level set, pressure with time step dt): a field far from
 /// divergence-free for the pressure tests.
 void project_swirl(Simulation& sim, double dt);
+
+/// \brief Particle positions by id.
+using Positions = std::map<long long, Vec3f>;
+/// \brief All particles of a run, by id, on rank 0 of its communicator (collective).
+Positions collect(Simulation& sim);
+/// \brief Largest distance between the same particle in two runs, in cells of
+/// width h; -1 if the two hold different particles.
+double max_separation(const Positions& a, const Positions& b, double h);
 
 }  // namespace floe::test
 

@@ -17,43 +17,9 @@
 
 namespace {
 
-using Positions = std::map<long long, floe::Vec3f>;
-
-/// All particles of a run, by id, on rank 0 of comm.
-Positions collect(floe::Simulation& sim) {
-  floe::HostParticles hp = floe::to_host(sim.particles);
-  int n = int(hp.size()), size = sim.dec.size;
-  std::vector<int> counts(size), offsets(size, 0);
-  MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, sim.dec.comm);
-  for (int r = 1; r < size; ++r) offsets[r] = offsets[r - 1] + counts[r - 1];
-  int total = offsets[size - 1] + counts[size - 1];
-  std::vector<long long> ids(sim.dec.rank == 0 ? total : 0);
-  std::vector<float> xs(sim.dec.rank == 0 ? 3 * total : 0);
-  std::vector<long long> my_ids(hp.id.begin(), hp.id.end());
-  MPI_Gatherv(my_ids.data(), n, MPI_LONG_LONG, ids.data(), counts.data(), offsets.data(),
-              MPI_LONG_LONG, 0, sim.dec.comm);
-  for (int r = 0; r < size; ++r) counts[r] *= 3, offsets[r] *= 3;
-  MPI_Gatherv(hp.x.data(), 3 * n, MPI_FLOAT, xs.data(), counts.data(), offsets.data(), MPI_FLOAT, 0,
-              sim.dec.comm);
-  Positions out;
-  for (size_t i = 0; i < ids.size(); ++i) out[ids[i]] = {xs[3 * i], xs[3 * i + 1], xs[3 * i + 2]};
-  return out;
-}
-
-/// Largest distance between the same particle in two runs, in cells; -1 if the sets differ.
-double max_separation(const Positions& a, const Positions& b, double h) {
-  if (a.size() != b.size()) return -1;
-  double worst = 0;
-  for (const auto& [id, p] : a) {
-    auto it = b.find(id);
-    if (it == b.end()) return -1;
-    const floe::Vec3f& q = it->second;
-    double d = std::sqrt((p.x - q.x) * (p.x - q.x) + (p.y - q.y) * (p.y - q.y) +
-                         (p.z - q.z) * (p.z - q.z));
-    worst = std::max(worst, d / h);
-  }
-  return worst;
-}
+using floe::test::collect;
+using floe::test::max_separation;
+using floe::test::Positions;
 
 floe::RunSummary steps(floe::Simulation& sim, int n, std::vector<int>* iterations = nullptr) {
   floe::RunOptions opt = floe::test::unwritten(n);

@@ -196,6 +196,8 @@ Baseline take_baseline(Simulation& sim) {
   b.count = count_by_material(sim, to_host(sim.particles));
   b.energy = mechanical_energy(sim);
   b.melted = sim.report.melted;
+  b.emitted = sim.report.emitted;
+  b.removed = sim.report.removed;
   return b;
 }
 
@@ -218,8 +220,11 @@ std::vector<Violation> check_invariants(Simulation& sim, const Baseline& base, c
     MPI_Bcast(&detail[0], len, MPI_CHAR, first, sim.dec.comm);
     all.push_back({name, sim.step, first, detail});
   }
-  // Particles are never made or lost; a material changes only by melting.
+  // Particles are made only by sources and lost only to drains (their counts
+  // logged); a material changes only by melting, or by flowing in or out.
   std::vector<long long> now = count_by_material(sim, hp);
+  const Scene& sc = sim.scene;
+  long long flowed = (sim.report.emitted - base.emitted) - (sim.report.removed - base.removed);
   long long melted = sim.report.melted - base.melted, lost = 0;
   std::string where;
   for (size_t m = 0; m < now.size(); ++m) {
@@ -229,19 +234,22 @@ std::vector<Violation> check_invariants(Simulation& sim, const Baseline& base, c
     bool target = false;
     for (const Material& o : sim.scene.materials)
       target = target || (o.melts && o.melts_into == int(m));
+    for (const SourceSpec& src : sc.sources) target = target || src.material == int(m);
+    target = target || (sc.drains() && !mat.matched() && !mat.air);
     if (!mat.melts && !target && change != 0)
       where +=
           " " + mat.name + " " + std::to_string(base.count[m]) + " -> " + std::to_string(now[m]);
   }
   long long total0 = 0, total = 0;
   for (size_t m = 0; m < now.size(); ++m) total0 += base.count[m], total += now[m];
-  if (total != total0 || lost != melted || !where.empty())
+  if (total != total0 + flowed || lost != melted || !where.empty())
     all.push_back({"particles and mass kept", sim.step, -1,
                    "particles " + std::to_string(total0) + " -> " + std::to_string(total) +
+                       (flowed ? " (in less out " + std::to_string(flowed) + ")" : "") +
                        ", melted " + std::to_string(melted) +
                        " (by material: " + std::to_string(lost) + ")" + where});
   double e = mechanical_energy(sim);
-  if (e > base.energy * (1.0 + mg.energy))
+  if (sc.sources.empty() && e > base.energy * (1.0 + mg.energy))
     all.push_back({"energy bounded by the work of the forces", sim.step, -1,
                    "mechanical energy " + fmt(e) + " J, start " + fmt(base.energy) + " J (margin " +
                        fmt(100 * mg.energy) + " %)"});

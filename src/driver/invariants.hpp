@@ -1,8 +1,9 @@
 // What a user relies on in every run, checked after a step (floe run --check,
 // and the stability suite): finite state, particles kept (by material, up to
-// the logged melts), inside the domain and out of obstacles and rigid bodies,
-// mechanical energy not above the start's plus the work of the forces, rigid
-// bodies rigid.
+// the logged melts and what sources let in and drains took out), inside the
+// domain and out of obstacles and rigid bodies, mechanical energy not above
+// the start's plus the work of the forces (without sources, which bring energy
+// in), rigid bodies rigid.
 #pragma once
 #include <cstdint>
 #include <string>
@@ -17,6 +18,7 @@ struct Baseline {
   std::vector<long long> count;  // particles per material
   double energy = 0;             // kinetic + potential (gravity less buoyancy), J
   long long melted = 0;          // melts already counted at the start
+  long long emitted = 0, removed = 0;  // the particles sources let in and drains took, so far
 };
 
 /// \brief The first broken invariant: its name, the step, the rank that saw it

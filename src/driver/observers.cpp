@@ -39,13 +39,16 @@ class DiagnosticsObserver : public LogObserver {
       : LogObserver(sim, dir + "/diagnostics.csv", DiagnosticsLog::header(), resumed) {}
   void step(Simulation& sim, const StepDone& s) override {
     const Totals& t = s.totals;
+    const Scene& sc = sim.scene;
+    double vp = sc.h * sc.h * sc.h / sc.flip.particles_per_cell;  // a particle's volume, m^3
     std::ostringstream r;
     r << std::setprecision(9) << sim.step << ',' << sim.time << ',' << s.dt << ',' << t.particles
       << ',' << t.liquid_volume << ',' << t.kinetic_energy << ',' << sim.report.pressure_iterations
       << ',' << sim.report.pressure_residual << ',' << std::setprecision(4) << s.ms << ','
       << sim.report.melted << ',' << std::setprecision(12) << t.heat << ',' << sim.report.released
       << ',' << std::setprecision(6) << t.max_speed << ',' << std::setprecision(4) << s.imbalance
-      << ',' << std::setprecision(9) << t.filled_volume << ',' << sim.report.density_iterations;
+      << ',' << std::setprecision(9) << t.filled_volume << ',' << sim.report.density_iterations
+      << ',' << double(sim.report.emitted) * vp << ',' << double(sim.report.removed) * vp;
     log_.add(r.str());
   }
 };

@@ -10,6 +10,8 @@ namespace floe {
 std::vector<Stage> build_pipeline(const Scene& scene, int ranks) {
   std::vector<Stage> s;
   if (ranks > 1) s.push_back({"migrate", "-", migrate});
+  // After migrate: a source counts the particles in the cells its rank owns.
+  if (!scene.sources.empty()) s.push_back({"emit", "- (sources)", emit});
   s.push_back({"sort_particles", "-", sort_particles});
   s.push_back({"p2g", "Alg. 1 l.4", p2g});
   if (scene.air >= 0) s.push_back({"p2g_air", "Sec. 3.1 (MultiFLIP)", p2g_air});
@@ -37,6 +39,8 @@ std::vector<Stage> build_pipeline(const Scene& scene, int ranks) {
   for (const Material& m : scene.materials) melts = melts || m.melts;
   if (melts && !scene.bodies.empty()) s.push_back({"melt", "Sec. 5.3", melt});
   if (immiscible) s.push_back({"release_immiscible", "Sec. 6, Alg. 2", release_immiscible});
+  // Last: after every stage that moves the free liquid.
+  if (scene.drains()) s.push_back({"drain", "- (open faces, sinks)", drain});
   return s;
 }
 

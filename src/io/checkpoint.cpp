@@ -168,6 +168,27 @@ HostParticles keep_owned(const Simulation& sim, const HostParticles& all) {
   return mine;
 }
 
+/// Sources and sinks: the particles in and out, and what each rate source owes
+/// short of a particle (a checkpoint from before sources holds none: 0).
+void flow_io(hid_t file, Simulation& sim, bool write) {
+  long long n[2] = {sim.report.emitted, sim.report.removed};
+  const char* names[2] = {"emitted", "removed"};
+  for (int i = 0; i < 2; ++i)
+    if (write)
+      h5::write_attribute(file, names[i], H5T_NATIVE_INT64, &n[i]);
+    else if (!h5::read_attribute(file, names[i], H5T_NATIVE_INT64, &n[i]))
+      n[i] = 0;
+  sim.report.emitted = n[0], sim.report.removed = n[1];
+  for (size_t i = 0; i < sim.flow.owed.size(); ++i) {
+    std::string name = "source_" + std::to_string(i) + "_owed";
+    double* owed = &sim.flow.owed[i];
+    if (write)
+      h5::write_attribute(file, name.c_str(), H5T_NATIVE_DOUBLE, owed);
+    else if (!h5::read_attribute(file, name.c_str(), H5T_NATIVE_DOUBLE, owed))
+      *owed = 0;
+  }
+}
+
 }  // namespace
 
 std::string checkpoint_path(const std::string& out, std::int64_t step) {
@@ -274,6 +295,7 @@ void write_checkpoint(Simulation& sim, const std::string& out, int keep) {
     h5::write_attribute(file, "ranks", H5T_NATIVE_INT, &ranks);
     h5::write_attribute(file, "melted", H5T_NATIVE_INT64, &melted);
     h5::write_attribute(file, "released", H5T_NATIVE_INT64, &released);
+    flow_io(file, sim, true);
     H5Pclose(dxpl);
     h5::check(H5Fclose(file), "closing " + tmp);
   });
@@ -466,6 +488,7 @@ void read_checkpoint(Simulation& sim, const std::string& path) {
   sim.frame = h.frame;
   sim.report.melted = h.melted;
   sim.report.released = h.released;
+  flow_io(file, sim, false);
   reset_solvers(sim);
   build_level_set(sim, 0.0);
 }

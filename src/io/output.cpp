@@ -274,7 +274,7 @@ const char* DiagnosticsLog::body_header() {
 const char* DiagnosticsLog::header() {
   return "step,time,dt,particles,liquid_volume,kinetic_energy,pressure_iterations,"
          "pressure_residual,step_ms,melted,heat,released,max_speed,particle_imbalance,"
-         "filled_volume,density_iterations";
+         "filled_volume,density_iterations,emitted_volume,removed_volume";
 }
 
 void DiagnosticsLog::resume(long long step) {

@@ -36,16 +36,27 @@ struct ObstacleList {
   }
 };
 
-/// \brief The open domain: walls at 0 and size, a hair inside (eps) so every
-/// stencil stays in the grid, and the static obstacles.
+/// \brief The domain: walls at 0 and size, a hair inside (eps) so every
+/// stencil stays in the grid, and the static obstacles. An open face
+/// (domain.open) lets the free liquid's particles pass up to `past` beyond it,
+/// where drain removes them at the step's end.
 struct DomainBox {
   double hi[3];
   double eps;
+  double past[6];  // per face (2 a + side): how far past it a free particle may go; -eps if closed
   ObstacleList obs;
 
   /// \brief Moves p inside the walls and out of every obstacle.
   FLOE_HD void keep(double p[3]) const {
     for (int a = 0; a < 3; ++a) p[a] = p[a] < eps ? eps : (p[a] > hi[a] - eps ? hi[a] - eps : p[a]);
+    obs.push_out(p, eps, hi);
+  }
+  /// \brief keep for a particle of the free liquid: past an open face it may go.
+  FLOE_HD void keep_free(double p[3]) const {
+    for (int a = 0; a < 3; ++a) {
+      double l = -past[2 * a], u = hi[a] + past[2 * a + 1];
+      p[a] = p[a] < l ? l : (p[a] > u ? u : p[a]);
+    }
     obs.push_out(p, eps, hi);
   }
 };

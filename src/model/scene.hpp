@@ -100,6 +100,20 @@ struct BodySpec {
   Vec3 clamp_lo{}, clamp_hi{};
 };
 
+/// \brief Liquid let into the domain (sources:): `rate` m^3/s seeded in the
+/// shape's cells, or with no rate the shape kept full (its cells refilled to
+/// particles_per_cell every step); the free liquid in its cells moves at
+/// `velocity`, from `start` to `end` (s).
+struct SourceSpec {
+  Shape shape;
+  int material = 0;
+  Vec3 velocity{};
+  double rate = 0;  // m^3/s; 0: kept full
+  double start = 0, end = 1e300;
+  double temperature = 0;
+  bool active(double t) const { return t >= start && t < end; }
+};
+
 struct SolverSettings {
   std::string solver = "mgpcg";  // mgpcg (floe's own) | gamg | hypre | jacobi (PETSc)
   double rtol = 1e-6;
@@ -184,6 +198,11 @@ struct Scene {
   int air = -1;                  // the air material, when the scene has an air phase
   std::vector<Shape> bubbles;    // air seeded here even inside fluid blocks
   std::vector<Shape> obstacles;  // static boxes
+  std::vector<SourceSpec> sources;
+  std::vector<Shape> sinks;  // the liquid's particles that enter one are removed
+  // domain.open: open[2 a + s] for the face at the low (s 0) or high (s 1)
+  // end of axis a: pressure 0 past it, and what crosses it leaves the run.
+  std::array<bool, 6> open{};
   TimeSettings time;
   FlipSettings flip;
   SolverSettings pressure;
@@ -205,6 +224,9 @@ struct Scene {
   std::string text;                     // the file's text, then the overrides as --set lines
 
   int material_index(const std::string& name) const;
+  bool any_open() const { return open[0] || open[1] || open[2] || open[3] || open[4] || open[5]; }
+  /// Liquid leaves the run: through an open face or into a sink.
+  bool drains() const { return any_open() || !sinks.empty(); }
   /// The particles' mean spacing h / cbrt(particles_per_cell), m.
   double particle_spacing() const { return h / std::cbrt(double(flip.particles_per_cell)); }
 };

@@ -1,6 +1,7 @@
 #include "setup/make_simulation.hpp"
 
 #include "setup/rebalance.hpp"
+#include "setup/seed_lattice.hpp"
 #include "stages/body_sums.hpp"
 #include "stages/stages.hpp"
 #include "state/make_grid.hpp"
@@ -58,6 +59,10 @@ Simulation make_simulation(const Scene& scene, MPI_Comm comm, const Exec& ex) {
     sim.bodies.push_back(body);
   }
   seed_particles(sim);
+  for (const SourceSpec& src : scene.sources)
+    sim.flow.source_cells.push_back(covered_cells(src.shape, scene));
+  for (const Shape& sink : scene.sinks) sim.flow.sink_cells.push_back(covered_cells(sink, scene));
+  sim.flow.owed.assign(scene.sources.size(), 0.0);
   // The rank grid and cut planes where the particles are (domain.balance),
   // before anything is built from them.
   if (scene.balance.start) rebalance(sim);

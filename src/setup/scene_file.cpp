@@ -10,7 +10,7 @@ namespace floe {
 namespace scene_file {
 
 void read_domain(const Reader& r, Scene& s) {
-  r.allow({"size", "cell_size", "resolution", "ranks", "balance"});
+  r.allow({"size", "cell_size", "resolution", "ranks", "balance", "open"});
   s.domain_line = r.line();
   s.size = r["size"].vec3();
   for (int a = 0; a < 3; ++a)
@@ -35,6 +35,7 @@ void read_domain(const Reader& r, Scene& s) {
     if (b.has("every")) s.balance.every = b["every"].integer(0, 1 << 20);
     if (b.has("above")) s.balance.above = b["above"].number(1, 1e6);
   }
+  if (r.has("open")) read_open(r["open"], s);
   if (r.has("ranks")) {
     Reader k = r["ranks"];
     s.ranks_line = k.line();
@@ -129,14 +130,13 @@ Scene parse_scene(const std::string& text, const std::string& name,
   s.file = name;
   Reader r(root, name, "", &overridden);
   r.allow({"domain", "gravity", "materials", "fluids", "bodies", "obstacles", "time", "flip",
-           "pressure", "heat", "output", "air", "probes"});
+           "pressure", "heat", "output", "air", "probes", "sources", "sinks"});
   read_domain(r["domain"], s);
   if (r.has("gravity")) s.gravity = r["gravity"].vec3();
   read_materials(r["materials"], s);
   if (r.has("air")) read_air(r["air"], s);
   if (r.has("fluids")) read_blocks(r["fluids"], s, false, s.fluids);
   if (r.has("bodies")) read_blocks(r["bodies"], s, true, s.bodies);
-  if (s.fluids.empty() && s.bodies.empty()) r.fail("the scene has no fluids and no bodies");
   if (r.has("obstacles")) {
     Reader o = r["obstacles"];
     for (size_t i = 0; i < o.size(); ++i) {
@@ -145,6 +145,11 @@ Scene parse_scene(const std::string& text, const std::string& name,
       s.obstacles.push_back(sh);
     }
   }
+  check_open_faces(r["domain"], s);
+  if (r.has("sources")) read_sources(r["sources"], s);
+  if (r.has("sinks")) read_sinks(r["sinks"], s);
+  if (s.fluids.empty() && s.bodies.empty() && s.sources.empty())
+    r.fail("the scene has no fluids, no bodies and no sources");
   read_time(r["time"], s);
   if (r.has("flip")) read_flip(r["flip"], s);
   check_every_shape_seeds(r, s);

@@ -138,7 +138,8 @@ int choice(const Reader& r, const std::vector<std::string>& names, const std::st
 
 // The sections of a scene file, each into s (scene_matter.cpp: materials,
 // fluids, bodies, air; scene_settings.cpp: time, flip, the solvers, output,
-// probes; scene_file.cpp: the domain and the file as a whole).
+// probes; scene_flow.cpp: sources, sinks, open faces; scene_file.cpp: the
+// domain and the file as a whole).
 void read_domain(const Reader& r, Scene& s);
 void read_materials(const Reader& r, Scene& s);
 /// Shapes with a material and a velocity: fluid blocks, or bodies (solid materials).
@@ -146,6 +147,12 @@ void read_materials(const Reader& r, Scene& s);
 template <class Block>
 void read_blocks(const Reader& r, Scene& s, bool solid, std::vector<Block>& out);
 void read_air(const Reader& r, Scene& s);
+// scene_flow.cpp: what lets liquid in and out (after the materials and obstacles).
+void read_open(const Reader& r, Scene& s);
+void read_sources(const Reader& r, Scene& s);
+void read_sinks(const Reader& r, Scene& s);
+/// An open face needs a free surface (no air phase) and a cell it can drain.
+void check_open_faces(const Reader& domain, const Scene& s);
 void read_time(const Reader& r, Scene& s);
 void read_flip(const Reader& r, Scene& s);
 void read_heat(const Reader& r, Scene& s);

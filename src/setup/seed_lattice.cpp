@@ -34,6 +34,32 @@ void seed_position(const Scene& s, const std::array<int, 3>& c, int q, int k, do
   }
 }
 
+std::vector<std::int64_t> covered_cells(const Shape& shape, const Scene& s, std::size_t most) {
+  std::vector<std::int64_t> out;
+  Vec3 lo, hi;
+  shape_bounds(shape, lo, hi);
+  int c0[3], c1[3];
+  for (int a = 0; a < 3; ++a) {
+    if (!(lo[a] <= hi[a])) return out;  // NaN
+    // Floating point first: a shape may lie far past any int.
+    c0[a] = int(std::max(0.0, std::floor(lo[a] / s.h - 0.5)));
+    c1[a] = int(std::min(double(s.cells[a] - 1), std::ceil(hi[a] / s.h - 0.5)));
+    if (c0[a] > c1[a]) return out;
+  }
+  for (int k = c0[2]; k <= c1[2]; ++k)
+    for (int j = c0[1]; j <= c1[1]; ++j)
+      for (int i = c0[0]; i <= c1[0]; ++i) {
+        Vec3 p{(i + 0.5) * s.h, (j + 0.5) * s.h, (k + 0.5) * s.h};
+        if (!shape.contains(p)) continue;
+        bool blocked = false;
+        for (const Shape& o : s.obstacles) blocked = blocked || o.contains(p);
+        if (blocked) continue;
+        out.push_back((std::int64_t(k) * s.cells[1] + j) * s.cells[0] + i);
+        if (out.size() >= most) return out;
+      }
+  return out;
+}
+
 bool seeds_anything(const Shape& shape, const Scene& s) {
   int k = seeds_per_axis(s);
   Vec3 lo, hi;

@@ -29,7 +29,14 @@ void build_level_set(Simulation& sim, double) {
   int* cell = g.cell.data();
   const int* solid = g.solid.data();
   const double* fill = g.fill.data();
-  FLOE_FOR(sim.exec, v.count(), l, { frac[l] = solid[l] ? 0.0 : frac[l] * inv_ppc / fill[l]; });
+  // Past an open face (the only cells outside the domain that are not solid)
+  // the liquid has left: air, where the pressure is 0.
+  FLOE_FOR(sim.exec, v.count(), l, {
+    int i, j, k;
+    v.ijk(l, i, j, k);
+    bool outside = i < 0 || j < 0 || k < 0 || i >= v.n[0] || j >= v.n[1] || k >= v.n[2];
+    frac[l] = solid[l] || outside ? 0.0 : frac[l] * inv_ppc / fill[l];
+  });
   sim.halo.gather({g.fraction});
   // The liquid surface is the 1/2 contour of the fraction.
   FLOE_FOR(sim.exec, v.count(), l,

@@ -58,7 +58,7 @@ void shift_particles(Simulation& sim) {
     double q[3] = {P.x[p].x, P.x[p].y, P.x[p].z}, moved[3];
     sample_velocity(v, d, q[0], q[1], q[2], moved);
     for (int c = 0; c < 3; ++c) q[c] += moved[c];
-    box.keep(q);
+    box.keep_free(q);
     P.x[p] = Vec3f{float(q[0]), float(q[1]), float(q[2])};
   });
 }
@@ -100,7 +100,7 @@ void project_density_by(Simulation& sim, double share, double rtol) {
   });
   double air_all = 0;
   sim.dec.allreduce(&air, &air_all, 1, MPI_SUM);
-  bool closed = g.has_air() || air_all == 0;
+  bool closed = g.has_air() || (air_all == 0 && !sim.scene.any_open());  // open: p 0 past the face
   if (g.has_air()) {  // the two-phase faces' coefficients (project_pressure makes its own)
     const MaterialTable mt = sim.materials;
     two_phase_faces(sim.exec, g, mt.reference / mt.density[sim.scene.air], g.seen);

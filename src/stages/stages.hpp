@@ -16,6 +16,11 @@ class SolveFailure : public std::runtime_error {
 
 /// \brief Sends particles that left this rank's box to their new owners.
 void migrate(Simulation& sim, double dt);
+/// \brief Sources (sources:): lets in their liquid, at their rate or up to a
+/// full shape, and sets the free liquid in their cells to their velocity.
+void emit(Simulation& sim, double dt);
+/// \brief Removes the free liquid's particles past an open face or in a sink.
+void drain(Simulation& sim, double dt);
 /// \brief Every few steps, puts this rank's particles in the order of their cells.
 void sort_particles(Simulation& sim, double dt);
 /// \brief Particle → MAC faces: momentum and weights, normalised, extrapolated;

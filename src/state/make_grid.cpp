@@ -25,6 +25,9 @@ DomainBox domain_box(const Scene& scene) {
   DomainBox box;
   for (int a = 0; a < 3; ++a) box.hi[a] = scene.cells[a] * scene.h;
   box.eps = 1e-4 * scene.h;
+  // Two cells past an open face: more than a step's move (CFL 1), inside the
+  // ghost layers the transfers' stencils reach.
+  for (int f = 0; f < 6; ++f) box.past[f] = scene.open[f] ? 2 * scene.h : -box.eps;
   box.obs = obstacle_list(scene);
   return box;
 }
@@ -76,13 +79,24 @@ MacGrid make_grid(const Exec& ex, const Scene& scene, const Decomposition& dec) 
 
   ObstacleList obs = obstacle_list(scene);
   int* solid = g.solid.data();
-  // A cell is solid outside the domain, or when its centre lies in an obstacle.
+  // A cell is solid outside the domain (but past an open face, and only
+  // there: not past two faces at an edge), or when its centre lies in an obstacle.
+  int open[6];
+  for (int f = 0; f < 6; ++f) open[f] = scene.open[f] ? 1 : 0;
   FLOE_FOR(ex, n, l, {
     int c[3];
     v.ijk(l, c[0], c[1], c[2]);
-    int s = 0;
-    for (int a = 0; a < 3; ++a)
-      if (c[a] < 0 || c[a] >= v.n[a]) s = 1;
+    int s = 0, past_open = 0;
+    for (int a = 0; a < 3; ++a) {
+      bool low = c[a] < 0, high = c[a] >= v.n[a];
+      if (low || high) {
+        if (open[2 * a + (high ? 1 : 0)])
+          ++past_open;
+        else
+          s = 1;
+      }
+    }
+    if (past_open > 1) s = 1;
     double centre[3] = {(c[0] + 0.5) * v.h, (c[1] + 0.5) * v.h, (c[2] + 0.5) * v.h};
     for (int o = 0; o < obs.n; ++o)
       if (obs.inside(o, centre)) s = 1;

@@ -31,11 +31,23 @@ struct StepReport {
   Index migrated = 0;
   long long melted = 0;        // particles melted so far (Sec. 5.3)
   long long released = 0;      // immiscible particles released so far (Sec. 6, Alg. 2)
+  long long emitted = 0;       // particles the sources let in so far (emit)
+  long long removed = 0;       // particles that left through open faces and sinks so far (drain)
   double dt = 0;               // the last step's (to turn the scaled pressure into Pa)
   bool dt_split_said = false;  // a fixed time.dt above the CFL limit was said to be split
   // What a stage has to tell the user (stages write no output): the driver
   // prints them on rank 0 after the step and clears them.
   std::vector<std::string> notes;
+};
+
+/// \brief What sources and sinks keep between steps (emit.cpp, drain.cpp).
+struct FlowState {
+  // The global cells (k n_y + j) n_x + i each source and sink covers, ascending:
+  // those whose centre lies in its shape, inside the domain, out of obstacles.
+  std::vector<std::vector<std::int64_t>> source_cells, sink_cells;
+  std::vector<double> owed;  // a rate source's share of a particle not yet let in
+  Array<int> mark;           // scratch over the grid: which source or sink a cell is in
+  bool capped_said = false;  // a source's rate was held to what a cell takes (said once)
 };
 
 struct Simulation {
@@ -54,6 +66,7 @@ struct Simulation {
   int frame = 0;
   int recuts = 0;  // times the cut planes moved (balance.hpp), the start's included
   StepReport report;
+  FlowState flow;  // with sources or sinks
 
   Simulation();
   ~Simulation();

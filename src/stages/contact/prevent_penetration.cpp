@@ -112,7 +112,12 @@ void expel_fluid(Simulation& sim, double margin, double* J) {
         xn[r] = f.c[r] + f.R[3 * r] * qr[0] + f.R[3 * r + 1] * qr[1] + f.R[3 * r + 2] * qr[2];
         nw[r] = f.R[3 * r] * n[0] + f.R[3 * r + 1] * n[1] + f.R[3 * r + 2] * n[2];
       }
-      box.keep(xn);  // a body beside a wall has its surface past the wall
+      // A body beside a wall has its surface past the wall (a free particle may
+      // stay past an open face).
+      if (P.body[p] >= 0)
+        box.keep(xn);
+      else
+        box.keep_free(xn);
       P.x[p] = Vec3f{float(xn[0]), float(xn[1]), float(xn[2])};
       double rel[3] = {P.v[p].x - f.v[0], P.v[p].y - f.v[1], P.v[p].z - f.v[2]};
       double vn = rel[0] * nw[0] + rel[1] * nw[1] + rel[2] * nw[2];

@@ -1,0 +1,138 @@
+"""Validation cases of liquid let in and out (sources, sinks, open faces), for
+validate.py: cases(v) builds them on validate.py's own Case and readers (v is
+that module), so this file imports nothing from it and it imports this one."""
+import math
+import os
+
+import numpy as np
+
+
+def cases(v):
+    G = v.G
+
+    class Inflow(v.Case):
+        name = "inflow"
+        title = "Inflow and outflow: the volume is what came in less what went out"
+        reference = ("conservation: filled volume = first + emitted - removed; emitted = "
+                     "rate x time")
+        quantity = ("largest |filled / (first + emitted - removed) - 1| over the run "
+                    "(emitted against rate x time alongside)")
+        resolutions = [40, 80]  # cells along the tank
+        threshold = 0.03  # 1.7 % at 40 cells
+        lx, ly, lz, depth, rate, t_on, t_end = 0.4, 0.4, 0.1, 0.15, 0.004, 1.0, 2.0
+
+        note = ("A quasi-2-D tank of still water (0.15 m deep, 0.4 m long, 0.1 m thick) with a "
+                "source 0.05 m square at its floor on the left, letting in 4 litres a second "
+                "at 0.2 m/s for 1 s, and a drain at its floor on the right (a sink 0.05 by 0.02 m "
+                "and 0.0125 m high), which takes whatever enters it. What came in and what went out are counted "
+                "particle by particle (diagnostics.csv: emitted_volume, removed_volume); the "
+                "cells the liquid fills (filled_volume, from the level set) are held against "
+                "them at every step. The source's count is its rate times the time to a "
+                "particle.")
+
+        def h(self, n):
+            return self.lx / n
+
+        def scene(self, n):
+            h = self.h(n)
+            return "\n".join([
+                "# A tank with a submerged inflow on the left and a sink on the right.",
+                "domain: {size: [%g, %g, %g], cell_size: %.17g}" % (self.lx, self.ly, self.lz, h),
+                "materials: {water: {density: 1000}}",
+                "fluids: [{shape: box, material: water, min: [0, 0, 0], max: [%g, %g, %g]}]"
+                % (self.lx, self.depth, self.lz),
+                "sources: [{shape: box, material: water, min: [0, 0, 0], max: [0.05, 0.05, %g], "
+                "velocity: [0.2, 0, 0], rate: %g, end: %g}]" % (self.lz, self.rate, self.t_on),
+                "sinks: [{shape: box, min: [0.35, 0, 0.04], max: [0.4, 0.0125, 0.06]}]",
+                "time: {frames: %d, fps: 20}" % round(self.t_end * 20)]) + "\n"
+
+        def analyse(self, out, n):
+            d = v.read_csv(os.path.join(out, "diagnostics.csv"))
+            t, filled = d["time"], d["filled_volume"]
+            first = d["liquid_volume"][0] - d["emitted_volume"][0] + d["removed_volume"][0]
+            expect = first + d["emitted_volume"] - d["removed_volume"]
+            ratio = filled / expect
+            err = float(np.max(np.abs(ratio - 1)))
+            emitted = d["emitted_volume"][-1]
+            return dict(value=err, reference=0.0, error=err, t=t, ratio=ratio,
+                        extra="emitted %.6g m^3 against rate x time %.6g, removed %.4g m^3" % (
+                            emitted, self.rate * min(t[-1], self.t_on), d["removed_volume"][-1]))
+
+        def plot(self, ax, runs):
+            for n, r in runs:
+                ax.plot(r["t"], 100 * (r["ratio"] - 1), label="%d cells" % n, lw=1)
+            ax.axhline(0, color="k", lw=0.8, ls="--")
+            ax.set_xlabel("time [s]")
+            ax.set_ylabel("filled / (first + in - out) - 1 [%]")
+
+    class OpenDrain(v.Case):
+        name = "open_drain"
+        title = "Torricelli through an open face: a tank drains out of the domain"
+        reference = ("Torricelli, outflow speed sqrt(2 g (H - y_slot)) with H the tank's level "
+                     "at that time")
+        quantity = ("speed at the exit, in the slot's last cell at its middle, over the ideal "
+                    "(the discharge coefficient alongside)")
+        resolutions = [80, 160]  # cells per metre (the slot: 4, 8 cells)
+        threshold = 0.15  # 9.3 % at 80 cells per metre, 1.1 % at 160
+        wall, thick, y0, slot, H, ly, t0, t_end = 0.3, 0.0375, 0.05, 0.05, 0.5, 0.6, 0.15, 0.5
+
+        note = ("The Torricelli tank of the case above, cut off where its wall ends: the domain's "
+                "x_max face is open (pressure 0 past it), so the water leaves through the slot "
+                "and out of the run. The exit speed is read by a probe in the slot's last cell "
+                "at its middle, the level by a column of probes in the tank, from 0.15 s (the "
+                "flow formed) to 0.5 s. The discharge coefficient is the removed volume's rate "
+                "(diagnostics.csv: removed_volume) over the slot's area times the ideal speed: "
+                "a sharp-edged slot shorter than it is high contracts the flow inside it, and "
+                "a real one discharges 0.6-0.8 of the ideal.")
+
+        def h(self, n):
+            return 1.0 / n
+
+        def scene(self, n):
+            h = self.h(n)
+            a, b = self.wall, self.wall + self.thick
+            return "\n".join([
+                "# A quasi-2-D tank draining through a slot in its wall, out of the open x_max face.",
+                "domain: {size: [%g, %g, %.17g], cell_size: %.17g, open: [x_max]}" % (
+                    b, self.ly, 2 * h, h),
+                "materials: {water: {density: 1000}}",
+                "fluids: [{shape: box, material: water, min: [0, 0, 0], max: [%g, %g, 1]}]" % (
+                    a, self.H),
+                "obstacles:",
+                "  - {shape: box, min: [%g, 0, 0], max: [%g, %g, 1]}" % (a, b, self.y0),
+                "  - {shape: box, min: [%g, %g, 0], max: [%g, %g, 1]}" % (
+                    a, self.y0 + self.slot, b, self.ly),
+                "time: {frames: %d, fps: 40}" % round(self.t_end * 40),
+                "probes:",
+                "  - {name: jet, at: [%.17g, %.17g, %.17g]}" % (b - h / 2, self.y0 + self.slot / 2, h),
+                "  - {name: level, from: [0.15, %.17g, %.17g], to: [0.15, %.17g, %.17g], count: %d}"
+                % (h / 2, h, self.ly - h / 2, h, round(self.ly / h))]) + "\n"
+
+        def analyse(self, out, n):
+            h = self.h(n)
+            d = v.read_csv(os.path.join(out, "diagnostics.csv"))
+            p = v.read_csv(os.path.join(out, "probes.csv"))
+            t = p["time"]
+            level = v.column_heights(p, "level", round(self.ly / h), h)
+            ideal = np.sqrt(2 * G * np.maximum(level - (self.y0 + self.slot / 2), 0))
+            speed = np.hypot(p["jet_u"], p["jet_v"])
+            m = (t >= self.t0) & (t <= self.t_end)
+            ratio = float(np.mean(speed[m] / ideal[m]))
+            # The discharge: the removed volume's rate over 0.02 s (a particle at a time is noise).
+            grid = np.arange(self.t0, self.t_end + 1e-9, 0.02)
+            q = np.diff(np.interp(grid, d["time"], d["removed_volume"])) / np.diff(grid)
+            mid = 0.5 * (grid[1:] + grid[:-1])
+            cd = float(np.mean(q / (self.slot * 2 * h * np.interp(mid, t, ideal))))
+            return dict(value=ratio, reference=1.0, error=abs(ratio - 1.0), t=t, speed=speed,
+                        ideal=ideal, extra="discharge coefficient %.2f, tank level %.3f -> %.3f m" % (
+                            cd, level[0], level[-1]))
+
+        def plot(self, ax, runs):
+            for n, r in runs:
+                ax.plot(r["t"], r["speed"], label="%d cells/m" % n, lw=1)
+            r = runs[-1][1]
+            ax.plot(r["t"], r["ideal"], "k--", lw=1, label="sqrt(2 g (H - y))")
+            ax.set_xlabel("time [s]")
+            ax.set_ylabel("exit speed [m/s]")
+
+    return [Inflow(), OpenDrain()]

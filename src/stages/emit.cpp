@@ -1,0 +1,185 @@
+// Sources (sources:): liquid let in where a shape covers the grid, at a rate
+// or keeping the shape full. Each new particle is numbered by its step, its
+// cell and its place in that cell, and placed by a hash of that number, so
+// any rank count lets in the same particles, and a restart too.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "backend/for_each.hpp"
+#include "stages/stages.hpp"
+#include "kernels/contact_k.hpp"
+#include "kernels/hash_k.hpp"
+
+namespace floe {
+
+namespace {
+
+/// At most this many particles enter one cell in one step: the ids leave
+/// room for that many (a rate above it is held to it, and the log says so).
+constexpr int kSlots = 1024;
+
+/// The owned cells of the active sources: local index, global cell, and the
+/// source (a cell two sources cover is the later one's).
+struct SourceCells {
+  std::vector<Index> local;
+  std::vector<std::int64_t> global;
+  std::vector<int> source;
+  std::vector<long long> ordinal;  // the cell's place in its source's list
+};
+
+SourceCells owned_source_cells(const Simulation& sim, const std::vector<double>& span) {
+  const GridView& v = sim.grid.view;
+  const Scene& s = sim.scene;
+  std::unordered_map<Index, Index> slot;  // owned cell -> its entry
+  SourceCells out;
+  for (size_t src = 0; src < s.sources.size(); ++src) {
+    if (!(span[src] > 0)) continue;
+    const std::vector<std::int64_t>& cells = sim.flow.source_cells[src];
+    for (size_t r = 0; r < cells.size(); ++r) {
+      std::int64_t c = cells[r];
+      int i = int(c % s.cells[0]), j = int(c / s.cells[0] % s.cells[1]),
+          k = int(c / (std::int64_t(s.cells[0]) * s.cells[1]));
+      if (!v.owned(i, j, k)) continue;
+      Index l = v.idx(i, j, k);
+      auto it = slot.find(l);
+      if (it == slot.end()) {
+        slot[l] = Index(out.local.size());
+        out.local.push_back(l), out.global.push_back(c), out.source.push_back(int(src));
+        out.ordinal.push_back((long long)r);
+      } else {
+        out.source[it->second] = int(src), out.ordinal[it->second] = (long long)r;
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+void emit(Simulation& sim, double dt) {
+  const Scene& s = sim.scene;
+  FlowState& flow = sim.flow;
+  GridView v = sim.grid.view;
+  int ns = int(s.sources.size());
+  // How long each source is open within this step.
+  std::vector<double> span(ns);
+  for (int i = 0; i < ns; ++i)
+    span[i] = std::min(sim.time + dt, s.sources[i].end) - std::max(sim.time, s.sources[i].start);
+  SourceCells here = owned_source_cells(sim, span);
+  // A rate source lets in rate x (its time open) a step, whole particles of
+  // h^3 / ppc, carrying what is short of one to the next step (the same on
+  // every rank: dt is).
+  double vp = s.h * s.h * s.h / s.flip.particles_per_cell;
+  std::vector<long long> due(ns, 0);
+  for (int i = 0; i < ns; ++i) {
+    if (!(span[i] > 0) || s.sources[i].rate == 0) continue;
+    double want = flow.owed[i] + s.sources[i].rate * span[i] / vp;
+    due[i] = (long long)std::floor(want);
+    flow.owed[i] = want - double(due[i]);
+  }
+
+  // The free liquid in a source's cells moves at its velocity (APIC: with no
+  // gradient), and each cell's particles are counted (a kept-full source tops
+  // them up to particles_per_cell).
+  Index n = Index(here.local.size());
+  if (flow.mark.size() != v.count()) flow.mark = Array<int>(sim.exec, v.count());
+  flow.mark.zero();
+  std::vector<Vec3f> vel(ns);
+  for (int i = 0; i < ns; ++i) {
+    const Vec3& u = s.sources[i].velocity;
+    vel[i] = Vec3f{float(u[0]), float(u[1]), float(u[2])};
+  }
+  Array<Index> at(sim.exec, 0);
+  Array<int> source(sim.exec, 0), count(sim.exec, n);
+  Array<Vec3f> velocity(sim.exec, 0);
+  at.from_host(here.local);
+  source.from_host(here.source);
+  velocity.from_host(vel);
+  count.zero();
+  int* mark = flow.mark.data();
+  const Index* al = at.data();
+  FLOE_FOR(sim.exec, n, e, { mark[al[e]] = int(e) + 1; });
+  const ParticleView P = sim.particles.view();
+  const MaterialTable mt = sim.materials;
+  int* cnt = count.data();
+  const int* src = source.data();
+  const Vec3f* vs = velocity.data();
+  FLOE_FOR(sim.exec, sim.particles.size(), p, {
+    if (P.body[p] >= 0 || mt.air[P.material[p]]) return;
+    Index l = owned_cell_of(v, P.x[p]);
+    if (l < 0 || mark[l] == 0) return;
+    int e = mark[l] - 1;
+    atomic_add(&cnt[e], 1);
+    P.v[p] = vs[src[e]];
+    if (P.c[0])
+      for (int c = 0; c < 3; ++c) P.c[c][p] = Vec3f{0, 0, 0};
+  });
+  std::vector<int> have = count.to_host();
+
+  // How many enter each cell: a kept-full source's cells up to
+  // particles_per_cell; a rate source's particles dealt over its cells in
+  // turn from a place that moves with the step, so that none is favoured.
+  int ppc = s.flip.particles_per_cell, k = int(std::lround(std::cbrt(double(ppc))));
+  std::int64_t cells_all = std::int64_t(s.cells[0]) * s.cells[1] * s.cells[2];
+  std::int64_t base = cells_all * ppc;  // the seeding's ids lie below
+  HostParticles hp;
+  hp.columns = sim.particles.columns;
+  long long capped = 0;
+  for (Index e = 0; e < n; ++e) {
+    const SourceSpec& sp = s.sources[here.source[e]];
+    long long m;
+    if (sp.rate == 0) {
+      m = std::max(0, ppc - have[e]);
+    } else {
+      long long cover = (long long)flow.source_cells[here.source[e]].size();
+      long long off = (long long)(mix64(std::uint64_t(sim.step) * 977 + here.source[e]) % cover);
+      long long t = ((here.ordinal[e] - off) % cover + cover) % cover;
+      long long d = due[here.source[e]];
+      m = t < d ? (d - 1 - t) / cover + 1 : 0;
+    }
+    if (m > kSlots) capped += m - kSlots, m = kSlots;
+    std::int64_t c = here.global[e];
+    int ci[3] = {int(c % s.cells[0]), int(c / s.cells[0] % s.cells[1]),
+                 int(c / (std::int64_t(s.cells[0]) * s.cells[1]))};
+    // The seeding's lattice: particle j takes sub-cell (j + a hashed start)
+    // mod particles_per_cell, jittered as the seeding jitters, so a cell's
+    // newcomers spread over it instead of bunching.
+    std::uint64_t key = std::uint64_t(sim.step) * std::uint64_t(cells_all) + std::uint64_t(c);
+    long long start = (long long)(mix64(key ^ (std::uint64_t(s.flip.seed) << 40)) % ppc);
+    for (long long j = 0; j < m; ++j) {
+      std::int64_t id = base + (std::int64_t(sim.step) * cells_all + c) * kSlots + j;
+      int q = int((start + j) % ppc), sq[3] = {q % k, (q / k) % k, q / (k * k)};
+      float x[3];
+      for (int a = 0; a < 3; ++a) {
+        double u = unit_random(std::uint64_t(id) * 3 + a + (std::uint64_t(s.flip.seed) << 40));
+        x[a] = float((ci[a] + (sq[a] + 0.5 + s.flip.jitter * (u - 0.5)) / k) * s.h);
+      }
+      hp.x.push_back({x[0], x[1], x[2]});
+      hp.v.push_back(vel[here.source[e]]);
+      hp.material.push_back(sp.material);
+      hp.id.push_back(id);
+      hp.body.push_back(-1);
+      if (hp.columns.shaped) hp.rest.push_back({0, 0, 0}), hp.x0.push_back(hp.x.back());
+      if (hp.columns.thermal) hp.temperature.push_back(float(sp.temperature));
+      if (hp.columns.affine)
+        for (int a = 0; a < 3; ++a) hp.c[a].push_back({0, 0, 0});
+    }
+  }
+  append_particles(sim.particles, hp);
+  double local[2] = {double(hp.size()), double(capped)}, all[2];
+  sim.dec.allreduce(local, all, 2, MPI_SUM);
+  sim.report.emitted += (long long)all[0];
+  if (all[1] > 0 && !flow.capped_said) {
+    flow.capped_said = true;
+    sim.report.notes.push_back(
+        "a source's rate asks for more than " + std::to_string(kSlots) +
+        " particles in a cell in one step; held to that (said once a run): give it more cells "
+        "or a smaller time.max_dt");
+  }
+}
+
+}  // namespace floe
