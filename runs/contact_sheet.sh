@@ -28,6 +28,8 @@ shoot fig11_boards "Fig. 11 boards" 20
 shoot fig12_oil_bunny "Fig. 12 oil bunny" 20 --set domain.cell_size=0.03125
 shoot fig13a_rigid "Fig. 13a rigid" 20 --set domain.cell_size=0.03125
 shoot fig13c_immiscible "Fig. 13c immiscible" 20 --set domain.cell_size=0.03125
+shoot tap "Tap into a glass" 40
+shoot river "River past a pier" 60
 py=python3
 [ -x /usr/bin/python3 ] && py=/usr/bin/python3
 mkdir -p "$root/docs"
