@@ -57,6 +57,22 @@ long long total(const floe::Simulation& sim, long long local) {
   return all;
 }
 
+/// Runs the scene to its end with every invariant checked after every step
+/// (the count against what came in and went out among them); expects the
+/// particles at the end and those removed to make those at the start.
+struct Drained {
+  long long start;
+  floe::RunSummary summary;
+};
+Drained run_checked(floe::Simulation& sim) {
+  long long start = total(sim, sim.particles.size());
+  floe::RunOptions opt = floe::test::unwritten();
+  opt.check = true;
+  floe::RunSummary r = floe::run(sim, opt);
+  EXPECT_EQ(r.end.particles + sim.report.removed, start);
+  return {start, r};
+}
+
 }  // namespace
 
 TEST(Flow, ARateSourceLetsInItsRateTimesTheTimeInsideItsShapeAtItsVelocity) {
@@ -109,18 +125,14 @@ TEST(Flow, AnOpenFaceLetsTheLiquidOutAndTheVolumeIsWhatStayed) {
   std::string open = box_yaml(", open: [x_max]", fluid), closed = box_yaml("", fluid);
   floe::Scene s = scene_from(open, {"time.frames=2"});  // 0.5 s
   floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
-  long long start = total(sim, sim.particles.size());
-  floe::RunOptions opt = floe::test::unwritten();
-  opt.check = true;  // every invariant after every step: the count in less out among them
-  floe::RunSummary r = floe::run(sim, opt);
-  EXPECT_GT(sim.report.removed, start / 4) << "half a second of collapse out of an open face";
-  EXPECT_EQ(r.end.particles + sim.report.removed, start);
+  Drained d = run_checked(sim);
+  EXPECT_GT(sim.report.removed, d.start / 4) << "half a second of collapse out of an open face";
   floe::HostParticles hp = floe::to_host(sim.particles);
   for (const floe::Vec3f& x : hp.x) ASSERT_LE(x.x, 0.2f);
   // The cells the liquid fills are its particles' volume (the density
   // projection's promise), now that part of it has gone.
-  double left = double(r.end.particles) * particle_volume(s);
-  EXPECT_NEAR(r.end.filled_volume / left, 1.0, 0.03);
+  double left = double(d.summary.end.particles) * particle_volume(s);
+  EXPECT_NEAR(d.summary.end.filled_volume / left, 1.0, 0.03);
   floe::Simulation shut = floe::make_simulation(scene_from(closed, {"time.frames=2"}),
                                                 MPI_COMM_WORLD, floe::test::backend());
   floe::run(shut, floe::test::unwritten());
@@ -134,10 +146,8 @@ TEST(Flow, ASinkTakesWhatEntersItAndNothingElse) {
       "", "fluids: [{shape: box, material: water, min: [0, 0.2, 0], max: [0.2, 0.3, 0.2]}]\n"
           "sinks: [{shape: box, min: [0, 0, 0], max: [0.1, 0.05, 0.2]}]\n"));
   floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
-  long long start = total(sim, sim.particles.size());
-  floe::RunSummary r = floe::run(sim, floe::test::unwritten());
+  run_checked(sim);
   EXPECT_GT(sim.report.removed, 0);
-  EXPECT_EQ(r.end.particles + sim.report.removed, start);
   floe::HostParticles hp = floe::to_host(sim.particles);
   long long in_sink = 0;
   for (const floe::Vec3f& x : hp.x) in_sink += in_cells(s, sim.flow.sink_cells[0], x);

@@ -65,7 +65,7 @@ def cases(v):
             ax.set_xlabel("time [s]")
             ax.set_ylabel("filled / (first + in - out) - 1 [%]")
 
-    class OpenDrain(v.Case):
+    class OpenDrain(v.Torricelli):
         name = "open_drain"
         title = "Torricelli through an open face: a tank drains out of the domain"
         reference = ("Torricelli, outflow speed sqrt(2 g (H - y_slot)) with H the tank's level "
@@ -74,9 +74,12 @@ def cases(v):
                     "(the discharge coefficient alongside)")
         resolutions = [80, 160]  # cells per metre (the slot: 4, 8 cells)
         threshold = 0.15  # 9.3 % at 80 cells per metre, 1.1 % at 160
-        wall, thick, y0, slot, H, ly, t0, t_end = 0.3, 0.0375, 0.05, 0.05, 0.5, 0.6, 0.15, 0.5
+        # Torricelli's tank, its wall 0.0375 m thick (a whole number of cells), the domain
+        # ending at the wall's outer face.
+        thick, t0 = 0.0375, 0.15
+        lx = v.Torricelli.wall + thick
 
-        note = ("The Torricelli tank of the case above, cut off where its wall ends: the domain's "
+        note = ("The Torricelli case's tank, cut off where its wall ends: the domain's "
                 "x_max face is open (pressure 0 past it), so the water leaves through the slot "
                 "and out of the run. The exit speed is read by a probe in the slot's last cell "
                 "at its middle, the level by a column of probes in the tank, from 0.15 s (the "
@@ -85,28 +88,14 @@ def cases(v):
                 "a sharp-edged slot shorter than it is high contracts the flow inside it, and "
                 "a real one discharges 0.6-0.8 of the ideal.")
 
-        def h(self, n):
-            return 1.0 / n
-
         def scene(self, n):
-            h = self.h(n)
-            a, b = self.wall, self.wall + self.thick
-            return "\n".join([
-                "# A quasi-2-D tank draining through a slot in its wall, out of the open x_max face.",
-                "domain: {size: [%g, %g, %.17g], cell_size: %.17g, open: [x_max]}" % (
-                    b, self.ly, 2 * h, h),
-                "materials: {water: {density: 1000}}",
-                "fluids: [{shape: box, material: water, min: [0, 0, 0], max: [%g, %g, 1]}]" % (
-                    a, self.H),
-                "obstacles:",
-                "  - {shape: box, min: [%g, 0, 0], max: [%g, %g, 1]}" % (a, b, self.y0),
-                "  - {shape: box, min: [%g, %g, 0], max: [%g, %g, 1]}" % (
-                    a, self.y0 + self.slot, b, self.ly),
-                "time: {frames: %d, fps: 40}" % round(self.t_end * 40),
-                "probes:",
-                "  - {name: jet, at: [%.17g, %.17g, %.17g]}" % (b - h / 2, self.y0 + self.slot / 2, h),
-                "  - {name: level, from: [0.15, %.17g, %.17g], to: [0.15, %.17g, %.17g], count: %d}"
-                % (h / 2, h, self.ly - h / 2, h, round(self.ly / h))]) + "\n"
+            h, b = self.h(n), self.wall + self.thick
+            text = v.Torricelli.scene(self, n)
+            text = text.replace("cell_size: %.17g}" % h, "cell_size: %.17g, open: [x_max]}" % h)
+            # The jet probe: in the slot's last cell (past the wall is out of the domain).
+            jet = "{name: jet, at: [%.17g," % (b + self.slot / 2)
+            assert jet in text and "open: [x_max]" in text
+            return text.replace(jet, "{name: jet, at: [%.17g," % (b - h / 2))
 
         def analyse(self, out, n):
             h = self.h(n)

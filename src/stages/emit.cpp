@@ -69,6 +69,8 @@ void emit(Simulation& sim, double dt) {
   std::vector<double> span(ns);
   for (int i = 0; i < ns; ++i)
     span[i] = std::min(sim.time + dt, s.sources[i].end) - std::max(sim.time, s.sources[i].start);
+  // None open: nothing to do (the same on every rank, so none waits in the count's allreduce).
+  if (std::none_of(span.begin(), span.end(), [](double t) { return t > 0; })) return;
   SourceCells here = owned_source_cells(sim, span);
   // A rate source lets in rate x (its time open) a step, whole particles of
   // h^3 / ppc, carrying what is short of one to the next step (the same on
