@@ -1,11 +1,16 @@
-// Mesh bodies: the inside test fills a closed mesh with its own volume.
+// Meshes: the inside test fills a closed mesh with its own volume; a closed
+// mesh is an obstacle by its signed distance; an open one is refused.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 
 #include "model/mesh.hpp"
 #include "model/scene.hpp"
 #include "helpers.hpp"
+#include "setup/make_simulation.hpp"
 
 namespace {
 
@@ -50,5 +55,92 @@ time: {frames: 1, fps: 30}
     EXPECT_EQ(e.key, "bodies[0].file");
     EXPECT_EQ(e.line, 5);
     EXPECT_NE(std::string(e.what()).find("no_such.obj"), std::string::npos);
+  }
+}
+
+TEST(Mesh, ACubesSignedDistanceIsNegativeInsideAndTheDistanceNearItsFaces) {
+  // The unit cube [0, 1]^3, twelve triangles, closed; sampled every 0.05 m.
+  floe::TriangleMesh m;
+  for (int v = 0; v < 8; ++v) m.vertices.push_back({double(v & 1), double((v >> 1) & 1), double(v >> 2)});
+  int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (auto& q : quads) {
+    m.triangles.push_back({q[0], q[1], q[2]});
+    m.triangles.push_back({q[0], q[2], q[3]});
+  }
+  EXPECT_EQ(floe::open_edges(m), 0);
+  double h = 0.05;
+  std::array<int, 3> n{41, 41, 41};
+  std::vector<double> d = floe::signed_distance(m, h, {-0.5, -0.5, -0.5}, n, 4);
+  auto at = [&](int i, int j, int k) { return d[(std::size_t(k) * n[1] + j) * n[0] + i]; };
+  // (0.5, 0.5, 0.5) is point (20, 20, 20): deep inside, beyond the band.
+  EXPECT_LT(at(20, 20, 20), 0);
+  // Along x through the middle, x = -0.5 + 0.05 i: near the face x = 0 the
+  // distance is -x (outside positive), to the grid's single precision.
+  for (int i = 8; i <= 12; ++i) EXPECT_NEAR(at(i, 20, 20), 0.5 - h * i, 1e-5) << "x = " << -0.5 + h * i;
+  // Outside the band: positive.
+  EXPECT_GT(at(0, 20, 20), 0);
+  m.triangles.pop_back();  // a hole
+  EXPECT_GT(floe::open_edges(m), 0);
+}
+
+TEST(Mesh, AStillPoolOverAMeshSlopeIsHydrostaticAndNoParticleEntersIt) {
+  FLOE_REQUIRE_BACKEND();
+  // runs/validation/slope.obj: y = 0.15 (0.4 - x) / 0.4 under 0.2 m of water.
+  std::string slope = floe::test::source_dir() + "/runs/validation/slope.obj";
+  std::string text =
+      "domain: {size: [0.4, 0.3, 0.1], cell_size: 0.0125}\n"
+      "materials: {water: {density: 1000}}\n"
+      "fluids: [{shape: box, material: water, min: [0, 0, 0], max: [0.4, 0.2, 0.1]}]\n"
+      "obstacles: [{shape: mesh, file: " + slope + ", center: [0.2, 0.059375, 0.05], size: 0.5}]\n"
+      "time: {frames: 10, fps: 20}\n";
+  floe::Scene s = floe::test::scene_from(text);
+  // The largest particle speed of a run: the flat pool's is its settling's.
+  auto fastest = [](floe::Simulation& sim, floe::RunSummary* summary) {
+    double most = 0;
+    floe::RunOptions opt = floe::test::unwritten();
+    opt.check = true;  // no particle deeper than 1e-3 cells in the mesh, after every step
+    opt.after_step = [&most](floe::Simulation& s) { most = std::max(most, floe::measure(s).max_speed); };
+    *summary = floe::run(sim, opt);
+    return most;
+  };
+  floe::Simulation flat = floe::make_simulation(floe::test::scene_from(text, {"obstacles=[]"}),
+                                                MPI_COMM_WORLD, floe::test::backend());
+  floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
+  floe::RunSummary r, r_flat;
+  double flat_speed = fastest(flat, &r_flat), speed = fastest(sim, &r);
+  // A slope that counted its cut cells as air drove 1 m/s currents (the flat pool 0.11).
+  EXPECT_LT(speed, 1.5 * flat_speed) << "the slope drives currents of its own";
+  // The level from what the liquid fills and the slope's 0.003 m^3 in the box.
+  double H = (r.end.filled_volume + 0.4 * 0.15 / 2 * 0.1) / (0.4 * 0.1), rho_g = 1000 * 9.81;
+  std::vector<double> P = sim.grid.pressure.to_host();
+  double to_pa = floe::pressure_to_pascals(sim), worst = 0;
+  for (int c = 0; c < 7; ++c) {  // a cell above the slope, from x = 0.05 to 0.35
+    double x = 0.05 + 0.05 * c, y = 0.15 * (0.4 - x) / 0.4 + s.h;
+    int i = int(x / s.h), j = int(y / s.h), k = 4;
+    if (!sim.grid.view.owned(i, j, k)) continue;
+    double p = P[sim.grid.view.idx(i, j, k)] * to_pa, ideal = rho_g * (H - (j + 0.5) * s.h);
+    worst = std::max(worst, std::abs(p - ideal) / (rho_g * H));
+  }
+  double all = 0;
+  MPI_Allreduce(&worst, &all, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+  EXPECT_LT(all, 0.02) << "of rho g H off hydrostatic just above the slope";
+  // A mesh with a hole has no inside: refused, naming the key.
+  std::string dir = floe::test::shared_dir("open_mesh"), obj = dir + "/open.obj";
+  if (floe::test::world_rank() == 0) {
+    std::filesystem::create_directories(dir);
+    std::ofstream f(obj);
+    f << "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 2 3 4\n";  // a missing face
+  }
+  MPI_Barrier(MPI_COMM_WORLD);
+  try {
+    floe::test::scene_from(
+        "domain: {size: [1, 1, 1], cell_size: 0.125}\nmaterials: {water: {density: 1000}}\n"
+        "fluids: [{shape: box, material: water, min: [0, 0, 0], max: [1, 0.5, 1]}]\n"
+        "obstacles: [{shape: mesh, file: " + obj + ", center: [0.5, 0.5, 0.5], size: 0.5}]\n"
+        "time: {frames: 1, fps: 30}\n");
+    FAIL() << "an open mesh was taken as an obstacle";
+  } catch (const floe::SceneError& e) {
+    EXPECT_EQ(e.key, "obstacles[0].file");
+    EXPECT_NE(std::string(e.what()).find("not closed"), std::string::npos) << e.what();
   }
 }

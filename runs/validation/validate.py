@@ -624,8 +624,8 @@ class DropAtRest(Case):
 CASES = [Sloshing(), DamBreak(), Torricelli(), Floating(), Spin(), LiquidSpin(), HeatSlab(),
          HeatSphere(), DropAtRest()]
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import flow_cases  # noqa: E402  (liquid let in and out: built on this module's Case)
-CASES += flow_cases.cases(sys.modules[__name__])
+import scene_cases  # noqa: E402  (sources, sinks, open faces, mesh obstacles: built on this module's Case)
+CASES += scene_cases.cases(sys.modules[__name__])
 
 
 # --- running -----------------------------------------------------------------

@@ -56,6 +56,8 @@ void check_particles(const Simulation& sim, const HostParticles& hp, const Margi
   const Scene& s = sim.scene;
   ObstacleList obs = obstacle_list(s);
   double depth = mg.obstacle * s.h;
+  std::vector<double> phi = sim.grid.collider.to_host();  // the static meshes
+  ColliderField col{phi.empty() ? nullptr : phi.data(), sim.grid.view};
   std::string finite, domain, obstacle;
   for (size_t p = 0; p < hp.x.size(); ++p) {
     const Vec3f &x = hp.x[p], &v = hp.v[p];
@@ -76,6 +78,10 @@ void check_particles(const Simulation& sim, const HostParticles& hp, const Margi
       if (deep)
         obstacle = "particle " + std::to_string(hp.id[p]) + " inside obstacle " + std::to_string(o);
     }
+    double grad[3];
+    if (col.phi && obstacle.empty() && col.at(q, grad) < -depth)
+      obstacle = "particle " + std::to_string(hp.id[p]) + " " + fmt(-col.at(q, grad) / s.h) +
+                 " cells inside a mesh obstacle";
   }
   auto add = [&](const char* name, const std::string& d) {
     if (!d.empty()) out.push_back({name, sim.step, sim.dec.rank, d});

@@ -1,6 +1,10 @@
-// Static box obstacles, passed to kernels by value.
+// Static obstacles, passed to kernels by value: boxes, and closed meshes by
+// their signed distance on the grid.
 #pragma once
+#include <math.h>
+
 #include "backend/exec.hpp"
+#include "model/grid.hpp"
 
 namespace floe {
 
@@ -36,6 +40,55 @@ struct ObstacleList {
   }
 };
 
+/// \brief The static meshes' signed distance at the cell centres
+/// (MacGrid::collider, negative inside); phi is null in a scene without them.
+struct ColliderField {
+  const double* phi = nullptr;
+  GridView v;
+
+  /// \brief The distance at p, trilinear between cell centres, and its gradient.
+  FLOE_HD double at(const double p[3], double grad[3]) const {
+    int b[3];
+    double f[3];
+    for (int a = 0; a < 3; ++a) {
+      double g = p[a] / v.h - 0.5;
+      int lo = v.lo[a] - kGhost, hi = lo + v.ex[a] - 2;
+      b[a] = int(floor(g));
+      f[a] = g - b[a];
+      if (b[a] < lo) b[a] = lo, f[a] = 0;
+      if (b[a] > hi) b[a] = hi, f[a] = 1;
+    }
+    Index base = v.idx(b[0], b[1], b[2]);
+    double d = 0;
+    grad[0] = grad[1] = grad[2] = 0;
+    for (int c = 0; c < 8; ++c) {
+      int o[3] = {c & 1, (c >> 1) & 1, (c >> 2) & 1};
+      double w[3], dw[3];
+      for (int a = 0; a < 3; ++a) w[a] = o[a] ? f[a] : 1 - f[a], dw[a] = o[a] ? 1 : -1;
+      double val = phi[base + o[0] * v.stride(0) + o[1] * v.stride(1) + o[2] * v.stride(2)];
+      d += w[0] * w[1] * w[2] * val;
+      grad[0] += dw[0] * w[1] * w[2] * val / v.h;
+      grad[1] += w[0] * dw[1] * w[2] * val / v.h;
+      grad[2] += w[0] * w[1] * dw[2] * val / v.h;
+    }
+    return d;
+  }
+  /// \brief Moves p out of the meshes along the distance's gradient to a
+  /// twentieth of a cell outside (two Newton steps: the distance is nearly
+  /// linear there).
+  FLOE_HD void push_out(double p[3]) const {
+    if (!phi) return;
+    double margin = 0.05 * v.h;
+    for (int it = 0; it < 2; ++it) {
+      double g[3], d = at(p, g);
+      if (d >= margin) return;
+      double n = sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+      if (!(n > 1e-12)) return;
+      for (int a = 0; a < 3; ++a) p[a] += (margin - d) * g[a] / (n * n);
+    }
+  }
+};
+
 /// \brief The domain: walls at 0 and size, a hair inside (eps) so every
 /// stencil stays in the grid, and the static obstacles. An open face
 /// (domain.open) lets the free liquid's particles pass up to `past` beyond it,
@@ -45,14 +98,18 @@ struct DomainBox {
   double eps;
   double past[6];  // per face (2 a + side): how far past it a free particle may go; -eps if closed
   ObstacleList obs;
+  ColliderField col;  // static meshes (domain_box with the grid; none without it)
 
   /// \brief Moves p inside the walls and out of every obstacle.
   FLOE_HD void keep(double p[3]) const {
+    // The meshes first: where one meets a wall its gradient may point through it.
+    col.push_out(p);
     for (int a = 0; a < 3; ++a) p[a] = p[a] < eps ? eps : (p[a] > hi[a] - eps ? hi[a] - eps : p[a]);
     obs.push_out(p, eps, hi);
   }
   /// \brief keep for a particle of the free liquid: past an open face it may go.
   FLOE_HD void keep_free(double p[3]) const {
+    col.push_out(p);
     for (int a = 0; a < 3; ++a) {
       double l = -past[2 * a], u = hi[a] + past[2 * a + 1];
       p[a] = p[a] < l ? l : (p[a] > u ? u : p[a]);

@@ -1,4 +1,5 @@
-// Closed triangle meshes (OBJ, STL) as body shapes, filled by an inside test.
+// Closed triangle meshes (OBJ, STL) as body shapes, filled by an inside test,
+// and as static colliders, by their signed distance (mesh_distance.cpp).
 #pragma once
 #include <array>
 #include <string>
@@ -18,6 +19,17 @@ struct TriangleMesh {
   /// then moves that centre to `center`.
   void place(const std::array<double, 3>& center, double size);
 };
+
+/// \brief The edges that do not join exactly two triangles (0: the mesh is closed).
+long long open_edges(const TriangleMesh& m);
+
+/// \brief The signed distance to a closed mesh (negative inside), in m, at the
+/// points origin + (i, j, k) h, i < n[0], j < n[1], k < n[2] (x fastest):
+/// OpenVDB's level set of the mesh on that lattice, exact within `band` points
+/// of the surface and +-band h beyond it (the sign by flood fill).
+std::vector<double> signed_distance(const TriangleMesh& m, double h,
+                                    const std::array<double, 3>& origin,
+                                    const std::array<int, 3>& n, int band);
 
 /// \brief Reads an OBJ (v / f lines, polygons fanned into triangles) or an STL
 /// (ASCII or binary) file; throws std::runtime_error naming the file and line.

@@ -198,6 +198,7 @@ struct Scene {
   int air = -1;                  // the air material, when the scene has an air phase
   std::vector<Shape> bubbles;    // air seeded here even inside fluid blocks
   std::vector<Shape> obstacles;  // static boxes
+  std::vector<Shape> colliders;  // static closed meshes (obstacles of shape mesh)
   std::vector<SourceSpec> sources;
   std::vector<Shape> sinks;  // the liquid's particles that enter one are removed
   // domain.open: open[2 a + s] for the face at the low (s 0) or high (s 1)

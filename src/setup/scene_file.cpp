@@ -2,6 +2,7 @@
 
 #include <fstream>
 
+#include "model/mesh.hpp"
 #include "setup/scene_reader.hpp"
 #include "setup/seed_lattice.hpp"
 
@@ -141,7 +142,16 @@ Scene parse_scene(const std::string& text, const std::string& name,
     Reader o = r["obstacles"];
     for (size_t i = 0; i < o.size(); ++i) {
       Shape sh = read_shape(o.at(i), {});
-      if (sh.kind != ShapeKind::box) o.at(i)["shape"].fail("static obstacles are boxes");
+      if (sh.kind == ShapeKind::mesh) {
+        long long open = open_edges(*sh.mesh);
+        if (open > 0)
+          o.at(i)["file"].fail("the mesh is not closed: " + std::to_string(open) +
+                               " of its edges do not join two triangles (a collider needs an "
+                               "inside)");
+        s.colliders.push_back(sh);
+        continue;
+      }
+      if (sh.kind != ShapeKind::box) o.at(i)["shape"].fail("static obstacles are boxes or meshes");
       s.obstacles.push_back(sh);
     }
   }

@@ -1,9 +1,11 @@
 // Particle seeding on the lattice of seed_lattice.hpp: each point goes to the
-// first bubble, body or fluid block that holds it, unless an obstacle does.
+// first bubble, body or fluid block that holds it, unless an obstacle (a box
+// or a closed mesh) does.
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <vector>
 
 #include "setup/seed_lattice.hpp"
 #include "setup/make_simulation.hpp"
@@ -33,6 +35,9 @@ void seed_particles(Simulation& sim) {
   const Decomposition& d = sim.dec;
   int k = seeds_per_axis(s);
   ObstacleList obs = obstacle_list(s);
+  // The static meshes: no particle starts inside one.
+  std::vector<double> phi = sim.grid.collider.to_host();
+  ColliderField col{phi.empty() ? nullptr : phi.data(), sim.grid.view};
   HostParticles hp;
   hp.columns = sim.particles.columns;
   for (int ck = d.lo[2]; ck < d.hi[2]; ++ck)
@@ -45,7 +50,8 @@ void seed_particles(Simulation& sim) {
           seed_position(s, {ci, cj, ck}, q, k, p);
           bool blocked = false;
           for (int o = 0; o < obs.n; ++o) blocked = blocked || obs.inside(o, p);
-          if (blocked) continue;
+          double grad[3];
+          if (blocked || (col.phi && col.at(p, grad) < 0)) continue;
           // Air bubbles come first, then bodies, then the first fluid block that
           // holds the point; with an air phase, air fills the rest.
           auto add = [&](const Vec3& vel, int material, int body, double temperature,

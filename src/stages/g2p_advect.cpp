@@ -20,7 +20,7 @@ void g2p_advect(Simulation& sim, double dt) {
   ConstFaceFields ua0{{g.ua_old[0].data(), g.ua_old[1].data(), g.ua_old[2].data()}};
   const ParticleView P = sim.particles.view();
   const MaterialTable mt = sim.materials;
-  DomainBox box = domain_box(sim.scene);
+  DomainBox box = domain_box(sim.scene, sim.grid);
   double a = sim.scene.flip.ratio;
   const bool apic = sim.particles.columns.affine;
   double g0 = sim.scene.gravity[0], g1 = sim.scene.gravity[1], g2 = sim.scene.gravity[2];

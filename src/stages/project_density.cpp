@@ -52,7 +52,7 @@ void shift_particles(Simulation& sim) {
   ConstFaceFields d{{sim.grid.weight[0].data(), sim.grid.weight[1].data(),
                      sim.grid.weight[2].data()}};
   const ParticleView P = sim.particles.view();
-  DomainBox box = domain_box(sim.scene);
+  DomainBox box = domain_box(sim.scene, sim.grid);
   FLOE_FOR(sim.exec, sim.particles.size(), p, {
     if (P.body[p] >= 0) return;
     double q[3] = {P.x[p].x, P.x[p].y, P.x[p].z}, moved[3];

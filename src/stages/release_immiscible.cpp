@@ -72,7 +72,7 @@ void release_immiscible(Simulation& sim, double) {
   int* rel = released.data();
   const ParticleView P = sim.particles.view();
   double h = sim.scene.h;
-  DomainBox box = domain_box(sim.scene);
+  DomainBox box = domain_box(sim.scene, sim.grid);
   std::uint64_t step = std::uint64_t(sim.step);
   FLOE_FOR(sim.exec, sim.particles.size(), p, {
     rel[p] = 0;

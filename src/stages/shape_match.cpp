@@ -57,7 +57,7 @@ void shape_match(Simulation& sim, double dt) {
   goals.from_host(table);
   const BodyGoalRow* G = goals.data();
   const MaterialTable mt = sim.materials;
-  DomainBox box = domain_box(sim.scene);
+  DomainBox box = domain_box(sim.scene, sim.grid);
   Vec3d grav(sim.scene.gravity[0], sim.scene.gravity[1], sim.scene.gravity[2]);
   const ParticleView P = sim.particles.view();
   const bool affine = sim.particles.columns.affine;

@@ -1,10 +1,13 @@
 #include "state/make_grid.hpp"
 
+#include <algorithm>
+#include <array>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "backend/for_each.hpp"
+#include "model/mesh.hpp"
 
 namespace floe {
 
@@ -32,6 +35,12 @@ DomainBox domain_box(const Scene& scene) {
   return box;
 }
 
+DomainBox domain_box(const Scene& scene, const MacGrid& g) {
+  DomainBox box = domain_box(scene);
+  if (g.collider.size() > 0) box.col = ColliderField{g.collider.data(), g.view};
+  return box;
+}
+
 GridView view_of(const Decomposition& dec, double h) {
   GridView v;
   for (int a = 0; a < 3; ++a) {
@@ -46,6 +55,31 @@ GridView view_of(const Decomposition& dec, double h) {
                              " cells (ghost layers included) is over 2^32: use more ranks");
   return v;
 }
+
+namespace {
+/// The static meshes (obstacles of shape mesh): their signed distance at the
+/// cell centres of the extent, the least of all of them, and the cells whose
+/// centre lies inside one made solid, as a box obstacle's are.
+void mark_colliders(const Exec& ex, const Scene& scene, MacGrid& g) {
+  const GridView& v = g.view;
+  std::array<double, 3> origin;
+  std::array<int, 3> n;
+  for (int a = 0; a < 3; ++a) origin[a] = (v.lo[a] - kGhost + 0.5) * v.h, n[a] = v.ex[a];
+  std::vector<double> phi(v.count(), 1e300);
+  for (const Shape& c : scene.colliders) {
+    // Exact within 4 cells of the surface: what pushes particles out reads no further.
+    std::vector<double> d = signed_distance(*c.mesh, v.h, origin, n, 4);
+    for (std::size_t l = 0; l < d.size(); ++l) phi[l] = std::min(phi[l], d[l]);
+  }
+  g.collider = Array<double>(ex, 0);
+  g.collider.from_host(phi);
+  const double* p = g.collider.data();
+  int* solid = g.solid.data();
+  FLOE_FOR(ex, v.count(), l, {
+    if (p[l] < 0) solid[l] = 1;
+  });
+}
+}  // namespace
 
 MacGrid make_grid(const Exec& ex, const Scene& scene, const Decomposition& dec) {
   MacGrid g;
@@ -102,12 +136,17 @@ MacGrid make_grid(const Exec& ex, const Scene& scene, const Decomposition& dec) 
       if (obs.inside(o, centre)) s = 1;
     solid[l] = s;
   });
+  if (!scene.colliders.empty()) mark_colliders(ex, scene, g);
   g.fill = Array<double>(ex, n);
   double* fill = g.fill.data();
   // Particles filling the open space evenly put, through the trilinear kernel,
   // 0.75 of a cell's weight in the cell and 0.125 in each face neighbour per
   // axis; next to a wall part of that lands in the solid. `fill` is what
-  // remains, so the liquid fraction of a full cell is 1 beside walls too.
+  // remains, so the liquid fraction of a full cell is 1 beside walls too. A
+  // cell a mesh cuts counts the share of it open, 1/2 + phi / h (a plane
+  // through the cell at distance phi from its centre), so liquid against a
+  // slope reads full, not as air.
+  const double* phi = g.collider.size() > 0 ? g.collider.data() : nullptr;
   FLOE_FOR(ex, n, l, {
     int c[3];
     v.ijk(l, c[0], c[1], c[2]);
@@ -120,7 +159,10 @@ MacGrid make_grid(const Exec& ex, const Scene& scene, const Decomposition& dec) 
       for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx) {
           double k = (dx ? 0.125 : 0.75) * (dy ? 0.125 : 0.75) * (dz ? 0.125 : 0.75);
-          if (!solid[l + dx * v.stride(0) + dy * v.stride(1) + dz * v.stride(2)]) f += k;
+          Index m = l + dx * v.stride(0) + dy * v.stride(1) + dz * v.stride(2);
+          double open = solid[m] ? 0.0 : 1.0;
+          if (phi && !solid[m]) open = phi[m] / v.h + 0.5 < 1 ? phi[m] / v.h + 0.5 : 1.0;
+          f += k * open;
         }
     fill[l] = f > 0 ? f : 1.0;
   });

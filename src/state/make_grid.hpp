@@ -16,6 +16,8 @@ GridView view_of(const Decomposition& dec, double h);
 ObstacleList obstacle_list(const Scene& scene);
 /// \brief Walls and obstacles in the form kernels take (particles kept 1e-4 h inside).
 DomainBox domain_box(const Scene& scene);
+/// \brief domain_box with the static meshes too (their distance on the grid g).
+DomainBox domain_box(const Scene& scene, const MacGrid& g);
 
 /// \brief Builds the grid of this rank's box; marks walls and static obstacles solid.
 MacGrid make_grid(const Exec& ex, const Scene& scene, const Decomposition& dec);

@@ -96,7 +96,7 @@ void expel_fluid(Simulation& sim, double margin, double* J) {
   int nb = int(sim.bodies.size());
   const ParticleView P = sim.particles.view();
   const MaterialTable mt = sim.materials;
-  DomainBox box = domain_box(sim.scene);
+  DomainBox box = domain_box(sim.scene, sim.grid);
   FLOE_FOR(sim.exec, sim.particles.size(), p, {
     if (P.body[p] >= 0 && mt.solid[P.material[p]]) return;
     for (int b = 0; b < nb; ++b) {

@@ -1,6 +1,7 @@
-"""Validation cases of liquid let in and out (sources, sinks, open faces), for
-validate.py: cases(v) builds them on validate.py's own Case and readers (v is
-that module), so this file imports nothing from it and it imports this one."""
+"""Validation cases of what production scenes are made of (sources, sinks, open
+faces, mesh obstacles), for validate.py: cases(v) builds them on validate.py's
+own Case and readers (v is that module), so this file imports nothing from it
+and it imports this one."""
 import math
 import os
 
@@ -124,4 +125,76 @@ def cases(v):
             ax.set_xlabel("time [s]")
             ax.set_ylabel("exit speed [m/s]")
 
-    return [Inflow(), OpenDrain()]
+    class MeshSlope(v.Case):
+        name = "mesh_slope"
+        title = "A still pool over a mesh slope"
+        reference = "rest: hydrostatic pressure rho g (H - y) along the slope, nothing moving"
+        quantity = ("largest |p - rho g (H - y)| at 7 points just above the slope over rho g H, "
+                    "at the end (the largest speed alongside)")
+        resolutions = [32, 64]  # cells along the pool
+        threshold = 0.02
+        lx, ly, lz, depth, t_end = 0.4, 0.3, 0.1, 0.2, 2.0
+        mesh = os.path.join(os.path.dirname(os.path.abspath(__file__)), "slope.obj")
+
+        note = ("Water 0.2 m deep at rest over a slope rising from the floor at x = 0.4 m to "
+                "0.15 m at x = 0 (runs/validation/slope.obj, a closed prism reaching past the "
+                "walls), an obstacle of shape mesh: the cells whose centre it holds are solid, "
+                "the cells it cuts count their open share in the liquid's fraction, and the "
+                "particles are kept out along its distance's gradient. The pressure is read at "
+                "7 points a cell above the slope, in the cell that holds each, against rho g "
+                "(H - y_cell) with H the pool's level from a column of probes (from its first "
+                "liquid cell up); the largest "
+                "particle speed over the 2 s says how still it stays. The slope is still a "
+                "staircase to the pressure solve (no cut faces).")
+
+        def h(self, n):
+            return self.lx / n
+
+        def points(self, n):
+            h = self.h(n)
+            return [(0.05 + 0.05 * c, 0.15 * (0.4 - (0.05 + 0.05 * c)) / 0.4 + h) for c in range(7)]
+
+        def scene(self, n):
+            h = self.h(n)
+            lines = [
+                "# Still water over a slope that is a mesh obstacle.",
+                "domain: {size: [%g, %g, %g], cell_size: %.17g}" % (self.lx, self.ly, self.lz, h),
+                "materials: {water: {density: 1000}}",
+                "fluids: [{shape: box, material: water, min: [0, 0, 0], max: [%g, %g, %g]}]"
+                % (self.lx, self.depth, self.lz),
+                "obstacles: [{shape: mesh, file: %s, center: [0.2, 0.059375, 0.05], size: 0.5}]"
+                % self.mesh,
+                "time: {frames: %d, fps: 20}" % round(self.t_end * 20),
+                "probes:",
+                "  - {name: level, from: [0.375, %.17g, 0.05], to: [0.375, %.17g, 0.05], count: %d}"
+                % (h / 2, self.ly - h / 2, round(self.ly / h))]
+            for c, (x, y) in enumerate(self.points(n)):
+                lines.append("  - {name: p%d, at: [%.17g, %.17g, 0.05]}" % (c, x, y))
+            return "\n".join(lines) + "\n"
+
+        def analyse(self, out, n):
+            h = self.h(n)
+            p = v.read_csv(os.path.join(out, "probes.csv"))
+            d = v.read_csv(os.path.join(out, "diagnostics.csv"))
+            # The level: the column's cells from its first liquid one up (those below it
+            # are the slope's), each its fraction capped at 1, over that cell's floor.
+            f = np.minimum([p["level_%d_fraction" % c][-1] for c in range(round(self.ly / h))], 1)
+            j0 = int(np.argmax(f > 0.5))
+            H = h * (j0 + f[j0:].sum())
+            rho = 1000.0
+            ys = np.array([(math.floor(y / h) + 0.5) * h for _, y in self.points(n)])
+            meas = np.array([p["p%d_pressure" % c][-1] for c in range(7)])
+            ideal = rho * G * (H - ys)
+            err = float(np.max(np.abs(meas - ideal)) / (rho * G * H))
+            late = d["time"] >= 1.0
+            return dict(value=err, reference=0.0, error=err, t=d["time"], v=d["max_speed"],
+                        extra="level %.4f m; largest speed %.3f m/s, after 1 s %.4f m/s" % (
+                            H, np.max(d["max_speed"]), np.max(d["max_speed"][late])))
+
+        def plot(self, ax, runs):
+            for n, r in runs:
+                ax.semilogy(r["t"], np.maximum(r["v"], 1e-9), label="%d cells" % n, lw=1)
+            ax.set_xlabel("time [s]")
+            ax.set_ylabel("largest particle speed [m/s]")
+
+    return [Inflow(), OpenDrain(), MeshSlope()]
