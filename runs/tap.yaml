@@ -1,7 +1,7 @@
 # A tap pouring into a glass: 0.3 litres a second fall from a spout into a
 # glass on the floor of a closed room and fill it (diagnostics.csv:
-# emitted_volume beside the filled volume). The glass is five boxes, a floor
-# and four walls, 0.12 m across inside and 0.2 m tall.
+# emitted_volume beside the filled volume). The glass is a mesh obstacle
+# (runs/glass.obj), 0.115 m across inside and 0.2 m tall.
 domain:
   size: [0.4, 0.5, 0.4]
   cell_size: 0.00625         # 64 x 80 x 64 cells
@@ -20,12 +20,8 @@ sources:
     rate: 0.0003             # m^3/s
     end: 4.0
 
-obstacles:                   # the glass
-  - {shape: box, min: [0.13125, 0, 0.13125], max: [0.26875, 0.0125, 0.26875]}
-  - {shape: box, min: [0.13125, 0, 0.13125], max: [0.14375, 0.2, 0.26875]}
-  - {shape: box, min: [0.25625, 0, 0.13125], max: [0.26875, 0.2, 0.26875]}
-  - {shape: box, min: [0.14375, 0, 0.13125], max: [0.25625, 0.2, 0.14375]}
-  - {shape: box, min: [0.14375, 0, 0.25625], max: [0.25625, 0.2, 0.26875]}
+obstacles:                   # the glass (runs/glass.obj), standing on the floor
+  - {shape: mesh, file: glass.obj, center: [0.2, 0.1, 0.2], size: 0.2}
 
 time:
   frames: 100

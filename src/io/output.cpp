@@ -1,5 +1,7 @@
 #include "io/output.hpp"
 
+#include "model/mesh.hpp"
+
 #include "io/hdf5_io.hpp"
 #include "io/probes.hpp"
 #include "io/provenance.hpp"
@@ -71,6 +73,23 @@ void write_scene_facts(hid_t file, const Scene& s) {
                    : m.immiscible ? kKindImmiscible
                                   : kKindLiquid);
   h5::write_array_attribute(file, "material_kind", H5T_NATIVE_INT, kind.data(), kind.size());
+}
+
+/// The mesh obstacles as one placed mesh, for pictures (rank 0 writes the rows).
+void write_obstacle_meshes(hid_t file, const Scene& s, int rank, hid_t dxpl) {
+  std::vector<double> xyz;
+  std::vector<int> tri;
+  for (const Shape& c : s.colliders) {
+    int first = int(xyz.size() / 3);
+    for (const auto& v : c.mesh->vertices) xyz.insert(xyz.end(), v.begin(), v.end());
+    for (const auto& t : c.mesh->triangles)
+      tri.insert(tri.end(), {first + t[0], first + t[1], first + t[2]});
+  }
+  long long nv = (long long)xyz.size() / 3, nt = (long long)tri.size() / 3;
+  hid_t g = H5Gcreate2(file, "obstacle_mesh", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  h5::write_rows(g, "vertices", H5T_NATIVE_DOUBLE, xyz.data(), nv, 0, rank == 0 ? nv : 0, 3, dxpl);
+  h5::write_rows(g, "triangles", H5T_NATIVE_INT, tri.data(), nt, 0, rank == 0 ? nt : 0, 3, dxpl);
+  H5Gclose(g);
 }
 }  // namespace
 
@@ -162,6 +181,7 @@ void FrameWriter::write_snapshot(const Snapshot& shot) {
                       f.components, dxpl);
       H5Gclose(g);
     }
+    if (!scene_->colliders.empty()) write_obstacle_meshes(file, *scene_, rank_, dxpl);
     long long step = shot.step;
     h5::write_attribute(file, "time", H5T_NATIVE_DOUBLE, &shot.time);
     h5::write_attribute(file, "step", H5T_NATIVE_INT64, &step);
@@ -342,6 +362,13 @@ FrameData read_frame(const std::string& path) {
   h5::read_attribute(file, "domain_size", H5T_NATIVE_DOUBLE, d.domain);
   h5::read_attribute(file, "particle_spacing", H5T_NATIVE_DOUBLE, &d.spacing);
   d.obstacles = h5::read_array_attribute<double>(file, "obstacles", H5T_NATIVE_DOUBLE);
+  long long nv = h5::rows(file, "/obstacle_mesh/vertices"), nt = h5::rows(file, "/obstacle_mesh/triangles");
+  if (nv > 0 && nt > 0) {
+    d.obstacle_vertices.resize(3 * nv);
+    d.obstacle_triangles.resize(3 * nt);
+    h5::read_rows(file, "/obstacle_mesh/vertices", H5T_NATIVE_DOUBLE, d.obstacle_vertices.data(), 0, nv, 3);
+    h5::read_rows(file, "/obstacle_mesh/triangles", H5T_NATIVE_INT, d.obstacle_triangles.data(), 0, nt, 3);
+  }
   d.material_kind = h5::read_array_attribute<int>(file, "material_kind", H5T_NATIVE_INT);
   hid_t at = H5Aopen(file, "time", H5P_DEFAULT);
   H5Aread(at, H5T_NATIVE_DOUBLE, &d.time);

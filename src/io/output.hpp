@@ -110,6 +110,8 @@ struct FrameData {
   std::vector<float> temperature;  // empty without heat
   std::vector<int> material_kind;  // MaterialKind per material
   std::vector<double> obstacles;   // static boxes: lo x, y, z, hi x, y, z each (6 per box)
+  std::vector<double> obstacle_vertices;  // the mesh obstacles, placed: V x 3, m
+  std::vector<int> obstacle_triangles;    // T x 3 indices into them
   double domain[3] = {0, 0, 0};    // m
   double spacing = 0;              // particle spacing h / cbrt(particles per cell), m
 };

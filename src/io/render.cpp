@@ -206,6 +206,9 @@ void draw_obstacles(const Camera& c, const FrameData& d, Image& img) {
   std::vector<float> pts;
   std::vector<int> tri;
   for (size_t o = 0; o + 5 < d.obstacles.size(); o += 6) box_mesh(&d.obstacles[o], pts, tri);
+  int first = int(pts.size() / 3);  // the mesh obstacles after the boxes
+  for (double x : d.obstacle_vertices) pts.push_back(float(x));
+  for (int t : d.obstacle_triangles) tri.push_back(first + t);
   if (!tri.empty()) draw_mesh(c, pts, tri, Look{{150, 150, 155}, 0.0, false}, img);
 }
 
@@ -274,6 +277,11 @@ void frame_bounds(const FrameData& d, double lo[3], double hi[3]) {
     for (int a = 0; a < 3; ++a) {
       lo[a] = std::min(lo[a], d.obstacles[o + a]);
       hi[a] = std::max(hi[a], d.obstacles[o + 3 + a]);
+    }
+  for (size_t v = 0; v + 2 < d.obstacle_vertices.size(); v += 3)
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], d.obstacle_vertices[v + a]);
+      hi[a] = std::max(hi[a], d.obstacle_vertices[v + a]);
     }
   // Half a spacing past the outer particles (where their volume ends); an
   // empty frame shows the domain.
