@@ -94,6 +94,9 @@ void write_array_attribute(hid_t obj, const char* name, hid_t type, const void* 
 }
 
 long long rows(hid_t file, const std::string& name) {
+  // Each group on the path first: H5Lexists fails, and prints, where one is missing.
+  for (std::size_t at = name.find('/', 1); at != std::string::npos; at = name.find('/', at + 1))
+    if (H5Lexists(file, name.substr(0, at).c_str(), H5P_DEFAULT) <= 0) return -1;
   if (H5Lexists(file, name.c_str(), H5P_DEFAULT) <= 0) return -1;
   hid_t ds = H5Dopen2(file, name.c_str(), H5P_DEFAULT);
   if (ds < 0) return -1;
