@@ -1,8 +1,7 @@
 # A river past a pier: water comes in at the left (a source kept full, moving
-# at 0.5 m/s), flows past a square pier and out of the open right end, where it
-# leaves the run. It levels off: from 6 to 10 s the particle count and the
-# filled volume stay within 1.6 % of their mean, 0.063 m^3/s in and out
-# (runs/bench/NOTES.md, 2026-12-23). Inflow, an open face and an obstacle.
+# at 0.5 m/s), flows past a round pier and out of the open right end, where it
+# leaves the run. It levels off (runs/bench/NOTES.md, 2026-12-23). Inflow, an
+# open face and a mesh obstacle.
 domain:
   size: [2.0, 0.5, 0.6]      # metres: x along the river, y up, z across
   cell_size: 0.025           # 80 x 20 x 24 cells
@@ -18,7 +17,8 @@ sources:
   - {shape: box, material: water, min: [0, 0, 0], max: [0.1, 0.15, 0.6], velocity: [0.5, 0, 0]}
 
 obstacles:
-  - {shape: box, min: [0.9, 0, 0.25], max: [1.0, 0.5, 0.35]}   # the pier
+  # the pier (runs/pier.obj): 0.1 m across, from below the floor to above the top
+  - {shape: mesh, file: pier.obj, center: [0.95, 0.25, 0.3], size: 0.6}
 
 time:
   frames: 200
