@@ -92,6 +92,7 @@ set(FLOE_KERNEL_SOURCES
   src/stages/contact/prevent_penetration.cpp
   src/stages/release_immiscible.cpp
   src/stages/emit.cpp
+  src/stages/move_obstacles.cpp
   src/stages/drain.cpp
   src/decomposition/balance.cpp
   src/io/probes.cpp

@@ -30,6 +30,8 @@ shoot fig13a_rigid "Fig. 13a rigid" 20 --set domain.cell_size=0.03125
 shoot fig13c_immiscible "Fig. 13c immiscible" 20 --set domain.cell_size=0.03125
 shoot tap "Tap into a glass" 40
 shoot river "River past a pier" 60
+shoot paddle_tank "Paddle wave tank" 60
+shoot pushed_block "Block pushed along keyframes" 40
 py=python3
 [ -x /usr/bin/python3 ] && py=/usr/bin/python3
 mkdir -p "$root/docs"

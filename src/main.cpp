@@ -134,10 +134,13 @@ void print_dry_run(const floe::Scene& scene, int size) {
                 src.end < 1e300 ? (" to " + std::to_string(src.end) + " s").c_str() : "");
   }
   for (size_t i = 0; i < scene.sinks.size(); ++i) std::printf("sink %zu (stage drain)\n", i);
-  if (!scene.colliders.empty())
-    std::printf("%zu mesh obstacle(s): solid cells, particles kept out (g2p_advect and the stages "
-                "that move particles)\n",
-                scene.colliders.size());
+  if (!scene.colliders.empty()) {
+    int moving = 0;
+    for (const floe::Collider& c : scene.colliders) moving += c.moves();
+    std::printf("%zu mesh obstacle(s), %d moving (stage move_obstacles): solid cells, particles "
+                "kept out\n",
+                scene.colliders.size(), moving);
+  }
   for (int f = 0; f < 6; ++f)
     if (scene.open[f]) std::printf("open face %s: pressure 0 past it (stage drain)\n", faces[f]);
   std::printf("stages of one substep on %d rank(s):\n", size);

@@ -7,6 +7,7 @@ add_executable(floe_tests
   test_pressure.cpp
   test_density.cpp
   test_flow.cpp
+  test_motion.cpp
   test_multigrid.cpp
   test_dam_break.cpp
   test_shape_matching.cpp

@@ -197,4 +197,81 @@ def cases(v):
             ax.set_xlabel("time [s]")
             ax.set_ylabel("largest particle speed [m/s]")
 
-    return [Inflow(), OpenDrain(), MeshSlope()]
+    class Wavemaker(v.Case):
+        name = "wavemaker"
+        title = "A piston wavemaker: the height of the waves a moving paddle makes"
+        reference = ("linear piston wavemaker theory (Dean & Dalrymple 1991, Sec. 6.2): "
+                     "H / S = 2 (cosh 2kd - 1) / (sinh 2kd + 2kd), w^2 = g k tanh kd")
+        quantity = "wave height 1.2 m down the flume over the theory's"
+        resolutions = [80, 160]  # cells per metre (the depth: 16, 32 cells)
+        threshold = 0.6  # 40 % at 80 cells per metre, 22 % at 160: converging, far from 5 %
+        lx, ly, d, A, T, x_probe, t0, t_end = 3.0, 0.4, 0.2, 0.01, 1.0, 1.25, 2.5, 4.5
+        mesh = os.path.join(os.path.dirname(os.path.abspath(__file__)), "paddle.obj")
+
+        note = ("A quasi-2-D flume 3 m long, water 0.2 m deep, a paddle (runs/validation/"
+                "paddle.obj, an obstacle of shape mesh with motion oscillate) moving back and "
+                "forth by 0.01 m once a second: a stroke S of 0.02 m. The paddle's velocity "
+                "sets the normal velocity of the faces it covers. The wave height is the mean "
+                "crest-to-trough height of the level, from a column of probes 1.2 m down the "
+                "flume, between 2.5 and 4.5 s: after the waves arrive, before the far wall's "
+                "reflection returns. Linear theory gives H / S = 1.015 here (kd = 1.04, "
+                "H/L = 0.017). floe's waves come out higher, by 41 % at 80 cells per metre "
+                "and 22 % at 160, the same share at half the stroke (so not the paddle's "
+                "staircase stepping a cell): this case does not pass 5 % at these grids.")
+
+        def h(self, n):
+            return 1.0 / n
+
+        def k(self):
+            w = 2 * math.pi / self.T
+            k = w * w / G
+            for _ in range(100):  # w^2 = g k tanh(k d), by fixed point
+                k = w * w / (G * math.tanh(k * self.d))
+            return k
+
+        def ideal(self):
+            kd2 = 2 * self.k() * self.d
+            return 2 * self.A * 2 * (math.cosh(kd2) - 1) / (math.sinh(kd2) + kd2)
+
+        def scene(self, n):
+            h = self.h(n)
+            return "\n".join([
+                "# A piston wavemaker at one end of a quasi-2-D flume.",
+                "domain: {size: [%g, %g, %.17g], cell_size: %.17g}" % (self.lx, self.ly, 2 * h, h),
+                "materials: {water: {density: 1000}}",
+                "fluids: [{shape: box, material: water, min: [0.05, 0, 0], max: [%g, %g, 1]}]"
+                % (self.lx, self.d),
+                "obstacles: [{shape: mesh, file: %s, center: [0.03, 0.25, %.17g], size: 0.6, "
+                "motion: {oscillate: {amplitude: [%g, 0, 0], period: %g}}}]" % (
+                    self.mesh, h, self.A, self.T),
+                "time: {frames: %d, fps: 20, max_dt: 0.01}" % round(self.t_end * 20),
+                "probes:",
+                "  - {name: level, from: [%g, %.17g, %.17g], to: [%g, %.17g, %.17g], count: %d}"
+                % (self.x_probe, h / 2, h, self.x_probe, self.ly - h / 2, h, round(self.ly / h))]) + "\n"
+
+        def analyse(self, out, n):
+            h = self.h(n)
+            p = v.read_csv(os.path.join(out, "probes.csv"))
+            t = p["time"]
+            level = v.column_heights(p, "level", round(self.ly / h), h)
+            m = (t >= self.t0) & (t <= self.t_end)
+            # Crest-to-trough, period by period: the largest less the smallest in each.
+            heights = []
+            for a in np.arange(self.t0, self.t_end - self.T + 1e-9, self.T):
+                w = (t >= a) & (t < a + self.T)
+                heights.append(level[w].max() - level[w].min())
+            H = float(np.mean(heights))
+            ideal = self.ideal()
+            return dict(value=H, reference=ideal, error=abs(H / ideal - 1), t=t, level=level,
+                        extra="H %.4f m against %.4f m (H/S %.3f against %.3f)" % (
+                            H, ideal, H / (2 * self.A), ideal / (2 * self.A)))
+
+        def plot(self, ax, runs):
+            for n, r in runs:
+                ax.plot(r["t"], r["level"], label="%d cells/m" % n, lw=1)
+            for sgn in (1, -1):
+                ax.axhline(self.d + sgn * self.ideal() / 2, color="k", lw=0.8, ls="--")
+            ax.set_xlabel("time [s]")
+            ax.set_ylabel("level 1.2 m down the flume [m]")
+
+    return [Inflow(), OpenDrain(), MeshSlope(), Wavemaker()]

@@ -255,7 +255,7 @@ std::vector<Violation> check_invariants(Simulation& sim, const Baseline& base, c
                        ", melted " + std::to_string(melted) +
                        " (by material: " + std::to_string(lost) + ")" + where});
   double e = mechanical_energy(sim);
-  if (sc.sources.empty() && e > base.energy * (1.0 + mg.energy))
+  if (sc.sources.empty() && !sc.obstacles_move() && e > base.energy * (1.0 + mg.energy))
     all.push_back({"energy bounded by the work of the forces", sim.step, -1,
                    "mechanical energy " + fmt(e) + " J, start " + fmt(base.energy) + " J (margin " +
                        fmt(100 * mg.energy) + " %)"});

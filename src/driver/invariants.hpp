@@ -2,8 +2,8 @@
 // and the stability suite): finite state, particles kept (by material, up to
 // the logged melts and what sources let in and drains took out), inside the
 // domain and out of obstacles and rigid bodies, mechanical energy not above
-// the start's plus the work of the forces (without sources, which bring energy
-// in), rigid bodies rigid.
+// the start's plus the work of the forces (without sources or moving obstacles,
+// which bring energy in), rigid bodies rigid.
 #pragma once
 #include <cstdint>
 #include <string>

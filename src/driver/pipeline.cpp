@@ -9,6 +9,8 @@ namespace floe {
 
 std::vector<Stage> build_pipeline(const Scene& scene, int ranks) {
   std::vector<Stage> s;
+  // First: every later stage sees the obstacles where they are this step.
+  if (scene.obstacles_move()) s.push_back({"move_obstacles", "- (motion)", move_obstacles});
   if (ranks > 1) s.push_back({"migrate", "-", migrate});
   // After migrate: a source counts the particles in the cells its rank owns.
   if (!scene.sources.empty()) s.push_back({"emit", "- (sources)", emit});

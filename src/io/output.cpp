@@ -75,14 +75,19 @@ void write_scene_facts(hid_t file, const Scene& s) {
   h5::write_array_attribute(file, "material_kind", H5T_NATIVE_INT, kind.data(), kind.size());
 }
 
-/// The mesh obstacles as one placed mesh, for pictures (rank 0 writes the rows).
-void write_obstacle_meshes(hid_t file, const Scene& s, int rank, hid_t dxpl) {
+/// The mesh obstacles as one mesh, where they are at `time`, for pictures (rank
+/// 0 writes the rows).
+void write_obstacle_meshes(hid_t file, const Scene& s, double time, int rank, hid_t dxpl) {
   std::vector<double> xyz;
   std::vector<int> tri;
-  for (const Shape& c : s.colliders) {
+  for (const Collider& c : s.colliders) {
     int first = int(xyz.size() / 3);
-    for (const auto& v : c.mesh->vertices) xyz.insert(xyz.end(), v.begin(), v.end());
-    for (const auto& t : c.mesh->triangles)
+    Pose pose = c.motion.at(time);  // where it is at the frame's time
+    for (const auto& v : c.shape.mesh->vertices) {
+      Vec3 at = pose.apply(v);
+      xyz.insert(xyz.end(), at.begin(), at.end());
+    }
+    for (const auto& t : c.shape.mesh->triangles)
       tri.insert(tri.end(), {first + t[0], first + t[1], first + t[2]});
   }
   long long nv = (long long)xyz.size() / 3, nt = (long long)tri.size() / 3;
@@ -181,7 +186,7 @@ void FrameWriter::write_snapshot(const Snapshot& shot) {
                       f.components, dxpl);
       H5Gclose(g);
     }
-    if (!scene_->colliders.empty()) write_obstacle_meshes(file, *scene_, rank_, dxpl);
+    if (!scene_->colliders.empty()) write_obstacle_meshes(file, *scene_, shot.time, rank_, dxpl);
     long long step = shot.step;
     h5::write_attribute(file, "time", H5T_NATIVE_DOUBLE, &shot.time);
     h5::write_attribute(file, "step", H5T_NATIVE_INT64, &step);

@@ -74,18 +74,33 @@ struct ColliderField {
     return d;
   }
   /// \brief Moves p out of the meshes along the distance's gradient to a
-  /// twentieth of a cell outside (two Newton steps: the distance is nearly
-  /// linear there).
+  /// twentieth of a cell outside (Newton steps: the distance is nearly linear
+  /// there; up to four, for a corner or a wall a few cells thin).
   FLOE_HD void push_out(double p[3]) const {
     if (!phi) return;
     double margin = 0.05 * v.h;
-    for (int it = 0; it < 2; ++it) {
+    for (int it = 0; it < 4; ++it) {
       double g[3], d = at(p, g);
       if (d >= margin) return;
       double n = sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
       if (!(n > 1e-12)) return;
       for (int a = 0; a < 3; ++a) p[a] += (margin - d) * g[a] / (n * n);
     }
+  }
+};
+
+/// \brief A moving obstacle's pose for kernels: x -> R (x - pivot) + pivot + offset.
+struct RigidPose {
+  double R[9], pivot[3], offset[3];
+  FLOE_HD void apply(const double x[3], double out[3]) const {
+    double d[3] = {x[0] - pivot[0], x[1] - pivot[1], x[2] - pivot[2]};
+    for (int r = 0; r < 3; ++r)
+      out[r] = R[3 * r] * d[0] + R[3 * r + 1] * d[1] + R[3 * r + 2] * d[2] + pivot[r] + offset[r];
+  }
+  FLOE_HD void undo(const double x[3], double out[3]) const {
+    double d[3] = {x[0] - pivot[0] - offset[0], x[1] - pivot[1] - offset[1],
+                   x[2] - pivot[2] - offset[2]};
+    for (int r = 0; r < 3; ++r) out[r] = R[r] * d[0] + R[3 + r] * d[1] + R[6 + r] * d[2] + pivot[r];
   }
 };
 

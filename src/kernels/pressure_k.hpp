@@ -70,11 +70,11 @@ FLOE_HD inline double density_target(const GridView& v, const int* cell, const d
 /// value now (the extrapolation fills the others).
 FLOE_HD inline bool projected_face(const GridView& v, const int* solid, const int* cell,
                                    const double* frac, const double* P, double coef, int axis,
-                                   Index l, double& u) {
+                                   Index l, double& u, double wall = 0.0) {
   if (!has_low_cell(v, axis, l)) return false;
   Index m = l - v.stride(axis);
   if (boundary_face(v, solid, axis, l)) {
-    u = 0;
+    u = wall;  // the wall's normal velocity: 0, or a moving obstacle's
     return true;
   }
   if (!fluid_face(v, cell, axis, l)) return false;

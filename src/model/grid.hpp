@@ -68,7 +68,9 @@ struct MacGrid {
   Array<int> cell;                      // CellKind
   Array<int> solid;                     // 1 where static solid (walls, obstacles)
   Array<double> fill;                   // fraction a full cell's particles reach here past walls
-  Array<double> collider;  // signed distance to the static meshes at cell centres, m (with them)
+  Array<double> collider;  // signed distance to the mesh obstacles at cell centres, m (with them)
+  Array<int> mover;        // which mesh obstacle is nearest a cell (where obstacles move)
+  std::array<Array<double>, 3> wall_u;  // a moving obstacle's velocity on its boundary faces
   Array<int> body;  // APIC with bodies: 1 in cells holding a body's particle (project_pressure)
   Array<double> temperature;            // cell temperature after the heat step (empty without heat)
   // The air phase of MultiFLIP (empty without air): its own face velocities,

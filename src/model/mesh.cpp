@@ -5,8 +5,10 @@
 #include <cstdint>
 #include <cstring>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 namespace floe {
 
@@ -140,6 +142,18 @@ bool TriangleMesh::contains(const std::array<double, 3>& p) const {
     total += 2 * std::atan2(det, la * lb * lc + ab * lc + bc * la + ca * lb);
   }
   return std::abs(total) > 2 * M_PI;  // winding number above 1/2 (either orientation)
+}
+
+long long open_edges(const TriangleMesh& m) {
+  std::map<std::pair<int, int>, int> uses;
+  for (const auto& t : m.triangles)
+    for (int e = 0; e < 3; ++e) {
+      int a = t[e], b = t[(e + 1) % 3];
+      ++uses[{std::min(a, b), std::max(a, b)}];
+    }
+  long long open = 0;
+  for (const auto& [edge, n] : uses) open += n != 2;
+  return open;
 }
 
 }  // namespace floe

@@ -1,26 +1,11 @@
 // A closed mesh as a collider: its signed distance on a lattice of points
-// (OpenVDB's mesh-to-level-set), and the check that it is closed.
+// (OpenVDB's mesh-to-level-set).
 #include <openvdb/openvdb.h>
 #include <openvdb/tools/MeshToVolume.h>
-
-#include <map>
-#include <utility>
 
 #include "model/mesh.hpp"
 
 namespace floe {
-
-long long open_edges(const TriangleMesh& m) {
-  std::map<std::pair<int, int>, int> uses;
-  for (const auto& t : m.triangles)
-    for (int e = 0; e < 3; ++e) {
-      int a = t[e], b = t[(e + 1) % 3];
-      ++uses[{std::min(a, b), std::max(a, b)}];
-    }
-  long long open = 0;
-  for (const auto& [edge, n] : uses) open += n != 2;
-  return open;
-}
 
 std::vector<double> signed_distance(const TriangleMesh& m, double h,
                                     const std::array<double, 3>& origin,

@@ -79,6 +79,39 @@ struct Shape {
   Vec3 middle() const;
 };
 
+/// \brief Where a moving obstacle is at a time: x -> R (x - pivot) + pivot + offset.
+struct Pose {
+  double R[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};  // row-major
+  Vec3 pivot{}, offset{};
+  Vec3 apply(const Vec3& x) const;
+  /// The point that apply takes to x.
+  Vec3 undo(const Vec3& x) const;
+};
+
+/// \brief A mesh obstacle's motion (its `motion` key): none, a constant
+/// velocity, a spin about a pivot, an oscillation offset = amplitude
+/// sin(2 pi t / period), or keyframes (offset linear, rotation slerped about
+/// the mesh's centre, held before the first and after the last).
+struct Motion {
+  enum class Kind { none, velocity, spin, oscillate, keyframes } kind = Kind::none;
+  Vec3 velocity{}, spin{}, pivot{}, amplitude{};
+  double period = 1;
+  struct Key {
+    double time = 0;
+    Vec3 offset{}, rotation{};  // rotation: about x, then y, then z, degrees
+  };
+  std::vector<Key> keys;
+  Vec3 centre{};  // the keyframes' centre of rotation (the mesh's `center`)
+  Pose at(double t) const;
+};
+
+/// \brief An obstacle of shape mesh (closed), placed, and how it moves.
+struct Collider {
+  Shape shape;
+  Motion motion;
+  bool moves() const { return motion.kind != Motion::Kind::none; }
+};
+
 /// \brief Particles seeded inside a shape, of one material, with a velocity
 /// and a temperature.
 struct FluidBlock {
@@ -198,7 +231,7 @@ struct Scene {
   int air = -1;                  // the air material, when the scene has an air phase
   std::vector<Shape> bubbles;    // air seeded here even inside fluid blocks
   std::vector<Shape> obstacles;  // static boxes
-  std::vector<Shape> colliders;  // static closed meshes (obstacles of shape mesh)
+  std::vector<Collider> colliders;  // closed meshes (obstacles of shape mesh), static or moving
   std::vector<SourceSpec> sources;
   std::vector<Shape> sinks;  // the liquid's particles that enter one are removed
   // domain.open: open[2 a + s] for the face at the low (s 0) or high (s 1)
@@ -228,6 +261,11 @@ struct Scene {
   bool any_open() const { return open[0] || open[1] || open[2] || open[3] || open[4] || open[5]; }
   /// Liquid leaves the run: through an open face or into a sink.
   bool drains() const { return any_open() || !sinks.empty(); }
+  bool obstacles_move() const {
+    for (const Collider& c : colliders)
+      if (c.moves()) return true;
+    return false;
+  }
   /// The particles' mean spacing h / cbrt(particles_per_cell), m.
   double particle_spacing() const { return h / std::cbrt(double(flip.particles_per_cell)); }
 };

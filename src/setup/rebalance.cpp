@@ -12,7 +12,7 @@ void apply_cuts(Simulation& sim, const Int3& dims, const Cuts& cuts) {
   Decomposition d = decompose(sim.dec.comm, sim.dec.cells, dims, cuts);
   d.clock = sim.dec.clock;  // the run's communication time goes on
   redistribute_particles(sim.exec, d, sim.scene.h, sim.particles);
-  MacGrid grid = make_grid(sim.exec, sim.scene, d);
+  MacGrid grid = make_grid(sim.exec, sim.scene, d, sim.time);
   // The pressure is the next solve's first guess: it moves with its cells, so a
   // re-cut costs the solver no iterations.
   redistribute_cells(sim.dec, sim.grid.view, sim.grid.pressure, d, grid.view, grid.pressure);

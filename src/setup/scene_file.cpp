@@ -141,14 +141,22 @@ Scene parse_scene(const std::string& text, const std::string& name,
   if (r.has("obstacles")) {
     Reader o = r["obstacles"];
     for (size_t i = 0; i < o.size(); ++i) {
-      Shape sh = read_shape(o.at(i), {});
+      Shape sh = read_shape(o.at(i), {"motion"});
+      if (sh.kind != ShapeKind::mesh && o.at(i).has("motion"))
+        o.at(i)["motion"].fail("a box obstacle stays put: give a mesh obstacle the motion");
       if (sh.kind == ShapeKind::mesh) {
         long long open = open_edges(*sh.mesh);
         if (open > 0)
           o.at(i)["file"].fail("the mesh is not closed: " + std::to_string(open) +
                                " of its edges do not join two triangles (a collider needs an "
                                "inside)");
-        s.colliders.push_back(sh);
+        Collider c{sh, {}};
+        if (o.at(i).has("motion")) {
+          if (s.air >= 0)
+            o.at(i)["motion"].fail("a moving obstacle takes a free surface: not with an air phase");
+          c.motion = read_motion(o.at(i)["motion"], sh);
+        }
+        s.colliders.push_back(c);
         continue;
       }
       if (sh.kind != ShapeKind::box) o.at(i)["shape"].fail("static obstacles are boxes or meshes");

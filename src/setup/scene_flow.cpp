@@ -76,7 +76,7 @@ void check_open_faces(const Reader& r, const Scene& s) {
         p[a] = (layer + 0.5) * s.h, p[b] = (j + 0.5) * s.h, p[c] = (k + 0.5) * s.h;
         bool blocked = false;
         for (const Shape& o : s.obstacles) blocked = blocked || o.contains(p);
-        for (const Shape& o : s.colliders) blocked = blocked || o.contains(p);
+        for (const Collider& o : s.colliders) blocked = blocked || o.shape.contains(p);
         path = !blocked;
       }
     if (!path)

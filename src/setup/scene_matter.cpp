@@ -63,6 +63,47 @@ Shape read_shape(const Reader& r, const std::vector<std::string>& extra) {
   return s;
 }
 
+Motion read_motion(const Reader& r, const Shape& shape) {
+  r.allow({"velocity", "spin", "pivot", "oscillate", "keyframes"});
+  Motion m;
+  int given = 0;
+  for (const char* k : {"velocity", "spin", "oscillate", "keyframes"}) given += r.has(k);
+  if (given != 1) r.fail("give exactly one of velocity, spin, oscillate or keyframes");
+  if (r.has("pivot") && !r.has("spin")) r["pivot"].fail("only a spin turns about a pivot");
+  if (r.has("velocity")) {
+    m.kind = Motion::Kind::velocity;
+    m.velocity = r["velocity"].vec3(kMostSpeed);
+  } else if (r.has("spin")) {
+    m.kind = Motion::Kind::spin;
+    m.spin = r["spin"].vec3(kMostSpeed);
+    m.pivot = r.has("pivot") ? r["pivot"].vec3() : shape.middle();
+  } else if (r.has("oscillate")) {
+    Reader o = r["oscillate"];
+    o.allow({"amplitude", "period"});
+    m.kind = Motion::Kind::oscillate;
+    m.amplitude = o["amplitude"].vec3(kMostSpeed);
+    m.period = o["period"].positive();
+  } else {
+    Reader k = r["keyframes"];
+    m.kind = Motion::Kind::keyframes;
+    m.centre = shape.middle();
+    for (size_t i = 0; i < k.size(); ++i) {
+      Reader e = k.at(i);
+      e.allow({"time", "offset", "rotation"});
+      Motion::Key key;
+      key.time = e["time"].number(0, 1e300);
+      if (e.has("offset")) key.offset = e["offset"].vec3();
+      if (e.has("rotation")) key.rotation = e["rotation"].vec3();
+      if (!m.keys.empty() && !(key.time > m.keys.back().time))
+        e["time"].fail("keyframes go forward in time: after " + Reader::fmt(m.keys.back().time) +
+                       " s");
+      m.keys.push_back(key);
+    }
+    if (m.keys.empty()) k.fail("expected at least one keyframe");
+  }
+  return m;
+}
+
 /// The value of an enumerated key: the index of its text among \p names.
 int choice(const Reader& r, const std::vector<std::string>& names, const std::string& what) {
   std::string t = r.text();

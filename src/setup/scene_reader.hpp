@@ -133,6 +133,9 @@ class Reader {
 
 /// A shape; `extra` are the keys its section allows beside the shape's own.
 Shape read_shape(const Reader& r, const std::vector<std::string>& extra);
+/// A mesh obstacle's motion: exactly one of velocity, spin (with pivot),
+/// oscillate {amplitude, period} or keyframes [{time, offset, rotation}].
+Motion read_motion(const Reader& r, const Shape& shape);
 /// The value of an enumerated key: the index of its text among \p names.
 int choice(const Reader& r, const std::vector<std::string>& names, const std::string& what);
 

@@ -53,7 +53,7 @@ std::vector<std::int64_t> covered_cells(const Shape& shape, const Scene& s, std:
         if (!shape.contains(p)) continue;
         bool blocked = false;
         for (const Shape& o : s.obstacles) blocked = blocked || o.contains(p);
-        for (const Shape& o : s.colliders) blocked = blocked || o.contains(p);
+        for (const Collider& o : s.colliders) blocked = blocked || o.shape.contains(p);
         if (blocked) continue;
         out.push_back((std::int64_t(k) * s.cells[1] + j) * s.cells[0] + i);
         if (out.size() >= most) return out;

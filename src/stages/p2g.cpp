@@ -18,7 +18,8 @@ double single_density(const Scene& s) {
   return rho;
 }
 
-/// u = momentum / mass where a particle reached the face; walls zero. With a
+/// u = momentum / mass where a particle reached the face; walls zero, or a
+/// moving obstacle's velocity (`wall`, null where none moves). With a
 /// `coef` (the liquid field), the face density is mass / count and coef =
 /// rho_ref / rho enters the pressure solve; when every particle has the same
 /// `density` (> 0), coef is that ratio and the count was not gathered.
@@ -26,10 +27,11 @@ void normalise_faces(const Exec& ex, const MacGrid& g, int a, double* u, const d
                      double* coef, int* valid, double rho_ref, double density) {
   GridView v = g.view;
   const int* solid = g.solid.data();
+  const double* wall = g.wall_u[a].size() > 0 ? g.wall_u[a].data() : nullptr;
   FLOE_FOR(ex, v.count(), l, {
     bool low = has_low_cell(v, a, l);
     if (!low || boundary_face(v, solid, a, l)) {
-      u[l] = 0, valid[l] = low;  // past the extent no value; on a wall, zero
+      u[l] = wall && low ? wall[l] : 0.0, valid[l] = low;  // past the extent no value; a wall's
       if (coef) coef[l] = 0;     // neither takes part in the solve
     } else {
       bool ok = w[l] > 0 && !buried_face(v, solid, a, l);

@@ -102,6 +102,7 @@ void subtract_gradient(const Exec& ex, MacGrid& g, bool keep_air_faces) {
     double* u = g.u[a].data();
     const double* coef = g.coef[a].data();
     int* valid = g.valid[a].data();
+    const double* wall = g.wall_u[a].size() > 0 ? g.wall_u[a].data() : nullptr;
     // APIC: a face between two air cells feels no pressure (both sides' are
     // 0), so where particles gave it a velocity (valid 1 from p2g) it keeps
     // that one and only the faces no particle reached are extrapolated.
@@ -112,7 +113,8 @@ void subtract_gradient(const Exec& ex, MacGrid& g, bool keep_air_faces) {
     // them fall freely onto it (0.56 m/s within 2 s over a column at rest, its
     // pressure 1.7 % off rho g d).
     FLOE_FOR(ex, v.count(), l, {
-      bool projected = projected_face(v, solid, cell, frac, P, coef[l], a, l, u[l]);
+      bool projected =
+          projected_face(v, solid, cell, frac, P, coef[l], a, l, u[l], wall ? wall[l] : 0.0);
       valid[l] = projected || (keep_air_faces && valid[l] == 1 && has_low_cell(v, a, l) &&
                                !beside_fluid(v, cell, body, a, l))
                      ? 1

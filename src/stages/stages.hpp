@@ -16,6 +16,9 @@ class SolveFailure : public std::runtime_error {
 
 /// \brief Sends particles that left this rank's box to their new owners.
 void migrate(Simulation& sim, double dt);
+/// \brief Moving mesh obstacles to where their motion puts them at the step's
+/// end: their cells, distance and fill again, their velocity on their faces.
+void move_obstacles(Simulation& sim, double dt);
 /// \brief Sources (sources:): lets in their liquid, at their rate or up to a
 /// full shape, and sets the free liquid in their cells to their velocity.
 void emit(Simulation& sim, double dt);

@@ -57,31 +57,114 @@ GridView view_of(const Decomposition& dec, double h) {
 }
 
 namespace {
-/// The static meshes (obstacles of shape mesh): their signed distance at the
-/// cell centres of the extent, the least of all of them, and the cells whose
-/// centre lies inside one made solid, as a box obstacle's are.
-void mark_colliders(const Exec& ex, const Scene& scene, MacGrid& g) {
+/// The mesh obstacles where they are at `time`: their signed distance at the
+/// cell centres of the extent, the least of all of them, which of them that is
+/// (g.mover, for the moving ones' wall velocity), and the cells whose centre
+/// lies inside one made solid, as a box obstacle's are.
+void mark_colliders(const Exec& ex, const Scene& scene, MacGrid& g, double time) {
   const GridView& v = g.view;
   std::array<double, 3> origin;
   std::array<int, 3> n;
   for (int a = 0; a < 3; ++a) origin[a] = (v.lo[a] - kGhost + 0.5) * v.h, n[a] = v.ex[a];
   std::vector<double> phi(v.count(), 1e300);
-  for (const Shape& c : scene.colliders) {
+  std::vector<int> which(v.count(), -1);
+  for (std::size_t i = 0; i < scene.colliders.size(); ++i) {
+    const Collider& c = scene.colliders[i];
+    TriangleMesh m = *c.shape.mesh;
+    if (c.moves()) {
+      Pose pose = c.motion.at(time);
+      for (auto& x : m.vertices) x = pose.apply(x);
+    }
     // Exact within 4 cells of the surface: what pushes particles out reads no further.
-    std::vector<double> d = signed_distance(*c.mesh, v.h, origin, n, 4);
-    for (std::size_t l = 0; l < d.size(); ++l) phi[l] = std::min(phi[l], d[l]);
+    std::vector<double> d = signed_distance(m, v.h, origin, n, 4);
+    for (std::size_t l = 0; l < d.size(); ++l)
+      if (d[l] < phi[l]) phi[l] = d[l], which[l] = int(i);
   }
   g.collider = Array<double>(ex, 0);
   g.collider.from_host(phi);
+  if (scene.obstacles_move()) {
+    g.mover = Array<int>(ex, 0);
+    g.mover.from_host(which);
+  }
   const double* p = g.collider.data();
   int* solid = g.solid.data();
   FLOE_FOR(ex, v.count(), l, {
     if (p[l] < 0) solid[l] = 1;
   });
 }
+
+/// A cell is solid outside the domain (but past an open face, and only there:
+/// not past two faces at an edge), or when its centre lies in a box obstacle.
+void mark_solid(const Exec& ex, const Scene& scene, MacGrid& g) {
+  GridView v = g.view;
+  ObstacleList obs = obstacle_list(scene);
+  int* solid = g.solid.data();
+  int open[6];
+  for (int f = 0; f < 6; ++f) open[f] = scene.open[f] ? 1 : 0;
+  FLOE_FOR(ex, v.count(), l, {
+    int c[3];
+    v.ijk(l, c[0], c[1], c[2]);
+    int s = 0, past_open = 0;
+    for (int a = 0; a < 3; ++a) {
+      bool low = c[a] < 0, high = c[a] >= v.n[a];
+      if (low || high) {
+        if (open[2 * a + (high ? 1 : 0)])
+          ++past_open;
+        else
+          s = 1;
+      }
+    }
+    if (past_open > 1) s = 1;
+    double centre[3] = {(c[0] + 0.5) * v.h, (c[1] + 0.5) * v.h, (c[2] + 0.5) * v.h};
+    for (int o = 0; o < obs.n; ++o)
+      if (obs.inside(o, centre)) s = 1;
+    solid[l] = s;
+  });
+}
+
+/// `fill`: what a full cell's particles put in each cell, walls and meshes counted.
+void compute_fill(const Exec& ex, MacGrid& g) {
+  GridView v = g.view;
+  const int* solid = g.solid.data();
+  double* fill = g.fill.data();
+  // Particles filling the open space evenly put, through the trilinear kernel,
+  // 0.75 of a cell's weight in the cell and 0.125 in each face neighbour per
+  // axis; next to a wall part of that lands in the solid. `fill` is what
+  // remains, so the liquid fraction of a full cell is 1 beside walls too. A
+  // cell a mesh cuts counts the share of it open, 1/2 + phi / h (a plane
+  // through the cell at distance phi from its centre), so liquid against a
+  // slope reads full, not as air.
+  const double* phi = g.collider.size() > 0 ? g.collider.data() : nullptr;
+  FLOE_FOR(ex, v.count(), l, {
+    int c[3];
+    v.ijk(l, c[0], c[1], c[2]);
+    if (!v.interior(c[0], c[1], c[2])) {
+      fill[l] = 1.0;
+      return;
+    }
+    double f = 0;
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          double k = (dx ? 0.125 : 0.75) * (dy ? 0.125 : 0.75) * (dz ? 0.125 : 0.75);
+          Index m = l + dx * v.stride(0) + dy * v.stride(1) + dz * v.stride(2);
+          double open = solid[m] ? 0.0 : 1.0;
+          if (phi && !solid[m]) open = phi[m] / v.h + 0.5 < 1 ? phi[m] / v.h + 0.5 : 1.0;
+          f += k * open;
+        }
+    fill[l] = f > 0 ? f : 1.0;
+  });
+}
+
 }  // namespace
 
-MacGrid make_grid(const Exec& ex, const Scene& scene, const Decomposition& dec) {
+void place_obstacles(const Exec& ex, const Scene& scene, MacGrid& g, double time) {
+  mark_solid(ex, scene, g);
+  if (!scene.colliders.empty()) mark_colliders(ex, scene, g, time);
+  compute_fill(ex, g);
+}
+
+MacGrid make_grid(const Exec& ex, const Scene& scene, const Decomposition& dec, double time) {
   MacGrid g;
   g.view = view_of(dec, scene.h);
   GridView& v = g.view;
@@ -111,62 +194,15 @@ MacGrid make_grid(const Exec& ex, const Scene& scene, const Decomposition& dec) 
   if (scene.flip.density_projection > 0) g.potential = Array<double>(ex, n);
   g.pressure.zero();
 
-  ObstacleList obs = obstacle_list(scene);
-  int* solid = g.solid.data();
-  // A cell is solid outside the domain (but past an open face, and only
-  // there: not past two faces at an edge), or when its centre lies in an obstacle.
-  int open[6];
-  for (int f = 0; f < 6; ++f) open[f] = scene.open[f] ? 1 : 0;
-  FLOE_FOR(ex, n, l, {
-    int c[3];
-    v.ijk(l, c[0], c[1], c[2]);
-    int s = 0, past_open = 0;
+  if (scene.obstacles_move())
     for (int a = 0; a < 3; ++a) {
-      bool low = c[a] < 0, high = c[a] >= v.n[a];
-      if (low || high) {
-        if (open[2 * a + (high ? 1 : 0)])
-          ++past_open;
-        else
-          s = 1;
-      }
+      g.wall_u[a] = Array<double>(ex, n);
+      g.wall_u[a].zero();
     }
-    if (past_open > 1) s = 1;
-    double centre[3] = {(c[0] + 0.5) * v.h, (c[1] + 0.5) * v.h, (c[2] + 0.5) * v.h};
-    for (int o = 0; o < obs.n; ++o)
-      if (obs.inside(o, centre)) s = 1;
-    solid[l] = s;
-  });
-  if (!scene.colliders.empty()) mark_colliders(ex, scene, g);
   g.fill = Array<double>(ex, n);
-  double* fill = g.fill.data();
-  // Particles filling the open space evenly put, through the trilinear kernel,
-  // 0.75 of a cell's weight in the cell and 0.125 in each face neighbour per
-  // axis; next to a wall part of that lands in the solid. `fill` is what
-  // remains, so the liquid fraction of a full cell is 1 beside walls too. A
-  // cell a mesh cuts counts the share of it open, 1/2 + phi / h (a plane
-  // through the cell at distance phi from its centre), so liquid against a
-  // slope reads full, not as air.
-  const double* phi = g.collider.size() > 0 ? g.collider.data() : nullptr;
-  FLOE_FOR(ex, n, l, {
-    int c[3];
-    v.ijk(l, c[0], c[1], c[2]);
-    if (!v.interior(c[0], c[1], c[2])) {
-      fill[l] = 1.0;
-      return;
-    }
-    double f = 0;
-    for (int dz = -1; dz <= 1; ++dz)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          double k = (dx ? 0.125 : 0.75) * (dy ? 0.125 : 0.75) * (dz ? 0.125 : 0.75);
-          Index m = l + dx * v.stride(0) + dy * v.stride(1) + dz * v.stride(2);
-          double open = solid[m] ? 0.0 : 1.0;
-          if (phi && !solid[m]) open = phi[m] / v.h + 0.5 < 1 ? phi[m] / v.h + 0.5 : 1.0;
-          f += k * open;
-        }
-    fill[l] = f > 0 ? f : 1.0;
-  });
+  place_obstacles(ex, scene, g, time);
   return g;
 }
+
 
 }  // namespace floe

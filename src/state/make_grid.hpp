@@ -19,7 +19,13 @@ DomainBox domain_box(const Scene& scene);
 /// \brief domain_box with the static meshes too (their distance on the grid g).
 DomainBox domain_box(const Scene& scene, const MacGrid& g);
 
-/// \brief Builds the grid of this rank's box; marks walls and static obstacles solid.
-MacGrid make_grid(const Exec& ex, const Scene& scene, const Decomposition& dec);
+/// \brief Builds the grid of this rank's box; marks walls and obstacles solid
+/// (the moving ones where they are at `time`).
+MacGrid make_grid(const Exec& ex, const Scene& scene, const Decomposition& dec, double time = 0);
+
+/// \brief Marks the cells solid that walls and obstacles fill at `time`, the
+/// mesh obstacles' distance with them, and what a full cell's particles put
+/// in each cell (`fill`): make_grid's, again each step where obstacles move.
+void place_obstacles(const Exec& ex, const Scene& scene, MacGrid& g, double time);
 
 }  // namespace floe

@@ -1,0 +1,62 @@
+// Moving mesh obstacles (an obstacle's `motion`): each step they go where
+// their motion puts them at the step's end; their cells, their distance and
+// the fill are made again there, and each face between one of them and an
+// open cell takes its velocity there, (pose_end(pose_start^-1(x)) - x) / dt,
+// so the projection holds u . n = u_solid . n on it.
+#include <vector>
+
+#include "backend/for_each.hpp"
+#include "kernels/faces_k.hpp"
+#include "kernels/obstacles_k.hpp"
+#include "stages/stages.hpp"
+#include "state/make_grid.hpp"
+
+namespace floe {
+
+namespace {
+RigidPose rigid(const Pose& p) {
+  RigidPose r;
+  for (int i = 0; i < 9; ++i) r.R[i] = p.R[i];
+  for (int a = 0; a < 3; ++a) r.pivot[a] = p.pivot[a], r.offset[a] = p.offset[a];
+  return r;
+}
+}  // namespace
+
+void move_obstacles(Simulation& sim, double dt) {
+  const Scene& s = sim.scene;
+  MacGrid& g = sim.grid;
+  place_obstacles(sim.exec, s, g, sim.time + dt);
+  // Each obstacle's pose at the step's start and end (a still one's twice the same).
+  int n = int(s.colliders.size());
+  std::vector<RigidPose> table(2 * n);
+  for (int i = 0; i < n; ++i) {
+    table[2 * i] = rigid(s.colliders[i].motion.at(sim.time));
+    table[2 * i + 1] = rigid(s.colliders[i].motion.at(sim.time + dt));
+  }
+  Array<RigidPose> poses(sim.exec, 0);
+  poses.from_host(table);
+  const RigidPose* T = poses.data();
+  GridView v = g.view;
+  const int* solid = g.solid.data();
+  const int* mover = g.mover.data();
+  double inv_dt = 1.0 / dt;
+  for (int a = 0; a < 3; ++a) {
+    double* wall = g.wall_u[a].data();
+    FLOE_FOR(sim.exec, v.count(), l, {
+      wall[l] = 0;
+      if (!has_low_cell(v, a, l) || !boundary_face(v, solid, a, l)) return;
+      Index c = solid[l] ? l : l - v.stride(a);  // the solid side
+      int k = mover[c];
+      if (k < 0) return;  // a wall or a box obstacle
+      int i, j, m;
+      v.ijk(l, i, j, m);
+      double x[3] = {(i + 0.5) * v.h, (j + 0.5) * v.h, (m + 0.5) * v.h}, x0[3], x1[3];
+      x[a] -= 0.5 * v.h;  // the face's centre
+      T[2 * k].undo(x, x0);
+      T[2 * k + 1].apply(x0, x1);
+      wall[l] = (x1[a] - x[a]) * inv_dt;
+    });
+  }
+}
+
+}  // namespace floe
