@@ -8,6 +8,10 @@
 #include <filesystem>
 #include <sstream>
 
+#include <omp.h>
+
+#include "io/checkpoint.hpp"
+#include "setup/make_simulation.hpp"
 #include "setup/scene_file.hpp"
 #include "stages/stages.hpp"
 
@@ -142,6 +146,23 @@ double max_separation(const Positions& a, const Positions& b, double h) {
     worst = std::max(worst, d / h);
   }
   return worst;
+}
+
+Restarted run_and_restart(const Scene& s, const std::string& dir) {
+  int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  Restarted r{make_simulation(s, MPI_COMM_WORLD, backend()), make_simulation(s, MPI_COMM_WORLD, backend())};
+  run(r.whole, quiet_to(dir + "/a"));
+  std::string oldest;
+  for (const auto& e : std::filesystem::directory_iterator(dir + "/a/checkpoints"))
+    oldest = oldest.empty() ? e.path().string() : std::min(oldest, e.path().string());
+  read_checkpoint(r.resumed, oldest);
+  r.from_frame = r.resumed.frame;
+  RunOptions opt = quiet_to(dir + "/b");
+  opt.resumed = true;
+  run(r.resumed, opt);
+  omp_set_num_threads(threads);
+  return r;
 }
 
 }  // namespace floe::test

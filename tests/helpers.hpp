@@ -49,6 +49,16 @@ std::string dam_break_yaml(int nx, int ny, int nz);
 /// divergence-free for the pressure tests.
 void project_swirl(Simulation& sim, double dt);
 
+/// \brief A run of `s` (checkpoints on) into dir/a, and a second run from the
+/// oldest of its checkpoints into dir/b, both on one OpenMP thread (OpenMP's
+/// atomics add in an order that depends on the thread count): a pair that
+/// should agree bit for bit. The frame the second started from, too.
+struct Restarted {
+  Simulation whole, resumed;
+  int from_frame = 0;
+};
+Restarted run_and_restart(const Scene& s, const std::string& dir);
+
 /// \brief Particle positions by id.
 using Positions = std::map<long long, Vec3f>;
 /// \brief All particles of a run, by id, on rank 0 of its communicator (collective).

@@ -190,25 +190,13 @@ TEST(Flow, ARestartMidPourContinuesBitForBit) {
   FLOE_REQUIRE_BACKEND();
   if (floe::test::backend().backend != floe::Backend::cpu)
     GTEST_SKIP() << "GPU atomics add in no fixed order: bit-identity holds on the CPU backend";
-  int threads = omp_get_max_threads();
-  omp_set_num_threads(1);
-  std::string dir = floe::test::shared_dir("restart_pour");
   floe::Scene s = scene_from(box_yaml(", open: [x_max]", kRateSource),
                              {"time.frames=4", "time.fps=20", "output.checkpoint_every=2",
                               "output.checkpoint_minutes=0", "output.checkpoint_keep=5"});
-  floe::Simulation a = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
-  floe::run(a, floe::test::quiet_to(dir + "/a"));
-  std::string at2;
-  for (const auto& e : fs::directory_iterator(dir + "/a/checkpoints"))
-    at2 = at2.empty() ? e.path().string() : std::min(at2, e.path().string());
-  floe::Simulation b = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
-  floe::read_checkpoint(b, at2);
-  EXPECT_EQ(b.frame, 2);
-  EXPECT_GT(b.report.emitted, 0);
-  floe::RunOptions opt = floe::test::quiet_to(dir + "/b");
-  opt.resumed = true;
-  floe::run(b, opt);
-  omp_set_num_threads(threads);
+  floe::test::Restarted r = floe::test::run_and_restart(s, floe::test::shared_dir("restart_pour"));
+  floe::Simulation &a = r.whole, &b = r.resumed;
+  EXPECT_EQ(r.from_frame, 2);
+  EXPECT_GT(a.report.emitted, 0);
   EXPECT_EQ(b.step, a.step);
   EXPECT_EQ(b.report.emitted, a.report.emitted);
   EXPECT_EQ(b.report.removed, a.report.removed);

@@ -101,24 +101,13 @@ TEST(Motion, ARestartMidMotionContinuesBitForBit) {
   FLOE_REQUIRE_BACKEND();
   if (floe::test::backend().backend != floe::Backend::cpu)
     GTEST_SKIP() << "GPU atomics add in no fixed order: bit-identity holds on the CPU backend";
-  int threads = omp_get_max_threads();
-  omp_set_num_threads(1);
-  std::string dir = floe::test::shared_dir("restart_motion");
   floe::Scene s = floe::test::scene_from(
       channel("{oscillate: {amplitude: [0.02, 0, 0], period: 0.4}}"),
       {"time.frames=4", "output.checkpoint_every=2", "output.checkpoint_minutes=0",
        "output.checkpoint_keep=5"});
-  floe::Simulation a = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
-  floe::run(a, floe::test::quiet_to(dir + "/a"));
-  std::string at2;
-  for (const auto& e : fs::directory_iterator(dir + "/a/checkpoints"))
-    at2 = at2.empty() ? e.path().string() : std::min(at2, e.path().string());
-  floe::Simulation b = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
-  floe::read_checkpoint(b, at2);
-  floe::RunOptions opt = floe::test::quiet_to(dir + "/b");
-  opt.resumed = true;
-  floe::run(b, opt);
-  omp_set_num_threads(threads);
+  floe::test::Restarted r = floe::test::run_and_restart(s, floe::test::shared_dir("restart_motion"));
+  floe::Simulation &a = r.whole, &b = r.resumed;
+  EXPECT_EQ(r.from_frame, 2);
   EXPECT_EQ(b.step, a.step);
   EXPECT_EQ(b.report.removed, a.report.removed);
   EXPECT_EQ(floe::test::max_separation(floe::test::collect(a), floe::test::collect(b), s.h), 0.0);
