@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -13,6 +14,7 @@
 #include "helpers.hpp"
 #include "io/checkpoint.hpp"
 #include "setup/make_simulation.hpp"
+#include "stages/stages.hpp"
 
 namespace fs = std::filesystem;
 
@@ -95,6 +97,32 @@ TEST(Motion, APistonDrivesTheLiquidAheadOfItAtItsSpeed) {
   double out = double(sim.report.removed) * s.h * s.h * s.h / s.flip.particles_per_cell;
   EXPECT_NEAR(out / (0.2 * 0.01 * sim.time), 1.0, 0.05) << "outflow over speed x area x time";
   EXPECT_GT(r.end.particles, 0);
+}
+
+TEST(Motion, OnlyTheMovingMeshsFacesMove) {
+  FLOE_REQUIRE_BACKEND();
+  // The plate in a closed channel: its faces take its 0.2 m/s, the walls'
+  // faces (the far end's too, where a wall cell's nearest mesh is the plate
+  // once its distance is far) stay still.
+  floe::Scene s = floe::test::scene_from(channel("{velocity: [0.2, 0, 0]}"), {"domain.open=[]"});
+  floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
+  floe::move_obstacles(sim, 0.01);
+  std::vector<double> u = sim.grid.wall_u[0].to_host();
+  std::vector<int> solid = sim.grid.solid.to_host();
+  const floe::GridView& v = sim.grid.view;
+  double plate = 0, walls = 0;
+  for (int k = v.lo[2]; k < v.hi[2]; ++k)
+    for (int j = v.lo[1]; j < v.hi[1]; ++j)
+      for (int i = v.lo[0]; i <= v.hi[0]; ++i) {
+        floe::Index l = v.idx(i, j, k), m = l - 1;
+        if ((solid[l] != 0) == (solid[m] != 0)) continue;  // not a boundary face
+        bool wall = i == 0 || i == v.n[0];
+        (wall ? walls : plate) = std::max(wall ? walls : plate, std::abs(u[l]));
+      }
+  double got[2] = {plate, walls}, all[2];
+  MPI_Allreduce(got, all, 2, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+  EXPECT_NEAR(all[0], 0.2, 1e-9) << "the plate's faces";
+  EXPECT_EQ(all[1], 0.0) << "the channel's end walls' faces";
 }
 
 TEST(Motion, ARestartMidMotionContinuesBitForBit) {

@@ -204,7 +204,7 @@ def cases(v):
                      "H / S = 2 (cosh 2kd - 1) / (sinh 2kd + 2kd), w^2 = g k tanh kd")
         quantity = "wave height 1.2 m down the flume over the theory's"
         resolutions = [80, 160]  # cells per metre (the depth: 16, 32 cells)
-        threshold = 0.6  # 40 % at 80 cells per metre, 22 % at 160: converging, far from 5 %
+        threshold = 0.15  # 0.5 % at 80 cells per metre, 5.2 % at 160
         lx, ly, d, A, T, x_probe, t0, t_end = 3.0, 0.4, 0.2, 0.01, 1.0, 1.25, 2.5, 4.5
         mesh = os.path.join(os.path.dirname(os.path.abspath(__file__)), "paddle.obj")
 
@@ -215,9 +215,7 @@ def cases(v):
                 "crest-to-trough height of the level, from a column of probes 1.2 m down the "
                 "flume, between 2.5 and 4.5 s: after the waves arrive, before the far wall's "
                 "reflection returns. Linear theory gives H / S = 1.015 here (kd = 1.04, "
-                "H/L = 0.017). floe's waves come out higher, by 41 % at 80 cells per metre "
-                "and 22 % at 160, the same share at half the stroke (so not the paddle's "
-                "staircase stepping a cell): this case does not pass 5 % at these grids.")
+                "H/L = 0.017); floe's H/S is 1.010 at 80 cells per metre and 1.068 at 160.")
 
         def h(self, n):
             return 1.0 / n

@@ -4,6 +4,7 @@
 // the extent has one more layer on the high side so the last face exists.
 #pragma once
 #include <array>
+#include <vector>
 
 #include "backend/array.hpp"
 #include "backend/exec.hpp"
@@ -51,6 +52,16 @@ struct GridView {
   Index owned_count() const { return Index(hi[0] - lo[0]) * (hi[1] - lo[1]) * (hi[2] - lo[2]); }
 };
 
+/// \brief Where a moving mesh obstacle's rest-frame distance lies in
+/// MacGrid::rest_phi: from `offset`, n[0] x n[1] x n[2] points (x fastest) at
+/// origin + (i, j, k) h.
+struct RestField {
+  Index offset;
+  double origin[3];
+  int n[3];
+  int collider;  // its index among the scene's mesh obstacles
+};
+
 /// \brief The fields of the MAC grid on this rank (device resident on cuda).
 struct MacGrid {
   GridView view;
@@ -71,6 +82,13 @@ struct MacGrid {
   Array<double> collider;  // signed distance to the mesh obstacles at cell centres, m (with them)
   Array<int> mover;        // which mesh obstacle is nearest a cell (where obstacles move)
   std::array<Array<double>, 3> wall_u;  // a moving obstacle's velocity on its boundary faces
+  // Where obstacles move: the still meshes' distance and nearest (collider and
+  // mover start from them each step), and each moving mesh's distance in its
+  // own rest frame on a lattice of spacing h around it, sampled through the
+  // inverse of its pose each step.
+  Array<double> still_phi, rest_phi;
+  Array<int> still_mover;
+  std::vector<RestField> rest_field;
   Array<int> body;  // APIC with bodies: 1 in cells holding a body's particle (project_pressure)
   Array<double> temperature;            // cell temperature after the heat step (empty without heat)
   // The air phase of MultiFLIP (empty without air): its own face velocities,

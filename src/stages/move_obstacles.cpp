@@ -39,6 +39,7 @@ void move_obstacles(Simulation& sim, double dt) {
   GridView v = g.view;
   const int* solid = g.solid.data();
   const int* mover = g.mover.data();
+  const double* phi = g.collider.data();
   double inv_dt = 1.0 / dt;
   for (int a = 0; a < 3; ++a) {
     double* wall = g.wall_u[a].data();
@@ -47,7 +48,8 @@ void move_obstacles(Simulation& sim, double dt) {
       if (!has_low_cell(v, a, l) || !boundary_face(v, solid, a, l)) return;
       Index c = solid[l] ? l : l - v.stride(a);  // the solid side
       int k = mover[c];
-      if (k < 0) return;  // a wall or a box obstacle
+      // A wall or a box obstacle, even beside a mesh (its nearest): no velocity.
+      if (k < 0 || phi[c] >= 0) return;
       int i, j, m;
       v.ijk(l, i, j, m);
       double x[3] = {(i + 0.5) * v.h, (j + 0.5) * v.h, (m + 0.5) * v.h}, x0[3], x1[3];

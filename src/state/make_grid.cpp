@@ -1,6 +1,7 @@
 #include "state/make_grid.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <array>
 #include <stdexcept>
 #include <string>
@@ -57,34 +58,95 @@ GridView view_of(const Decomposition& dec, double h) {
 }
 
 namespace {
-/// The mesh obstacles where they are at `time`: their signed distance at the
-/// cell centres of the extent, the least of all of them, which of them that is
-/// (g.mover, for the moving ones' wall velocity), and the cells whose centre
-/// lies inside one made solid, as a box obstacle's are.
-void mark_colliders(const Exec& ex, const Scene& scene, MacGrid& g, double time) {
+/// Exact within 4 cells of a mesh's surface: what pushes particles out reads no further.
+constexpr int kBand = 4;
+
+/// The mesh obstacles' distances, once per grid: the still ones' at the cell
+/// centres of the extent (the least of them, and which), and each moving one's
+/// in its rest frame on a lattice of spacing h around it. Without moving ones
+/// the still distance is the collider field itself.
+void build_collider_fields(const Exec& ex, const Scene& scene, MacGrid& g) {
   const GridView& v = g.view;
   std::array<double, 3> origin;
   std::array<int, 3> n;
   for (int a = 0; a < 3; ++a) origin[a] = (v.lo[a] - kGhost + 0.5) * v.h, n[a] = v.ex[a];
-  std::vector<double> phi(v.count(), 1e300);
+  std::vector<double> phi(v.count(), 1e300), rest;
   std::vector<int> which(v.count(), -1);
   for (std::size_t i = 0; i < scene.colliders.size(); ++i) {
     const Collider& c = scene.colliders[i];
-    TriangleMesh m = *c.shape.mesh;
     if (c.moves()) {
-      Pose pose = c.motion.at(time);
-      for (auto& x : m.vertices) x = pose.apply(x);
+      RestField f{Index(rest.size()), {0, 0, 0}, {0, 0, 0}, int(i)};
+      std::array<double, 3> o;
+      std::array<int, 3> m;
+      for (int a = 0; a < 3; ++a) {
+        o[a] = f.origin[a] = c.shape.mesh->lo[a] - (kBand + 1) * v.h;
+        m[a] = f.n[a] = int(std::ceil((c.shape.mesh->hi[a] - o[a]) / v.h)) + kBand + 2;
+      }
+      std::vector<double> d = signed_distance(*c.shape.mesh, v.h, o, m, kBand);
+      rest.insert(rest.end(), d.begin(), d.end());
+      g.rest_field.push_back(f);
+      continue;
     }
-    // Exact within 4 cells of the surface: what pushes particles out reads no further.
-    std::vector<double> d = signed_distance(m, v.h, origin, n, 4);
+    std::vector<double> d = signed_distance(*c.shape.mesh, v.h, origin, n, kBand);
     for (std::size_t l = 0; l < d.size(); ++l)
       if (d[l] < phi[l]) phi[l] = d[l], which[l] = int(i);
   }
   g.collider = Array<double>(ex, 0);
   g.collider.from_host(phi);
+  if (!scene.obstacles_move()) return;
+  g.mover = Array<int>(ex, 0);
+  g.mover.from_host(which);
+  g.still_phi = Array<double>(ex, 0);
+  g.still_phi.from_host(phi);
+  g.still_mover = Array<int>(ex, 0);
+  g.still_mover.from_host(which);
+  g.rest_phi = Array<double>(ex, 0);
+  g.rest_phi.from_host(rest);
+}
+
+/// The mesh obstacles where they are at `time`: the still ones' distance,
+/// then each moving one's, its rest-frame distance at the point its pose
+/// takes to each cell centre (trilinear; past its lattice, far outside), the
+/// least of all in `collider` with which it is in `mover`; the cells whose
+/// centre lies inside one made solid, as a box obstacle's are.
+void mark_colliders(const Exec& ex, const Scene& scene, MacGrid& g, double time) {
+  GridView v = g.view;
   if (scene.obstacles_move()) {
-    g.mover = Array<int>(ex, 0);
-    g.mover.from_host(which);
+    g.collider.assign(g.still_phi);
+    g.mover.assign(g.still_mover);
+    double* phi = g.collider.data();
+    int* mover = g.mover.data();
+    const double* rest = g.rest_phi.data();
+    for (const RestField& f : g.rest_field) {
+      Pose p = scene.colliders[f.collider].motion.at(time);
+      RigidPose pose;
+      for (int i = 0; i < 9; ++i) pose.R[i] = p.R[i];
+      for (int a = 0; a < 3; ++a) pose.pivot[a] = p.pivot[a], pose.offset[a] = p.offset[a];
+      const RestField rf = f;
+      double far = kBand * v.h;
+      FLOE_FOR(ex, v.count(), l, {
+        int c[3];
+        v.ijk(l, c[0], c[1], c[2]);
+        double x[3] = {(c[0] + 0.5) * v.h, (c[1] + 0.5) * v.h, (c[2] + 0.5) * v.h}, q[3];
+        pose.undo(x, q);
+        int b[3];
+        double t[3];
+        for (int a = 0; a < 3; ++a) {
+          double s = (q[a] - rf.origin[a]) / v.h;
+          b[a] = int(floor(s));
+          t[a] = s - b[a];
+          if (b[a] < 0 || b[a] + 1 >= rf.n[a]) return;  // past its lattice: far outside it
+        }
+        double d = 0;
+        for (int k = 0; k < 8; ++k) {
+          int o[3] = {k & 1, (k >> 1) & 1, (k >> 2) & 1};
+          double w = (o[0] ? t[0] : 1 - t[0]) * (o[1] ? t[1] : 1 - t[1]) * (o[2] ? t[2] : 1 - t[2]);
+          Index at = rf.offset + (Index(b[2] + o[2]) * rf.n[1] + (b[1] + o[1])) * rf.n[0] + (b[0] + o[0]);
+          d += w * rest[at];
+        }
+        if (d < far && d < phi[l]) phi[l] = d, mover[l] = rf.collider;
+      });
+    }
   }
   const double* p = g.collider.data();
   int* solid = g.solid.data();
@@ -200,6 +262,7 @@ MacGrid make_grid(const Exec& ex, const Scene& scene, const Decomposition& dec, 
       g.wall_u[a].zero();
     }
   g.fill = Array<double>(ex, n);
+  if (!scene.colliders.empty()) build_collider_fields(ex, scene, g);
   place_obstacles(ex, scene, g, time);
   return g;
 }
