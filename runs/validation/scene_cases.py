@@ -272,4 +272,61 @@ def cases(v):
             ax.set_xlabel("time [s]")
             ax.set_ylabel("level 1.2 m down the flume [m]")
 
-    return [Inflow(), OpenDrain(), MeshSlope(), Wavemaker()]
+    class Piston(v.Case):
+        name = "piston"
+        title = "A piston pushing a channel of water: momentum as the pushed volume says"
+        reference = ("incompressible plug flow: the liquid ahead of a piston at U moves at U, "
+                     "momentum rho U V, outflow U A")
+        quantity = "the liquid's momentum over rho U V at the end (the outflow over U A alongside)"
+        resolutions = [8, 16]  # cells across the channel
+        threshold = 0.05  # 0.2 % at 8 cells
+        lx, w, U, t_end = 0.5, 0.1, 0.2, 0.5
+        mesh = os.path.join(os.path.dirname(os.path.abspath(__file__)), "plate.obj")
+
+        note = ("A channel 0.5 m long and 0.1 m square, full of water ahead of a plate "
+                "(runs/validation/plate.obj, an obstacle of shape mesh with motion velocity "
+                "0.2 m/s), no gravity, its far end open (domain.open): the liquid cannot "
+                "compress, so all of it moves at the plate's speed and leaves at speed times "
+                "area. The momentum is summed over the particles of the last frame (each of "
+                "mass rho h^3 / ppc); the outflow is the removed volume's rate over the run.")
+
+        def h(self, n):
+            return self.w / n
+
+        def scene(self, n):
+            h = self.h(n)
+            return "\n".join([
+                "# A plate pushing a channel full of water out of its open end.",
+                "domain: {size: [%g, %g, %g], cell_size: %.17g, open: [x_max]}" % (
+                    self.lx, self.w, self.w, h),
+                "gravity: [0, 0, 0]",
+                "materials: {water: {density: 1000}}",
+                "fluids: [{shape: box, material: water, min: [0.05, 0, 0], max: [%g, %g, %g]}]" % (
+                    self.lx, self.w, self.w),
+                "obstacles: [{shape: mesh, file: %s, center: [0.02, 0.05, 0.05], size: 0.2, "
+                "motion: {velocity: [%g, 0, 0]}}]" % (self.mesh, self.U),
+                "time: {frames: %d, fps: 20}" % round(self.t_end * 20)]) + "\n"
+
+        def analyse(self, out, n):
+            import h5py
+            d = v.read_csv(os.path.join(out, "diagnostics.csv"))
+            last = sorted(os.listdir(os.path.join(out, "frames")))[-1]
+            with h5py.File(os.path.join(out, "frames", last), "r") as f:
+                u = np.array(f["particles/velocity"])[:, 0]
+            ratio = float(np.mean(u) / self.U)  # momentum / (rho U V): every particle alike
+            q = d["removed_volume"][-1] / d["time"][-1] / (self.U * self.w * self.w)
+            return dict(value=ratio, reference=1.0, error=abs(ratio - 1), t=d["time"],
+                        V=d["liquid_volume"],
+                        extra="outflow %.3f of U A; liquid speed spread %.4f m/s" % (
+                            q, float(np.std(u))))
+
+        def plot(self, ax, runs):
+            for n, r in runs:
+                ax.plot(r["t"], r["V"] * 1000, label="%d cells" % n, lw=1)
+            r = runs[-1][1]
+            ax.plot(r["t"], 1000 * (self.w * self.w * (self.lx - 0.05) - self.U * self.w * self.w * r["t"]),
+                    "k--", lw=1, label="first - U A t")
+            ax.set_xlabel("time [s]")
+            ax.set_ylabel("liquid volume [L]")
+
+    return [Inflow(), OpenDrain(), MeshSlope(), Wavemaker(), Piston()]
