@@ -5,6 +5,7 @@
 
 #include "backend/exec.hpp"
 #include "model/grid.hpp"
+#include "model/scene.hpp"
 
 namespace floe {
 
@@ -104,6 +105,14 @@ struct RigidPose {
   }
 };
 
+/// \brief A scene's Pose in the form kernels take.
+inline RigidPose rigid_pose(const Pose& p) {
+  RigidPose r;
+  for (int i = 0; i < 9; ++i) r.R[i] = p.R[i];
+  for (int a = 0; a < 3; ++a) r.pivot[a] = p.pivot[a], r.offset[a] = p.offset[a];
+  return r;
+}
+
 /// \brief The domain: walls at 0 and size, a hair inside (eps) so every
 /// stencil stays in the grid, and the static obstacles. An open face
 /// (domain.open) lets the free liquid's particles pass up to `past` beyond it,
@@ -115,18 +124,14 @@ struct DomainBox {
   ObstacleList obs;
   ColliderField col;  // static meshes (domain_box with the grid; none without it)
 
-  /// \brief Moves p inside the walls and out of every obstacle.
-  FLOE_HD void keep(double p[3]) const {
+  /// \brief Moves p inside the walls and out of every obstacle; a particle of
+  /// the free liquid (`free`) may go `past` an open face (a closed one's past
+  /// is -eps: the same bound as the wall's).
+  FLOE_HD void keep(double p[3], bool free = false) const {
     // The meshes first: where one meets a wall its gradient may point through it.
     col.push_out(p);
-    for (int a = 0; a < 3; ++a) p[a] = p[a] < eps ? eps : (p[a] > hi[a] - eps ? hi[a] - eps : p[a]);
-    obs.push_out(p, eps, hi);
-  }
-  /// \brief keep for a particle of the free liquid: past an open face it may go.
-  FLOE_HD void keep_free(double p[3]) const {
-    col.push_out(p);
     for (int a = 0; a < 3; ++a) {
-      double l = -past[2 * a], u = hi[a] + past[2 * a + 1];
+      double l = free ? -past[2 * a] : eps, u = hi[a] + (free ? past[2 * a + 1] : -eps);
       p[a] = p[a] < l ? l : (p[a] > u ? u : p[a]);
     }
     obs.push_out(p, eps, hi);

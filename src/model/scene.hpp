@@ -3,6 +3,7 @@
 #pragma once
 #include <cmath>
 #include <array>
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <stdexcept>
@@ -265,6 +266,11 @@ struct Scene {
     for (const Collider& c : colliders)
       if (c.moves()) return true;
     return false;
+  }
+  /// The (i, j, k) of global cell c = (k n_y + j) n_x + i.
+  std::array<int, 3> cell_at(std::int64_t c) const {
+    return {int(c % cells[0]), int(c / cells[0] % cells[1]),
+            int(c / (std::int64_t(cells[0]) * cells[1]))};
   }
   /// The particles' mean spacing h / cbrt(particles_per_cell), m.
   double particle_spacing() const { return h / std::cbrt(double(flip.particles_per_cell)); }

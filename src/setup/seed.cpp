@@ -119,8 +119,7 @@ void follow_seeded_velocities(Simulation& sim) {
     // The block is the one that held the particle's lattice point (its id
     // says which), wherever the settling took it.
     std::int64_t cell = id[p] / ppc;
-    int c[3] = {int(cell % s.cells[0]), int(cell / s.cells[0] % s.cells[1]),
-                int(cell / (std::int64_t(s.cells[0]) * s.cells[1]))};
+    std::array<int, 3> c = s.cell_at(cell);
     double seed[3], now[3] = {x[p].x, x[p].y, x[p].z};
     seed_position(s, {c[0], c[1], c[2]}, int(id[p] % ppc), k, seed);
     for (const FluidBlock& f : s.fluids)

@@ -30,11 +30,15 @@ void build_level_set(Simulation& sim, double) {
   const int* solid = g.solid.data();
   const double* fill = g.fill.data();
   // Past an open face (the only cells outside the domain that are not solid)
-  // the liquid has left: air, where the pressure is 0.
+  // the liquid has left: air, where the pressure is 0. A closed box skips the test.
+  const bool open = sim.scene.any_open();
   FLOE_FOR(sim.exec, v.count(), l, {
-    int i, j, k;
-    v.ijk(l, i, j, k);
-    bool outside = i < 0 || j < 0 || k < 0 || i >= v.n[0] || j >= v.n[1] || k >= v.n[2];
+    bool outside = false;
+    if (open) {
+      int i, j, k;
+      v.ijk(l, i, j, k);
+      outside = i < 0 || j < 0 || k < 0 || i >= v.n[0] || j >= v.n[1] || k >= v.n[2];
+    }
     frac[l] = solid[l] || outside ? 0.0 : frac[l] * inv_ppc / fill[l];
   });
   sim.halo.gather({g.fraction});

@@ -1,6 +1,7 @@
 // Outflow: the free liquid's particles that crossed an open face of the
 // domain (domain.open) or entered a sink (sinks:) leave the run, at the end
 // of the step, after every stage that moves them.
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -24,8 +25,7 @@ void mark_sinks(Simulation& sim) {
   std::vector<Index> local;
   for (const std::vector<std::int64_t>& cells : flow.sink_cells)
     for (std::int64_t c : cells) {
-      int i[3] = {int(c % s.cells[0]), int(c / s.cells[0] % s.cells[1]),
-                  int(c / (std::int64_t(s.cells[0]) * s.cells[1]))};
+      std::array<int, 3> i = s.cell_at(c);
       bool in = true;
       for (int a = 0; a < 3; ++a) in = in && v.local(a, i[a]) >= 0 && v.local(a, i[a]) < v.ex[a];
       if (in) local.push_back(v.idx(i[0], i[1], i[2]));
@@ -54,7 +54,7 @@ void drain(Simulation& sim, double) {
         int c[3];
         bool in_extent = true;
         for (int a = 0; a < 3; ++a) {
-          // Past a face: only an open one lets a free particle there (keep_free).
+          // Past a face: only an open one lets a free particle there (DomainBox::keep).
           if (x[a] < 0 || x[a] > top[a]) return true;
           c[a] = int(floor(x[a] / v.h));
           in_extent = in_extent && v.local(a, c[a]) >= 0 && v.local(a, c[a]) < v.ex[a];

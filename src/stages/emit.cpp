@@ -3,6 +3,7 @@
 // cell and its place in that cell, and placed by a hash of that number, so
 // any rank count lets in the same particles, and a restart too.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -41,10 +42,9 @@ SourceCells owned_source_cells(const Simulation& sim, const std::vector<double>&
     const std::vector<std::int64_t>& cells = sim.flow.source_cells[src];
     for (size_t r = 0; r < cells.size(); ++r) {
       std::int64_t c = cells[r];
-      int i = int(c % s.cells[0]), j = int(c / s.cells[0] % s.cells[1]),
-          k = int(c / (std::int64_t(s.cells[0]) * s.cells[1]));
-      if (!v.owned(i, j, k)) continue;
-      Index l = v.idx(i, j, k);
+      std::array<int, 3> at = s.cell_at(c);
+      if (!v.owned(at[0], at[1], at[2])) continue;
+      Index l = v.idx(at[0], at[1], at[2]);
       auto it = slot.find(l);
       if (it == slot.end()) {
         slot[l] = Index(out.local.size());
@@ -145,8 +145,7 @@ void emit(Simulation& sim, double dt) {
     }
     if (m > kSlots) capped += m - kSlots, m = kSlots;
     std::int64_t c = here.global[e];
-    int ci[3] = {int(c % s.cells[0]), int(c / s.cells[0] % s.cells[1]),
-                 int(c / (std::int64_t(s.cells[0]) * s.cells[1]))};
+    std::array<int, 3> ci = s.cell_at(c);
     // The seeding's lattice: particle j takes sub-cell (j + a hashed start)
     // mod particles_per_cell, jittered as the seeding jitters, so a cell's
     // newcomers spread over it instead of bunching.

@@ -58,10 +58,7 @@ void g2p_advect(Simulation& sim, double dt) {
       sample_velocity(v, f, mid[0], mid[1], mid[2], k2);
     }
     for (int c = 0; c < 3; ++c) q[c] += dt * k2[c];
-    if (P.body[p] >= 0)
-      box.keep(q);
-    else
-      box.keep_free(q);  // past an open face it may go: drain takes it out
+    box.keep(q, P.body[p] < 0);  // the free liquid may pass an open face: drain takes it out
     P.x[p] = Vec3f{float(q[0]), float(q[1]), float(q[2])};
   });
 }

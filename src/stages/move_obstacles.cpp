@@ -13,15 +13,6 @@
 
 namespace floe {
 
-namespace {
-RigidPose rigid(const Pose& p) {
-  RigidPose r;
-  for (int i = 0; i < 9; ++i) r.R[i] = p.R[i];
-  for (int a = 0; a < 3; ++a) r.pivot[a] = p.pivot[a], r.offset[a] = p.offset[a];
-  return r;
-}
-}  // namespace
-
 void move_obstacles(Simulation& sim, double dt) {
   const Scene& s = sim.scene;
   MacGrid& g = sim.grid;
@@ -30,8 +21,8 @@ void move_obstacles(Simulation& sim, double dt) {
   int n = int(s.colliders.size());
   std::vector<RigidPose> table(2 * n);
   for (int i = 0; i < n; ++i) {
-    table[2 * i] = rigid(s.colliders[i].motion.at(sim.time));
-    table[2 * i + 1] = rigid(s.colliders[i].motion.at(sim.time + dt));
+    table[2 * i] = rigid_pose(s.colliders[i].motion.at(sim.time));
+    table[2 * i + 1] = rigid_pose(s.colliders[i].motion.at(sim.time + dt));
   }
   Array<RigidPose> poses(sim.exec, 0);
   poses.from_host(table);

@@ -58,7 +58,7 @@ void shift_particles(Simulation& sim) {
     double q[3] = {P.x[p].x, P.x[p].y, P.x[p].z}, moved[3];
     sample_velocity(v, d, q[0], q[1], q[2], moved);
     for (int c = 0; c < 3; ++c) q[c] += moved[c];
-    box.keep_free(q);
+    box.keep(q, true);
     P.x[p] = Vec3f{float(q[0]), float(q[1]), float(q[2])};
   });
 }

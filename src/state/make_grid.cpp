@@ -118,10 +118,7 @@ void mark_colliders(const Exec& ex, const Scene& scene, MacGrid& g, double time)
     int* mover = g.mover.data();
     const double* rest = g.rest_phi.data();
     for (const RestField& f : g.rest_field) {
-      Pose p = scene.colliders[f.collider].motion.at(time);
-      RigidPose pose;
-      for (int i = 0; i < 9; ++i) pose.R[i] = p.R[i];
-      for (int a = 0; a < 3; ++a) pose.pivot[a] = p.pivot[a], pose.offset[a] = p.offset[a];
+      RigidPose pose = rigid_pose(scene.colliders[f.collider].motion.at(time));
       const RestField rf = f;
       double far = kBand * v.h;
       FLOE_FOR(ex, v.count(), l, {

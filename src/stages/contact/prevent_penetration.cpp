@@ -114,10 +114,7 @@ void expel_fluid(Simulation& sim, double margin, double* J) {
       }
       // A body beside a wall has its surface past the wall (a free particle may
       // stay past an open face).
-      if (P.body[p] >= 0)
-        box.keep(xn);
-      else
-        box.keep_free(xn);
+      box.keep(xn, P.body[p] < 0);
       P.x[p] = Vec3f{float(xn[0]), float(xn[1]), float(xn[2])};
       double rel[3] = {P.v[p].x - f.v[0], P.v[p].y - f.v[1], P.v[p].z - f.v[2]};
       double vn = rel[0] * nw[0] + rel[1] * nw[1] + rel[2] * nw[2];
