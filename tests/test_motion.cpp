@@ -1,11 +1,13 @@
 // Moving obstacles: a motion's pose at a time (velocity, oscillation, spin,
 // keyframes), a piston that drives the liquid ahead of it at its own speed,
-// a restart mid-motion that continues bit for bit, and the scene's errors.
+// a restart mid-motion that continues bit for bit, floe mesh's obstacle at a
+// frame's time, and the scene's errors.
 #include <gtest/gtest.h>
 #include <omp.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -15,19 +17,18 @@
 #include "io/checkpoint.hpp"
 #include "setup/make_simulation.hpp"
 #include "stages/stages.hpp"
+#include "tools/surface.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-/// A plate 0.04 m thick across a channel 0.1 m square, as a box mesh (reaching
-/// past the channel's walls), written once into a folder every rank sees.
-std::string plate_obj() {
-  std::string dir = floe::test::shared_dir("plate_mesh"), obj = dir + "/plate.obj";
+/// A box mesh from lo to hi, written once into a folder every rank sees.
+std::string box_obj(const std::string& name, const double lo[3], const double hi[3]) {
+  std::string dir = floe::test::shared_dir(name + "_mesh"), obj = dir + "/" + name + ".obj";
   if (floe::test::world_rank() == 0) {
     fs::create_directories(dir);
     std::ofstream f(obj);
-    double lo[3] = {0, -0.05, -0.05}, hi[3] = {0.04, 0.15, 0.15};
     for (int v = 0; v < 8; ++v)
       f << "v " << (v & 1 ? hi[0] : lo[0]) << " " << (v & 2 ? hi[1] : lo[1]) << " "
         << (v & 4 ? hi[2] : lo[2]) << "\n";
@@ -35,6 +36,12 @@ std::string plate_obj() {
   }
   MPI_Barrier(MPI_COMM_WORLD);
   return obj;
+}
+
+/// A plate 0.04 m thick across a channel 0.1 m square (reaching past its walls).
+std::string plate_obj() {
+  const double lo[3] = {0, -0.05, -0.05}, hi[3] = {0.04, 0.15, 0.15};
+  return box_obj("plate", lo, hi);
 }
 
 /// A channel 0.5 m long, full of water ahead of the plate, no gravity, open at
@@ -125,6 +132,39 @@ TEST(Motion, OnlyTheMovingMeshsFacesMove) {
   EXPECT_EQ(all[1], 0.0) << "the channel's end walls' faces";
 }
 
+TEST(Motion, LiquidPushedThroughAGapMovesAtTheGapsTrueWidth) {
+  FLOE_REQUIRE_BACKEND();
+  // A still block narrows the channel from below to a gap of 5.75 of its 8
+  // cells, its face a quarter cell above the centres of the cells it cuts: the
+  // cut faces' open share (3/4) lets the liquid through the gap's true width,
+  // so it crosses the gap 8 / 5.75 times as fast as it comes down the channel
+  // (continuity); through a staircase gap 6 cells wide, 8 / 6 (4 % slower).
+  const double h = 0.0125, top = 2.25 * h;
+  const double lo[3] = {0.25, -0.05, -0.05}, hi[3] = {0.45, top, 0.15};
+  std::string block = box_obj("gap_block", lo, hi);
+  std::string yaml = channel("{velocity: [0.2, 0, 0]}");
+  yaml.replace(yaml.find("}]\ntime"), 2,
+               "}, {shape: mesh, file: " + block + ", center: [0.35, " +
+                   std::to_string(0.5 * (top - 0.05)) + ", 0.05], size: 0.2}]");
+  floe::Scene s = floe::test::scene_from(yaml, {"time.frames=6"});
+  floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
+  floe::run(sim, floe::test::unwritten());
+  // The particles' mean speed along the channel ahead of the gap and in the
+  // gap's middle, each well past the entrance's turn.
+  floe::HostParticles hp = floe::to_host(sim.particles);
+  double sum[4] = {0, 0, 0, 0}, all[4];
+  for (std::size_t p = 0; p < hp.size(); ++p) {
+    double x = hp.x[p].x;
+    int at = x > 0.12 && x < 0.18 ? 0 : x > 0.33 && x < 0.41 ? 2 : -1;
+    if (at >= 0) sum[at] += hp.v[p].x, sum[at + 1] += 1;
+  }
+  MPI_Allreduce(sum, all, 4, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
+  ASSERT_GT(all[1], 0);
+  ASSERT_GT(all[3], 0);
+  double ratio = (all[2] / all[3]) / (all[0] / all[1]);
+  EXPECT_NEAR(ratio / (8 / 5.75), 1.0, 0.01) << "speed in the gap over ahead of it, over theory's";
+}
+
 TEST(Motion, ARestartMidMotionContinuesBitForBit) {
   FLOE_REQUIRE_BACKEND();
   if (floe::test::backend().backend != floe::Backend::cpu)
@@ -139,6 +179,35 @@ TEST(Motion, ARestartMidMotionContinuesBitForBit) {
   EXPECT_EQ(b.step, a.step);
   EXPECT_EQ(b.report.removed, a.report.removed);
   EXPECT_EQ(floe::test::max_separation(floe::test::collect(a), floe::test::collect(b), s.h), 0.0);
+}
+
+TEST(Motion, FloeMeshDrawsTheObstacleWhereTheFrameHasIt) {
+  FLOE_REQUIRE_BACKEND();
+  // The plate at 0.2 m/s, frames at 20 fps: frame 2 (t = 0.1 s) has its back
+  // face, 0 at rest, at x = 0.02 m.
+  floe::Scene s = floe::test::scene_from(channel("{velocity: [0.2, 0, 0]}"), {"time.frames=2"});
+  floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
+  floe::RunOptions opt = floe::test::quiet_to(floe::test::shared_dir("mesh_motion"));
+  floe::run(sim, opt);
+  EXPECT_EQ(floe::mesh_frames(opt.out, MPI_COMM_WORLD), 6);  // 3 frames x liquid, obstacles
+  if (floe::test::world_rank() != 0) return;
+  std::ifstream ply(opt.out + "/meshes/obstacles_000002.ply", std::ios::binary);
+  ASSERT_TRUE(ply.good());
+  std::string line;
+  long vertices = 0, faces = 0;
+  while (std::getline(ply, line) && line != "end_header") {
+    std::sscanf(line.c_str(), "element vertex %ld", &vertices);
+    std::sscanf(line.c_str(), "element face %ld", &faces);
+  }
+  EXPECT_EQ(vertices, 8);
+  EXPECT_EQ(faces, 12);  // the OBJ's 6 quads
+  std::vector<float> xyz(3 * vertices);
+  ply.read(reinterpret_cast<char*>(xyz.data()), std::streamsize(xyz.size() * sizeof(float)));
+  float lo = 1e9f, hi = -1e9f;
+  for (long v = 0; v < vertices; ++v) lo = std::min(lo, xyz[3 * v]), hi = std::max(hi, xyz[3 * v]);
+  EXPECT_NEAR(lo, 0.02, 1e-6);
+  EXPECT_NEAR(hi, 0.06, 1e-6);
+  fs::remove_all(opt.out);
 }
 
 TEST(Motion, BadMotionsAreSceneErrors) {

@@ -23,6 +23,16 @@ FLOE_HD inline bool fluid_face(const GridView& v, const int* cell, int axis, Ind
   return c0 != kSolid && c1 != kSolid && (c0 == kLiquid || c1 == kLiquid);
 }
 
+/// \brief The share of a face between two open cells that the mesh obstacles
+/// leave open (Batty, Bertails & Bridson 2007), from their signed distance at
+/// the two cells' centres: the distance at the face's centre (their mean, exact
+/// for a plane) read as a plane's across the face, 1/2 + phi / h, within [0, 1].
+/// Both centres lie outside (a centre inside makes a solid cell), so at least 1/2.
+FLOE_HD inline double open_share(double phi_low, double phi_high, double h) {
+  double s = 0.5 + 0.5 * (phi_low + phi_high) / h;
+  return s < 0 ? 0.0 : (s > 1 ? 1.0 : s);
+}
+
 /// \brief True when the face's low neighbour cell is inside the local extent.
 FLOE_HD inline bool has_low_cell(const GridView& v, int axis, Index l) {
   // The local coordinate along `axis` is not 0: one 32-bit remainder at most

@@ -39,6 +39,22 @@ FLOE_HD inline double cell_divergence(const GridView& v, const double* const u[3
   return d;
 }
 
+/// \brief h times the divergence of cell l where mesh obstacles cut its faces
+/// (Batty et al. 2007): through each face its open share moves at the liquid's
+/// velocity and the rest at the obstacle's (`wall`, null where none moves).
+FLOE_HD inline double cut_divergence(const GridView& v, const double* const u[3],
+                                     const double* const open[3], const double* const wall[3],
+                                     Index l) {
+  double d = 0;
+  for (int a = 0; a < 3; ++a)
+    for (int s = 0; s < 2; ++s) {
+      Index f = l + s * v.stride(a);
+      double w = wall ? wall[a][f] : 0.0;
+      d += (s ? 1 : -1) * (open[a][f] * u[a][f] + (1 - open[a][f]) * w);
+    }
+  return d;
+}
+
 /// \brief Scaled pressure of cell m seen from its liquid neighbour l: its own
 /// value if liquid, the ghost-fluid value if air.
 FLOE_HD inline double side_pressure(const int* cell, const double* frac, const double* P, Index m,

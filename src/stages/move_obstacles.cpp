@@ -1,8 +1,9 @@
 // Moving mesh obstacles (an obstacle's `motion`): each step they go where
-// their motion puts them at the step's end; their cells, their distance and
-// the fill are made again there, and each face between one of them and an
-// open cell takes its velocity there, (pose_end(pose_start^-1(x)) - x) / dt,
-// so the projection holds u . n = u_solid . n on it.
+// their motion puts them at the step's end; their cells, their distance, the
+// faces' open shares and the fill are made again there, and each face between
+// one of them and an open cell, or that one cuts, takes its velocity there,
+// (pose_end(pose_start^-1(x)) - x) / dt, so the projection holds
+// u . n = u_solid . n on it (on a cut face for the share the obstacle covers).
 #include <vector>
 
 #include "backend/for_each.hpp"
@@ -34,13 +35,23 @@ void move_obstacles(Simulation& sim, double dt) {
   double inv_dt = 1.0 / dt;
   for (int a = 0; a < 3; ++a) {
     double* wall = g.wall_u[a].data();
+    const double* open = g.open[a].data();
     FLOE_FOR(sim.exec, v.count(), l, {
       wall[l] = 0;
-      if (!has_low_cell(v, a, l) || !boundary_face(v, solid, a, l)) return;
-      Index c = solid[l] ? l : l - v.stride(a);  // the solid side
+      if (!has_low_cell(v, a, l)) return;
+      Index c;
+      if (boundary_face(v, solid, a, l)) {
+        c = solid[l] ? l : l - v.stride(a);  // the solid side
+        // A wall or a box obstacle, even beside a mesh (its nearest): no velocity.
+        if (phi[c] >= 0) return;
+      } else if (open[l] < 1) {
+        Index m = l - v.stride(a);  // a face a mesh cuts: the nearer side's mesh
+        c = phi[m] < phi[l] ? m : l;
+      } else {
+        return;
+      }
       int k = mover[c];
-      // A wall or a box obstacle, even beside a mesh (its nearest): no velocity.
-      if (k < 0 || phi[c] >= 0) return;
+      if (k < 0) return;
       int i, j, m;
       v.ijk(l, i, j, m);
       double x[3] = {(i + 0.5) * v.h, (j + 0.5) * v.h, (m + 0.5) * v.h}, x0[3], x1[3];

@@ -106,9 +106,10 @@ void project_density_by(Simulation& sim, double share, double rtol) {
     two_phase_faces(sim.exec, g, mt.reference / mt.density[sim.scene.air], g.seen);
   }
   const std::array<Array<double>, 3>& coef = g.has_air() ? g.mix : g.coef;
-  assemble_cells(sim.exec, g, nullptr, coef, s, closed);
+  const std::array<Array<double>, 3>& op = cut_coef(sim.exec, g, coef);  // the projection's A
+  assemble_cells(sim.exec, g, nullptr, op, s, closed);
   g.potential.zero();  // from 0 every step: nothing carries over to a restart
-  SolveReport r = sim.pressure->solve({&g.cell, &g.weight[0], &coef, closed, rtol}, g.rhs,
+  SolveReport r = sim.pressure->solve({&g.cell, &g.weight[0], &op, closed, rtol}, g.rhs,
                                       g.potential, sim.halo);
   sim.report.density_iterations = r.iterations;
   // Unlike the pressure's, this solve is a correction the step can do

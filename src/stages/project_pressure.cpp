@@ -28,6 +28,15 @@ void assemble_cells(const Exec& ex, MacGrid& g, const std::array<Array<double>, 
   const double* frac = g.fraction.data();
   double* rhs = g.rhs.data();
   double* diag = g.weight[0].data();  // scratch until the next p2g
+  // Faces a mesh cuts (with mesh obstacles): their open shares, and the
+  // obstacles' velocity on them where any moves.
+  bool cut = g.open[0].size() > 0, moving = g.wall_u[0].size() > 0;
+  const double* o0 = cut ? g.open[0].data() : nullptr;
+  const double* o1 = cut ? g.open[1].data() : nullptr;
+  const double* o2 = cut ? g.open[2].data() : nullptr;
+  const double* w0 = moving ? g.wall_u[0].data() : nullptr;
+  const double* w1 = moving ? g.wall_u[1].data() : nullptr;
+  const double* w2 = moving ? g.wall_u[2].data() : nullptr;
   FLOE_FOR(ex, v.count(), l, {
     int i, j, k;
     v.ijk(l, i, j, k);
@@ -43,9 +52,27 @@ void assemble_cells(const Exec& ex, MacGrid& g, const std::array<Array<double>, 
       for (int a = 0; a < 3; ++a) d += cc[a][l] + cc[a][l + v.stride(a)];
     else if (own)
       d = pressure_diagonal(v, cell, frac, cc, l, u0 != nullptr);
-    rhs[l] = own ? target - (u0 ? cell_divergence(v, uu, l) : 0.0) : 0.0;
+    const double* oo[3] = {o0, o1, o2};
+    const double* ww[3] = {w0, w1, w2};
+    double div = !u0 || !own ? 0.0
+                 : o0        ? cut_divergence(v, uu, oo, w0 ? ww : nullptr, l)
+                             : cell_divergence(v, uu, l);
+    rhs[l] = own ? target - div : 0.0;
     diag[l] = d;  // 0 where no unknown
   });
+}
+
+const std::array<Array<double>, 3>& cut_coef(const Exec& ex, MacGrid& g,
+                                             const std::array<Array<double>, 3>& coef) {
+  if (g.open[0].size() == 0) return coef;
+  GridView v = g.view;
+  for (int a = 0; a < 3; ++a) {
+    const double* c = coef[a].data();
+    const double* open = g.open[a].data();
+    double* out = g.open_coef[a].data();
+    FLOE_FOR(ex, v.count(), l, { out[l] = c[l] * open[l]; });
+  }
+  return g.open_coef;
 }
 
 void two_phase_faces(const Exec& ex, MacGrid& g, double air_coef,
@@ -177,8 +204,9 @@ void project_pressure(Simulation& sim, double dt) {
   if (!(dt > 0)) throw std::logic_error("project_pressure: the time step must be positive");
   MacGrid& g = sim.grid;
   if (!g.has_air()) {
-    assemble_cells(sim.exec, g, &g.u, g.coef, 0.0, false);
-    solve(sim, g.coef, false);
+    const std::array<Array<double>, 3>& op = cut_coef(sim.exec, g, g.coef);
+    assemble_cells(sim.exec, g, &g.u, op, 0.0, false);
+    solve(sim, op, false);
     if (g.body.size() > 0) mark_body_cells(sim);
     subtract_gradient(sim.exec, g, sim.particles.columns.affine);
     return;
@@ -186,8 +214,9 @@ void project_pressure(Simulation& sim, double dt) {
   const MaterialTable mt = sim.materials;
   double air_coef = mt.reference / mt.density[sim.scene.air];
   two_phase_faces(sim.exec, g, air_coef, g.seen);
-  assemble_cells(sim.exec, g, &g.seen, g.mix, 0.0, true);
-  solve(sim, g.mix, true);
+  const std::array<Array<double>, 3>& op = cut_coef(sim.exec, g, g.mix);
+  assemble_cells(sim.exec, g, &g.seen, op, 0.0, true);
+  solve(sim, op, true);
   subtract_two_phase(sim.exec, g, g.seen);
 }
 

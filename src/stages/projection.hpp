@@ -10,7 +10,8 @@
 namespace floe {
 
 /// rhs = target - h div u and the diagonal of every unknown cell (both stored
-/// on the grid), from face velocities u and coefficients coef; the target is 0
+/// on the grid), from face velocities u (through the open share of faces a
+/// mesh cuts, cut_divergence) and coefficients coef; the target is 0
 /// (Sec. 3.1), or without u the density projection's (`share_h`: its share
 /// times h, density_target). Free surface: the
 /// liquid cells are the unknowns, ghost fluid at the surface. Closed
@@ -18,6 +19,13 @@ namespace floe {
 /// coefficients (0 at walls).
 void assemble_cells(const Exec& ex, MacGrid& g, const std::array<Array<double>, 3>* u,
                     const std::array<Array<double>, 3>& coef, double share_h, bool closed);
+
+/// The solve's face coefficients: coef itself, or with mesh obstacles coef
+/// times each face's open share into g.open_coef (Batty et al. 2007: the
+/// operator weighs a face by the area liquid can cross; the faces' update,
+/// u -= coef grad P, does not).
+const std::array<Array<double>, 3>& cut_coef(const Exec& ex, MacGrid& g,
+                                             const std::array<Array<double>, 3>& coef);
 
 /// Two-phase faces: the combined coefficient into g.mix, and the velocity the
 /// solve sees, that of the phase the face lies in (liquid where the liquid

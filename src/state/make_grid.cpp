@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "backend/for_each.hpp"
+#include "kernels/faces_k.hpp"
 #include "model/mesh.hpp"
 
 namespace floe {
@@ -152,6 +153,22 @@ void mark_colliders(const Exec& ex, const Scene& scene, MacGrid& g, double time)
   });
 }
 
+/// Each face's open share where a mesh cuts it (open_share; 1 elsewhere, and on
+/// a wall's faces, whose velocity is the wall's).
+void compute_open_faces(const Exec& ex, MacGrid& g) {
+  GridView v = g.view;
+  const int* solid = g.solid.data();
+  const double* phi = g.collider.data();
+  for (int a = 0; a < 3; ++a) {
+    double* open = g.open[a].data();
+    FLOE_FOR(ex, v.count(), l, {
+      Index m = l - v.stride(a);
+      open[l] = has_low_cell(v, a, l) && !solid[l] && !solid[m] ? open_share(phi[m], phi[l], v.h)
+                                                                 : 1.0;
+    });
+  }
+}
+
 /// A cell is solid outside the domain (but past an open face, and only there:
 /// not past two faces at an edge), or when its centre lies in a box obstacle.
 void mark_solid(const Exec& ex, const Scene& scene, MacGrid& g) {
@@ -219,7 +236,10 @@ void compute_fill(const Exec& ex, MacGrid& g) {
 
 void place_obstacles(const Exec& ex, const Scene& scene, MacGrid& g, double time) {
   mark_solid(ex, scene, g);
-  if (!scene.colliders.empty()) mark_colliders(ex, scene, g, time);
+  if (!scene.colliders.empty()) {
+    mark_colliders(ex, scene, g, time);
+    compute_open_faces(ex, g);
+  }
   compute_fill(ex, g);
 }
 
@@ -259,7 +279,10 @@ MacGrid make_grid(const Exec& ex, const Scene& scene, const Decomposition& dec, 
       g.wall_u[a].zero();
     }
   g.fill = Array<double>(ex, n);
-  if (!scene.colliders.empty()) build_collider_fields(ex, scene, g);
+  if (!scene.colliders.empty()) {
+    for (int a = 0; a < 3; ++a) g.open[a] = Array<double>(ex, n), g.open_coef[a] = Array<double>(ex, n);
+    build_collider_fields(ex, scene, g);
+  }
   place_obstacles(ex, scene, g, time);
   return g;
 }

@@ -13,8 +13,6 @@
 #include <map>
 #include <stdexcept>
 
-#include "io/output.hpp"
-
 namespace floe {
 
 namespace fs = std::filesystem;
@@ -125,6 +123,17 @@ void write_ply(const std::string& path, const SurfaceMesh& mesh) {
   fs::rename(tmp, path);
 }
 
+SurfaceMesh obstacle_surface(const FrameData& d) {
+  SurfaceMesh mesh;
+  for (size_t v = 0; v + 2 < d.obstacle_vertices.size(); v += 3)
+    mesh.points.push_back({float(d.obstacle_vertices[v]), float(d.obstacle_vertices[v + 1]),
+                           float(d.obstacle_vertices[v + 2])});
+  for (size_t t = 0; t + 2 < d.obstacle_triangles.size(); t += 3)
+    mesh.triangles.push_back(
+        {d.obstacle_triangles[t], d.obstacle_triangles[t + 1], d.obstacle_triangles[t + 2]});
+  return mesh;
+}
+
 int mesh_frames(const std::string& out, MPI_Comm comm, int smooth) {
   int rank = 0, size = 1;
   MPI_Comm_rank(comm, &rank);
@@ -156,6 +165,12 @@ int mesh_frames(const std::string& out, MPI_Comm comm, int smooth) {
       if (phase[s].empty()) continue;
       std::string base = (meshes / (std::string(names[s]) + "_" + number)).string();
       write_ply(base + ".ply", particles_to_surface(phase[s], d.spacing, base + ".vdb", smooth));
+      ++written;
+    }
+    // The mesh obstacles as the frame placed them (a moving one where it was at
+    // the frame's time), so a renderer finds liquid and collider side by side.
+    if (!d.obstacle_triangles.empty()) {
+      write_ply((meshes / ("obstacles_" + number + ".ply")).string(), obstacle_surface(d));
       ++written;
     }
   }

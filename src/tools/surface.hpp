@@ -1,12 +1,15 @@
 // Surfaces from particles (Sec. 4.3: the fluid's and the solids' apart):
 // particles to a narrow-band level set and the level set to a triangle mesh,
-// both by OpenVDB; PLY and .vdb files per frame and phase (floe mesh).
+// both by OpenVDB; PLY and .vdb files per frame and phase, and the frame's mesh
+// obstacles as PLY (floe mesh).
 #pragma once
 #include <mpi.h>
 
 #include <array>
 #include <string>
 #include <vector>
+
+#include "io/output.hpp"
 
 namespace floe {
 
@@ -37,8 +40,12 @@ SurfaceMesh particles_to_surface(const std::vector<float>& xyz, double spacing,
 /// \brief Writes a binary little-endian PLY (through a temporary name).
 void write_ply(const std::string& path, const SurfaceMesh& mesh);
 
-/// \brief floe mesh: every frame under OUT/frames to OUT/meshes/{fluid,solid}_NNNNNN.{ply,vdb};
-/// frames are shared among the ranks of comm; `smooth` as particles_to_surface.
+/// \brief The mesh obstacles a frame stores, placed at its time (one mesh of them all).
+SurfaceMesh obstacle_surface(const FrameData& d);
+
+/// \brief floe mesh: every frame under OUT/frames to OUT/meshes/{fluid,solid}_NNNNNN.{ply,vdb},
+/// and, where the scene has mesh obstacles, OUT/meshes/obstacles_NNNNNN.ply at the frame's
+/// pose; frames are shared among the ranks of comm; `smooth` as particles_to_surface.
 /// Returns the number of meshes written.
 int mesh_frames(const std::string& out, MPI_Comm comm, int smooth = kDefaultSmooth);
 
