@@ -106,6 +106,69 @@ TEST(Motion, APistonDrivesTheLiquidAheadOfItAtItsSpeed) {
   EXPECT_GT(r.end.particles, 0);
 }
 
+TEST(Motion, AMovingBoxObstacleIsAPistonAsItsMeshIs) {
+  FLOE_REQUIRE_BACKEND();
+  // The plate as a box obstacle with the same motion: the mesh of its faces.
+  std::string yaml = channel("{velocity: [0.2, 0, 0]}");
+  std::size_t at = yaml.find("obstacles:"), end = yaml.find("\n", at);
+  yaml.replace(at, end - at,
+               "obstacles: [{shape: box, min: [0, -0.05, -0.05], max: [0.04, 0.15, 0.15], "
+               "motion: {velocity: [0.2, 0, 0]}}]");
+  floe::Scene s = floe::test::scene_from(yaml);
+  ASSERT_TRUE(s.obstacles.empty());
+  ASSERT_EQ(s.colliders.size(), 1u);
+  floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
+  floe::RunOptions opt = floe::test::unwritten();
+  opt.check = true;
+  floe::run(sim, opt);
+  floe::HostParticles hp = floe::to_host(sim.particles);
+  double sum[2] = {0, double(hp.size())}, all[2];
+  for (const floe::Vec3f& v : hp.v) sum[0] += v.x;
+  MPI_Allreduce(sum, all, 2, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
+  EXPECT_NEAR(all[0] / all[1], 0.2, 0.2 * 0.02) << "mean speed of the liquid, m/s";
+}
+
+TEST(Motion, APlateCarriesTheBodyItHitsAndTheBodyGoesOnWhenItStops) {
+  FLOE_REQUIRE_BACKEND();
+  // No gravity, no liquid: a plate at 0.2 m/s for 1 s, then still, meets a
+  // rigid block 0.11 m ahead of it at t = 0.55 s. It carries the block at its
+  // own speed, just ahead of it; when it stops, the block goes on (nothing
+  // acts on it but the separation; before the plate's push reached bodies it
+  // moved through the block, which stayed where it was).
+  auto run_to = [](int frames, double& speed, double& back) {
+    std::string yaml =
+        "domain: {size: [0.6, 0.2, 0.2], cell_size: 0.0125}\n"
+        "gravity: [0, 0, 0]\n"
+        "materials: {wood: {density: 500, mode: rigid, alpha: 1.0}}\n"
+        "bodies: [{shape: box, material: wood, min: [0.15, 0.05, 0.05], max: [0.25, 0.15, 0.15]}]\n"
+        "obstacles: [{shape: box, min: [0, -0.05, -0.05], max: [0.04, 0.25, 0.25], motion: "
+        "{keyframes: [{time: 0, offset: [0, 0, 0]}, {time: 1, offset: [0.2, 0, 0]}]}}]\n"
+        "time: {frames: " + std::to_string(frames) + ", fps: 10}\n";
+    floe::Scene s = floe::test::scene_from(yaml);
+    floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
+    floe::RunOptions opt = floe::test::unwritten();
+    opt.check = true;  // none of its particles inside the plate
+    floe::run(sim, opt);
+    floe::HostParticles hp = floe::to_host(sim.particles);
+    double sum[2] = {0, double(hp.size())}, all[2], least = 1e9;
+    for (std::size_t p = 0; p < hp.size(); ++p)
+      sum[0] += hp.v[p].x, least = std::min(least, double(hp.x[p].x));
+    MPI_Allreduce(sum, all, 2, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
+    MPI_Allreduce(&least, &back, 1, MPI_DOUBLE, MPI_MIN, MPI_COMM_WORLD);
+    speed = all[0] / all[1];
+  };
+  double speed, back;
+  run_to(9, speed, back);  // carried: the plate's front at 0.04 + 0.2 t = 0.22 m
+  EXPECT_NEAR(speed, 0.2, 0.2 * 0.02) << "the block's speed while carried, m/s";
+  EXPECT_GT(back, 0.22) << "the block's back, m: not inside the plate";
+  EXPECT_LT(back, 0.22 + 0.0125) << "the block's back, m: within a cell of the plate";
+  run_to(15, speed, back);  // half a second after the plate stopped (its front at 0.24 m)
+  // The separation costs it 11 % of its speed over two steps (0.177 m/s on
+  // the CPU, then constant; not traced): a bound that stopping with the plate fails.
+  EXPECT_GT(speed, 0.15) << "the block's speed after the plate stopped, m/s";
+  EXPECT_GT(back, 0.24 + 0.5 * 0.15) << "the block's back, m";
+}
+
 TEST(Motion, OnlyTheMovingMeshsFacesMove) {
   FLOE_REQUIRE_BACKEND();
   // The plate in a closed channel: its faces take its 0.2 m/s, the walls'
@@ -225,10 +288,10 @@ TEST(Motion, BadMotionsAreSceneErrors) {
   EXPECT_EQ(key_of(channel("{oscillate: {amplitude: [0.1, 0, 0], period: 0}}")),
             "obstacles[0].motion.oscillate.period");
   EXPECT_EQ(key_of(channel("{velocity: [1, 0, 0], pivot: [0, 0, 0]}")), "obstacles[0].motion.pivot");
-  // A box obstacle stays put.
+  // Obstacles are boxes or meshes.
   EXPECT_EQ(key_of("domain: {size: [1, 1, 1], cell_size: 0.125}\nmaterials: {water: {density: 1000}}\n"
                    "fluids: [{shape: box, material: water, min: [0, 0, 0], max: [1, 0.5, 1]}]\n"
-                   "obstacles: [{shape: box, min: [0, 0, 0], max: [0.2, 0.2, 0.2], "
+                   "obstacles: [{shape: sphere, center: [0.5, 0.5, 0.5], radius: 0.1, "
                    "motion: {velocity: [1, 0, 0]}}]\ntime: {frames: 1, fps: 30}\n"),
-            "obstacles[0].motion");
+            "obstacles[0].shape");
 }

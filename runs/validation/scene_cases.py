@@ -329,4 +329,44 @@ def cases(v):
             ax.set_xlabel("time [s]")
             ax.set_ylabel("liquid volume [L]")
 
-    return [Inflow(), OpenDrain(), MeshSlope(), Wavemaker(), Piston()]
+    class MeshGap(Piston):
+        name = "mesh_gap"
+        title = "A gap a mesh narrows: the liquid crosses it at its true width"
+        reference = ("continuity: liquid pushed through a gap of width b in a channel of width w "
+                     "crosses it w / b times as fast as it comes")
+        quantity = "the liquid's speed in the gap over ahead of it, over w / b"
+        resolutions = [8, 16]  # cells across the channel
+        threshold = 0.02  # a staircase gap, 6 cells for 5.8 (12 for 11.6), reads 3.4 % slow
+        top = 0.0275  # the block's face: 2.2 cells up at 8 cells, 4.4 at 16
+        block = os.path.join(os.path.dirname(os.path.abspath(__file__)), "gap_block.obj")
+
+        note = ("The piston's channel with a still block (runs/validation/gap_block.obj, an "
+                "obstacle of shape mesh) from x = 0.25 to 0.45 m narrowing it from below to "
+                "b = 0.0725 m of its w = 0.1 m; the block's face lies 0.3 and 0.1 of a cell short "
+                "of the centres of the cells it cuts at 8 and 16 cells across, where a "
+                "staircase of cells makes the gap 6 and 12 cells wide for 5.8 and 11.6. The "
+                "speeds are the means of the last frame's particles between x = 0.12 and "
+                "0.18 m (ahead) and 0.33 and 0.41 m (the gap's middle).")
+
+        def scene(self, n):
+            return Piston.scene(self, n).replace(
+                "}}]\ntime", "}}, {shape: mesh, file: %s, center: [0.35, %.17g, 0.05], "
+                "size: 0.2}]\ntime" % (self.block, 0.5 * (self.top - 0.05)))
+
+        def analyse(self, out, n):
+            import h5py
+            d = v.read_csv(os.path.join(out, "diagnostics.csv"))
+            last = sorted(os.listdir(os.path.join(out, "frames")))[-1]
+            with h5py.File(os.path.join(out, "frames", last), "r") as f:
+                x = np.array(f["particles/position"])[:, 0]
+                u = np.array(f["particles/velocity"])[:, 0]
+            ahead = np.mean(u[(x > 0.12) & (x < 0.18)])
+            gap = np.mean(u[(x > 0.33) & (x < 0.41)])
+            ideal = self.w / (self.w - self.top)
+            ratio = float(gap / ahead / ideal)
+            return dict(value=ratio, reference=1.0, error=abs(ratio - 1), t=d["time"],
+                        V=d["liquid_volume"],
+                        extra="ahead %.4f m/s, in the gap %.4f m/s (w / b = %.4f)" % (
+                            ahead, gap, ideal))
+
+    return [Inflow(), OpenDrain(), MeshSlope(), Wavemaker(), Piston(), MeshGap()]

@@ -74,19 +74,23 @@ struct ColliderField {
     }
     return d;
   }
-  /// \brief Moves p out of the meshes along the distance's gradient to a
-  /// twentieth of a cell outside (Newton steps: the distance is nearly linear
-  /// there; up to four, for a corner or a wall a few cells thin).
-  FLOE_HD void push_out(double p[3]) const {
-    if (!phi) return;
-    double margin = 0.05 * v.h;
+  /// \brief Moves p out of the meshes along the distance's gradient to
+  /// `margin` outside (a twentieth of a cell unless told; Newton steps: the
+  /// distance is nearly linear there; up to four, for a corner or a wall a few
+  /// cells thin). Returns whether it moved p.
+  FLOE_HD bool push_out(double p[3], double margin = -1) const {
+    if (!phi) return false;
+    if (margin < 0) margin = 0.05 * v.h;
+    bool moved = false;
     for (int it = 0; it < 4; ++it) {
       double g[3], d = at(p, g);
-      if (d >= margin) return;
+      if (d >= margin) return moved;
       double n = sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
-      if (!(n > 1e-12)) return;
+      if (!(n > 1e-12)) return moved;
       for (int a = 0; a < 3; ++a) p[a] += (margin - d) * g[a] / (n * n);
+      moved = true;
     }
+    return moved;
   }
 };
 
@@ -102,6 +106,34 @@ struct RigidPose {
     double d[3] = {x[0] - pivot[0] - offset[0], x[1] - pivot[1] - offset[1],
                    x[2] - pivot[2] - offset[2]};
     for (int r = 0; r < 3; ++r) out[r] = R[r] * d[0] + R[3 + r] * d[1] + R[6 + r] * d[2] + pivot[r];
+  }
+};
+
+/// \brief The mesh obstacles' velocity over a step, where a particle meets
+/// them: the nearest one's to each cell (MacGrid::mover), its poses at the
+/// step's start and end (T[2k], T[2k + 1]; move_obstacles put it at the end).
+/// Without moving obstacles (mover null) every velocity is 0.
+struct ColliderMotion {
+  const int* mover = nullptr;
+  const RigidPose* T = nullptr;
+  double inv_dt = 0;
+  GridView v;
+
+  /// \brief u = (q - pose_start(pose_end^-1(q))) / dt of the mesh nearest q.
+  FLOE_HD void velocity(const double q[3], double u[3]) const {
+    u[0] = u[1] = u[2] = 0;
+    if (!mover) return;
+    int c[3];
+    for (int a = 0; a < 3; ++a) {
+      int lo = v.lo[a] - kGhost, hi = lo + v.ex[a] - 1, at = int(floor(q[a] / v.h));
+      c[a] = at < lo ? lo : (at > hi ? hi : at);
+    }
+    int k = mover[v.idx(c[0], c[1], c[2])];
+    if (k < 0) return;
+    double x0[3], xs[3];
+    T[2 * k + 1].undo(q, x0);
+    T[2 * k].apply(x0, xs);
+    for (int a = 0; a < 3; ++a) u[a] = (q[a] - xs[a]) * inv_dt;
   }
 };
 

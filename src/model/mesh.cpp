@@ -144,6 +144,21 @@ bool TriangleMesh::contains(const std::array<double, 3>& p) const {
   return std::abs(total) > 2 * M_PI;  // winding number above 1/2 (either orientation)
 }
 
+TriangleMesh box_mesh(const std::array<double, 3>& lo, const std::array<double, 3>& hi) {
+  TriangleMesh m;
+  for (int v = 0; v < 8; ++v)  // corner v: bit a set is hi on axis a
+    m.vertices.push_back({v & 1 ? hi[0] : lo[0], v & 2 ? hi[1] : lo[1], v & 4 ? hi[2] : lo[2]});
+  // Each face as a quad wound counter-clockwise seen from outside.
+  const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                           {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (const auto& q : quads) {
+    m.triangles.push_back({q[0], q[1], q[2]});
+    m.triangles.push_back({q[0], q[2], q[3]});
+  }
+  m.lo = lo, m.hi = hi;
+  return m;
+}
+
 long long open_edges(const TriangleMesh& m) {
   std::map<std::pair<int, int>, int> uses;
   for (const auto& t : m.triangles)

@@ -20,6 +20,10 @@ struct TriangleMesh {
   void place(const std::array<double, 3>& center, double size);
 };
 
+/// \brief The box from lo to hi as a closed mesh of its six faces, two
+/// triangles each, wound outwards (a moving box obstacle is this mesh).
+TriangleMesh box_mesh(const std::array<double, 3>& lo, const std::array<double, 3>& hi);
+
 /// \brief The edges that do not join exactly two triangles (0: the mesh is closed).
 long long open_edges(const TriangleMesh& m);
 

@@ -1,6 +1,7 @@
 #include "setup/scene_file.hpp"
 
 #include <fstream>
+#include <memory>
 
 #include "model/mesh.hpp"
 #include "setup/scene_reader.hpp"
@@ -142,8 +143,14 @@ Scene parse_scene(const std::string& text, const std::string& name,
     Reader o = r["obstacles"];
     for (size_t i = 0; i < o.size(); ++i) {
       Shape sh = read_shape(o.at(i), {"motion"});
-      if (sh.kind != ShapeKind::mesh && o.at(i).has("motion"))
-        o.at(i)["motion"].fail("a box obstacle stays put: give a mesh obstacle the motion");
+      if (sh.kind != ShapeKind::box && sh.kind != ShapeKind::mesh)
+        o.at(i)["shape"].fail("obstacles are boxes or meshes");
+      if (sh.kind == ShapeKind::box && o.at(i).has("motion")) {
+        // A moving box is the mesh of its six faces: a collider like any mesh.
+        sh.mesh = std::make_shared<const TriangleMesh>(box_mesh(sh.lo, sh.hi));
+        sh.center = sh.middle();
+        sh.kind = ShapeKind::mesh;
+      }
       if (sh.kind == ShapeKind::mesh) {
         long long open = open_edges(*sh.mesh);
         if (open > 0)
@@ -159,7 +166,6 @@ Scene parse_scene(const std::string& text, const std::string& name,
         s.colliders.push_back(c);
         continue;
       }
-      if (sh.kind != ShapeKind::box) o.at(i)["shape"].fail("static obstacles are boxes or meshes");
       s.obstacles.push_back(sh);
     }
   }

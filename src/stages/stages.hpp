@@ -3,6 +3,7 @@
 #pragma once
 #include <stdexcept>
 
+#include "kernels/obstacles_k.hpp"
 #include "state/simulation.hpp"
 
 namespace floe {
@@ -16,9 +17,17 @@ class SolveFailure : public std::runtime_error {
 
 /// \brief Sends particles that left this rank's box to their new owners.
 void migrate(Simulation& sim, double dt);
-/// \brief Moving mesh obstacles to where their motion puts them at the step's
+/// \brief Moving obstacles to where their motion puts them at the step's
 /// end: their cells, distance and fill again, their velocity on their faces.
 void move_obstacles(Simulation& sim, double dt);
+/// \brief Each mesh obstacle's pose at the step's start and end (2 k, 2 k + 1),
+/// on the backend, and with it what a particle meets them at: their velocity
+/// over the step (the contact passes, move_obstacles). Null where none moves.
+struct ObstacleMotion {
+  Array<RigidPose> poses;
+  ColliderMotion at;
+};
+ObstacleMotion obstacle_motion(const Simulation& sim, double dt);
 /// \brief Sources (sources:): lets in their liquid, at their rate or up to a
 /// full shape, and sets the free liquid in their cells to their velocity.
 void emit(Simulation& sim, double dt);

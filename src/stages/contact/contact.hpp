@@ -31,10 +31,13 @@ Walls shrunk_walls(const Scene& s);
 /// What the contact kernel leaves, summed or maximised over the particles: per
 /// body P_0 - P (Eq. 18) and the deepest move along +x, +y, +z, -x, -y, -z
 /// (rigid bodies); per pair (b, o) of bodies the outward normals of o at b's
-/// particles inside o, and their count.
+/// particles inside o, and their count; per body (kCarried each) the mesh
+/// obstacles' deepest move of it along the six directions, then their fastest
+/// speed along each where they moved it (0 for a still one).
 struct ContactSums {
-  std::vector<double> pushed, deepest, pairs;
+  std::vector<double> pushed, deepest, pairs, carried;
 };
+constexpr int kCarried = 12;
 
 /// 1 for each rigid body (is_rigid), 0 for the others.
 std::vector<int> rigid_bodies(const Simulation& sim);
@@ -59,6 +62,7 @@ void translate_rigid_bodies(Simulation& sim, const std::vector<double>& t);
 struct Pass {
   bool bodies = true, walls = true;  // other bodies' volumes; walls and obstacles
   bool velocities = true;            // Eqs. 18-19 and the pair sums, or the positions alone
+  double dt = 0;                     // the step's, for the moving obstacles' velocity
 };
 
 ContactSums contact_pass(Simulation& sim, Pass pass);
@@ -89,6 +93,14 @@ void hold_against_walls(Simulation& sim, double dt);
 /// off the floor every step. Adds the velocity changes to kick.
 void rigid_wall_impulses(Simulation& sim, const std::vector<double>& t, double dt,
                          std::vector<double>& kick);
+
+/// A mesh obstacle that moved a rigid body out of it along a direction gives
+/// the body's centre at least its own speed along it (0 for a still one: the
+/// body stops moving into it; no bounce), so a paddle carries what it hits and
+/// what it pushed keeps going when it stops. Adds the velocity changes to kick,
+/// which holds the others' already.
+void collider_impulses(Simulation& sim, const std::vector<double>& carried,
+                       std::vector<double>& kick);
 
 /// Two bodies in contact exchange one impulse along the pair's mean normal,
 /// as two rigid bodies with the restitution of their mean bounce would: the

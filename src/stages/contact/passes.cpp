@@ -136,12 +136,18 @@ ContactSums contact_pass(Simulation& sim, Pass pass) {
   int nb = int(sim.bodies.size());
   const Scene& s = sim.scene;
   Walls w = shrunk_walls(s);
-  DomainBox box = domain_box(s);
+  DomainBox box = domain_box(s, sim.grid);
   ObstacleList obs = box.obs;
+  ColliderField col = pass.walls ? box.col : ColliderField{};  // the mesh obstacles
+  ObstacleMotion motion = pass.dt > 0 ? obstacle_motion(sim, pass.dt)
+                                       : ObstacleMotion{Array<RigidPose>(sim.exec, 0), {}};
+  ColliderMotion cm = motion.at;
   double top[3] = {box.hi[0], box.hi[1], box.hi[2]};
   Array<int> rigid = on_backend(sim, rigid_bodies(sim));
   Array<BodyFrame> frames = body_frames(sim);
-  Array<double> sums(sim.exec, 3 * nb + 4 * nb * nb), deep(sim.exec, 6 * nb);
+  // deep: the deepest moves (6 a body), then the meshes' (kCarried a body).
+  const int kDeep = 6 + kCarried;
+  Array<double> sums(sim.exec, 3 * nb + 4 * nb * nb), deep(sim.exec, kDeep * nb);
   sums.zero();
   deep.zero();
   double* P = sums.data();
@@ -167,6 +173,29 @@ ContactSums contact_pass(Simulation& sim, Pass pass) {
       touched = true;
       atomic_add_keyed<4>(C + 4 * (Index(b) * nb + o), b * nb + o, n);
     }
+    // The meshes first (as DomainBox::keep): out of each grown by lambda h, at
+    // least a twentieth of a cell; a moving one's velocity is the body's least
+    // along its push (collider_impulses; a soft body's particle, here).
+    double q0[3] = {q[0], q[1], q[2]};
+    if (col.push_out(q, w.lo[m] > 0.05 * col.v.h ? w.lo[m] : 0.05 * col.v.h)) {
+      double uc[3], n[3], nn = 0;
+      cm.velocity(q, uc);
+      for (int a = 0; a < 3; ++a) n[a] = q[a] - q0[a], nn += n[a] * n[a], pushed[a] += n[a];
+      double* carried = D + kDeep * b + 6;
+      for (int a = 0; a < 3; ++a) {
+        if (n[a] == 0) continue;
+        int dir = n[a] > 0 ? a : 3 + a;
+        double along = n[a] > 0 ? uc[a] : -uc[a];
+        atomic_max_nonneg(carried + dir, n[a] > 0 ? n[a] : -n[a]);
+        atomic_max_nonneg(carried + 6 + dir, along > 0 ? along : 0.0);
+      }
+      if (!rg[b] && pass.velocities && nn > 0) {  // no approach along the push's normal
+        double rel = 0;
+        for (int a = 0; a < 3; ++a) rel += (u[a] - uc[a]) * n[a];
+        if (rel < 0)
+          for (int a = 0; a < 3; ++a) u[a] -= rel * n[a] / nn;
+      }
+    }
     if (pass.walls) keep_off_walls(q, u, w.lo[m], w.hi[m], obs, top, w.lo[m], pushed);
     bool walled = pushed[0] != 0 || pushed[1] != 0 || pushed[2] != 0;
     if (!touched && !walled) return;
@@ -183,16 +212,20 @@ ContactSums contact_pass(Simulation& sim, Pass pass) {
     // rigid_wall_impulses).
     for (int a = 0; a < 3; ++a) {
       double d = q[a] - start[a];
-      if (d > 0) atomic_max_nonneg(D + 6 * b + a, d);
-      if (d < 0) atomic_max_nonneg(D + 6 * b + 3 + a, -d);
+      if (d > 0) atomic_max_nonneg(D + kDeep * b + a, d);
+      if (d < 0) atomic_max_nonneg(D + kDeep * b + 3 + a, -d);
     }
   });
   ContactSums out;
   std::vector<double> total = sum_over_ranks(sim, sums), local = deep.to_host();
   out.pushed.assign(total.begin(), total.begin() + 3 * nb);
   out.pairs.assign(total.begin() + 3 * nb, total.end());
-  out.deepest.resize(6 * nb);
-  sim.dec.allreduce(local.data(), out.deepest.data(), 6 * nb, MPI_MAX);
+  std::vector<double> all(kDeep * nb);
+  sim.dec.allreduce(local.data(), all.data(), kDeep * nb, MPI_MAX);
+  for (int b = 0; b < nb; ++b) {
+    out.deepest.insert(out.deepest.end(), &all[kDeep * b], &all[kDeep * b] + 6);
+    out.carried.insert(out.carried.end(), &all[kDeep * b] + 6, &all[kDeep * (b + 1)]);
+  }
   return out;
 }
 

@@ -19,7 +19,7 @@ void virtual_boundary(Simulation& sim, double dt) {
   hold_against_walls(sim, dt);
   // Walls first, then the other bodies (a body the walls moved may now
   // overlap another), each pass with its velocity changes.
-  ContactSums c = contact_pass(sim, Pass{false, true, true});
+  ContactSums c = contact_pass(sim, Pass{false, true, true, dt});
   RigidMoves walls = rigid_moves(sim, c.deepest);
   translate_rigid_bodies(sim, walls.t);
   unsqueeze(sim, walls.squeezed);
@@ -31,6 +31,7 @@ void virtual_boundary(Simulation& sim, double dt) {
   std::vector<double> kick(3 * nb, 0.0);
   pair_impulses(sim, pairs, kick);
   rigid_wall_impulses(sim, walls.t, dt, kick);
+  collider_impulses(sim, c.carried, kick);
   bool any = false;
   for (int b = 0; b < nb; ++b) {
     const Body& body = sim.bodies[b];

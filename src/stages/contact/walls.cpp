@@ -150,6 +150,29 @@ void rigid_wall_impulses(Simulation& sim, const std::vector<double>& t, double d
   }
 }
 
+void collider_impulses(Simulation& sim, const std::vector<double>& carried,
+                       std::vector<double>& kick) {
+  int nb = int(sim.bodies.size());
+  std::vector<int> rigid = rigid_bodies(sim);
+  bool any = false;
+  for (int b = 0; b < nb; ++b)
+    for (int k = 0; k < 6; ++k) any = any || (rigid[b] && carried[kCarried * b + k] > 0);
+  if (!any) return;
+  std::vector<double> sums = body_momentum_sums(sim);
+  for (int b = 0; b < nb; ++b) {
+    const double* now = &sums[Index(b) * kMomentumSums];  // mass, momentum, ...
+    if (!rigid[b] || !(now[0] > 0)) continue;
+    for (int a = 0; a < 3; ++a)
+      for (int side = 0; side < 2; ++side) {
+        int dir = a + 3 * side;
+        if (!(carried[kCarried * b + dir] > 0)) continue;
+        double sign = side ? -1.0 : 1.0, least = carried[kCarried * b + 6 + dir];
+        double along = sign * (now[1 + a] / now[0] + kick[3 * b + a]);
+        if (along < least) kick[3 * b + a] += sign * (least - along);
+      }
+  }
+}
+
 void hold_against_walls(Simulation& sim, double dt) {
   std::vector<int> rigid = rigid_bodies(sim);
   bool any = false;
