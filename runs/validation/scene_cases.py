@@ -333,40 +333,66 @@ def cases(v):
         name = "mesh_gap"
         title = "A gap a mesh narrows: the liquid crosses it at its true width"
         reference = ("continuity: liquid pushed through a gap of width b in a channel of width w "
-                     "crosses it w / b times as fast as it comes")
-        quantity = "the liquid's speed in the gap over ahead of it, over w / b"
+                     "crosses it w / b times as fast as the channel brings it")
+        quantity = "the mean speed across the gap over the mean across the channel ahead of it, over w / b"
         resolutions = [8, 16]  # cells across the channel
         threshold = 0.02  # a staircase gap, 6 cells for 5.8 (12 for 11.6), reads 3.4 % slow
         top = 0.0275  # the block's face: 2.2 cells up at 8 cells, 4.4 at 16
+        t0, t_end = 0.15, 0.3
+        lx = 0.7
         block = os.path.join(os.path.dirname(os.path.abspath(__file__)), "gap_block.obj")
 
-        note = ("The piston's channel with a still block (runs/validation/gap_block.obj, an "
-                "obstacle of shape mesh) from x = 0.25 to 0.45 m narrowing it from below to "
-                "b = 0.0725 m of its w = 0.1 m; the block's face lies 0.3 and 0.1 of a cell short "
-                "of the centres of the cells it cuts at 8 and 16 cells across, where a "
-                "staircase of cells makes the gap 6 and 12 cells wide for 5.8 and 11.6. The "
-                "speeds are the means of the last frame's particles between x = 0.12 and "
-                "0.18 m (ahead) and 0.33 and 0.41 m (the gap's middle).")
+        note = ("The piston's channel, 0.7 m long, with a still block (runs/validation/"
+                "gap_block.obj, an obstacle of shape mesh): a ramp from the floor at x = 0.15 m "
+                "up to 0.0275 m at 0.25 m, flat to 0.4 m, down to the floor at 0.5 m, narrowing "
+                "the channel to b = 0.0725 m of its w = 0.1 m. Its face lies 0.3 and 0.1 of a "
+                "cell short of the centres of the cells it cuts at 8 and 16 cells across, where "
+                "a staircase of cells makes the gap 6 and 12 cells wide for 5.8 and 11.6. Two "
+                "probe lines through the cell centres across the channel, ahead of the block "
+                "(x = 0.12 m) and in the gap (x = 0.33 m), read the grid's velocity; the gap's "
+                "mean weighs each cell by the length of it the block leaves open (from the "
+                "geometry), the channel's all alike; their ratio is averaged over t = 0.15 to "
+                "0.3 s. Past the block the channel is no reference: the liquid leaves the "
+                "down-ramp with a hollow behind it and, open at its end, moves 6 % faster than "
+                "what the gap lets through at 16 cells; nor are the particles' mean speeds, "
+                "whose density ahead of and in the gap differed by up to 13 % after the "
+                "plate's first push.")
 
         def scene(self, n):
-            return Piston.scene(self, n).replace(
-                "}}]\ntime", "}}, {shape: mesh, file: %s, center: [0.35, %.17g, 0.05], "
-                "size: 0.2}]\ntime" % (self.block, 0.5 * (self.top - 0.05)))
+            h = self.h(n)
+            text = Piston.scene(self, n).replace(
+                "}}]\ntime", "}}, {shape: mesh, file: %s, center: [0.325, %.17g, 0.05], "
+                "size: 0.35}]\ntime" % (self.block, 0.5 * (self.top - 0.05)))
+            lines = ["probes:"]
+            for name, x in (("gap", 0.33), ("ahead", 0.12)):
+                lines.append("  - {name: %s, from: [%g, %.17g, 0.05], to: [%g, %.17g, 0.05], "
+                             "count: %d}" % (name, x, h / 2, x, self.w - h / 2, n))
+            return text + "\n".join(lines) + "\n"
 
         def analyse(self, out, n):
-            import h5py
+            h = self.h(n)
             d = v.read_csv(os.path.join(out, "diagnostics.csv"))
-            last = sorted(os.listdir(os.path.join(out, "frames")))[-1]
-            with h5py.File(os.path.join(out, "frames", last), "r") as f:
-                x = np.array(f["particles/position"])[:, 0]
-                u = np.array(f["particles/velocity"])[:, 0]
-            ahead = np.mean(u[(x > 0.12) & (x < 0.18)])
-            gap = np.mean(u[(x > 0.33) & (x < 0.41)])
+            p = v.read_csv(os.path.join(out, "probes.csv"))
+            t = p["time"]
+            # The open length of each cell across the gap, from the block's face.
+            open_len = np.clip((np.arange(n) + 1) * h - self.top, 0, h)
+            gap = sum(p["gap_%d_u" % j] * open_len[j] for j in range(n)) / (self.w - self.top)
+            ahead = sum(p["ahead_%d_u" % j] for j in range(n)) / n
+            m = (t >= self.t0) & (t <= self.t_end)
             ideal = self.w / (self.w - self.top)
-            ratio = float(gap / ahead / ideal)
-            return dict(value=ratio, reference=1.0, error=abs(ratio - 1), t=d["time"],
-                        V=d["liquid_volume"],
+            ratio = float(np.mean(gap[m] / ahead[m]) / ideal)
+            return dict(value=ratio, reference=1.0, error=abs(ratio - 1), t=t, V=gap / ahead,
                         extra="ahead %.4f m/s, in the gap %.4f m/s (w / b = %.4f)" % (
-                            ahead, gap, ideal))
+                            float(np.mean(ahead[m])), float(np.mean(gap[m])), ideal))
+
+        def plot(self, ax, runs):
+            for n, r in runs:
+                ax.plot(r["t"], r["V"], label="%d cells" % n, lw=1)
+            ax.axhline(self.w / (self.w - self.top), color="k", lw=0.8, ls="--", label="w / b")
+            ax.axhline(self.w / (round((self.w - self.top) / (self.w / 8)) * self.w / 8),
+                       color="0.5", lw=0.8, ls=":", label="a staircase's, 8 cells")
+            ax.set_ylim(1.2, 1.5)
+            ax.set_xlabel("time [s]")
+            ax.set_ylabel("speed in the gap over ahead of it")
 
     return [Inflow(), OpenDrain(), MeshSlope(), Wavemaker(), Piston(), MeshGap()]
