@@ -15,7 +15,7 @@ export FLOE_SOURCE_DIR=$(cd "$here/../.." && pwd) FLOE_TEST_BACKEND=cuda
 t0=$(date +%s)
 left() { echo $(( 580 - $(date +%s) + t0 )); }
 summary() { grep -E "FAILED|PASSED|SKIPPED|^rc" "$1" | tail -n 15; echo "t = $(( $(date +%s) - t0 )) s"; }
-timeout 170 floe_tests --gtest_brief=1 > "$out/cuda_1rank.log" 2>&1
+timeout 170 floe_tests --gtest_brief=1 --gtest_color=no > "$out/cuda_1rank.log" 2>&1
 echo "rc $?" >> "$out/cuda_1rank.log"; summary "$out/cuda_1rank.log"
 # 2 ranks, suite by suite: a line per suite (rc, seconds, passed, failed); the
 # last test each started is in the log (brief output would hide a hang's test).
@@ -24,7 +24,7 @@ log2=$out/cuda_2ranks.log
 for suite in $(floe_tests --gtest_list_tests | grep -v '^ ' | tr -d '.' ); do
   [ "$(left)" -gt 150 ] || { echo "$suite: not run (time)" | tee -a "$log2"; continue; }
   s0=$(date +%s)
-  OMP_NUM_THREADS=4 timeout 45 mpirun -n 2 floe_tests --gtest_filter="$suite.*" \
+  OMP_NUM_THREADS=4 timeout 45 mpirun -n 2 floe_tests --gtest_color=no --gtest_filter="$suite.*" \
     > "$out/one.log" 2>&1
   rc=$?
   echo "$suite: rc $rc, $(( $(date +%s) - s0 )) s, $(grep -c '^\[       OK' "$out/one.log") ok," \

@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <climits>
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -128,6 +130,12 @@ void emit(Simulation& sim, double dt) {
   int ppc = s.flip.particles_per_cell, k = int(std::lround(std::cbrt(double(ppc))));
   std::int64_t cells_all = std::int64_t(s.cells[0]) * s.cells[1] * s.cells[2];
   std::int64_t base = cells_all * ppc;  // the seeding's ids lie below
+  // Ids run to base + (step + 1) cells_all kSlots: past 2^63 they would wrap
+  // and repeat (about 6.7e7 steps at 512^3 cells). Said, not wrapped.
+  if (std::int64_t(sim.step) + 1 > (INT64_MAX - base) / (cells_all * kSlots))
+    throw std::runtime_error("sources: the particle ids of step " + std::to_string(sim.step + 1) +
+                             " would pass 2^63 (" + std::to_string(cells_all) +
+                             " cells x 1024 a step): more steps than the sources can number");
   HostParticles hp;
   hp.columns = sim.particles.columns;
   long long capped = 0;
