@@ -91,6 +91,9 @@ TEST(Flow, ARateSourceLetsInItsRateTimesTheTimeInsideItsShapeAtItsVelocity) {
   // 1e-5 m^3 in 0.01 s: 40.96 particles of 0.0125^3 / 8, so 40 now and 0.96 owed.
   EXPECT_EQ(sim.report.emitted, 40);
   EXPECT_NEAR(sim.flow.owed[0], 0.96, 1e-9);
+  // A step lets in at most time.source_share of the source's cells' volume.
+  double room = double(sim.flow.source_cells[0].size()) * s.h * s.h * s.h;
+  EXPECT_LE(floe::choose_dt(sim, 1.0) * 0.001, s.time.source_share * room * (1 + 1e-12));
   // A quarter of a second of the whole pipeline: what came in is rate x time
   // to a particle, and every particle is still here (the box is closed).
   floe::Simulation run = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
@@ -243,6 +246,10 @@ TEST(Flow, BadSourcesSinksAndOpenFacesAreSceneErrors) {
   EXPECT_EQ(error_at(box_yaml("", fluid + "sinks: [{shape: box, min: [1, 1, 1], max: [2, 2, 2]}]\n"))
                 .rfind("sinks[0]: ", 0),
             0u);
+  // A step's share of a source that lets nothing in.
+  std::string none = box_yaml("", kRateSource);
+  none.replace(none.find("time: {"), 7, "time: {source_share: 0, ");
+  EXPECT_EQ(error_at(none).rfind("time.source_share: ", 0), 0u) << error_at(none);
   // A scene of sources alone is a scene.
   EXPECT_NO_THROW(scene_from(box_yaml("", kRateSource)));
 }

@@ -21,6 +21,7 @@ def cases(v):
         resolutions = [40, 80]  # cells along the tank
         threshold = 0.03  # 1.7 % at 40 cells
         lx, ly, lz, depth, rate, t_on, t_end = 0.4, 0.4, 0.1, 0.15, 0.004, 1.0, 2.0
+        speed = 0.2  # m/s
 
         note = ("A quasi-2-D tank of still water (0.15 m deep, 0.4 m long, 0.1 m thick) with a "
                 "source 0.05 m square at its floor on the left, letting in 4 litres a second "
@@ -43,7 +44,8 @@ def cases(v):
                 "fluids: [{shape: box, material: water, min: [0, 0, 0], max: [%g, %g, %g]}]"
                 % (self.lx, self.depth, self.lz),
                 "sources: [{shape: box, material: water, min: [0, 0, 0], max: [0.05, 0.05, %g], "
-                "velocity: [0.2, 0, 0], rate: %g, end: %g}]" % (self.lz, self.rate, self.t_on),
+                "velocity: [%g, 0, 0], rate: %g, end: %g}]" % (self.lz, self.speed, self.rate,
+                                                              self.t_on),
                 "sinks: [{shape: box, min: [0.35, 0, 0.04], max: [0.4, 0.0125, 0.06]}]",
                 "time: {frames: %d, fps: 20}" % round(self.t_end * 20)]) + "\n"
 

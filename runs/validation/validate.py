@@ -385,7 +385,8 @@ class Spin(Case):
         # constraint (1.0000 after 5 turns at 32 cells, runs/bench/NOTES.md).
         return [("rigid", "shape_matching"), ("rigid", "macklin"), ("linear", "shape_matching"),
                 ("quadratic", "shape_matching"), ("rigid", "rigid_fluid", "apic"),
-                ("rigid", "shape_matching", "apic"), ("rigid", "macklin", "apic")]
+                ("rigid", "shape_matching", "apic"), ("rigid", "macklin", "apic"),
+                ("linear", "shape_matching", "apic"), ("quadratic", "shape_matching", "apic")]
 
     def analyse(self, out, n):
         b = read_csv(os.path.join(out, "bodies.csv"))

@@ -177,6 +177,9 @@ struct TimeSettings {
   double cfl = 1.0;
   double max_dt = 0;    // 0: one frame
   double fixed_dt = 0;  // > 0: use this dt (checked against the CFL limit)
+  // The share of its cells' volume a rate source may let in a step (choose_dt;
+  // chosen by measurement, runs/bench/NOTES.md 2026-12-23: the inflow case).
+  double source_share = 0.05;
 };
 
 struct FlipSettings {

@@ -4,12 +4,16 @@
 namespace floe::scene_file {
 
 void read_time(const Reader& r, Scene& s) {
-  r.allow({"frames", "fps", "cfl", "max_dt", "dt"});
+  r.allow({"frames", "fps", "cfl", "max_dt", "dt", "source_share"});
   s.time.frames = r["frames"].integer(1, 10000000);
   s.time.fps = r["fps"].positive();
   if (r.has("cfl")) s.time.cfl = r["cfl"].positive();
   if (r.has("max_dt")) s.time.max_dt = r["max_dt"].positive();
   if (r.has("dt")) s.time.fixed_dt = r["dt"].positive();
+  if (r.has("source_share")) {
+    s.time.source_share = r["source_share"].number(0, 1);
+    if (!(s.time.source_share > 0)) r["source_share"].fail("must be above 0 (at most 1)");
+  }
 }
 
 void read_flip(const Reader& r, Scene& s) {

@@ -91,6 +91,30 @@ Totals measure(Simulation& sim) {
   return t;
 }
 
+namespace {
+/// The longest step the open sources allow: their liquid moves on at their
+/// speed within the CFL limit, and a rate source lets in at most
+/// time.source_share of its cells' volume a step. More, and what enters is
+/// crammed into cells the level set counts full at most until the density
+/// projection spreads it: a first step of 25 ms let 40 % of the inflow case's
+/// source cells in at once and the tank's filled volume fell 1.3 % below its
+/// particles'.
+double source_dt(const Simulation& sim, double dt) {
+  const Scene& s = sim.scene;
+  double cell = s.h * s.h * s.h;
+  for (std::size_t i = 0; i < s.sources.size(); ++i) {
+    const SourceSpec& sp = s.sources[i];
+    if (sim.time >= sp.end || sim.time + dt <= sp.start) continue;
+    const Vec3& u = sp.velocity;
+    double speed = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+    if (speed > 0) dt = std::min(dt, s.time.cfl * s.h / speed);
+    double room = double(sim.flow.source_cells[i].size()) * cell;
+    if (sp.rate > 0 && room > 0) dt = std::min(dt, s.time.source_share * room / sp.rate);
+  }
+  return dt;
+}
+}  // namespace
+
 double choose_dt(Simulation& sim, double until) {
   const ParticleView P = sim.particles.view();
   double local = FLOE_MAX(sim.exec, sim.particles.size(), p, { return particle_speed(P.v[p]); });
@@ -104,6 +128,7 @@ double choose_dt(Simulation& sim, double until) {
   // The speed a particle can reach within the step adds sqrt(g h) (Bridson 2015).
   double speed = std::max(umax, 0.0) + std::sqrt(g * s.h);
   double dt = speed > 0 ? s.time.cfl * s.h / speed : 1.0 / s.time.fps;
+  dt = std::min(dt, source_dt(sim, dt));
   if (s.time.fixed_dt > 0) {
     // A fixed step is split into equal substeps that keep the CFL limit.
     double parts = std::max(std::ceil(s.time.fixed_dt / dt - 1e-9), 1.0);
