@@ -199,3 +199,26 @@ time: {frames: 20, fps: 30}
     EXPECT_NEAR(-v, gamma, 0.2 * gamma + 0.03) << "gamma " << gamma << ": rebound speed, m/s";
   }
 }
+
+TEST(Contact, ARigidBodyLeavesAWallAtItsOwnSpeed) {
+  FLOE_REQUIRE_BACKEND();
+  // A block half a cell from the wall x = 0, moving away from it at 0.2 m/s in
+  // zero gravity: nothing acts on it. The projection sees the body as liquid;
+  // a wall that held the liquid to it (u . n = 0 on its faces while the body's
+  // cell empties) pulled 5 % of the speed back in the first step.
+  floe::Scene s = floe::test::scene_from(R"(
+domain: {size: [0.6, 0.2, 0.2], cell_size: 0.0125}
+gravity: [0, 0, 0]
+materials: {wood: {density: 500, mode: rigid, alpha: 1.0}}
+bodies: [{shape: box, material: wood, min: [0.00625, 0.05, 0.05], max: [0.10625, 0.15, 0.15], velocity: [0.2, 0, 0]}]
+time: {frames: 5, fps: 20}
+)");
+  floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
+  std::vector<double> x;  // the centre's x after each step
+  floe::RunOptions opt = floe::test::unwritten();
+  opt.after_step = [&](floe::Simulation& sm) { x.push_back(rigid_fit(sm, 0).com(0)); };
+  floe::run(sim, opt);
+  ASSERT_GE(x.size(), 2u);
+  double v = (x.back() - 0.05625) / sim.time;  // from where it was put
+  EXPECT_NEAR(v, 0.2, 0.2 * 0.01) << "its mean speed, m/s (0.190 held to the wall)";
+}

@@ -12,6 +12,14 @@ FLOE_HD inline bool boundary_face(const GridView& v, const int* solid, int axis,
   return (solid[l - v.stride(axis)] != 0) != (solid[l] != 0);
 }
 
+/// \brief Whether velocity u on boundary face l moves the fluid away from the
+/// solid side faster than the wall moves (wall): the fluid lies on the high
+/// side where the low cell is solid, on the low side otherwise.
+FLOE_HD inline bool leaves_wall(const GridView& v, const int* solid, int axis, Index l, double u,
+                                double wall) {
+  return solid[l - v.stride(axis)] != 0 ? u > wall : u < wall;
+}
+
 /// \brief A face inside solid on both sides: no condition, filled by extrapolation.
 FLOE_HD inline bool buried_face(const GridView& v, const int* solid, int axis, Index l) {
   return solid[l - v.stride(axis)] != 0 && solid[l] != 0;

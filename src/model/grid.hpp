@@ -93,7 +93,7 @@ struct MacGrid {
   Array<double> still_phi, rest_phi;
   Array<int> still_mover;
   std::vector<RestField> rest_field;
-  Array<int> body;  // APIC with bodies: 1 in cells holding a body's particle (project_pressure)
+  Array<int> body;  // with bodies: 1 in cells holding a body's particle (project_pressure)
   Array<double> temperature;            // cell temperature after the heat step (empty without heat)
   // The air phase of MultiFLIP (empty without air): its own face velocities,
   // their FLIP base and valid marks, the face coefficient of the combined

@@ -56,6 +56,7 @@ Simulation make_simulation(const Scene& scene, MPI_Comm comm, const Exec& ex) {
     body.shape = b.shape;
     body.clamped = b.clamped;
     for (int a = 0; a < 3; ++a) body.clamp_lo[a] = b.clamp_lo[a], body.clamp_hi[a] = b.clamp_hi[a];
+    for (int a = 0; a < 3; ++a) body.velocity[a] = b.velocity[a];  // its centre's, as seeded
     sim.bodies.push_back(body);
   }
   seed_particles(sim);

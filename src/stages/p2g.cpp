@@ -24,14 +24,19 @@ double single_density(const Scene& s) {
 /// rho_ref / rho enters the pressure solve; when every particle has the same
 /// `density` (> 0), coef is that ratio and the count was not gathered.
 void normalise_faces(const Exec& ex, const MacGrid& g, int a, double* u, const double* w,
-                     double* coef, int* valid, double rho_ref, double density) {
+                     double* coef, int* valid, double rho_ref, double density, bool separate) {
   GridView v = g.view;
   const int* solid = g.solid.data();
   const double* wall = g.wall_u[a].size() > 0 ? g.wall_u[a].data() : nullptr;
   FLOE_FOR(ex, v.count(), l, {
     bool low = has_low_cell(v, a, l);
     if (!low || boundary_face(v, solid, a, l)) {
-      u[l] = wall && low ? wall[l] : 0.0, valid[l] = low;  // past the extent no value; a wall's
+      double at_wall = wall && low ? wall[l] : 0.0;
+      // With bodies: where the particles leave the wall, their velocity, which
+      // the projection keeps where a body's particles gave it (hold_liquid).
+      double mine = low && separate && w[l] > 0 ? u[l] / w[l] : at_wall;
+      u[l] = low && separate && leaves_wall(v, solid, a, l, mine, at_wall) ? mine : at_wall;
+      valid[l] = low;            // past the extent no value; a wall's
       if (coef) coef[l] = 0;     // neither takes part in the solve
     } else {
       bool ok = w[l] > 0 && !buried_face(v, solid, a, l);
@@ -123,7 +128,7 @@ void p2g(Simulation& sim, double) {
                                g.coef[0], g.coef[1], g.coef[2]});
   for (int a = 0; a < 3; ++a)
     normalise_faces(sim.exec, g, a, g.u[a].data(), g.weight[a].data(), g.coef[a].data(),
-                    g.valid[a].data(), rho_ref, density);
+                    g.valid[a].data(), rho_ref, density, !sim.scene.bodies.empty() && !g.has_air());
   sim.halo.gather({g.coef[0], g.coef[1], g.coef[2], g.u[0], g.u[1], g.u[2], g.valid[0], g.valid[1],
                    g.valid[2]});
   extrapolate_faces(sim, g.u, g.valid, kGhost);
@@ -138,7 +143,7 @@ void p2g_air(Simulation& sim, double) {
   sim.halo.scatter_add_near({g.ua[0], g.ua[1], g.ua[2], g.mix[0], g.mix[1], g.mix[2]});
   for (int a = 0; a < 3; ++a)
     normalise_faces(sim.exec, g, a, g.ua[a].data(), g.mix[a].data(), nullptr, g.valid_a[a].data(),
-                    0, 0);
+                    0, 0, false);
   sim.halo.gather({g.ua[0], g.ua[1], g.ua[2], g.valid_a[0], g.valid_a[1], g.valid_a[2]});
   extrapolate_faces(sim, g.ua, g.valid_a, kGhost);
   for (int a = 0; a < 3; ++a) g.ua_old[a].assign(g.ua[a]);

@@ -99,9 +99,10 @@ void two_phase_faces(const Exec& ex, MacGrid& g, double air_coef,
 
 namespace {
 
-/// 1 in the cells that hold a solid body's particle, 0 elsewhere (ghost cells
-/// from their owners): where APIC keeps the air faces p2g gave a velocity (an
-/// immiscible liquid's body is a fluid here).
+/// 1 + a body's index in the cells that hold a solid body's particle (one of
+/// them where two share a cell), 0 elsewhere (ghost cells from their owners):
+/// where a wall lets a body part from it (hold_liquid) and APIC keeps the air
+/// faces p2g gave a velocity (an immiscible liquid's body is a fluid here).
 void mark_body_cells(Simulation& sim) {
   MacGrid& g = sim.grid;
   GridView v = g.view;
@@ -112,13 +113,56 @@ void mark_body_cells(Simulation& sim) {
   FLOE_FOR(sim.exec, sim.particles.size(), p, {
     if (P.body[p] < 0 || !mt.solid[P.material[p]]) return;
     Index l = owned_cell_of(v, P.x[p]);
-    if (l >= 0) body[l] = 1;
+    if (l >= 0) body[l] = 1 + P.body[p];
   });
   sim.halo.gather({g.body});
 }
 
+/// A wall holds the liquid to it (u . n = u_wall . n); a body, which the
+/// projection sees as liquid, may leave it (u . n >= u_wall . n): p2g kept the
+/// velocity of each wall face its particles moved away from, and here every
+/// such face gets the wall's again unless a body's cell lies beside it and the
+/// body's centre leaves the wall faster than two steps of gravity bring (a body
+/// at rest against it stays held: with its particles' noise let go, one
+/// resting in a corner crept 1.4 % of a cell in 2 s). Without it a rigid block
+/// leaving a wall at 0.2 m/s kept 0.190 of it (the wall's face held while the
+/// block's cell emptied); letting the liquid part from walls too made the
+/// validation page worse (Torricelli 1.3 -> 9.6 % at 320 cells, the sloshing
+/// wave growing; runs/bench/NOTES.md, 2026-12-23).
+void hold_liquid(Simulation& sim, double dt) {
+  MacGrid& g = sim.grid;
+  const Exec& ex = sim.exec;
+  GridView v = g.view;
+  const int* solid = g.solid.data();
+  const int* body = g.body.data();
+  std::vector<double> table;
+  for (const Body& b : sim.bodies) table.insert(table.end(), b.velocity, b.velocity + 3);
+  Array<double> centre(ex, 0);
+  centre.from_host(table);
+  const double* V = centre.data();
+  const Vec3& gr = sim.scene.gravity;
+  double resting = 2 * std::sqrt(gr[0] * gr[0] + gr[1] * gr[1] + gr[2] * gr[2]) * dt;
+  for (int a = 0; a < 3; ++a) {
+    double* u = g.u[a].data();
+    double* u_old = g.u_old[a].data();  // the FLIP base too: no change where the wall held
+    const double* wall = g.wall_u[a].size() > 0 ? g.wall_u[a].data() : nullptr;
+    FLOE_FOR(ex, v.count(), l, {
+      if (!has_low_cell(v, a, l) || !boundary_face(v, solid, a, l)) return;
+      Index fluid = solid[l] ? l - v.stride(a) : l;
+      double w = wall ? wall[l] : 0.0;
+      // The body's speed away from the wall: the fluid lies below a solid high cell.
+      double away = 0.0;
+      if (body[fluid]) {
+        double along = V[3 * (body[fluid] - 1) + a] - w;
+        away = solid[l] ? -along : along;
+      }
+      if (!(away > resting)) u[l] = u_old[l] = w;
+    });
+  }
+}
+
 /// u -= grad P on faces next to liquid; marks which faces now hold a value.
-void subtract_gradient(const Exec& ex, MacGrid& g, bool keep_air_faces) {
+void subtract_gradient(const Exec& ex, MacGrid& g, bool keep_air_faces, bool separate) {
   GridView v = g.view;
   const int* cell = g.cell.data();
   const int* body = g.body.size() > 0 ? g.body.data() : nullptr;
@@ -141,7 +185,8 @@ void subtract_gradient(const Exec& ex, MacGrid& g, bool keep_air_faces) {
     // pressure 1.7 % off rho g d).
     FLOE_FOR(ex, v.count(), l, {
       bool projected =
-          projected_face(v, solid, cell, frac, P, coef[l], a, l, u[l], wall ? wall[l] : 0.0);
+          projected_face(v, solid, cell, frac, P, coef[l], a, l, u[l], wall ? wall[l] : 0.0,
+                         separate);
       valid[l] = projected || (keep_air_faces && valid[l] == 1 && has_low_cell(v, a, l) &&
                                !beside_fluid(v, cell, body, a, l))
                      ? 1
@@ -204,11 +249,14 @@ void project_pressure(Simulation& sim, double dt) {
   if (!(dt > 0)) throw std::logic_error("project_pressure: the time step must be positive");
   MacGrid& g = sim.grid;
   if (!g.has_air()) {
+    if (g.body.size() > 0) {
+      mark_body_cells(sim);
+      hold_liquid(sim, dt);
+    }
     const std::array<Array<double>, 3>& op = cut_coef(sim.exec, g, g.coef);
     assemble_cells(sim.exec, g, &g.u, op, 0.0, false);
     solve(sim, op, false);
-    if (g.body.size() > 0) mark_body_cells(sim);
-    subtract_gradient(sim.exec, g, sim.particles.columns.affine);
+    subtract_gradient(sim.exec, g, sim.particles.columns.affine, g.body.size() > 0);
     return;
   }
   const MaterialTable mt = sim.materials;

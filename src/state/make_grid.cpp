@@ -269,7 +269,7 @@ MacGrid make_grid(const Exec& ex, const Scene& scene, const Decomposition& dec, 
   g.rhs = Array<double>(ex, n);
   g.cell = Array<int>(ex, n);
   g.solid = Array<int>(ex, n);
-  if (scene.flip.apic && !scene.bodies.empty()) g.body = Array<int>(ex, n);
+  if (!scene.bodies.empty()) g.body = Array<int>(ex, n);  // project_pressure's body cells
   if (scene.flip.density_projection > 0) g.potential = Array<double>(ex, n);
   g.pressure.zero();
 
