@@ -132,9 +132,9 @@ TEST(Motion, APlateCarriesTheBodyItHitsAndTheBodyGoesOnWhenItStops) {
   FLOE_REQUIRE_BACKEND();
   // No gravity, no liquid: a plate at 0.2 m/s for 1 s, then still, meets a
   // rigid block 0.11 m ahead of it at t = 0.55 s. It carries the block at its
-  // own speed, just ahead of it; when it stops, the block goes on (nothing
-  // acts on it but the separation; before the plate's push reached bodies it
-  // moved through the block, which stayed where it was).
+  // own speed, just ahead of it; when it stops, the block goes on at that
+  // speed (nothing acts on it; before the plate's push reached bodies it moved
+  // through the block, which stayed where it was).
   auto run_to = [](int frames, double& speed, double& back) {
     std::string yaml =
         "domain: {size: [0.6, 0.2, 0.2], cell_size: 0.0125}\n"
@@ -163,10 +163,10 @@ TEST(Motion, APlateCarriesTheBodyItHitsAndTheBodyGoesOnWhenItStops) {
   EXPECT_GT(back, 0.22) << "the block's back, m: not inside the plate";
   EXPECT_LT(back, 0.22 + 0.0125) << "the block's back, m: within a cell of the plate";
   run_to(15, speed, back);  // half a second after the plate stopped (its front at 0.24 m)
-  // The separation costs it 11 % of its speed over two steps (0.177 m/s on
-  // the CPU, then constant; not traced): a bound that stopping with the plate fails.
-  EXPECT_GT(speed, 0.15) << "the block's speed after the plate stopped, m/s";
-  EXPECT_GT(back, 0.24 + 0.5 * 0.15) << "the block's back, m";
+  // While the stopped plate's faces held the block's cells (as liquid) to it,
+  // the separation took 11 % of its speed (0.177 m/s); a body may now leave.
+  EXPECT_NEAR(speed, 0.2, 0.2 * 0.02) << "the block's speed after the plate stopped, m/s";
+  EXPECT_NEAR(back, 0.24 + 0.5 * 0.2, 0.0125) << "the block's back, m";
 }
 
 TEST(Motion, OnlyTheMovingMeshsFacesMove) {

@@ -5,6 +5,7 @@
 # 200 s on 2026-12-23); then the cost of sources, open faces and moving
 # obstacles (flow.sh), while time is left.
 #   bash .device/run.sh bash runs/bench/gpu_suites.sh
+#   SUITES="Motion Contact" FLOW=0 bash .device/run.sh bash runs/bench/gpu_suites.sh
 set -u
 here=$(cd "$(dirname "$0")" && pwd)
 out=${OUT:-/tmp/gpu_suites}
@@ -21,7 +22,8 @@ echo "rc $?" >> "$out/cuda_1rank.log"; summary "$out/cuda_1rank.log"
 # last test each started is in the log (brief output would hide a hang's test).
 log2=$out/cuda_2ranks.log
 : > "$log2"
-for suite in $(floe_tests --gtest_list_tests | grep -v '^ ' | tr -d '.' ); do
+# SUITES="A B ..." runs those alone on 2 ranks (default: every suite).
+for suite in ${SUITES:-$(floe_tests --gtest_list_tests | grep -v '^ ' | tr -d '.')}; do
   [ "$(left)" -gt 150 ] || { echo "$suite: not run (time)" | tee -a "$log2"; continue; }
   s0=$(date +%s)
   OMP_NUM_THREADS=4 timeout 45 mpirun -n 2 floe_tests --gtest_color=no --gtest_filter="$suite.*" \
@@ -29,14 +31,15 @@ for suite in $(floe_tests --gtest_list_tests | grep -v '^ ' | tr -d '.' ); do
   rc=$?
   echo "$suite: rc $rc, $(( $(date +%s) - s0 )) s, $(grep -c '^\[       OK' "$out/one.log") ok," \
        "$(grep -c '^\[  FAILED  \].*ms)' "$out/one.log") failed" | tee -a "$log2"
-  if [ "$rc" -ne 0 ]; then
-    grep -E '^\[ RUN|FAILED|Failure|error|Error' "$out/one.log" | tail -n 12 | sed 's/^/    /' \
+  if [ "$rc" -ne 0 ]; then  # its whole log comes back (a few such files at most)
+    cp "$out/one.log" "$out/failed_$(echo "$suite" | tr '/' '_').log"
+    grep -E 'FAILED|Failure|rror|Signal|signal' "$out/one.log" | tail -n 12 | sed 's/^/    /' \
       | tee -a "$log2"
   fi
 done
 rm -f "$out/one.log"
 echo "t = $(( $(date +%s) - t0 )) s"
-if [ "$(left)" -gt 40 ]; then
+if [ "${FLOW:-1}" = 1 ] && [ "$(left)" -gt 40 ]; then
   timeout "$(left)" bash "$here/flow.sh" cuda "$(command -v floe)" 200 > "$out/flow.log" 2>&1
   cp "$here"/results/flow_*_cuda.md "$out/" 2>/dev/null; tail -n 6 "$out/flow.log"
 fi
