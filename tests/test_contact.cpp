@@ -195,8 +195,9 @@ time: {frames: 20, fps: 30}
     while (a < b && track[a].first < 0.45) ++a;
     double v = (track[b].second - track[a].second) / (track[b].first - track[a].first);
     EXPECT_LT(v, 0.01) << "gamma " << gamma << ": still moving into the wall";
-    // The liquid solve the body takes part in holds it back a little as it leaves the wall.
-    EXPECT_NEAR(-v, gamma, 0.2 * gamma + 0.03) << "gamma " << gamma << ": rebound speed, m/s";
+    // The liquid solve the body takes part in held it back as it left the wall
+    // (0.85 of a full bounce) until a body could part from a wall (0.95 now).
+    EXPECT_NEAR(-v, gamma, 0.1 * gamma + 0.03) << "gamma " << gamma << ": rebound speed, m/s";
   }
 }
 

@@ -6,6 +6,7 @@
 #include "solvers/cell_solver.hpp"
 #include "solvers/pressure_solver.hpp"
 #include "backend/for_each.hpp"
+#include "stages/body_sums.hpp"
 #include "stages/projection.hpp"
 #include "stages/stages.hpp"
 #include "kernels/contact_k.hpp"
@@ -135,8 +136,15 @@ void hold_liquid(Simulation& sim, double dt) {
   GridView v = g.view;
   const int* solid = g.solid.data();
   const int* body = g.body.data();
-  std::vector<double> table;
-  for (const Body& b : sim.bodies) table.insert(table.end(), b.velocity, b.velocity + 3);
+  // Each body's centre velocity now: its particles' momentum over their mass
+  // (after last step's contact kicks; the centre's move over the last step
+  // still pointed into the wall a body had just bounced off, and held it back:
+  // a full bounce came back at 0.85 of its speed).
+  std::vector<double> sums = body_momentum_sums(sim), table(3 * sim.bodies.size(), 0.0);
+  for (std::size_t b = 0; b < sim.bodies.size(); ++b) {
+    const double* m = &sums[b * kMomentumSums];
+    for (int a = 0; a < 3; ++a) table[3 * b + a] = m[0] > 0 ? m[1 + a] / m[0] : 0.0;
+  }
   Array<double> centre(ex, 0);
   centre.from_host(table);
   const double* V = centre.data();
