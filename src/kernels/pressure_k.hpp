@@ -80,21 +80,19 @@ FLOE_HD inline double density_target(const GridView& v, const int* cell, const d
 }
 
 /// \brief Sec. 3.1 on face `axis` at l (between cells l - stride and l): a wall
-/// face takes the wall's velocity 0 (or a moving obstacle's), unless with
-/// `separate` the fluid's velocity there leaves the wall (u . n >= u_wall . n:
-/// the fluid may part from a wall, never enter it); a face beside liquid loses the scaled
+/// face takes the wall's velocity 0 (or a moving obstacle's), or with `kept`
+/// keeps the one it holds (hold_liquid set it: the wall's, or a parting
+/// body's); a face beside liquid loses the scaled
 /// pressure difference, u -= coef (P_1 - P_0), each side's pressure its own if
 /// liquid, its ghost-fluid value if air. Returns whether the face holds a
 /// value now (the extrapolation fills the others).
 FLOE_HD inline bool projected_face(const GridView& v, const int* solid, const int* cell,
                                    const double* frac, const double* P, double coef, int axis,
-                                   Index l, double& u, double wall = 0.0,
-                                   bool separate = false) {
+                                   Index l, double& u, double wall = 0.0, bool kept = false) {
   if (!has_low_cell(v, axis, l)) return false;
   Index m = l - v.stride(axis);
   if (boundary_face(v, solid, axis, l)) {
-    // The wall's normal velocity (0, or a moving obstacle's), unless parting.
-    if (!(separate && leaves_wall(v, solid, axis, l, u, wall))) u = wall;
+    if (!kept) u = wall;  // the wall's normal velocity: 0, or a moving obstacle's
     return true;
   }
   if (!fluid_face(v, cell, axis, l)) return false;

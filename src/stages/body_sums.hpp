@@ -1,11 +1,18 @@
 // Per-body reductions over all ranks (see src/stages/body_sums.cpp).
 #pragma once
+#include <cmath>
 #include <vector>
 
 #include "state/simulation.hpp"
 #include "kernels/body_frame_k.hpp"
 
 namespace floe {
+
+/// \brief The speed below which a body meeting a wall rests on it rather than
+/// lands: two steps of gravity (the walls hold it; no bounce, no parting).
+inline double resting_speed(const Vec3& g, double dt) {
+  return 2 * std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]) * dt;
+}
 
 /// \brief Rest centre of mass, offsets q, Aqq and Aqq~ of every body, from the
 /// particles as they are now; call after seeding and when members change.

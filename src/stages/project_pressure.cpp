@@ -148,8 +148,7 @@ void hold_liquid(Simulation& sim, double dt) {
   Array<double> centre(ex, 0);
   centre.from_host(table);
   const double* V = centre.data();
-  const Vec3& gr = sim.scene.gravity;
-  double resting = 2 * std::sqrt(gr[0] * gr[0] + gr[1] * gr[1] + gr[2] * gr[2]) * dt;
+  double resting = resting_speed(sim.scene.gravity, dt);
   for (int a = 0; a < 3; ++a) {
     double* u = g.u[a].data();
     double* u_old = g.u_old[a].data();  // the FLIP base too: no change where the wall held
@@ -170,7 +169,9 @@ void hold_liquid(Simulation& sim, double dt) {
 }
 
 /// u -= grad P on faces next to liquid; marks which faces now hold a value.
-void subtract_gradient(const Exec& ex, MacGrid& g, bool keep_air_faces, bool separate) {
+/// With `walls_kept` (bodies: hold_liquid has set every wall face) the wall
+/// faces keep what they hold.
+void subtract_gradient(const Exec& ex, MacGrid& g, bool keep_air_faces, bool walls_kept) {
   GridView v = g.view;
   const int* cell = g.cell.data();
   const int* body = g.body.size() > 0 ? g.body.data() : nullptr;
@@ -194,7 +195,7 @@ void subtract_gradient(const Exec& ex, MacGrid& g, bool keep_air_faces, bool sep
     FLOE_FOR(ex, v.count(), l, {
       bool projected =
           projected_face(v, solid, cell, frac, P, coef[l], a, l, u[l], wall ? wall[l] : 0.0,
-                         separate);
+                         walls_kept);
       valid[l] = projected || (keep_air_faces && valid[l] == 1 && has_low_cell(v, a, l) &&
                                !beside_fluid(v, cell, body, a, l))
                      ? 1

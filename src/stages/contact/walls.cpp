@@ -122,8 +122,7 @@ void move_rigidly(Simulation& sim, const std::vector<double>& kick, const std::v
 
 void rigid_wall_impulses(Simulation& sim, const std::vector<double>& t, double dt,
                          std::vector<double>& kick) {
-  const Vec3& g = sim.scene.gravity;
-  double resting = 2 * std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]) * dt;
+  double resting = resting_speed(sim.scene.gravity, dt);
   int nb = int(sim.bodies.size());
   std::vector<int> rigid = rigid_bodies(sim);
   bool any = false;
