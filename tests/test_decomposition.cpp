@@ -80,9 +80,10 @@ floe::Array<T> owned_field(const HaloFixture& f, double scale) {
 /// Cells of the domain within `depth` of this rank's box (depth along at most
 /// `axes` axes at once: 1 for the face layer) that do not hold scale * field_value;
 /// with a `colour`, ghost cells of the other colour ((i + j + k) & 1) must hold -1.
-template <class T>
-long wrong_ghosts(const HaloFixture& f, const floe::Array<T>& a, double scale, int depth, int axes,
-                  int colour = -1) {
+/// `expect(i, j, k, ghost)` gives what cell (i, j, k) must hold, owned or ghost.
+template <class T, class Expect>
+long wrong_cells(const HaloFixture& f, const floe::Array<T>& a, Expect expect, int depth, int axes,
+                 int colour = -1) {
   std::vector<T> h = a.to_host();
   long bad = 0;
   for (floe::Index l = 0; l < f.v.count(); ++l) {
@@ -99,9 +100,17 @@ long wrong_ghosts(const HaloFixture& f, const floe::Array<T>& a, double scale, i
     }
     if (!inside || !near || out > axes) continue;  // outside the domain nobody owns the cell
     bool moved = colour < 0 || out == 0 || ((i + j + k) & 1) == colour;
-    if (h[l] != (moved ? T(scale * field_value(i, j, k)) : T(-1))) ++bad;
+    if (h[l] != (moved ? expect(i, j, k, out > 0) : T(-1))) ++bad;
   }
   return bad;
+}
+
+template <class T>
+long wrong_ghosts(const HaloFixture& f, const floe::Array<T>& a, double scale, int depth, int axes,
+                  int colour = -1) {
+  return wrong_cells(
+      f, a, [&](int i, int j, int k, bool) { return T(scale * field_value(i, j, k)); }, depth,
+      axes, colour);
 }
 
 /// For each owned cell (by storage index; 0 elsewhere), how many ranks' boxes
@@ -217,6 +226,48 @@ TEST(Halo, ColouredFaceRoundMovesThatColourOnlyOnBothPaths) {
           EXPECT_EQ(wrong_ghosts(f, a, 1.0, 1, 1), 0) << what << ", then the other";
           EXPECT_EQ(wrong_ghosts(f, b, 2.0, 1, 1), 0) << what << ", then the other";
         }
+}
+
+TEST(Halo, NarrowedFieldsArriveAsMarksAndFloatsOnBothPaths) {
+  FLOE_REQUIRE_BACKEND();
+  // Marks travel as bytes and come back the same ints; a double sent single
+  // arrives rounded to the nearest float (the owner's value stays exact), in
+  // the deep round and in a coloured face round, beside a double that does not.
+  const double scale = 1 + 1e-9;  // no owned value is a float
+  auto mark = [](int i, int j, int k) { return int(field_value(i, j, k)) % 251; };
+  auto exact = [&](int i, int j, int k, bool) { return scale * field_value(i, j, k); };
+  auto rounded = [&](int i, int j, int k, bool ghost) {
+    double x = scale * field_value(i, j, k);
+    return ghost ? double(float(x)) : x;
+  };
+  for (const floe::Int3& dims : rank_grids())
+    for (bool staged : {false, true}) {
+      HaloFixture f(dims);
+      if (!staged && f.ex.on_device() && !floe::mpi_takes_device_memory()) continue;
+      f.halo.set_staged(staged);
+      std::vector<int> hm(f.v.count(), -1);
+      for (floe::Index l = 0; l < f.v.count(); ++l) {
+        int i, j, k;
+        f.v.ijk(l, i, j, k);
+        if (f.v.owned(i, j, k)) hm[l] = mark(i, j, k);
+      }
+      floe::Array<int> m(f.ex, 0);
+      m.from_host(hm);
+      floe::Array<double> s = owned_field<double>(f, scale), d = owned_field<double>(f, scale);
+      f.halo.gather({floe::HaloField::marks(m), floe::HaloField::single(s), d});
+      std::string what = grid_name(dims) + (staged ? " staged" : " direct");
+      EXPECT_EQ(wrong_cells(f, m, [&](int i, int j, int k, bool) { return mark(i, j, k); },
+                            floe::kGhost, 3),
+                0)
+          << what;
+      EXPECT_EQ(wrong_cells(f, s, rounded, floe::kGhost, 3), 0) << what;
+      EXPECT_EQ(wrong_cells(f, d, exact, floe::kGhost, 3), 0) << what;
+      for (int colour : {0, 1}) {
+        floe::Array<double> c = owned_field<double>(f, scale);
+        f.halo.gather_faces({floe::HaloField::single(c)}, colour);
+        EXPECT_EQ(wrong_cells(f, c, rounded, 1, 1, colour), 0) << what << " colour " << colour;
+      }
+    }
 }
 
 TEST(Halo, ColouredRoundOfACoarseLevelKnowsItsBoxOrigin) {

@@ -4,6 +4,7 @@
 # any machine), and the allreduces, on the 64^3 dam break. Builds nothing.
 #   runs/bench/halo_bytes.sh BINARY [BINARY...] [-- SCENE [STEPS] [GRIDS]]
 # GRIDS: px,py,pz separated by spaces (default 1,1,2 2,2,2 4,2,2, docs/scaling.md's).
+# SUFFIX=name: the table goes to results/halo_bytes_TAG_name.md (keeps earlier tables).
 set -euo pipefail
 [ $# -ge 1 ] || { echo "usage: $0 BINARY [BINARY...] [-- SCENE [STEPS] [GRIDS]]" >&2; exit 2; }
 here=$(cd "$(dirname "$0")" && pwd)
@@ -15,7 +16,7 @@ scene=${1:-$here/dam_break_64.yaml}
 steps=${2:-5}
 grids=${3:-1,1,2 2,2,2 4,2,2}
 mkdir -p "$here/results"
-out="$here/results/halo_bytes_${tag}.md"
+out="$here/results/halo_bytes_${tag}${SUFFIX:+_$SUFFIX}.md"
 tmp=$(mktemp -d)
 {
   echo "# What a step sends: $(basename "$scene"), $steps steps, CPU backend ($(date -u +%Y-%m-%d))"

@@ -53,14 +53,47 @@ FLOE_HD inline int segment_of(const HaloSegment* s, int n, Index e) {
   return lo;
 }
 
-/// `cells` elements between a field (`stride` apart) and a buffer (adjacent):
-/// out to the buffer (pack) or back.
-template <class T>
-void copy_strided(T* field, T* slot, int cells, Index stride, bool pack) {
+/// `cells` elements between a field (`stride` apart) and a buffer (adjacent),
+/// out to the buffer (pack) or back, in the buffer's type W.
+template <class T, class W>
+void copy_strided(T* field, W* slot, int cells, Index stride, bool pack) {
   if (pack)
-    for (int i = 0; i < cells; ++i) slot[i] = field[i * stride];
+    for (int i = 0; i < cells; ++i) slot[i] = W(field[i * stride]);
   else
-    for (int i = 0; i < cells; ++i) field[i * stride] = slot[i];
+    for (int i = 0; i < cells; ++i) field[i * stride] = T(slot[i]);
+}
+
+/// One element between a field and a buffer slot, in the segment's wire size.
+FLOE_HD inline void move_element(char* field, char* at, int bytes, int wire, bool pack, bool add) {
+  if (bytes == 8 && wire == 4) {
+    double* f = reinterpret_cast<double*>(field);
+    float* b = reinterpret_cast<float*>(at);
+    if (pack)
+      *b = float(*f);
+    else
+      *f = double(*b);
+  } else if (bytes == 8) {
+    double* f = reinterpret_cast<double*>(field);
+    double* b = reinterpret_cast<double*>(at);
+    if (pack)
+      *b = *f;
+    else
+      *f = add ? *f + *b : *b;
+  } else if (wire == 1) {
+    int* f = reinterpret_cast<int*>(field);
+    unsigned char* b = reinterpret_cast<unsigned char*>(at);
+    if (pack)
+      *b = static_cast<unsigned char>(*f);
+    else
+      *f = int(*b);
+  } else {
+    int* f = reinterpret_cast<int*>(field);
+    int* b = reinterpret_cast<int*>(at);
+    if (pack)
+      *b = *f;
+    else
+      *f = *b;
+  }
 }
 
 /// move_segments on the CPU: row by row, the rows spread over the threads. A
@@ -98,8 +131,15 @@ void move_rows_on_host(const GridView& v, const HaloSegment* seg, int nseg, char
       stride *= 2;
     }
     char* field = g.field + g.bytes * start;
-    char* slot = buf + g.offset + g.bytes * (row * slots);
-    if (stride == 1 && !add) {
+    char* slot = buf + g.offset + g.wire * (row * slots);
+    if (g.wire != g.bytes) {  // narrowed on the wire: gathers only
+      if (g.wire == 4)
+        copy_strided(reinterpret_cast<double*>(field), reinterpret_cast<float*>(slot), cells,
+                     stride, pack);
+      else
+        copy_strided(reinterpret_cast<int*>(field), reinterpret_cast<unsigned char*>(slot), cells,
+                     stride, pack);
+    } else if (stride == 1 && !add) {
       if (pack)
         std::memcpy(slot, field, size_t(g.bytes) * cells);
       else
@@ -132,23 +172,8 @@ void move_segments(const Exec& ex, const GridView& v, const HaloSegment* seg, in
           cell = s.box.field_index(v, l);
         else if (!s.box.colour_index(v, l, s.colour, cell))
           return;
-        char* field = s.field + s.bytes * cell;
-        char* at = buf + s.offset + s.bytes * l;
-        if (s.bytes == 8) {
-          double* f = reinterpret_cast<double*>(field);
-          double* b = reinterpret_cast<double*>(at);
-          if (pack)
-            *b = *f;
-          else
-            *f = add ? *f + *b : *b;
-        } else {
-          int* f = reinterpret_cast<int*>(field);
-          int* b = reinterpret_cast<int*>(at);
-          if (pack)
-            *b = *f;
-          else
-            *f = *b;
-        }
+        move_element(s.field + s.bytes * cell, buf + s.offset + s.wire * l, s.bytes, s.wire, pack,
+                     add);
       });
 }
 
@@ -237,7 +262,7 @@ const Halo::Layout& Halo::layout(Plan plan, std::initializer_list<HaloField> fie
     bool same = l.plan == plan && l.colour == colour && l.fields.size() == fields.size();
     size_t i = 0;
     for (const HaloField& f : fields)
-      same = same && l.fields[i].first == f.data && l.fields[i].second == f.bytes, ++i;
+      same = same && l.fields[i].first == f.data && l.fields[i].second == 16 * f.bytes + f.wire, ++i;
     if (same) return l;
   }
   // A field reallocated makes a new layout; the oldest goes.
@@ -248,7 +273,7 @@ const Halo::Layout& Halo::layout(Plan plan, std::initializer_list<HaloField> fie
   l.colour = colour;
   // The colour in local indices, which every segment's slots are counted in.
   int local = colour < 0 ? -1 : (colour + parity_) & 1;
-  for (const HaloField& f : fields) l.fields.emplace_back(f.data, f.bytes);
+  for (const HaloField& f : fields) l.fields.emplace_back(f.data, 16 * f.bytes + f.wire);
   std::vector<HaloSegment> seg;
   for (int side = 0; side < 2; ++side) {
     std::vector<Index>& at = side == 0 ? l.send_at : l.recv_at;
@@ -258,9 +283,9 @@ const Halo::Layout& Halo::layout(Plan plan, std::initializer_list<HaloField> fie
       for (const HaloField& f : fields) {
         Index n = colour < 0 ? box.count() : box.colour_slots();
         if (n == 0) continue;
-        seg.push_back({l.elements[side], n, l.bytes[side], box, f.data, f.bytes, local});
+        seg.push_back({l.elements[side], n, l.bytes[side], box, f.data, f.bytes, f.wire, local});
         l.elements[side] += n;
-        l.bytes[side] += (n * f.bytes + 7) / 8 * 8;
+        l.bytes[side] += (n * f.wire + 7) / 8 * 8;
       }
     }
     at.push_back(l.bytes[side]);
@@ -285,6 +310,7 @@ void Halo::start(Plan plan, std::initializer_list<HaloField> fields, bool add, i
   comm::Timed timed(clock_.get(), comm::kHalo, false);  // finish counts the round
   const Layout& l = layout(plan, fields, colour);
   if (clock_) clock_->halo_bytes += l.bytes[0], clock_->halo_messages += Index(to.size());
+
   dev_send_.resize(l.bytes[0]);
   dev_recv_.resize(l.bytes[1]);
   move_segments(ex_, view_, l.segments.data(), l.nsend, l.elements[0], dev_send_.data(), true,
@@ -328,13 +354,14 @@ void Halo::gather(std::initializer_list<HaloField> fields) {
 
 void Halo::scatter_add(std::initializer_list<HaloField> fields) {
   for (const HaloField& f : fields)
-    if (f.bytes != 8) throw std::logic_error("Halo::scatter_add: doubles only");
+    if (f.bytes != 8 || f.wire != 8) throw std::logic_error("Halo::scatter_add: doubles only");
   round(kScatter, fields, true);
 }
 
 void Halo::scatter_add_near(std::initializer_list<HaloField> fields) {
   for (const HaloField& f : fields)
-    if (f.bytes != 8) throw std::logic_error("Halo::scatter_add_near: doubles only");
+    if (f.bytes != 8 || f.wire != 8)
+      throw std::logic_error("Halo::scatter_add_near: doubles only");
   round(kScatterNear, fields, true);
 }
 

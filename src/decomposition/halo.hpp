@@ -66,13 +66,30 @@ struct LocalBox {
   }
 };
 
-/// \brief One field of a round: its storage and the size of one element.
+/// \brief One field of a round: its storage, the size of one element, and the
+/// size it travels in (`wire`): its own, or narrower where the receiver needs
+/// no more (marks, a preconditioner's iterate).
 struct HaloField {
   char* data;
   int bytes;  // 4 (int) or 8 (double)
+  int wire;   // bytes; 1: an int mark in [0, 255]; 4 with bytes 8: a double as a float
   template <class T>
-  HaloField(Array<T>& a) : data(reinterpret_cast<char*>(a.data())), bytes(int(sizeof(T))) {
+  HaloField(Array<T>& a)
+      : data(reinterpret_cast<char*>(a.data())), bytes(int(sizeof(T))), wire(bytes) {
     static_assert(sizeof(T) == 4 || sizeof(T) == 8, "4- or 8-byte elements");
+  }
+  /// \brief Marks (ints in [0, 255]) sent as one byte each: a quarter of the bytes, the same values.
+  static HaloField marks(Array<int>& a) {
+    HaloField f(a);
+    f.wire = 1;
+    return f;
+  }
+  /// \brief Doubles sent rounded to floats: half the bytes, for what tolerates a
+  /// relative change of 6e-8 (never sums: scatter_add refuses it).
+  static HaloField single(Array<double>& a) {
+    HaloField f(a);
+    f.wire = 4;
+    return f;
   }
 };
 
@@ -83,7 +100,8 @@ struct HaloSegment {
   Index offset;  // bytes into the buffer
   LocalBox box;
   char* field;
-  int bytes;
+  int bytes;  // in the field
+  int wire;   // in the buffer (HaloField::wire)
   int colour;  // -1: every cell of the box; else the local (i + j + k) & 1 of those moved
 };
 
@@ -140,7 +158,7 @@ class Halo {
   struct Layout {
     Plan plan;
     int colour;  // -1: all cells; else the global (i + j + k) & 1 of those moved
-    std::vector<std::pair<const char*, int>> fields;  // data and element size
+    std::vector<std::pair<const char*, int>> fields;  // data, element size x 16 + wire size
     Array<HaloSegment> segments;
     std::vector<Index> send_at, recv_at;  // each neighbour's first byte, then the end
     Index elements[2] = {0, 0}, bytes[2] = {0, 0};

@@ -21,6 +21,9 @@ std::vector<Stage> build_pipeline(const Scene& scene, int ranks);
 struct StageClock {
   std::vector<double> seconds;
   std::vector<double> halo;  // of which in halo rounds (waiting for the neighbours included)
+  // What each stage's halo rounds sent from this rank: rounds and bytes
+  // (issue 44's counts, stage by stage).
+  std::vector<double> rounds, bytes;
   // The stage in which the backend's memory peak (memory::peak_bytes) was
   // last raised; "setup" while no stage has raised it.
   std::string peak_stage = "setup";

@@ -72,7 +72,9 @@ std::string stage_table(Simulation& sim, const RunSummary& s) {
   // A run that took no step (a restart of a finished run) has timed no stage:
   // every stage's row reads zero.
   std::vector<double> secs = s.clock.seconds, halo = s.clock.halo;
+  std::vector<double> rounds = s.clock.rounds, bytes = s.clock.bytes;
   secs.resize(s.stages.size(), 0.0), halo.resize(s.stages.size(), 0.0);
+  rounds.resize(s.stages.size(), 0.0), bytes.resize(s.stages.size(), 0.0);
   std::vector<double> mx(secs.size()), sum(secs.size());
   MPI_Reduce(secs.data(), mx.data(), int(mx.size()), MPI_DOUBLE, MPI_MAX, 0, sim.dec.comm);
   MPI_Reduce(secs.data(), sum.data(), int(sum.size()), MPI_DOUBLE, MPI_SUM, 0, sim.dec.comm);
@@ -120,6 +122,19 @@ std::string stage_table(Simulation& sim, const RunSummary& s) {
       if (!(hs[i] > 0)) continue;
       char part[96];
       std::snprintf(part, sizeof part, " %s %.3f", s.stages[i].name, per * hs[i] / sim.dec.size);
+      line += part;
+    }
+    t << line << "\n";
+    // What each stage sends: its rounds (the same on every rank) and the
+    // busiest rank's bytes, per step.
+    std::vector<double> bm(bytes.size());
+    MPI_Reduce(bytes.data(), bm.data(), int(bm.size()), MPI_DOUBLE, MPI_MAX, 0, sim.dec.comm);
+    line = "halo by stage (rounds, busiest rank's MB, per step):";
+    for (size_t i = 0; i < bm.size(); ++i) {
+      if (!(rounds[i] > 0)) continue;
+      char part[96];
+      std::snprintf(part, sizeof part, " %s %.1f / %.3f", s.stages[i].name, rounds[i] * steps,
+                    1e-6 * bm[i] * steps);
       line += part;
     }
     t << line << "\n";

@@ -153,9 +153,10 @@ void apply(const Fine& f, const LevelSystem& all, Array<double>& xa, double* y, 
 
 /// r = b - A x on the owned unknowns (q is scratch), without the null space
 /// of the closed box (A's columns sum to zero there, so this projects b).
+/// `deep`: x's ghost cells all filled (the solve's last), else the layer A reads.
 void true_residual(const Fine& f, const LevelSystem& all, const double* b, Array<double>& x,
-                   double* q, double* r, bool closed, Halo& halo) {
-  apply(f, all, x, q, halo, true);
+                   double* q, double* r, bool closed, Halo& halo, bool deep) {
+  apply(f, all, x, q, halo, deep);
   CellList own = f.own;
   FLOE_FOR(f.ex, own.size(), i, {
         Index l = own(i);
@@ -178,7 +179,7 @@ void build_coarse_levels(MultigridSolver::Impl& m) {
     L.list_cells(ex);
     if (m.whole.empty()) continue;
     L.unk_all.assign(L.unk);
-    L.halo.gather_faces({L.unk_all, L.c[0], L.c[1], L.c[2]});
+    L.halo.gather_faces({HaloField::marks(L.unk_all), L.c[0], L.c[1], L.c[2]});
     L.relax = LevelSystem{L.lv, L.unk_all.data(), L.diag.data(),
                           {L.c[0].data(), L.c[1].data(), L.c[2].data()}};
     if (l < m.gather) {
@@ -311,7 +312,7 @@ SolveReport MultigridSolver::solve(const CellSystem& sys, const Array<double>& r
          m.levels[0].edge_cells()};
   double *x = P.data(), *r = m.r.data(), *z = m.z.data(), *q = m.q.data();
   const double* b = rhs.data();
-  true_residual(f, all, b, P, q, r, closed, halo);
+  true_residual(f, all, b, P, q, r, closed, halo, false);
   FLOE_FOR(ex, v.count(), l, { z[l] = own[l] ? b[l] : 0.0; });
   if (closed) remove_mean(f, z);
   double bnorm = std::sqrt(dot(f, z, z));
@@ -326,7 +327,7 @@ SolveReport MultigridSolver::solve(const CellSystem& sys, const Array<double>& r
   double goal = (sys.rtol > 0 ? sys.rtol : m.settings.rtol) * bnorm, rnorm = std::sqrt(dot(f, r, r));
   rep.iterations = iterate(m, f, all, P, halo, closed, goal, rnorm);
   if (closed) remove_mean(f, x);
-  true_residual(f, all, b, P, q, r, closed, halo);  // as the PETSc path reports it
+  true_residual(f, all, b, P, q, r, closed, halo, true);  // as the PETSc path reports it
   rep.residual = std::sqrt(dot(f, r, r)) / bnorm;
   rep.converged = rnorm <= goal;
   rep.reason = rep.converged ? "CONVERGED_RTOL" : "DIVERGED_ITS";

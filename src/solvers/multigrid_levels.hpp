@@ -39,12 +39,17 @@ constexpr int kCoarsestSide = 4;
 
 /// x's ghost layer from the neighbours' boxes: one face round, whole or in two
 /// halves around the work that reads no ghost cell; of one colour where asked.
+/// The V-cycle is a preconditioner: its ghosts travel as floats (half the
+/// bytes). On the 64^3 dam break on 2 x 2 x 2 ranks, 10 steps, CG took the same
+/// iterations as with doubles and the kinetic energy agreed to 9 digits
+/// (runs/bench/NOTES.md, 2026-12-24); the CG product's round stays double.
 struct Refresh {
   Halo* halo = nullptr;
   Array<double>* x = nullptr;
   explicit operator bool() const { return halo != nullptr; }
-  void operator()(int colour = -1) const { halo->gather_faces({*x}, colour); }
-  void start(int colour) const { halo->start_faces({*x}, colour); }
+  HaloField field() const { return HaloField::single(*x); }
+  void operator()(int colour = -1) const { halo->gather_faces({field()}, colour); }
+  void start(int colour) const { halo->start_faces({field()}, colour); }
   void finish() const { halo->finish(); }
 };
 

@@ -48,6 +48,20 @@ void normalise_faces(const Exec& ex, const MacGrid& g, int a, double* u, const d
   });
 }
 
+/// coef = rho_ref / density over the whole extent from `valid` (as
+/// normalise_faces writes it with one density): what the faces' marks say,
+/// so the ghost faces' come from the gathered marks instead of a round of
+/// their own.
+void coef_from_valid(const Exec& ex, const MacGrid& g, int a, double* coef, const int* valid,
+                     double c) {
+  GridView v = g.view;
+  const int* solid = g.solid.data();
+  FLOE_FOR(ex, v.count(), l, {
+    bool wall = !has_low_cell(v, a, l) || boundary_face(v, solid, a, l);
+    coef[l] = wall ? 0.0 : (valid[l] ? c : 1.0);
+  });
+}
+
 /// The splat's targets: field f of face grid a is the a-th array of the f-th
 /// argument; the first A take an affine value (APIC).
 template <int A, class... Fields>
@@ -129,8 +143,17 @@ void p2g(Simulation& sim, double) {
   for (int a = 0; a < 3; ++a)
     normalise_faces(sim.exec, g, a, g.u[a].data(), g.weight[a].data(), g.coef[a].data(),
                     g.valid[a].data(), rho_ref, density, !sim.scene.bodies.empty() && !g.has_air());
-  sim.halo.gather({g.coef[0], g.coef[1], g.coef[2], g.u[0], g.u[1], g.u[2], g.valid[0], g.valid[1],
-                   g.valid[2]});
+  // The faces' marks travel as bytes; with one density coef follows from them.
+  if (density > 0) {
+    sim.halo.gather({g.u[0], g.u[1], g.u[2], HaloField::marks(g.valid[0]),
+                     HaloField::marks(g.valid[1]), HaloField::marks(g.valid[2])});
+    for (int a = 0; a < 3; ++a)
+      coef_from_valid(sim.exec, g, a, g.coef[a].data(), g.valid[a].data(), rho_ref / density);
+  } else {
+    sim.halo.gather({g.coef[0], g.coef[1], g.coef[2], g.u[0], g.u[1], g.u[2],
+                     HaloField::marks(g.valid[0]), HaloField::marks(g.valid[1]),
+                     HaloField::marks(g.valid[2])});
+  }
   extrapolate_faces(sim, g.u, g.valid, kGhost);
   for (int a = 0; a < 3; ++a) g.u_old[a].assign(g.u[a]);
 }
@@ -144,7 +167,8 @@ void p2g_air(Simulation& sim, double) {
   for (int a = 0; a < 3; ++a)
     normalise_faces(sim.exec, g, a, g.ua[a].data(), g.mix[a].data(), nullptr, g.valid_a[a].data(),
                     0, 0, false);
-  sim.halo.gather({g.ua[0], g.ua[1], g.ua[2], g.valid_a[0], g.valid_a[1], g.valid_a[2]});
+  sim.halo.gather({g.ua[0], g.ua[1], g.ua[2], HaloField::marks(g.valid_a[0]),
+                   HaloField::marks(g.valid_a[1]), HaloField::marks(g.valid_a[2])});
   extrapolate_faces(sim, g.ua, g.valid_a, kGhost);
   for (int a = 0; a < 3; ++a) g.ua_old[a].assign(g.ua[a]);
 }
