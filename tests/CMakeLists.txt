@@ -48,10 +48,11 @@ if(FLOE_CUDA)
 endif()
 
 # The exchanges and the decomposition on 3-D rank grids: 4 ranks (2 x 2 x 1,
-# 2 x 1 x 2, 1 x 2 x 2) and 8 (2 x 2 x 2), oversubscribed on small grids.
+# 2 x 1 x 2, 1 x 2 x 2) and 8 (2 x 2 x 2), oversubscribed on small grids; and CG on
+# the boxes of 4 and 8 ranks against one rank.
 foreach(n 4 8)
   add_test(NAME floe_${n}ranks_decomposition COMMAND ${FLOE_MPIEXEC} ${n} $<TARGET_FILE:floe_tests>
-    --gtest_filter=Halo.*:RankGrid.*:Migration.*:Balance.*:DamBreak.OneAndTwoRanksAgree*)
+    --gtest_filter=Halo.*:RankGrid.*:Migration.*:Balance.*:DamBreak.OneAndTwoRanksAgree*:DamBreak.CgOnRanks*)
   set_tests_properties(floe_${n}ranks_decomposition PROPERTIES ENVIRONMENT "${FLOE_TEST_ENV};OMP_NUM_THREADS=1")
 endforeach()
 

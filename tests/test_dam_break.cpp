@@ -38,27 +38,48 @@ TEST(DamBreak, OneAndTwoRanksAgreeAfter20Steps) {
   if (floe::test::world_size() < 2) GTEST_SKIP() << "compares a run on 2+ ranks with a 1-rank run";
   floe::Scene s = floe::test::scene_from(floe::test::dam_break_yaml(24, 16, 8));
   floe::Simulation two = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
-  std::vector<int> it2, it1;
-  floe::RunSummary r2 = steps(two, 20, &it2);
+  floe::RunSummary r2 = steps(two, 20);
   Positions p2 = collect(two);
-  double result[4] = {0, 0, 0, 0};
+  double result[3] = {0, 0, 0};
   if (floe::test::world_rank() == 0) {
     floe::Simulation one = floe::make_simulation(s, MPI_COMM_SELF, floe::test::backend());
-    floe::RunSummary r1 = steps(one, 20, &it1);
+    floe::RunSummary r1 = steps(one, 20);
     Positions p1 = collect(one);
     result[0] = max_separation(p1, p2, s.h);
     result[1] = std::abs(r1.end.filled_volume / r2.end.filled_volume - 1);
     result[2] = double(r1.end.particles - r2.end.particles);
-    // The V-cycle spans the ranks: CG takes (nearly) the iterations it takes on one.
-    for (size_t i = 0; i < it1.size() && i < it2.size(); ++i)
-      result[3] = std::max(result[3], double(std::abs(it1[i] - it2[i])));
   }
-  MPI_Bcast(result, 4, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+  MPI_Bcast(result, 3, MPI_DOUBLE, 0, MPI_COMM_WORLD);
   EXPECT_GE(result[0], 0) << "the two runs hold different particles";
   EXPECT_LT(result[0], 1e-3) << "cells apart after 20 steps";
   EXPECT_LT(result[1], 1e-4) << "relative liquid volume difference";
   EXPECT_EQ(result[2], 0);
-  EXPECT_LE(result[3], 1) << "CG iterations of a step differ from the 1-rank run's by more than 1";
+}
+
+TEST(DamBreak, CgOnRanksTakesAtMostAFifthMoreIterationsThanOnOne) {
+  FLOE_REQUIRE_BACKEND();
+  if (floe::test::world_size() < 2) GTEST_SKIP() << "compares a run on 2+ ranks with a 1-rank run";
+  // The V-cycle spans the ranks, each box smoothed on its own between two
+  // rounds (block Jacobi between the boxes): at the scene's own tolerance, on
+  // a grid whose boxes are as large as a cluster's are small, CG takes at most
+  // a fifth more iterations than on one rank (issue 44's bound, 1 to 16 ranks).
+  // The benchmark's 64^3 dam break, its first 12 steps (over 60 steps 1.11 on
+  // 8 and 16 ranks, runs/bench/NOTES.md 2026-12-24).
+  floe::Scene s = floe::load_scene(floe::test::source_dir() + "/runs/bench/dam_break_64.yaml");
+  floe::Simulation ranks = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
+  std::vector<int> it_ranks, it_one;
+  steps(ranks, 12, &it_ranks);
+  double ratio = 0;
+  if (floe::test::world_rank() == 0) {
+    floe::Simulation one = floe::make_simulation(s, MPI_COMM_SELF, floe::test::backend());
+    steps(one, 12, &it_one);
+    double a = 0, b = 0;
+    for (size_t i = 0; i < it_one.size() && i < it_ranks.size(); ++i) a += it_one[i], b += it_ranks[i];
+    ratio = a > 0 ? b / a : 0;
+  }
+  MPI_Bcast(&ratio, 1, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+  EXPECT_GT(ratio, 0);
+  EXPECT_LE(ratio, 1.2) << "CG iterations over the 1-rank run's, 12 steps";
 }
 
 TEST(DamBreak, CpuAndCudaAgreeAfter20Steps) {

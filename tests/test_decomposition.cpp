@@ -78,12 +78,10 @@ floe::Array<T> owned_field(const HaloFixture& f, double scale) {
 }
 
 /// Cells of the domain within `depth` of this rank's box (depth along at most
-/// `axes` axes at once: 1 for the face layer) that do not hold scale * field_value;
-/// with a `colour`, ghost cells of the other colour ((i + j + k) & 1) must hold -1.
-/// `expect(i, j, k, ghost)` gives what cell (i, j, k) must hold, owned or ghost.
+/// `axes` axes at once: 1 for the face layer) that do not hold what
+/// `expect(i, j, k, ghost)` says, owned or ghost (wrong_ghosts: scale * field_value).
 template <class T, class Expect>
-long wrong_cells(const HaloFixture& f, const floe::Array<T>& a, Expect expect, int depth, int axes,
-                 int colour = -1) {
+long wrong_cells(const HaloFixture& f, const floe::Array<T>& a, Expect expect, int depth, int axes) {
   std::vector<T> h = a.to_host();
   long bad = 0;
   for (floe::Index l = 0; l < f.v.count(); ++l) {
@@ -99,18 +97,16 @@ long wrong_cells(const HaloFixture& f, const floe::Array<T>& a, Expect expect, i
       out += off > 0;
     }
     if (!inside || !near || out > axes) continue;  // outside the domain nobody owns the cell
-    bool moved = colour < 0 || out == 0 || ((i + j + k) & 1) == colour;
-    if (h[l] != (moved ? expect(i, j, k, out > 0) : T(-1))) ++bad;
+    if (h[l] != expect(i, j, k, out > 0)) ++bad;
   }
   return bad;
 }
 
 template <class T>
-long wrong_ghosts(const HaloFixture& f, const floe::Array<T>& a, double scale, int depth, int axes,
-                  int colour = -1) {
+long wrong_ghosts(const HaloFixture& f, const floe::Array<T>& a, double scale, int depth, int axes) {
   return wrong_cells(
       f, a, [&](int i, int j, int k, bool) { return T(scale * field_value(i, j, k)); }, depth,
-      axes, colour);
+      axes);
 }
 
 /// For each owned cell (by storage index; 0 elsewhere), how many ranks' boxes
@@ -202,37 +198,34 @@ TEST(Halo, FaceRoundFillsTheLayerASevenPointStencilReads) {
   }
 }
 
-TEST(Halo, ColouredFaceRoundMovesThatColourOnlyOnBothPaths) {
+TEST(Halo, FaceRoundMovesTheLayerOnBothPathsWholeOrInTwoHalves) {
   FLOE_REQUIRE_BACKEND();
   // Boxes of odd and even sizes and origins (13 x 9 x 8 cells, even and uneven
-  // cuts), so rows start on either colour and some end a cell short.
+  // cuts); the round in one call and started, then finished.
   for (const floe::Int3& dims : rank_grids())
     for (bool uneven : {false, true})
-      for (int colour : {0, 1})
-        for (bool staged : {false, true}) {
-          if (uneven && std::max({dims[0], dims[1], dims[2]}) > 2) continue;
-          HaloFixture f(dims, uneven);
-          // Device memory goes to MPI directly only where MPI is CUDA-aware.
-          if (!staged && f.ex.on_device() && !floe::mpi_takes_device_memory()) continue;
-          f.halo.set_staged(staged);
-          floe::Array<double> a = owned_field<double>(f, 1.0), b = owned_field<double>(f, 2.0);
-          f.halo.gather_faces({a, b}, colour);
-          std::string what = grid_name(dims) + (uneven ? " uneven" : "") + " colour " +
-                             std::to_string(colour) + (staged ? " staged" : " direct");
-          EXPECT_EQ(wrong_ghosts(f, a, 1.0, 1, 1, colour), 0) << what;
-          EXPECT_EQ(wrong_ghosts(f, b, 2.0, 1, 1, colour), 0) << what;
-          f.halo.start_faces({a, b}, 1 - colour);  // the other colour completes the layer
-          f.halo.finish();
-          EXPECT_EQ(wrong_ghosts(f, a, 1.0, 1, 1), 0) << what << ", then the other";
-          EXPECT_EQ(wrong_ghosts(f, b, 2.0, 1, 1), 0) << what << ", then the other";
-        }
+      for (bool staged : {false, true}) {
+        if (uneven && std::max({dims[0], dims[1], dims[2]}) > 2) continue;
+        HaloFixture f(dims, uneven);
+        // Device memory goes to MPI directly only where MPI is CUDA-aware.
+        if (!staged && f.ex.on_device() && !floe::mpi_takes_device_memory()) continue;
+        f.halo.set_staged(staged);
+        floe::Array<double> a = owned_field<double>(f, 1.0), b = owned_field<double>(f, 2.0);
+        f.halo.gather_faces({a});
+        f.halo.start_faces({b});
+        f.halo.finish();
+        std::string what =
+            grid_name(dims) + (uneven ? " uneven" : "") + (staged ? " staged" : " direct");
+        EXPECT_EQ(wrong_ghosts(f, a, 1.0, 1, 1), 0) << what;
+        EXPECT_EQ(wrong_ghosts(f, b, 2.0, 1, 1), 0) << what << ", in two halves";
+      }
 }
 
 TEST(Halo, NarrowedFieldsArriveAsMarksAndFloatsOnBothPaths) {
   FLOE_REQUIRE_BACKEND();
   // Marks travel as bytes and come back the same ints; a double sent single
   // arrives rounded to the nearest float (the owner's value stays exact), in
-  // the deep round and in a coloured face round, beside a double that does not.
+  // the deep round and in a face round, beside a double that does not.
   const double scale = 1 + 1e-9;  // no owned value is a float
   auto mark = [](int i, int j, int k) { return int(field_value(i, j, k)) % 251; };
   auto exact = [&](int i, int j, int k, bool) { return scale * field_value(i, j, k); };
@@ -262,67 +255,60 @@ TEST(Halo, NarrowedFieldsArriveAsMarksAndFloatsOnBothPaths) {
           << what;
       EXPECT_EQ(wrong_cells(f, s, rounded, floe::kGhost, 3), 0) << what;
       EXPECT_EQ(wrong_cells(f, d, exact, floe::kGhost, 3), 0) << what;
-      for (int colour : {0, 1}) {
-        floe::Array<double> c = owned_field<double>(f, scale);
-        f.halo.gather_faces({floe::HaloField::single(c)}, colour);
-        EXPECT_EQ(wrong_cells(f, c, rounded, 1, 1, colour), 0) << what << " colour " << colour;
-      }
+      floe::Array<double> c = owned_field<double>(f, scale);
+      f.halo.gather_faces({floe::HaloField::single(c)});
+      EXPECT_EQ(wrong_cells(f, c, rounded, 1, 1), 0) << what << ", face round";
     }
 }
 
-TEST(Halo, ColouredRoundOfACoarseLevelKnowsItsBoxOrigin) {
+TEST(Halo, FaceRoundOfACoarseLevelFillsItsOneGhostLayer) {
   FLOE_REQUIRE_BACKEND();
   // A storage of one ghost layer whose local indices start at 0 (the solver's
-  // coarse levels): the colours are those of the global cells, given by the
-  // parity of the box's origin, which uneven cuts make odd.
+  // coarse levels), boxes at even and odd origins.
   for (const floe::Int3& dims : rank_grids())
-    for (bool uneven : {false, true})
-      for (int colour : {0, 1}) {
-        if (uneven && std::max({dims[0], dims[1], dims[2]}) > 2) continue;
-        HaloFixture f(dims, uneven);
-        floe::GridView lv{};
-        int n[3];
-        for (int a = 0; a < 3; ++a)
-          n[a] = f.v.hi[a] - f.v.lo[a], lv.hi[a] = n[a], lv.ex[a] = n[a] + 2;
-        floe::Halo h =
-            floe::Halo::faces(f.ex, f.dec, lv, 1, (f.v.lo[0] + f.v.lo[1] + f.v.lo[2]) & 1);
-        auto global = [&](floe::Index l, int g[3]) {
-          floe::Index s[3] = {l % lv.ex[0], (l / lv.ex[0]) % lv.ex[1], l / (lv.ex[0] * lv.ex[1])};
-          int outside = 0;
-          for (int a = 0; a < 3; ++a) {
-            g[a] = f.v.lo[a] + int(s[a]) - 1;
-            outside += s[a] < 1 || s[a] > n[a];
-          }
-          return outside;
-        };
-        // Each rank's own mark in the cells it does not own: a round that moved a
-        // cell of the wrong colour, or one past a row's end, would bring another's.
-        const double mark = -1.0 - f.dec.rank;
-        std::vector<double> init(size_t(lv.ex[0]) * lv.ex[1] * lv.ex[2], mark);
-        for (floe::Index l = 0; l < floe::Index(init.size()); ++l) {
-          int g[3];
-          if (global(l, g) == 0) init[l] = field_value(g[0], g[1], g[2]);
+    for (bool uneven : {false, true}) {
+      if (uneven && std::max({dims[0], dims[1], dims[2]}) > 2) continue;
+      HaloFixture f(dims, uneven);
+      floe::GridView lv{};
+      int n[3];
+      for (int a = 0; a < 3; ++a)
+        n[a] = f.v.hi[a] - f.v.lo[a], lv.hi[a] = n[a], lv.ex[a] = n[a] + 2;
+      floe::Halo h = floe::Halo::faces(f.ex, f.dec, lv, 1);
+      auto global = [&](floe::Index l, int g[3]) {
+        floe::Index s[3] = {l % lv.ex[0], (l / lv.ex[0]) % lv.ex[1], l / (lv.ex[0] * lv.ex[1])};
+        int outside = 0;
+        for (int a = 0; a < 3; ++a) {
+          g[a] = f.v.lo[a] + int(s[a]) - 1;
+          outside += s[a] < 1 || s[a] > n[a];
         }
-        floe::Array<double> a(f.ex, 0);
-        a.from_host(init);
-        h.gather_faces({a}, colour);
-        std::vector<double> got = a.to_host();
-        long bad = 0, moved = 0;
-        for (floe::Index l = 0; l < floe::Index(got.size()); ++l) {
-          int g[3];
-          int outside = global(l, g);
-          bool in_domain = true;
-          for (int a = 0; a < 3; ++a) in_domain = in_domain && g[a] >= 0 && g[a] < kCells[a];
-          bool want =
-              outside == 0 || (outside == 1 && in_domain && ((g[0] + g[1] + g[2]) & 1) == colour);
-          if (outside == 1 && want) ++moved;
-          if (got[l] != (want ? field_value(g[0], g[1], g[2]) : mark)) ++bad;
-        }
-        std::string what =
-            grid_name(dims) + (uneven ? " uneven" : "") + " colour " + std::to_string(colour);
-        EXPECT_EQ(bad, 0) << what;
-        if (f.dec.size > 1) EXPECT_GT(moved, 0) << what;
+        return outside;
+      };
+      // Each rank's own mark in the cells it does not own: a round that moved a
+      // cell past a row's end, or an edge's, would bring another's.
+      const double mark = -1.0 - f.dec.rank;
+      std::vector<double> init(size_t(lv.ex[0]) * lv.ex[1] * lv.ex[2], mark);
+      for (floe::Index l = 0; l < floe::Index(init.size()); ++l) {
+        int g[3];
+        if (global(l, g) == 0) init[l] = field_value(g[0], g[1], g[2]);
       }
+      floe::Array<double> a(f.ex, 0);
+      a.from_host(init);
+      h.gather_faces({a});
+      std::vector<double> got = a.to_host();
+      long bad = 0, moved = 0;
+      for (floe::Index l = 0; l < floe::Index(got.size()); ++l) {
+        int g[3];
+        int outside = global(l, g);
+        bool in_domain = true;
+        for (int a = 0; a < 3; ++a) in_domain = in_domain && g[a] >= 0 && g[a] < kCells[a];
+        bool want = outside == 0 || (outside == 1 && in_domain);
+        if (outside == 1 && want) ++moved;
+        if (got[l] != (want ? field_value(g[0], g[1], g[2]) : mark)) ++bad;
+      }
+      std::string what = grid_name(dims) + (uneven ? " uneven" : "");
+      EXPECT_EQ(bad, 0) << what;
+      if (f.dec.size > 1) EXPECT_GT(moved, 0) << what;
+    }
 }
 
 TEST(Halo, ScatterAddSumsEveryRanksContribution) {

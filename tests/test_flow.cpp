@@ -170,7 +170,12 @@ TEST(Flow, OneAndTwoRanksLetInAndTakeOutTheSameParticles) {
                "  - {shape: box, min: [0, 0, 0], max: [0.05, 0.1, 0.2], material: water, "
                "velocity: [0.5, 0, 0]}\n"
                "sinks: [{shape: box, min: [0.1, 0, 0], max: [0.15, 0.05, 0.2]}]\n"),
-      {"time.fps=10"});
+      // The kept-full source counts the particles in its cells, so a particle
+      // a solver's tolerance away from a cell's face changes what it lets in:
+      // the flow is made the same on both (the ranks' boxes smooth apart in
+      // the V-cycle) by solving to round-off without the density solve's
+      // loose 1e-3, and what is compared is the seeding and the draining.
+      {"time.fps=10", "pressure.rtol=1e-12"});
   floe::Simulation two = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
   floe::run(two, floe::test::unwritten(20));
   floe::test::Positions p2 = floe::test::collect(two);

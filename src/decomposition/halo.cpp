@@ -97,19 +97,16 @@ FLOE_HD inline void move_element(char* field, char* at, int bytes, int wire, boo
 }
 
 /// move_segments on the CPU: row by row, the rows spread over the threads. A
-/// row runs along the box's colour_axis (x unless the box is one cell thick in
-/// x), in the buffer's order; a coloured segment's row takes every other cell,
-/// from the first of its colour (LocalBox::colour_index gives the row's first
-/// and tells whether its last slot holds a cell). A kernel per element would
-/// find its segment and divide its index into (i, j, k) for every value: on 2
-/// ranks of the 64^3 dam break that made p2g's one scatter round 14 ms, and the
-/// smoother's coloured rounds about 3.5 ms a step.
+/// row runs along the box's row_axis (x unless the box is one cell thick in
+/// x), in the buffer's order. A kernel per element would find its segment and
+/// divide its index into (i, j, k) for every value: on 2 ranks of the 64^3 dam
+/// break that made p2g's one scatter round 14 ms.
 void move_rows_on_host(const GridView& v, const HaloSegment* seg, int nseg, char* buf, bool pack,
                        bool add) {
   std::vector<Index> first(nseg + 1, 0);  // each segment's first row among all
   for (int s = 0; s < nseg; ++s) {
     const LocalBox& b = seg[s].box;
-    int a = b.colour_axis();
+    int a = b.row_axis();
     first[s + 1] = first[s] + (b.hi[a] > b.lo[a] ? b.count() / (b.hi[a] - b.lo[a]) : 0);
   }
   const Index* f = first.data();
@@ -118,20 +115,11 @@ void move_rows_on_host(const GridView& v, const HaloSegment* seg, int nseg, char
     const HaloSegment& g = seg[s];
     const LocalBox& box = g.box;
     Index row = r - f[s];
-    int a = box.colour_axis(), n = box.hi[a] - box.lo[a];
+    int a = box.row_axis(), cells = box.hi[a] - box.lo[a];
     Index stride = a == 0 ? 1 : (a == 1 ? Index(v.ex[0]) : Index(v.ex[0]) * v.ex[1]);
-    int slots = n, cells = n;
-    Index start = 0, last = 0;
-    if (g.colour < 0) {
-      start = box.field_index(v, row * n);
-    } else {
-      slots = (n + 1) / 2;
-      if (!box.colour_index(v, row * slots, g.colour, start)) return;  // one cell, the other colour
-      cells = slots - (box.colour_index(v, row * slots + slots - 1, g.colour, last) ? 0 : 1);
-      stride *= 2;
-    }
+    Index start = box.field_index(v, row * cells);
     char* field = g.field + g.bytes * start;
-    char* slot = buf + g.offset + g.wire * (row * slots);
+    char* slot = buf + g.offset + g.wire * (row * cells);
     if (g.wire != g.bytes) {  // narrowed on the wire: gathers only
       if (g.wire == 4)
         copy_strided(reinterpret_cast<double*>(field), reinterpret_cast<float*>(slot), cells,
@@ -144,7 +132,7 @@ void move_rows_on_host(const GridView& v, const HaloSegment* seg, int nseg, char
         std::memcpy(slot, field, size_t(g.bytes) * cells);
       else
         std::memcpy(field, slot, size_t(g.bytes) * cells);
-    } else if (add) {  // scatter_add: doubles, uncoloured
+    } else if (add) {  // scatter_add: doubles
       double* to = reinterpret_cast<double*>(field);
       const double* from = reinterpret_cast<const double*>(slot);
       for (int i = 0; i < cells; ++i) to[i * stride] += from[i];
@@ -159,42 +147,33 @@ void move_rows_on_host(const GridView& v, const HaloSegment* seg, int nseg, char
 }
 
 /// Moves every element of the segments between the fields and the buffer:
-/// out (pack) or in (unpack, adding where asked: doubles only). A coloured
-/// round's elements are slots, some of them empty (LocalBox::colour_index).
+/// out (pack) or in (unpack, adding where asked: doubles only).
 void move_segments(const Exec& ex, const GridView& v, const HaloSegment* seg, int nseg,
                    Index elements, char* buf, bool pack, bool add) {
   if (!ex.on_device()) return move_rows_on_host(v, seg, nseg, buf, pack, add);
   parallel_for(
       ex, elements, FLOE_LAMBDA(Index e) {
         const HaloSegment& s = seg[segment_of(seg, nseg, e)];
-        Index l = e - s.first, cell = 0;
-        if (s.colour < 0)
-          cell = s.box.field_index(v, l);
-        else if (!s.box.colour_index(v, l, s.colour, cell))
-          return;
-        move_element(s.field + s.bytes * cell, buf + s.offset + s.wire * l, s.bytes, s.wire, pack,
-                     add);
+        Index l = e - s.first;
+        move_element(s.field + s.bytes * s.box.field_index(v, l), buf + s.offset + s.wire * l,
+                     s.bytes, s.wire, pack, add);
       });
 }
 
 }  // namespace
 
 Halo::Halo(const Exec& ex, const Decomposition& dec, const GridView& view)
-    : Halo(ex, dec, view, kGhost, view.lo[0] + view.lo[1] + view.lo[2], true) {}
+    : Halo(ex, dec, view, kGhost, true) {}
 
-Halo Halo::faces(const Exec& ex, const Decomposition& dec, const GridView& view, int ghost,
-                 int parity) {
-  return Halo(ex, dec, view, ghost, parity, false);
+Halo Halo::faces(const Exec& ex, const Decomposition& dec, const GridView& view, int ghost) {
+  return Halo(ex, dec, view, ghost, false);
 }
 
-Halo::Halo(const Exec& ex, const Decomposition& dec, const GridView& view, int ghost, int parity,
-           bool deep)
+Halo::Halo(const Exec& ex, const Decomposition& dec, const GridView& view, int ghost, bool deep)
     : ex_(ex), comm_(dec.comm), clock_(dec.clock), view_(view) {
   dev_send_.bind(ex);
   dev_recv_.bind(ex);
   staged_ = ex.on_device() && !mpi_takes_device_memory();
-  parity_ =
-      (parity - 3 * ghost) & 1;  // local cell (0, 0, 0) lies `ghost` cells before on each axis
   build(dec, ghost, deep);
 }
 
@@ -252,14 +231,21 @@ void Halo::build(const Decomposition& dec, int ghost, bool deep) {
           s.send.lo[a] = ss.lo, s.send.hi[a] = ss.hi, s.recv.lo[a] = sr.lo, s.recv.hi[a] = sr.hi;
           f.send.lo[a] = fs.lo, f.send.hi[a] = fs.hi, f.recv.lo[a] = fr.lo, f.recv.hi[a] = fr.hi;
         }
-        if (deep) gather_.push_back(g), scatter_.push_back(s), scatter_near_.push_back(near);
+        // The near gather is the near scatter turned round: the owned layer
+        // beside the face out, the ghost layer beside it in.
+        Link gn = near;
+        std::swap(gn.send, gn.recv);
+        if (deep) {
+          gather_.push_back(g), scatter_.push_back(s);
+          scatter_near_.push_back(near), gather_near_.push_back(gn);
+        }
         if (faces == 1) faces_.push_back(f);
       }
 }
 
-const Halo::Layout& Halo::layout(Plan plan, std::initializer_list<HaloField> fields, int colour) {
+const Halo::Layout& Halo::layout(Plan plan, std::initializer_list<HaloField> fields) {
   for (const Layout& l : layouts_) {
-    bool same = l.plan == plan && l.colour == colour && l.fields.size() == fields.size();
+    bool same = l.plan == plan && l.fields.size() == fields.size();
     size_t i = 0;
     for (const HaloField& f : fields)
       same = same && l.fields[i].first == f.data && l.fields[i].second == 16 * f.bytes + f.wire, ++i;
@@ -270,9 +256,6 @@ const Halo::Layout& Halo::layout(Plan plan, std::initializer_list<HaloField> fie
   const std::vector<Link>& to = links(plan);
   Layout l;
   l.plan = plan;
-  l.colour = colour;
-  // The colour in local indices, which every segment's slots are counted in.
-  int local = colour < 0 ? -1 : (colour + parity_) & 1;
   for (const HaloField& f : fields) l.fields.emplace_back(f.data, 16 * f.bytes + f.wire);
   std::vector<HaloSegment> seg;
   for (int side = 0; side < 2; ++side) {
@@ -281,9 +264,9 @@ const Halo::Layout& Halo::layout(Plan plan, std::initializer_list<HaloField> fie
       at.push_back(l.bytes[side]);
       const LocalBox& box = side == 0 ? k.send : k.recv;
       for (const HaloField& f : fields) {
-        Index n = colour < 0 ? box.count() : box.colour_slots();
+        Index n = box.count();
         if (n == 0) continue;
-        seg.push_back({l.elements[side], n, l.bytes[side], box, f.data, f.bytes, f.wire, local});
+        seg.push_back({l.elements[side], n, l.bytes[side], box, f.data, f.bytes, f.wire});
         l.elements[side] += n;
         l.bytes[side] += (n * f.wire + 7) / 8 * 8;
       }
@@ -298,17 +281,17 @@ const Halo::Layout& Halo::layout(Plan plan, std::initializer_list<HaloField> fie
   return layouts_.back();
 }
 
-void Halo::round(Plan plan, std::initializer_list<HaloField> fields, bool add, int colour) {
-  start(plan, fields, add, colour);
+void Halo::round(Plan plan, std::initializer_list<HaloField> fields, bool add) {
+  start(plan, fields, add);
   finish();
 }
 
-void Halo::start(Plan plan, std::initializer_list<HaloField> fields, bool add, int colour) {
+void Halo::start(Plan plan, std::initializer_list<HaloField> fields, bool add) {
   if (pending_) throw std::logic_error("Halo: a round started before the last one finished");
   const std::vector<Link>& to = links(plan);
   if (to.empty() || fields.size() == 0) return;
   comm::Timed timed(clock_.get(), comm::kHalo, false);  // finish counts the round
-  const Layout& l = layout(plan, fields, colour);
+  const Layout& l = layout(plan, fields);
   if (clock_) clock_->halo_bytes += l.bytes[0], clock_->halo_messages += Index(to.size());
 
   dev_send_.resize(l.bytes[0]);
@@ -365,12 +348,16 @@ void Halo::scatter_add_near(std::initializer_list<HaloField> fields) {
   round(kScatterNear, fields, true);
 }
 
-void Halo::gather_faces(std::initializer_list<HaloField> fields, int colour) {
-  round(kFaces, fields, false, colour);
+void Halo::gather_near(std::initializer_list<HaloField> fields) {
+  round(kGatherNear, fields, false);
 }
 
-void Halo::start_faces(std::initializer_list<HaloField> fields, int colour) {
-  start(kFaces, fields, false, colour);
+void Halo::gather_faces(std::initializer_list<HaloField> fields) {
+  round(kFaces, fields, false);
+}
+
+void Halo::start_faces(std::initializer_list<HaloField> fields) {
+  start(kFaces, fields, false);
 }
 
 }  // namespace floe

@@ -42,28 +42,9 @@ struct LocalBox {
         k = lo[2] + int(l / (Index(nx) * ny));
     return (Index(k) * v.ex[1] + j) * v.ex[0] + i;
   }
-  /// \brief The axis a box's cells of one colour are packed along: the first
-  /// longer than one cell (a face layer is one cell thick along its normal).
-  FLOE_HD int colour_axis() const { return hi[0] - lo[0] > 1 ? 0 : (hi[1] - lo[1] > 1 ? 1 : 2); }
-  /// \brief Slots of the box's cells of one colour: along colour_axis every
-  /// other cell of each row is one, so a row of n cells has (n + 1) / 2.
-  FLOE_HD Index colour_slots() const {
-    int a = colour_axis(), n = hi[a] - lo[a];
-    return n <= 0 ? 0 : count() / n * ((n + 1) / 2);
-  }
-  /// \brief The field index of slot l of the box's cells whose local (i + j + k) & 1
-  /// is `colour`; false for the last slot of a row whose colour holds a cell fewer.
-  FLOE_HD bool colour_index(const GridView& v, Index l, int colour, Index& at) const {
-    int a = colour_axis(), b = a == 0 ? 1 : 0, c = a == 2 ? 1 : 2;
-    int slots = (hi[a] - lo[a] + 1) / 2, nb = hi[b] - lo[b];
-    Index row = l / slots;
-    int s[3];
-    s[a] = lo[a], s[b] = lo[b] + int(row % nb), s[c] = lo[c] + int(row / nb);
-    s[a] += 2 * int(l - row * slots) + ((colour - s[0] - s[1] - s[2]) & 1);
-    if (s[a] >= hi[a]) return false;
-    at = (Index(s[2]) * v.ex[1] + s[1]) * v.ex[0] + s[0];
-    return true;
-  }
+  /// \brief The axis a box's rows are packed along: the first longer than one
+  /// cell (a face layer is one cell thick along its normal).
+  FLOE_HD int row_axis() const { return hi[0] - lo[0] > 1 ? 0 : (hi[1] - lo[1] > 1 ? 1 : 2); }
 };
 
 /// \brief One field of a round: its storage, the size of one element, and the
@@ -102,7 +83,6 @@ struct HaloSegment {
   char* field;
   int bytes;  // in the field
   int wire;   // in the buffer (HaloField::wire)
-  int colour;  // -1: every cell of the box; else the local (i + j + k) & 1 of those moved
 };
 
 class Halo {
@@ -112,10 +92,7 @@ class Halo {
   /// \brief Face rounds only, over a storage of `ghost` layers on every side
   /// (view.lo = 0, view.hi = the owned counts, view.ex = the storage's): the
   /// coarse levels of the pressure solver.
-  /// `parity`: the (i + j + k) & 1 of the box's first owned cell in the level's
-  /// global indices, so that a coloured round knows the red-black colours.
-  static Halo faces(const Exec& ex, const Decomposition& dec, const GridView& view, int ghost,
-                    int parity);
+  static Halo faces(const Exec& ex, const Decomposition& dec, const GridView& view, int ghost);
 
   /// \brief Owned values → neighbours' ghost layers (kGhost deep), every field in one round.
   void gather(std::initializer_list<HaloField> fields);
@@ -126,16 +103,18 @@ class Halo {
   /// stencil reaches one cell past the particle's, a face's the face above),
   /// for a quarter of the bytes. Deeper ghost layers must hold nothing to add.
   void scatter_add_near(std::initializer_list<HaloField> fields);
+  /// \brief The one ghost layer beside the box alone, from all 26 neighbours:
+  /// all that a trilinear sample at a particle in an owned cell reads (a cell
+  /// centre's stencil one cell past the particle's, a face's the face above).
+  void gather_near(std::initializer_list<HaloField> fields);
   /// \brief The one ghost layer across each face of the box, from the 6 face
-  /// neighbours: all that a 7-point stencil reads (one round). With a `colour`
-  /// (0 or 1, the global (i + j + k) & 1), only the cells of that colour: what
-  /// a red-black half-sweep reads of the other colour's last update (half the bytes).
-  void gather_faces(std::initializer_list<HaloField> fields, int colour = -1);
+  /// neighbours: all that a 7-point stencil reads (one round).
+  void gather_faces(std::initializer_list<HaloField> fields);
 
   /// \brief gather_faces in two halves, so that work that reads no ghost cell
   /// runs while the round travels: start packs and sends (the receives posted),
   /// finish waits and unpacks. One round in flight at a time.
-  void start_faces(std::initializer_list<HaloField> fields, int colour = -1);
+  void start_faces(std::initializer_list<HaloField> fields);
   void finish();
 
   /// \brief Staging through host memory (false: MPI reads the pack buffers).
@@ -150,31 +129,29 @@ class Halo {
     int send_tag = 0, recv_tag = 0;
     LocalBox send, recv;
   };
-  enum Plan { kGather, kScatter, kScatterNear, kFaces };
+  enum Plan { kGather, kScatter, kScatterNear, kGatherNear, kFaces };
   /// Where a round's fields go in its buffers: per neighbour, every field's
   /// box, 8-byte aligned; the send segments first, then the receive segments.
   /// Built once per plan and set of fields, and kept (on the GPU a round then
   /// starts with no upload).
   struct Layout {
     Plan plan;
-    int colour;  // -1: all cells; else the global (i + j + k) & 1 of those moved
     std::vector<std::pair<const char*, int>> fields;  // data, element size x 16 + wire size
     Array<HaloSegment> segments;
     std::vector<Index> send_at, recv_at;  // each neighbour's first byte, then the end
     Index elements[2] = {0, 0}, bytes[2] = {0, 0};
     int nsend = 0, nseg = 0;
   };
-  /// Both plans over kGhost layers (deep) or the face plan alone over `ghost`
-  /// layers; `parity` as in faces, of the box's first owned cell.
-  Halo(const Exec& ex, const Decomposition& dec, const GridView& view, int ghost, int parity,
-       bool deep);
+  /// Both plans over kGhost layers (deep) or the face plan alone over `ghost` layers.
+  Halo(const Exec& ex, const Decomposition& dec, const GridView& view, int ghost, bool deep);
   void build(const Decomposition& dec, int ghost, bool deep);
-  const Layout& layout(Plan plan, std::initializer_list<HaloField> fields, int colour);
-  void round(Plan plan, std::initializer_list<HaloField> fields, bool add, int colour = -1);
-  void start(Plan plan, std::initializer_list<HaloField> fields, bool add, int colour = -1);
+  const Layout& layout(Plan plan, std::initializer_list<HaloField> fields);
+  void round(Plan plan, std::initializer_list<HaloField> fields, bool add);
+  void start(Plan plan, std::initializer_list<HaloField> fields, bool add);
   const std::vector<Link>& links(Plan plan) const {
     if (plan == kGather) return gather_;
     if (plan == kScatter) return scatter_;
+    if (plan == kGatherNear) return gather_near_;
     return plan == kScatterNear ? scatter_near_ : faces_;
   }
 
@@ -182,9 +159,8 @@ class Halo {
   MPI_Comm comm_ = MPI_COMM_NULL;
   std::shared_ptr<comm::Clock> clock_;  // the decomposition's
   GridView view_{};
-  int parity_ = 0;  // global (i + j + k) & 1 of local cell (0, 0, 0)
   bool staged_ = false;
-  std::vector<Link> gather_, scatter_, scatter_near_, faces_;
+  std::vector<Link> gather_, scatter_, scatter_near_, gather_near_, faces_;
   std::vector<Layout> layouts_;  // the newest last; at most kLayouts
   // The round in flight between start and finish.
   const Layout* pending_ = nullptr;

@@ -73,7 +73,7 @@ MultigridSolver::Impl::Impl(const Exec& e, const GridView& view, const SolverSet
     GridView lv{};
     for (int a = 0; a < 3; ++a) lv.lo[a] = 0, lv.hi[a] = n[a], lv.ex[a] = n[a] + 2;
     L.parity = (origin[0] + origin[1] + origin[2]) & 1;
-    L.halo = Halo::faces(ex, d, lv, 1, L.parity);
+    L.halo = Halo::faces(ex, d, lv, 1);
     levels.push_back(std::move(L));
     if (total <= settings.gather_cells || widest <= kCoarsestSide) break;
   }
@@ -131,21 +131,27 @@ void apply_rows(const Exec& ex, const LevelSystem& all, const double* x, double*
   });
 }
 
-/// y = A x on the owned unknowns; the one ghost layer of x it reads is filled
-/// first (all kGhost layers where `deep`: the pressure as the stages read it).
+/// Which of x's ghost cells a product fills first: the face layer A reads,
+/// the layer beside the box with its edges and corners (what the stages read
+/// of the density solve's potential), or all kGhost layers (the pressure).
+enum class Ghosts { kFaces, kNear, kAll };
+
+/// y = A x on the owned unknowns, x's ghost cells filled first as `ghosts` says.
 /// Across ranks the rows inside the box go while the face round travels.
 void apply(const Fine& f, const LevelSystem& all, Array<double>& xa, double* y, Halo& halo,
-           bool deep = false) {
+           Ghosts ghosts = Ghosts::kFaces) {
   const double* x = xa.data();
-  if (!deep && f.dec->size > 1) {
+  if (ghosts == Ghosts::kFaces && f.dec->size > 1) {
     halo.start_faces({xa});
     apply_rows(f.ex, all, x, y, f.inner);
     halo.finish();
     apply_rows(f.ex, all, x, y, f.edge);
     return;
   }
-  if (deep)
+  if (ghosts == Ghosts::kAll)
     halo.gather({xa});
+  else if (ghosts == Ghosts::kNear)
+    halo.gather_near({xa});
   else
     halo.gather_faces({xa});
   apply_rows(f.ex, all, x, y, f.own);
@@ -153,10 +159,10 @@ void apply(const Fine& f, const LevelSystem& all, Array<double>& xa, double* y, 
 
 /// r = b - A x on the owned unknowns (q is scratch), without the null space
 /// of the closed box (A's columns sum to zero there, so this projects b).
-/// `deep`: x's ghost cells all filled (the solve's last), else the layer A reads.
+/// `ghosts` as apply's (the solve's last leaves what the stages read).
 void true_residual(const Fine& f, const LevelSystem& all, const double* b, Array<double>& x,
-                   double* q, double* r, bool closed, Halo& halo, bool deep) {
-  apply(f, all, x, q, halo, deep);
+                   double* q, double* r, bool closed, Halo& halo, Ghosts ghosts) {
+  apply(f, all, x, q, halo, ghosts);
   CellList own = f.own;
   FLOE_FOR(f.ex, own.size(), i, {
         Index l = own(i);
@@ -312,14 +318,17 @@ SolveReport MultigridSolver::solve(const CellSystem& sys, const Array<double>& r
          m.levels[0].edge_cells()};
   double *x = P.data(), *r = m.r.data(), *z = m.z.data(), *q = m.q.data();
   const double* b = rhs.data();
-  true_residual(f, all, b, P, q, r, closed, halo, false);
+  true_residual(f, all, b, P, q, r, closed, halo, Ghosts::kFaces);
   FLOE_FOR(ex, v.count(), l, { z[l] = own[l] ? b[l] : 0.0; });
   if (closed) remove_mean(f, z);
   double bnorm = std::sqrt(dot(f, z, z));
   SolveReport rep;
   if (bnorm == 0) {
     FLOE_FOR(ex, v.count(), l, { x[l] = own[l] ? 0.0 : x[l]; });
-    halo.gather({P});
+    if (sys.near_ghosts)
+      halo.gather_near({P});
+    else
+      halo.gather({P});
     rep.converged = true;
     rep.reason = "zero right-hand side";
     return rep;
@@ -327,7 +336,8 @@ SolveReport MultigridSolver::solve(const CellSystem& sys, const Array<double>& r
   double goal = (sys.rtol > 0 ? sys.rtol : m.settings.rtol) * bnorm, rnorm = std::sqrt(dot(f, r, r));
   rep.iterations = iterate(m, f, all, P, halo, closed, goal, rnorm);
   if (closed) remove_mean(f, x);
-  true_residual(f, all, b, P, q, r, closed, halo, true);  // as the PETSc path reports it
+  true_residual(f, all, b, P, q, r, closed, halo,
+                sys.near_ghosts ? Ghosts::kNear : Ghosts::kAll);  // as the PETSc path reports it
   rep.residual = std::sqrt(dot(f, r, r)) / bnorm;
   rep.converged = rnorm <= goal;
   rep.reason = rep.converged ? "CONVERGED_RTOL" : "DIVERGED_ITS";

@@ -20,8 +20,8 @@ void descend(const Exec& ex, std::vector<Level>& levels, size_t to) {
     } else {
       L.x_store.zero();
     }
-    int changed = smooth(ex, L, 0, 2 * kSmooth, true);
-    restrict_residual(ex, L, levels[l + 1], changed);
+    smooth(ex, L, 0, 2 * kSmooth, true);
+    restrict_residual(ex, L, levels[l + 1]);
   }
 }
 

@@ -56,40 +56,35 @@ std::array<std::vector<int>, 3> coarser(const std::array<std::vector<int>, 3>& c
   return out;
 }
 
-int smooth(const Exec& ex, Level& L, int first, int halves, bool from_zero) {
-  const int last = (first + halves - 1) & 1;
+void smooth(const Exec& ex, Level& L, int first, int halves, bool from_zero) {
   LevelSystem s = L.relax;
   double* x = L.x;
   const double* b = L.b;
   const int* update = L.update;
   CellList cells = L.cells();
-  if (!L.refresh && cells.size() <= kOneLaunch) {
-    stepped_for(
-        ex, cells.size(), halves, FLOE_LAMBDA(int step, Index i) {
-          Index l = cells(i);
-          if (update[l] == 1 + ((first + step) & 1)) x[l] = relaxed(s, x, b, l);
-        });
-    return last;
-  }
-  for (int it = 0; it < halves; ++it) {
-    int mark = 1 + ((first + it) & 1);
-    if (!L.refresh || (it == 0 && from_zero)) {
-      half_sweep(ex, s, x, b, update, cells, mark);
-      continue;
-    }
-    // The cells inside the box read no ghost: swept while the round travels.
-    // A cell of colour mark - 1 reads only the other colour's neighbours, all
-    // the round needs to bring (of x updated by the last half-sweep, or by the
-    // prolongation).
-    L.refresh.start(2 - mark);
-    half_sweep(ex, s, x, b, update, L.inner_cells(), mark);
+  int start = 0;
+  if (L.refresh && !from_zero) {
+    // The cells inside the box read no ghost: their first half-sweep goes
+    // while the round travels.
+    L.refresh.start();
+    half_sweep(ex, s, x, b, update, L.inner_cells(), 1 + (first & 1));
     L.refresh.finish();
-    half_sweep(ex, s, x, b, update, L.edge_cells(), mark);
+    half_sweep(ex, s, x, b, update, L.edge_cells(), 1 + (first & 1));
+    start = 1;
   }
-  return last;
+  if (cells.size() <= kOneLaunch) {
+    stepped_for(
+        ex, cells.size(), halves - start, FLOE_LAMBDA(int step, Index i) {
+          Index l = cells(i);
+          if (update[l] == 1 + ((first + start + step) & 1)) x[l] = relaxed(s, x, b, l);
+        });
+    return;
+  }
+  for (int it = start; it < halves; ++it)
+    half_sweep(ex, s, x, b, update, cells, 1 + ((first + it) & 1));
 }
 
-void restrict_residual(const Exec& ex, Level& fine, Level& coarse, int changed) {
+void restrict_residual(const Exec& ex, Level& fine, Level& coarse) {
   LevelView f = fine.lv, cv = coarse.lv;
   LevelSystem s = fine.relax;
   const int* update = fine.update;
@@ -97,7 +92,7 @@ void restrict_residual(const Exec& ex, Level& fine, Level& coarse, int changed) 
   const double* r = fine.b;
   double* b = coarse.b_store.data();
   CellList cells = coarse.cells();
-  if (fine.refresh) fine.refresh(changed);
+  if (fine.refresh) fine.refresh();
   FLOE_FOR(ex, cells.size(), c, {
         Index L = cells(c);
         int I, J, K;

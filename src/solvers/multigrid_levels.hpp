@@ -38,7 +38,7 @@ constexpr Index kOneLaunch = 2048;
 constexpr int kCoarsestSide = 4;
 
 /// x's ghost layer from the neighbours' boxes: one face round, whole or in two
-/// halves around the work that reads no ghost cell; of one colour where asked.
+/// halves around the work that reads no ghost cell.
 /// The V-cycle is a preconditioner: its ghosts travel as floats (half the
 /// bytes). On the 64^3 dam break on 2 x 2 x 2 ranks, 10 steps, CG took the same
 /// iterations as with doubles and the kinetic energy agreed to 9 digits
@@ -47,9 +47,8 @@ struct Refresh {
   Halo* halo = nullptr;
   Array<double>* x = nullptr;
   explicit operator bool() const { return halo != nullptr; }
-  HaloField field() const { return HaloField::single(*x); }
-  void operator()(int colour = -1) const { halo->gather_faces({field()}, colour); }
-  void start(int colour) const { halo->start_faces({field()}, colour); }
+  void operator()() const { halo->gather_faces({HaloField::single(*x)}); }
+  void start() const { halo->start_faces({HaloField::single(*x)}); }
   void finish() const { halo->finish(); }
 };
 
@@ -125,19 +124,19 @@ void coarsen_down(const Exec& ex, std::vector<Level>& levels);
 std::array<std::vector<int>, 3> coarser(const std::array<std::vector<int>, 3>& counts);
 
 /// Red-black Gauss-Seidel: `halves` half-sweeps, the colours alternating from
-/// `first`; on a small level that needs no exchange between them, all of them
-/// in one launch. From x = 0 everywhere, ghost cells too (`from_zero`), the
-/// first half-sweep needs no exchange: across ranks a round fewer per level.
-/// Returns the colour ((i + j + k) & 1) the last half-sweep updated: the other
-/// colour's ghost cells are current after it (brought before it, or zero).
-int smooth(const Exec& ex, Level& L, int first, int halves, bool from_zero = false);
+/// `first`; on a small level all of them in one launch. Across ranks each box
+/// sweeps its own cells with its ghost cells held (block Jacobi between the
+/// boxes, Gauss-Seidel inside them), brought once before the first half-sweep,
+/// or not at all from x = 0 everywhere, ghost cells too (`from_zero`): one
+/// round a smoothing instead of one a half-sweep. The way up mirrors the way
+/// down box by box, so the V-cycle stays symmetric.
+void smooth(const Exec& ex, Level& L, int first, int halves, bool from_zero = false);
 
 /// b of the coarse level = P^T (b - A x) of the fine: each coarse unknown sums
 /// the residuals of its unknown children, computed there (the fine residual is
 /// never stored). A coarse cell without unknown children is no unknown, and
-/// nothing reads b there. Across ranks only the `changed` colour's ghost cells
-/// are stale (the smoothing's last half-sweep): the round brings that one.
-void restrict_residual(const Exec& ex, Level& fine, Level& coarse, int changed);
+/// nothing reads b there. Across ranks x's ghost layer comes first (one round).
+void restrict_residual(const Exec& ex, Level& fine, Level& coarse);
 
 /// x of the fine level += P x of the coarse.
 void prolong_add(const Exec& ex, const Level& coarse, Level& fine);

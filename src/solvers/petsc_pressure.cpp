@@ -29,7 +29,10 @@ class PetscPressureSolver : public PressureSolver {
     std::vector<double> b = rhs.to_host(), p = P.to_host();
     SolveReport r = solver_.solve(view_, cell, diag, c, b, p, sys.closed, sys.rtol);
     P.from_host(p);
-    halo.gather({P});
+    if (sys.near_ghosts)
+      halo.gather_near({P});
+    else
+      halo.gather({P});
     return r;
   }
 

@@ -27,6 +27,10 @@ struct CellSystem {
   const std::array<Array<double>, 3>* coef;
   bool closed;  // no fixed value anywhere: P is defined up to a constant
   double rtol = 0;  // > 0: this solve's tolerance in place of the scene's
+  // P's ghost cells come back filled in the layer beside the box alone
+  // (Halo::gather_near: what a sample at a particle in an owned cell reads),
+  // not in all kGhost layers.
+  bool near_ghosts = false;
 };
 
 class PressureSolver {
@@ -34,7 +38,7 @@ class PressureSolver {
   virtual ~PressureSolver() = default;
   /// \brief Solves A P = rhs to ||rhs - A P|| <= rtol ||rhs|| (sys.rtol, or the
   /// settings') from the P given;
-  /// P's ghost cells come back filled through the halo.
+  /// P's ghost cells come back filled through the halo (sys.near_ghosts: one layer).
   virtual SolveReport solve(const CellSystem& sys, const Array<double>& rhs, Array<double>& P,
                             Halo& halo) = 0;
   /// \brief Drops what the solver reuses between steps (a preconditioner): the

@@ -2,6 +2,7 @@
 // the pressure's operator, a right-hand side from each liquid cell's
 // deviation from rest density, and the particles moved down the gradient of
 // what it solves for.
+#include <algorithm>
 #include <array>
 #include <string>
 
@@ -69,8 +70,11 @@ void project_density(Simulation& sim, double) {
   // To 1e-3 of the target's norm: 3.8 iterations a step on the default scene
   // (6.7 at the pressure's 1e-6), its filled volume the same to 0.01 % as at
   // 1e-2 and 1e-6; at 1e-2 the runs on 1 and 2 ranks part by 2.9e-3 cells in
-  // 20 steps (DamBreak.OneAndTwoRanksAgreeAfter20Steps allows 1e-3).
-  project_density_by(sim, sim.scene.flip.density_projection, 1e-3);
+  // 20 steps (DamBreak.OneAndTwoRanksAgreeAfter20Steps allows 1e-3). A scene
+  // that asks more of the pressure (pressure.rtol below 1e-6) asks as much
+  // more of this solve.
+  project_density_by(sim, sim.scene.flip.density_projection,
+                     std::min(1e-3, 1e3 * sim.scene.pressure.rtol));
 }
 
 void project_density_by(Simulation& sim, double share, double rtol) {
@@ -109,7 +113,9 @@ void project_density_by(Simulation& sim, double share, double rtol) {
   const std::array<Array<double>, 3>& op = cut_coef(sim.exec, g, coef);  // the projection's A
   assemble_cells(sim.exec, g, nullptr, op, s, closed);
   g.potential.zero();  // from 0 every step: nothing carries over to a restart
-  SolveReport r = sim.pressure->solve({&g.cell, &g.weight[0], &op, closed, rtol}, g.rhs,
+  // The shift is sampled at the particles, all in owned cells (migrated at
+  // the step's start): Q's ghosts beside the box are all it reads.
+  SolveReport r = sim.pressure->solve({&g.cell, &g.weight[0], &op, closed, rtol, true}, g.rhs,
                                       g.potential, sim.halo);
   sim.report.density_iterations = r.iterations;
   // Unlike the pressure's, this solve is a correction the step can do
