@@ -40,6 +40,11 @@ int direction_tag(int dx, int dy, int dz) {
   return 300 + (dx + 1) + 3 * (dy + 1) + 9 * (dz + 1);
 }
 
+/// What tells two HaloFields of one storage apart in a kept layout.
+int key(const HaloField& f) {
+  return 256 * int(f.centres) + 16 * f.bytes + f.wire;
+}
+
 /// The segment holding element e of a round (segments sorted by first, none empty).
 FLOE_HD inline int segment_of(const HaloSegment* s, int n, Index e) {
   int lo = 0, hi = n - 1;
@@ -206,6 +211,7 @@ void Halo::build(const Decomposition& dec, int ghost, bool deep) {
         int peer = dec.neighbour(dx, dy, dz);
         if ((dx == 0 && dy == 0 && dz == 0) || peer == MPI_PROC_NULL) continue;
         Link g, s, f, near;
+        for (int a = 0; a < 3; ++a) g.dir[a] = s.dir[a] = f.dir[a] = near.dir[a] = d[a];
         g.peer = s.peer = f.peer = near.peer = peer;
         g.send_tag = s.send_tag = f.send_tag = near.send_tag = direction_tag(dx, dy, dz);
         g.recv_tag = s.recv_tag = f.recv_tag = near.recv_tag = direction_tag(-dx, -dy, -dz);
@@ -248,7 +254,7 @@ const Halo::Layout& Halo::layout(Plan plan, std::initializer_list<HaloField> fie
     bool same = l.plan == plan && l.fields.size() == fields.size();
     size_t i = 0;
     for (const HaloField& f : fields)
-      same = same && l.fields[i].first == f.data && l.fields[i].second == 16 * f.bytes + f.wire, ++i;
+      same = same && l.fields[i].first == f.data && l.fields[i].second == key(f), ++i;
     if (same) return l;
   }
   // A field reallocated makes a new layout; the oldest goes.
@@ -256,14 +262,20 @@ const Halo::Layout& Halo::layout(Plan plan, std::initializer_list<HaloField> fie
   const std::vector<Link>& to = links(plan);
   Layout l;
   l.plan = plan;
-  for (const HaloField& f : fields) l.fields.emplace_back(f.data, 16 * f.bytes + f.wire);
+  for (const HaloField& f : fields) l.fields.emplace_back(f.data, key(f));
   std::vector<HaloSegment> seg;
   for (int side = 0; side < 2; ++side) {
     std::vector<Index>& at = side == 0 ? l.send_at : l.recv_at;
     for (const Link& k : to) {
       at.push_back(l.bytes[side]);
-      const LocalBox& box = side == 0 ? k.send : k.recv;
       for (const HaloField& f : fields) {
+        LocalBox box = side == 0 ? k.send : k.recv;
+        // A cell field's deep gather: kGhost layers to the low neighbour,
+        // whose high ghost layers they fill (the low side's count).
+        if (plan == kGather && f.centres)
+          for (int a = 0; a < 3; ++a)
+            if ((side == 0 && k.dir[a] < 0) || (side == 1 && k.dir[a] > 0))
+              box.hi[a] = box.lo[a] + kGhost;
         Index n = box.count();
         if (n == 0) continue;
         seg.push_back({l.elements[side], n, l.bytes[side], box, f.data, f.bytes, f.wire});

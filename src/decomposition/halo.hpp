@@ -54,10 +54,20 @@ struct HaloField {
   char* data;
   int bytes;  // 4 (int) or 8 (double)
   int wire;   // bytes; 1: an int mark in [0, 255]; 4 with bytes 8: a double as a float
+  bool centres = false;  // a cell-centred field: see at_centres
   template <class T>
   HaloField(Array<T>& a)
       : data(reinterpret_cast<char*>(a.data())), bytes(int(sizeof(T))), wire(bytes) {
     static_assert(sizeof(T) == 4 || sizeof(T) == 8, "4- or 8-byte elements");
+  }
+  /// \brief A cell-centred field in a deep gather: kGhost layers past the box's
+  /// high side as past its low side, not the kGhost + 1 the face grids keep there
+  /// (their extra one is the box's high face). What the stages read of a cell
+  /// field lies kGhost cells from the box at most, as of a face field kGhost faces.
+  static HaloField at_centres(Array<double>& a) {
+    HaloField f(a);
+    f.centres = true;
+    return f;
   }
   /// \brief Marks (ints in [0, 255]) sent as one byte each: a quarter of the bytes, the same values.
   static HaloField marks(Array<int>& a) {
@@ -127,6 +137,7 @@ class Halo {
   struct Link {
     int peer = MPI_PROC_NULL;
     int send_tag = 0, recv_tag = 0;
+    int dir[3] = {0, 0, 0};  // towards the peer
     LocalBox send, recv;
   };
   enum Plan { kGather, kScatter, kScatterNear, kGatherNear, kFaces };
@@ -136,7 +147,7 @@ class Halo {
   /// starts with no upload).
   struct Layout {
     Plan plan;
-    std::vector<std::pair<const char*, int>> fields;  // data, element size x 16 + wire size
+    std::vector<std::pair<const char*, int>> fields;  // data; centres x 256 + size x 16 + wire
     Array<HaloSegment> segments;
     std::vector<Index> send_at, recv_at;  // each neighbour's first byte, then the end
     Index elements[2] = {0, 0}, bytes[2] = {0, 0};

@@ -18,7 +18,7 @@ std::vector<Stage> build_pipeline(const Scene& scene, int ranks) {
   s.push_back({"p2g", "Alg. 1 l.4", p2g});
   if (scene.air >= 0) s.push_back({"p2g_air", "Sec. 3.1 (MultiFLIP)", p2g_air});
   s.push_back({"apply_forces", "Sec. 7.2.3", apply_forces});
-  s.push_back({"build_level_set", "Alg. 1 l.5", build_level_set});
+  s.push_back({"build_level_set", "Alg. 1 l.5", mark_level_set});  // p2g splats its fraction
   if (scene.flip.density_projection > 0)
     s.push_back({"project_density", "- (Kugelstadt 2021)", project_density});
   s.push_back({"project_pressure", "Sec. 3.1", project_pressure});

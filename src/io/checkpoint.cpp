@@ -125,7 +125,7 @@ void pressure_io(Simulation& sim, hid_t file, hid_t dxpl, bool write, h5::Checks
     for (int j = v.lo[1]; j < v.hi[1]; ++j)
       for (int i = v.lo[0]; i < v.hi[0]; ++i) P[v.idx(i, j, k)] = box[n++];
   sim.grid.pressure.from_host(P);
-  sim.halo.gather({sim.grid.pressure});
+  sim.halo.gather({HaloField::at_centres(sim.grid.pressure)});
 }
 
 void reset_solvers(Simulation& sim) {

@@ -19,7 +19,7 @@ void apply_cuts(Simulation& sim, const Int3& dims, const Cuts& cuts) {
   sim.dec = d;
   sim.grid = std::move(grid);
   sim.halo = Halo(sim.exec, sim.dec, sim.grid.view);
-  sim.halo.gather({sim.grid.pressure});
+  sim.halo.gather({HaloField::at_centres(sim.grid.pressure)});
   make_solvers(sim);
   build_level_set(sim, 0.0);
 }

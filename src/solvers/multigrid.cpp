@@ -149,7 +149,7 @@ void apply(const Fine& f, const LevelSystem& all, Array<double>& xa, double* y, 
     return;
   }
   if (ghosts == Ghosts::kAll)
-    halo.gather({xa});
+    halo.gather({HaloField::at_centres(xa)});
   else if (ghosts == Ghosts::kNear)
     halo.gather_near({xa});
   else
@@ -328,7 +328,7 @@ SolveReport MultigridSolver::solve(const CellSystem& sys, const Array<double>& r
     if (sys.near_ghosts)
       halo.gather_near({P});
     else
-      halo.gather({P});
+      halo.gather({HaloField::at_centres(P)});
     rep.converged = true;
     rep.reason = "zero right-hand side";
     return rep;

@@ -32,7 +32,7 @@ class PetscPressureSolver : public PressureSolver {
     if (sys.near_ghosts)
       halo.gather_near({P});
     else
-      halo.gather({P});
+      halo.gather({HaloField::at_centres(P)});
     return r;
   }
 

@@ -1,11 +1,14 @@
+// The level set (Alg. 1 line 5): the liquid particles' count at the cell
+// centres, as a fraction of a full cell; its 1/2 contour the liquid surface.
 #include "backend/for_each.hpp"
 #include "kernels/scatter.hpp"
+#include "stages/level_set.hpp"
 #include "stages/stages.hpp"
 #include "kernels/transfer_k.hpp"
 
 namespace floe {
 
-void build_level_set(Simulation& sim, double) {
+void splat_fraction(Simulation& sim) {
   MacGrid& g = sim.grid;
   GridView v = g.view;
   g.fraction.zero();
@@ -24,9 +27,13 @@ void build_level_set(Simulation& sim, double) {
                                 return true;
                               }),
                   SplatTarget<1, 1>{{{frac}}});
-  sim.halo.scatter_add({g.fraction});
+}
+
+void normalise_fraction(Simulation& sim) {
+  MacGrid& g = sim.grid;
+  GridView v = g.view;
+  double* frac = g.fraction.data();
   double inv_ppc = 1.0 / sim.scene.flip.particles_per_cell;
-  int* cell = g.cell.data();
   const int* solid = g.solid.data();
   const double* fill = g.fill.data();
   // Past an open face (the only cells outside the domain that are not solid)
@@ -41,10 +48,30 @@ void build_level_set(Simulation& sim, double) {
     }
     frac[l] = solid[l] || outside ? 0.0 : frac[l] * inv_ppc / fill[l];
   });
-  sim.halo.gather({g.fraction});
+}
+
+void mark_cells(Simulation& sim) {
+  MacGrid& g = sim.grid;
+  int* cell = g.cell.data();
+  const int* solid = g.solid.data();
+  const double* frac = g.fraction.data();
   // The liquid surface is the 1/2 contour of the fraction.
-  FLOE_FOR(sim.exec, v.count(), l,
+  FLOE_FOR(sim.exec, g.view.count(), l,
            { cell[l] = solid[l] ? kSolid : (frac[l] > 0.5 ? kLiquid : kAir); });
+}
+
+void build_level_set(Simulation& sim, double) {
+  // The particles may lie anywhere in the extent (moved since the step's
+  // migration): every ghost layer's count goes to its owner.
+  splat_fraction(sim);
+  sim.halo.scatter_add({sim.grid.fraction});
+  normalise_fraction(sim);
+  sim.halo.gather({HaloField::at_centres(sim.grid.fraction)});
+  mark_cells(sim);
+}
+
+void mark_level_set(Simulation& sim, double) {
+  mark_cells(sim);
 }
 
 }  // namespace floe

@@ -89,7 +89,10 @@ void extrapolate_faces(Simulation& sim, std::array<Array<double>, 3>& u,
                        std::array<Array<int>, 3>& valid, int layers) {
   // Layers grow over the whole extent without exchanges: a value `layers` deep
   // depends only on data within `layers` faces, and owned faces are kGhost from
-  // the edge, so they come out exact; one round then refreshes the ghosts of all three.
+  // the edge, so they come out exact; one round then refreshes the ghosts of all
+  // three, in floats (half the bytes; the owners' values stay doubles, and a
+  // ghost face's is what a particle beside the box samples and what the next
+  // projection's ghost faces start from: runs/bench/NOTES.md, 2026-12-24).
   GridView v = sim.grid.view;
   for (int a = 0; a < 3; ++a) {
     int* ok = valid[a].data();
@@ -100,7 +103,7 @@ void extrapolate_faces(Simulation& sim, std::array<Array<double>, 3>& u,
     else
       grow_layers_by_row(v, u[a].data(), ok, layers);
   }
-  sim.halo.gather({u[0], u[1], u[2]});
+  sim.halo.gather({HaloField::single(u[0]), HaloField::single(u[1]), HaloField::single(u[2])});
 }
 
 void extrapolate_velocity(Simulation& sim, double) {

@@ -1,5 +1,6 @@
 #include "backend/for_each.hpp"
 #include "kernels/scatter.hpp"
+#include "stages/level_set.hpp"
 #include "stages/stages.hpp"
 #include "kernels/faces_k.hpp"
 #include "kernels/transfer_k.hpp"
@@ -131,28 +132,37 @@ void p2g(Simulation& sim, double) {
     splat_phase_of(sim, false, g.u, g.weight);
   else
     splat_phase_of(sim, false, g.u, g.weight, g.coef);
+  // The level set's fraction from the same particles (mark_level_set marks
+  // the cells after apply_forces), moved in the faces' rounds.
+  splat_fraction(sim);
   double rho_ref = sim.materials.reference;
   // One round in, one round out: the sums of all three axes, then what the
   // normalisation made of them. The particles lie in owned cells here (they
   // migrated at the step's start), so their splats reach one ghost layer.
   if (density > 0)
-    sim.halo.scatter_add_near({g.u[0], g.u[1], g.u[2], g.weight[0], g.weight[1], g.weight[2]});
+    sim.halo.scatter_add_near(
+        {g.u[0], g.u[1], g.u[2], g.weight[0], g.weight[1], g.weight[2], g.fraction});
   else
     sim.halo.scatter_add_near({g.u[0], g.u[1], g.u[2], g.weight[0], g.weight[1], g.weight[2],
-                               g.coef[0], g.coef[1], g.coef[2]});
+                               g.coef[0], g.coef[1], g.coef[2], g.fraction});
   for (int a = 0; a < 3; ++a)
     normalise_faces(sim.exec, g, a, g.u[a].data(), g.weight[a].data(), g.coef[a].data(),
                     g.valid[a].data(), rho_ref, density, !sim.scene.bodies.empty() && !g.has_air());
+  normalise_fraction(sim);
   // The faces' marks travel as bytes; with one density coef follows from them.
+  // The velocities go as floats: a ghost face's is overwritten by the
+  // extrapolation's round below, and what it gives meanwhile is an owned
+  // face's extrapolated value beside the box (runs/bench/NOTES.md, 2026-12-24).
   if (density > 0) {
-    sim.halo.gather({g.u[0], g.u[1], g.u[2], HaloField::marks(g.valid[0]),
-                     HaloField::marks(g.valid[1]), HaloField::marks(g.valid[2])});
+    sim.halo.gather({HaloField::single(g.u[0]), HaloField::single(g.u[1]),
+                     HaloField::single(g.u[2]), HaloField::marks(g.valid[0]),
+                     HaloField::marks(g.valid[1]), HaloField::marks(g.valid[2]), HaloField::at_centres(g.fraction)});
     for (int a = 0; a < 3; ++a)
       coef_from_valid(sim.exec, g, a, g.coef[a].data(), g.valid[a].data(), rho_ref / density);
   } else {
     sim.halo.gather({g.coef[0], g.coef[1], g.coef[2], g.u[0], g.u[1], g.u[2],
                      HaloField::marks(g.valid[0]), HaloField::marks(g.valid[1]),
-                     HaloField::marks(g.valid[2])});
+                     HaloField::marks(g.valid[2]), HaloField::at_centres(g.fraction)});
   }
   extrapolate_faces(sim, g.u, g.valid, kGhost);
   for (int a = 0; a < 3; ++a) g.u_old[a].assign(g.u[a]);

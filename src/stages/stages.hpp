@@ -36,14 +36,18 @@ void drain(Simulation& sim, double dt);
 /// \brief Every few steps, puts this rank's particles in the order of their cells.
 void sort_particles(Simulation& sim, double dt);
 /// \brief Particle → MAC faces: momentum and weights, normalised, extrapolated;
-/// keeps a copy as the FLIP base u_old (Alg. 1 line 4).
+/// keeps a copy as the FLIP base u_old (Alg. 1 line 4). The liquid fraction
+/// goes with the faces, in their rounds (mark_level_set marks the cells from it).
 void p2g(Simulation& sim, double dt);
 /// \brief MultiFLIP: the air particles to the air's own face velocities (with air only).
 void p2g_air(Simulation& sim, double dt);
 /// \brief Gravity on every face that is not a wall.
 void apply_forces(Simulation& sim, double dt);
-/// \brief Liquid fraction and cell kinds from the particles (Alg. 1 line 5).
+/// \brief Liquid fraction and cell kinds from the particles, wherever in the
+/// extent they lie (Alg. 1 line 5).
 void build_level_set(Simulation& sim, double dt);
+/// \brief The step's level set: cell kinds from the fraction p2g left (Alg. 1 line 5).
+void mark_level_set(Simulation& sim, double dt);
 /// \brief Makes the face velocities divergence-free on liquid cells; ghost-fluid
 /// free surface (p = 0 at the interface), solved by the pressure solver.
 void project_pressure(Simulation& sim, double dt);
