@@ -5,9 +5,10 @@
 // once, one kernel unpacks. gather copies owned values into the neighbours'
 // ghost layers, straight to each of the up to 26 neighbours (faces, edges and
 // corners), so no axis waits for another; scatter_add adds ghost contributions
-// (after p2g) into their owners the same way. gather_faces moves the one ghost
-// layer a 7-point stencil reads, to the 6 face neighbours only (the pressure
-// solver's exchanges).
+// (after p2g) into their owners the same way; the near forms move the one
+// ghost layer beside the box alone. gather_faces moves the one ghost layer a
+// 7-point stencil reads, to the 6 face neighbours only (the pressure solver's
+// exchanges). A field may travel narrower than it is stored (HaloField).
 //
 // On the GPU the buffers go to MPI from host staging (Debian's Open MPI is not
 // CUDA-aware), or straight from device memory where the MPI library says it is

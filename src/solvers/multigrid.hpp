@@ -2,11 +2,13 @@
 // conjugate gradients preconditioned by one geometric multigrid V-cycle
 // (McAdams, Sifakis & Teran 2010), matrix-free on the rank's box. CG spans the
 // ranks through the grid's halo and an allreduce per dot product. The V-cycle
-// spans the ranks too: the Gauss-Seidel sweeps of the levels on the ranks'
-// boxes exchange their face layer before each half-sweep, and the first coarse
+// spans the ranks too: each level on the ranks' boxes is smoothed box by box
+// with its ghost layer held (block Jacobi between the boxes, red-black
+// Gauss-Seidel inside), the layer exchanged twice a cycle, and the first coarse
 // level small enough is gathered onto every rank, which runs the rest of the
-// cycle on the whole domain alike, so the preconditioner is the same operator
-// whatever the rank count.
+// cycle on the whole domain alike. CG takes up to a fifth more iterations
+// across ranks than on one, in about a third of the rounds that sweeping across the
+// boxes took (runs/bench/NOTES.md, 2026-12-24).
 #pragma once
 #include <memory>
 #include <vector>

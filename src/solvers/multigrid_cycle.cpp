@@ -14,8 +14,8 @@ void descend(const Exec& ex, std::vector<Level>& levels, size_t to) {
   for (size_t l = 0; l < to; ++l) {
     Level& L = levels[l];
     if (l == 0) {
-      // z, ghost cells too: the neighbours' start at 0 as well, so the
-      // first half-sweep reads the right ghosts without an exchange.
+      // z, ghost cells too: the neighbours' start at 0 as well, so the way
+      // down's sweeps hold the right ghosts (zero) without an exchange.
       FLOE_FOR(ex, L.unk.size(), i, { x0[i] = 0; });
     } else {
       L.x_store.zero();

@@ -59,10 +59,9 @@ struct Level {
   Array<double> x_store, b_store;
   LevelSystem sys{};  // the level's own block: what the coarser level is built from
   // What the smoother and the residual read (`relax`) and which cells they
-  // update, with their colour (`update`): the level's own block, except on
-  // level 0 across ranks, where they read the neighbours' unknowns too and
-  // `refresh` fills x's ghost cells before each half-sweep, so the sweeps are
-  // one red-black Gauss-Seidel over all ranks.
+  // update, with their colour (`update`): the level's own block, except across
+  // ranks, where they read the neighbours' unknowns too and `refresh` fills x's
+  // ghost cells before a smoothing and before the restriction (smooth).
   LevelSystem relax{};
   const int* update = nullptr;
   // The `update` cells in storage order; a half-sweep runs over all of them and
@@ -70,12 +69,13 @@ struct Level {
   // read once per loop).
   Array<int> all;
   // Across ranks, the same cells apart: those on the box's outer layer, which
-  // read ghost cells, and the rest, swept while the refresh travels.
+  // read ghost cells, and the rest, whose first half-sweep goes while the
+  // refresh travels.
   Array<int> inner, edge;
   Refresh refresh;
   // Coarse levels spread over ranks: the unknowns with the neighbours' ghost
   // layer (what relax reads), the exchange of that layer, and the parity of
-  // the box's global origin (the colours alternate across ranks).
+  // the box's global origin (the colours are the global cells', as on one rank).
   Array<int> unk_all;
   Halo halo;
   int parity = 0;
