@@ -94,28 +94,13 @@ struct ColliderField {
   }
 };
 
-/// \brief A moving obstacle's pose for kernels: x -> R (x - pivot) + pivot + offset.
-struct RigidPose {
-  double R[9], pivot[3], offset[3];
-  FLOE_HD void apply(const double x[3], double out[3]) const {
-    double d[3] = {x[0] - pivot[0], x[1] - pivot[1], x[2] - pivot[2]};
-    for (int r = 0; r < 3; ++r)
-      out[r] = R[3 * r] * d[0] + R[3 * r + 1] * d[1] + R[3 * r + 2] * d[2] + pivot[r] + offset[r];
-  }
-  FLOE_HD void undo(const double x[3], double out[3]) const {
-    double d[3] = {x[0] - pivot[0] - offset[0], x[1] - pivot[1] - offset[1],
-                   x[2] - pivot[2] - offset[2]};
-    for (int r = 0; r < 3; ++r) out[r] = R[r] * d[0] + R[3 + r] * d[1] + R[6 + r] * d[2] + pivot[r];
-  }
-};
-
 /// \brief The mesh obstacles' velocity over a step, where a particle meets
 /// them: the nearest one's to each cell (MacGrid::mover), its poses at the
 /// step's start and end (T[2k], T[2k + 1]; move_obstacles put it at the end).
 /// Without moving obstacles (mover null) every velocity is 0.
 struct ColliderMotion {
   const int* mover = nullptr;
-  const RigidPose* T = nullptr;
+  const Pose* T = nullptr;
   double inv_dt = 0;
   GridView v;
 
@@ -136,14 +121,6 @@ struct ColliderMotion {
     for (int a = 0; a < 3; ++a) u[a] = (q[a] - xs[a]) * inv_dt;
   }
 };
-
-/// \brief A scene's Pose in the form kernels take.
-inline RigidPose rigid_pose(const Pose& p) {
-  RigidPose r;
-  for (int i = 0; i < 9; ++i) r.R[i] = p.R[i];
-  for (int a = 0; a < 3; ++a) r.pivot[a] = p.pivot[a], r.offset[a] = p.offset[a];
-  return r;
-}
 
 /// \brief The domain: walls at 0 and size, a hair inside (eps) so every
 /// stencil stays in the grid, and the static obstacles. An open face

@@ -46,20 +46,6 @@ Vec3 Shape::middle() const {
   return {0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2])};
 }
 
-Vec3 Pose::apply(const Vec3& x) const {
-  Vec3 d{x[0] - pivot[0], x[1] - pivot[1], x[2] - pivot[2]}, out;
-  for (int r = 0; r < 3; ++r)
-    out[r] = R[3 * r] * d[0] + R[3 * r + 1] * d[1] + R[3 * r + 2] * d[2] + pivot[r] + offset[r];
-  return out;
-}
-
-Vec3 Pose::undo(const Vec3& x) const {
-  Vec3 d{x[0] - pivot[0] - offset[0], x[1] - pivot[1] - offset[1], x[2] - pivot[2] - offset[2]}, out;
-  for (int r = 0; r < 3; ++r)  // R^T: R is a rotation
-    out[r] = R[r] * d[0] + R[3 + r] * d[1] + R[6 + r] * d[2] + pivot[r];
-  return out;
-}
-
 namespace {
 using Quat = std::array<double, 4>;  // w, x, y, z
 
@@ -122,12 +108,12 @@ Pose Motion::at(double t) const {
       break;
     case Kind::spin: {
       double w = std::sqrt(spin[0] * spin[0] + spin[1] * spin[1] + spin[2] * spin[2]);
-      p.pivot = pivot;
+      for (int a = 0; a < 3; ++a) p.pivot[a] = pivot[a];
       if (w > 0) to_matrix(about({spin[0] / w, spin[1] / w, spin[2] / w}, w * t), p.R);
       break;
     }
     case Kind::keyframes: {
-      p.pivot = centre;
+      for (int a = 0; a < 3; ++a) p.pivot[a] = centre[a];
       size_t i = 0;
       while (i + 1 < keys.size() && keys[i + 1].time <= t) ++i;
       const Key& a = keys[i];

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "backend/exec.hpp"
+
 namespace floe {
 
 using Vec3 = std::array<double, 3>;
@@ -80,13 +82,32 @@ struct Shape {
   Vec3 middle() const;
 };
 
-/// \brief Where a moving obstacle is at a time: x -> R (x - pivot) + pivot + offset.
+/// \brief Where a moving obstacle is at a time: x -> R (x - pivot) + pivot + offset,
+/// on the host and in kernels alike.
 struct Pose {
   double R[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};  // row-major
-  Vec3 pivot{}, offset{};
-  Vec3 apply(const Vec3& x) const;
-  /// The point that apply takes to x.
-  Vec3 undo(const Vec3& x) const;
+  double pivot[3] = {0, 0, 0}, offset[3] = {0, 0, 0};
+  FLOE_HD void apply(const double x[3], double out[3]) const {
+    double d[3] = {x[0] - pivot[0], x[1] - pivot[1], x[2] - pivot[2]};
+    for (int r = 0; r < 3; ++r)
+      out[r] = R[3 * r] * d[0] + R[3 * r + 1] * d[1] + R[3 * r + 2] * d[2] + pivot[r] + offset[r];
+  }
+  /// The point that apply takes to x (R^T: R is a rotation).
+  FLOE_HD void undo(const double x[3], double out[3]) const {
+    double d[3] = {x[0] - pivot[0] - offset[0], x[1] - pivot[1] - offset[1],
+                   x[2] - pivot[2] - offset[2]};
+    for (int r = 0; r < 3; ++r) out[r] = R[r] * d[0] + R[3 + r] * d[1] + R[6 + r] * d[2] + pivot[r];
+  }
+  Vec3 apply(const Vec3& x) const {
+    Vec3 out;
+    apply(x.data(), out.data());
+    return out;
+  }
+  Vec3 undo(const Vec3& x) const {
+    Vec3 out;
+    undo(x.data(), out.data());
+    return out;
+  }
 };
 
 /// \brief A mesh obstacle's motion (its `motion` key): none, a constant

@@ -16,14 +16,14 @@ namespace floe {
 
 ObstacleMotion obstacle_motion(const Simulation& sim, double dt) {
   const Scene& s = sim.scene;
-  ObstacleMotion m{Array<RigidPose>(sim.exec, 0), ColliderMotion{}};
+  ObstacleMotion m{Array<Pose>(sim.exec, 0), ColliderMotion{}};
   if (!s.obstacles_move()) return m;
   // Each obstacle's pose at the step's start and end (a still one's twice the same).
   int n = int(s.colliders.size());
-  std::vector<RigidPose> table(2 * n);
+  std::vector<Pose> table(2 * n);
   for (int i = 0; i < n; ++i) {
-    table[2 * i] = rigid_pose(s.colliders[i].motion.at(sim.time));
-    table[2 * i + 1] = rigid_pose(s.colliders[i].motion.at(sim.time + dt));
+    table[2 * i] = s.colliders[i].motion.at(sim.time);
+    table[2 * i + 1] = s.colliders[i].motion.at(sim.time + dt);
   }
   m.poses.from_host(table);
   m.at = ColliderMotion{sim.grid.mover.data(), m.poses.data(), 1.0 / dt, sim.grid.view};
@@ -35,7 +35,7 @@ void move_obstacles(Simulation& sim, double dt) {
   MacGrid& g = sim.grid;
   place_obstacles(sim.exec, s, g, sim.time + dt);
   ObstacleMotion motion = obstacle_motion(sim, dt);
-  const RigidPose* T = motion.poses.data();
+  const Pose* T = motion.poses.data();
   GridView v = g.view;
   const int* solid = g.solid.data();
   const int* mover = g.mover.data();

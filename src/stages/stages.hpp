@@ -24,7 +24,7 @@ void move_obstacles(Simulation& sim, double dt);
 /// on the backend, and with it what a particle meets them at: their velocity
 /// over the step (the contact passes, move_obstacles). Null where none moves.
 struct ObstacleMotion {
-  Array<RigidPose> poses;
+  Array<Pose> poses;
   ColliderMotion at;
 };
 ObstacleMotion obstacle_motion(const Simulation& sim, double dt);

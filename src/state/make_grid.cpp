@@ -119,7 +119,7 @@ void mark_colliders(const Exec& ex, const Scene& scene, MacGrid& g, double time)
     int* mover = g.mover.data();
     const double* rest = g.rest_phi.data();
     for (const RestField& f : g.rest_field) {
-      RigidPose pose = rigid_pose(scene.colliders[f.collider].motion.at(time));
+      const Pose pose = scene.colliders[f.collider].motion.at(time);
       const RestField rf = f;
       double far = kBand * v.h;
       FLOE_FOR(ex, v.count(), l, {

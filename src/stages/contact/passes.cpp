@@ -140,7 +140,7 @@ ContactSums contact_pass(Simulation& sim, Pass pass) {
   ObstacleList obs = box.obs;
   ColliderField col = pass.walls ? box.col : ColliderField{};  // the mesh obstacles
   ObstacleMotion motion = pass.dt > 0 ? obstacle_motion(sim, pass.dt)
-                                       : ObstacleMotion{Array<RigidPose>(sim.exec, 0), {}};
+                                       : ObstacleMotion{Array<Pose>(sim.exec, 0), {}};
   ColliderMotion cm = motion.at;
   double top[3] = {box.hi[0], box.hi[1], box.hi[2]};
   Array<int> rigid = on_backend(sim, rigid_bodies(sim));
