@@ -43,6 +43,28 @@ struct ObstacleList {
 
 /// \brief The static meshes' signed distance at the cell centres
 /// (MacGrid::collider, negative inside); phi is null in a scene without them.
+/// \brief The trilinear blend of the 8 values about a point: the corner
+/// (i, j, k) of the cell at `base` lies at base + i s[0] + j s[1] + k s[2], the
+/// point `f` of the way across on each axis; with `grad` (spacing h) its gradient.
+FLOE_HD inline double trilinear(const double* phi, Index base, const Index s[3], const double f[3],
+                                double* grad = nullptr, double h = 1) {
+  double d = 0;
+  if (grad) grad[0] = grad[1] = grad[2] = 0;
+  for (int c = 0; c < 8; ++c) {
+    int o[3] = {c & 1, (c >> 1) & 1, (c >> 2) & 1};
+    double w[3], dw[3];
+    for (int a = 0; a < 3; ++a) w[a] = o[a] ? f[a] : 1 - f[a], dw[a] = o[a] ? 1 : -1;
+    double val = phi[base + o[0] * s[0] + o[1] * s[1] + o[2] * s[2]];
+    d += w[0] * w[1] * w[2] * val;
+    if (grad) {
+      grad[0] += dw[0] * w[1] * w[2] * val / h;
+      grad[1] += w[0] * dw[1] * w[2] * val / h;
+      grad[2] += w[0] * w[1] * dw[2] * val / h;
+    }
+  }
+  return d;
+}
+
 struct ColliderField {
   const double* phi = nullptr;
   GridView v;
@@ -59,20 +81,8 @@ struct ColliderField {
       if (b[a] < lo) b[a] = lo, f[a] = 0;
       if (b[a] > hi) b[a] = hi, f[a] = 1;
     }
-    Index base = v.idx(b[0], b[1], b[2]);
-    double d = 0;
-    grad[0] = grad[1] = grad[2] = 0;
-    for (int c = 0; c < 8; ++c) {
-      int o[3] = {c & 1, (c >> 1) & 1, (c >> 2) & 1};
-      double w[3], dw[3];
-      for (int a = 0; a < 3; ++a) w[a] = o[a] ? f[a] : 1 - f[a], dw[a] = o[a] ? 1 : -1;
-      double val = phi[base + o[0] * v.stride(0) + o[1] * v.stride(1) + o[2] * v.stride(2)];
-      d += w[0] * w[1] * w[2] * val;
-      grad[0] += dw[0] * w[1] * w[2] * val / v.h;
-      grad[1] += w[0] * dw[1] * w[2] * val / v.h;
-      grad[2] += w[0] * w[1] * dw[2] * val / v.h;
-    }
-    return d;
+    const Index s[3] = {v.stride(0), v.stride(1), v.stride(2)};
+    return trilinear(phi, v.idx(b[0], b[1], b[2]), s, f, grad, v.h);
   }
   /// \brief Moves p out of the meshes along the distance's gradient to
   /// `margin` outside (a twentieth of a cell unless told; Newton steps: the

@@ -135,13 +135,8 @@ void mark_colliders(const Exec& ex, const Scene& scene, MacGrid& g, double time)
           t[a] = s - b[a];
           if (b[a] < 0 || b[a] + 1 >= rf.n[a]) return;  // past its lattice: far outside it
         }
-        double d = 0;
-        for (int k = 0; k < 8; ++k) {
-          int o[3] = {k & 1, (k >> 1) & 1, (k >> 2) & 1};
-          double w = (o[0] ? t[0] : 1 - t[0]) * (o[1] ? t[1] : 1 - t[1]) * (o[2] ? t[2] : 1 - t[2]);
-          Index at = rf.offset + (Index(b[2] + o[2]) * rf.n[1] + (b[1] + o[1])) * rf.n[0] + (b[0] + o[0]);
-          d += w * rest[at];
-        }
+        const Index s[3] = {1, Index(rf.n[0]), Index(rf.n[0]) * rf.n[1]};
+        double d = trilinear(rest, rf.offset + (Index(b[2]) * rf.n[1] + b[1]) * rf.n[0] + b[0], s, t);
         if (d < far && d < phi[l]) phi[l] = d, mover[l] = rf.collider;
       });
     }
