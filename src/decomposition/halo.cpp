@@ -305,7 +305,6 @@ void Halo::start(Plan plan, std::initializer_list<HaloField> fields, bool add) {
   comm::Timed timed(clock_.get(), comm::kHalo, false);  // finish counts the round
   const Layout& l = layout(plan, fields);
   if (clock_) clock_->halo_bytes += l.bytes[0], clock_->halo_messages += Index(to.size());
-
   dev_send_.resize(l.bytes[0]);
   dev_recv_.resize(l.bytes[1]);
   move_segments(ex_, view_, l.segments.data(), l.nsend, l.elements[0], dev_send_.data(), true,

@@ -57,18 +57,18 @@ void run_substep(Simulation& sim, const std::vector<Stage>& stages, double dt, S
   clock.halo.resize(stages.size(), 0.0);
   clock.rounds.resize(stages.size(), 0.0);
   clock.bytes.resize(stages.size(), 0.0);
-  const comm::Clock& comm = *sim.dec.clock;
+  const comm::Clock& sent = *sim.dec.clock;
   for (size_t i = 0; i < stages.size(); ++i) {
-    double t0 = MPI_Wtime(), h0 = comm.seconds[comm::kHalo];
-    long long r0 = comm.calls[comm::kHalo], b0 = comm.halo_bytes;
+    double t0 = MPI_Wtime(), h0 = sent.seconds[comm::kHalo];
+    long long r0 = sent.calls[comm::kHalo], b0 = sent.halo_bytes;
     std::size_t peak = memory::peak_bytes(sim.exec.backend);
     stages[i].run(sim, dt);
     synchronize(sim.exec);
     if (memory::peak_bytes(sim.exec.backend) > peak) clock.peak_stage = stages[i].name;
     clock.seconds[i] += MPI_Wtime() - t0;
-    clock.halo[i] += comm.seconds[comm::kHalo] - h0;
-    clock.rounds[i] += double(comm.calls[comm::kHalo] - r0);
-    clock.bytes[i] += double(comm.halo_bytes - b0);
+    clock.halo[i] += sent.seconds[comm::kHalo] - h0;
+    clock.rounds[i] += double(sent.calls[comm::kHalo] - r0);
+    clock.bytes[i] += double(sent.halo_bytes - b0);
   }
   sim.time += dt;
   sim.report.dt = dt;

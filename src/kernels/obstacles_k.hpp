@@ -41,8 +41,6 @@ struct ObstacleList {
   }
 };
 
-/// \brief The static meshes' signed distance at the cell centres
-/// (MacGrid::collider, negative inside); phi is null in a scene without them.
 /// \brief The trilinear blend of the 8 values about a point: the corner
 /// (i, j, k) of the cell at `base` lies at base + i s[0] + j s[1] + k s[2], the
 /// point `f` of the way across on each axis; with `grad` (spacing h) its gradient.
@@ -65,6 +63,8 @@ FLOE_HD inline double trilinear(const double* phi, Index base, const Index s[3],
   return d;
 }
 
+/// \brief The static meshes' signed distance at the cell centres
+/// (MacGrid::collider, negative inside); phi is null in a scene without them.
 struct ColliderField {
   const double* phi = nullptr;
   GridView v;

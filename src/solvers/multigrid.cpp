@@ -325,10 +325,7 @@ SolveReport MultigridSolver::solve(const CellSystem& sys, const Array<double>& r
   SolveReport rep;
   if (bnorm == 0) {
     FLOE_FOR(ex, v.count(), l, { x[l] = own[l] ? 0.0 : x[l]; });
-    if (sys.near_ghosts)
-      halo.gather_near({P});
-    else
-      halo.gather({HaloField::at_centres(P)});
+    fill_solution_ghosts(sys, P, halo);
     rep.converged = true;
     rep.reason = "zero right-hand side";
     return rep;

@@ -29,10 +29,7 @@ class PetscPressureSolver : public PressureSolver {
     std::vector<double> b = rhs.to_host(), p = P.to_host();
     SolveReport r = solver_.solve(view_, cell, diag, c, b, p, sys.closed, sys.rtol);
     P.from_host(p);
-    if (sys.near_ghosts)
-      halo.gather_near({P});
-    else
-      halo.gather({HaloField::at_centres(P)});
+    fill_solution_ghosts(sys, P, halo);
     return r;
   }
 
@@ -44,6 +41,13 @@ class PetscPressureSolver : public PressureSolver {
 };
 
 }  // namespace
+
+void fill_solution_ghosts(const CellSystem& sys, Array<double>& P, Halo& halo) {
+  if (sys.near_ghosts)
+    halo.gather_near({P});
+  else
+    halo.gather({HaloField::at_centres(P)});
+}
 
 std::unique_ptr<PressureSolver> make_pressure_solver(const Exec& ex, const GridView& v,
                                                      const SolverSettings& s,

@@ -46,6 +46,10 @@ class PressureSolver {
   virtual void reset() {}
 };
 
+/// \brief P's ghost cells as the stages read them, in one round: the layer
+/// beside the box (sys.near_ghosts) or all kGhost layers.
+void fill_solution_ghosts(const CellSystem& sys, Array<double>& P, Halo& halo);
+
 /// \brief The scene's pressure solver (`pressure.solver`) on this rank's box.
 std::unique_ptr<PressureSolver> make_pressure_solver(const Exec& ex, const GridView& v,
                                                      const SolverSettings& s,

@@ -156,7 +156,8 @@ void p2g(Simulation& sim, double) {
   if (density > 0) {
     sim.halo.gather({HaloField::single(g.u[0]), HaloField::single(g.u[1]),
                      HaloField::single(g.u[2]), HaloField::marks(g.valid[0]),
-                     HaloField::marks(g.valid[1]), HaloField::marks(g.valid[2]), HaloField::at_centres(g.fraction)});
+                     HaloField::marks(g.valid[1]), HaloField::marks(g.valid[2]),
+                     HaloField::at_centres(g.fraction)});
     for (int a = 0; a < 3; ++a)
       coef_from_valid(sim.exec, g, a, g.coef[a].data(), g.valid[a].data(), rho_ref / density);
   } else {

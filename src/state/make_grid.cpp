@@ -136,7 +136,8 @@ void mark_colliders(const Exec& ex, const Scene& scene, MacGrid& g, double time)
           if (b[a] < 0 || b[a] + 1 >= rf.n[a]) return;  // past its lattice: far outside it
         }
         const Index s[3] = {1, Index(rf.n[0]), Index(rf.n[0]) * rf.n[1]};
-        double d = trilinear(rest, rf.offset + (Index(b[2]) * rf.n[1] + b[1]) * rf.n[0] + b[0], s, t);
+        Index base = rf.offset + (Index(b[2]) * rf.n[1] + b[1]) * rf.n[0] + b[0];
+        double d = trilinear(rest, base, s, t);
         if (d < far && d < phi[l]) phi[l] = d, mover[l] = rf.collider;
       });
     }
