@@ -210,21 +210,23 @@ TEST(Bodies, NoWaterEndsInsideTheWallOfTheThinPipe) {
   EXPECT_GT(sim.time, 0.49);
 }
 
-class SpinAlone : public testing::TestWithParam<std::string> {};
+class SpinAlone : public testing::TestWithParam<std::pair<std::string, std::string>> {};
 
-TEST_P(SpinAlone, ARigidBodyAloneKeepsItsSpinWithApic) {
+TEST_P(SpinAlone, ABodyAloneKeepsItsSpinWithApic) {
   FLOE_REQUIRE_BACKEND();
-  // A rigid box turning once a second in zero gravity, nothing else in the tank,
-  // over one turn at 32 cells: nothing acts on it, so its angular momentum and
+  // A box turning once a second in zero gravity, nothing else in the tank, over
+  // one turn at 32 cells: nothing acts on it, so its angular momentum and
   // kinetic energy stay. With APIC the particles carry the body's motion to the
-  // grid and back (the faces between air cells keep the particles' velocity), and
-  // a rigid body's particles move with its matched motion: kept to 1e-3 with each
-  // constraint, where FLIP with the paper's Eq. 16 keeps 0.46 of L
-  // (docs/validation.md).
+  // grid and back (the faces between air cells keep the particles' velocity); a
+  // rigid body's particles move with its matched motion (kept to 1e-3 with each
+  // constraint), a soft one's by Eq. 16 in the frame turning with it (beta 0.5:
+  // it deforms halfway; within 1 % a turn, the 5 % over 5 turns issue 42 asks),
+  // where FLIP with the paper's Eq. 16 keeps 0.46 of L (docs/validation.md).
+  const std::string mode = GetParam().first, constraint = GetParam().second;
   floe::Scene s = floe::test::scene_from(
       "domain: {size: [1, 1, 1], cell_size: 0.03125}\ngravity: [0, 0, 0]\n"
-      "materials: {steel: {density: 2000, mode: rigid, alpha: 1.0, constraint: " +
-      GetParam() +
+      "materials: {steel: {density: 2000, mode: " + mode + ", alpha: 1.0, beta: 0.5, constraint: " +
+      constraint +
       "}}\n"
       "bodies: [{shape: box, material: steel, min: [0.3, 0.35, 0.4], max: [0.7, 0.65, 0.6],\n"
       "          spin: [0, 0, 6.283185307179586]}]\n"
@@ -236,9 +238,15 @@ TEST_P(SpinAlone, ARigidBodyAloneKeepsItsSpinWithApic) {
   std::vector<double> first = floe::body_motion(sim);
   while (sim.time < 1.0 - 1e-9) floe::run_substep(sim, stages, floe::choose_dt(sim, 1.0), clock);
   std::vector<double> last = floe::body_motion(sim);
-  EXPECT_NEAR(last[2] / first[2], 1.0, 1e-3) << "L_z after one turn";
-  EXPECT_NEAR(last[3] / first[3], 1.0, 1e-3) << "kinetic energy after one turn";
+  double within = mode == "rigid" ? 1e-3 : 1e-2;
+  EXPECT_NEAR(last[2] / first[2], 1.0, within) << "L_z after one turn";
+  EXPECT_NEAR(last[3] / first[3], 1.0, within) << "kinetic energy after one turn";
 }
 
 INSTANTIATE_TEST_SUITE_P(Bodies, SpinAlone,
-                         testing::Values("shape_matching", "macklin", "rigid_fluid"));
+                         testing::Values(std::make_pair("rigid", "shape_matching"),
+                                         std::make_pair("rigid", "macklin"),
+                                         std::make_pair("rigid", "rigid_fluid"),
+                                         std::make_pair("linear", "shape_matching"),
+                                         std::make_pair("quadratic", "shape_matching")),
+                         [](const auto& info) { return info.param.first + "_" + info.param.second; });

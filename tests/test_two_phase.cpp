@@ -139,23 +139,28 @@ TEST(TwoPhase, AirBubbleRises) {
 
 TEST(TwoPhase, OilDropFloatsAndSeparatesFromWater) {
   FLOE_REQUIRE_BACKEND();
-  floe::Scene s = validation("oil_drop.yaml");
-  floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
-  ByMaterial start = by_material(sim);
-  floe::RunOptions opt = floe::test::unwritten();
-  floe::run(sim, opt);  // 2 s
-  int water = s.material_index("water"), oil = s.material_index("oil");
-  ByMaterial end = by_material(sim);
-  double oil_y = end.height[oil] / end.count[oil], water_y = end.height[water] / end.count[water];
-  EXPECT_GT(oil_y, water_y) << "oil centre " << oil_y << " m, water " << water_y << " m";
-  double under = oil_under_water(sim, water, oil);
-  EXPECT_LT(under, 0.05);
-  if (floe::test::world_rank() == 0)
-    std::printf("oil centre %.4f m, water %.4f m, oil under water %.4f, released %lld\n", oil_y,
-                water_y, under, sim.report.released);
-  EXPECT_GT(sim.report.released, 0);
-  // Alg. 2 moves particles but never creates or removes them.
-  EXPECT_EQ(end.count, start.count);
+  // With either transfer. FLIP's noise strays oil particles past the release
+  // distance, which Alg. 2 brings back: the release is asserted there. APIC
+  // keeps the drop whole (none released, measured), so it asserts the rest.
+  for (const char* transfer : {"apic", "flip"}) {
+    floe::Scene s = validation("oil_drop.yaml", {std::string("flip.transfer=") + transfer});
+    floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
+    ByMaterial start = by_material(sim);
+    floe::RunOptions opt = floe::test::unwritten();
+    floe::run(sim, opt);  // 2 s
+    int water = s.material_index("water"), oil = s.material_index("oil");
+    ByMaterial end = by_material(sim);
+    double oil_y = end.height[oil] / end.count[oil], water_y = end.height[water] / end.count[water];
+    EXPECT_GT(oil_y, water_y) << transfer << ": oil centre " << oil_y << " m, water " << water_y;
+    double under = oil_under_water(sim, water, oil);
+    EXPECT_LT(under, 0.05) << transfer;
+    if (floe::test::world_rank() == 0)
+      std::printf("%s: oil centre %.4f m, water %.4f m, oil under water %.4f, released %lld\n",
+                  transfer, oil_y, water_y, under, sim.report.released);
+    if (std::string(transfer) == "flip") EXPECT_GT(sim.report.released, 0);
+    // Alg. 2 moves particles but never creates or removes them.
+    EXPECT_EQ(end.count, start.count) << transfer;
+  }
 }
 
 TEST(TwoPhase, ConservativeReleaseLeavesParticlesWhereTheyAre) {

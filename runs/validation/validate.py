@@ -350,43 +350,45 @@ class Spin(Case):
     name = "spin"
     title = "A rigid body spinning in zero gravity"
     reference = "conservation: angular momentum and kinetic energy kept"
-    quantity = ("|L / L_0 - 1| after one turn (rigid, rigid-fluid constraint; the other "
-                "constraints and modes below)")
+    quantity = ("|L / L_0 - 1| after one turn (rigid, rigid-fluid constraint, the defaults' "
+                "APIC; the other constraints, modes and FLIP below)")
     resolutions = [32, 64]
-    threshold = 0.35
+    threshold = 0.02
     turns = 5
-    note = ("What takes the spin, measured stage by stage on the 32-cell box (rigid, Eq. 16): "
-            "about 2 % of L per step in shape matching (Eq. 16 averages the particle's velocity "
-            "with its move to the goal, so the velocity turns by a quarter of the body's turn) "
-            "and 0.4-1 % per step in g2p (the grid's velocity near the body's faces, extrapolated "
-            "into the empty cells around it, differs from what the particles gave it). The "
-            "rigid-fluid constraint sets the velocity to the body's rigid motion from its momentum "
-            "and loses only the g2p share. None of them keeps the spin over many turns: this "
-            "case does not pass 5 % at these grids.")
+    note = ("The linear and quadratic bodies deform halfway (beta 0.5). With APIC, the default, "
+            "the particles carry the body's motion to the grid and back; a rigid body's particles "
+            "then move with its matched motion, a soft body's by Eq. 16 in the frame that turns "
+            "with it (the body's velocity and spin kept whole, the rest averaged). With FLIP and "
+            "the paper's Eq. 16, measured stage by stage on the 32-cell box (rigid): about 2 % of "
+            "L per step goes in shape matching (Eq. 16 averages the particle's velocity with its "
+            "move to the goal, so the velocity turns by a quarter of the body's turn) and 0.4-1 % "
+            "per step in g2p (the grid's velocity near the body's faces, extrapolated into the "
+            "empty cells around it, differs from what the particles gave it); the rigid-fluid "
+            "constraint sets the velocity to the body's rigid motion from its momentum and loses "
+            "only the g2p share.")
 
     def h(self, n):
         return 1.0 / n
 
     def scene(self, n, variant=("rigid", "rigid_fluid")):
         mode, constraint = variant[:2]
-        transfer = variant[2] if len(variant) > 2 else "flip"
+        transfer = ["flip: {transfer: %s}" % variant[2]] if len(variant) > 2 else []
         return "\n".join([
             "# A box 0.4 x 0.3 x 0.2 m turning once a second about z, nothing else in the tank.",
             "domain: {size: [1, 1, 1], cell_size: %.17g}" % self.h(n),
             "gravity: [0, 0, 0]",
-            "materials: {steel: {density: 2000, mode: %s, alpha: 1.0, constraint: %s}}" % (mode, constraint),
+            "materials: {steel: {density: 2000, mode: %s, alpha: 1.0, beta: 0.5, constraint: %s}}"
+            % (mode, constraint),
             "bodies: [{shape: box, material: steel, min: [0.3, 0.35, 0.4], max: [0.7, 0.65, 0.6],",
-            "          spin: [0, 0, %.17g]}]" % (2 * math.pi),
-            "flip: {transfer: %s}" % transfer,
-            "time: {frames: %d, fps: 20}" % (20 * self.turns)]) + "\n"
+            "          spin: [0, 0, %.17g]}]" % (2 * math.pi)] + transfer +
+            ["time: {frames: %d, fps: 20}" % (20 * self.turns)]) + "\n"
 
     def variants(self):
-        # With APIC (flip.transfer: apic) a rigid body keeps L and E with every
-        # constraint (1.0000 after 5 turns at 32 cells, runs/bench/NOTES.md).
+        # The defaults (APIC) with each constraint and mode, then FLIP with each.
         return [("rigid", "shape_matching"), ("rigid", "macklin"), ("linear", "shape_matching"),
-                ("quadratic", "shape_matching"), ("rigid", "rigid_fluid", "apic"),
-                ("rigid", "shape_matching", "apic"), ("rigid", "macklin", "apic"),
-                ("linear", "shape_matching", "apic"), ("quadratic", "shape_matching", "apic")]
+                ("quadratic", "shape_matching"), ("rigid", "rigid_fluid", "flip"),
+                ("rigid", "shape_matching", "flip"), ("rigid", "macklin", "flip"),
+                ("linear", "shape_matching", "flip"), ("quadratic", "shape_matching", "flip")]
 
     def analyse(self, out, n):
         b = read_csv(os.path.join(out, "bodies.csv"))
@@ -414,7 +416,7 @@ class LiquidSpin(Case):
     title = "A ball of liquid turning in zero gravity"
     reference = "conservation: nothing acts on it, so its angular momentum is kept"
     quantity = ("|L / L_0 - 1| after one turn, L about the particles' centre of mass "
-                "(FLIP; APIC below)")
+                "(the defaults' APIC; FLIP below)")
     resolutions = [64, 128]  # cells across the 2 m box: 6.4 and 12.8 across the ball's radius
     threshold = 0.25
     radius, turns = 0.2, 1
@@ -427,19 +429,19 @@ class LiquidSpin(Case):
     def h(self, n):
         return 2.0 / n
 
-    def scene(self, n, variant=("flip",)):
+    def scene(self, n, variant=()):
+        transfer = ["flip: {transfer: %s}" % variant[0]] if variant else []
         return "\n".join([
             "# A ball of water turning once a second about y, alone in a 2 m box.",
             "domain: {size: [2, 2, 2], cell_size: %.17g}" % self.h(n),
             "gravity: [0, 0, 0]",
             "materials: {water: {density: 1000}}",
             "fluids: [{shape: sphere, material: water, center: [1, 1, 1], radius: %g," % self.radius,
-            "          spin: [0, %.17g, 0]}]" % (2 * math.pi),
-            "flip: {transfer: %s}" % variant[0],
-            "time: {frames: %d, fps: 10}" % (10 * self.turns)]) + "\n"
+            "          spin: [0, %.17g, 0]}]" % (2 * math.pi)] + transfer +
+            ["time: {frames: %d, fps: 10}" % (10 * self.turns)]) + "\n"
 
     def variants(self):
-        return [("apic",)]
+        return [("flip",)]
 
     def analyse(self, out, n):
         import h5py
@@ -456,7 +458,7 @@ class LiquidSpin(Case):
 
     def plot(self, ax, runs):
         for n, r in runs:
-            ax.plot(r["t"], r["L"], label="%d cells (FLIP)" % n, lw=1)
+            ax.plot(r["t"], r["L"], label="%d cells (APIC)" % n, lw=1)
         ax.axhline(1.0, color="k", ls="--", lw=1)
         ax.set_xlabel("time [s] (one turn per second)")
         ax.set_ylabel("angular momentum over the start's")

@@ -2,7 +2,9 @@
 // particles (a checking mode, not a hot path).
 #include "driver/invariants.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "kernels/obstacles_k.hpp"
@@ -162,8 +164,12 @@ namespace {
 /// Rigid bodies: on their rigid motion, and no fluid inside.
 void check_rigid(Simulation& sim, const Margins& mg, std::vector<Violation>& out) {
   RigidState st = rigid_state(sim, mg.inside);
+  // Positions are floats: a body's rigid motion holds to a few of their steps at
+  // the domain's far side, whatever its size (a one-particle body has none).
+  double cells = std::max({sim.grid.view.n[0], sim.grid.view.n[1], sim.grid.view.n[2]});
+  double rounding = 8 * std::numeric_limits<float>::epsilon() * cells;
   for (size_t b = 0; b < st.rms_cells.size(); ++b) {
-    if (st.rms_cells[b] > mg.rigid * st.size_cells[b])
+    if (st.rms_cells[b] > mg.rigid * st.size_cells[b] + rounding)
       out.push_back({"rigid bodies keep their shape", sim.step, -1,
                      "body " + std::to_string(b) + " is " + fmt(st.rms_cells[b]) +
                          " cells (RMS) off its best rigid motion, more than " +

@@ -14,7 +14,7 @@ FLOE_HD inline void quadratic_terms(double qx, double qy, double qz, double t[9]
 
 /// \brief How a body's particles take their velocity from the goal (the
 /// values of Constraint).
-enum class VelocityRule : int { eq16 = 0, pbd = 1, rigid_motion = 2 };
+enum class VelocityRule : int { eq16 = 0, pbd = 1, rigid_motion = 2, eq16_turning = 3 };
 
 /// \brief What the shape-matching kernel reads of one body this step.
 struct BodyGoalRow {
@@ -22,7 +22,9 @@ struct BodyGoalRow {
   Vec3d c;            // the body's centre of mass x_cm
   double alpha = 0;   // Eq. 15's stiffness; 0 for a body without members
   VelocityRule rule = VelocityRule::eq16;
-  Vec3d V, omega;        // rigid_motion: the rigid-fluid constraint's velocity and spin
+  Vec3d V, omega;        // rigid_motion, eq16_turning: the body's velocity and spin
+  double R[9] = {}, R0[9] = {};  // eq16_turning: the body's rotation now and at the step's start
+  Vec3d com, com0;               // eq16_turning: its centre of mass now and at the step's start
   bool clamped = false;  // Fig. 9: particles resting in [clamp_lo, clamp_hi] are held
   Vec3d clamp_lo, clamp_hi, rest_com;
 };
@@ -42,13 +44,35 @@ FLOE_HD inline Vec3d toward_goal(const Vec3d& x, const Vec3d& g, double alpha) {
   return x + alpha * (g - x);
 }
 
+/// \brief M x and M^T x for a row-major 3 x 3 M.
+FLOE_HD inline Vec3d times(const double M[9], const Vec3d& x) {
+  return Vec3d(M[0] * x.x + M[1] * x.y + M[2] * x.z, M[3] * x.x + M[4] * x.y + M[5] * x.z,
+               M[6] * x.x + M[7] * x.y + M[8] * x.z);
+}
+FLOE_HD inline Vec3d times_transposed(const double M[9], const Vec3d& x) {
+  return Vec3d(M[0] * x.x + M[3] * x.y + M[6] * x.z, M[1] * x.x + M[4] * x.y + M[7] * x.z,
+               M[2] * x.x + M[5] * x.y + M[8] * x.z);
+}
+
 /// \brief The particle's velocity after matching from its matched position xs,
 /// its start-of-step position x0 and its grid velocity v: Eq. 16 (the mean of
-/// v and the position change over dt), the position change alone (PBD), or the
-/// body's rigid motion V + omega x (xs - c).
+/// v and the position change over dt), the position change alone (PBD), the
+/// body's rigid motion V + omega x (xs - c), or Eq. 16 in the frame that turns
+/// with the body (eq16_turning): there a particle turning with the body is at
+/// rest, so the body's own motion V + omega x r is kept whole and Eq. 16
+/// averages what is left, the particle's velocity relative to that motion and
+/// its move relative to the body's frame (both in the rest frame's axes).
+/// Eq. 16 in the world frame averages a velocity along the start's tangent with
+/// a chord, which lags the body's turn and takes its spin.
 FLOE_HD inline Vec3d matched_velocity(const BodyGoalRow& t, const Vec3d& xs, const Vec3d& x0,
                                       const Vec3d& v, double dt) {
   if (t.rule == VelocityRule::rigid_motion) return t.V + cross(t.omega, xs - t.c);
+  if (t.rule == VelocityRule::eq16_turning) {
+    Vec3d r0 = x0 - t.com0, r = xs - t.com;
+    Vec3d own = times_transposed(t.R0, v - t.V - cross(t.omega, r0));
+    Vec3d move = (times_transposed(t.R, r) - times_transposed(t.R0, r0)) / dt;
+    return t.V + cross(t.omega, r) + times(t.R, 0.5 * (own + move));
+  }
   Vec3d moved = (xs - x0) / dt;
   return t.rule == VelocityRule::pbd ? moved : 0.5 * (v + moved);
 }

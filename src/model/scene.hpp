@@ -206,7 +206,7 @@ struct TimeSettings {
 struct FlipSettings {
   // flip: Eq. 3's blend of FLIP and PIC; apic: the affine particle-in-cell transfer
   // (Jiang et al. 2015), each particle carrying its velocity's gradient.
-  bool apic = false;
+  bool apic = true;
   double ratio = 0.95;  // a in Eq. 3 (flip)
   int particles_per_cell = 8;
   double jitter = 1.0;  // fraction of the sub-cell a particle may move

@@ -150,16 +150,17 @@ void rebuild_body_rest(Simulation& sim) {
   rest_data(sim);
 }
 
-std::vector<double> body_momentum_sums(Simulation& sim) {
+std::vector<double> body_momentum_sums(Simulation& sim, BodyAt at) {
   const MaterialTable mt = sim.materials;
   Array<double> r = body_centres(sim);
   const double* rp = r.data();
   const ParticleView P = sim.particles.view();
+  const Vec3f* x = at == BodyAt::now ? P.x : P.x0;
   return sum_over_bodies<kMomentumSums>(
       sim, FLOE_LAMBDA(Index p, double* o) {
         int b = P.body[p];
         double m = mt.mass[P.material[p]];
-        double d[3] = {P.x0[p].x - rp[3 * b], P.x0[p].y - rp[3 * b + 1], P.x0[p].z - rp[3 * b + 2]};
+        double d[3] = {x[p].x - rp[3 * b], x[p].y - rp[3 * b + 1], x[p].z - rp[3 * b + 2]};
         double u[3] = {P.v[p].x, P.v[p].y, P.v[p].z}, rr = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
         o[0] = m;
         for (int a = 0; a < 3; ++a) o[1 + a] = m * u[a];

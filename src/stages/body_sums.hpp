@@ -32,9 +32,15 @@ void rebuild_body_rest(Simulation& sim);
 /// body.com), reduced over all ranks.
 std::vector<double> body_step_sums(Simulation& sim);
 
+/// Which positions a body's sums take their offsets from: the start of the step
+/// (x0, where the particles gave the grid their velocities; before shape
+/// matching, when body.com is still the step's start) or now (x, about the
+/// body.com that shape matching moved: where a rigid move turns them).
+enum class BodyAt { start, now };
+
 /// \brief Mass, momentum, angular momentum and inertia of every body about its
-/// com (kMomentumSums doubles each), from the start-of-step positions.
-std::vector<double> body_momentum_sums(Simulation& sim);
+/// com (kMomentumSums doubles each), the offsets from the positions `at` says.
+std::vector<double> body_momentum_sums(Simulation& sim, BodyAt at = BodyAt::start);
 
 /// \brief Angular momentum about its centre of mass (3) and kinetic energy (1)
 /// of every body as it is now, reduced over all ranks (for bodies.csv).

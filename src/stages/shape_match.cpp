@@ -33,20 +33,28 @@ void shape_match(Simulation& sim, double dt) {
     // APIC: a rigid body's particles move with the body, V + w x (x - x_cm),
     // w from this step's turn R R_old^T (Eq. 16's mean of the particle's
     // velocity and its move lags the turn and takes the spin; the affine
-    // transfer carries the body's motion to the grid and back unchanged).
-    // Soft bodies keep Eq. 16 (a rigid part carried whole beside Eq. 16 on the
-    // deformation was tried and ran away).
+    // transfer carries the body's motion to the grid and back unchanged). Soft
+    // bodies take Eq. 16 in the frame turning with them (eq16_turning).
     bool rigid_apic = sim.particles.columns.affine && body.mode == MatchMode::rigid &&
                       body.constraint != Constraint::rigid_fluid;
-    if (rigid_apic) {
+    bool turning = sim.particles.columns.affine && !rigid_apic &&
+                   body.constraint == Constraint::shape_matching;
+    if (rigid_apic || turning) {
       body_spin(turned, body.rotation, dt, w);
       for (int a = 0; a < 3; ++a) V[a] = body.velocity[a];
+    }
+    if (turning) {
+      std::copy(body.rotation, body.rotation + 9, t.R);
+      std::copy(turned, turned + 9, t.R0);
+      t.com = Vec3d(body.com[0], body.com[1], body.com[2]);
+      t.com0 = Vec3d(before[0], before[1], before[2]);
     }
     for (int i = 0; i < 27; ++i) t.C[i] = g.C[i];
     t.c = Vec3d(g.c[0], g.c[1], g.c[2]);
     bool ours = body.constraint == Constraint::shape_matching;
     t.alpha = body.members > 0 ? (ours ? body.alpha : 1.0) : 0.0;
-    t.rule = rigid_apic ? VelocityRule::rigid_motion : VelocityRule(int(body.constraint));
+    t.rule = rigid_apic ? VelocityRule::rigid_motion
+                        : turning ? VelocityRule::eq16_turning : VelocityRule(int(body.constraint));
     t.V = Vec3d(V[0], V[1], V[2]), t.omega = Vec3d(w[0], w[1], w[2]);
     t.clamped = body.clamped;
     t.clamp_lo = Vec3d(body.clamp_lo[0], body.clamp_lo[1], body.clamp_lo[2]);

@@ -77,7 +77,7 @@ std::vector<double> wall_contacts(Simulation& sim, const Array<int>& rigid) {
         int b = pt.body[p];
         Index l = owned_cell_of(v, pt.x0[p]);
         if (rig[b] && l >= 0) wall_push_share(v, solid, P[l] * unit, n[l], l, push);
-        Vec3d r = Vec3d(pt.x0[p]) - Vec3d(c[3 * b], c[3 * b + 1], c[3 * b + 2]);
+        Vec3d r = Vec3d(pt.x[p]) - Vec3d(c[3 * b], c[3 * b + 1], c[3 * b + 2]);
         wall_contact_rows(push, r, o);
       });
 }
@@ -179,7 +179,11 @@ void hold_against_walls(Simulation& sim, double dt) {
   if (!any) return;
   Array<int> on = on_backend(sim, rigid);
   if (!rigid_beside_walls(sim, on)) return;
-  std::vector<double> rows = wall_contacts(sim, on), mom = body_momentum_sums(sim);
+  // Offsets from where the particles are now, about the com shape matching
+  // moved: move_rigidly turns them there. Taken from x0 about the new com, the
+  // step's fall dc read as a spin (-dc x P) and the hold left 1.8 % of each
+  // step's turn: a cube resting in a corner turned on, 0.84 mm in 2 s (APIC).
+  std::vector<double> rows = wall_contacts(sim, on), mom = body_momentum_sums(sim, BodyAt::now);
   int nb = int(sim.bodies.size());
   std::vector<double> kick(3 * nb, 0.0), spin(3 * nb, 0.0);
   bool moved = false;
