@@ -125,6 +125,10 @@ void print_dry_run(const floe::Scene& scene, int size) {
   std::printf("scene %s: %d x %d x %d cells of %g m, %d material(s), %d fluid block(s)\n",
               scene.file.c_str(), scene.cells[0], scene.cells[1], scene.cells[2], scene.h,
               int(scene.materials.size()), int(scene.fluids.size()));
+  const char* how = scene.flip.transfer == floe::Transfer::automatic
+                        ? (scene.bodies.empty() ? " (auto: no bodies)" : " (auto: the scene has bodies)")
+                        : "";
+  std::printf("transfer: %s%s\n", scene.affine() ? "APIC" : "FLIP", how);
   const char* faces[] = {"x_min", "x_max", "y_min", "y_max", "z_min", "z_max"};
   for (size_t i = 0; i < scene.sources.size(); ++i) {
     const floe::SourceSpec& src = scene.sources[i];

@@ -76,6 +76,21 @@ TEST(Scene, SetOverridesAValue) {
   EXPECT_DOUBLE_EQ(s.fluids[1].shape.radius, 0.05);
 }
 
+TEST(Scene, TheAutomaticTransferIsApicWhereThereAreBodies) {
+  // kGood has no bodies: auto (the default) is FLIP there, APIC with a body.
+  floe::Scene none = scene_from(kGood);
+  EXPECT_EQ(none.flip.transfer, floe::Transfer::automatic);
+  EXPECT_FALSE(none.affine());
+  const std::string body = replace(kGood, "  oil: {density: 800}\n",
+                                   "  oil: {density: 800}\n  pine: {density: 500, mode: rigid}\n") +
+                           "bodies: [{shape: box, material: pine, min: [0.1, 0.3, 0.05], "
+                           "max: [0.2, 0.4, 0.15]}]\n";
+  EXPECT_TRUE(scene_from(body).affine());
+  EXPECT_FALSE(scene_from(body, {"flip.transfer=flip"}).affine());
+  EXPECT_TRUE(scene_from(kGood, {"flip.transfer=apic"}).affine());
+  expect_error(std::string(kGood) + "flip: {transfer: apci}\n", 17, "flip.transfer");
+}
+
 TEST(Scene, UnknownKeyNamesItsLine) {
   expect_error(replace(kGood, "time: {frames: 3, fps: 30}", "time: {frames: 3, fps: 30, fsp: 2}"),
                16, "time.fsp");

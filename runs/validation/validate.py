@@ -350,15 +350,17 @@ class Spin(Case):
     name = "spin"
     title = "A rigid body spinning in zero gravity"
     reference = "conservation: angular momentum and kinetic energy kept"
-    quantity = ("|L / L_0 - 1| after one turn (rigid, rigid-fluid constraint, the defaults' "
-                "APIC; the other constraints, modes and FLIP below)")
+    quantity = ("|L / L_0 - 1| after one turn (rigid, rigid-fluid constraint; the defaults: "
+                "APIC, the scene having a body; the other constraints, modes and FLIP below)")
     resolutions = [32, 64]
     threshold = 0.02
     turns = 5
-    note = ("The linear and quadratic bodies deform halfway (beta 0.5). With APIC, the default, "
+    note = ("The linear and quadratic bodies deform halfway (beta 0.5). With APIC (the default "
+            "transfer `auto` takes it in a scene with bodies), "
             "the particles carry the body's motion to the grid and back; a rigid body's particles "
             "then move with its matched motion, a soft body's by Eq. 16 in the frame that turns "
-            "with it (the body's velocity and spin kept whole, the rest averaged). With FLIP and "
+            "with it (the body's velocity and spin kept whole, the rest averaged; what the body's "
+            "stretching would add to its angular momentum taken off as a spin). With FLIP and "
             "the paper's Eq. 16, measured stage by stage on the 32-cell box (rigid): about 2 % of "
             "L per step goes in shape matching (Eq. 16 averages the particle's velocity with its "
             "move to the goal, so the velocity turns by a quarter of the body's turn) and 0.4-1 % "
@@ -416,7 +418,7 @@ class LiquidSpin(Case):
     title = "A ball of liquid turning in zero gravity"
     reference = "conservation: nothing acts on it, so its angular momentum is kept"
     quantity = ("|L / L_0 - 1| after one turn, L about the particles' centre of mass "
-                "(the defaults' APIC; FLIP below)")
+                "(the defaults' FLIP, the scene having no bodies; APIC below)")
     resolutions = [64, 128]  # cells across the 2 m box: 6.4 and 12.8 across the ball's radius
     threshold = 0.25
     radius, turns = 0.2, 1
@@ -441,7 +443,7 @@ class LiquidSpin(Case):
             ["time: {frames: %d, fps: 10}" % (10 * self.turns)]) + "\n"
 
     def variants(self):
-        return [("flip",)]
+        return [("apic",)]
 
     def analyse(self, out, n):
         import h5py
@@ -458,7 +460,7 @@ class LiquidSpin(Case):
 
     def plot(self, ax, runs):
         for n, r in runs:
-            ax.plot(r["t"], r["L"], label="%d cells (APIC)" % n, lw=1)
+            ax.plot(r["t"], r["L"], label="%d cells (FLIP)" % n, lw=1)
         ax.axhline(1.0, color="k", ls="--", lw=1)
         ax.set_xlabel("time [s] (one turn per second)")
         ax.set_ylabel("angular momentum over the start's")

@@ -62,6 +62,11 @@ BodyGoal rigid_fluid_step(Body& body, const double* sums, double dt, double v_ou
 /// predicted positions of Eq. 12 move along the tangent).
 void body_spin(const double before[9], const double after[9], double dt, double w[3]);
 
+/// \brief The spin dw that, added to a body's particles (dw x r), gives it back
+/// the angular momentum of `before` from that of `after` (momentum sums,
+/// kMomentumSums each; after's inertia); zero where the inertia is singular.
+void spin_to_keep(const double* before, const double* after, double dw[3]);
+
 /// \brief Rest data of one body from its reduced rest sums (kRestSums doubles).
 void set_rest(Body& body, const double* sums);
 

@@ -203,10 +203,18 @@ struct TimeSettings {
   double source_share = 0.05;
 };
 
+// flip: Eq. 3's blend of FLIP and PIC; apic: the affine particle-in-cell transfer
+// (Jiang et al. 2015), each particle carrying its velocity's gradient; automatic
+// (`auto`, the default): APIC in a scene with bodies (a body alone keeps its
+// spin, a thrown one its momentum), FLIP in one without, whose liquid APIC lets
+// bunch (runs/bench/NOTES.md 2026-12-24: the default scene's filled volume
+// strays 1.8 % from its first value with APIC, 0.9 % with FLIP, the density
+// projection on; APIC for the bodies' particles alone beside a FLIP liquid
+// lost 19 % of a thrown sphere's momentum in 0.2 s).
+enum class Transfer { flip, apic, automatic };
+
 struct FlipSettings {
-  // flip: Eq. 3's blend of FLIP and PIC; apic: the affine particle-in-cell transfer
-  // (Jiang et al. 2015), each particle carrying its velocity's gradient.
-  bool apic = true;
+  Transfer transfer = Transfer::automatic;
   double ratio = 0.95;  // a in Eq. 3 (flip)
   int particles_per_cell = 8;
   double jitter = 1.0;  // fraction of the sub-cell a particle may move
@@ -286,6 +294,11 @@ struct Scene {
   bool any_open() const { return open[0] || open[1] || open[2] || open[3] || open[4] || open[5]; }
   /// Liquid leaves the run: through an open face or into a sink.
   bool drains() const { return any_open() || !sinks.empty(); }
+  /// Whether the transfer is APIC (FlipSettings: auto takes it where there are bodies).
+  bool affine() const {
+    return flip.transfer == Transfer::apic ||
+           (flip.transfer == Transfer::automatic && !bodies.empty());
+  }
   bool obstacles_move() const {
     for (const Collider& c : colliders)
       if (c.moves()) return true;

@@ -41,7 +41,7 @@ Simulation make_simulation(const Scene& scene, MPI_Comm comm, const Exec& ex) {
   sim.dec = decompose(comm, scene.cells, scene.ranks, kGhost + 1);
   sim.grid = make_grid(ex, scene, sim.dec);
   sim.halo = Halo(ex, sim.dec, sim.grid.view);
-  sim.particles.columns = ParticleColumns{scene.heat.on, !scene.bodies.empty(), scene.flip.apic};
+  sim.particles.columns = ParticleColumns{scene.heat.on, !scene.bodies.empty(), scene.affine()};
   sim.particles.bind(ex);
   make_solvers(sim);
   for (const BodySpec& b : scene.bodies) {

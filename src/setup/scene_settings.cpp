@@ -21,8 +21,9 @@ void read_flip(const Reader& r, Scene& s) {
            "density_projection"});
   if (r.has("transfer")) {
     std::string t = r["transfer"].text();
-    if (t != "flip" && t != "apic") r["transfer"].fail("is flip or apic, not '" + t + "'");
-    s.flip.apic = t == "apic";
+    if (t != "flip" && t != "apic" && t != "auto")
+      r["transfer"].fail("is auto, apic or flip, not '" + t + "'");
+    s.flip.transfer = t == "apic" ? Transfer::apic : t == "flip" ? Transfer::flip : Transfer::automatic;
   }
   if (r.has("ratio")) s.flip.ratio = r["ratio"].number(0, 1);
   if (r.has("particles_per_cell")) {

@@ -150,6 +150,19 @@ void rebuild_body_rest(Simulation& sim) {
   rest_data(sim);
 }
 
+void add_body_spin(Simulation& sim, const std::vector<double>& dw) {
+  Array<double> w(sim.exec, 0), c = body_centres(sim);
+  w.from_host(dw);
+  const double *k = w.data(), *cp = c.data();
+  const ParticleView P = sim.particles.view();
+  FLOE_FOR(sim.exec, sim.particles.size(), p, {
+    int b = P.body[p];
+    if (b < 0) return;
+    Vec3d r = Vec3d(P.x[p]) - Vec3d(cp[3 * b], cp[3 * b + 1], cp[3 * b + 2]);
+    P.v[p] = (Vec3d(P.v[p]) + cross(Vec3d(k[3 * b], k[3 * b + 1], k[3 * b + 2]), r)).to_float();
+  });
+}
+
 std::vector<double> body_momentum_sums(Simulation& sim, BodyAt at) {
   const MaterialTable mt = sim.materials;
   Array<double> r = body_centres(sim);

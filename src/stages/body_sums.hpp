@@ -42,6 +42,10 @@ enum class BodyAt { start, now };
 /// com (kMomentumSums doubles each), the offsets from the positions `at` says.
 std::vector<double> body_momentum_sums(Simulation& sim, BodyAt at = BodyAt::start);
 
+/// \brief Adds dw_b x (x - com_b) to the velocity of every particle of body b
+/// (dw: 3 values a body).
+void add_body_spin(Simulation& sim, const std::vector<double>& dw);
+
 /// \brief Angular momentum about its centre of mass (3) and kinetic energy (1)
 /// of every body as it is now, reduced over all ranks (for bodies.csv).
 constexpr int kMotionSums = 4;

@@ -11,14 +11,47 @@
 
 namespace floe {
 
+namespace {
+
+/// Whether a body takes Eq. 16 in the frame turning with it: a soft body
+/// under the paper's constraint, with APIC.
+bool turns_with_eq16(const Body& b, bool affine) {
+  return affine && b.mode != MatchMode::rigid && b.constraint == Constraint::shape_matching;
+}
+
+/// Shape matching is the body's own constraint: no torque acts in it. Eq. 16
+/// in the turning frame keeps the frame's spin w x r whole at the matched
+/// positions, so a body the spin stretches would gain angular momentum as its
+/// particles move out at the same w (measured: 5.6 % of E in 5 turns at 64
+/// cells, quadratic, beta 0.5); the spin dw = I^-1 (L_before - L_after) that
+/// each turning body (not clamped) then takes gives it back the angular
+/// momentum the grid gave its particles.
+void keep_angular_momentum(Simulation& sim, const std::vector<double>& before) {
+  const bool affine = sim.particles.columns.affine;
+  std::vector<double> after = body_momentum_sums(sim, BodyAt::now);
+  std::vector<double> dw(3 * sim.bodies.size(), 0.0);
+  for (size_t b = 0; b < sim.bodies.size(); ++b) {
+    const Body& body = sim.bodies[b];
+    if (!turns_with_eq16(body, affine) || body.clamped) continue;
+    spin_to_keep(&before[b * kMomentumSums], &after[b * kMomentumSums], &dw[3 * b]);
+  }
+  add_body_spin(sim, dw);
+}
+
+}  // namespace
+
 void shape_match(Simulation& sim, double dt) {
   int nb = int(sim.bodies.size());
   if (nb == 0) return;
-  bool any_rigid_fluid = false;
-  for (const Body& b : sim.bodies) any_rigid_fluid |= b.constraint == Constraint::rigid_fluid;
+  const bool affine = sim.particles.columns.affine;
+  bool any_rigid_fluid = false, any_turning = false;
+  for (const Body& b : sim.bodies) {
+    any_rigid_fluid |= b.constraint == Constraint::rigid_fluid;
+    any_turning |= turns_with_eq16(b, affine);
+  }
   std::vector<double> sums = body_step_sums(sim);
-  std::vector<double> momentum;
-  if (any_rigid_fluid) momentum = body_momentum_sums(sim);
+  std::vector<double> momentum;  // about the step's start, the grid's velocities
+  if (any_rigid_fluid || any_turning) momentum = body_momentum_sums(sim);
   std::vector<BodyGoalRow> table(nb);
   for (int b = 0; b < nb; ++b) {
     Body& body = sim.bodies[b];
@@ -35,10 +68,9 @@ void shape_match(Simulation& sim, double dt) {
     // velocity and its move lags the turn and takes the spin; the affine
     // transfer carries the body's motion to the grid and back unchanged). Soft
     // bodies take Eq. 16 in the frame turning with them (eq16_turning).
-    bool rigid_apic = sim.particles.columns.affine && body.mode == MatchMode::rigid &&
+    bool rigid_apic = affine && body.mode == MatchMode::rigid &&
                       body.constraint != Constraint::rigid_fluid;
-    bool turning = sim.particles.columns.affine && !rigid_apic &&
-                   body.constraint == Constraint::shape_matching;
+    bool turning = turns_with_eq16(body, affine);
     if (rigid_apic || turning) {
       body_spin(turned, body.rotation, dt, w);
       for (int a = 0; a < 3; ++a) V[a] = body.velocity[a];
@@ -68,7 +100,6 @@ void shape_match(Simulation& sim, double dt) {
   DomainBox box = domain_box(sim.scene, sim.grid);
   Vec3d grav(sim.scene.gravity[0], sim.scene.gravity[1], sim.scene.gravity[2]);
   const ParticleView P = sim.particles.view();
-  const bool affine = sim.particles.columns.affine;
   FLOE_FOR(sim.exec, sim.particles.size(), p, {
     int b = P.body[p];
     if (b < 0) return;
@@ -95,6 +126,7 @@ void shape_match(Simulation& sim, double dt) {
       for (int a = 0; a < 3; ++a) P.c[a][p] = c[a];
     }
   });
+  if (any_turning) keep_angular_momentum(sim, momentum);
 }
 
 }  // namespace floe
