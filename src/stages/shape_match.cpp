@@ -68,8 +68,9 @@ void shape_match(Simulation& sim, double dt) {
     // velocity and its move lags the turn and takes the spin; the affine
     // transfer carries the body's motion to the grid and back unchanged). Soft
     // bodies take Eq. 16 in the frame turning with them (eq16_turning).
-    bool rigid_apic = affine && body.mode == MatchMode::rigid &&
-                      body.constraint != Constraint::rigid_fluid;
+    // Macklin's goals are rigid whatever the mode (match_body).
+    bool rigid_apic = affine && body.constraint != Constraint::rigid_fluid &&
+                      (body.mode == MatchMode::rigid || body.constraint == Constraint::macklin);
     bool turning = turns_with_eq16(body, affine);
     if (rigid_apic || turning) {
       body_spin(turned, body.rotation, dt, w);
