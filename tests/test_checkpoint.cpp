@@ -202,6 +202,9 @@ TEST(Checkpoint, BadFilesAreRefusedWithTheReason) {
   refused(s, dir + "/frames/frame_000001.h5", "not a floe checkpoint");
   floe::Scene other = oil_drop(4);
   refused(other, good, "written for another scene");
+  floe::Scene apic = s;  // the same scene file where a default transfer changed since
+  apic.flip.transfer = floe::Transfer::apic;
+  refused(apic, good, "written with flip.transfer flip");
   refused(s, grid, "its rank grid is not one of");
   refused(s, planes, "its cut planes do not span the grid");
   floe::Simulation ok = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
