@@ -150,9 +150,10 @@ void p2g(Simulation& sim, double) {
                     g.valid[a].data(), rho_ref, density, !sim.scene.bodies.empty() && !g.has_air());
   normalise_fraction(sim);
   // The faces' marks travel as bytes; with one density coef follows from them.
-  // The velocities go as floats: a ghost face's is overwritten by the
-  // extrapolation's round below, and what it gives meanwhile is an owned
-  // face's extrapolated value beside the box (runs/bench/NOTES.md, 2026-12-24).
+  // The velocities go as floats, with one density or several: a ghost face's is
+  // overwritten by the extrapolation's round below, and what it gives meanwhile
+  // is an owned face's extrapolated value beside the box (runs/bench/NOTES.md,
+  // 2026-12-24: what the floats move against what the solver's tolerance does).
   if (density > 0) {
     sim.halo.gather({HaloField::single(g.u[0]), HaloField::single(g.u[1]),
                      HaloField::single(g.u[2]), HaloField::marks(g.valid[0]),
@@ -161,7 +162,8 @@ void p2g(Simulation& sim, double) {
     for (int a = 0; a < 3; ++a)
       coef_from_valid(sim.exec, g, a, g.coef[a].data(), g.valid[a].data(), rho_ref / density);
   } else {
-    sim.halo.gather({g.coef[0], g.coef[1], g.coef[2], g.u[0], g.u[1], g.u[2],
+    sim.halo.gather({g.coef[0], g.coef[1], g.coef[2], HaloField::single(g.u[0]),
+                     HaloField::single(g.u[1]), HaloField::single(g.u[2]),
                      HaloField::marks(g.valid[0]), HaloField::marks(g.valid[1]),
                      HaloField::marks(g.valid[2]), HaloField::at_centres(g.fraction)});
   }
@@ -178,7 +180,8 @@ void p2g_air(Simulation& sim, double) {
   for (int a = 0; a < 3; ++a)
     normalise_faces(sim.exec, g, a, g.ua[a].data(), g.mix[a].data(), nullptr, g.valid_a[a].data(),
                     0, 0, false);
-  sim.halo.gather({g.ua[0], g.ua[1], g.ua[2], HaloField::marks(g.valid_a[0]),
+  sim.halo.gather({HaloField::single(g.ua[0]), HaloField::single(g.ua[1]),
+                   HaloField::single(g.ua[2]), HaloField::marks(g.valid_a[0]),
                    HaloField::marks(g.valid_a[1]), HaloField::marks(g.valid_a[2])});
   extrapolate_faces(sim, g.ua, g.valid_a, kGhost);
   for (int a = 0; a < 3; ++a) g.ua_old[a].assign(g.ua[a]);
