@@ -415,14 +415,10 @@ void take_cuts(Simulation& sim, hid_t file, const std::string& path) {
 HostParticles read_my_particles(Simulation& sim, hid_t file, int ranks, const std::string& path,
                                 h5::Checksums& sums) {
   long long total = h5::rows(file, "/particles/x");
-  // A scene with bodies takes APIC by default since flip.transfer auto (2026-12-24):
-  // its checkpoints from before carry no affine part.
-  bool affine_stored = h5::rows(file, "/particles/affine_x") >= 0;
-  if (sim.particles.columns.affine != affine_stored)
-    bad_checkpoint(path, std::string("written with flip.transfer ") +
-                             (affine_stored ? "apic" : "flip") + ", which this run does not use: " +
-                             "set flip.transfer: " + (affine_stored ? "apic" : "flip") +
-                             " to restart from it");
+  bool stored = h5::rows(file, "/particles/affine_x") >= 0;  // bodies: none before auto
+  if (sim.particles.columns.affine != stored)
+    bad_checkpoint(path, std::string("written with flip.transfer ") + (stored ? "apic" : "flip") +
+                             ", which this run does not use: set it to restart from it");
   HostParticles mine;
   std::vector<std::uint64_t> partial;
   if (ranks == sim.dec.size) {
