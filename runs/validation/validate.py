@@ -424,9 +424,11 @@ class LiquidSpin(Case):
     radius, turns = 0.2, 1
     note = ("A ball of water of radius 0.2 m turning once a second about y in the middle of a "
             "2 m box, alone: the spin flings it into a disc, and no wall is reached in one turn. "
-            "Most of the loss comes in the first 0.3 s, as the grid's velocity at the free "
-            "surface (extrapolated into the air) is read back by the particles there. Far from "
-            "conserved at these grids: this case does not pass 5 %.")
+            "Most of the loss comes in the first 0.3 s, all of it in g2p_advect: about half where "
+            "RK2 carries a particle along the turning flow while its velocity does not turn "
+            "((w dt)^2 / 2 a step), half in the velocity's update at the free surface "
+            "(runs/bench/NOTES.md, 2026-12-24). Far from conserved at these grids: this case "
+            "does not pass 5 %.")
 
     def h(self, n):
         return 2.0 / n
