@@ -157,12 +157,17 @@ BodyGoal rigid_fluid_step(Body& body, const double* sums, double dt, double v_ou
   return g;
 }
 
+void spin_from(const double* sums, const double dL[3], double w[3]) {
+  Mat3 I = Eigen::Map<const Mat3>(sums + 7);
+  Eigen::Vector3d s = Eigen::Vector3d::Zero();
+  if (I.determinant() > 0) s = I.inverse() * Eigen::Vector3d(dL[0], dL[1], dL[2]);
+  for (int a = 0; a < 3; ++a) w[a] = s(a);
+}
+
 void spin_to_keep(const double* before, const double* after, double dw[3]) {
-  Eigen::Vector3d dL(before[4] - after[4], before[5] - after[5], before[6] - after[6]);
-  Mat3 I = Eigen::Map<const Mat3>(after + 7);
-  Eigen::Vector3d w = Eigen::Vector3d::Zero();
-  if (I.determinant() > 0) w = I.inverse() * dL;  // a line of particles: no turn to keep
-  for (int a = 0; a < 3; ++a) dw[a] = std::isfinite(w(a)) ? w(a) : 0.0;
+  double dL[3] = {before[4] - after[4], before[5] - after[5], before[6] - after[6]};
+  spin_from(after, dL, dw);
+  for (int a = 0; a < 3; ++a) dw[a] = std::isfinite(dw[a]) ? dw[a] : 0.0;
 }
 
 void body_spin(const double before[9], const double after[9], double dt, double w[3]) {

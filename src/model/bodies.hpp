@@ -62,6 +62,11 @@ BodyGoal rigid_fluid_step(Body& body, const double* sums, double dt, double v_ou
 /// predicted positions of Eq. 12 move along the tangent).
 void body_spin(const double before[9], const double after[9], double dt, double w[3]);
 
+/// \brief The spin w = I^-1 dL that angular impulse dL gives a body whose
+/// momentum sums (kMomentumSums) are `sums`; zero where the inertia is
+/// singular (a line of particles has no turn).
+void spin_from(const double* sums, const double dL[3], double w[3]);
+
 /// \brief The spin dw that, added to a body's particles (dw x r), gives it back
 /// the angular momentum of `before` from that of `after` (momentum sums,
 /// kMomentumSums each; after's inertia); zero where the inertia is singular.

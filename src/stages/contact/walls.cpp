@@ -2,8 +2,6 @@
 // bounced (Eq. 18 for a body as a whole).
 #include "stages/contact/contact.hpp"
 
-#include <Eigen/Dense>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -200,11 +198,8 @@ void hold_against_walls(Simulation& sim, double dt) {
       kick[3 * b + a] -= sign * taken;
       turn = turn + patch_turn(row, w, row[0] - taken * m[0], L + turn);
     }
-    Eigen::Matrix3d I = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(m + 7);
-    if (I.determinant() > 0) {  // a line of particles has no turn to hold
-      Eigen::Vector3d w = I.inverse() * Eigen::Vector3d(turn.x, turn.y, turn.z);
-      for (int a = 0; a < 3; ++a) spin[3 * b + a] = w(a);
-    }
+    const double held[3] = {turn.x, turn.y, turn.z};
+    spin_from(m, held, &spin[3 * b]);
     for (int a = 0; a < 3; ++a) moved = moved || kick[3 * b + a] != 0 || spin[3 * b + a] != 0;
   }
   if (moved) move_rigidly(sim, kick, spin, dt);
