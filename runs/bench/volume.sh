@@ -21,7 +21,9 @@ rest() {  # rest RUN: validate.py's reading of the block's rest height, its erro
 r = validate.Floating().analyse(sys.argv[1], 0)
 print('%+.2f %%' % (100 * (r['value'] - r['reference']) / validate.Floating.size))" "$1"
 }
-block() {  # block CELLS: validate.py's floating block over 10 s
+block() {  # block CELLS: validate.py's floating block over 10 s (VOLUME_BLOCKS: a folder of
+  # block_CELLS.yaml written beforehand, for a machine whose python lacks numpy)
+  if [ -n "${VOLUME_BLOCKS:-}" ]; then echo "$VOLUME_BLOCKS/block_$1.yaml"; return; fi
   PYTHONPATH="$root/runs/validation" "$python" -c "import validate, sys
 print(validate.Floating().scene(int(sys.argv[1])).replace('frames: 60', 'frames: 200'))" "$1" \
     > "$work/block_$1.yaml"
@@ -41,7 +43,12 @@ row() {  # row NAME TRANSFER SCENE [--set ...]
     NR == 2 {f0 = $c} NR > 1 {d = $c / f0 - 1; if (d < 0) d = -d; if (d > m) m = d; e = $c / f0 - 1; n++}
     END {printf "%d | %.2f %% | %+.2f %%", n, 100 * m, 100 * e}' "$dir/diagnostics.csv")
   local r="-"
-  [ -f "$dir/bodies.csv" ] && r=$(rest "$dir")
+  if [ -f "$dir/bodies.csv" ]; then  # VOLUME_KEEP: a folder for bodies.csv, read elsewhere
+    if [ -n "${VOLUME_KEEP:-}" ]; then
+      cp "$dir/bodies.csv" "$VOLUME_KEEP/bodies_$runs.csv"
+      cp "$dir/diagnostics.csv" "$VOLUME_KEEP/diagnostics_$runs.csv"
+    else r=$(rest "$dir"); fi
+  fi
   echo "| $name | $transfer | $drift | $r |"
   rm -rf "$dir"
 }
