@@ -14,12 +14,13 @@ def cases(v):
     class Inflow(v.Case):
         name = "inflow"
         title = "Inflow and outflow: the volume is what came in less what went out"
-        reference = ("conservation: filled volume = first + emitted - removed; emitted = "
-                     "rate x time")
-        quantity = ("largest |filled / (first + emitted - removed) - 1| over the run "
-                    "(emitted against rate x time alongside)")
+        reference = ("conservation: filled volume = its first value + emitted - removed; "
+                     "emitted = rate x time")
+        quantity = ("largest |filled / (first + emitted - removed) - 1| over the run, first the "
+                    "filled volume at the first step (emitted against rate x time, and the "
+                    "same held against the particles' volume, alongside)")
         resolutions = [40, 80]  # cells along the tank
-        threshold = 0.03  # 1.7 % at 40 cells
+        threshold = 0.01  # issue 43's 1 %: 0.51 % at 40 cells, 0.66 % at 80
         lx, ly, lz, depth, rate, t_on, t_end = 0.4, 0.4, 0.1, 0.15, 0.004, 1.0, 2.0
         speed = 0.2  # m/s
 
@@ -29,8 +30,12 @@ def cases(v):
                 "and 0.0125 m high), which takes whatever enters it. What came in and what went out are counted "
                 "particle by particle (diagnostics.csv: emitted_volume, removed_volume); the "
                 "cells the liquid fills (filled_volume, from the level set) are held against "
-                "them at every step. The source's count is its rate times the time to a "
-                "particle.")
+                "them at every step, from the filled volume of the first step (less what that "
+                "step let in): the level set counts a surface cell by its share, so the filled "
+                "volume starts below the particles' own volume (0.32 % at 40 cells, 0.40 % at 80, "
+                "the tank at rest), an offset of the measure, not a volume lost; held against "
+                "the particles' volume instead, the largest departure is the second figure "
+                "alongside. The source's count is its rate times the time to a particle.")
 
         def h(self, n):
             return self.lx / n
@@ -52,14 +57,17 @@ def cases(v):
         def analyse(self, out, n):
             d = v.read_csv(os.path.join(out, "diagnostics.csv"))
             t, filled = d["time"], d["filled_volume"]
-            first = d["liquid_volume"][0] - d["emitted_volume"][0] + d["removed_volume"][0]
-            expect = first + d["emitted_volume"] - d["removed_volume"]
-            ratio = filled / expect
+            net = d["emitted_volume"] - d["removed_volume"]  # what came in less what went out
+            ratio = filled / (filled[0] - net[0] + net)
             err = float(np.max(np.abs(ratio - 1)))
+            by_count = d["liquid_volume"][0] - net[0] + net  # the particles' volume
+            err_count = float(np.max(np.abs(filled / by_count - 1)))
             emitted = d["emitted_volume"][-1]
             return dict(value=err, reference=0.0, error=err, t=t, ratio=ratio,
-                        extra="emitted %.6g m^3 against rate x time %.6g, removed %.4g m^3" % (
-                            emitted, self.rate * min(t[-1], self.t_on), d["removed_volume"][-1]))
+                        extra="emitted %.6g m^3 against rate x time %.6g, removed %.4g m^3; "
+                        "against the particles' volume %.1f %%" % (
+                            emitted, self.rate * min(t[-1], self.t_on), d["removed_volume"][-1],
+                            100 * err_count))
 
         def plot(self, ax, runs):
             for n, r in runs:
@@ -146,8 +154,10 @@ def cases(v):
                 "7 points a cell above the slope, in the cell that holds each, against rho g "
                 "(H - y_cell) with H the pool's level from a column of probes (from its first "
                 "liquid cell up); the largest "
-                "particle speed over the 2 s says how still it stays. The slope is still a "
-                "staircase to the pressure solve (no cut faces).")
+                "particle speed over the 2 s says how still it stays. The pressure solve weighs a "
+                "face between two open cells by the share of it the slope leaves open (cut "
+                "faces); a face beside a cell whose centre the slope holds is closed, so there "
+                "the slope is still a staircase (at most half a cell).")
 
         def h(self, n):
             return self.lx / n
