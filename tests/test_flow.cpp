@@ -119,6 +119,39 @@ TEST(Flow, AKeptFullSourceTopsItsCellsUpToParticlesPerCellAndNoMore) {
   EXPECT_EQ(total(sim, sim.particles.size()), cells * s.flip.particles_per_cell);
 }
 
+TEST(Flow, TwoSourcesCoveringOneCellEachLetInTheirOwn) {
+  FLOE_REQUIRE_BACKEND();
+  // Two rate sources overlapping in 32 cells (4 x 4 x 4 cells each), 1 and 2
+  // litres a second: one emit of 0.01 s lets in 40.96 and 81.92 particles'
+  // worth, so 40 + 81, whichever cells they share (the first source dealt none
+  // into the shared cells before).
+  floe::Scene s = scene_from(box_yaml(
+      "", "sources: [{shape: box, min: [0.075, 0.3, 0.075], max: [0.125, 0.35, 0.125], "
+          "material: water, velocity: [0, -0.5, 0], rate: 0.001}, "
+          "{shape: box, min: [0.1, 0.3, 0.075], max: [0.15, 0.35, 0.125], "
+          "material: water, velocity: [0, -0.5, 0], rate: 0.002}]\n"));
+  floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
+  floe::emit(sim, 0.01);
+  EXPECT_EQ(sim.report.emitted, 40 + 81);
+  floe::HostParticles hp = floe::to_host(sim.particles);
+  std::vector<std::int64_t> ids(hp.id.begin(), hp.id.end());
+  std::sort(ids.begin(), ids.end());
+  EXPECT_EQ(std::adjacent_find(ids.begin(), ids.end()), ids.end()) << "two particles share an id";
+  for (size_t p = 0; p < hp.x.size(); ++p)
+    ASSERT_TRUE(in_cells(s, sim.flow.source_cells[0], hp.x[p]) ||
+                in_cells(s, sim.flow.source_cells[1], hp.x[p]))
+        << "particle " << hp.id[p];
+  // Two kept-full sources over the same cells fill each of them once.
+  floe::Scene f = scene_from(box_yaml(
+      "", "sources: [{shape: box, min: [0.05, 0.1, 0.05], max: [0.15, 0.15, 0.15], "
+          "material: water}, "
+          "{shape: box, min: [0.1, 0.1, 0.05], max: [0.2, 0.15, 0.15], "
+          "material: water}]\n"));
+  floe::Simulation full = floe::make_simulation(f, MPI_COMM_WORLD, floe::test::backend());
+  floe::emit(full, 0.01);
+  EXPECT_EQ(full.report.emitted, 12 * 4 * 8 * f.flip.particles_per_cell);
+}
+
 TEST(Flow, AnOpenFaceLetsTheLiquidOutAndTheVolumeIsWhatStayed) {
   FLOE_REQUIRE_BACKEND();
   // A column of water against the open x_max face collapses out through it;

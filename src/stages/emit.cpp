@@ -25,13 +25,21 @@ namespace {
 /// room for that many (a rate above it is held to it, and the log says so).
 constexpr int kSlots = 1024;
 
-/// The owned cells of the active sources: local index, global cell, and the
-/// source (a cell two sources cover is the later one's).
+/// A source's hold on one cell: the source and the cell's place in its list.
+struct Cover {
+  int source;
+  long long ordinal;
+};
+
+/// The owned cells of the active sources: local index, global cell, the
+/// source whose velocity the cell's liquid takes (of several that cover it,
+/// the last listed), and every active source that covers it, in scene order
+/// (each lets in its own share there).
 struct SourceCells {
   std::vector<Index> local;
   std::vector<std::int64_t> global;
   std::vector<int> source;
-  std::vector<long long> ordinal;  // the cell's place in its source's list
+  std::vector<std::vector<Cover>> covers;
 };
 
 SourceCells owned_source_cells(const Simulation& sim, const std::vector<double>& span) {
@@ -49,12 +57,12 @@ SourceCells owned_source_cells(const Simulation& sim, const std::vector<double>&
       Index l = v.idx(at[0], at[1], at[2]);
       auto it = slot.find(l);
       if (it == slot.end()) {
-        slot[l] = Index(out.local.size());
+        it = slot.emplace(l, Index(out.local.size())).first;
         out.local.push_back(l), out.global.push_back(c), out.source.push_back(int(src));
-        out.ordinal.push_back((long long)r);
-      } else {
-        out.source[it->second] = int(src), out.ordinal[it->second] = (long long)r;
+        out.covers.emplace_back();
       }
+      out.source[it->second] = int(src);
+      out.covers[it->second].push_back({int(src), (long long)r});
     }
   }
   return out;
@@ -124,9 +132,11 @@ void emit(Simulation& sim, double dt) {
   });
   std::vector<int> have = count.to_host();
 
-  // How many enter each cell: a kept-full source's cells up to
-  // particles_per_cell; a rate source's particles dealt over its cells in
-  // turn from a place that moves with the step, so that none is favoured.
+  // How many enter each cell from each source covering it: a kept-full
+  // source's cells up to particles_per_cell (counting what the sources before
+  // it let in); a rate source's particles dealt over its cells in turn from a
+  // place that moves with the step, so that none is favoured. A cell's
+  // newcomers, whatever their source, take its slots in turn.
   int ppc = s.flip.particles_per_cell, k = int(std::lround(std::cbrt(double(ppc))));
   std::int64_t cells_all = std::int64_t(s.cells[0]) * s.cells[1] * s.cells[2];
   std::int64_t base = cells_all * ppc;  // the seeding's ids lie below
@@ -139,27 +149,23 @@ void emit(Simulation& sim, double dt) {
   HostParticles hp;
   hp.columns = sim.particles.columns;
   long long capped = 0;
-  for (Index e = 0; e < n; ++e) {
-    const SourceSpec& sp = s.sources[here.source[e]];
+  // What source cv lets into global cell c (cell ci) now: appended to hp in
+  // the cell's slots from `used` on; `inside` counts the cell's particles.
+  auto let_in = [&](const Cover& cv, std::int64_t c, const std::array<int, 3>& ci,
+                    long long start, long long used, long long& inside) {
+    const SourceSpec& sp = s.sources[cv.source];
     long long m;
     if (sp.rate == 0) {
-      m = std::max(0, ppc - have[e]);
+      m = std::max(0LL, ppc - inside);
     } else {
-      long long cover = (long long)flow.source_cells[here.source[e]].size();
-      long long off = (long long)(mix64(std::uint64_t(sim.step) * 977 + here.source[e]) % cover);
-      long long t = ((here.ordinal[e] - off) % cover + cover) % cover;
-      long long d = due[here.source[e]];
+      long long cover = (long long)flow.source_cells[cv.source].size();
+      long long off = (long long)(mix64(std::uint64_t(sim.step) * 977 + cv.source) % cover);
+      long long t = ((cv.ordinal - off) % cover + cover) % cover;
+      long long d = due[cv.source];
       m = t < d ? (d - 1 - t) / cover + 1 : 0;
     }
-    if (m > kSlots) capped += m - kSlots, m = kSlots;
-    std::int64_t c = here.global[e];
-    std::array<int, 3> ci = s.cell_at(c);
-    // The seeding's lattice: particle j takes sub-cell (j + a hashed start)
-    // mod particles_per_cell, jittered as the seeding jitters, so a cell's
-    // newcomers spread over it instead of bunching.
-    std::uint64_t key = std::uint64_t(sim.step) * std::uint64_t(cells_all) + std::uint64_t(c);
-    long long start = (long long)(mix64(key ^ (std::uint64_t(s.flip.seed) << 40)) % ppc);
-    for (long long j = 0; j < m; ++j) {
+    if (used + m > kSlots) capped += used + m - kSlots, m = kSlots - used;
+    for (long long j = used; j < used + m; ++j) {
       std::int64_t id = base + (std::int64_t(sim.step) * cells_all + c) * kSlots + j;
       int q = int((start + j) % ppc), sq[3] = {q % k, (q / k) % k, q / (k * k)};
       float x[3];
@@ -168,7 +174,7 @@ void emit(Simulation& sim, double dt) {
         x[a] = float((ci[a] + (sq[a] + 0.5 + s.flip.jitter * (u - 0.5)) / k) * s.h);
       }
       hp.x.push_back({x[0], x[1], x[2]});
-      hp.v.push_back(vel[here.source[e]]);
+      hp.v.push_back(vel[cv.source]);
       hp.material.push_back(sp.material);
       hp.id.push_back(id);
       hp.body.push_back(-1);
@@ -177,6 +183,20 @@ void emit(Simulation& sim, double dt) {
       if (hp.columns.affine)
         for (int a = 0; a < 3; ++a) hp.c[a].push_back({0, 0, 0});
     }
+    inside += m;
+    return m;
+  };
+  for (Index e = 0; e < n; ++e) {
+    std::int64_t c = here.global[e];
+    std::array<int, 3> ci = s.cell_at(c);
+    // The seeding's lattice: particle j takes sub-cell (j + a hashed start)
+    // mod particles_per_cell, jittered as the seeding jitters, so a cell's
+    // newcomers spread over it instead of bunching.
+    std::uint64_t key = std::uint64_t(sim.step) * std::uint64_t(cells_all) + std::uint64_t(c);
+    long long start = (long long)(mix64(key ^ (std::uint64_t(s.flip.seed) << 40)) % ppc);
+    long long used = 0, inside = have[e];  // slots taken this step, particles in the cell
+    for (const Cover& cv : here.covers[e])
+      used += let_in(cv, c, ci, start, used, inside);
   }
   append_particles(sim.particles, hp);
   double local[2] = {double(hp.size()), double(capped)}, all[2];
