@@ -31,14 +31,12 @@ struct Cover {
   long long ordinal;
 };
 
-/// The owned cells of the active sources: local index, global cell, the
-/// source whose velocity the cell's liquid takes (of several that cover it,
-/// the last listed), and every active source that covers it, in scene order
-/// (each lets in its own share there).
+/// The owned cells of the active sources: local index, global cell, and every
+/// active source that covers it, in scene order (each lets in its own share
+/// there; the cell's liquid takes the last one's velocity).
 struct SourceCells {
   std::vector<Index> local;
   std::vector<std::int64_t> global;
-  std::vector<int> source;
   std::vector<std::vector<Cover>> covers;
 };
 
@@ -58,10 +56,9 @@ SourceCells owned_source_cells(const Simulation& sim, const std::vector<double>&
       auto it = slot.find(l);
       if (it == slot.end()) {
         it = slot.emplace(l, Index(out.local.size())).first;
-        out.local.push_back(l), out.global.push_back(c), out.source.push_back(int(src));
+        out.local.push_back(l), out.global.push_back(c);
         out.covers.emplace_back();
       }
-      out.source[it->second] = int(src);
       out.covers[it->second].push_back({int(src), (long long)r});
     }
   }
@@ -109,7 +106,9 @@ void emit(Simulation& sim, double dt) {
   Array<int> source(sim.exec, 0), count(sim.exec, n);
   Array<Vec3f> velocity(sim.exec, 0);
   at.from_host(here.local);
-  source.from_host(here.source);
+  std::vector<int> last(n);  // the source whose velocity each cell's liquid takes
+  for (Index e = 0; e < n; ++e) last[e] = here.covers[e].back().source;
+  source.from_host(last);
   velocity.from_host(vel);
   count.zero();
   int* mark = flow.mark.data();
