@@ -148,16 +148,16 @@ def cases(v):
 
         note = ("Water 0.2 m deep at rest over a slope rising from the floor at x = 0.4 m to "
                 "0.15 m at x = 0 (runs/validation/slope.obj, a closed prism reaching past the "
-                "walls), an obstacle of shape mesh: the cells whose centre it holds are solid, "
+                "walls), an obstacle of shape mesh: the cells it leaves no face of open are solid, "
                 "the cells it cuts count their open share in the liquid's fraction, and the "
                 "particles are kept out along its distance's gradient. The pressure is read at "
                 "7 points a cell above the slope, in the cell that holds each, against rho g "
                 "(H - y_cell) with H the pool's level from a column of probes (from its first "
                 "liquid cell up); the largest "
-                "particle speed over the 2 s says how still it stays. The pressure solve weighs a "
-                "face between two open cells by the share of it the slope leaves open (cut "
-                "faces); a face beside a cell whose centre the slope holds is closed, so there "
-                "the slope is still a staircase (at most half a cell).")
+                "particle speed over the 2 s says how still it stays. The pressure solve weighs "
+                "each face between two open cells by the share of it the slope leaves open, "
+                "from the distance at its corners (cut faces), a cell whose centre the slope "
+                "holds among them: no staircase.")
 
         def h(self, n):
             return self.lx / n
@@ -374,7 +374,7 @@ def cases(v):
             h = self.h(n)
             text = Piston.scene(self, n).replace(
                 "}}]\ntime", "}}, {shape: mesh, file: %s, center: [0.325, %.17g, 0.05], "
-                "size: 0.35}]\ntime" % (self.block, 0.5 * (self.top - 0.05)))
+                "size: 0.35}]\ntime" % (self.block, self.top - 0.03875))  # the mesh's top at 0.0275
             lines = ["probes:"]
             for name, x in (("gap", 0.33), ("ahead", 0.12)):
                 lines.append("  - {name: %s, from: [%g, %.17g, 0.05], to: [%g, %.17g, 0.05], "
@@ -407,4 +407,16 @@ def cases(v):
             ax.set_xlabel("time [s]")
             ax.set_ylabel("speed in the gap over ahead of it")
 
-    return [Inflow(), OpenDrain(), MeshSlope(), Wavemaker(), Piston(), MeshGap()]
+    class MeshGapPast(MeshGap):
+        name = "mesh_gap_past"
+        title = "A gap a mesh narrows past its cells' centres"
+        threshold = 0.02
+        top = 0.0225  # 1.8 cells up at 8 cells, 3.6 at 16: past the cut cells' centres
+
+        note = ("The gap case with the block 5 mm lower, its face 0.0225 m up: 0.3 and 0.1 "
+                "of a cell past the centres of the cells it cuts at 8 and 16 cells across, "
+                "where a staircase of cells whose centre it holds made the gap 6 and 12 "
+                "cells wide for 6.2 and 12.4 (read 3.5 and 3.3 % slow before the cut cells "
+                "past their centre were kept open).")
+
+    return [Inflow(), OpenDrain(), MeshSlope(), Wavemaker(), Piston(), MeshGap(), MeshGapPast()]

@@ -80,17 +80,18 @@ struct MacGrid {
   Array<int> solid;                     // 1 where static solid (walls, obstacles)
   Array<double> fill;                   // fraction a full cell's particles reach here past walls
   Array<double> collider;  // signed distance to the mesh obstacles at cell centres, m (with them)
+  Array<double> corner;    // the same at the cells' corners (CornerView's nodes): the faces' shares
   Array<int> mover;        // which mesh obstacle is nearest a cell (where obstacles move)
   std::array<Array<double>, 3> wall_u;  // a moving obstacle's velocity on its boundary and cut faces
   // With mesh obstacles: each face's open share (1 but where a mesh cuts a face
-  // between two open cells, open_share), and the solve's coefficients, coef
-  // times it (cut_coef).
+  // between two open cells, open_share from its corners), and the solve's
+  // coefficients, coef times it (cut_coef).
   std::array<Array<double>, 3> open, open_coef;
   // Where obstacles move: the still meshes' distance and nearest (collider and
   // mover start from them each step), and each moving mesh's distance in its
   // own rest frame on a lattice of spacing h around it, sampled through the
   // inverse of its pose each step.
-  Array<double> still_phi, rest_phi;
+  Array<double> still_phi, still_corner, rest_phi;
   Array<int> still_mover;
   std::vector<RestField> rest_field;
   Array<int> body;  // with bodies: 1 in cells holding a body's particle (project_pressure)

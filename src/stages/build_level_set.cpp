@@ -50,7 +50,42 @@ void normalise_fraction(Simulation& sim) {
   });
 }
 
+namespace {
+
+/// A cell whose centre a mesh obstacle holds (open, a corner outside it) has
+/// too little room for its particles to tell whether it is full: the seeds
+/// and the kernel's reach there measure nothing. It takes the fraction of the
+/// open cell across its most open face (the liquid's level set carried into
+/// the obstacle), so a pool's floor cut by a slope is no row of air holes.
+void extend_fraction_into_meshes(Simulation& sim) {
+  MacGrid& g = sim.grid;
+  if (g.collider.size() == 0) return;
+  GridView v = g.view;
+  double* frac = g.fraction.data();
+  const int* solid = g.solid.data();
+  const double* phi = g.collider.data();
+  const double* open[3] = {g.open[0].data(), g.open[1].data(), g.open[2].data()};
+  FLOE_FOR(sim.exec, v.count(), l, {
+    if (solid[l] || !(phi[l] < 0)) return;
+    int i, j, k;
+    v.ijk(l, i, j, k);
+    if (!v.interior(i, j, k)) return;
+    double best = 0;
+    Index from = -1;
+    for (int a = 0; a < 3; ++a)
+      for (int s = 0; s < 2; ++s) {
+        Index m = s ? l + v.stride(a) : l - v.stride(a);
+        double share = open[a][s ? m : l];
+        if (!solid[m] && phi[m] >= 0 && share > best) best = share, from = m;
+      }
+    if (from >= 0) frac[l] = frac[from];
+  });
+}
+
+}  // namespace
+
 void mark_cells(Simulation& sim) {
+  extend_fraction_into_meshes(sim);
   MacGrid& g = sim.grid;
   int* cell = g.cell.data();
   const int* solid = g.solid.data();

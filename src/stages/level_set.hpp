@@ -10,7 +10,8 @@ namespace floe {
 void splat_fraction(Simulation& sim);
 /// The summed count as the fraction of a full cell (0 in walls and past open faces).
 void normalise_fraction(Simulation& sim);
-/// The cell kinds: solid, liquid where the fraction passes 1/2, else air.
+/// The cell kinds: solid, liquid where the fraction passes 1/2, else air (a
+/// cell whose centre a mesh holds first takes its most open neighbour's fraction).
 void mark_cells(Simulation& sim);
 
 }  // namespace floe

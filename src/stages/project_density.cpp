@@ -23,8 +23,8 @@ namespace {
 /// cell's excess leaves by its faces' coefficients, not scaled up by the ghost
 /// fluid's 1/theta where the interface nears its centre; the two forms measured
 /// alike on the splash and the floating block, runs/bench/NOTES.md 2026-12-22)
-/// or across both phases (closed); 0 on walls and where no unknown is beside
-/// the face.
+/// or across both phases (closed); 0 on walls, on faces a mesh shuts and where
+/// no unknown is beside the face.
 void shift_faces(const Exec& ex, MacGrid& g, const std::array<Array<double>, 3>& coef,
                  bool closed) {
   GridView v = g.view;
@@ -34,9 +34,10 @@ void shift_faces(const Exec& ex, MacGrid& g, const std::array<Array<double>, 3>&
   for (int a = 0; a < 3; ++a) {
     double* d = g.weight[a].data();  // the shift, for shift_particles
     const double* c = coef[a].data();
+    const double* open = g.open[a].size() > 0 ? g.open[a].data() : nullptr;  // 0: a mesh shuts it
     FLOE_FOR(ex, v.count(), l, {
       double s = 0;
-      if (has_low_cell(v, a, l) && !solid[l] && !solid[l - v.stride(a)]) {
+      if (has_low_cell(v, a, l) && !solid[l] && !solid[l - v.stride(a)] && !(open && open[l] == 0)) {
         Index m = l - v.stride(a);
         bool hi = closed || cell[l] == kLiquid, lo = closed || cell[m] == kLiquid;
         if (hi || lo) s = -c[l] * ((hi ? Q[l] : 0.0) - (lo ? Q[m] : 0.0));

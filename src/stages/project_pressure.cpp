@@ -29,6 +29,11 @@ void assemble_cells(const Exec& ex, MacGrid& g, const std::array<Array<double>, 
   const double* frac = g.fraction.data();
   double* rhs = g.rhs.data();
   double* diag = g.weight[0].data();  // scratch until the next p2g
+  // A cell a mesh cuts holds its open share of a cell's volume (1/2 + phi / h,
+  // the plane's, as fill takes it), so its deviation from rest is that share
+  // of a full cell's: unscaled, the small rows of a cut cell (its faces
+  // weighed by their open share) drove a shift many times the deviation.
+  const double* phi = g.collider.size() > 0 ? g.collider.data() : nullptr;
   // Faces a mesh cuts (with mesh obstacles): their open shares, and the
   // obstacles' velocity on them where any moves.
   bool cut = g.open[0].size() > 0, moving = g.wall_u[0].size() > 0;
@@ -46,6 +51,7 @@ void assemble_cells(const Exec& ex, MacGrid& g, const std::array<Array<double>, 
     const double* cc[3] = {c0, c1, c2};
     double target =
         own && !u0 && cell[l] == kLiquid ? density_target(v, cell, frac, l, share_h) : 0.0;
+    if (phi) target *= cell_open_share(phi[l], v.h);
     // Only an unknown's faces are read: the far ghost layer's upper faces lie
     // past the arrays' end.
     double d = 0;
@@ -183,6 +189,10 @@ void subtract_gradient(const Exec& ex, MacGrid& g, bool keep_air_faces, bool wal
     const double* coef = g.coef[a].data();
     int* valid = g.valid[a].data();
     const double* wall = g.wall_u[a].size() > 0 ? g.wall_u[a].data() : nullptr;
+    // A face a mesh closes between two open cells is a wall's: no pressure
+    // acts across it (the operator weighs it 0), so it takes the obstacle's
+    // velocity, not what gravity and an unbalanced gradient would give it.
+    const double* shut = g.open[a].size() > 0 ? g.open[a].data() : nullptr;
     // APIC: a face between two air cells feels no pressure (both sides' are
     // 0), so where particles gave it a velocity (valid 1 from p2g) it keeps
     // that one and only the faces no particle reached are extrapolated.
@@ -196,6 +206,7 @@ void subtract_gradient(const Exec& ex, MacGrid& g, bool keep_air_faces, bool wal
       bool projected =
           projected_face(v, solid, cell, frac, P, coef[l], a, l, u[l], wall ? wall[l] : 0.0,
                          walls_kept);
+      if (projected && shut && shut[l] == 0) u[l] = wall ? wall[l] : 0.0;
       valid[l] = projected || (keep_air_faces && valid[l] == 1 && has_low_cell(v, a, l) &&
                                !beside_fluid(v, cell, body, a, l))
                      ? 1

@@ -63,15 +63,19 @@ namespace {
 constexpr int kBand = 4;
 
 /// The mesh obstacles' distances, once per grid: the still ones' at the cell
-/// centres of the extent (the least of them, and which), and each moving one's
-/// in its rest frame on a lattice of spacing h around it. Without moving ones
-/// the still distance is the collider field itself.
+/// centres of the extent (the least of them, and which) and at the cells'
+/// corners, and each moving one's in its rest frame on a lattice of spacing h
+/// around it. Without moving ones the still distances are the fields themselves.
 void build_collider_fields(const Exec& ex, const Scene& scene, MacGrid& g) {
   const GridView& v = g.view;
-  std::array<double, 3> origin;
-  std::array<int, 3> n;
-  for (int a = 0; a < 3; ++a) origin[a] = (v.lo[a] - kGhost + 0.5) * v.h, n[a] = v.ex[a];
-  std::vector<double> phi(v.count(), 1e300), rest;
+  std::array<double, 3> origin, node_origin;
+  std::array<int, 3> n, nodes;
+  for (int a = 0; a < 3; ++a) {
+    origin[a] = (v.lo[a] - kGhost + 0.5) * v.h, n[a] = v.ex[a];
+    node_origin[a] = (v.lo[a] - kGhost) * v.h, nodes[a] = v.ex[a] + 1;
+  }
+  std::vector<double> phi(v.count(), 1e300), corner(Index(nodes[0]) * nodes[1] * nodes[2], 1e300);
+  std::vector<double> rest;
   std::vector<int> which(v.count(), -1);
   for (std::size_t i = 0; i < scene.colliders.size(); ++i) {
     const Collider& c = scene.colliders[i];
@@ -91,76 +95,106 @@ void build_collider_fields(const Exec& ex, const Scene& scene, MacGrid& g) {
     std::vector<double> d = signed_distance(*c.shape.mesh, v.h, origin, n, kBand);
     for (std::size_t l = 0; l < d.size(); ++l)
       if (d[l] < phi[l]) phi[l] = d[l], which[l] = int(i);
+    d = signed_distance(*c.shape.mesh, v.h, node_origin, nodes, kBand);
+    for (std::size_t l = 0; l < d.size(); ++l) corner[l] = std::min(corner[l], d[l]);
   }
   g.collider = Array<double>(ex, 0);
   g.collider.from_host(phi);
+  g.corner = Array<double>(ex, 0);
+  g.corner.from_host(corner);
   if (!scene.obstacles_move()) return;
   g.mover = Array<int>(ex, 0);
   g.mover.from_host(which);
   g.still_phi = Array<double>(ex, 0);
   g.still_phi.from_host(phi);
+  g.still_corner = Array<double>(ex, 0);
+  g.still_corner.from_host(corner);
   g.still_mover = Array<int>(ex, 0);
   g.still_mover.from_host(which);
   g.rest_phi = Array<double>(ex, 0);
   g.rest_phi.from_host(rest);
 }
 
-/// The mesh obstacles where they are at `time`: the still ones' distance,
-/// then each moving one's, its rest-frame distance at the point its pose
-/// takes to each cell centre (trilinear; past its lattice, far outside), the
-/// least of all in `collider` with which it is in `mover`; the cells whose
-/// centre lies inside one made solid, as a box obstacle's are.
-void mark_colliders(const Exec& ex, const Scene& scene, MacGrid& g, double time) {
+/// Each moving mesh's distance where its pose at `time` puts it, into phi
+/// where less (and which mesh into mover, if given): its rest-frame distance
+/// (trilinear; past its lattice, far outside) at the point the pose takes to
+/// each point of a lattice of `nodes` points from local (0, 0, 0) of the
+/// extent, `shift` cells up each axis (1/2: the cell centres; 0: the corners).
+void add_moving_distance(const Exec& ex, const Scene& scene, MacGrid& g, double time,
+                         const int nodes[3], double shift, double* phi, int* mover) {
   GridView v = g.view;
-  if (scene.obstacles_move()) {
-    g.collider.assign(g.still_phi);
-    g.mover.assign(g.still_mover);
-    double* phi = g.collider.data();
-    int* mover = g.mover.data();
-    const double* rest = g.rest_phi.data();
-    for (const RestField& f : g.rest_field) {
-      const Pose pose = scene.colliders[f.collider].motion.at(time);
-      const RestField rf = f;
-      double far = kBand * v.h;
-      FLOE_FOR(ex, v.count(), l, {
-        int c[3];
-        v.ijk(l, c[0], c[1], c[2]);
-        double x[3] = {(c[0] + 0.5) * v.h, (c[1] + 0.5) * v.h, (c[2] + 0.5) * v.h}, q[3];
-        pose.undo(x, q);
-        int b[3];
-        double t[3];
-        for (int a = 0; a < 3; ++a) {
-          double s = (q[a] - rf.origin[a]) / v.h;
-          b[a] = int(floor(s));
-          t[a] = s - b[a];
-          if (b[a] < 0 || b[a] + 1 >= rf.n[a]) return;  // past its lattice: far outside it
-        }
-        const Index s[3] = {1, Index(rf.n[0]), Index(rf.n[0]) * rf.n[1]};
-        Index base = rf.offset + (Index(b[2]) * rf.n[1] + b[1]) * rf.n[0] + b[0];
-        double d = trilinear(rest, base, s, t);
-        if (d < far && d < phi[l]) phi[l] = d, mover[l] = rf.collider;
-      });
-    }
+  const double* rest = g.rest_phi.data();
+  const Index count = Index(nodes[0]) * nodes[1] * nodes[2];
+  const int n0 = nodes[0], n1 = nodes[1];
+  for (const RestField& f : g.rest_field) {
+    const Pose pose = scene.colliders[f.collider].motion.at(time);
+    const RestField rf = f;
+    double far = kBand * v.h;
+    FLOE_FOR(ex, count, l, {
+      int c[3] = {int(l % n0), int((l / n0) % n1), int(l / (Index(n0) * n1))};
+      double x[3], q[3];
+      for (int a = 0; a < 3; ++a) x[a] = (c[a] + v.lo[a] - kGhost + shift) * v.h;
+      pose.undo(x, q);
+      int b[3];
+      double t[3];
+      for (int a = 0; a < 3; ++a) {
+        double s = (q[a] - rf.origin[a]) / v.h;
+        b[a] = int(floor(s));
+        t[a] = s - b[a];
+        if (b[a] < 0 || b[a] + 1 >= rf.n[a]) return;  // past its lattice: far outside it
+      }
+      const Index s[3] = {1, Index(rf.n[0]), Index(rf.n[0]) * rf.n[1]};
+      Index base = rf.offset + (Index(b[2]) * rf.n[1] + b[1]) * rf.n[0] + b[0];
+      double d = trilinear(rest, base, s, t);
+      if (d < far && d < phi[l]) {
+        phi[l] = d;
+        if (mover) mover[l] = rf.collider;
+      }
+    });
   }
-  const double* p = g.collider.data();
-  int* solid = g.solid.data();
-  FLOE_FOR(ex, v.count(), l, {
-    if (p[l] < 0) solid[l] = 1;
-  });
 }
 
-/// Each face's open share where a mesh cuts it (open_share; 1 elsewhere, and on
-/// a wall's faces, whose velocity is the wall's).
+/// The mesh obstacles where they are at `time`: the still ones' distance,
+/// then each moving one's, the least of all in `collider` (with which it is
+/// in `mover`) and at the corners in `corner`.
+void mark_colliders(const Exec& ex, const Scene& scene, MacGrid& g, double time) {
+  if (!scene.obstacles_move()) return;
+  const GridView& v = g.view;
+  g.collider.assign(g.still_phi);
+  g.mover.assign(g.still_mover);
+  g.corner.assign(g.still_corner);
+  const int cells[3] = {v.ex[0], v.ex[1], v.ex[2]};
+  const int nodes[3] = {v.ex[0] + 1, v.ex[1] + 1, v.ex[2] + 1};
+  add_moving_distance(ex, scene, g, time, cells, 0.5, g.collider.data(), g.mover.data());
+  add_moving_distance(ex, scene, g, time, nodes, 0.0, g.corner.data(), nullptr);
+}
+
+/// Each face's open share where a mesh cuts it (open_share from its corners;
+/// 1 elsewhere, and on the faces of a solid cell, whose velocity is the
+/// wall's); first the cells no face of which a mesh leaves open are made
+/// solid, as a box obstacle's are. A cell whose centre a mesh holds but
+/// whose corner it does not stays open, its faces weighed by what is open of
+/// them: no staircase where a mesh cuts a cell past its centre.
 void compute_open_faces(const Exec& ex, MacGrid& g) {
   GridView v = g.view;
-  const int* solid = g.solid.data();
-  const double* phi = g.collider.data();
+  int* solid = g.solid.data();
+  const double* corner = g.corner.data();
+  const int e0 = v.ex[0], e1 = v.ex[1];
+  FLOE_FOR(ex, v.count(), l, {
+    int c[3] = {int(l % e0), int((l / e0) % e1), int(l / (Index(e0) * e1))};
+    bool open = false;
+    for (int a = 0; a < 3 && !open; ++a)
+      for (int side = 0; side < 2 && !open; ++side)
+        open = cell_face_share(v, corner, a, side, c) > 0;
+    if (!open) solid[l] = 1;
+  });
   for (int a = 0; a < 3; ++a) {
-    double* open = g.open[a].data();
+    double* share = g.open[a].data();
     FLOE_FOR(ex, v.count(), l, {
-      Index m = l - v.stride(a);
-      open[l] = has_low_cell(v, a, l) && !solid[l] && !solid[m] ? open_share(phi[m], phi[l], v.h)
-                                                                 : 1.0;
+      int c[3] = {int(l % e0), int((l / e0) % e1), int(l / (Index(e0) * e1))};
+      share[l] = has_low_cell(v, a, l) && !solid[l] && !solid[l - v.stride(a)]
+                     ? cell_face_share(v, corner, a, 0, c)
+                     : 1.0;
     });
   }
 }
@@ -205,7 +239,9 @@ void compute_fill(const Exec& ex, MacGrid& g) {
   // remains, so the liquid fraction of a full cell is 1 beside walls too. A
   // cell a mesh cuts counts the share of it open, 1/2 + phi / h (a plane
   // through the cell at distance phi from its centre), so liquid against a
-  // slope reads full, not as air.
+  // slope reads full, not as air. A cell whose centre a mesh holds counts as
+  // none: the seeds and the kernel's reach leave its sliver empty (its own
+  // fraction is its neighbour's, extend_fraction_into_meshes).
   const double* phi = g.collider.size() > 0 ? g.collider.data() : nullptr;
   FLOE_FOR(ex, v.count(), l, {
     int c[3];
@@ -221,7 +257,7 @@ void compute_fill(const Exec& ex, MacGrid& g) {
           double k = (dx ? 0.125 : 0.75) * (dy ? 0.125 : 0.75) * (dz ? 0.125 : 0.75);
           Index m = l + dx * v.stride(0) + dy * v.stride(1) + dz * v.stride(2);
           double open = solid[m] ? 0.0 : 1.0;
-          if (phi && !solid[m]) open = phi[m] / v.h + 0.5 < 1 ? phi[m] / v.h + 0.5 : 1.0;
+          if (phi && !solid[m]) open = phi[m] < 0 ? 0.0 : cell_open_share(phi[m], v.h);
           f += k * open;
         }
     fill[l] = f > 0 ? f : 1.0;

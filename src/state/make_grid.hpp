@@ -23,9 +23,10 @@ DomainBox domain_box(const Scene& scene, const MacGrid& g);
 /// (the moving ones where they are at `time`).
 MacGrid make_grid(const Exec& ex, const Scene& scene, const Decomposition& dec, double time = 0);
 
-/// \brief Marks the cells solid that walls and obstacles fill at `time`, the
-/// mesh obstacles' distance with them, and what a full cell's particles put
-/// in each cell (`fill`): make_grid's, again each step where obstacles move.
+/// \brief Marks the cells solid that walls and obstacles fill at `time` (a
+/// mesh's: those it leaves no face of open), the mesh obstacles' distance and
+/// faces' open shares with them, and what a full cell's particles put in each
+/// cell (`fill`): make_grid's, again each step where obstacles move.
 void place_obstacles(const Exec& ex, const Scene& scene, MacGrid& g, double time);
 
 }  // namespace floe

@@ -4,6 +4,7 @@
 
 #include "decomposition/comm_clock.hpp"
 #include "backend/for_each.hpp"
+#include "kernels/faces_k.hpp"
 #include "state/simulation.hpp"
 
 namespace floe {
@@ -56,11 +57,14 @@ Totals measure(Simulation& sim) {
   local[1] = FLOE_SUM(ex, n, p, { return 0.5 * mt.mass[P.material[p]] * squared_speed(P.v[p]); });
   GridView gv = sim.grid.view;
   const double* frac = sim.grid.fraction.data();
+  // A cell a mesh cuts holds its open share of a full cell's volume.
+  const double* phi = sim.grid.collider.size() > 0 ? sim.grid.collider.data() : nullptr;
   double cell_volume = gv.h * gv.h * gv.h;
   local[2] = FLOE_SUM(ex, gv.count(), l, {
     int i, j, k;
     gv.ijk(l, i, j, k);
-    return gv.owned(i, j, k) ? (frac[l] < 1.0 ? frac[l] : 1.0) * cell_volume : 0.0;
+    double share = phi ? cell_open_share(phi[l], gv.h) : 1.0;
+    return gv.owned(i, j, k) ? (frac[l] < 1.0 ? frac[l] : 1.0) * share * cell_volume : 0.0;
   });
   // The liquid: every particle that is neither air nor part of a solid body.
   double particle_volume = cell_volume / sim.scene.flip.particles_per_cell;
