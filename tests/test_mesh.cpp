@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "kernels/faces_k.hpp"
 #include "model/mesh.hpp"
 #include "model/scene.hpp"
 #include "helpers.hpp"
@@ -143,4 +144,26 @@ TEST(Mesh, AStillPoolOverAMeshSlopeIsHydrostaticAndNoParticleEntersIt) {
     EXPECT_EQ(e.key, "obstacles[0].file");
     EXPECT_NE(std::string(e.what()).find("not closed"), std::string::npos) << e.what();
   }
+}
+
+TEST(Mesh, AFacesOpenShareFromItsCornersIsAPlanesExactly) {
+  // Planes across a unit square at every angle and offset: the share from the
+  // corner distances against the area on the open side counted on a 400^2 lattice.
+  for (int t = 0; t < 24; ++t)
+    for (int o = -6; o <= 6; ++o) {
+      double a = 0.2618 * t + 0.1, n[2] = {std::cos(a), std::sin(a)}, d = 0.13 * o;
+      auto dist = [&](double x, double y) { return n[0] * (x - 0.5) + n[1] * (y - 0.5) + d; };
+      double phi[4] = {dist(0, 0), dist(1, 0), dist(1, 1), dist(0, 1)};
+      int in = 0, m = 400;
+      for (int i = 0; i < m; ++i)
+        for (int j = 0; j < m; ++j) in += dist((i + 0.5) / m, (j + 0.5) / m) >= 0;
+      double exact = double(in) / (m * m);
+      double expect = exact < floe::kLeastOpen ? 0.0 : exact;
+      EXPECT_NEAR(floe::open_share(phi), expect, 3e-3) << "angle " << a << ", offset " << d;
+    }
+  // Two open corners apart: joined across the middle where it is open, two
+  // triangles where it is not.
+  double joined[4] = {1, -0.2, 1, -0.2}, apart[4] = {0.2, -1, 0.2, -1};
+  EXPECT_GT(floe::open_share(joined), 0.5);
+  EXPECT_NEAR(floe::open_share(apart), 2 * 0.5 * (0.2 / 1.2) * (0.2 / 1.2), 1e-12);
 }

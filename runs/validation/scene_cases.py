@@ -410,7 +410,7 @@ def cases(v):
     class MeshGapPast(MeshGap):
         name = "mesh_gap_past"
         title = "A gap a mesh narrows past its cells' centres"
-        threshold = 0.02
+        threshold = 0.02  # 0.0 % at 8 cells, 1.6 % at 16 (the staircase read 3.5 / 3.3 %)
         top = 0.0225  # 1.8 cells up at 8 cells, 3.6 at 16: past the cut cells' centres
 
         note = ("The gap case with the block 5 mm lower, its face 0.0225 m up: 0.3 and 0.1 "
