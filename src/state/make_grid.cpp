@@ -178,23 +178,34 @@ void mark_colliders(const Exec& ex, const Scene& scene, MacGrid& g, double time)
 void compute_open_faces(const Exec& ex, MacGrid& g) {
   GridView v = g.view;
   int* solid = g.solid.data();
+  const double* phi = g.collider.data();
   const double* corner = g.corner.data();
   const int e0 = v.ex[0], e1 = v.ex[1];
+  // A cell's corners lie within sqrt(3) h / 2 of its centre, and the distance
+  // changes by at most sqrt(3) times the way there (each axis's slope at most
+  // 1, a moving mesh's trilinear read too): a centre 1.5 h out (or in) has
+  // every corner out (in), and says so without them (the same shares: a
+  // whole square's is 1 exactly).
+  const double reach = 1.5 * v.h;
   FLOE_FOR(ex, v.count(), l, {
-    int c[3] = {int(l % e0), int((l / e0) % e1), int(l / (Index(e0) * e1))};
+    if (solid[l] || phi[l] >= reach) return;
     bool open = false;
-    for (int a = 0; a < 3 && !open; ++a)
-      for (int side = 0; side < 2 && !open; ++side)
-        open = cell_face_share(v, corner, a, side, c) > 0;
+    if (phi[l] > -reach) {
+      int c[3] = {int(l % e0), int((l / e0) % e1), int(l / (Index(e0) * e1))};
+      for (int a = 0; a < 3 && !open; ++a)
+        for (int side = 0; side < 2 && !open; ++side)
+          open = cell_face_share(v, corner, a, side, c) > 0;
+    }
     if (!open) solid[l] = 1;
   });
   for (int a = 0; a < 3; ++a) {
     double* share = g.open[a].data();
     FLOE_FOR(ex, v.count(), l, {
+      share[l] = 1.0;
+      if (!has_low_cell(v, a, l) || solid[l] || solid[l - v.stride(a)]) return;
+      if (phi[l] >= reach && phi[l - v.stride(a)] >= reach) return;
       int c[3] = {int(l % e0), int((l / e0) % e1), int(l / (Index(e0) * e1))};
-      share[l] = has_low_cell(v, a, l) && !solid[l] && !solid[l - v.stride(a)]
-                     ? cell_face_share(v, corner, a, 0, c)
-                     : 1.0;
+      share[l] = cell_face_share(v, corner, a, 0, c);
     });
   }
 }
