@@ -10,7 +10,7 @@ materials:
   water: {density: 1000}
 
 fluids:
-  - {shape: box, material: water, min: [0.14, 0, 0], max: [2.0, 0.2, 0.4]}
+  - {shape: box, material: water, min: [0.13, 0, 0], max: [2.0, 0.2, 0.4]}   # from the paddle's face
 
 obstacles:
   - shape: mesh
