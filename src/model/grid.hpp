@@ -77,7 +77,7 @@ struct MacGrid {
   Array<double> rhs;                    // -h div u on liquid cells
   Array<double> potential;              // the density solve's Q (only with density_projection)
   Array<int> cell;                      // CellKind
-  Array<int> solid;                     // 1 where static solid (walls, obstacles)
+  Array<int> solid;                     // non-zero where solid: 1 walls and boxes, 2 a mesh's cells
   Array<double> fill;                   // fraction a full cell's particles reach here past walls
   Array<double> collider;  // signed distance to the mesh obstacles at cell centres, m (with them)
   Array<double> corner;    // the same at the cells' corners (CornerView's nodes): the faces' shares

@@ -187,16 +187,24 @@ void compute_open_faces(const Exec& ex, MacGrid& g) {
   // every corner out (in), and says so without them (the same shares: a
   // whole square's is 1 exactly).
   const double reach = 1.5 * v.h;
+  // A face onto a wall or a box (solid 1, from mark_solid) opens nothing: a
+  // cell open only that way would have no unknown beside it. The mesh's own
+  // solid cells are marked 2 as they are found, so the test reads only the
+  // marks no thread writes.
   FLOE_FOR(ex, v.count(), l, {
     if (solid[l] || phi[l] >= reach) return;
     bool open = false;
     if (phi[l] > -reach) {
       int c[3] = {int(l % e0), int((l / e0) % e1), int(l / (Index(e0) * e1))};
       for (int a = 0; a < 3 && !open; ++a)
-        for (int side = 0; side < 2 && !open; ++side)
-          open = cell_face_share(v, corner, a, side, c) > 0;
+        for (int side = 0; side < 2 && !open; ++side) {
+          bool inside = side ? c[a] + 1 < v.ex[a] : c[a] > 0;
+          Index m = side ? l + v.stride(a) : l - v.stride(a);
+          // (past the extent's last layer: by the share alone, as every rank reads it)
+          open = (!inside || solid[m] != 1) && cell_face_share(v, corner, a, side, c) > 0;
+        }
     }
-    if (!open) solid[l] = 1;
+    if (!open) solid[l] = 2;
   });
   for (int a = 0; a < 3; ++a) {
     double* share = g.open[a].data();
