@@ -167,3 +167,41 @@ TEST(Mesh, AFacesOpenShareFromItsCornersIsAPlanesExactly) {
   EXPECT_GT(floe::open_share(joined), 0.5);
   EXPECT_NEAR(floe::open_share(apart), 2 * 0.5 * (0.2 / 1.2) * (0.2 / 1.2), 1e-12);
 }
+
+TEST(Mesh, APlateThinnerThanACellHoldsTheLiquidBack) {
+  FLOE_REQUIRE_BACKEND();
+  // A plate 0.4 cells thick across a tank, through a row of cell centres (x =
+  // 16.5 h), water on one side: the cells it passes through are open at both
+  // faces across it, but solid, or the water went through the plate.
+  double h = 0.0125, x0 = 16.5 * h - 0.2 * h, x1 = 16.5 * h + 0.2 * h;
+  std::string dir = floe::test::shared_dir("thin_plate"), obj = dir + "/plate.obj";
+  if (floe::test::world_rank() == 0) {
+    std::filesystem::create_directories(dir);
+    std::ofstream f(obj);
+    const double y[2] = {-0.1, 0.4}, z[2] = {-0.1, 0.2}, x[2] = {x0, x1};
+    for (int k = 0; k < 2; ++k)
+      for (int j = 0; j < 2; ++j)
+        for (int i = 0; i < 2; ++i) f << "v " << x[i] << ' ' << y[j] << ' ' << z[k] << '\n';
+    // The six faces of the box (vertex i + 2 j + 4 k + 1), outward.
+    f << "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n";
+  }
+  MPI_Barrier(MPI_COMM_WORLD);
+  char place[160];
+  std::snprintf(place, sizeof place, "center: [%.17g, 0.15, 0.05], size: 0.5", 0.5 * (x0 + x1));
+  std::string text =
+      "domain: {size: [0.4, 0.2, 0.1], cell_size: 0.0125}\n"
+      "materials: {water: {density: 1000}}\n"
+      "fluids: [{shape: box, material: water, min: [0, 0, 0], max: [0.2, 0.15, 0.1]}]\n"
+      "obstacles: [{shape: mesh, file: " + obj + ", " + place + "}]\n"
+      "time: {frames: 6, fps: 20}\n";
+  floe::Simulation sim = floe::make_simulation(floe::test::scene_from(text), MPI_COMM_WORLD,
+                                               floe::test::backend());
+  floe::RunOptions opt = floe::test::unwritten();
+  opt.check = true;
+  floe::run(sim, opt);
+  std::vector<floe::Vec3f> x = sim.particles.x.to_host();
+  double past = 0, all = 0;
+  for (const floe::Vec3f& p : x) past += p.x > x1 ? 1 : 0;
+  MPI_Allreduce(&past, &all, 1, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
+  EXPECT_EQ(all, 0) << "particles went through a plate 0.4 cells thick in 0.3 s";
+}

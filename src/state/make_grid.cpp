@@ -191,20 +191,28 @@ void compute_open_faces(const Exec& ex, MacGrid& g) {
   // cell open only that way would have no unknown beside it. The mesh's own
   // solid cells are marked 2 as they are found, so the test reads only the
   // marks no thread writes.
+  // A cell whose centre the mesh holds with both faces on one axis more than
+  // half open holds a part thinner than the cell (a plane through a cell past
+  // its centre leaves each face less than half): solid, so such a wall still
+  // holds the liquid back (open, the liquid went through it).
   FLOE_FOR(ex, v.count(), l, {
     if (solid[l] || phi[l] >= reach) return;
-    bool open = false;
+    bool open = false, thin = false;
     if (phi[l] > -reach) {
       int c[3] = {int(l % e0), int((l / e0) % e1), int(l / (Index(e0) * e1))};
-      for (int a = 0; a < 3 && !open; ++a)
-        for (int side = 0; side < 2 && !open; ++side) {
+      for (int a = 0; a < 3; ++a) {
+        double share[2];
+        for (int side = 0; side < 2; ++side) {
           bool inside = side ? c[a] + 1 < v.ex[a] : c[a] > 0;
           Index m = side ? l + v.stride(a) : l - v.stride(a);
+          share[side] = cell_face_share(v, corner, a, side, c);
           // (past the extent's last layer: by the share alone, as every rank reads it)
-          open = (!inside || solid[m] != 1) && cell_face_share(v, corner, a, side, c) > 0;
+          open = open || ((!inside || solid[m] != 1) && share[side] > 0);
         }
+        thin = thin || (phi[l] < 0 && share[0] > 0.5 && share[1] > 0.5);
+      }
     }
-    if (!open) solid[l] = 2;
+    if (!open || thin) solid[l] = 2;
   });
   for (int a = 0; a < 3; ++a) {
     double* share = g.open[a].data();
