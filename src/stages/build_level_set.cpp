@@ -64,9 +64,10 @@ void extend_fraction_into_meshes(Simulation& sim) {
   double* frac = g.fraction.data();
   const int* solid = g.solid.data();
   const double* phi = g.collider.data();
-  const double* open[3] = {g.open[0].data(), g.open[1].data(), g.open[2].data()};
+  const double *o0 = g.open[0].data(), *o1 = g.open[1].data(), *o2 = g.open[2].data();
   FLOE_FOR(sim.exec, v.count(), l, {
     if (solid[l] || !(phi[l] < 0)) return;
+    const double* open[3] = {o0, o1, o2};  // built here: the kernel captures pointers, not arrays
     int i, j, k;
     v.ijk(l, i, j, k);
     if (!v.interior(i, j, k)) return;
