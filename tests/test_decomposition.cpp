@@ -144,19 +144,21 @@ TEST(Halo, GatherFillsGhostsWithOwnersValues) {
   }
 }
 
-TEST(Halo, OneRoundMovesEveryFieldToEdgesAndCornersOnBothPaths) {
+TEST(Halo, OneRoundMovesEveryFieldToEdgesAndCornersOnEveryPath) {
   FLOE_REQUIRE_BACKEND();
   // Three fields of two element sizes in one round, staged through host memory
   // and handed to MPI directly: the same ghosts, edges and corners included.
   for (const floe::Int3& dims : rank_grids())
-    for (bool staged : {false, true}) {
+    for (int path : {0, 1, 2}) {  // direct, staged through copies, staged and mapped
+      const bool staged = path > 0;
       HaloFixture f(dims);
       if (!staged && f.ex.on_device() && !floe::mpi_takes_device_memory()) continue;
       f.halo.set_staged(staged);
+      f.halo.set_mapped_bytes(path == 2 ? floe::Index(1) << 40 : 0);
       floe::Array<double> a = owned_field<double>(f, 1.0), b = owned_field<double>(f, -2.0);
       floe::Array<int> c = owned_field<int>(f, 3.0);
       f.halo.gather({a, c, b});
-      std::string what = grid_name(dims) + (staged ? " staged" : " direct");
+      std::string what = grid_name(dims) + (path == 2 ? " mapped" : staged ? " staged" : " direct");
       EXPECT_EQ(wrong_ghosts(f, a, 1.0, floe::kGhost, 3), 0) << what;
       EXPECT_EQ(wrong_ghosts(f, b, -2.0, floe::kGhost, 3), 0) << what;
       EXPECT_EQ(wrong_ghosts(f, c, 3.0, floe::kGhost, 3), 0) << what;
@@ -198,30 +200,32 @@ TEST(Halo, FaceRoundFillsTheLayerASevenPointStencilReads) {
   }
 }
 
-TEST(Halo, FaceRoundMovesTheLayerOnBothPathsWholeOrInTwoHalves) {
+TEST(Halo, FaceRoundMovesTheLayerOnEveryPathWholeOrInTwoHalves) {
   FLOE_REQUIRE_BACKEND();
   // Boxes of odd and even sizes and origins (13 x 9 x 8 cells, even and uneven
   // cuts); the round in one call and started, then finished.
   for (const floe::Int3& dims : rank_grids())
     for (bool uneven : {false, true})
-      for (bool staged : {false, true}) {
+      for (int path : {0, 1, 2}) {  // direct, staged through copies, staged and mapped
+        const bool staged = path > 0;
         if (uneven && std::max({dims[0], dims[1], dims[2]}) > 2) continue;
         HaloFixture f(dims, uneven);
         // Device memory goes to MPI directly only where MPI is CUDA-aware.
         if (!staged && f.ex.on_device() && !floe::mpi_takes_device_memory()) continue;
         f.halo.set_staged(staged);
+        f.halo.set_mapped_bytes(path == 2 ? floe::Index(1) << 40 : 0);
         floe::Array<double> a = owned_field<double>(f, 1.0), b = owned_field<double>(f, 2.0);
         f.halo.gather_faces({a});
         f.halo.start_faces({b});
         f.halo.finish();
         std::string what =
-            grid_name(dims) + (uneven ? " uneven" : "") + (staged ? " staged" : " direct");
+            grid_name(dims) + (uneven ? " uneven" : "") + (path == 2 ? " mapped" : staged ? " staged" : " direct");
         EXPECT_EQ(wrong_ghosts(f, a, 1.0, 1, 1), 0) << what;
         EXPECT_EQ(wrong_ghosts(f, b, 2.0, 1, 1), 0) << what << ", in two halves";
       }
 }
 
-TEST(Halo, NarrowedFieldsArriveAsMarksAndFloatsOnBothPaths) {
+TEST(Halo, NarrowedFieldsArriveAsMarksAndFloatsOnEveryPath) {
   FLOE_REQUIRE_BACKEND();
   // Marks travel as bytes and come back the same ints; a double sent single
   // arrives rounded to the nearest float (the owner's value stays exact), in
@@ -234,10 +238,12 @@ TEST(Halo, NarrowedFieldsArriveAsMarksAndFloatsOnBothPaths) {
     return ghost ? double(float(x)) : x;
   };
   for (const floe::Int3& dims : rank_grids())
-    for (bool staged : {false, true}) {
+    for (int path : {0, 1, 2}) {  // direct, staged through copies, staged and mapped
+      const bool staged = path > 0;
       HaloFixture f(dims);
       if (!staged && f.ex.on_device() && !floe::mpi_takes_device_memory()) continue;
       f.halo.set_staged(staged);
+      f.halo.set_mapped_bytes(path == 2 ? floe::Index(1) << 40 : 0);
       std::vector<int> hm(f.v.count(), -1);
       for (floe::Index l = 0; l < f.v.count(); ++l) {
         int i, j, k;
@@ -248,7 +254,7 @@ TEST(Halo, NarrowedFieldsArriveAsMarksAndFloatsOnBothPaths) {
       m.from_host(hm);
       floe::Array<double> s = owned_field<double>(f, scale), d = owned_field<double>(f, scale);
       f.halo.gather({floe::HaloField::marks(m), floe::HaloField::single(s), d});
-      std::string what = grid_name(dims) + (staged ? " staged" : " direct");
+      std::string what = grid_name(dims) + (path == 2 ? " mapped" : staged ? " staged" : " direct");
       EXPECT_EQ(wrong_cells(f, m, [&](int i, int j, int k, bool) { return mark(i, j, k); },
                             floe::kGhost, 3),
                 0)

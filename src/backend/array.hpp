@@ -25,6 +25,9 @@ void zero(Backend where, void* p, std::size_t bytes);
 /// build without CUDA or where the driver refuses), for staging buffers.
 void* allocate_pinned(std::size_t bytes);
 void release_pinned(void* p);
+/// Whether p is pinned host memory, which the GPU's kernels can read and write
+/// at the same address (unified addressing); false for memory::allocate's fallback.
+bool is_pinned(const void* p);
 /// Most bytes held at once in a space by floe's arrays on this rank (the
 /// pipeline's StageClock says in which stage it was reached).
 std::size_t peak_bytes(Backend where);
@@ -41,9 +44,11 @@ class PinnedBuffer {
   PinnedBuffer() = default;
   PinnedBuffer(const PinnedBuffer&) = delete;
   PinnedBuffer& operator=(const PinnedBuffer&) = delete;
-  PinnedBuffer(PinnedBuffer&& o) noexcept { std::swap(data_, o.data_), std::swap(size_, o.size_); }
+  PinnedBuffer(PinnedBuffer&& o) noexcept {
+    std::swap(data_, o.data_), std::swap(size_, o.size_), std::swap(pinned_, o.pinned_);
+  }
   PinnedBuffer& operator=(PinnedBuffer&& o) noexcept {
-    std::swap(data_, o.data_), std::swap(size_, o.size_);
+    std::swap(data_, o.data_), std::swap(size_, o.size_), std::swap(pinned_, o.pinned_);
     return *this;
   }
   ~PinnedBuffer() { memory::release_pinned(data_); }
@@ -53,14 +58,19 @@ class PinnedBuffer {
       memory::release_pinned(data_);
       data_ = static_cast<char*>(memory::allocate_pinned(bytes));
       size_ = bytes;
+      pinned_ = memory::is_pinned(data_);
     }
     return data_;
   }
   char* data() { return data_; }
+  std::size_t size() const { return size_; }
+  /// \brief Kernels may read and write it directly (see memory::is_pinned).
+  bool pinned() const { return pinned_; }
 
  private:
   char* data_ = nullptr;
   std::size_t size_ = 0;
+  bool pinned_ = false;
 };
 
 template <class T>

@@ -182,10 +182,20 @@ void* allocate_pinned(std::size_t bytes) {
   return allocate(Backend::cpu, bytes);
 }
 
-void release_pinned(void* p) {
+bool is_pinned(const void* p) {
 #if defined(FLOE_HAVE_CUDA)
   cudaPointerAttributes a{};
-  if (p && cudaPointerGetAttributes(&a, p) == cudaSuccess && a.type == cudaMemoryTypeHost) {
+  if (p && cudaPointerGetAttributes(&a, p) == cudaSuccess && a.type == cudaMemoryTypeHost)
+    return true;
+  cudaGetLastError();
+#endif
+  (void)p;
+  return false;
+}
+
+void release_pinned(void* p) {
+#if defined(FLOE_HAVE_CUDA)
+  if (is_pinned(p)) {
     forget(Backend::cpu, p);
     cudaFreeHost(p);
     return;

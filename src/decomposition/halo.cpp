@@ -26,6 +26,14 @@ bool mpi_takes_device_memory() {
 
 namespace {
 
+/// Rounds up to this many bytes (sent and received together) go through the
+/// pinned staging without copies; FLOE_HALO_MAPPED_BYTES sets it (0: never).
+constexpr Index kMappedRoundBytes = 0;
+Index mapped_round_bytes() {
+  if (const char* f = std::getenv("FLOE_HALO_MAPPED_BYTES")) return Index(std::atoll(f));
+  return kMappedRoundBytes;
+}
+
 /// Local index range along one axis.
 struct Span {
   int lo, hi;
@@ -179,6 +187,7 @@ Halo::Halo(const Exec& ex, const Decomposition& dec, const GridView& view, int g
   dev_send_.bind(ex);
   dev_recv_.bind(ex);
   staged_ = ex.on_device() && !mpi_takes_device_memory();
+  mapped_bytes_ = mapped_round_bytes();
   build(dec, ghost, deep);
 }
 
@@ -305,16 +314,27 @@ void Halo::start(Plan plan, std::initializer_list<HaloField> fields, bool add) {
   comm::Timed timed(clock_.get(), comm::kHalo, false);  // finish counts the round
   const Layout& l = layout(plan, fields);
   if (clock_) clock_->halo_bytes += l.bytes[0], clock_->halo_messages += Index(to.size());
-  dev_send_.resize(l.bytes[0]);
-  dev_recv_.resize(l.bytes[1]);
-  move_segments(ex_, view_, l.segments.data(), l.nsend, l.elements[0], dev_send_.data(), true,
-                false);
-  char* send = dev_send_.data();
-  char* recv = dev_recv_.data();
+  char* send = nullptr;
+  char* recv = nullptr;
   if (staged_) {
+    // Growing frees the old staging, which the last round's unpack may still read.
+    if (size_t(l.bytes[0]) > host_send_.size() || size_t(l.bytes[1]) > host_recv_.size())
+      synchronize(ex_);
     send = host_send_.reserve(l.bytes[0]), recv = host_recv_.reserve(l.bytes[1]);
-    memory::copy_async(send, false, dev_send_.data(), dev_send_.on_device(), l.bytes[0]);
   }
+  // A small round's kernels read and write the pinned staging themselves: two
+  // queued copies fewer (runs/bench/round_parts.cu measures both ways).
+  const bool mapped = staged_ && host_send_.pinned() && host_recv_.pinned() &&
+                      l.bytes[0] + l.bytes[1] <= mapped_bytes_;
+  if (!mapped) {
+    dev_send_.resize(l.bytes[0]);
+    dev_recv_.resize(l.bytes[1]);
+  }
+  move_segments(ex_, view_, l.segments.data(), l.nsend, l.elements[0],
+                mapped ? send : dev_send_.data(), true, false);
+  if (!staged_) send = dev_send_.data(), recv = dev_recv_.data();
+  if (staged_ && !mapped)
+    memory::copy_async(send, false, dev_send_.data(), dev_send_.on_device(), l.bytes[0]);
   synchronize(ex_);  // MPI reads what the pack kernel (and the copy after it) wrote
   requests_.assign(2 * to.size(), MPI_REQUEST_NULL);
   for (size_t k = 0; k < to.size(); ++k)
@@ -325,6 +345,7 @@ void Halo::start(Plan plan, std::initializer_list<HaloField> fields, bool add) {
               to[k].send_tag, comm_, &requests_[to.size() + k]);
   pending_ = &l;
   pending_add_ = add;
+  pending_mapped_ = mapped;
 }
 
 void Halo::finish() {
@@ -335,11 +356,14 @@ void Halo::finish() {
   MPI_Waitall(int(requests_.size()), requests_.data(), MPI_STATUSES_IGNORE);
   // The copy in and the unpack queue behind each other on the launch stream;
   // the next round's synchronize comes before MPI writes the staging again.
-  if (staged_)
+  char* recv = dev_recv_.data();
+  if (pending_mapped_)
+    recv = host_recv_.data();
+  else if (staged_)
     memory::copy_async(dev_recv_.data(), dev_recv_.on_device(), host_recv_.data(), false,
                        l.bytes[1]);
-  move_segments(ex_, view_, l.segments.data() + l.nsend, l.nseg - l.nsend, l.elements[1],
-                dev_recv_.data(), false, pending_add_);
+  move_segments(ex_, view_, l.segments.data() + l.nsend, l.nseg - l.nsend, l.elements[1], recv,
+                false, pending_add_);
 }
 
 void Halo::gather(std::initializer_list<HaloField> fields) {

@@ -132,6 +132,10 @@ class Halo {
   bool staged() const { return staged_; }
   /// \brief Forces the staged or the direct path (tests: both give the same ghosts).
   void set_staged(bool s) { staged_ = s; }
+  /// \brief Staged rounds of up to `bytes` (sent and received together) have
+  /// their kernels read and write the pinned staging, with no copies (tests:
+  /// every path gives the same ghosts; FLOE_HALO_MAPPED_BYTES sets it for a run).
+  void set_mapped_bytes(Index bytes) { mapped_bytes_ = bytes; }
 
  private:
   /// One neighbour of a plan: what goes to it and where what comes from it goes.
@@ -172,11 +176,13 @@ class Halo {
   std::shared_ptr<comm::Clock> clock_;  // the decomposition's
   GridView view_{};
   bool staged_ = false;
+  Index mapped_bytes_ = 0;  // staged rounds up to this size skip the copies
   std::vector<Link> gather_, scatter_, scatter_near_, gather_near_, faces_;
   std::vector<Layout> layouts_;  // the newest last; at most kLayouts
   // The round in flight between start and finish.
   const Layout* pending_ = nullptr;
   bool pending_add_ = false;
+  bool pending_mapped_ = false;  // its kernels read the pinned staging itself
   std::vector<MPI_Request> requests_;
   Array<char> dev_send_, dev_recv_;
   PinnedBuffer host_send_, host_recv_;  // staging (staged_ only)
