@@ -28,7 +28,11 @@ namespace {
 
 /// Rounds up to this many bytes (sent and received together) go through the
 /// pinned staging without copies; FLOE_HALO_MAPPED_BYTES sets it (0: never).
-constexpr Index kMappedRoundBytes = 0;
+/// Measured (results/round_parts_NVIDIA_H200.md): mapped is 4-10 us a round
+/// faster up to 512 KB each way and slower from 2 MB each way (the kernels'
+/// reads across PCIe against the copy engine); the 64^3 dam break's rounds, to
+/// 1.9 MB together, were fastest all mapped.
+constexpr Index kMappedRoundBytes = Index(2) << 20;
 Index mapped_round_bytes() {
   if (const char* f = std::getenv("FLOE_HALO_MAPPED_BYTES")) return Index(std::atoll(f));
   return kMappedRoundBytes;
