@@ -112,6 +112,7 @@ set(FLOE_HOST_SOURCES
   src/tools/surface.cpp
   src/io/render.cpp
   src/model/mesh.cpp
+  src/model/mesh_crossings.cpp
   src/model/mesh_distance.cpp
   src/solvers/cell_solver.cpp
   src/solvers/petsc_pressure.cpp

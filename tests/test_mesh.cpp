@@ -168,13 +168,12 @@ TEST(Mesh, AFacesOpenShareFromItsCornersIsAPlanesExactly) {
   EXPECT_NEAR(floe::open_share(apart), 2 * 0.5 * (0.2 / 1.2) * (0.2 / 1.2), 1e-12);
 }
 
-TEST(Mesh, APlateThinnerThanACellHoldsTheLiquidBack) {
-  FLOE_REQUIRE_BACKEND();
-  // A plate 0.4 cells thick across a tank, through a row of cell centres (x =
-  // 16.5 h), water on one side: the cells it passes through are open at both
-  // faces across it, but solid, or the water went through the plate.
-  double h = 0.0125, x0 = 16.5 * h - 0.2 * h, x1 = 16.5 * h + 0.2 * h;
-  std::string dir = floe::test::shared_dir("thin_plate"), obj = dir + "/plate.obj";
+namespace {
+
+/// Particles past a plate from x0 to x1 (thinner than a cell, across a tank,
+/// water on its low side) after 0.3 s, over every rank.
+double particles_past_plate(const std::string& name, double x0, double x1) {
+  std::string dir = floe::test::shared_dir(name), obj = dir + "/plate.obj";
   if (floe::test::world_rank() == 0) {
     std::filesystem::create_directories(dir);
     std::ofstream f(obj);
@@ -203,5 +202,65 @@ TEST(Mesh, APlateThinnerThanACellHoldsTheLiquidBack) {
   double past = 0, all = 0;
   for (const floe::Vec3f& p : x) past += p.x > x1 ? 1 : 0;
   MPI_Allreduce(&past, &all, 1, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
-  EXPECT_EQ(all, 0) << "particles went through a plate 0.4 cells thick in 0.3 s";
+  return all;
+}
+
+}  // namespace
+
+TEST(Mesh, ALinesTwoCrossingsMarkTheFaceAThinPartLiesAcross) {
+  // Centres at (i + 0.5, j + 0.5, k + 0.5), 8 x 4 x 4 cells of 1 m. A box 0.3
+  // thick between the centres x = 2.5 and 3.5 and through every line along x
+  // marks cell 3's low x face on every line, nothing else; one whose sides lie
+  // on the lines y = 1.5 and 2.5 marks those lines and the ones between (a
+  // line along the surface meets it: the box is closed); a box thicker than
+  // the gap between two centres marks nothing.
+  const std::array<double, 3> origin = {0.5, 0.5, 0.5};
+  const std::array<int, 3> n = {8, 4, 4};
+  auto marked = [&](const floe::TriangleMesh& m, int a) {
+    std::vector<std::array<int, 3>> out;
+    std::array<std::vector<unsigned char>, 3> t = floe::crossed_twice(m, 1.0, origin, n);
+    for (int k = 0; k < n[2]; ++k)
+      for (int j = 0; j < n[1]; ++j)
+        for (int i = 0; i < n[0]; ++i)
+          if (t[a][(k * n[1] + j) * n[0] + i]) out.push_back({i, j, k});
+    return out;
+  };
+  floe::TriangleMesh across = floe::box_mesh({3.1, -1, -1}, {3.4, 9, 9});
+  std::vector<std::array<int, 3>> x = marked(across, 0);
+  EXPECT_EQ(x.size(), 16u);
+  for (const auto& c : x) EXPECT_EQ(c[0], 3);
+  EXPECT_TRUE(marked(across, 1).empty());
+  EXPECT_TRUE(marked(across, 2).empty());
+  x = marked(floe::box_mesh({3.1, 1.5, -1}, {3.4, 2.5, 9}), 0);
+  EXPECT_EQ(x.size(), 8u);
+  for (const auto& c : x) EXPECT_TRUE(c[0] == 3 && (c[1] == 1 || c[1] == 2)) << c[0] << ' ' << c[1];
+  // A line through the shared edge of two triangles (each box face's diagonal)
+  // meets the surface once there, not twice: a box face alone marks nothing.
+  floe::TriangleMesh face = floe::box_mesh({3.1, -1, -1}, {3.4, 9, 9});
+  face.triangles = {face.triangles[8], face.triangles[9]};  // the x = 3.1 face, split along y = z
+  EXPECT_TRUE(marked(face, 0).empty());
+  face.triangles.push_back({face.triangles[0][0], face.triangles[0][2], face.triangles[0][1]});
+  EXPECT_EQ(marked(face, 0).size(), 0u) << "the same triangle twice is the same point";
+  EXPECT_TRUE(marked(floe::box_mesh({2.2, -1, -1}, {5.7, 9, 9}), 0).empty());
+}
+
+TEST(Mesh, APlateThinnerThanACellHoldsTheLiquidBack) {
+  FLOE_REQUIRE_BACKEND();
+  // A plate 0.4 cells thick across a tank, through a row of cell centres (x =
+  // 16.5 h), water on one side: the cells it passes through are open at both
+  // faces across it, but solid, or the water went through the plate.
+  const double h = 0.0125;
+  EXPECT_EQ(particles_past_plate("thin_plate", 16.3 * h, 16.7 * h), 0)
+      << "particles went through a plate 0.4 cells thick in 0.3 s";
+}
+
+TEST(Mesh, APlateBetweenTheCentresAndTheCornersHoldsTheLiquidBack) {
+  FLOE_REQUIRE_BACKEND();
+  // The same plate between the corners' plane x = 16 h and the centres' x =
+  // 16.5 h: neither a centre nor a corner lies in it, and the distance there
+  // sees nothing; the line between the centres on either side crosses it
+  // twice, which shuts the face between them.
+  const double h = 0.0125;
+  EXPECT_EQ(particles_past_plate("plate_between", 16.05 * h, 16.45 * h), 0)
+      << "particles went through a plate 0.4 cells thick between a row of centres and corners";
 }

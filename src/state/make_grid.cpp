@@ -77,6 +77,7 @@ void build_collider_fields(const Exec& ex, const Scene& scene, MacGrid& g) {
   std::vector<double> phi(v.count(), 1e300), corner(Index(nodes[0]) * nodes[1] * nodes[2], 1e300);
   std::vector<double> rest;
   std::vector<int> which(v.count(), -1);
+  std::array<std::vector<int>, 3> thin;  // the still meshes' thin parts across faces
   for (std::size_t i = 0; i < scene.colliders.size(); ++i) {
     const Collider& c = scene.colliders[i];
     if (c.moves()) {
@@ -97,6 +98,15 @@ void build_collider_fields(const Exec& ex, const Scene& scene, MacGrid& g) {
       if (d[l] < phi[l]) phi[l] = d[l], which[l] = int(i);
     d = signed_distance(*c.shape.mesh, v.h, node_origin, nodes, kBand);
     for (std::size_t l = 0; l < d.size(); ++l) corner[l] = std::min(corner[l], d[l]);
+    std::array<std::vector<unsigned char>, 3> twice = crossed_twice(*c.shape.mesh, v.h, origin, n);
+    for (int a = 0; a < 3; ++a) {
+      if (thin[a].empty()) thin[a].assign(v.count(), 0);
+      for (std::size_t l = 0; l < twice[a].size(); ++l) thin[a][l] |= twice[a][l];
+    }
+  }
+  for (int a = 0; a < 3; ++a) {
+    g.thin[a] = Array<int>(ex, 0);
+    if (!thin[a].empty()) g.thin[a].from_host(thin[a]);
   }
   g.collider = Array<double>(ex, 0);
   g.collider.from_host(phi);
@@ -169,6 +179,14 @@ void mark_colliders(const Exec& ex, const Scene& scene, MacGrid& g, double time)
   add_moving_distance(ex, scene, g, time, nodes, 0.0, g.corner.data(), nullptr);
 }
 
+/// A face's open share, 0 where a still mesh's part thinner than a cell lies
+/// across it (crossed_twice) and its corners see it wholly open.
+FLOE_HD inline double through_thin(const int* thin_x, const int* thin_y, const int* thin_z, int a,
+                                   Index face, double share) {
+  const int* thin = a == 0 ? thin_x : a == 1 ? thin_y : thin_z;
+  return thin && share == 1.0 && thin[face] ? 0.0 : share;
+}
+
 /// Each face's open share where a mesh cuts it (open_share from its corners;
 /// 1 elsewhere, and on the faces of a solid cell, whose velocity is the
 /// wall's); first the cells no face of which a mesh leaves open are made
@@ -181,6 +199,11 @@ void compute_open_faces(const Exec& ex, MacGrid& g) {
   const double* phi = g.collider.data();
   const double* corner = g.corner.data();
   const int e0 = v.ex[0], e1 = v.ex[1];
+  // A still mesh's part thinner than a cell across a face that its corners see
+  // wholly open (crossed_twice): shut.
+  const int* thin_x = g.thin[0].size() > 0 ? g.thin[0].data() : nullptr;
+  const int* thin_y = g.thin[1].size() > 0 ? g.thin[1].data() : nullptr;
+  const int* thin_z = g.thin[2].size() > 0 ? g.thin[2].data() : nullptr;
   // A cell's corners lie within sqrt(3) h / 2 of its centre, and the distance
   // changes by at most sqrt(3) times the way there (each axis's slope at most
   // 1, a moving mesh's trilinear read too): a centre 1.5 h out (or in) has
@@ -206,6 +229,8 @@ void compute_open_faces(const Exec& ex, MacGrid& g) {
           bool inside = side ? c[a] + 1 < v.ex[a] : c[a] > 0;
           Index m = side ? l + v.stride(a) : l - v.stride(a);
           share[side] = cell_face_share(v, corner, a, side, c);
+          if (inside || !side)
+            share[side] = through_thin(thin_x, thin_y, thin_z, a, side ? m : l, share[side]);
           // (past the extent's last layer: by the share alone, as every rank reads it)
           open = open || ((!inside || solid[m] != 1) && share[side] > 0);
         }
@@ -221,7 +246,7 @@ void compute_open_faces(const Exec& ex, MacGrid& g) {
       if (!has_low_cell(v, a, l) || solid[l] || solid[l - v.stride(a)]) return;
       if (phi[l] >= reach && phi[l - v.stride(a)] >= reach) return;
       int c[3] = {int(l % e0), int((l / e0) % e1), int(l / (Index(e0) * e1))};
-      share[l] = cell_face_share(v, corner, a, 0, c);
+      share[l] = through_thin(thin_x, thin_y, thin_z, a, l, cell_face_share(v, corner, a, 0, c));
     });
   }
 }
