@@ -13,8 +13,8 @@ class FailuresOfRank : public ::testing::EmptyTestEventListener {
   explicit FailuresOfRank(int rank) : rank_(rank) {}
   void OnTestPartResult(const ::testing::TestPartResult& r) override {
     if (r.failed())
-      std::fprintf(stderr, "rank %d: %s:%d: Failure\n%s\n", rank_, r.file_name() ? r.file_name() : "?",
-                   r.line_number(), r.message());
+      std::fprintf(stderr, "rank %d: %s:%d: Failure\n%s\n", rank_,
+                   r.file_name() ? r.file_name() : "?", r.line_number(), r.message());
   }
   void OnTestEnd(const ::testing::TestInfo& t) override {
     if (t.result()->Failed())

@@ -214,11 +214,11 @@ TEST(Mesh, ALinesTwoCrossingsMarkTheFaceAThinPartLiesAcross) {
   // on the lines y = 1.5 and 2.5 marks those lines and the ones between (a
   // line along the surface meets it: the box is closed); a box thicker than
   // the gap between two centres marks nothing.
-  const std::array<double, 3> origin = {0.5, 0.5, 0.5};
+  const std::array<int, 3> first = {0, 0, 0};
   const std::array<int, 3> n = {8, 4, 4};
   auto marked = [&](const floe::TriangleMesh& m, int a) {
     std::vector<std::array<int, 3>> out;
-    std::array<std::vector<unsigned char>, 3> t = floe::crossed_twice(m, 1.0, origin, n);
+    std::array<std::vector<unsigned char>, 3> t = floe::crossed_twice(m, 1.0, first, n);
     for (int k = 0; k < n[2]; ++k)
       for (int j = 0; j < n[1]; ++j)
         for (int i = 0; i < n[0]; ++i)

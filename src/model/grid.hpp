@@ -88,8 +88,9 @@ struct MacGrid {
   // coefficients, coef times it (cut_coef).
   std::array<Array<double>, 3> open, open_coef;
   // With still meshes: 1 on a face whose centre-to-centre line crosses one
-  // twice (a part thinner than a cell across it: crossed_twice), which shuts it.
-  std::array<Array<int>, 3> thin;
+  // twice (a part thinner than a cell across it: crossed_twice), which shuts it;
+  // empty on an axis where none is.
+  std::array<Array<char>, 3> thin;
   // Where obstacles move: the still meshes' distance and nearest (collider and
   // mover start from them each step), and each moving mesh's distance in its
   // own rest frame on a lattice of spacing h around it, sampled through the

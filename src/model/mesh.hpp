@@ -36,12 +36,12 @@ std::vector<double> signed_distance(const TriangleMesh& m, double h,
                                     const std::array<int, 3>& n, int band);
 
 /// \brief For each axis a, per cell of the lattice of n cells whose centres
-/// are origin + (i, j, k) h (x fastest): 1 where the line from the centre of
+/// are (first + (i, j, k) + 1/2) h (x fastest): 1 where the line from the centre of
 /// the cell below along a to its own crosses the mesh's surface twice or more,
 /// so that a part thinner than the cells lies across the face between them
 /// (mesh_crossings.cpp), else 0 (and 0 for the first cell along a).
 std::array<std::vector<unsigned char>, 3> crossed_twice(const TriangleMesh& m, double h,
-                                                        const std::array<double, 3>& origin,
+                                                        const std::array<int, 3>& first,
                                                         const std::array<int, 3>& n);
 
 /// \brief Reads an OBJ (v / f lines, polygons fanned into triangles) or an STL

@@ -28,8 +28,12 @@ struct Hit {
 }  // namespace
 
 std::array<std::vector<unsigned char>, 3> crossed_twice(const TriangleMesh& m, double h,
-                                                        const std::array<double, 3>& origin,
+                                                        const std::array<int, 3>& first,
                                                         const std::array<int, 3>& n) {
+  // The lines' coordinates from the global cell index alone, so that every
+  // rank whose extent holds a line finds the same point on it (a line along a
+  // mesh's edge is then in or out of its triangles on every rank alike).
+  auto centre = [&](int w, int i) { return (first[w] + i + 0.5) * h; };
   const std::size_t count = std::size_t(n[0]) * n[1] * n[2];
   const std::size_t stride[3] = {1, std::size_t(n[0]), std::size_t(n[0]) * n[1]};
   std::array<std::vector<unsigned char>, 3> out;
@@ -37,20 +41,28 @@ std::array<std::vector<unsigned char>, 3> crossed_twice(const TriangleMesh& m, d
     const int u = (a + 1) % 3, v = (a + 2) % 3;
     std::vector<Hit> hits;
     for (const std::array<int, 3>& t : m.triangles) {
-      const std::array<double, 3>&A = m.vertices[t[0]], &B = m.vertices[t[1]], &C = m.vertices[t[2]];
+      const std::array<double, 3>& A = m.vertices[t[0]];
+      const std::array<double, 3>& B = m.vertices[t[1]];
+      const std::array<double, 3>& C = m.vertices[t[2]];
       const double area = edge(A, B, C[u], C[v], u, v);
       if (area == 0) continue;  // along the lines: its neighbours hold what crosses it
-      // The lines (through the centres' u, v) within the triangle's shadow.
-      auto first = [&](int w, double lo) { return std::max(0, int(std::ceil((lo - origin[w]) / h))); };
-      auto last = [&](int w, double hi) {
-        return std::min(n[w] - 1, int(std::floor((hi - origin[w]) / h)));
+      // The lines (through the centres' u, v) within the triangle's shadow,
+      // and one more either side: the test below decides.
+      auto lowest = [&](int w, double lo) {
+        return std::max(0, int(std::floor(lo / h - 0.5)) - first[w]);
       };
-      const int j0 = first(u, std::min({A[u], B[u], C[u]})), j1 = last(u, std::max({A[u], B[u], C[u]}));
-      const int k0 = first(v, std::min({A[v], B[v], C[v]})), k1 = last(v, std::max({A[v], B[v], C[v]}));
+      auto highest = [&](int w, double hi) {
+        return std::min(n[w] - 1, int(std::ceil(hi / h - 0.5)) - first[w]);
+      };
+      const int j0 = lowest(u, std::min({A[u], B[u], C[u]}));
+      const int j1 = highest(u, std::max({A[u], B[u], C[u]}));
+      const int k0 = lowest(v, std::min({A[v], B[v], C[v]}));
+      const int k1 = highest(v, std::max({A[v], B[v], C[v]}));
       for (int k = k0; k <= k1; ++k)
         for (int j = j0; j <= j1; ++j) {
-          const double pu = origin[u] + j * h, pv = origin[v] + k * h;
-          double wa = edge(B, C, pu, pv, u, v), wb = edge(C, A, pu, pv, u, v), wc = edge(A, B, pu, pv, u, v);
+          const double pu = centre(u, j), pv = centre(v, k);
+          double wa = edge(B, C, pu, pv, u, v), wb = edge(C, A, pu, pv, u, v);
+          double wc = edge(A, B, pu, pv, u, v);
           if (area < 0) wa = -wa, wb = -wb, wc = -wc;
           // Edges and vertices included: a line through one meets each triangle
           // there at the same point, counted once below, whatever the winding.
@@ -66,7 +78,7 @@ std::array<std::vector<unsigned char>, 3> crossed_twice(const TriangleMesh& m, d
     for (std::size_t q = 0; q < hits.size(); ++q) {
       const Hit& x = hits[q];
       if (q > 0 && hits[q - 1].line == x.line && x.s - hits[q - 1].s <= same) continue;
-      const int below = int(std::floor((x.s - origin[a]) / h));  // the centre below it
+      const int below = int(std::floor(x.s / h - 0.5)) - first[a];  // the centre below it
       if (below < 0 || below + 1 >= n[a]) continue;
       int c[3];
       c[a] = below + 1, c[u] = int(x.line % n[u]), c[v] = int(x.line / n[u]);

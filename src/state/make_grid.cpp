@@ -77,7 +77,7 @@ void build_collider_fields(const Exec& ex, const Scene& scene, MacGrid& g) {
   std::vector<double> phi(v.count(), 1e300), corner(Index(nodes[0]) * nodes[1] * nodes[2], 1e300);
   std::vector<double> rest;
   std::vector<int> which(v.count(), -1);
-  std::array<std::vector<int>, 3> thin;  // the still meshes' thin parts across faces
+  std::array<std::vector<char>, 3> thin;  // the still meshes' thin parts across faces
   for (std::size_t i = 0; i < scene.colliders.size(); ++i) {
     const Collider& c = scene.colliders[i];
     if (c.moves()) {
@@ -98,14 +98,17 @@ void build_collider_fields(const Exec& ex, const Scene& scene, MacGrid& g) {
       if (d[l] < phi[l]) phi[l] = d[l], which[l] = int(i);
     d = signed_distance(*c.shape.mesh, v.h, node_origin, nodes, kBand);
     for (std::size_t l = 0; l < d.size(); ++l) corner[l] = std::min(corner[l], d[l]);
-    std::array<std::vector<unsigned char>, 3> twice = crossed_twice(*c.shape.mesh, v.h, origin, n);
-    for (int a = 0; a < 3; ++a) {
-      if (thin[a].empty()) thin[a].assign(v.count(), 0);
-      for (std::size_t l = 0; l < twice[a].size(); ++l) thin[a][l] |= twice[a][l];
-    }
+    const std::array<int, 3> first = {v.lo[0] - kGhost, v.lo[1] - kGhost, v.lo[2] - kGhost};
+    std::array<std::vector<unsigned char>, 3> twice = crossed_twice(*c.shape.mesh, v.h, first, n);
+    for (int a = 0; a < 3; ++a)
+      for (std::size_t l = 0; l < twice[a].size(); ++l)
+        if (twice[a][l]) {
+          if (thin[a].empty()) thin[a].assign(v.count(), 0);
+          thin[a][l] = 1;
+        }
   }
-  for (int a = 0; a < 3; ++a) {
-    g.thin[a] = Array<int>(ex, 0);
+  for (int a = 0; a < 3; ++a) {  // kept only on an axis where a face is shut
+    g.thin[a] = Array<char>(ex, 0);
     if (!thin[a].empty()) g.thin[a].from_host(thin[a]);
   }
   g.collider = Array<double>(ex, 0);
@@ -181,9 +184,9 @@ void mark_colliders(const Exec& ex, const Scene& scene, MacGrid& g, double time)
 
 /// A face's open share, 0 where a still mesh's part thinner than a cell lies
 /// across it (crossed_twice) and its corners see it wholly open.
-FLOE_HD inline double through_thin(const int* thin_x, const int* thin_y, const int* thin_z, int a,
-                                   Index face, double share) {
-  const int* thin = a == 0 ? thin_x : a == 1 ? thin_y : thin_z;
+FLOE_HD inline double through_thin(const char* thin_x, const char* thin_y, const char* thin_z,
+                                   int a, Index face, double share) {
+  const char* thin = a == 0 ? thin_x : a == 1 ? thin_y : thin_z;
   return thin && share == 1.0 && thin[face] ? 0.0 : share;
 }
 
@@ -201,9 +204,9 @@ void compute_open_faces(const Exec& ex, MacGrid& g) {
   const int e0 = v.ex[0], e1 = v.ex[1];
   // A still mesh's part thinner than a cell across a face that its corners see
   // wholly open (crossed_twice): shut.
-  const int* thin_x = g.thin[0].size() > 0 ? g.thin[0].data() : nullptr;
-  const int* thin_y = g.thin[1].size() > 0 ? g.thin[1].data() : nullptr;
-  const int* thin_z = g.thin[2].size() > 0 ? g.thin[2].data() : nullptr;
+  const char* thin_x = g.thin[0].size() > 0 ? g.thin[0].data() : nullptr;
+  const char* thin_y = g.thin[1].size() > 0 ? g.thin[1].data() : nullptr;
+  const char* thin_z = g.thin[2].size() > 0 ? g.thin[2].data() : nullptr;
   // A cell's corners lie within sqrt(3) h / 2 of its centre, and the distance
   // changes by at most sqrt(3) times the way there (each axis's slope at most
   // 1, a moving mesh's trilinear read too): a centre 1.5 h out (or in) has
