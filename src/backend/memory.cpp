@@ -200,7 +200,6 @@ void release_pinned(void* p) {
     cudaFreeHost(p);
     return;
   }
-  cudaGetLastError();
 #endif
   release(Backend::cpu, p);
 }

@@ -318,13 +318,11 @@ void Halo::start(Plan plan, std::initializer_list<HaloField> fields, bool add) {
   comm::Timed timed(clock_.get(), comm::kHalo, false);  // finish counts the round
   const Layout& l = layout(plan, fields);
   if (clock_) clock_->halo_bytes += l.bytes[0], clock_->halo_messages += Index(to.size());
-  char* send = nullptr;
-  char* recv = nullptr;
   if (staged_) {
     // Growing frees the old staging, which the last round's unpack may still read.
     if (size_t(l.bytes[0]) > host_send_.size() || size_t(l.bytes[1]) > host_recv_.size())
       synchronize(ex_);
-    send = host_send_.reserve(l.bytes[0]), recv = host_recv_.reserve(l.bytes[1]);
+    host_send_.reserve(l.bytes[0]), host_recv_.reserve(l.bytes[1]);
   }
   // A small round's kernels read and write the pinned staging themselves: two
   // queued copies fewer (runs/bench/round_parts.cu measures both ways).
@@ -334,9 +332,10 @@ void Halo::start(Plan plan, std::initializer_list<HaloField> fields, bool add) {
     dev_send_.resize(l.bytes[0]);
     dev_recv_.resize(l.bytes[1]);
   }
+  char* send = staged_ ? host_send_.data() : dev_send_.data();  // what MPI reads and writes
+  char* recv = staged_ ? host_recv_.data() : dev_recv_.data();
   move_segments(ex_, view_, l.segments.data(), l.nsend, l.elements[0],
                 mapped ? send : dev_send_.data(), true, false);
-  if (!staged_) send = dev_send_.data(), recv = dev_recv_.data();
   if (staged_ && !mapped)
     memory::copy_async(send, false, dev_send_.data(), dev_send_.on_device(), l.bytes[0]);
   synchronize(ex_);  // MPI reads what the pack kernel (and the copy after it) wrote

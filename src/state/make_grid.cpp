@@ -78,6 +78,7 @@ void build_collider_fields(const Exec& ex, const Scene& scene, MacGrid& g) {
   std::vector<double> rest;
   std::vector<int> which(v.count(), -1);
   std::array<std::vector<char>, 3> thin;  // the still meshes' thin parts across faces
+  const std::array<int, 3> first = {v.lo[0] - kGhost, v.lo[1] - kGhost, v.lo[2] - kGhost};
   for (std::size_t i = 0; i < scene.colliders.size(); ++i) {
     const Collider& c = scene.colliders[i];
     if (c.moves()) {
@@ -98,7 +99,6 @@ void build_collider_fields(const Exec& ex, const Scene& scene, MacGrid& g) {
       if (d[l] < phi[l]) phi[l] = d[l], which[l] = int(i);
     d = signed_distance(*c.shape.mesh, v.h, node_origin, nodes, kBand);
     for (std::size_t l = 0; l < d.size(); ++l) corner[l] = std::min(corner[l], d[l]);
-    const std::array<int, 3> first = {v.lo[0] - kGhost, v.lo[1] - kGhost, v.lo[2] - kGhost};
     std::array<std::vector<unsigned char>, 3> twice = crossed_twice(*c.shape.mesh, v.h, first, n);
     for (int a = 0; a < 3; ++a)
       for (std::size_t l = 0; l < twice[a].size(); ++l)
@@ -182,12 +182,18 @@ void mark_colliders(const Exec& ex, const Scene& scene, MacGrid& g, double time)
   add_moving_distance(ex, scene, g, time, nodes, 0.0, g.corner.data(), nullptr);
 }
 
-/// A face's open share, 0 where a still mesh's part thinner than a cell lies
-/// across it (crossed_twice) and its corners see it wholly open.
-FLOE_HD inline double through_thin(const char* thin_x, const char* thin_y, const char* thin_z,
-                                   int a, Index face, double share) {
+/// The open share of the low (side 0) or high (side 1) face on axis a of the
+/// cell at l, local (c): open_share from its corners (cell_face_share), but 0
+/// where its corners see it wholly open and a still mesh's part thinner than a
+/// cell lies across it (crossed_twice; the extent's last high faces carry no mark).
+FLOE_HD inline double mesh_face_share(const GridView& v, const double* corner,
+                                      const char* thin_x, const char* thin_y,
+                                      const char* thin_z, int a, int side, const int c[3],
+                                      Index l) {
+  const double share = cell_face_share(v, corner, a, side, c);
   const char* thin = a == 0 ? thin_x : a == 1 ? thin_y : thin_z;
-  return thin && share == 1.0 && thin[face] ? 0.0 : share;
+  if (!thin || share != 1.0 || (side && c[a] + 1 >= v.ex[a])) return share;
+  return thin[side ? l + v.stride(a) : l] ? 0.0 : share;
 }
 
 /// Each face's open share where a mesh cuts it (open_share from its corners;
@@ -231,9 +237,7 @@ void compute_open_faces(const Exec& ex, MacGrid& g) {
         for (int side = 0; side < 2; ++side) {
           bool inside = side ? c[a] + 1 < v.ex[a] : c[a] > 0;
           Index m = side ? l + v.stride(a) : l - v.stride(a);
-          share[side] = cell_face_share(v, corner, a, side, c);
-          if (inside || !side)
-            share[side] = through_thin(thin_x, thin_y, thin_z, a, side ? m : l, share[side]);
+          share[side] = mesh_face_share(v, corner, thin_x, thin_y, thin_z, a, side, c, l);
           // (past the extent's last layer: by the share alone, as every rank reads it)
           open = open || ((!inside || solid[m] != 1) && share[side] > 0);
         }
@@ -249,7 +253,7 @@ void compute_open_faces(const Exec& ex, MacGrid& g) {
       if (!has_low_cell(v, a, l) || solid[l] || solid[l - v.stride(a)]) return;
       if (phi[l] >= reach && phi[l - v.stride(a)] >= reach) return;
       int c[3] = {int(l % e0), int((l / e0) % e1), int(l / (Index(e0) * e1))};
-      share[l] = through_thin(thin_x, thin_y, thin_z, a, l, cell_face_share(v, corner, a, 0, c));
+      share[l] = mesh_face_share(v, corner, thin_x, thin_y, thin_z, a, 0, c, l);
     });
   }
 }
