@@ -70,6 +70,7 @@ set(FLOE_KERNEL_SOURCES
   src/stages/sort_particles.cpp
   src/backend/scan.cpp
   src/backend/replay.cpp
+  src/stages/predict_pressure.cpp
   src/stages/p2g.cpp
   src/stages/apply_forces.cpp
   src/stages/build_level_set.cpp

@@ -30,11 +30,16 @@ namespace {
 using floe::test::quiet_to;
 using floe::test::shared_dir;
 
+/// transfer: flip or apic, "+predict" with flip.predict_pressure on (its
+/// pressure comes back from the checkpoint, its walls from the scene).
 floe::Scene oil_drop(int frames, const std::string& transfer = "flip") {
+  std::string t = transfer.substr(0, transfer.find('+'));
+  bool predict = t != transfer;
   return floe::load_scene(floe::test::source_dir() + "/runs/validation/oil_drop.yaml",
                           {"time.frames=" + std::to_string(frames), "output.checkpoint_every=3",
                            "output.checkpoint_minutes=0", "output.checkpoint_keep=5",
-                           "flip.transfer=" + transfer});
+                           "flip.transfer=" + t,
+                           std::string("flip.predict_pressure=") + (predict ? "true" : "false")});
 }
 
 /// Everything of the particles, sorted by id, on the calling rank's share.
@@ -81,7 +86,7 @@ TEST_P(RestartTransfers, ContinuesBitForBit) {
   ASSERT_EQ(sa.size(), sb.size());
   EXPECT_EQ(std::memcmp(sa.data(), sb.data(), sa.size() * sizeof(sa[0])), 0);
   for (int k = 0; k < 3; ++k) EXPECT_EQ(a.bodies[0].com[k], b.bodies[0].com[k]);
-  if (GetParam() == "apic") {  // the affine columns came back too
+  if (GetParam().rfind("apic", 0) == 0) {  // the affine columns came back too
     floe::HostParticles ha = floe::to_host(a.particles), hb = floe::to_host(b.particles);
     ASSERT_TRUE(ha.columns.affine);
     std::vector<std::pair<std::int64_t, std::array<float, 9>>> ra, rb;
@@ -99,7 +104,11 @@ TEST_P(RestartTransfers, ContinuesBitForBit) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Checkpoint, RestartTransfers, testing::Values("flip", "apic"));
+INSTANTIATE_TEST_SUITE_P(Checkpoint, RestartTransfers,
+                         testing::Values("flip", "apic", "flip+predict"),
+                         [](const testing::TestParamInfo<std::string>& i) {
+                           return i.param == "flip+predict" ? std::string("flip_predict") : i.param;
+                         });
 
 TEST(Checkpoint, ARunOnTwoRanksRestartsOnOne) {
   FLOE_REQUIRE_BACKEND();

@@ -126,6 +126,76 @@ TEST(Pressure, HydrostaticColumnStaysAtRestWithTheDensityProjectionToo) {
   expect_hydrostatic_column({"flip.density_projection=1"});
 }
 
+TEST(Pressure, HydrostaticColumnStaysAtRestWithThePressurePredictedToo) {
+  FLOE_REQUIRE_BACKEND();
+  // The push's change along the move is 0 for a liquid at rest: its jumps at
+  // the surface, sampled, would stir it (0.5 m/s in 2.3 s).
+  expect_hydrostatic_column({"flip.predict_pressure=true"});
+}
+
+namespace {
+
+/// A column of water turning rigidly at 1 turn/s about its axis in zero
+/// gravity (floor to ceiling, so no end moves), for 0.2 s: the angular
+/// velocity of the particles within 2/3 of its radius (no surface in their
+/// stencils) over its first value, and the loss the split predicts, the sum
+/// over the steps of (w dt)^2 / 2 (a velocity carried along an arc of w dt
+/// without turning, then projected, keeps cos(w dt) of its speed).
+struct TurnKept {
+  double kept, predicted;
+};
+
+TurnKept turning_column(const std::vector<std::string>& sets) {
+  floe::Scene s = floe::test::scene_from(R"(
+domain: {size: [1, 1, 1], cell_size: 0.03125}
+gravity: [0, 0, 0]
+materials: {water: {density: 1000}}
+fluids: [{shape: cylinder, material: water, center: [0.5, 0.5, 0.5], radius: 0.3, height: 1.0,
+          axis: y, spin: [0, 6.283185307179586, 0]}]
+time: {frames: 1, fps: 5}
+)",
+                                         sets);
+  floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
+  std::vector<floe::Stage> stages = floe::build_pipeline(s, sim.dec.size);
+  floe::StageClock clock;
+  // sum (v x r)_y and sum r^2 over the inner particles: their mean angular velocity.
+  auto spin = [&] {
+    std::vector<floe::Vec3f> x = sim.particles.x.to_host(), v = sim.particles.v.to_host();
+    double local[2] = {0, 0}, all[2] = {0, 0};
+    for (size_t p = 0; p < x.size(); ++p) {
+      double dx = x[p].x - 0.5, dz = x[p].z - 0.5, r2 = dx * dx + dz * dz;
+      if (r2 > 0.2 * 0.2) continue;
+      local[0] += v[p].x * dz - v[p].z * dx, local[1] += r2;
+    }
+    MPI_Allreduce(local, all, 2, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
+    return all[0] / all[1];
+  };
+  double w0 = spin(), predicted = 0, w = 2 * M_PI;
+  while (sim.time < 0.2 - 1e-9) {
+    double dt = floe::choose_dt(sim, 0.2);
+    floe::run_substep(sim, stages, dt, clock);
+    predicted += (w * dt) * (w * dt) / 2;
+  }
+  return {spin() / w0, predicted};
+}
+
+}  // namespace
+
+TEST(Pressure, ATurningColumnKeepsItsSpinWithThePressurePredicted) {
+  FLOE_REQUIRE_BACKEND();
+  // Without the prediction the inner liquid loses what the split predicts
+  // (measured 0.92 of it); with it, the push's turn along each move is given
+  // back (measured 0.14 of it, most of that in the first two steps, before
+  // a pressure is there to predict from).
+  TurnKept off = turning_column({});
+  TurnKept on = turning_column({"flip.predict_pressure=true"});
+  EXPECT_GT(1 - off.kept, 0.7 * off.predicted) << "the split's loss is not what (w dt)^2 / 2 says";
+  EXPECT_LT(1 - on.kept, 0.4 * on.predicted);
+  std::printf("a turning column over 0.2 s: the split predicts %.4f lost; kept %.4f without the "
+              "prediction, %.4f with it\n",
+              off.predicted, off.kept, on.kept);
+}
+
 TEST(Pressure, AFailingSolveIsRetriedWithSmallerStepsThenReported) {
   FLOE_REQUIRE_BACKEND();
   // Two Jacobi-CG iterations cannot reach 1e-6: every attempt fails.

@@ -15,6 +15,9 @@ std::vector<Stage> build_pipeline(const Scene& scene, int ranks) {
   // After migrate: a source counts the particles in the cells its rank owns.
   if (!scene.sources.empty()) s.push_back({"emit", "- (sources)", emit});
   s.push_back({"sort_particles", "-", sort_particles});
+  // The air's pressure (two-phase) is not predicted.
+  if (scene.flip.predict_pressure && scene.air < 0)
+    s.push_back({"predict_pressure", "- (second-order split)", predict_pressure});
   s.push_back({"p2g", "Alg. 1 l.4", p2g});
   if (scene.air >= 0) s.push_back({"p2g_air", "Sec. 3.1 (MultiFLIP)", p2g_air});
   s.push_back({"apply_forces", "Sec. 7.2.3", apply_forces});

@@ -100,6 +100,21 @@ FLOE_HD inline bool projected_face(const GridView& v, const int* solid, const in
   return true;
 }
 
+/// \brief The push the last projection's pressure P gave face `axis` at l,
+/// -(P_1 - P_0) per unit coef, into `push`; false where the face is not
+/// between two cells that held an unknown (the solve leaves P 0 in air and
+/// solid cells) or a wall or a closed mesh face bounds it. From P and the
+/// walls alone: the cells' kinds are rebuilt after the step, and a restart
+/// has none.
+FLOE_HD inline bool carried_push(const GridView& v, const int* solid, const double* shut,
+                                 const double* P, int axis, Index l, double& push) {
+  if (!has_low_cell(v, axis, l) || solid[l] != 0 || solid[l - v.stride(axis)] != 0) return false;
+  double p0 = P[l - v.stride(axis)], p1 = P[l];
+  if (p0 == 0.0 || p1 == 0.0 || (shut && shut[l] == 0)) return false;
+  push = p0 - p1;
+  return true;
+}
+
 // The combined solve of the two-phase (MultiFLIP) run: every open cell is an
 // unknown; the density jumps at the liquid surface (ghost fluid, Kang, Fedkiw
 // & Liu 2000).
@@ -118,6 +133,27 @@ FLOE_HD inline double liquid_share(const int* cell, const double* frac, Index m,
 /// liquid share of the span.
 FLOE_HD inline double two_phase_coef(double share, double liquid_coef, double air_coef) {
   return 1.0 / (share / liquid_coef + (1.0 - share) / air_coef);
+}
+
+/// \brief carried_push, or where the face holds none, the mean of its six
+/// neighbours' on its own face grid that do: the push one face past the
+/// surface and onto the walls, as a wall's normal gradient (rho g at a
+/// pool's floor) and the liquid's at its surface would give it. False where
+/// no neighbour holds one either.
+FLOE_HD inline bool carried_push_near(const GridView& v, const int* solid, const double* shut,
+                                      const double* P, int axis, Index l, double& push) {
+  if (carried_push(v, solid, shut, P, axis, l, push)) return true;
+  int i, j, k;
+  v.ijk(l, i, j, k);
+  if (!v.interior(i, j, k)) return false;
+  double sum = 0, f = 0;
+  int n = 0;
+  for (int b = 0; b < 3; ++b)
+    for (int s = -1; s <= 1; s += 2)
+      if (carried_push(v, solid, shut, P, axis, l + s * v.stride(b), f)) sum += f, ++n;
+  if (n == 0) return false;
+  push = sum / n;
+  return true;
 }
 
 }  // namespace floe

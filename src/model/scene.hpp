@@ -225,6 +225,14 @@ struct FlipSettings {
   // floating block within 2 % of Archimedes at 24 and 32 cells, and the coarse
   // dam break's front 16 % fast where 1 made it 33 % (FLIP alone 20 %).
   double density_projection = 0.75;
+  // The change of the last step's pressure push along each free liquid
+  // particle's move added to its velocity (predict_pressure): a second-order
+  // split, so a turning liquid keeps its spin (one-phase runs only). Off by
+  // default, measured (runs/bench/NOTES.md, 2026-12-24): closer to theory in
+  // Torricelli, the open drain, the turning ball and the finer dam breaks,
+  // but the 4-cell dam break's front 16.7 -> 34.5 % off Ritter and the
+  // finer wavemaker 4.8 -> 5.4 %.
+  bool predict_pressure = false;
 };
 
 struct OutputSettings {

@@ -41,6 +41,9 @@ void sort_particles(Simulation& sim, double dt);
 void p2g(Simulation& sim, double dt);
 /// \brief MultiFLIP: the air particles to the air's own face velocities (with air only).
 void p2g_air(Simulation& sim, double dt);
+/// \brief flip.predict_pressure: the last pressure's push, sampled at the
+/// middle of each free liquid particle's move, added to its velocity.
+void predict_pressure(Simulation& sim, double dt);
 /// \brief Gravity on every face that is not a wall.
 void apply_forces(Simulation& sim, double dt);
 /// \brief Liquid fraction and cell kinds from the particles, wherever in the

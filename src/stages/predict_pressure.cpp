@@ -1,0 +1,65 @@
+// The pressure's turn of the velocity along the move (flip.predict_pressure):
+// a second-order split of advection and projection. The projection applies
+// the pressure where the particles arrive, so a velocity that should turn
+// along a curved path (Du/Dt = -grad p / rho) is projected instead: a liquid
+// turning at w loses (w dt)^2 / 2 of its spin a step. The pressure's push is
+// a gradient, which the next projection supplies wherever it is taken; what
+// it misses is the push's change along the move, G(x - v dt / 2) - G(x) with
+// G the last step's push (the middle of the move RK2 just made, to second
+// order): for a rigid turn, (w dt)^2 / 2 of v, the loss. Only that
+// difference is added, so a liquid at rest gets nothing (the push itself,
+// sampled at one point, put the noise of its jumps at the surface and the
+// walls into every step, which FLIP kept: a column at rest reached 2.5 m/s
+// within a second).
+#include "backend/for_each.hpp"
+#include "stages/stages.hpp"
+#include "kernels/pressure_k.hpp"
+#include "kernels/transfer_k.hpp"
+
+namespace floe {
+
+void predict_pressure(Simulation& sim, double dt) {
+  MacGrid& g = sim.grid;
+  GridView v = g.view;
+  const double* P = g.pressure.data();
+  const int* solid = g.solid.data();
+  const double* shut[3] = {nullptr, nullptr, nullptr};
+  if (g.open[0].size() > 0)
+    for (int a = 0; a < 3; ++a) shut[a] = g.open[a].data();
+  const ParticleView Q = sim.particles.view();
+  const MaterialTable mt = sim.materials;
+  FLOE_FOR(sim.exec, sim.particles.size(), p, {
+    int m = Q.material[p];
+    // Free liquid only: a body's particles move as shape matching says, and
+    // the air of a two-phase run has its own pressure (not predicted).
+    if (Q.body[p] >= 0 || mt.air[m] != 0) return;
+    double x[3] = {Q.x[p].x, Q.x[p].y, Q.x[p].z}, vp[3] = {Q.v[p].x, Q.v[p].y, Q.v[p].z};
+    Stencil mid[3], end[3];
+    face_stencils(v, x[0] - 0.5 * dt * vp[0], x[1] - 0.5 * dt * vp[1], x[2] - 0.5 * dt * vp[2], mid);
+    face_stencils(v, x[0], x[1], x[2], end);
+    double c = mt.reference / mt.density[m];
+    for (int a = 0; a < 3; ++a) {
+      // Only where every face both samples read has a push (held, or its
+      // neighbour's one face past the surface and onto the walls): where the
+      // push ends (P 0 past the surface), a jump sampled along the move fed
+      // FLIP's noise back into itself (a column at rest reached 0.5 m/s in
+      // 2.3 s); there the projection alone acts, as before.
+      double turn = 0;
+      bool whole = true;
+      for_corners(v, mid[a], [&](Index l, double w) {
+        double f = 0;
+        whole = whole && carried_push_near(v, solid, shut[a], P, a, l, f);
+        turn += w * f;
+      });
+      for_corners(v, end[a], [&](Index l, double w) {
+        double f = 0;
+        whole = whole && carried_push_near(v, solid, shut[a], P, a, l, f);
+        turn -= w * f;
+      });
+      if (whole) vp[a] += c * turn;
+    }
+    Q.v[p] = Vec3f{float(vp[0]), float(vp[1]), float(vp[2])};
+  });
+}
+
+}  // namespace floe
