@@ -11,6 +11,8 @@
 // sampled at one point, put the noise of its jumps at the surface and the
 // walls into every step, which FLIP kept: a column at rest reached 2.5 m/s
 // within a second).
+#include <math.h>
+
 #include "backend/for_each.hpp"
 #include "stages/stages.hpp"
 #include "kernels/pressure_k.hpp"
@@ -23,9 +25,17 @@ void predict_pressure(Simulation& sim, double dt) {
   GridView v = g.view;
   const double* P = g.pressure.data();
   const int* solid = g.solid.data();
-  const double* shut[3] = {nullptr, nullptr, nullptr};
-  if (g.open[0].size() > 0)
-    for (int a = 0; a < 3; ++a) shut[a] = g.open[a].data();
+  // The push on every face once, NaN where a face has none, into u_old (free
+  // until p2g keeps its faces there): the particles read 48 faces each.
+  for (int a = 0; a < 3; ++a) {
+    const double* shut = g.open[a].size() > 0 ? g.open[a].data() : nullptr;
+    double* push = g.u_old[a].data();
+    FLOE_FOR(sim.exec, v.count(), l, {
+      double f = 0;
+      push[l] = carried_push_near(v, solid, shut, P, a, l, f) ? f : NAN;
+    });
+  }
+  ConstFaceFields G{{g.u_old[0].data(), g.u_old[1].data(), g.u_old[2].data()}};
   const ParticleView Q = sim.particles.view();
   const MaterialTable mt = sim.materials;
   FLOE_FOR(sim.exec, sim.particles.size(), p, {
@@ -40,23 +50,13 @@ void predict_pressure(Simulation& sim, double dt) {
     double c = mt.reference / mt.density[m];
     for (int a = 0; a < 3; ++a) {
       // Only where every face both samples read has a push (held, or its
-      // neighbour's one face past the surface and onto the walls): where the
-      // push ends (P 0 past the surface), a jump sampled along the move fed
-      // FLIP's noise back into itself (a column at rest reached 0.5 m/s in
-      // 2.3 s); there the projection alone acts, as before.
-      double turn = 0;
-      bool whole = true;
-      for_corners(v, mid[a], [&](Index l, double w) {
-        double f = 0;
-        whole = whole && carried_push_near(v, solid, shut[a], P, a, l, f);
-        turn += w * f;
-      });
-      for_corners(v, end[a], [&](Index l, double w) {
-        double f = 0;
-        whole = whole && carried_push_near(v, solid, shut[a], P, a, l, f);
-        turn -= w * f;
-      });
-      if (whole) vp[a] += c * turn;
+      // neighbours' one face past the surface and onto the walls; a NaN
+      // makes the difference NaN): where the push ends (P 0 past the
+      // surface), a jump sampled along the move fed FLIP's noise back into
+      // itself (a column at rest reached 0.5 m/s in 2.3 s); there the
+      // projection alone acts, as before.
+      double turn = interpolate(v, mid[a], G.c[a]) - interpolate(v, end[a], G.c[a]);
+      if (turn == turn) vp[a] += c * turn;
     }
     Q.v[p] = Vec3f{float(vp[0]), float(vp[1]), float(vp[2])};
   });
