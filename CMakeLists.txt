@@ -76,6 +76,7 @@ set(FLOE_KERNEL_SOURCES
   src/stages/build_level_set.cpp
   src/stages/project_pressure.cpp
   src/stages/project_density.cpp
+  src/stages/sealed_regions.cpp
   src/solvers/multigrid.cpp
   src/solvers/multigrid_levels.cpp
   src/solvers/multigrid_cycle.cpp

@@ -89,3 +89,44 @@ TEST(Density, TheSeedingStartsAtRestDensity) {
   EXPECT_GT(on, 0.99);
   EXPECT_LT(on, 1.002);
 }
+
+TEST(Density, ALiquidSealedInAFullChamberIsSolvedRegionByRegion) {
+  FLOE_REQUIRE_BACKEND();
+  // A chamber of box walls full of water, the air outside it: the water's
+  // system has no value fixed (no air beside it), and its excess cannot
+  // leave, so unbalanced its solve ran to max_iterations every step
+  // (DIVERGED_ITS, residual 8e8) and shifted nothing, or shifted particles
+  // through a mesh wall; its mean taken out region by region, each solve
+  // converges in a few iterations and the water stays inside.
+  floe::Scene s = floe::test::scene_from(R"(
+domain: {size: [1, 1, 1], cell_size: 0.03125}
+materials: {water: {density: 1000}}
+fluids: [{shape: box, material: water, min: [0.25, 0.125, 0.25], max: [0.75, 0.5, 0.75]}]
+obstacles:
+  - {shape: box, min: [0.1875, 0.0625, 0.1875], max: [0.8125, 0.125, 0.8125]}
+  - {shape: box, min: [0.1875, 0.5, 0.1875], max: [0.8125, 0.5625, 0.8125]}
+  - {shape: box, min: [0.1875, 0.125, 0.1875], max: [0.25, 0.5, 0.8125]}
+  - {shape: box, min: [0.75, 0.125, 0.1875], max: [0.8125, 0.5, 0.8125]}
+  - {shape: box, min: [0.25, 0.125, 0.1875], max: [0.75, 0.5, 0.25]}
+  - {shape: box, min: [0.25, 0.125, 0.75], max: [0.75, 0.5, 0.8125]}
+time: {frames: 1, fps: 10}
+)");
+  floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
+  std::vector<floe::Stage> stages = floe::build_pipeline(s, sim.dec.size);
+  floe::StageClock clock;
+  int worst = 0;
+  for (int n = 0; n < 10; ++n) {
+    floe::run_substep(sim, stages, floe::choose_dt(sim, 1.0), clock);
+    worst = std::max(worst, sim.report.density_iterations);
+  }
+  EXPECT_EQ(sim.report.density_failures, 0);
+  EXPECT_LT(worst, 50);
+  std::vector<floe::Vec3f> x = sim.particles.x.to_host();
+  double out = 0, all = 0, e = 1e-3;
+  for (const floe::Vec3f& p : x)
+    out += p.x < 0.25 - e || p.x > 0.75 + e || p.y < 0.125 - e || p.y > 0.5 + e || p.z < 0.25 - e ||
+           p.z > 0.75 + e;
+  MPI_Allreduce(&out, &all, 1, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
+  EXPECT_EQ(all, 0) << "particles left the chamber";
+  std::printf("a sealed chamber: the density solve's most iterations in 10 steps %d\n", worst);
+}

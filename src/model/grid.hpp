@@ -91,6 +91,9 @@ struct MacGrid {
   // twice (a part thinner than a cell across it: crossed_twice), which shuts it;
   // empty on an axis where none is.
   std::array<Array<char>, 3> thin;
+  // Each cell's kind and shut low faces in a byte, for the host's search of
+  // sealed liquid (balance_sealed_regions); made at its first use.
+  Array<char> seal_marks;
   // Where obstacles move: the still meshes' distance and nearest (collider and
   // mover start from them each step), and each moving mesh's distance in its
   // own rest frame on a lattice of spacing h around it, sampled through the

@@ -113,6 +113,7 @@ void project_density_by(Simulation& sim, double share, double rtol) {
   const std::array<Array<double>, 3>& coef = g.has_air() ? g.mix : g.coef;
   const std::array<Array<double>, 3>& op = cut_coef(sim.exec, g, coef);  // the projection's A
   assemble_cells(sim.exec, g, nullptr, op, s, closed);
+  if (!closed && may_seal(sim.scene)) balance_sealed_regions(sim);
   g.potential.zero();  // from 0 every step: nothing carries over to a restart
   // The shift is sampled at the particles, all in owned cells (migrated at
   // the step's start): Q's ghosts beside the box are all it reads.

@@ -6,8 +6,11 @@
 #include "backend/array.hpp"
 #include "backend/exec.hpp"
 #include "model/grid.hpp"
+#include "model/scene.hpp"
 
 namespace floe {
+
+struct Simulation;
 
 /// rhs = target - h div u and the diagonal of every unknown cell (both stored
 /// on the grid), from face velocities u (through the open share of faces a
@@ -32,5 +35,15 @@ const std::array<Array<double>, 3>& cut_coef(const Exec& ex, MacGrid& g,
 /// share of its span is at least 1/2), into um.
 void two_phase_faces(const Exec& ex, MacGrid& g, double air_coef,
                      std::array<Array<double>, 3>& um);
+
+/// Whether a liquid region may be sealed in by walls and obstacles with air
+/// elsewhere (sealed_regions.cpp): only with obstacles.
+bool may_seal(const Scene& scene);
+
+/// Takes each sealed liquid region's mean out of the density solve's
+/// right-hand side (g.rhs, from assemble_cells; the free-surface system): a
+/// region with no air beside it and no open face is singular in that system,
+/// and solvable only so.
+void balance_sealed_regions(Simulation& sim);
 
 }  // namespace floe
