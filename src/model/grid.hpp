@@ -94,6 +94,8 @@ struct MacGrid {
   // Each cell's kind and shut low faces in a byte, for the host's search of
   // sealed liquid (balance_sealed_regions); made at its first use.
   Array<char> seal_marks;
+  long long seal_searched = -1000000;  // the step of the last search
+  bool sealed = false;                 // whether it found a sealed region
   // Where obstacles move: the still meshes' distance and nearest (collider and
   // mover start from them each step), and each moving mesh's distance in its
   // own rest frame on a lattice of spacing h around it, sampled through the

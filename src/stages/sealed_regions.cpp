@@ -15,6 +15,7 @@
 // then cross the ranks' boundaries through the halo until no rank's change
 // (least wins, so -1 spreads to every part of a region that reaches air).
 #include <algorithm>
+#include <cstdlib>
 #include <limits>
 #include <map>
 #include <numeric>
@@ -29,6 +30,8 @@
 namespace floe {
 
 namespace {
+
+constexpr long long kSearchEvery = 8;
 
 struct Roots {
   std::vector<Index> up;
@@ -55,6 +58,18 @@ void balance_sealed_regions(Simulation& sim) {
   const Decomposition& dec = sim.dec;
   const GridView v = g.view;
   const Index n = v.count();
+  // Where none was found, the search waits kSearchEvery steps: a region seals
+  // rarely (a lid that closes), and the search is host work (every step,
+  // +0.4-0.6 ms of the tap's 20 ms a step on 2 CPU cores; on the GPU a cell
+  // byte crosses PCIe and the host's loop runs beside a 2-4 ms step: not
+  // measured side by side yet, runs/bench/gpu_seal.sh). Where one was, every
+  // step balances it. A new grid (a re-cut, a restart) searches at once.
+  // FLOE_SEAL_EVERY sets the wait (for measuring it).
+  const char* every_env = std::getenv("FLOE_SEAL_EVERY");
+  const long long every = every_env ? std::atoll(every_env) : kSearchEvery;
+  if (!g.sealed && sim.step - g.seal_searched < every) return;
+  g.seal_searched = sim.step;
+  g.sealed = false;
   // One byte a cell, all the host reads: 1 liquid, 2 air, and bit 2 + a where
   // a mesh shuts the face to the low neighbour along a.
   if (g.seal_marks.size() != n) g.seal_marks = Array<char>(sim.exec, n);
@@ -139,6 +154,7 @@ void balance_sealed_regions(Simulation& sim) {
   for (Index q = 0; q < N; ++q) sealed_mine = std::max(sealed_mine, label[roots.find(q)] >= 0 ? 1.0 : 0.0);
   dec.allreduce(&sealed_mine, &sealed, 1, MPI_MAX);
   if (sealed == 0) return;  // the usual case: every region reaches air
+  g.sealed = true;
   std::vector<double> rhs = g.rhs.to_host();
   std::map<double, std::pair<double, double>> local;
   for (Index q = 0; q < N; ++q) {
