@@ -21,8 +21,6 @@
 #include <numeric>
 #include <vector>
 
-#include <mpi.h>
-
 #include "backend/for_each.hpp"
 #include "stages/projection.hpp"
 #include "state/simulation.hpp"
