@@ -1,6 +1,7 @@
 # What accuracy costs on the default dam break: cell size, particles per cell,
 # the PIC/FLIP ratio, the CFL number, the pressure tolerance and solver, the
-# transfer (FLIP or APIC), the density projection's share, one at a time from the first values. front_error is against the finest point.
+# transfer (FLIP or APIC), the density projection's share, the pressure predicted along
+# the move, one at a time from the first values. front_error is against the finest point.
 scene: ../default.yaml
 set: [time.frames=25]
 sweep:
@@ -12,4 +13,5 @@ sweep:
   pressure.solver: [mgpcg, gamg, hypre, jacobi]
   flip.transfer: [flip, apic]
   flip.density_projection: [0.75, 0, 0.5, 1]
+  flip.predict_pressure: [false, true]
 metrics: [front_error, volume_drift, energy_drift]
