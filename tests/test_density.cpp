@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 
 #include "driver/pipeline.hpp"
 #include "driver/run.hpp"
@@ -129,4 +131,50 @@ time: {frames: 1, fps: 10}
   MPI_Allreduce(&out, &all, 1, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
   EXPECT_EQ(all, 0) << "particles left the chamber";
   std::printf("a sealed chamber: the density solve's most iterations in 10 steps %d\n", worst);
+}
+
+TEST(Density, ALiquidAThinMeshPlateSealsIsSolvedAsSealed) {
+  FLOE_REQUIRE_BACKEND();
+  // Water from floor to ceiling left of a plate 0.4 cells thick between the
+  // corners' plane x = 16 h and the centres' 16.5 h, air right of it: the
+  // faces at x = 16 h are shut though both their cells are open (the line
+  // between the centres crosses the plate twice), and the air beyond them is
+  // not the water's: its region is sealed, and must be solved as sealed.
+  const double h = 0.0125;
+  std::string dir = floe::test::shared_dir("sealed_by_plate"), obj = dir + "/plate.obj";
+  if (floe::test::world_rank() == 0) {
+    std::filesystem::create_directories(dir);
+    std::ofstream f(obj);
+    const double y[2] = {-0.1, 0.3}, z[2] = {-0.1, 0.2}, x[2] = {16.05 * h, 16.45 * h};
+    for (int k = 0; k < 2; ++k)
+      for (int j = 0; j < 2; ++j)
+        for (int i = 0; i < 2; ++i) f << "v " << x[i] << ' ' << y[j] << ' ' << z[k] << '\n';
+    f << "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n";
+  }
+  MPI_Barrier(MPI_COMM_WORLD);
+  char place[160];
+  std::snprintf(place, sizeof place, "center: [%.17g, 0.1, 0.05], size: 0.4", 16.25 * h);
+  floe::Scene s = floe::test::scene_from(
+      "domain: {size: [0.4, 0.15, 0.1], cell_size: 0.0125}\n"
+      "materials: {water: {density: 1000}}\n"
+      "fluids: [{shape: box, material: water, min: [0, 0, 0], max: [0.2, 0.15, 0.1]}]\n"
+      "obstacles: [{shape: mesh, file: " + obj + ", " + place + "}]\n"
+      "time: {frames: 1, fps: 10}\n");
+  floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
+  std::vector<floe::Stage> stages = floe::build_pipeline(s, sim.dec.size);
+  floe::StageClock clock;
+  int worst = 0;
+  for (int n = 0; n < 10; ++n) {
+    floe::run_substep(sim, stages, floe::choose_dt(sim, 1.0), clock);
+    worst = std::max(worst, sim.report.density_iterations);
+  }
+  EXPECT_EQ(sim.report.density_failures, 0);
+  EXPECT_LT(worst, 50);
+  std::vector<floe::Vec3f> x = sim.particles.x.to_host();
+  double past = 0, all = 0;
+  for (const floe::Vec3f& p : x) past += p.x > 16.45 * h;
+  MPI_Allreduce(&past, &all, 1, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
+  EXPECT_EQ(all, 0) << "particles went through the plate";
+  std::printf("water a thin plate seals: the density solve's most iterations in 10 steps %d\n",
+              worst);
 }
