@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 
 #include <omp.h>
@@ -54,6 +55,22 @@ std::string shared_dir(const std::string& name) {
   if (world_rank() == 0) fs::remove_all(d);
   MPI_Barrier(MPI_COMM_WORLD);
   return d;
+}
+
+std::string box_obj(const std::string& name, const double x[2], const double y[2],
+                    const double z[2]) {
+  std::string dir = shared_dir(name), obj = dir + "/box.obj";
+  if (world_rank() == 0) {
+    std::filesystem::create_directories(dir);
+    std::ofstream f(obj);
+    for (int k = 0; k < 2; ++k)
+      for (int j = 0; j < 2; ++j)
+        for (int i = 0; i < 2; ++i) f << "v " << x[i] << ' ' << y[j] << ' ' << z[k] << '\n';
+    // The six faces (vertex i + 2 j + 4 k + 1), outward.
+    f << "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n";
+  }
+  MPI_Barrier(MPI_COMM_WORLD);
+  return obj;
 }
 
 RunOptions quiet_to(const std::string& dir) {

@@ -27,6 +27,11 @@ int world_size();
 /// name on every rank (collective).
 std::string shared_dir(const std::string& name);
 
+/// \brief An OBJ of the box [x0, x1] x [y0, y1] x [z0, z1], faces outward, in a
+/// fresh shared_dir(name) (written by rank 0; collective): its path.
+std::string box_obj(const std::string& name, const double x[2], const double y[2],
+                    const double z[2]);
+
 /// \brief Run options that write to `dir` and print nothing.
 RunOptions quiet_to(const std::string& dir);
 /// \brief Run options that write and print nothing, for at most `max_steps` steps

@@ -4,9 +4,9 @@
 // seeding starts at rest density; a column at rest stays at rest.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
-#include <filesystem>
-#include <fstream>
+#include <utility>
 
 #include "driver/pipeline.hpp"
 #include "driver/run.hpp"
@@ -53,6 +53,27 @@ Relaxed relax(double projection, int steps) {
   r.end = t.filled_volume / t.liquid_volume;
   r.max_speed = t.max_speed;
   return r;
+}
+
+/// The most iterations the density solve took in the first 10 steps of `s`
+/// (failures are EXPECTed none), and the particles `outside` says are out
+/// at the end, over every rank.
+template <class Outside>
+std::pair<int, double> density_iterations_and_out(const floe::Scene& s, Outside outside) {
+  floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
+  std::vector<floe::Stage> stages = floe::build_pipeline(s, sim.dec.size);
+  floe::StageClock clock;
+  int worst = 0;
+  for (int n = 0; n < 10; ++n) {
+    floe::run_substep(sim, stages, floe::choose_dt(sim, 1.0), clock);
+    worst = std::max(worst, sim.report.density_iterations);
+  }
+  EXPECT_EQ(sim.report.density_failures, 0);
+  std::vector<floe::Vec3f> x = sim.particles.x.to_host();
+  double out = 0, all = 0;
+  for (const floe::Vec3f& p : x) out += outside(p) ? 1 : 0;
+  MPI_Allreduce(&out, &all, 1, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
+  return {worst, all};
 }
 
 }  // namespace
@@ -113,23 +134,13 @@ obstacles:
   - {shape: box, min: [0.25, 0.125, 0.75], max: [0.75, 0.5, 0.8125]}
 time: {frames: 1, fps: 10}
 )");
-  floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
-  std::vector<floe::Stage> stages = floe::build_pipeline(s, sim.dec.size);
-  floe::StageClock clock;
-  int worst = 0;
-  for (int n = 0; n < 10; ++n) {
-    floe::run_substep(sim, stages, floe::choose_dt(sim, 1.0), clock);
-    worst = std::max(worst, sim.report.density_iterations);
-  }
-  EXPECT_EQ(sim.report.density_failures, 0);
+  const double e = 1e-3;
+  auto [worst, out] = density_iterations_and_out(s, [e](const floe::Vec3f& p) {
+    return p.x < 0.25 - e || p.x > 0.75 + e || p.y < 0.125 - e || p.y > 0.5 + e ||
+           p.z < 0.25 - e || p.z > 0.75 + e;
+  });
   EXPECT_LT(worst, 50);
-  std::vector<floe::Vec3f> x = sim.particles.x.to_host();
-  double out = 0, all = 0, e = 1e-3;
-  for (const floe::Vec3f& p : x)
-    out += p.x < 0.25 - e || p.x > 0.75 + e || p.y < 0.125 - e || p.y > 0.5 + e || p.z < 0.25 - e ||
-           p.z > 0.75 + e;
-  MPI_Allreduce(&out, &all, 1, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
-  EXPECT_EQ(all, 0) << "particles left the chamber";
+  EXPECT_EQ(out, 0) << "particles left the chamber";
   std::printf("a sealed chamber: the density solve's most iterations in 10 steps %d\n", worst);
 }
 
@@ -141,17 +152,8 @@ TEST(Density, ALiquidAThinMeshPlateSealsIsSolvedAsSealed) {
   // between the centres crosses the plate twice), and the air beyond them is
   // not the water's: its region is sealed, and must be solved as sealed.
   const double h = 0.0125;
-  std::string dir = floe::test::shared_dir("sealed_by_plate"), obj = dir + "/plate.obj";
-  if (floe::test::world_rank() == 0) {
-    std::filesystem::create_directories(dir);
-    std::ofstream f(obj);
-    const double y[2] = {-0.1, 0.3}, z[2] = {-0.1, 0.2}, x[2] = {16.05 * h, 16.45 * h};
-    for (int k = 0; k < 2; ++k)
-      for (int j = 0; j < 2; ++j)
-        for (int i = 0; i < 2; ++i) f << "v " << x[i] << ' ' << y[j] << ' ' << z[k] << '\n';
-    f << "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n";
-  }
-  MPI_Barrier(MPI_COMM_WORLD);
+  const double x[2] = {16.05 * h, 16.45 * h}, y[2] = {-0.1, 0.3}, z[2] = {-0.1, 0.2};
+  std::string obj = floe::test::box_obj("sealed_by_plate", x, y, z);
   char place[160];
   std::snprintf(place, sizeof place, "center: [%.17g, 0.1, 0.05], size: 0.4", 16.25 * h);
   floe::Scene s = floe::test::scene_from(
@@ -160,21 +162,10 @@ TEST(Density, ALiquidAThinMeshPlateSealsIsSolvedAsSealed) {
       "fluids: [{shape: box, material: water, min: [0, 0, 0], max: [0.2, 0.15, 0.1]}]\n"
       "obstacles: [{shape: mesh, file: " + obj + ", " + place + "}]\n"
       "time: {frames: 1, fps: 10}\n");
-  floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
-  std::vector<floe::Stage> stages = floe::build_pipeline(s, sim.dec.size);
-  floe::StageClock clock;
-  int worst = 0;
-  for (int n = 0; n < 10; ++n) {
-    floe::run_substep(sim, stages, floe::choose_dt(sim, 1.0), clock);
-    worst = std::max(worst, sim.report.density_iterations);
-  }
-  EXPECT_EQ(sim.report.density_failures, 0);
+  auto [worst, past] =
+      density_iterations_and_out(s, [h](const floe::Vec3f& p) { return p.x > 16.45 * h; });
   EXPECT_LT(worst, 50);
-  std::vector<floe::Vec3f> x = sim.particles.x.to_host();
-  double past = 0, all = 0;
-  for (const floe::Vec3f& p : x) past += p.x > 16.45 * h;
-  MPI_Allreduce(&past, &all, 1, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
-  EXPECT_EQ(all, 0) << "particles went through the plate";
+  EXPECT_EQ(past, 0) << "particles went through the plate";
   std::printf("water a thin plate seals: the density solve's most iterations in 10 steps %d\n",
               worst);
 }

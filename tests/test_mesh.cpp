@@ -173,18 +173,8 @@ namespace {
 /// Particles past a plate from x0 to x1 (thinner than a cell, across a tank,
 /// water on its low side) after 0.3 s, over every rank.
 double particles_past_plate(const std::string& name, double x0, double x1) {
-  std::string dir = floe::test::shared_dir(name), obj = dir + "/plate.obj";
-  if (floe::test::world_rank() == 0) {
-    std::filesystem::create_directories(dir);
-    std::ofstream f(obj);
-    const double y[2] = {-0.1, 0.4}, z[2] = {-0.1, 0.2}, x[2] = {x0, x1};
-    for (int k = 0; k < 2; ++k)
-      for (int j = 0; j < 2; ++j)
-        for (int i = 0; i < 2; ++i) f << "v " << x[i] << ' ' << y[j] << ' ' << z[k] << '\n';
-    // The six faces of the box (vertex i + 2 j + 4 k + 1), outward.
-    f << "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n";
-  }
-  MPI_Barrier(MPI_COMM_WORLD);
+  const double across[2] = {x0, x1}, up[2] = {-0.1, 0.4}, deep[2] = {-0.1, 0.2};
+  std::string obj = floe::test::box_obj(name, across, up, deep);
   char place[160];
   std::snprintf(place, sizeof place, "center: [%.17g, 0.15, 0.05], size: 0.5", 0.5 * (x0 + x1));
   std::string text =

@@ -43,7 +43,7 @@ bool may_seal(const Scene& scene);
 /// Takes each sealed liquid region's mean out of the density solve's
 /// right-hand side (g.rhs, from assemble_cells; the free-surface system): a
 /// region with no air beside it and no open face is singular in that system,
-/// and solvable only so.
+/// and solvable only so. Uses g.potential as scratch.
 void balance_sealed_regions(Simulation& sim);
 
 }  // namespace floe

@@ -124,9 +124,10 @@ void balance_sealed_regions(Simulation& sim) {
     Index r = roots.find(q);
     label[r] = std::min(label[r], open ? -1.0 : id);
   }
-  // Across the ranks: each owned cell's root label to the neighbours' ghosts.
+  // Across the ranks: each owned cell's root label to the neighbours' ghosts,
+  // through the density solve's potential (zeroed after this, before its solve).
   if (dec.size > 1) {
-    Array<double> field(sim.exec, n);
+    Array<double>& field = g.potential;
     for (int round = 0; round < 64; ++round) {
       std::vector<double> out(n, kNone);
       for (Index q = 0; q < N; ++q) out[own[q]] = label[roots.find(q)];
@@ -149,7 +150,8 @@ void balance_sealed_regions(Simulation& sim) {
   }
   // Each sealed region's sum and cell count over all ranks.
   double sealed_mine = 0, sealed = 0;
-  for (Index q = 0; q < N; ++q) sealed_mine = std::max(sealed_mine, label[roots.find(q)] >= 0 ? 1.0 : 0.0);
+  for (Index q = 0; q < N; ++q)
+    if (label[roots.find(q)] >= 0) sealed_mine = 1;
   dec.allreduce(&sealed_mine, &sealed, 1, MPI_MAX);
   if (sealed == 0) return;  // the usual case: every region reaches air
   g.sealed = true;
