@@ -130,6 +130,29 @@ std::vector<int> ranks_reaching(const HaloFixture& f, int below, int above) {
   return cover;
 }
 
+/// The ways a round goes: 0 direct (MPI reads device memory), 1 staged through
+/// copies, 2 staged and mapped, 3 and 4 those two signalled through pinned
+/// numbers instead of a synchronize (the device only).
+constexpr int kPaths = 5;
+
+/// Puts f's halo on `path`; false where this build and backend do not take it.
+bool take_path(HaloFixture& f, int path) {
+  const bool staged = path > 0, triggered = path > 2;
+  // Device memory goes to MPI directly only where MPI is CUDA-aware.
+  if (!staged && f.ex.on_device() && !floe::mpi_takes_device_memory()) return false;
+  if (triggered && !f.ex.on_device()) return false;
+  f.halo.set_staged(staged);
+  f.halo.set_mapped_bytes(path == 2 || path == 4 ? floe::Index(1) << 40 : 0);
+  f.halo.set_triggered(triggered);
+  return true;
+}
+
+std::string path_name(int path) {
+  static const char* names[kPaths] = {" direct", " staged", " mapped", " staged, triggered",
+                                      " mapped, triggered"};
+  return names[path];
+}
+
 }  // namespace
 
 TEST(Halo, GatherFillsGhostsWithOwnersValues) {
@@ -149,16 +172,13 @@ TEST(Halo, OneRoundMovesEveryFieldToEdgesAndCornersOnEveryPath) {
   // Three fields of two element sizes in one round, staged through host memory
   // and handed to MPI directly: the same ghosts, edges and corners included.
   for (const floe::Int3& dims : rank_grids())
-    for (int path : {0, 1, 2}) {  // direct, staged through copies, staged and mapped
-      const bool staged = path > 0;
+    for (int path = 0; path < kPaths; ++path) {
       HaloFixture f(dims);
-      if (!staged && f.ex.on_device() && !floe::mpi_takes_device_memory()) continue;
-      f.halo.set_staged(staged);
-      f.halo.set_mapped_bytes(path == 2 ? floe::Index(1) << 40 : 0);
+      if (!take_path(f, path)) continue;
       floe::Array<double> a = owned_field<double>(f, 1.0), b = owned_field<double>(f, -2.0);
       floe::Array<int> c = owned_field<int>(f, 3.0);
       f.halo.gather({a, c, b});
-      std::string what = grid_name(dims) + (path == 2 ? " mapped" : staged ? " staged" : " direct");
+      std::string what = grid_name(dims) + path_name(path);
       EXPECT_EQ(wrong_ghosts(f, a, 1.0, floe::kGhost, 3), 0) << what;
       EXPECT_EQ(wrong_ghosts(f, b, -2.0, floe::kGhost, 3), 0) << what;
       EXPECT_EQ(wrong_ghosts(f, c, 3.0, floe::kGhost, 3), 0) << what;
@@ -206,20 +226,15 @@ TEST(Halo, FaceRoundMovesTheLayerOnEveryPathWholeOrInTwoHalves) {
   // cuts); the round in one call and started, then finished.
   for (const floe::Int3& dims : rank_grids())
     for (bool uneven : {false, true})
-      for (int path : {0, 1, 2}) {  // direct, staged through copies, staged and mapped
-        const bool staged = path > 0;
+      for (int path = 0; path < kPaths; ++path) {
         if (uneven && std::max({dims[0], dims[1], dims[2]}) > 2) continue;
         HaloFixture f(dims, uneven);
-        // Device memory goes to MPI directly only where MPI is CUDA-aware.
-        if (!staged && f.ex.on_device() && !floe::mpi_takes_device_memory()) continue;
-        f.halo.set_staged(staged);
-        f.halo.set_mapped_bytes(path == 2 ? floe::Index(1) << 40 : 0);
+        if (!take_path(f, path)) continue;
         floe::Array<double> a = owned_field<double>(f, 1.0), b = owned_field<double>(f, 2.0);
         f.halo.gather_faces({a});
         f.halo.start_faces({b});
         f.halo.finish();
-        std::string what =
-            grid_name(dims) + (uneven ? " uneven" : "") + (path == 2 ? " mapped" : staged ? " staged" : " direct");
+        std::string what = grid_name(dims) + (uneven ? " uneven" : "") + path_name(path);
         EXPECT_EQ(wrong_ghosts(f, a, 1.0, 1, 1), 0) << what;
         EXPECT_EQ(wrong_ghosts(f, b, 2.0, 1, 1), 0) << what << ", in two halves";
       }
@@ -238,12 +253,9 @@ TEST(Halo, NarrowedFieldsArriveAsMarksAndFloatsOnEveryPath) {
     return ghost ? double(float(x)) : x;
   };
   for (const floe::Int3& dims : rank_grids())
-    for (int path : {0, 1, 2}) {  // direct, staged through copies, staged and mapped
-      const bool staged = path > 0;
+    for (int path = 0; path < kPaths; ++path) {
       HaloFixture f(dims);
-      if (!staged && f.ex.on_device() && !floe::mpi_takes_device_memory()) continue;
-      f.halo.set_staged(staged);
-      f.halo.set_mapped_bytes(path == 2 ? floe::Index(1) << 40 : 0);
+      if (!take_path(f, path)) continue;
       std::vector<int> hm(f.v.count(), -1);
       for (floe::Index l = 0; l < f.v.count(); ++l) {
         int i, j, k;
@@ -254,7 +266,7 @@ TEST(Halo, NarrowedFieldsArriveAsMarksAndFloatsOnEveryPath) {
       m.from_host(hm);
       floe::Array<double> s = owned_field<double>(f, scale), d = owned_field<double>(f, scale);
       f.halo.gather({floe::HaloField::marks(m), floe::HaloField::single(s), d});
-      std::string what = grid_name(dims) + (path == 2 ? " mapped" : staged ? " staged" : " direct");
+      std::string what = grid_name(dims) + path_name(path);
       EXPECT_EQ(wrong_cells(f, m, [&](int i, int j, int k, bool) { return mark(i, j, k); },
                             floe::kGhost, 3),
                 0)
@@ -320,9 +332,11 @@ TEST(Halo, FaceRoundOfACoarseLevelFillsItsOneGhostLayer) {
 TEST(Halo, ScatterAddSumsEveryRanksContribution) {
   FLOE_REQUIRE_BACKEND();
   for (const floe::Int3& dims : rank_grids())
-  for (bool uneven : {false, true}) {
+  for (bool uneven : {false, true})
+  for (int path = 0; path < kPaths; ++path) {
     if (uneven && std::max({dims[0], dims[1], dims[2]}) > 2) continue;
     HaloFixture f(dims, uneven);
+    if (!take_path(f, path)) continue;
     // Every rank adds 1 over its whole extent; an owned cell then holds the
     // number of ranks whose extent covers it.
     floe::Array<double> a(f.ex, f.v.count()), b(f.ex, f.v.count());
@@ -340,7 +354,7 @@ TEST(Halo, ScatterAddSumsEveryRanksContribution) {
           floe::Index l = f.v.idx(i, j, k);
           if (h[l] != cover[l] || h2[l] != 2 * cover[l]) ++bad;
         }
-    EXPECT_EQ(bad, 0) << grid_name(dims) << (uneven ? " uneven" : "");
+    EXPECT_EQ(bad, 0) << grid_name(dims) << (uneven ? " uneven" : "") << path_name(path);
   }
 }
 

@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
 # One device call (issue 44): what a staged halo round costs, part by part
 # (round_parts.cu: the floor of a synchronize, MPI alone, floe's staged round
-# through copies, and the same with its kernels reading and writing the pinned
-# staging, "mapped"), on 2 ranks sharing the GPU under MPS and on 1 rank
-# swapping with itself; then the 64^3 dam break on 2 ranks under MPS with rounds
-# up to B bytes mapped (FLOE_HALO_MAPPED_BYTES = B; 0 is every round through the
-# copies), the settings alternated, 2 runs each; then the Halo suite on 2 ranks.
-# Writes results/round_parts_<device>.md (where $OUT is set, a copy there).
+# through copies, the same with its kernels reading and writing the pinned
+# staging, "mapped", and the mapped round signalled through pinned numbers with
+# no synchronize, "triggered"), on 1 rank swapping with itself alone on the GPU
+# (a cluster's one process a GPU), then on 2 ranks sharing the GPU under MPS and
+# 1 rank under MPS; then the 64^3 dam break on 2 ranks under MPS with
+# FLOE_HALO_TRIGGERED 0 and 1 alternated, 3 runs each; then the Halo, DamBreak,
+# Flow, Multigrid, Pressure, Density and Checkpoint suites on 2 ranks with it on.
+# Writes results/round_parts_triggered_<device>.md (where $OUT is set, a copy there).
 #   here:   nvcc -O3 -std=c++17 runs/bench/round_parts.cu -o build/round_parts \
 #             -I/usr/lib/x86_64-linux-gnu/openmpi/include \
 #             -L/usr/lib/x86_64-linux-gnu/openmpi/lib -lmpi
@@ -16,7 +18,7 @@ set -u
 here=$(cd "$(dirname "$0")" && pwd)
 source "$here/common.sh"
 export FLOE_SOURCE_DIR=$(cd "$here/../.." && pwd)
-out="$here/results/round_parts_${tag}.md"
+out="$here/results/round_parts_triggered_${tag}.md"
 work=$(mktemp -d)
 mps() {  # mps start|stop
   export CUDA_MPS_PIPE_DIRECTORY=/tmp/floe_mps/pipe CUDA_MPS_LOG_DIRECTORY=/tmp/floe_mps/log
@@ -29,8 +31,8 @@ mps() {  # mps start|stop
     unset CUDA_MPS_PIPE_DIRECTORY CUDA_MPS_LOG_DIRECTORY
   fi
 }
-step() {  # step BYTES RUN: the dam break's step, its halo and a round's mean cost
-  FLOE_HALO_MAPPED_BYTES=$1 OMP_NUM_THREADS=4 timeout 100 mpirun -n 2 floe run \
+step() {  # step TRIGGERED RUN: the dam break's step, its halo and a round's mean cost
+  FLOE_HALO_TRIGGERED=$1 OMP_NUM_THREADS=4 timeout 100 mpirun -n 2 floe run \
     "$here/dam_break_64.yaml" --backend cuda --quiet --no-frames --steps 30 \
     --set "domain.ranks=[1,1,2]" --out "$work/run_$1_$2" > "$work/step_$1_$2.log" 2>&1
   awk -v b="$1" -v r="$2" '/^step \(sum/ {s = $NF} /of which halo/ {h = $4; n = $5; sub(/\(/, "", n)}
@@ -45,6 +47,10 @@ step() {  # step BYTES RUN: the dam break's step, its halo and a round's mean co
   echo "\`runs/bench/gpu_round_parts.sh\` ($(date -u +%F), floe $(git -C "$FLOE_SOURCE_DIR" rev-parse --short HEAD 2>/dev/null || echo '?'))."
   echo "Each way's mean over 300 rounds, the slower rank's (runs/bench/round_parts.cu says what each is)."
   echo
+  echo "## 1 rank, swapping with itself, alone on the GPU (no MPS)"
+  echo
+  timeout 60 mpirun -n 1 round_parts
+  echo
   mps start > /dev/null 2>&1 && echo "## 2 ranks sharing the GPU, MPS" || echo "## 2 ranks sharing the GPU (the MPS server did not start)"
   echo
   timeout 60 mpirun -n 2 round_parts
@@ -53,19 +59,20 @@ step() {  # step BYTES RUN: the dam break's step, its halo and a round's mean co
   echo
   timeout 60 mpirun -n 1 round_parts
   echo
-  echo "## The 64^3 dam break, 2 ranks [1,1,2] under MPS, 30 steps, rounds up to B bytes mapped"
+  echo "## The 64^3 dam break, 2 ranks [1,1,2] under MPS, 30 steps, FLOE_HALO_TRIGGERED 0 and 1"
   echo
-  echo "| B (FLOE_HALO_MAPPED_BYTES) | run | step ms | halo ms | rounds | a round us | allreduce ms |"
+  echo "| FLOE_HALO_TRIGGERED | run | step ms | halo ms | rounds | a round us | allreduce ms |"
   echo "|---|---|---|---|---|---|---|"
-  for r in 1 2; do
-    for b in 0 65536 262144 1048576 1099511627776; do step "$b" "$r"; done
+  for r in 1 2 3; do
+    for t in 0 1; do step "$t" "$r"; done
   done
   echo
-  echo "## The Halo, DamBreak and Flow suites on 2 ranks with every staged round mapped"
+  echo "## Suites on 2 ranks with FLOE_HALO_TRIGGERED=1"
   echo
   echo '```'
-  FLOE_HALO_MAPPED_BYTES=1099511627776 FLOE_TEST_BACKEND=cuda OMP_NUM_THREADS=4 timeout 120 \
-    mpirun -n 2 floe_tests --gtest_brief=1 --gtest_color=no --gtest_filter='Halo.*:DamBreak.*:Flow.*' 2>&1 |
+  FLOE_HALO_TRIGGERED=1 FLOE_TEST_BACKEND=cuda OMP_NUM_THREADS=4 timeout 200 \
+    mpirun -n 2 floe_tests --gtest_brief=1 --gtest_color=no \
+    --gtest_filter='Halo.*:DamBreak.*:Flow.*:Multigrid.*:Pressure.*:Density.*:Checkpoint*' 2>&1 |
     grep -E "PASSED|FAILED|SKIPPED|Failure" | sort | uniq -c | head -n 20
   echo '```'
   mps stop > /dev/null 2>&1

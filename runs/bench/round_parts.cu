@@ -9,6 +9,11 @@
 //   mapped   the pack kernel writing straight into the pinned host buffer (mapped:
 //            one address space), synchronize, MPI, the unpack kernel reading the
 //            pinned receive buffer: no copies queued
+//   triggered the mapped round without a synchronize: the pack kernel, then a
+//            one-thread kernel that writes the round's number into pinned memory,
+//            then one that waits until the host has written it back and the
+//            unpack kernel, all queued before MPI; the host waits on the first
+//            number, exchanges, and writes the second (floe's FLOE_HALO_TRIGGERED)
 // Each is the mean over 300 rounds after 30 of warm-up, the slower rank's; the
 // round's end is the next round's synchronize, so the unpack is counted.
 // Build here and ship in the pack (runs/bench/gpu_round_parts.sh does both):
@@ -18,6 +23,7 @@
 #include <cuda_runtime.h>
 #include <mpi.h>
 
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -41,6 +47,17 @@ __global__ void unpack(float* field, const float* buf, long n) {
   if (i < n) field[3 * i + 1] = buf[i];
 }
 __global__ void nothing() {}
+// The triggered round's two signals: the GPU tells the host the pack is out,
+// the host tells the GPU the receive buffer is in.
+__global__ void tell_host(volatile unsigned long long* flag, unsigned long long seq) {
+  __threadfence_system();
+  *flag = seq;
+}
+__global__ void wait_for_host(volatile unsigned long long* flag, unsigned long long seq) {
+  while (*flag < seq) {
+  }
+  __threadfence_system();
+}
 
 int blocks(long n) { return int((n + 255) / 256); }
 
@@ -51,7 +68,13 @@ struct Buffers {
   float* dev_recv = nullptr;
   float* host_send = nullptr;
   float* host_recv = nullptr;
+  volatile unsigned long long* flags = nullptr;  // pinned: packed, received
+  unsigned long long seq = 0;
   explicit Buffers(long floats) : n(floats) {
+    unsigned long long* f = nullptr;
+    check(cudaMallocHost(&f, 2 * sizeof(unsigned long long)), "cudaMallocHost flags");
+    f[0] = f[1] = 0;
+    flags = f;
     check(cudaMalloc(&field, 3 * n * sizeof(float)), "cudaMalloc field");
     check(cudaMemset(field, 0, 3 * n * sizeof(float)), "cudaMemset");
     check(cudaMalloc(&dev_send, n * sizeof(float)), "cudaMalloc send");
@@ -62,6 +85,7 @@ struct Buffers {
   ~Buffers() {
     cudaFree(field), cudaFree(dev_send), cudaFree(dev_recv);
     cudaFreeHost(host_send), cudaFreeHost(host_recv);
+    cudaFreeHost(const_cast<unsigned long long*>(flags));
   }
 };
 
@@ -72,7 +96,7 @@ void exchange(const Buffers& b, int peer) {
   MPI_Waitall(2, r, MPI_STATUSES_IGNORE);
 }
 
-void round(const Buffers& b, int peer, int way) {
+void round(Buffers& b, int peer, int way) {
   const size_t bytes = b.n * sizeof(float);
   switch (way) {
     case 0:  // sync
@@ -98,6 +122,19 @@ void round(const Buffers& b, int peer, int way) {
       exchange(b, peer);
       unpack<<<blocks(b.n), 256>>>(b.field, b.host_recv, b.n);
       break;
+    case 4: {  // triggered: the host never synchronizes the device
+      const unsigned long long seq = ++b.seq;
+      pack<<<blocks(b.n), 256>>>(b.field, b.host_send, b.n);
+      tell_host<<<1, 1>>>(b.flags, seq);
+      wait_for_host<<<1, 1>>>(b.flags + 1, seq);
+      unpack<<<blocks(b.n), 256>>>(b.field, b.host_recv, b.n);
+      while (b.flags[0] < seq) {
+      }
+      exchange(b, peer);
+      std::atomic_thread_fence(std::memory_order_release);
+      b.flags[1] = seq;
+      break;
+    }
   }
 }
 
@@ -116,14 +153,14 @@ int main(int argc, char** argv) {
   const int peer = size > 1 ? (rank ^ 1) % size : rank;
   if (rank == 0) {
     std::printf("%d ranks on %d GPU(s), %s\n\n", size, devices, prop.name);
-    std::printf("| bytes a round | sync us | mpi us | copy us | mapped us | copy GB/s | mapped GB/s |\n");
-    std::printf("|---|---|---|---|---|---|---|\n");
+    std::printf("| bytes a round | sync us | mpi us | copy us | mapped us | triggered us | copy GB/s | mapped GB/s |\n");
+    std::printf("|---|---|---|---|---|---|---|---|\n");
   }
   const long sizes[] = {1024, 16384, 131072, 524288, 2097152, 8388608};
   for (long bytes : sizes) {
     Buffers b(bytes / long(sizeof(float)));
-    double us[4];
-    for (int way = 0; way < 4; ++way) {
+    double us[5];
+    for (int way = 0; way < 5; ++way) {
       const int warm = 30, count = 300;
       for (int k = 0; k < warm; ++k) round(b, peer, way);
       check(cudaDeviceSynchronize(), "sync");
@@ -136,8 +173,8 @@ int main(int argc, char** argv) {
       MPI_Allreduce(&mine, &us[way], 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
     }
     if (rank == 0)
-      std::printf("| %ld | %.1f | %.1f | %.1f | %.1f | %.2f | %.2f |\n", bytes, us[0], us[1], us[2],
-                  us[3], bytes / (us[2] * 1e3), bytes / (us[3] * 1e3));
+      std::printf("| %ld | %.1f | %.1f | %.1f | %.1f | %.1f | %.2f | %.2f |\n", bytes, us[0], us[1],
+                  us[2], us[3], us[4], bytes / (us[2] * 1e3), bytes / (us[3] * 1e3));
   }
   MPI_Finalize();
   return 0;

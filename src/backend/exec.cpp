@@ -1,5 +1,6 @@
 // The backend selection, synchronisation, launch checks and reduction
 // scratch declared in src/backend/exec.hpp.
+#include <atomic>
 #include <stdexcept>
 #include <string>
 
@@ -57,6 +58,56 @@ void check_launch(const char* what) {
 #if defined(FLOE_HAVE_CUDA)
   check(cudaGetLastError(), what);
 #endif
+}
+
+#if defined(__CUDACC__)
+namespace {
+__global__ void write_flag(volatile std::uint64_t* flag, std::uint64_t seq) {
+  __threadfence_system();  // the work before it reaches the host first
+  *flag = seq;
+}
+__global__ void await_flag(const volatile std::uint64_t* flag, std::uint64_t seq) {
+  while (*flag < seq) {
+  }
+  __threadfence_system();
+}
+}  // namespace
+
+void signal_host(const Exec&, volatile std::uint64_t* flag, std::uint64_t seq) {
+  write_flag<<<1, 1, 0, detail::launch_stream()>>>(flag, seq);
+  check_launch("signal_host");
+}
+
+void wait_for_host(const Exec&, const volatile std::uint64_t* flag, std::uint64_t seq) {
+  await_flag<<<1, 1, 0, detail::launch_stream()>>>(flag, seq);
+  check_launch("wait_for_host");
+}
+
+void wait_for_stream(const Exec&, const volatile std::uint64_t* flag, std::uint64_t seq) {
+  // Spin: the round's latency is what this saves. Now and then ask the stream
+  // whether its work failed, so that a fault ends the run instead of the wait.
+  for (unsigned spins = 1; *flag < seq; ++spins)
+    if (spins % 4096 == 0) {
+      cudaError_t e = cudaStreamQuery(detail::launch_stream());
+      if (e != cudaSuccess && e != cudaErrorNotReady) check(e, "wait_for_stream");
+    }
+  std::atomic_thread_fence(std::memory_order_acquire);
+}
+#else
+void signal_host(const Exec&, volatile std::uint64_t*, std::uint64_t) {
+  throw std::logic_error("signal_host: a device signal in a build without CUDA");
+}
+void wait_for_host(const Exec&, const volatile std::uint64_t*, std::uint64_t) {
+  throw std::logic_error("wait_for_host: a device signal in a build without CUDA");
+}
+void wait_for_stream(const Exec&, const volatile std::uint64_t*, std::uint64_t) {
+  throw std::logic_error("wait_for_stream: a device signal in a build without CUDA");
+}
+#endif
+
+void signal_stream(volatile std::uint64_t* flag, std::uint64_t seq) {
+  std::atomic_thread_fence(std::memory_order_release);  // MPI's writes before the number
+  *flag = seq;
 }
 
 #if defined(__CUDACC__)

@@ -44,6 +44,21 @@ void synchronize(const Exec& ex);
 /// \brief Throws with the CUDA error text if the last launch failed.
 void check_launch(const char* what);
 
+/// Signals between the host and the work queued on the launch stream, through
+/// numbers in pinned memory, for a halo round that never synchronizes the
+/// device (Halo): the stream tells the host its pack is out, the host tells the
+/// stream the received bytes are in, and the unpack queued behind the wait runs
+/// without a launch after MPI. The numbers only grow (one per round).
+/// \brief Queues a write of `seq` to *flag after the work queued before it.
+void signal_host(const Exec& ex, volatile std::uint64_t* flag, std::uint64_t seq);
+/// \brief Queues a wait until *flag >= seq: the work queued after it waits too.
+void wait_for_host(const Exec& ex, const volatile std::uint64_t* flag, std::uint64_t seq);
+/// \brief Waits here until *flag >= seq (signal_host's write), throwing the
+/// device's error if its work fails meanwhile.
+void wait_for_stream(const Exec& ex, const volatile std::uint64_t* flag, std::uint64_t seq);
+/// \brief Writes `seq` to *flag after this thread's earlier writes (what wait_for_host waits on).
+void signal_stream(volatile std::uint64_t* flag, std::uint64_t seq);
+
 std::string backend_name(Backend b);
 
 #if defined(__CUDACC__)

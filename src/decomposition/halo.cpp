@@ -38,6 +38,13 @@ Index mapped_round_bytes() {
   return kMappedRoundBytes;
 }
 
+/// Whether staged rounds signal through pinned numbers instead of synchronizing
+/// the device (FLOE_HALO_TRIGGERED=1; runs/bench/round_parts.cu measures both).
+bool triggered_rounds() {
+  const char* f = std::getenv("FLOE_HALO_TRIGGERED");
+  return f && std::atoi(f) == 1;
+}
+
 /// Local index range along one axis.
 struct Span {
   int lo, hi;
@@ -192,7 +199,16 @@ Halo::Halo(const Exec& ex, const Decomposition& dec, const GridView& view, int g
   dev_recv_.bind(ex);
   staged_ = ex.on_device() && !mpi_takes_device_memory();
   mapped_bytes_ = mapped_round_bytes();
+  set_triggered(triggered_rounds());
   build(dec, ghost, deep);
+}
+
+void Halo::set_triggered(bool on) {
+  triggered_ = on && staged_ && ex_.on_device();
+  if (!triggered_ || flags_.size() > 0) return;
+  auto* f = reinterpret_cast<std::uint64_t*>(flags_.reserve(2 * sizeof(std::uint64_t)));
+  f[0] = f[1] = seq_ = 0;
+  triggered_ = flags_.pinned();  // the device writes and reads them
 }
 
 /// The plans: gather and scatter over the grid's kGhost layers (deep), and the
@@ -307,11 +323,11 @@ const Halo::Layout& Halo::layout(Plan plan, std::initializer_list<HaloField> fie
 }
 
 void Halo::round(Plan plan, std::initializer_list<HaloField> fields, bool add) {
-  start(plan, fields, add);
+  start(plan, fields, add, true);
   finish();
 }
 
-void Halo::start(Plan plan, std::initializer_list<HaloField> fields, bool add) {
+void Halo::start(Plan plan, std::initializer_list<HaloField> fields, bool add, bool queued) {
   if (pending_) throw std::logic_error("Halo: a round started before the last one finished");
   const std::vector<Link>& to = links(plan);
   if (to.empty() || fields.size() == 0) return;
@@ -338,7 +354,22 @@ void Halo::start(Plan plan, std::initializer_list<HaloField> fields, bool add) {
                 mapped ? send : dev_send_.data(), true, false);
   if (staged_ && !mapped)
     memory::copy_async(send, false, dev_send_.data(), dev_send_.on_device(), l.bytes[0]);
-  synchronize(ex_);  // MPI reads what the pack kernel (and the copy after it) wrote
+  pending_queued_ = false;
+  if (triggered_) {
+    // MPI reads what the pack (and the copy after it) wrote once the stream
+    // says so; a whole round queues its unpack behind the host's answer first,
+    // so that nothing is launched after MPI and the device is never drained.
+    volatile std::uint64_t* flag = reinterpret_cast<std::uint64_t*>(flags_.data());
+    signal_host(ex_, flag, ++seq_);
+    if (queued) {
+      wait_for_host(ex_, flag + 1, seq_);
+      unpack(l, mapped, add);
+      pending_queued_ = true;
+    }
+    wait_for_stream(ex_, flag, seq_);
+  } else {
+    synchronize(ex_);  // MPI reads what the pack kernel (and the copy after it) wrote
+  }
   requests_.assign(2 * to.size(), MPI_REQUEST_NULL);
   for (size_t k = 0; k < to.size(); ++k)
     MPI_Irecv(recv + l.recv_at[k], int(l.recv_at[k + 1] - l.recv_at[k]), MPI_BYTE, to[k].peer,
@@ -357,16 +388,24 @@ void Halo::finish() {
   const Layout& l = *pending_;
   pending_ = nullptr;
   MPI_Waitall(int(requests_.size()), requests_.data(), MPI_STATUSES_IGNORE);
+  if (pending_queued_)
+    signal_stream(reinterpret_cast<std::uint64_t*>(flags_.data()) + 1, seq_);
+  else
+    unpack(l, pending_mapped_, pending_add_);
+}
+
+void Halo::unpack(const Layout& l, bool mapped, bool add) {
   // The copy in and the unpack queue behind each other on the launch stream;
-  // the next round's synchronize comes before MPI writes the staging again.
+  // the next round's synchronize (or signal) comes before MPI writes the
+  // staging again.
   char* recv = dev_recv_.data();
-  if (pending_mapped_)
+  if (mapped)
     recv = host_recv_.data();
   else if (staged_)
     memory::copy_async(dev_recv_.data(), dev_recv_.on_device(), host_recv_.data(), false,
                        l.bytes[1]);
   move_segments(ex_, view_, l.segments.data() + l.nsend, l.nseg - l.nsend, l.elements[1], recv,
-                false, pending_add_);
+                false, add);
 }
 
 void Halo::gather(std::initializer_list<HaloField> fields) {

@@ -136,6 +136,9 @@ class Halo {
   /// their kernels read and write the pinned staging, with no copies (tests:
   /// every path gives the same ghosts; FLOE_HALO_MAPPED_BYTES sets it for a run).
   void set_mapped_bytes(Index bytes) { mapped_bytes_ = bytes; }
+  /// \brief Staged rounds on the device signal through pinned numbers instead
+  /// of synchronizing it (tests: the same ghosts; FLOE_HALO_TRIGGERED=1 for a run).
+  void set_triggered(bool on);
 
  private:
   /// One neighbour of a plan: what goes to it and where what comes from it goes.
@@ -163,7 +166,10 @@ class Halo {
   void build(const Decomposition& dec, int ghost, bool deep);
   const Layout& layout(Plan plan, std::initializer_list<HaloField> fields);
   void round(Plan plan, std::initializer_list<HaloField> fields, bool add);
-  void start(Plan plan, std::initializer_list<HaloField> fields, bool add);
+  /// `queued`: the unpack is queued before MPI (round's), behind a wait for the host.
+  void start(Plan plan, std::initializer_list<HaloField> fields, bool add, bool queued = false);
+  /// The copy in (staged, not mapped) and the unpack of a round's received bytes.
+  void unpack(const Layout& l, bool mapped, bool add);
   const std::vector<Link>& links(Plan plan) const {
     if (plan == kGather) return gather_;
     if (plan == kScatter) return scatter_;
@@ -177,12 +183,19 @@ class Halo {
   GridView view_{};
   bool staged_ = false;
   Index mapped_bytes_ = 0;  // staged rounds up to this size skip the copies
+  // Staged rounds signal the launch stream and the host through two numbers in
+  // pinned memory instead of synchronizing the device (FLOE_HALO_TRIGGERED):
+  // flags_[0] the pack is out, flags_[1] the received bytes are in.
+  bool triggered_ = false;
+  PinnedBuffer flags_;
+  std::uint64_t seq_ = 0;
   std::vector<Link> gather_, scatter_, scatter_near_, gather_near_, faces_;
   std::vector<Layout> layouts_;  // the newest last; at most kLayouts
   // The round in flight between start and finish.
   const Layout* pending_ = nullptr;
   bool pending_add_ = false;
   bool pending_mapped_ = false;  // its kernels read the pinned staging itself
+  bool pending_queued_ = false;  // its unpack waits on the launch stream for flags_[1]
   std::vector<MPI_Request> requests_;
   Array<char> dev_send_, dev_recv_;
   PinnedBuffer host_send_, host_recv_;  // staging (staged_ only)
