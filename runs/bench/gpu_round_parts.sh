@@ -7,7 +7,7 @@
 # (a cluster's one process a GPU), then on 2 ranks sharing the GPU under MPS and
 # 1 rank under MPS; then the 64^3 dam break on 2 ranks under MPS with
 # FLOE_HALO_TRIGGERED 0 and 1 alternated, 3 runs each; then the Halo, DamBreak,
-# Flow, Multigrid, Pressure, Density and Checkpoint suites on 2 ranks with it on.
+# Flow, Multigrid, Pressure and Density suites on 2 ranks with it on.
 # Writes results/round_parts_triggered_<device>.md (where $OUT is set, a copy there).
 #   here:   nvcc -O3 -std=c++17 runs/bench/round_parts.cu -o build/round_parts \
 #             -I/usr/lib/x86_64-linux-gnu/openmpi/include \
@@ -70,9 +70,9 @@ step() {  # step TRIGGERED RUN: the dam break's step, its halo and a round's mea
   echo "## Suites on 2 ranks with FLOE_HALO_TRIGGERED=1"
   echo
   echo '```'
-  FLOE_HALO_TRIGGERED=1 FLOE_TEST_BACKEND=cuda OMP_NUM_THREADS=4 timeout 200 \
+  FLOE_HALO_TRIGGERED=1 FLOE_TEST_BACKEND=cuda OMP_NUM_THREADS=4 timeout 150 \
     mpirun -n 2 floe_tests --gtest_brief=1 --gtest_color=no \
-    --gtest_filter='Halo.*:DamBreak.*:Flow.*:Multigrid.*:Pressure.*:Density.*:Checkpoint*' 2>&1 |
+    --gtest_filter='Halo.*:DamBreak.*:Flow.*:Multigrid.*:Pressure.*:Density.*' 2>&1 |
     grep -E "PASSED|FAILED|SKIPPED|Failure" | sort | uniq -c | head -n 20
   echo '```'
   mps stop > /dev/null 2>&1

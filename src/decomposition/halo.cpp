@@ -39,7 +39,12 @@ Index mapped_round_bytes() {
 }
 
 /// Whether staged rounds signal through pinned numbers instead of synchronizing
-/// the device (FLOE_HALO_TRIGGERED=1; runs/bench/round_parts.cu measures both).
+/// the device (FLOE_HALO_TRIGGERED=1). Off by default, measured on an H200
+/// (runs/bench/results/round_parts_triggered_NVIDIA_H200.md, triggered_*.md): a
+/// 1 KB round alone on the GPU 15.4 us against 20.1; the 64^3 dam break on two
+/// ranks sharing it under MPS the same step either way; without MPS a rank's
+/// waiting kernel holds the time slice the other rank's pack needs (the 2-rank
+/// suite twice as long). For one rank a GPU, not yet measured in a run.
 bool triggered_rounds() {
   const char* f = std::getenv("FLOE_HALO_TRIGGERED");
   return f && std::atoi(f) == 1;
