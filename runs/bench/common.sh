@@ -28,3 +28,19 @@ core_speeds() {
   done
   echo "$line"
 }
+
+# halo_step TRIGGERED RUN STEPS WORK: the 64^3 dam break on 2 ranks [1,1,2] of the
+# CUDA backend with FLOE_HALO_TRIGGERED = TRIGGERED, as one table row: the step,
+# its halo, the rounds, a round's mean and the allreduces (the slower rank's).
+halo_step() {
+  local here
+  here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+  FLOE_HALO_TRIGGERED=$1 OMP_NUM_THREADS=4 timeout 100 mpirun -n 2 floe run \
+    "$here/dam_break_64.yaml" --backend cuda --quiet --no-frames --steps "$3" \
+    --set "domain.ranks=[1,1,2]" --out "$4/run_$1_$2" > "$4/step_$1_$2.log" 2>&1
+  awk -v b="$1" -v r="$2" '/^step \(sum/ {s = $NF} /of which halo/ {h = $4; n = $5; sub(/\(/, "", n)}
+    /of which allreduce/ {a = $4}
+    END {printf "| %s | %s | %.3f | %.3f | %d | %.1f | %.3f |\n", b, r, s, h, n, 1000 * h / n, a}' \
+    "$4/step_$1_$2.log"
+  rm -rf "$4/run_$1_$2"
+}

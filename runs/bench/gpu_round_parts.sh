@@ -31,16 +31,6 @@ mps() {  # mps start|stop
     unset CUDA_MPS_PIPE_DIRECTORY CUDA_MPS_LOG_DIRECTORY
   fi
 }
-step() {  # step TRIGGERED RUN: the dam break's step, its halo and a round's mean cost
-  FLOE_HALO_TRIGGERED=$1 OMP_NUM_THREADS=4 timeout 100 mpirun -n 2 floe run \
-    "$here/dam_break_64.yaml" --backend cuda --quiet --no-frames --steps 30 \
-    --set "domain.ranks=[1,1,2]" --out "$work/run_$1_$2" > "$work/step_$1_$2.log" 2>&1
-  awk -v b="$1" -v r="$2" '/^step \(sum/ {s = $NF} /of which halo/ {h = $4; n = $5; sub(/\(/, "", n)}
-    /of which allreduce/ {a = $4}
-    END {printf "| %s | %s | %.3f | %.3f | %d | %.1f | %.3f |\n", b, r, s, h, n, 1000 * h / n, a}' \
-    "$work/step_$1_$2.log"
-  rm -rf "$work/run_$1_$2"
-}
 {
   echo "# A staged halo round, part by part ($device)"
   echo
@@ -64,7 +54,7 @@ step() {  # step TRIGGERED RUN: the dam break's step, its halo and a round's mea
   echo "| FLOE_HALO_TRIGGERED | run | step ms | halo ms | rounds | a round us | allreduce ms |"
   echo "|---|---|---|---|---|---|---|"
   for r in 1 2 3; do
-    for t in 0 1; do step "$t" "$r"; done
+    for t in 0 1; do halo_step "$t" "$r" 30 "$work"; done
   done
   echo
   echo "## Suites on 2 ranks with FLOE_HALO_TRIGGERED=1"

@@ -7,6 +7,7 @@ set -u
 here=$(cd "$(dirname "$0")" && pwd)
 out=${OUT:-/tmp/gpu_triggered}
 mkdir -p "$out"
+source "$here/common.sh"
 export FLOE_SOURCE_DIR=$(cd "$here/../.." && pwd)
 export CUDA_MPS_PIPE_DIRECTORY=/tmp/floe_mps/pipe CUDA_MPS_LOG_DIRECTORY=/tmp/floe_mps/log
 mkdir -p "$CUDA_MPS_PIPE_DIRECTORY" "$CUDA_MPS_LOG_DIRECTORY"
@@ -18,14 +19,7 @@ work=$(mktemp -d)
   echo "|---|---|---|---|---|---|---|"
   for r in 1 2 3 4; do
     for t in 0 1; do
-      FLOE_HALO_TRIGGERED=$t OMP_NUM_THREADS=4 timeout 60 mpirun -n 2 floe run \
-        "$here/dam_break_64.yaml" --backend cuda --quiet --no-frames --steps 100 \
-        --set "domain.ranks=[1,1,2]" --out "$work/run" > "$work/step.log" 2>&1
-      awk -v b="$t" -v r="$r" '/^step \(sum/ {s = $NF} /of which halo/ {h = $4; n = $5; sub(/\(/, "", n)}
-        /of which allreduce/ {a = $4}
-        END {printf "| %s | %s | %.3f | %.3f | %d | %.1f | %.3f |\n", b, r, s, h, n, 1000 * h / n, a}' \
-        "$work/step.log"
-      rm -rf "$work/run"
+      halo_step "$t" "$r" 100 "$work"
     done
   done
 } 2>&1 | tee "$out/triggered.md"
