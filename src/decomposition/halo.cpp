@@ -360,7 +360,7 @@ void Halo::start(Plan plan, std::initializer_list<HaloField> fields, bool add, b
   if (staged_ && !mapped)
     memory::copy_async(send, false, dev_send_.data(), dev_send_.on_device(), l.bytes[0]);
   pending_queued_ = false;
-  if (triggered_) {
+  if (triggered_ && staged_) {
     // MPI reads what the pack (and the copy after it) wrote once the stream
     // says so; a whole round queues its unpack behind the host's answer first,
     // so that nothing is launched after MPI and the device is never drained.
