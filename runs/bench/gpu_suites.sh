@@ -26,7 +26,9 @@ log2=$out/cuda_2ranks.log
 for suite in ${SUITES:-$(floe_tests --gtest_list_tests | grep -v '^ ' | tr -d '.')}; do
   [ "$(left)" -gt 150 ] || { echo "$suite: not run (time)" | tee -a "$log2"; continue; }
   s0=$(date +%s)
-  OMP_NUM_THREADS=4 timeout 45 mpirun -n 2 floe_tests --gtest_color=no --gtest_filter="$suite.*" \
+  limit=45  # a suite's own limit; the stability scenes' 16 runs took past 45 s (2026-12-24)
+  [ "$suite" = Scenes/Stability ] && limit=120
+  OMP_NUM_THREADS=4 timeout "$limit" mpirun -n 2 floe_tests --gtest_color=no --gtest_filter="$suite.*" \
     > "$out/one.log" 2>&1
   rc=$?
   echo "$suite: rc $rc, $(( $(date +%s) - s0 )) s, $(grep -c '^\[       OK' "$out/one.log") ok," \
