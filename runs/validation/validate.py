@@ -430,14 +430,16 @@ class LiquidSpin(Case):
     radius, turns = 0.2, 1
     note = ("A ball of water of radius 0.2 m turning once a second about y in the middle of a "
             "2 m box, alone: the spin flings it into a disc, and no wall is reached in one turn. "
-            "Most of the loss comes in the first 0.3 s. Of the first step's 0.9 %, 0.6 is the "
-            "air faces beside the liquid, which the projection does not set and the extrapolation "
-            "fills with the liquid faces' values, a constant where the turning flow grows outward; "
-            "the rest, and most of the later loss, is the step's splitting: a particle carried "
-            "along the turning flow keeps a velocity that has not turned, about (w dt)^2 / 2 a "
-            "step (at a quarter of the default dt, APIC with those faces kept holds 0.99 to 0.9 s; "
-            "runs/bench/NOTES.md, 2026-12-24). Far from conserved at these grids: this case does "
-            "not pass 5 %.")
+            "Most of the loss comes in the first 0.3 s. At every step, whatever dt, FLIP's "
+            "increment on the air faces beside the liquid (which p2g sets and the projection "
+            "does not, so the extrapolation overwrites them with a constant where the turning "
+            "flow grows outward) takes 0.1-0.3 % of L, the first step 1 %; the step's splitting "
+            "takes about (w dt)^2 / 2 more (a particle carried along the turning flow keeps a "
+            "velocity that has not turned), and the PIC share pulls the surface's particles "
+            "towards those faces. With the increment made consistent there, the pressure "
+            "predicted, pure FLIP and a quarter of the default dt the ball keeps 0.978 "
+            "(runs/bench/NOTES.md, 2026-12-24). Far from conserved at these grids with the "
+            "defaults: this case does not pass 5 %.")
 
     def h(self, n):
         return 2.0 / n
