@@ -196,6 +196,60 @@ TEST(Pressure, ATurningColumnKeepsItsSpinWithThePressurePredicted) {
               off.predicted, off.kept, on.kept);
 }
 
+namespace {
+
+/// A ball of water turning once a second about y, alone in zero gravity, pure
+/// FLIP without the density projection at a sixteenth of the CFL number, ten
+/// steps: its angular momentum about the particles' centre over its first.
+double ball_spin_kept(const std::vector<std::string>& sets) {
+  std::vector<std::string> all = {"flip.transfer=flip", "flip.ratio=1", "flip.density_projection=0",
+                                  "time.cfl=0.0625"};
+  all.insert(all.end(), sets.begin(), sets.end());
+  floe::Scene s = floe::test::scene_from(R"(
+domain: {size: [2, 2, 2], cell_size: 0.03125}
+gravity: [0, 0, 0]
+materials: {water: {density: 1000}}
+fluids: [{shape: sphere, material: water, center: [1, 1, 1], radius: 0.2,
+          spin: [0, 6.283185307179586, 0]}]
+time: {frames: 1, fps: 1}
+)",
+                                         all);
+  floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
+  std::vector<floe::Stage> stages = floe::build_pipeline(s, sim.dec.size);
+  floe::StageClock clock;
+  auto momentum = [&] {
+    std::vector<floe::Vec3f> x = sim.particles.x.to_host(), v = sim.particles.v.to_host();
+    double m[4] = {0, 0, 0, double(x.size())}, c[4];
+    for (const floe::Vec3f& q : x) m[0] += q.x, m[1] += q.y, m[2] += q.z;
+    MPI_Allreduce(m, c, 4, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
+    double l = 0, all_l = 0;
+    for (size_t p = 0; p < x.size(); ++p)
+      l += (x[p].z - c[2] / c[3]) * v[p].x - (x[p].x - c[0] / c[3]) * v[p].z;
+    MPI_Allreduce(&l, &all_l, 1, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
+    return all_l;
+  };
+  double before = momentum();
+  for (int step = 0; step < 10; ++step) floe::run_substep(sim, stages, floe::choose_dt(sim, 1.0), clock);
+  return momentum() / before;
+}
+
+}  // namespace
+
+TEST(Pressure, ATurningBallKeepsItsSpinAtSmallStepsWithTheIncrementConsistent) {
+  FLOE_REQUIRE_BACKEND();
+  // At these steps the split's (w dt)^2 / 2 is 5e-5 a step. FLIP's increment
+  // on the air faces beside the surface (p2g's value there, overwritten after
+  // the projection by the extrapolation) takes 0.1-1 % a step whatever dt
+  // (measured 2.2 % in ten steps); taken as the increment extrapolated, the
+  // spin is kept (measured 0.9998).
+  double off = ball_spin_kept({});
+  double on = ball_spin_kept({"flip.consistent_increment=true"});
+  EXPECT_LT(off, 0.99) << "the surface's increment no longer loses spin: is this test still needed?";
+  EXPECT_NEAR(on, 1.0, 2e-3);
+  std::printf("a turning ball, ten small steps: L kept %.5f, %.5f with the increment consistent\n",
+              off, on);
+}
+
 TEST(Pressure, AFailingSolveIsRetriedWithSmallerStepsThenReported) {
   FLOE_REQUIRE_BACKEND();
   // Two Jacobi-CG iterations cannot reach 1e-6: every attempt fails.

@@ -233,6 +233,14 @@ struct FlipSettings {
   // but the 4-cell dam break's front 16.7 -> 34.5 % off Ritter and the
   // finer wavemaker 4.8 -> 5.4 %.
   bool predict_pressure = false;
+  // FLIP's increment beside the surface taken as the increment extrapolated
+  // (extrapolate_velocity: the base grows from the faces the projection set):
+  // a turning ball no longer loses spin at every step whatever dt (8 steps at
+  // a sixteenth of the CFL number: 0.9998 of L kept against 0.978). Off by
+  // default, measured (runs/bench/NOTES.md, 2026-12-24): Ritter's front and
+  // the ball closer, Torricelli's jet 5.0 -> 6.5 % and sloshing at 32 cells
+  // 0.5 -> 0.7 % further; the extrapolation's round carries u_old too.
+  bool consistent_increment = false;
 };
 
 struct OutputSettings {

@@ -18,7 +18,7 @@ void read_time(const Reader& r, Scene& s) {
 
 void read_flip(const Reader& r, Scene& s) {
   r.allow({"transfer", "ratio", "particles_per_cell", "jitter", "seed", "volume_correction",
-           "density_projection", "predict_pressure"});
+           "density_projection", "predict_pressure", "consistent_increment"});
   if (r.has("transfer")) {
     std::string t = r["transfer"].text();
     if (t != "flip" && t != "apic" && t != "auto")
@@ -40,6 +40,8 @@ void read_flip(const Reader& r, Scene& s) {
   if (r.has("density_projection"))
     s.flip.density_projection = r["density_projection"].number(0, 1);
   if (r.has("predict_pressure")) s.flip.predict_pressure = r["predict_pressure"].boolean();
+  if (r.has("consistent_increment"))
+    s.flip.consistent_increment = r["consistent_increment"].boolean();
   if (r.has("seed")) s.flip.seed = unsigned(r["seed"].integer(0, 1 << 30));
 }
 

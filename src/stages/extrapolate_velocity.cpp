@@ -10,18 +10,21 @@ namespace floe {
 
 namespace {
 /// Layer s over every face of the extent in parallel (the GPU: one thread a
-/// face). Only the faces that change are written.
-void grow_layer(const Exec& ex, const GridView v, double* u, int* valid, int s) {
+/// face). Only the faces that change are written; `w`, where given, grows
+/// from the same faces as u (the same means).
+void grow_layer(const Exec& ex, const GridView v, double* u, double* w, int* valid, int s) {
   int mark = 2 + s;
   Index sy = v.stride(1), sz = v.stride(2);
   FLOE_FOR(ex, v.count(), l, {
     if (l < sz || l + sz >= v.count()) return;  // keeps the neighbours in the storage
-    double value;
+    double value, other = 0;
     if (!grown_face(u, valid, l, sy, sz, mark, value)) return;
+    if (w) grown_face(w, valid, l, sy, sz, mark, other);
     int i, j, k;
     v.ijk(l, i, j, k);
     if (!v.interior(i, j, k)) return;
     u[l] = value;
+    if (w) w[l] = other;
     valid[l] = mark;
   });
 }
@@ -54,7 +57,7 @@ RowBlocks row_blocks(const GridView& v, const int* valid) {
 /// a block where a face grew joins the row's mask. Far from the liquid and
 /// the walls no face is read (the 64^3 dam break visits 46 % of the faces). The
 /// same faces and values as grow_layer: each face's rule is grown_face.
-void grow_layers_by_row(const GridView& v, double* u, int* valid, int layers) {
+void grow_layers_by_row(const GridView& v, double* u, double* with, int* valid, int layers) {
   int nx = v.ex[0], ny = v.ex[1], nz = v.ex[2];
   Index sy = v.stride(1), sz = v.stride(2);
   RowBlocks cur = row_blocks(v, valid), next = cur;
@@ -71,9 +74,11 @@ void grow_layers_by_row(const GridView& v, double* u, int* valid, int layers) {
           int b = __builtin_ctzll(todo);
           for (int i = std::max(b * w, 1); i < std::min((b + 1) * w, nx - 1); ++i) {
             Index l = row * nx + i;
-            double value;
+            double value, other = 0;
             if (!grown_face(u, valid, l, sy, sz, 2 + s, value)) continue;
+            if (with) grown_face(with, valid, l, sy, sz, 2 + s, other);
             u[l] = value;
+            if (with) with[l] = other;
             valid[l] = 2 + s;
             grew |= std::uint64_t(1) << b;
           }
@@ -86,7 +91,8 @@ void grow_layers_by_row(const GridView& v, double* u, int* valid, int layers) {
 }  // namespace
 
 void extrapolate_faces(Simulation& sim, std::array<Array<double>, 3>& u,
-                       std::array<Array<int>, 3>& valid, int layers) {
+                       std::array<Array<int>, 3>& valid, int layers,
+                       std::array<Array<double>, 3>* with) {
   // Layers grow over the whole extent without exchanges: a value `layers` deep
   // depends only on data within `layers` faces, and owned faces are kGhost from
   // the edge, so they come out exact; one round then refreshes the ghosts of all
@@ -98,17 +104,32 @@ void extrapolate_faces(Simulation& sim, std::array<Array<double>, 3>& u,
     int* ok = valid[a].data();
     // The layers' marks stay (2 + s, not set back to 1): what reads valid
     // after this tests it for nonzero, and p2g and the projection write it anew.
+    double* w = with ? (*with)[a].data() : nullptr;
     if (sim.exec.on_device())
-      for (int s = 0; s < layers; ++s) grow_layer(sim.exec, v, u[a].data(), ok, s);
+      for (int s = 0; s < layers; ++s) grow_layer(sim.exec, v, u[a].data(), w, ok, s);
     else
-      grow_layers_by_row(v, u[a].data(), ok, layers);
+      grow_layers_by_row(v, u[a].data(), w, ok, layers);
   }
-  sim.halo.gather({HaloField::single(u[0]), HaloField::single(u[1]), HaloField::single(u[2])});
+  if (!with) {
+    sim.halo.gather({HaloField::single(u[0]), HaloField::single(u[1]), HaloField::single(u[2])});
+    return;
+  }
+  std::array<Array<double>, 3>& o = *with;
+  sim.halo.gather({HaloField::single(u[0]), HaloField::single(u[1]), HaloField::single(u[2]),
+                   HaloField::single(o[0]), HaloField::single(o[1]), HaloField::single(o[2])});
 }
 
 void extrapolate_velocity(Simulation& sim, double) {
   MacGrid& g = sim.grid;
-  extrapolate_faces(sim, g.u, g.valid, kGhost);
+  // flip.consistent_increment: FLIP's base (p2g's field, u_old) grows from the
+  // faces the projection set, as the new field does, so that the increment a
+  // particle gains beside the surface is the increment extrapolated, not the
+  // extrapolated value less what p2g gave the air faces there (a change of
+  // order w h whatever dt: a turning ball lost 0.1-0.3 % of its spin a step at
+  // any step size; runs/bench/NOTES.md, 2026-12-24).
+  const bool flip_base = sim.scene.flip.consistent_increment && !sim.particles.columns.affine &&
+                         !g.has_air();
+  extrapolate_faces(sim, g.u, g.valid, kGhost, flip_base ? &g.u_old : nullptr);
   if (g.has_air()) extrapolate_faces(sim, g.ua, g.valid_a, kGhost);
 }
 

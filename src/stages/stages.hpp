@@ -87,8 +87,10 @@ void melt(Simulation& sim, double dt);
 void release_immiscible(Simulation& sim, double dt);
 
 /// \brief Extrapolates face velocities u from their valid faces (valid 1),
-/// `layers` cells deep; layer s's faces are left marked 2 + s.
+/// `layers` cells deep; layer s's faces are left marked 2 + s. `with`, where
+/// given, is extrapolated from the same faces alike (and its ghosts refreshed).
 void extrapolate_faces(Simulation& sim, std::array<Array<double>, 3>& u,
-                       std::array<Array<int>, 3>& valid, int layers);
+                       std::array<Array<int>, 3>& valid, int layers,
+                       std::array<Array<double>, 3>* with = nullptr);
 
 }  // namespace floe
