@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
+#include <string>
 
 #include "driver/pipeline.hpp"
 #include "driver/run.hpp"
@@ -145,16 +147,24 @@ struct TurnKept {
   double kept, predicted;
 };
 
+/// Water turning once a second about y in zero gravity, 0.03125 m cells: a
+/// box of side `side` holding `fluid` (a shape's keys), one frame at `fps`.
+floe::Scene turning_water(double side, const std::string& fluid, int fps,
+                          const std::vector<std::string>& sets) {
+  char yaml[512];
+  std::snprintf(yaml, sizeof yaml,
+                "domain: {size: [%g, %g, %g], cell_size: 0.03125}\n"
+                "gravity: [0, 0, 0]\n"
+                "materials: {water: {density: 1000}}\n"
+                "fluids: [{%s, material: water, spin: [0, 6.283185307179586, 0]}]\n"
+                "time: {frames: 1, fps: %d}\n",
+                side, side, side, fluid.c_str(), fps);
+  return floe::test::scene_from(yaml, sets);
+}
+
 TurnKept turning_column(const std::vector<std::string>& sets) {
-  floe::Scene s = floe::test::scene_from(R"(
-domain: {size: [1, 1, 1], cell_size: 0.03125}
-gravity: [0, 0, 0]
-materials: {water: {density: 1000}}
-fluids: [{shape: cylinder, material: water, center: [0.5, 0.5, 0.5], radius: 0.3, height: 1.0,
-          axis: y, spin: [0, 6.283185307179586, 0]}]
-time: {frames: 1, fps: 5}
-)",
-                                         sets);
+  floe::Scene s = turning_water(
+      1, "shape: cylinder, center: [0.5, 0.5, 0.5], radius: 0.3, height: 1.0, axis: y", 5, sets);
   floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
   std::vector<floe::Stage> stages = floe::build_pipeline(s, sim.dec.size);
   floe::StageClock clock;
@@ -205,15 +215,7 @@ double ball_spin_kept(const std::vector<std::string>& sets) {
   std::vector<std::string> all = {"flip.transfer=flip", "flip.ratio=1", "flip.density_projection=0",
                                   "time.cfl=0.0625"};
   all.insert(all.end(), sets.begin(), sets.end());
-  floe::Scene s = floe::test::scene_from(R"(
-domain: {size: [2, 2, 2], cell_size: 0.03125}
-gravity: [0, 0, 0]
-materials: {water: {density: 1000}}
-fluids: [{shape: sphere, material: water, center: [1, 1, 1], radius: 0.2,
-          spin: [0, 6.283185307179586, 0]}]
-time: {frames: 1, fps: 1}
-)",
-                                         all);
+  floe::Scene s = turning_water(2, "shape: sphere, center: [1, 1, 1], radius: 0.2", 1, all);
   floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
   std::vector<floe::Stage> stages = floe::build_pipeline(s, sim.dec.size);
   floe::StageClock clock;
