@@ -6,10 +6,10 @@
 #include "backend/array.hpp"
 #include "backend/exec.hpp"
 #include "model/grid.hpp"
-#include "model/scene.hpp"
 
 namespace floe {
 
+struct Scene;
 struct Simulation;
 
 /// rhs = target - h div u and the diagonal of every unknown cell (both stored

@@ -58,13 +58,16 @@ void balance_sealed_regions(Simulation& sim) {
   const Index n = v.count();
   // Where none was found, the search waits kSearchEvery steps: a region seals
   // rarely (a lid that closes), and the search is host work (every step,
-  // +0.4-0.6 ms of the tap's 20 ms a step on 2 CPU cores; on the GPU a cell
-  // byte crosses PCIe and the host's loop runs beside a 2-4 ms step: not
-  // measured side by side yet, runs/bench/gpu_seal.sh). Where one was, every
+  // +0.4-0.6 ms of the tap's 20 ms a step on 2 CPU cores; on an H200, a cell
+  // byte across PCIe and the host's loop, +0.3-0.6 ms of flow.sh's 2.3-4.6 ms
+  // steps, every 8 steps within the noise of once:
+  // runs/bench/results/seal_search_NVIDIA_H200_cuda.md). Where one was, every
   // step balances it. A new grid (a re-cut, a restart) searches at once.
-  // FLOE_SEAL_EVERY sets the wait (for measuring it).
-  const char* every_env = std::getenv("FLOE_SEAL_EVERY");
-  const long long every = every_env ? std::atoll(every_env) : kSearchEvery;
+  // FLOE_SEAL_EVERY sets the wait (for measuring it), read once.
+  static const long long every = [] {
+    const char* e = std::getenv("FLOE_SEAL_EVERY");
+    return e ? std::atoll(e) : kSearchEvery;
+  }();
   if (!g.sealed && sim.step - g.seal_searched < every) return;
   g.seal_searched = sim.step;
   g.sealed = false;
