@@ -140,11 +140,13 @@ namespace {
 /// A column of water turning rigidly at 1 turn/s about its axis in zero
 /// gravity (floor to ceiling, so no end moves), for 0.2 s: the angular
 /// velocity of the particles within 2/3 of its radius (no surface in their
-/// stencils) over its first value, and the loss the split predicts, the sum
-/// over the steps of (w dt)^2 / 2 (a velocity carried along an arc of w dt
-/// without turning, then projected, keeps cos(w dt) of its speed).
+/// stencils) over its first value, the whole column's angular momentum over
+/// its first, and the loss the split predicts, the sum over the steps of
+/// (w dt)^2 / 2 (a velocity carried along an arc of w dt without turning,
+/// then projected, keeps cos(w dt) of its speed), and the first step's share
+/// of it (no pressure yet to predict from).
 struct TurnKept {
-  double kept, predicted;
+  double kept, whole, predicted, first;
 };
 
 /// Water turning once a second about y in zero gravity, 0.03125 m cells: a
@@ -168,25 +170,33 @@ TurnKept turning_column(const std::vector<std::string>& sets) {
   floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
   std::vector<floe::Stage> stages = floe::build_pipeline(s, sim.dec.size);
   floe::StageClock clock;
-  // sum (v x r)_y and sum r^2 over the inner particles: their mean angular velocity.
+  // sum (v x r)_y and sum r^2 over the inner particles (their mean angular
+  // velocity), and sum (v x r)_y over all of them.
+  struct Spin {
+    double inner, whole;
+  };
   auto spin = [&] {
     std::vector<floe::Vec3f> x = sim.particles.x.to_host(), v = sim.particles.v.to_host();
-    double local[2] = {0, 0}, all[2] = {0, 0};
+    double local[3] = {0, 0, 0}, all[3] = {0, 0, 0};
     for (size_t p = 0; p < x.size(); ++p) {
       double dx = x[p].x - 0.5, dz = x[p].z - 0.5, r2 = dx * dx + dz * dz;
-      if (r2 > 0.2 * 0.2) continue;
-      local[0] += v[p].x * dz - v[p].z * dx, local[1] += r2;
+      double l = v[p].x * dz - v[p].z * dx;
+      local[2] += l;
+      if (r2 <= 0.2 * 0.2) local[0] += l, local[1] += r2;
     }
-    MPI_Allreduce(local, all, 2, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
-    return all[0] / all[1];
+    MPI_Allreduce(local, all, 3, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
+    return Spin{all[0] / all[1], all[2]};
   };
-  double w0 = spin(), predicted = 0, w = 2 * M_PI;
+  Spin start = spin();
+  double predicted = 0, first = -1, w = 2 * M_PI;
   while (sim.time < 0.2 - 1e-9) {
     double dt = floe::choose_dt(sim, 0.2);
     floe::run_substep(sim, stages, dt, clock);
     predicted += (w * dt) * (w * dt) / 2;
+    if (first < 0) first = predicted;
   }
-  return {spin() / w0, predicted};
+  Spin end = spin();
+  return {end.inner / start.inner, end.whole / start.whole, predicted, first};
 }
 
 }  // namespace
@@ -204,6 +214,27 @@ TEST(Pressure, ATurningColumnKeepsItsSpinWithThePressurePredicted) {
   std::printf("a turning column over 0.2 s: the split predicts %.4f lost; kept %.4f without the "
               "prediction, %.4f with it\n",
               off.predicted, off.kept, on.kept);
+}
+
+TEST(Pressure, ATurningColumnKeepsItsSpinToItsSurfaceWithThePressurePredicted) {
+  FLOE_REQUIRE_BACKEND();
+  // The whole column, surface and all, pure FLIP with the increment
+  // consistent (so that the split is what is left to lose): every step but
+  // the first (no pressure yet) is predicted, so the loss is the first
+  // step's share of the split's and a tenth of the rest at most. With the
+  // last push only one face past the surface, the particles at the surface
+  // read faces without one and kept only the projection (measured 0.9877,
+  // past that bound; 0.9928 with the push grown as far as the velocity).
+  std::vector<std::string> pure = {"flip.transfer=flip", "flip.ratio=1",
+                                   "flip.density_projection=0", "flip.consistent_increment=true"};
+  TurnKept off = turning_column(pure);
+  pure.push_back("flip.predict_pressure=true");
+  TurnKept on = turning_column(pure);
+  EXPECT_GT(1 - off.whole, 0.7 * off.predicted) << "the split's loss is not what (w dt)^2 / 2 says";
+  EXPECT_LT(1 - on.whole, on.first + 0.1 * (on.predicted - on.first));
+  std::printf("the whole turning column over 0.2 s: the split predicts %.4f lost (%.4f in the "
+              "first step); kept %.4f without the prediction, %.4f with it\n",
+              off.predicted, off.first, off.whole, on.whole);
 }
 
 namespace {

@@ -135,25 +135,4 @@ FLOE_HD inline double two_phase_coef(double share, double liquid_coef, double ai
   return 1.0 / (share / liquid_coef + (1.0 - share) / air_coef);
 }
 
-/// \brief carried_push, or where the face holds none, the mean of its six
-/// neighbours' on its own face grid that do: the push one face past the
-/// surface and onto the walls, as a wall's normal gradient (rho g at a
-/// pool's floor) and the liquid's at its surface would give it. False where
-/// no neighbour holds one either.
-FLOE_HD inline bool carried_push_near(const GridView& v, const int* solid, const double* shut,
-                                      const double* P, int axis, Index l, double& push) {
-  if (carried_push(v, solid, shut, P, axis, l, push)) return true;
-  int i, j, k;
-  v.ijk(l, i, j, k);
-  if (!v.interior(i, j, k)) return false;
-  double sum = 0, f = 0;
-  int n = 0;
-  for (int b = 0; b < 3; ++b)
-    for (int s = -1; s <= 1; s += 2)
-      if (carried_push(v, solid, shut, P, axis, l + s * v.stride(b), f)) sum += f, ++n;
-  if (n == 0) return false;
-  push = sum / n;
-  return true;
-}
-
 }  // namespace floe

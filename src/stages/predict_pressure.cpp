@@ -25,14 +25,35 @@ void predict_pressure(Simulation& sim, double dt) {
   GridView v = g.view;
   const double* P = g.pressure.data();
   const int* solid = g.solid.data();
-  // The push on every face once, NaN where a face has none, into u_old (free
-  // until p2g keeps its faces there): the particles read 48 faces each.
+  // The push on every face once, into u_old (free until p2g keeps its faces
+  // there; g.valid likewise until p2g marks it anew): the particles read 48
+  // faces each. Where a face holds none (past the surface, on the walls) it
+  // grows from its neighbours' as far as the velocity does (kGhost layers,
+  // the extrapolation's rule and round), so that a particle at the surface,
+  // where a turning liquid keeps most of its spin, is predicted too: with the
+  // push one face past the surface only, 30 % of a turning ball's particles,
+  // holding 40-50 % of its spin, read a face without one and were left to the
+  // projection alone (a turning column, free surface and all, pure FLIP, 12
+  // steps at CFL 2: 0.990 of its spin kept with the push one face past the
+  // surface, 0.996 with the layers; NOTES.md, 2026-12-24). A face still
+  // without one is NaN.
   for (int a = 0; a < 3; ++a) {
     const double* shut = g.open[a].size() > 0 ? g.open[a].data() : nullptr;
     double* push = g.u_old[a].data();
+    int* held = g.valid[a].data();
     FLOE_FOR(sim.exec, v.count(), l, {
       double f = 0;
-      push[l] = carried_push_near(v, solid, shut, P, a, l, f) ? f : NAN;
+      bool ok = carried_push(v, solid, shut, P, a, l, f);
+      push[l] = ok ? f : 0.0;
+      held[l] = ok ? 1 : 0;
+    });
+  }
+  extrapolate_faces(sim, g.u_old, g.valid, kGhost);
+  for (int a = 0; a < 3; ++a) {
+    double* push = g.u_old[a].data();
+    const int* held = g.valid[a].data();
+    FLOE_FOR(sim.exec, v.count(), l, {
+      if (held[l] == 0) push[l] = NAN;
     });
   }
   ConstFaceFields G{{g.u_old[0].data(), g.u_old[1].data(), g.u_old[2].data()}};
@@ -49,12 +70,11 @@ void predict_pressure(Simulation& sim, double dt) {
     face_stencils(v, x[0], x[1], x[2], end);
     double c = mt.reference / mt.density[m];
     for (int a = 0; a < 3; ++a) {
-      // Only where every face both samples read has a push (held, or its
-      // neighbours' one face past the surface and onto the walls; a NaN
-      // makes the difference NaN): where the push ends (P 0 past the
+      // Only where every face both samples read has a push (held or grown;
+      // a NaN makes the difference NaN): where the push ends (P 0 past the
       // surface), a jump sampled along the move fed FLIP's noise back into
       // itself (a column at rest reached 0.5 m/s in 2.3 s); there the
-      // projection alone acts, as before.
+      // projection alone acts.
       double turn = interpolate(v, mid[a], G.c[a]) - interpolate(v, end[a], G.c[a]);
       if (turn == turn) vp[a] += c * turn;
     }
