@@ -425,21 +425,23 @@ class LiquidSpin(Case):
     reference = "conservation: nothing acts on it, so its angular momentum is kept"
     quantity = ("|L / L_0 - 1| after one turn, L about the particles' centre of mass "
                 "(the defaults' FLIP, the scene having no bodies; APIC below)")
-    resolutions = [64, 128]  # cells across the 2 m box: 6.4 and 12.8 across the ball's radius
+    resolutions = [64, 128]  # cells per 2 m: 6.4 and 12.8 across the ball's radius
     threshold = 0.25
     radius, turns = 0.2, 1
     note = ("A ball of water of radius 0.2 m turning once a second about y in the middle of a "
-            "2 m box, alone: the spin flings it into a disc, and no wall is reached in one turn. "
-            "Most of the loss comes in the first 0.3 s. At every step, whatever dt, FLIP's "
-            "increment on the air faces beside the liquid (which p2g sets and the projection "
-            "does not, so the extrapolation overwrites them with a constant where the turning "
-            "flow grows outward) takes 0.1-0.3 % of L, the first step 1 %; the step's splitting "
-            "takes about (w dt)^2 / 2 more (a particle carried along the turning flow keeps a "
-            "velocity that has not turned), and the PIC share pulls the surface's particles "
-            "towards those faces. With the increment made consistent there, the pressure "
-            "predicted, pure FLIP and a quarter of the default dt the ball keeps 0.978 "
-            "(runs/bench/NOTES.md, 2026-12-24). Far from conserved at these grids with the "
-            "defaults: this case does not pass 5 %.")
+            "3 x 1 x 3 m box, alone. Without surface tension the spin flattens it (its poles "
+            "fall in, its equator flies out) into a disc under 2 cells thick by 0.5 s at 64 "
+            "cells, which reaches 1.15 m from the axis in the turn, short of the walls (a 2 m "
+            "box's were reached at 0.9 s). Most of the loss comes as it flattens, in the first "
+            "0.4 s; with the defaults L then rises again by 0.03 of the start's after 0.7 s, "
+            "which nothing acts to give. FLIP's increment on the air faces beside the liquid "
+            "(flip.consistent_increment) and the step's split (flip.predict_pressure) each take "
+            "a share; with both, pure FLIP and no density projection the ball keeps 0.910 at "
+            "the default CFL number, 0.960 at half of it and 0.985 at a quarter (64 cells), "
+            "while a column turning rigidly (a steady flow, its free surface a circle) keeps "
+            "0.996 over 12 steps at CFL 2 so: what is left is a time error of the flattening "
+            "flow, first order in dt, not traced further (runs/bench/NOTES.md, 2026-12-24). "
+            "Far from conserved at these grids with the defaults: this case does not pass 5 %.")
 
     def h(self, n):
         return 2.0 / n
@@ -447,11 +449,12 @@ class LiquidSpin(Case):
     def scene(self, n, variant=()):
         transfer = ["flip: {transfer: %s}" % variant[0]] if variant else []
         return "\n".join([
-            "# A ball of water turning once a second about y, alone in a 2 m box.",
-            "domain: {size: [2, 2, 2], cell_size: %.17g}" % self.h(n),
+            "# A ball of water turning once a second about y, alone: the disc it flings",
+            "# itself into reaches 1.15 m from the axis in one turn, short of the walls.",
+            "domain: {size: [3, 1, 3], cell_size: %.17g}" % self.h(n),
             "gravity: [0, 0, 0]",
             "materials: {water: {density: 1000}}",
-            "fluids: [{shape: sphere, material: water, center: [1, 1, 1], radius: %g," % self.radius,
+            "fluids: [{shape: sphere, material: water, center: [1.5, 0.5, 1.5], radius: %g," % self.radius,
             "          spin: [0, %.17g, 0]}]" % (2 * math.pi)] + transfer +
             ["time: {frames: %d, fps: 10}" % (10 * self.turns)]) + "\n"
 

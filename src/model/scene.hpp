@@ -229,9 +229,11 @@ struct FlipSettings {
   // particle's move added to its velocity (predict_pressure): a second-order
   // split, so a turning liquid keeps its spin (one-phase runs only). Off by
   // default, measured (runs/bench/NOTES.md, 2026-12-24): closer to theory in
-  // Torricelli, the open drain, the turning ball and the finer dam breaks,
-  // but the 4-cell dam break's front 16.7 -> 34.5 % off Ritter and the
-  // finer wavemaker 4.8 -> 5.4 %.
+  // Torricelli (11.3 / 3.4 / 0.8 % against 16.7 / 5.0 / 1.3), the open
+  // drain, the turning ball and the finer dam breaks, but the 4-cell dam
+  // break's front 16.7 -> 20.0 % off Ritter and the finer wavemaker 4.8 ->
+  // 5.9 %, and its push's round sends a tenth more a step (2.775 MB against
+  // 2.534 on the 64^3 dam break's 1 x 1 x 2).
   bool predict_pressure = false;
   // FLIP's increment beside the surface taken as the increment extrapolated
   // (extrapolate_velocity: the base grows from the faces the projection set):
