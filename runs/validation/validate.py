@@ -431,7 +431,7 @@ class LiquidSpin(Case):
     note = ("A ball of water of radius 0.2 m turning once a second about y in the middle of a "
             "3 x 1 x 3 m box, alone. Without surface tension the spin flattens it (its poles "
             "fall in, its equator flies out) into a disc under 2 cells thick by 0.5 s at 64 "
-            "cells, which reaches 1.15 m from the axis in the turn, short of the walls (a 2 m "
+            "cells, which reaches 1.0-1.15 m from the axis in the turn, short of the walls (a 2 m "
             "box's were reached at 0.9 s). Most of the loss comes as it flattens, in the first "
             "0.4 s; with the defaults L then rises again by 0.03 of the start's after 0.7 s, "
             "which nothing acts to give. FLIP's increment on the air faces beside the liquid "
@@ -450,7 +450,7 @@ class LiquidSpin(Case):
         transfer = ["flip: {transfer: %s}" % variant[0]] if variant else []
         return "\n".join([
             "# A ball of water turning once a second about y, alone: the disc it flings",
-            "# itself into reaches 1.15 m from the axis in one turn, short of the walls.",
+            "# itself into reaches 1.0-1.15 m from the axis in one turn, short of the walls.",
             "domain: {size: [3, 1, 3], cell_size: %.17g}" % self.h(n),
             "gravity: [0, 0, 0]",
             "materials: {water: {density: 1000}}",
