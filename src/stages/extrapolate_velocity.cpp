@@ -18,8 +18,7 @@ void grow_layer(const Exec& ex, const GridView v, double* u, double* w, int* val
   FLOE_FOR(ex, v.count(), l, {
     if (l < sz || l + sz >= v.count()) return;  // keeps the neighbours in the storage
     double value, other = 0;
-    if (!grown_face(u, valid, l, sy, sz, mark, value)) return;
-    if (w) grown_face(w, valid, l, sy, sz, mark, other);
+    if (!grown_faces(u, w, valid, l, sy, sz, mark, value, other)) return;
     int i, j, k;
     v.ijk(l, i, j, k);
     if (!v.interior(i, j, k)) return;
@@ -56,7 +55,7 @@ RowBlocks row_blocks(const GridView& v, const int* valid) {
 /// row or in one of its four neighbouring rows, and the blocks beside them;
 /// a block where a face grew joins the row's mask. Far from the liquid and
 /// the walls no face is read (the 64^3 dam break visits 46 % of the faces). The
-/// same faces and values as grow_layer: each face's rule is grown_face.
+/// same faces and values as grow_layer: each face's rule is grown_faces.
 void grow_layers_by_row(const GridView& v, double* u, double* with, int* valid, int layers) {
   int nx = v.ex[0], ny = v.ex[1], nz = v.ex[2];
   Index sy = v.stride(1), sz = v.stride(2);
@@ -75,8 +74,7 @@ void grow_layers_by_row(const GridView& v, double* u, double* with, int* valid, 
           for (int i = std::max(b * w, 1); i < std::min((b + 1) * w, nx - 1); ++i) {
             Index l = row * nx + i;
             double value, other = 0;
-            if (!grown_face(u, valid, l, sy, sz, 2 + s, value)) continue;
-            if (with) grown_face(with, valid, l, sy, sz, 2 + s, other);
+            if (!grown_faces(u, with, valid, l, sy, sz, 2 + s, value, other)) continue;
             u[l] = value;
             if (with) with[l] = other;
             valid[l] = 2 + s;
