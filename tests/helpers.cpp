@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <utility>
 
 #include <omp.h>
 
@@ -115,6 +116,20 @@ std::string dam_break_yaml(int nx, int ny, int nz) {
     << "flip: {ratio: 0.95, particles_per_cell: 8, seed: 3}\n"
     << "pressure: {rtol: 1.0e-8}\n";
   return s.str();
+}
+
+Stepped::Stepped(const Scene& s)
+    : sim(make_simulation(s, MPI_COMM_WORLD, backend())), stages(build_pipeline(s, sim.dec.size)) {}
+
+Stepped::Stepped(Simulation&& from)
+    : sim(std::move(from)), stages(build_pipeline(sim.scene, sim.dec.size)) {}
+
+void Stepped::step(double dt) { run_substep(sim, stages, dt, clock); }
+
+double Stepped::step_cfl(double until) {
+  double dt = choose_dt(sim, until);
+  step(dt);
+  return dt;
 }
 
 void project_swirl(Simulation& sim, double dt) {

@@ -6,6 +6,7 @@
 #include <map>
 #include <string>
 
+#include "driver/pipeline.hpp"
 #include "driver/run.hpp"
 #include "model/scene.hpp"
 #include "state/simulation.hpp"
@@ -48,6 +49,20 @@ std::string free_block_yaml(double vx, double vy, double vz);
 
 /// \brief The small dam break the MPI and backend comparisons run.
 std::string dam_break_yaml(int nx, int ny, int nz);
+
+/// \brief A scene's simulation on the backend under test with its pipeline,
+/// stepped by hand.
+struct Stepped {
+  Simulation sim;
+  std::vector<Stage> stages;
+  StageClock clock;
+  explicit Stepped(const Scene& s);
+  explicit Stepped(Simulation&& from);
+  /// One step of dt.
+  void step(double dt);
+  /// One step of the CFL number's dt, no further than time `until`; that dt.
+  double step_cfl(double until);
+};
 
 /// \brief Gives every particle a swirling, compressive velocity and projects it
 /// once (p2g, forces, level set, pressure with time step dt): a field far from

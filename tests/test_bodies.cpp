@@ -40,16 +40,15 @@ TEST(Bodies, RigidBlockOfHalfDensityFloatsHalfSubmerged) {
   FLOE_REQUIRE_BACKEND();
   floe::Scene s =
       floe::load_scene(floe::test::source_dir() + "/runs/validation/floating_block.yaml");
-  floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
+  floe::test::Stepped run(s);
+  floe::Simulation& sim = run.sim;
   // Settle for two seconds, then average the draft over the third: the block
   // bobs a little on the waves it makes.
-  std::vector<floe::Stage> stages = floe::build_pipeline(s, sim.dec.size);
-  floe::StageClock clock;
   const double height = 0.25;  // the block's, along y
   double sum = 0;
   int samples = 0;
   while (sim.time < 3.0) {
-    floe::run_substep(sim, stages, floe::choose_dt(sim, 3.0), clock);
+    run.step_cfl(3.0);
     if (sim.time < 2.0) continue;
     double bottom = sim.bodies[0].com[1] - 0.5 * height;
     sum += surface_height(sim, 0.125) - bottom;
@@ -231,12 +230,11 @@ TEST_P(SpinAlone, ABodyAloneKeepsItsSpinWithApic) {
       "bodies: [{shape: box, material: steel, min: [0.3, 0.35, 0.4], max: [0.7, 0.65, 0.6],\n"
       "          spin: [0, 0, 6.283185307179586]}]\n"
       "flip: {transfer: apic}\ntime: {frames: 20, fps: 20}\n");
-  floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
-  std::vector<floe::Stage> stages = floe::build_pipeline(s, sim.dec.size);
-  floe::StageClock clock;
-  floe::run_substep(sim, stages, floe::choose_dt(sim, 1.0), clock);
+  floe::test::Stepped run(s);
+  floe::Simulation& sim = run.sim;
+  run.step_cfl(1.0);
   std::vector<double> first = floe::body_motion(sim);
-  while (sim.time < 1.0 - 1e-9) floe::run_substep(sim, stages, floe::choose_dt(sim, 1.0), clock);
+  while (sim.time < 1.0 - 1e-9) run.step_cfl(1.0);
   std::vector<double> last = floe::body_motion(sim);
   double within = mode == "rigid" ? 1e-3 : 1e-2;
   EXPECT_NEAR(last[2] / first[2], 1.0, within) << "L_z after one turn";

@@ -40,14 +40,13 @@ struct Relaxed {
 
 /// `steps` steps of the scene's pipeline (dt 1/300 s) from the squeezed block.
 Relaxed relax(double projection, int steps) {
-  floe::Simulation sim = squeezed_block(projection, 0.85);
-  std::vector<floe::Stage> stages = floe::build_pipeline(sim.scene, sim.dec.size);
-  floe::StageClock clock;
+  floe::test::Stepped run(squeezed_block(projection, 0.85));
+  floe::Simulation& sim = run.sim;
   Relaxed r;
   floe::build_level_set(sim, 0.0);
   floe::Totals t = floe::measure(sim);
   r.start = t.filled_volume / t.liquid_volume;
-  for (int n = 0; n < steps; ++n) floe::run_substep(sim, stages, 1.0 / 300, clock);
+  for (int n = 0; n < steps; ++n) run.step(1.0 / 300);
   floe::build_level_set(sim, 0.0);
   t = floe::measure(sim);
   r.end = t.filled_volume / t.liquid_volume;
@@ -60,12 +59,11 @@ Relaxed relax(double projection, int steps) {
 /// at the end, over every rank.
 template <class Outside>
 std::pair<int, double> density_iterations_and_out(const floe::Scene& s, Outside outside) {
-  floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
-  std::vector<floe::Stage> stages = floe::build_pipeline(s, sim.dec.size);
-  floe::StageClock clock;
+  floe::test::Stepped run(s);
+  floe::Simulation& sim = run.sim;
   int worst = 0;
   for (int n = 0; n < 10; ++n) {
-    floe::run_substep(sim, stages, floe::choose_dt(sim, 1.0), clock);
+    run.step_cfl(1.0);
     worst = std::max(worst, sim.report.density_iterations);
   }
   EXPECT_EQ(sim.report.density_failures, 0);

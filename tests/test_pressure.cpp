@@ -79,14 +79,10 @@ INSTANTIATE_TEST_SUITE_P(Pressure, PressureSolvers, testing::Values("gamg", "mgp
 /// its pressure rho g depth to 1 % below the surface cell.
 static void expect_hydrostatic_column(const std::vector<std::string>& sets) {
   floe::Scene s = floe::test::scene_from(kColumn, sets);
-  floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
-  std::vector<floe::Stage> stages = floe::build_pipeline(s, sim.dec.size);
-  floe::StageClock clock;
+  floe::test::Stepped run(s);
+  floe::Simulation& sim = run.sim;
   double dt = 0;
-  for (int n = 0; n < 40; ++n) {
-    dt = floe::choose_dt(sim, 100.0);
-    floe::run_substep(sim, stages, dt, clock);
-  }
+  for (int n = 0; n < 40; ++n) dt = run.step_cfl(100.0);
   floe::Totals t = floe::measure(sim);
   // Free fall over the same time would reach g t; at rest means far below it.
   EXPECT_LT(t.max_speed, 0.01 * 9.81 * sim.time) << "after " << sim.time << " s";
@@ -167,9 +163,8 @@ floe::Scene turning_water(double side, const std::string& fluid, int fps,
 TurnKept turning_column(const std::vector<std::string>& sets) {
   floe::Scene s = turning_water(
       1, "shape: cylinder, center: [0.5, 0.5, 0.5], radius: 0.3, height: 1.0, axis: y", 5, sets);
-  floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
-  std::vector<floe::Stage> stages = floe::build_pipeline(s, sim.dec.size);
-  floe::StageClock clock;
+  floe::test::Stepped run(s);
+  floe::Simulation& sim = run.sim;
   // sum (v x r)_y and sum r^2 over the inner particles (their mean angular
   // velocity), and sum (v x r)_y over all of them.
   struct Spin {
@@ -190,8 +185,7 @@ TurnKept turning_column(const std::vector<std::string>& sets) {
   Spin start = spin();
   double predicted = 0, first = -1, w = 2 * M_PI;
   while (sim.time < 0.2 - 1e-9) {
-    double dt = floe::choose_dt(sim, 0.2);
-    floe::run_substep(sim, stages, dt, clock);
+    double dt = run.step_cfl(0.2);
     predicted += (w * dt) * (w * dt) / 2;
     if (first < 0) first = predicted;
   }
@@ -247,9 +241,8 @@ double ball_spin_kept(const std::vector<std::string>& sets) {
                                   "time.cfl=0.0625"};
   all.insert(all.end(), sets.begin(), sets.end());
   floe::Scene s = turning_water(2, "shape: sphere, center: [1, 1, 1], radius: 0.2", 1, all);
-  floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
-  std::vector<floe::Stage> stages = floe::build_pipeline(s, sim.dec.size);
-  floe::StageClock clock;
+  floe::test::Stepped run(s);
+  floe::Simulation& sim = run.sim;
   auto momentum = [&] {
     std::vector<floe::Vec3f> x = sim.particles.x.to_host(), v = sim.particles.v.to_host();
     double m[4] = {0, 0, 0, double(x.size())}, c[4];
@@ -262,7 +255,7 @@ double ball_spin_kept(const std::vector<std::string>& sets) {
     return all_l;
   };
   double before = momentum();
-  for (int step = 0; step < 10; ++step) floe::run_substep(sim, stages, floe::choose_dt(sim, 1.0), clock);
+  for (int step = 0; step < 10; ++step) run.step_cfl(1.0);
   return momentum() / before;
 }
 

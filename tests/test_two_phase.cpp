@@ -20,12 +20,11 @@ floe::Scene validation(const std::string& name, const std::vector<std::string>& 
 
 /// Largest particle speed seen while the scene runs `seconds`.
 double max_speed_over(const floe::Scene& s, double seconds) {
-  floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
-  std::vector<floe::Stage> stages = floe::build_pipeline(s, sim.dec.size);
-  floe::StageClock clock;
+  floe::test::Stepped run(s);
+  floe::Simulation& sim = run.sim;
   double worst = 0;
   while (sim.time < seconds) {
-    floe::run_substep(sim, stages, floe::choose_dt(sim, seconds), clock);
+    run.step_cfl(seconds);
     worst = std::max(worst, floe::measure(sim).max_speed);
   }
   return worst;
