@@ -45,20 +45,25 @@ def levels_across(gpus):
     return d
 
 
-def rounds(d):
-    """A step's rounds: 6 large ones, the solves' 2 (2 + d), and 1 + 2 d an iteration."""
-    return 6 + 2 * (2 + d) + ITERATIONS * (1 + 2 * d)
+def rounds(d, per_level=2):
+    """A step's rounds: 6 large ones, the solves' 2 (2 + d), and 1 + 2 d an
+    iteration (the product's, and a V-cycle level's two: the residual's
+    ghosts on the way down, the prolonged correction's on the way up)."""
+    return 6 + 2 * (2 + d) + ITERATIONS * (1 + per_level * d)
 
 
 def step_bytes():
     return (LARGE_ROUNDS + SOLVER_PER_ITERATION * ITERATIONS + 2 * SOLVER_PER_SOLVE) * N * N
 
 
-def communication_ms(link, d):
+def communication_ms(link, d, overlap_large=False, per_level=2):
+    """overlap_large: the large rounds' staging copies overlapped with their
+    network transfer (neither built: what-ifs for the levers' table)."""
     _, net, pcie, round_us, allreduce_us = link
     mb = step_bytes() / 1e6
-    ms = mb / net + (mb / pcie if pcie else 0.0)
-    return ms + rounds(d) * round_us / 1e3 + ALLREDUCES * allreduce_us / 1e3
+    staged_mb = mb - (LARGE_ROUNDS * N * N / 1e6 if overlap_large else 0.0)
+    ms = mb / net + (staged_mb / pcie if pcie else 0.0)
+    return ms + rounds(d, per_level) * round_us / 1e3 + ALLREDUCES * allreduce_us / 1e3
 
 
 def main():
@@ -86,6 +91,18 @@ def main():
             c = communication_ms(link, d)
             cells.append("%.0f %%" % (100 * COMPUTE_MS / (COMPUTE_MS + c)))
         lines.append("| %d | %d | %.0f | %s |" % (gpus, d, rounds(d), " | ".join(cells)))
+    staged = LINKS[0]
+    lines += ["", "What the levers not built would give, staged across nodes at 64 GPUs (the same "
+              "inputs; the large rounds' copies overlapped with their network time where the "
+              "link's PCIe and network rates are alike, and one V-cycle round a level):", "",
+              "| lever | rounds a step | communication ms | efficiency |", "|---|---|---|---|"]
+    for name, overlap, per_level in [("as built", False, 2),
+                                     ("large rounds' copies overlapped", True, 2),
+                                     ("one V-cycle round a level", False, 1),
+                                     ("both", True, 1)]:
+        c = communication_ms(staged, d64, overlap, per_level)
+        lines.append("| %s | %.0f | %.2f | %.0f %% |" % (name, rounds(d64, per_level), c,
+                                                         100 * COMPUTE_MS / (COMPUTE_MS + c)))
     text = "\n".join(lines) + "\n"
     print(text, end="")
     out = os.path.join(os.path.dirname(os.path.abspath(__file__)), "results", "scaling_model.md")
