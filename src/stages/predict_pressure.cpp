@@ -44,18 +44,11 @@ void predict_pressure(Simulation& sim, double dt) {
     FLOE_FOR(sim.exec, v.count(), l, {
       double f = 0;
       bool ok = carried_push(v, solid, shut, P, a, l, f);
-      push[l] = ok ? f : 0.0;
+      push[l] = ok ? f : NAN;  // the layers read held faces only, so NaN stays where none grows
       held[l] = ok ? 1 : 0;
     });
   }
   extrapolate_faces(sim, g.u_old, g.valid, kGhost);
-  for (int a = 0; a < 3; ++a) {
-    double* push = g.u_old[a].data();
-    const int* held = g.valid[a].data();
-    FLOE_FOR(sim.exec, v.count(), l, {
-      if (held[l] == 0) push[l] = NAN;
-    });
-  }
   ConstFaceFields G{{g.u_old[0].data(), g.u_old[1].data(), g.u_old[2].data()}};
   const ParticleView Q = sim.particles.view();
   const MaterialTable mt = sim.materials;
