@@ -53,6 +53,9 @@ std::string shared_dir(const std::string& name) {
   namespace fs = std::filesystem;
   std::string d =
       (fs::temp_directory_path() / ("floe_" + name + "_" + std::to_string(pid))).string();
+  // Every rank done with what the last call gave it (a rank may still be
+  // reading a mesh written there) before rank 0 clears it.
+  MPI_Barrier(MPI_COMM_WORLD);
   if (world_rank() == 0) fs::remove_all(d);
   MPI_Barrier(MPI_COMM_WORLD);
   return d;

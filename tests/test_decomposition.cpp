@@ -395,6 +395,48 @@ TEST(Halo, NearScatterAddsTheLayerBesideTheBoxAsTheDeepOneDoes) {
   }
 }
 
+TEST(Halo, SumsSentAsFloatsAddEachNeighboursContributionRounded) {
+  FLOE_REQUIRE_BACKEND();
+  // Every rank adds x (no float) over its box and the layer around it: an owned
+  // cell then holds its own x exactly and every other covering rank's x rounded
+  // to a float, by the deep round and the near one, on every path.
+  const double x = 1 + 1e-9;
+  const double other = double(float(x));
+  for (const floe::Int3& dims : rank_grids())
+    for (int path = 0; path < kPaths; ++path) {
+      HaloFixture f(dims);
+      if (!take_path(f, path)) continue;
+      std::vector<double> ring(f.v.count(), 0.0);
+      for (floe::Index l = 0; l < f.v.count(); ++l) {
+        int c[3];
+        f.v.ijk(l, c[0], c[1], c[2]);
+        bool in = true;
+        for (int a = 0; a < 3; ++a) in = in && c[a] >= f.v.lo[a] - 1 && c[a] <= f.v.hi[a];
+        ring[l] = in ? x : 0.0;
+      }
+      floe::Array<double> near(f.ex, 0), deep(f.ex, 0);
+      near.from_host(ring);
+      deep.from_host(ring);
+      f.halo.scatter_add_near({floe::HaloField::single(near)});
+      f.halo.scatter_add({floe::HaloField::single(deep)});
+      std::vector<double> hn = near.to_host(), hd = deep.to_host();
+      std::vector<int> cover = ranks_reaching(f, 1, 1);
+      long bad = 0, shared = 0;
+      for (int k = f.v.lo[2]; k < f.v.hi[2]; ++k)
+        for (int j = f.v.lo[1]; j < f.v.hi[1]; ++j)
+          for (int i = f.v.lo[0]; i < f.v.hi[0]; ++i) {
+            floe::Index l = f.v.idx(i, j, k);
+            double want = x + (cover[l] - 1) * other;  // the order of the adds: within 1e-15
+            bad += std::abs(hn[l] - want) > 1e-15 * cover[l] ||
+                   std::abs(hd[l] - want) > 1e-15 * cover[l];
+            shared += cover[l] > 1;
+          }
+      std::string what = grid_name(dims) + path_name(path);
+      EXPECT_EQ(bad, 0) << what;
+      if (f.dec.size > 1) EXPECT_GT(shared, 0) << what;  // the rounding is seen: x - other is 1e-9
+    }
+}
+
 TEST(Migration, KeepsEveryParticleAndPutsItWithItsOwner) {
   FLOE_REQUIRE_BACKEND();
   floe::Scene s = floe::test::scene_from(R"(

@@ -1,6 +1,7 @@
 // The backend selection, synchronisation, launch checks and reduction
 // scratch declared in src/backend/exec.hpp.
 #include <atomic>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -42,6 +43,20 @@ Exec make_exec(const std::string& name, int local_rank) {
   check(cudaSetDevice(ex.device), "cudaSetDevice");
 #endif
   return ex;
+}
+
+std::array<unsigned char, 16> device_uuid(const Exec& ex) {
+  std::array<unsigned char, 16> id{};
+#if defined(FLOE_HAVE_CUDA)
+  if (ex.on_device()) {
+    cudaDeviceProp p;
+    check(cudaGetDeviceProperties(&p, ex.device), "cudaGetDeviceProperties");
+    std::memcpy(id.data(), p.uuid.bytes, id.size());
+  }
+#else
+  (void)ex;
+#endif
+  return id;
 }
 
 std::string backend_name(Backend b) {

@@ -5,6 +5,7 @@
 #pragma once
 #include <omp.h>
 
+#include <array>
 #include <cstdint>
 #include <cstring>
 #include <functional>
@@ -60,6 +61,10 @@ void wait_for_stream(const Exec& ex, const volatile std::uint64_t* flag, std::ui
 void signal_stream(volatile std::uint64_t* flag, std::uint64_t seq);
 
 std::string backend_name(Backend b);
+
+/// \brief The bound GPU's UUID (16 bytes; zeros on the cpu backend): ranks
+/// that share a GPU see the same one, whatever each one's device numbering.
+std::array<unsigned char, 16> device_uuid(const Exec& ex);
 
 #if defined(__CUDACC__)
 namespace detail {

@@ -1,9 +1,11 @@
 #include "decomposition/halo.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cstdlib>
 #include <stdexcept>
 #include <cstring>
+#include <string>
 #include <vector>
 
 #if __has_include(<mpi-ext.h>)
@@ -38,16 +40,41 @@ Index mapped_round_bytes() {
   return kMappedRoundBytes;
 }
 
+/// Whether this rank has its GPU to itself: no other rank of its node is bound
+/// to the same device (by UUID, so per-rank device masks count too). One answer
+/// a process (every halo of a run has the same ranks on the same GPUs); the
+/// first halo's constructor asks it of the ranks of its communicator together.
+bool alone_on_gpu(const Exec& ex, MPI_Comm comm) {
+  static int answer = -1;
+  if (answer >= 0) return answer == 1;
+  MPI_Comm node;
+  MPI_Comm_split_type(comm, MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &node);
+  int n = 1;
+  MPI_Comm_size(node, &n);
+  std::array<unsigned char, 16> mine = device_uuid(ex);
+  std::vector<unsigned char> all(mine.size() * n);
+  MPI_Allgather(mine.data(), int(mine.size()), MPI_UNSIGNED_CHAR, all.data(), int(mine.size()),
+                MPI_UNSIGNED_CHAR, node);
+  MPI_Comm_free(&node);
+  int same = 0;
+  for (int r = 0; r < n; ++r)
+    same += std::memcmp(all.data() + r * mine.size(), mine.data(), mine.size()) == 0;
+  answer = same == 1 ? 1 : 0;
+  return answer == 1;
+}
+
 /// Whether staged rounds signal through pinned numbers instead of synchronizing
-/// the device (FLOE_HALO_TRIGGERED=1). Off by default, measured on an H200
-/// (runs/bench/results/round_parts_triggered_NVIDIA_H200.md, triggered_*.md): a
-/// 1 KB round alone on the GPU 15.4 us against 20.1; the 64^3 dam break on two
-/// ranks sharing it under MPS the same step either way; without MPS a rank's
-/// waiting kernel holds the time slice the other rank's pack needs (the 2-rank
-/// suite twice as long). For one rank a GPU, not yet measured in a run.
-bool triggered_rounds() {
-  const char* f = std::getenv("FLOE_HALO_TRIGGERED");
-  return f && std::atoi(f) == 1;
+/// the device: where the rank has its GPU to itself, unless FLOE_HALO_TRIGGERED
+/// (0 or 1) says. Measured on an H200 (runs/bench/results/
+/// round_parts_triggered_NVIDIA_H200.md, triggered_*.md): a 1 KB round of one
+/// process alone on the GPU 15.4 us against 20.1 synchronized; two ranks sharing
+/// it under MPS the same step either way; without MPS a rank's waiting kernel
+/// holds the time slice the other rank's pack needs (the 2-rank suite twice as
+/// long), so ranks that share a GPU synchronize. One rank a GPU in a run: not
+/// measured (no machine with two GPUs lent).
+bool triggered_rounds(const Exec& ex, MPI_Comm comm) {
+  if (const char* f = std::getenv("FLOE_HALO_TRIGGERED")) return std::atoi(f) == 1;
+  return alone_on_gpu(ex, comm);
 }
 
 /// Local index range along one axis.
@@ -100,7 +127,7 @@ FLOE_HD inline void move_element(char* field, char* at, int bytes, int wire, boo
     if (pack)
       *b = float(*f);
     else
-      *f = double(*b);
+      *f = add ? *f + double(*b) : double(*b);
   } else if (bytes == 8) {
     double* f = reinterpret_cast<double*>(field);
     double* b = reinterpret_cast<double*>(at);
@@ -149,13 +176,18 @@ void move_rows_on_host(const GridView& v, const HaloSegment* seg, int nseg, char
     Index start = box.field_index(v, row * cells);
     char* field = g.field + g.bytes * start;
     char* slot = buf + g.offset + g.wire * (row * cells);
-    if (g.wire != g.bytes) {  // narrowed on the wire: gathers only
-      if (g.wire == 4)
+    if (g.wire != g.bytes) {  // narrowed on the wire: marks gathered, doubles as floats
+      if (g.wire == 4 && add) {
+        double* to = reinterpret_cast<double*>(field);
+        const float* from = reinterpret_cast<const float*>(slot);
+        for (int i = 0; i < cells; ++i) to[i * stride] += double(from[i]);
+      } else if (g.wire == 4) {
         copy_strided(reinterpret_cast<double*>(field), reinterpret_cast<float*>(slot), cells,
                      stride, pack);
-      else
+      } else {
         copy_strided(reinterpret_cast<int*>(field), reinterpret_cast<unsigned char*>(slot), cells,
                      stride, pack);
+      }
     } else if (stride == 1 && !add) {
       if (pack)
         std::memcpy(slot, field, size_t(g.bytes) * cells);
@@ -176,7 +208,7 @@ void move_rows_on_host(const GridView& v, const HaloSegment* seg, int nseg, char
 }
 
 /// Moves every element of the segments between the fields and the buffer:
-/// out (pack) or in (unpack, adding where asked: doubles only).
+/// out (pack) or in (unpack, adding where asked: doubles, sent whole or as floats).
 void move_segments(const Exec& ex, const GridView& v, const HaloSegment* seg, int nseg,
                    Index elements, char* buf, bool pack, bool add) {
   if (!ex.on_device()) return move_rows_on_host(v, seg, nseg, buf, pack, add);
@@ -204,7 +236,7 @@ Halo::Halo(const Exec& ex, const Decomposition& dec, const GridView& view, int g
   dev_recv_.bind(ex);
   staged_ = ex.on_device() && !mpi_takes_device_memory();
   mapped_bytes_ = mapped_round_bytes();
-  set_triggered(triggered_rounds());
+  if (staged_) set_triggered(triggered_rounds(ex, comm_));
   build(dec, ghost, deep);
 }
 
@@ -417,16 +449,22 @@ void Halo::gather(std::initializer_list<HaloField> fields) {
   round(kGather, fields, false);
 }
 
-void Halo::scatter_add(std::initializer_list<HaloField> fields) {
+namespace {
+/// Sums travel as doubles, or as floats (each contribution rounded, the owner's own exact).
+void check_sums(std::initializer_list<HaloField> fields, const char* what) {
   for (const HaloField& f : fields)
-    if (f.bytes != 8 || f.wire != 8) throw std::logic_error("Halo::scatter_add: doubles only");
+    if (f.bytes != 8 || (f.wire != 8 && f.wire != 4))
+      throw std::logic_error(std::string("Halo::") + what + ": doubles only");
+}
+}  // namespace
+
+void Halo::scatter_add(std::initializer_list<HaloField> fields) {
+  check_sums(fields, "scatter_add");
   round(kScatter, fields, true);
 }
 
 void Halo::scatter_add_near(std::initializer_list<HaloField> fields) {
-  for (const HaloField& f : fields)
-    if (f.bytes != 8 || f.wire != 8)
-      throw std::logic_error("Halo::scatter_add_near: doubles only");
+  check_sums(fields, "scatter_add_near");
   round(kScatterNear, fields, true);
 }
 

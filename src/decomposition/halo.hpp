@@ -65,8 +65,7 @@ struct HaloField {
   /// high side as past its low side, not the kGhost + 1 the face grids keep there
   /// (their extra one is the box's high face). What the stages read of a cell
   /// field lies kGhost cells from the box at most, as of a face field kGhost faces.
-  static HaloField at_centres(Array<double>& a) {
-    HaloField f(a);
+  static HaloField at_centres(HaloField f) {
     f.centres = true;
     return f;
   }
@@ -77,7 +76,8 @@ struct HaloField {
     return f;
   }
   /// \brief Doubles sent rounded to floats: half the bytes, for what tolerates a
-  /// relative change of 6e-8 (never sums: scatter_add refuses it).
+  /// relative change of 6e-8. In a sum (scatter_add) each neighbour's
+  /// contribution is rounded so; the owner's own stays exact.
   static HaloField single(Array<double>& a) {
     HaloField f(a);
     f.wire = 4;
@@ -130,6 +130,8 @@ class Halo {
 
   /// \brief Staging through host memory (false: MPI reads the pack buffers).
   bool staged() const { return staged_; }
+  /// \brief Whether staged rounds signal through pinned numbers (set_triggered).
+  bool triggered() const { return triggered_; }
   /// \brief Forces the staged or the direct path (tests: both give the same ghosts).
   void set_staged(bool s) { staged_ = s; }
   /// \brief Staged rounds of up to `bytes` (sent and received together) have
@@ -137,7 +139,8 @@ class Halo {
   /// every path gives the same ghosts; FLOE_HALO_MAPPED_BYTES sets it for a run).
   void set_mapped_bytes(Index bytes) { mapped_bytes_ = bytes; }
   /// \brief Staged rounds on the device signal through pinned numbers instead
-  /// of synchronizing it (tests: the same ghosts; FLOE_HALO_TRIGGERED=1 for a run).
+  /// of synchronizing it (tests: the same ghosts). A run takes it where each rank
+  /// has its GPU to itself; FLOE_HALO_TRIGGERED=0 or 1 forces either.
   void set_triggered(bool on);
 
  private:

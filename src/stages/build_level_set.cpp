@@ -46,7 +46,9 @@ void normalise_fraction(Simulation& sim) {
       v.ijk(l, i, j, k);
       outside = i < 0 || j < 0 || k < 0 || i >= v.n[0] || j >= v.n[1] || k >= v.n[2];
     }
-    frac[l] = solid[l] || outside ? 0.0 : frac[l] * inv_ppc / fill[l];
+    // Rounded to a float here, so that it travels as one unchanged and every
+    // rank marks a ghost cell as its owner does.
+    frac[l] = solid[l] || outside ? 0.0 : double(float(frac[l] * inv_ppc / fill[l]));
   });
 }
 
@@ -100,9 +102,9 @@ void build_level_set(Simulation& sim, double) {
   // The particles may lie anywhere in the extent (moved since the step's
   // migration): every ghost layer's count goes to its owner.
   splat_fraction(sim);
-  sim.halo.scatter_add({sim.grid.fraction});
+  sim.halo.scatter_add({HaloField::single(sim.grid.fraction)});
   normalise_fraction(sim);
-  sim.halo.gather({HaloField::at_centres(sim.grid.fraction)});
+  sim.halo.gather({HaloField::at_centres(HaloField::single(sim.grid.fraction))});
   mark_cells(sim);
 }
 

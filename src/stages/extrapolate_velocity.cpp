@@ -90,11 +90,11 @@ void grow_layers_by_row(const GridView& v, double* u, double* with, int* valid, 
 
 void extrapolate_faces(Simulation& sim, std::array<Array<double>, 3>& u,
                        std::array<Array<int>, 3>& valid, int layers,
-                       std::array<Array<double>, 3>* with) {
+                       std::array<Array<double>, 3>* with, bool refresh) {
   // Layers grow over the whole extent without exchanges: a value `layers` deep
   // depends only on data within `layers` faces, and owned faces are kGhost from
   // the edge, so they come out exact; one round then refreshes the ghosts of all
-  // three, in floats (half the bytes; the owners' values stay doubles, and a
+  // three (unless `refresh` is off), in floats (half the bytes; the owners' values stay doubles, and a
   // ghost face's is what a particle beside the box samples and what the next
   // projection's ghost faces start from: runs/bench/NOTES.md, 2026-12-24).
   GridView v = sim.grid.view;
@@ -108,6 +108,7 @@ void extrapolate_faces(Simulation& sim, std::array<Array<double>, 3>& u,
     else
       grow_layers_by_row(v, u[a].data(), w, ok, layers);
   }
+  if (!refresh) return;
   if (!with) {
     sim.halo.gather({HaloField::single(u[0]), HaloField::single(u[1]), HaloField::single(u[2])});
     return;

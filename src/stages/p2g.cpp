@@ -138,36 +138,50 @@ void p2g(Simulation& sim, double) {
   double rho_ref = sim.materials.reference;
   // One round in, one round out: the sums of all three axes, then what the
   // normalisation made of them. The particles lie in owned cells here (they
-  // migrated at the step's start), so their splats reach one ghost layer.
+  // migrated at the step's start), so their splats reach one ghost layer. The
+  // neighbours' shares of the sums travel as floats (half the bytes; the marks
+  // follow from the owner's sums, so every rank sees the same; runs/bench/NOTES.md,
+  // "Sums and the fraction as floats").
+  using F = HaloField;
   if (density > 0)
-    sim.halo.scatter_add_near(
-        {g.u[0], g.u[1], g.u[2], g.weight[0], g.weight[1], g.weight[2], g.fraction});
+    sim.halo.scatter_add_near({F::single(g.u[0]), F::single(g.u[1]), F::single(g.u[2]),
+                               F::single(g.weight[0]), F::single(g.weight[1]),
+                               F::single(g.weight[2]), F::single(g.fraction)});
   else
-    sim.halo.scatter_add_near({g.u[0], g.u[1], g.u[2], g.weight[0], g.weight[1], g.weight[2],
-                               g.coef[0], g.coef[1], g.coef[2], g.fraction});
+    sim.halo.scatter_add_near({F::single(g.u[0]), F::single(g.u[1]), F::single(g.u[2]),
+                               F::single(g.weight[0]), F::single(g.weight[1]),
+                               F::single(g.weight[2]), F::single(g.coef[0]),
+                               F::single(g.coef[1]), F::single(g.coef[2]), F::single(g.fraction)});
   for (int a = 0; a < 3; ++a)
     normalise_faces(sim.exec, g, a, g.u[a].data(), g.weight[a].data(), g.coef[a].data(),
                     g.valid[a].data(), rho_ref, density, !sim.scene.bodies.empty() && !g.has_air());
   normalise_fraction(sim);
   // The faces' marks travel as bytes; with one density coef follows from them.
-  // The velocities go as floats, with one density or several: a ghost face's is
-  // overwritten by the extrapolation's round below, and what it gives meanwhile
-  // is an owned face's extrapolated value beside the box (runs/bench/NOTES.md,
-  // 2026-12-24: what the floats move against what the solver's tolerance does).
+  // The velocities go as floats, with one density or several: what they move
+  // is far inside what the solver's tolerance does (runs/bench/NOTES.md,
+  // 2026-12-24).
+  // The fraction goes as a float too: normalise_fraction rounded it to one.
+  const HaloField fraction = F::at_centres(F::single(g.fraction));
   if (density > 0) {
-    sim.halo.gather({HaloField::single(g.u[0]), HaloField::single(g.u[1]),
-                     HaloField::single(g.u[2]), HaloField::marks(g.valid[0]),
-                     HaloField::marks(g.valid[1]), HaloField::marks(g.valid[2]),
-                     HaloField::at_centres(g.fraction)});
+    sim.halo.gather({F::single(g.u[0]), F::single(g.u[1]), F::single(g.u[2]), F::marks(g.valid[0]),
+                     F::marks(g.valid[1]), F::marks(g.valid[2]), fraction});
     for (int a = 0; a < 3; ++a)
       coef_from_valid(sim.exec, g, a, g.coef[a].data(), g.valid[a].data(), rho_ref / density);
   } else {
-    sim.halo.gather({g.coef[0], g.coef[1], g.coef[2], HaloField::single(g.u[0]),
-                     HaloField::single(g.u[1]), HaloField::single(g.u[2]),
-                     HaloField::marks(g.valid[0]), HaloField::marks(g.valid[1]),
-                     HaloField::marks(g.valid[2]), HaloField::at_centres(g.fraction)});
+    sim.halo.gather({g.coef[0], g.coef[1], g.coef[2], F::single(g.u[0]), F::single(g.u[1]),
+                     F::single(g.u[2]), F::marks(g.valid[0]), F::marks(g.valid[1]),
+                     F::marks(g.valid[2]), fraction});
   }
-  extrapolate_faces(sim, g.u, g.valid, kGhost);
+  // No round after the layers grow: each rank grows them over its ghost faces
+  // too, from the faces the gather above filled. What reads a ghost face before
+  // extrapolate_velocity's round (g2p's FLIP base beside the box, the
+  // projection's faces past it) finds there what the owner grew, but where the
+  // nearest liquid lies past the layers held: the same to the bit on 44 of the
+  // 45 runs of runs/bench/same_results.sh (15 scenes, 2, 4 and 8 ranks), the
+  // pushed block on 8 ranks 3e-8 m/s apart after 6 steps; a round fewer and
+  // 0.34 of 3.11 MB a step fewer on the 64^3 dam break's 2 x 2 x 2
+  // (runs/bench/NOTES.md, "Sums and the fraction as floats").
+  extrapolate_faces(sim, g.u, g.valid, kGhost, nullptr, false);
   for (int a = 0; a < 3; ++a) g.u_old[a].assign(g.u[a]);
 }
 
@@ -176,7 +190,9 @@ void p2g_air(Simulation& sim, double) {
   for (int a = 0; a < 3; ++a) g.ua[a].zero(), g.mix[a].zero();
   // The air's mass goes to `mix` until the solve needs it for its coefficients.
   splat_phase_of(sim, true, g.ua, g.mix);
-  sim.halo.scatter_add_near({g.ua[0], g.ua[1], g.ua[2], g.mix[0], g.mix[1], g.mix[2]});
+  using F = HaloField;  // the neighbours' shares as floats, as the liquid's (p2g)
+  sim.halo.scatter_add_near({F::single(g.ua[0]), F::single(g.ua[1]), F::single(g.ua[2]),
+                             F::single(g.mix[0]), F::single(g.mix[1]), F::single(g.mix[2])});
   for (int a = 0; a < 3; ++a)
     normalise_faces(sim.exec, g, a, g.ua[a].data(), g.mix[a].data(), nullptr, g.valid_a[a].data(),
                     0, 0, false);
