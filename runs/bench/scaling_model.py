@@ -17,7 +17,7 @@ ITERATIONS = 11.8  # CG iterations a step, pressure and density solves together
 ALLREDUCES = 56  # a step's allreduces (the run summary's count)
 
 # Bytes a rank sends a step, in units of n^2 (docs/scaling.md lists each round).
-LARGE_ROUNDS = 1800  # p2g in and out, the extrapolations, the level set, the potential, the pressure
+LARGE_ROUNDS = 1155  # p2g in and out, the level set, the potential, the pressure, the extrapolation
 SOLVER_PER_ITERATION = 112  # the product's face layer in doubles and the levels' rounds in floats
 SOLVER_PER_SOLVE = 100  # the once-a-solve rounds, two solves a step
 
@@ -28,8 +28,10 @@ ROUND_SIGNALLED_US = 15.4
 HDR_LATENCY_US = 1.5
 # (name, network GB/s, PCIe GB/s or None where no staging, us a round, us an allreduce)
 LINKS = [
-    ("staged across nodes", 25.0, 25.0, ROUND_MAPPED_US + HDR_LATENCY_US, 10.0),
-    ("staged, signalled", 25.0, 25.0, ROUND_SIGNALLED_US + HDR_LATENCY_US, 10.0),
+    ("staged across nodes (signalled: a GPU a rank)", 25.0, 25.0,
+     ROUND_SIGNALLED_US + HDR_LATENCY_US, 10.0),
+    ("staged, synchronized (ranks sharing a GPU)", 25.0, 25.0, ROUND_MAPPED_US + HDR_LATENCY_US,
+     10.0),
     ("CUDA-aware across nodes", 25.0, None, ROUND_MAPPED_US + HDR_LATENCY_US, 10.7),
     ("NVLink node", 300.0, None, ROUND_MAPPED_US + 1.0, 4.0),
 ]
@@ -46,10 +48,10 @@ def levels_across(gpus):
 
 
 def rounds(d, per_level=2):
-    """A step's rounds: 6 large ones, the solves' 2 (2 + d), and 1 + 2 d an
+    """A step's rounds: 5 large ones, the solves' 2 (2 + d), and 1 + 2 d an
     iteration (the product's, and a V-cycle level's two: the residual's
     ghosts on the way down, the prolonged correction's on the way up)."""
-    return 6 + 2 * (2 + d) + ITERATIONS * (1 + per_level * d)
+    return 5 + 2 * (2 + d) + ITERATIONS * (1 + per_level * d)
 
 
 def step_bytes():
