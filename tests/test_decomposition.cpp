@@ -358,83 +358,53 @@ TEST(Halo, ScatterAddSumsEveryRanksContribution) {
   }
 }
 
-TEST(Halo, NearScatterAddsTheLayerBesideTheBoxAsTheDeepOneDoes) {
+TEST(Halo, NearScatterAddsTheLayerBesideTheBoxAsTheDeepOneDoesWholeOrAsFloats) {
   FLOE_REQUIRE_BACKEND();
+  // Every rank adds 1 on its box and the one layer around it (what a splat of
+  // particles in owned cells writes), 0 deeper: an owned cell then holds the
+  // number of ranks whose box or layer covers it, by either round. Sent as
+  // floats, x (no float: x - float(x) is 1e-9) arrives from each other rank rounded.
+  const double x = 1 + 1e-9, other = double(float(x));
   for (const floe::Int3& dims : rank_grids())
-  for (bool uneven : {false, true}) {
+  for (bool uneven : {false, true})
+  for (int path = 0; path < kPaths; ++path) {
     if (uneven && std::max({dims[0], dims[1], dims[2]}) > 2) continue;
     HaloFixture f(dims, uneven);
-    // Every rank adds 1 on its box and the one layer around it (what a splat of
-    // particles in owned cells writes), 0 deeper: an owned cell then holds the
-    // number of ranks whose box or layer covers it, by either round.
-    std::vector<double> ring(f.v.count(), 0.0);
+    if (!take_path(f, path)) continue;
+    std::vector<double> ring(f.v.count(), 0.0), ring_x(f.v.count(), 0.0);
     for (floe::Index l = 0; l < f.v.count(); ++l) {
       int c[3];
       f.v.ijk(l, c[0], c[1], c[2]);
       bool in = true;
       for (int a = 0; a < 3; ++a) in = in && c[a] >= f.v.lo[a] - 1 && c[a] <= f.v.hi[a];
       ring[l] = in ? 1.0 : 0.0;
+      ring_x[l] = in ? x : 0.0;
     }
-    floe::Array<double> near(f.ex, 0), deep(f.ex, 0);
+    floe::Array<double> near(f.ex, 0), deep(f.ex, 0), near_x(f.ex, 0), deep_x(f.ex, 0);
     near.from_host(ring);
     deep.from_host(ring);
-    f.halo.scatter_add_near({near});
-    f.halo.scatter_add({deep});
+    near_x.from_host(ring_x);
+    deep_x.from_host(ring_x);
+    f.halo.scatter_add_near({near, floe::HaloField::single(near_x)});
+    f.halo.scatter_add({deep, floe::HaloField::single(deep_x)});
     std::vector<double> hn = near.to_host(), hd = deep.to_host();
+    std::vector<double> hnx = near_x.to_host(), hdx = deep_x.to_host();
     std::vector<int> cover = ranks_reaching(f, 1, 1);
-    long bad = 0, differ = 0;
+    long bad = 0, differ = 0, rounded = 0;
     for (int k = f.v.lo[2]; k < f.v.hi[2]; ++k)
       for (int j = f.v.lo[1]; j < f.v.hi[1]; ++j)
         for (int i = f.v.lo[0]; i < f.v.hi[0]; ++i) {
           floe::Index l = f.v.idx(i, j, k);
           bad += hn[l] != cover[l];
           differ += hn[l] != hd[l];
+          double want = x + (cover[l] - 1) * other, tol = 1e-15 * cover[l];  // the adds' order
+          rounded += std::abs(hnx[l] - want) > tol || std::abs(hdx[l] - want) > tol;
         }
-    EXPECT_EQ(bad, 0) << grid_name(dims) << (uneven ? " uneven" : "");
-    EXPECT_EQ(differ, 0) << grid_name(dims) << (uneven ? " uneven" : "");
+    std::string what = grid_name(dims) + (uneven ? " uneven" : "") + path_name(path);
+    EXPECT_EQ(bad, 0) << what;
+    EXPECT_EQ(differ, 0) << what;
+    EXPECT_EQ(rounded, 0) << what << ", as floats";
   }
-}
-
-TEST(Halo, SumsSentAsFloatsAddEachNeighboursContributionRounded) {
-  FLOE_REQUIRE_BACKEND();
-  // Every rank adds x (no float) over its box and the layer around it: an owned
-  // cell then holds its own x exactly and every other covering rank's x rounded
-  // to a float, by the deep round and the near one, on every path.
-  const double x = 1 + 1e-9;
-  const double other = double(float(x));
-  for (const floe::Int3& dims : rank_grids())
-    for (int path = 0; path < kPaths; ++path) {
-      HaloFixture f(dims);
-      if (!take_path(f, path)) continue;
-      std::vector<double> ring(f.v.count(), 0.0);
-      for (floe::Index l = 0; l < f.v.count(); ++l) {
-        int c[3];
-        f.v.ijk(l, c[0], c[1], c[2]);
-        bool in = true;
-        for (int a = 0; a < 3; ++a) in = in && c[a] >= f.v.lo[a] - 1 && c[a] <= f.v.hi[a];
-        ring[l] = in ? x : 0.0;
-      }
-      floe::Array<double> near(f.ex, 0), deep(f.ex, 0);
-      near.from_host(ring);
-      deep.from_host(ring);
-      f.halo.scatter_add_near({floe::HaloField::single(near)});
-      f.halo.scatter_add({floe::HaloField::single(deep)});
-      std::vector<double> hn = near.to_host(), hd = deep.to_host();
-      std::vector<int> cover = ranks_reaching(f, 1, 1);
-      long bad = 0, shared = 0;
-      for (int k = f.v.lo[2]; k < f.v.hi[2]; ++k)
-        for (int j = f.v.lo[1]; j < f.v.hi[1]; ++j)
-          for (int i = f.v.lo[0]; i < f.v.hi[0]; ++i) {
-            floe::Index l = f.v.idx(i, j, k);
-            double want = x + (cover[l] - 1) * other;  // the order of the adds: within 1e-15
-            bad += std::abs(hn[l] - want) > 1e-15 * cover[l] ||
-                   std::abs(hd[l] - want) > 1e-15 * cover[l];
-            shared += cover[l] > 1;
-          }
-      std::string what = grid_name(dims) + path_name(path);
-      EXPECT_EQ(bad, 0) << what;
-      if (f.dec.size > 1) EXPECT_GT(shared, 0) << what;  // the rounding is seen: x - other is 1e-9
-    }
 }
 
 TEST(Migration, KeepsEveryParticleAndPutsItWithItsOwner) {
