@@ -42,11 +42,15 @@ Index mapped_round_bytes() {
 
 /// Whether this rank has its GPU to itself: no other rank of its node is bound
 /// to the same device (by UUID, so per-rank device masks count too). One answer
-/// a process (every halo of a run has the same ranks on the same GPUs); the
-/// first halo's constructor asks it of the ranks of its communicator together.
+/// a process (every halo of a run has the same ranks on the same GPUs), asked
+/// of the ranks of the first halo's communicator together that has more than
+/// one (a halo of one rank has no rounds, and a test may make one on one rank).
 bool alone_on_gpu(const Exec& ex, MPI_Comm comm) {
   static int answer = -1;
   if (answer >= 0) return answer == 1;
+  int ranks = 1;
+  MPI_Comm_size(comm, &ranks);
+  if (ranks == 1) return false;
   MPI_Comm node;
   MPI_Comm_split_type(comm, MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &node);
   int n = 1;
