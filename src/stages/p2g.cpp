@@ -199,7 +199,7 @@ void p2g_air(Simulation& sim, double) {
   sim.halo.gather({HaloField::single(g.ua[0]), HaloField::single(g.ua[1]),
                    HaloField::single(g.ua[2]), HaloField::marks(g.valid_a[0]),
                    HaloField::marks(g.valid_a[1]), HaloField::marks(g.valid_a[2])});
-  extrapolate_faces(sim, g.ua, g.valid_a, kGhost);
+  extrapolate_faces(sim, g.ua, g.valid_a, kGhost, nullptr, false);  // no round, as the liquid's
   for (int a = 0; a < 3; ++a) g.ua_old[a].assign(g.ua[a]);
 }
 
