@@ -98,12 +98,10 @@ time: {frames: 1, fps: 30}
     double worst = 0, total = 0;
     for (floe::Index l = 0; l < v.count(); ++l) {
       double f = solid[l] ? 0.0 : want[l] / s.flip.particles_per_cell / fill[l];
-      // The fraction is kept rounded to a float (it travels as one): the two
-      // sums, alike to 1e-15, may round a float step apart, no further.
-      worst = std::max(worst, std::abs(got[l] - f) / std::max(1.0, f));
+      worst = std::max(worst, std::abs(got[l] - f));
       total += f;
     }
-    EXPECT_LT(worst, 1.2e-7) << (shuffled ? "shuffled" : "seeded order");
+    EXPECT_LT(worst, 1e-12) << (shuffled ? "shuffled" : "seeded order");
     EXPECT_GT(total, 100.0);  // the scene has liquid to splat
   }
 }

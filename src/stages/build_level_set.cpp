@@ -39,6 +39,9 @@ void normalise_fraction(Simulation& sim) {
   // Past an open face (the only cells outside the domain that are not solid)
   // the liquid has left: air, where the pressure is 0. A closed box skips the test.
   const bool open = sim.scene.any_open();
+  // Across ranks rounded to a float, so that it travels as one unchanged and
+  // every rank marks a ghost cell as its owner does (one rank keeps its digits).
+  const bool ranks = sim.dec.size > 1;
   FLOE_FOR(sim.exec, v.count(), l, {
     bool outside = false;
     if (open) {
@@ -46,9 +49,8 @@ void normalise_fraction(Simulation& sim) {
       v.ijk(l, i, j, k);
       outside = i < 0 || j < 0 || k < 0 || i >= v.n[0] || j >= v.n[1] || k >= v.n[2];
     }
-    // Rounded to a float here, so that it travels as one unchanged and every
-    // rank marks a ghost cell as its owner does.
-    frac[l] = solid[l] || outside ? 0.0 : double(float(frac[l] * inv_ppc / fill[l]));
+    double f = solid[l] || outside ? 0.0 : frac[l] * inv_ppc / fill[l];
+    frac[l] = ranks ? double(float(f)) : f;
   });
 }
 
