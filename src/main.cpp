@@ -3,7 +3,6 @@
 
 #include <csignal>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <cstring>
 #include <iostream>
@@ -182,17 +181,8 @@ void print_header(const floe::Simulation& sim, long long particles) {
       scene.file.c_str(), particles, scene.cells[0], scene.cells[1], scene.cells[2], sim.dec.size,
       sim.dec.dims[0], sim.dec.dims[1], sim.dec.dims[2],
       floe::backend_name(sim.exec.backend).c_str(), scene.pressure.solver.c_str());
-  if (sim.exec.on_device() && sim.dec.size > 1) {
-    const bool forced = std::getenv("FLOE_HALO_TRIGGERED") != nullptr;
-    std::printf("floe: halo rounds %s%s\n",
-                !sim.halo.staged()     ? "from device memory (CUDA-aware MPI)"
-                : sim.halo.triggered() ? "staged through the host, signalled"
-                                       : "staged through the host, synchronized",
-                !sim.halo.staged() ? ""
-                : forced           ? " (FLOE_HALO_TRIGGERED)"
-                : sim.halo.triggered() ? " (a GPU to itself)"
-                                       : " (a shared GPU)");
-  }
+  if (sim.exec.on_device() && sim.dec.size > 1)
+    std::printf("floe: halo rounds %s\n", sim.halo.path().c_str());
 }
 
 floe::RunOptions run_options(const floe::Args& args) {

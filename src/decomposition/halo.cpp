@@ -67,20 +67,6 @@ bool alone_on_gpu(const Exec& ex, MPI_Comm comm) {
   return answer == 1;
 }
 
-/// Whether staged rounds signal through pinned numbers instead of synchronizing
-/// the device: where the rank has its GPU to itself, unless FLOE_HALO_TRIGGERED
-/// (0 or 1) says. Measured on an H200 (runs/bench/results/
-/// round_parts_triggered_NVIDIA_H200.md, triggered_*.md): a 1 KB round of one
-/// process alone on the GPU 15.4 us against 20.1 synchronized; two ranks sharing
-/// it under MPS the same step either way; without MPS a rank's waiting kernel
-/// holds the time slice the other rank's pack needs (the 2-rank suite twice as
-/// long), so ranks that share a GPU synchronize. One rank a GPU in a run: not
-/// measured (no machine with two GPUs lent).
-bool triggered_rounds(const Exec& ex, MPI_Comm comm) {
-  if (const char* f = std::getenv("FLOE_HALO_TRIGGERED")) return std::atoi(f) == 1;
-  return alone_on_gpu(ex, comm);
-}
-
 /// Local index range along one axis.
 struct Span {
   int lo, hi;
@@ -240,8 +226,27 @@ Halo::Halo(const Exec& ex, const Decomposition& dec, const GridView& view, int g
   dev_recv_.bind(ex);
   staged_ = ex.on_device() && !mpi_takes_device_memory();
   mapped_bytes_ = mapped_round_bytes();
-  if (staged_) set_triggered(triggered_rounds(ex, comm_));
+  // Staged rounds signal through pinned numbers instead of synchronizing the
+  // device where the rank has its GPU to itself, unless FLOE_HALO_TRIGGERED (0
+  // or 1) says. Measured on an H200 (runs/bench/results/
+  // round_parts_triggered_NVIDIA_H200.md, triggered_*.md): a 1 KB round of one
+  // process alone on the GPU 15.4 us against 20.1 synchronized; two ranks
+  // sharing it under MPS the same step either way; without MPS a rank's waiting
+  // kernel holds the time slice the other rank's pack needs (on an H100 the 64^3
+  // dam break 125.9 against 54.5 ms a step, results/halo_path_NVIDIA_H100.md), so
+  // ranks that share a GPU synchronize. One rank a GPU in a run: not measured.
+  const char* forced = std::getenv("FLOE_HALO_TRIGGERED");
+  triggered_by_env_ = forced != nullptr;
+  if (staged_) set_triggered(forced ? std::atoi(forced) == 1 : alone_on_gpu(ex, comm_));
   build(dec, ghost, deep);
+}
+
+std::string Halo::path() const {
+  if (!staged_) return ex_.on_device() ? "from device memory (CUDA-aware MPI)" : "from host memory";
+  std::string p = triggered_ ? "staged through the host, signalled" :
+                               "staged through the host, synchronized";
+  if (triggered_by_env_) return p + " (FLOE_HALO_TRIGGERED)";
+  return p + (triggered_ ? " (a GPU to itself)" : " (a shared GPU)");
 }
 
 void Halo::set_triggered(bool on) {

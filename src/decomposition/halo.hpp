@@ -19,6 +19,7 @@
 
 #include <initializer_list>
 #include <memory>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -130,8 +131,8 @@ class Halo {
 
   /// \brief Staging through host memory (false: MPI reads the pack buffers).
   bool staged() const { return staged_; }
-  /// \brief Whether staged rounds signal through pinned numbers (set_triggered).
-  bool triggered() const { return triggered_; }
+  /// \brief How the rounds reach MPI, and why (the run's header prints it).
+  std::string path() const;
   /// \brief Forces the staged or the direct path (tests: both give the same ghosts).
   void set_staged(bool s) { staged_ = s; }
   /// \brief Staged rounds of up to `bytes` (sent and received together) have
@@ -190,6 +191,7 @@ class Halo {
   // pinned memory instead of synchronizing the device (FLOE_HALO_TRIGGERED):
   // flags_[0] the pack is out, flags_[1] the received bytes are in.
   bool triggered_ = false;
+  bool triggered_by_env_ = false;  // FLOE_HALO_TRIGGERED chose it, not the GPU's sharing
   PinnedBuffer flags_;
   std::uint64_t seq_ = 0;
   std::vector<Link> gather_, scatter_, scatter_near_, gather_near_, faces_;

@@ -94,9 +94,10 @@ void extrapolate_faces(Simulation& sim, std::array<Array<double>, 3>& u,
   // Layers grow over the whole extent without exchanges: a value `layers` deep
   // depends only on data within `layers` faces, and owned faces are kGhost from
   // the edge, so they come out exact; one round then refreshes the ghosts of all
-  // three (unless `refresh` is off), in floats (half the bytes; the owners' values stay doubles, and a
-  // ghost face's is what a particle beside the box samples and what the next
-  // projection's ghost faces start from: runs/bench/NOTES.md, 2026-12-24).
+  // three (unless `refresh` is off), in floats (half the bytes; the owners'
+  // values stay doubles, and a ghost face's is what a particle beside the box
+  // samples and what the next projection's ghost faces start from:
+  // runs/bench/NOTES.md, 2026-12-24).
   GridView v = sim.grid.view;
   for (int a = 0; a < 3; ++a) {
     int* ok = valid[a].data();

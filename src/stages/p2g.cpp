@@ -196,9 +196,8 @@ void p2g_air(Simulation& sim, double) {
   for (int a = 0; a < 3; ++a)
     normalise_faces(sim.exec, g, a, g.ua[a].data(), g.mix[a].data(), nullptr, g.valid_a[a].data(),
                     0, 0, false);
-  sim.halo.gather({HaloField::single(g.ua[0]), HaloField::single(g.ua[1]),
-                   HaloField::single(g.ua[2]), HaloField::marks(g.valid_a[0]),
-                   HaloField::marks(g.valid_a[1]), HaloField::marks(g.valid_a[2])});
+  sim.halo.gather({F::single(g.ua[0]), F::single(g.ua[1]), F::single(g.ua[2]),
+                   F::marks(g.valid_a[0]), F::marks(g.valid_a[1]), F::marks(g.valid_a[2])});
   extrapolate_faces(sim, g.ua, g.valid_a, kGhost, nullptr, false);  // no round, as the liquid's
   for (int a = 0; a < 3; ++a) g.ua_old[a].assign(g.ua[a]);
 }
