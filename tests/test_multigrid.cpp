@@ -156,3 +156,24 @@ TEST(Multigrid, EntriesWhereSplitsAListIntoItsKeptValuesInOrder) {
   EXPECT_EQ(edge.size() + inner.size(), cells.size());
   EXPECT_FALSE(edge.empty());
 }
+
+// CG's dot products of an iteration in one pass (reduce_sums): each sum as the
+// one-value reduction gives it, here exact (whole numbers below 2^53). (CPU
+// backend; the GPU's kernel is what the solves on FLOE_TEST_BACKEND=cuda take.)
+TEST(Multigrid, SumsInOnePassAreTheSumsApart) {
+  floe::Exec cpu;
+  const floe::Index n = 100000;
+  double got[3];
+  floe::reduce_sums<3>(
+      cpu, n,
+      [](floe::Index i, double* v) {
+        v[0] = 1.0, v[1] = double(i), v[2] = double(i % 7) * double(i);
+      },
+      got);
+  double want2 = 0;
+  for (floe::Index i = 0; i < n; ++i) want2 += double(i % 7) * double(i);
+  EXPECT_EQ(got[0], double(n));
+  EXPECT_EQ(got[1], double(n) * (n - 1) / 2);
+  EXPECT_EQ(got[2], want2);
+  EXPECT_EQ(got[2], floe::reduce_sum(cpu, n, [](floe::Index i) { return double(i % 7) * i; }));
+}

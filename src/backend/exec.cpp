@@ -129,8 +129,17 @@ void signal_stream(volatile std::uint64_t* flag, std::uint64_t seq) {
 namespace detail {
 double* reduce_scratch() {
   static double* p = nullptr;
-  if (!p) check(cudaMalloc(&p, 1024 * sizeof(double)), "cudaMalloc(reduce)");
+  if (!p) check(cudaMalloc(&p, 1024 * kMaxSums * sizeof(double)), "cudaMalloc(reduce)");
   return p;
+}
+void finish_sums(double* partial, int blocks, int k, double* out) {
+  std::vector<double> h(size_t(blocks) * k);
+  check(cudaMemcpy(h.data(), partial, h.size() * sizeof(double), cudaMemcpyDeviceToHost),
+        "reduce_sums copy");
+  for (int j = 0; j < k; ++j) {
+    out[j] = 0.0;
+    for (int b = 0; b < blocks; ++b) out[j] += h[size_t(j) * blocks + b];
+  }
 }
 double finish_reduce(double* partial, int blocks, int op) {
   double h[1024];

@@ -105,6 +105,33 @@ __global__ void reduce_kernel(Index n, F f, int op, double* partial) {
 }
 double finish_reduce(double* partial, int blocks, int op);
 double* reduce_scratch();
+/// reduce_sums' kernel: K sums at once, each block's K partial sums to
+/// partial[k * gridDim.x + block].
+template <int K, class F>
+__global__ void sums_kernel(Index n, F f, double* partial) {
+  __shared__ double s[K][256];
+  double v[K];
+  for (int k = 0; k < K; ++k) v[k] = 0.0;
+  for (Index i = Index(blockIdx.x) * blockDim.x + threadIdx.x; i < n;
+       i += Index(gridDim.x) * blockDim.x) {
+    double t[K];
+    f(i, t);
+    for (int k = 0; k < K; ++k) v[k] += t[k];
+  }
+  for (int k = 0; k < K; ++k) s[k][threadIdx.x] = v[k];
+  __syncthreads();
+  for (int w = blockDim.x / 2; w > 0; w /= 2) {
+    if (threadIdx.x < w)
+      for (int k = 0; k < K; ++k) s[k][threadIdx.x] += s[k][threadIdx.x + w];
+    __syncthreads();
+  }
+  if (threadIdx.x == 0)
+    for (int k = 0; k < K; ++k) partial[k * gridDim.x + blockIdx.x] = s[k][0];
+}
+/// Adds each of the k sums' block partials (one copy back for all k).
+void finish_sums(double* partial, int blocks, int k, double* out);
+/// The most sums one reduce_sums takes (its scratch holds 1024 blocks of each).
+constexpr int kMaxSums = 16;
 }  // namespace detail
 #endif
 
@@ -126,6 +153,28 @@ double host_sum(Index n, F f) {
 #pragma omp parallel for reduction(+ : v) schedule(static) if (n >= kParallelFrom)
   for (Index i = 0; i < n; ++i) v += f(i);
   return v;
+}
+
+/// \brief The CPU backend's sums of reduce_sums: each thread's sums, added in
+/// thread order (the same result at a given thread count).
+template <int K, class F>
+void host_sums(Index n, F f, double* out) {
+  for (int k = 0; k < K; ++k) out[k] = 0.0;
+  std::vector<double> part;
+#pragma omp parallel if (n >= kParallelFrom)
+  {
+#pragma omp single
+    part.assign(Index(K) * omp_get_num_threads(), 0.0);
+    double* mine = part.data() + Index(K) * omp_get_thread_num();
+#pragma omp for schedule(static)
+    for (Index i = 0; i < n; ++i) {
+      double t[K];
+      f(i, t);
+      for (int k = 0; k < K; ++k) mine[k] += t[k];
+    }
+  }
+  for (size_t t = 0; t < part.size(); t += K)
+    for (int k = 0; k < K; ++k) out[k] += part[t + k];
 }
 
 /// \brief The CPU backend's max of reduce_max (-1e300 when n == 0).
@@ -222,6 +271,33 @@ double reduce(const Exec& ex, Index n, F f, int op) {
 template <class F>
 double reduce_sum(const Exec& ex, Index n, F f) {
   return detail::reduce(ex, n, f, 0);
+}
+/// \brief out[k] = the sum over [0, n) of the k-th of the K values f(i, v)
+/// writes to v, on this rank only: several sums in one pass over the data and,
+/// on the GPU, one launch and one copy back (CG's dot products of an iteration,
+/// which one allreduce then sums across the ranks).
+template <int K, class F>
+void reduce_sums(const Exec& ex, Index n, F f, double* out) {
+#if defined(__CUDACC__)
+  static_assert(K >= 1 && K <= detail::kMaxSums, "reduce_sums: 1 to kMaxSums sums");
+  if (ex.on_device()) {
+    if (n <= 0) {
+      for (int k = 0; k < K; ++k) out[k] = 0.0;
+      return;
+    }
+    const int block = 256;
+    Index want = (n + block - 1) / block;
+    int blocks = int(want < 1024 ? want : 1024);
+    double* partial = detail::reduce_scratch();
+    detail::sums_kernel<K><<<blocks, block>>>(n, f, partial);
+    check_launch("reduce_sums");
+    detail::finish_sums(partial, blocks, K, out);
+    return;
+  }
+#else
+  if (ex.on_device()) throw std::logic_error("reduce_sums: cuda launch from a host-only file");
+#endif
+  host_sums<K>(n, f, out);
 }
 /// \brief Max of f(i) over [0, n) (-1e300 when n == 0), on this rank only.
 template <class F>

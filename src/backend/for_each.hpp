@@ -1,5 +1,6 @@
-// FLOE_FOR(ex, n, i, { body }), FLOE_SUM(ex, n, i, { return term; }) and FLOE_MAX:
-// parallel_for, reduce_sum and reduce_max with the body compiled twice (FLOE_KERNEL gives
+// FLOE_FOR(ex, n, i, { body }), FLOE_SUM(ex, n, i, { return term; }), FLOE_MAX and
+// FLOE_SUMS(ex, n, K, out, i, v, { v[0] = ...; }): parallel_for, reduce_sum, reduce_max
+// and reduce_sums with the body compiled twice (FLOE_KERNEL gives
 // the pair to the APIs that take one, splat_particles), as a
 // device lambda for the GPU and as a plain lambda for the CPU threads. nvcc
 // calls the host side of an extended __host__ __device__ lambda (FLOE_LAMBDA)
@@ -23,6 +24,14 @@
 #define FLOE_MAX(ex, n, i, ...)                                                                  \
   ((ex).on_device() ? ::floe::reduce_max((ex), (n), [=] __device__(::floe::Index i) __VA_ARGS__) \
                     : ::floe::host_max((n), [=](::floe::Index i) __VA_ARGS__))
+#define FLOE_SUMS(ex, n, K, out, i, v, ...)                                                    \
+  do {                                                                                         \
+    if ((ex).on_device())                                                                      \
+      ::floe::reduce_sums<K>((ex), (n), [=] __device__(::floe::Index i, double* v) __VA_ARGS__, \
+                             (out));                                                           \
+    else                                                                                       \
+      ::floe::host_sums<K>((n), [=](::floe::Index i, double* v) __VA_ARGS__, (out));            \
+  } while (0)
 #define FLOE_FOR(ex, n, i, ...)                                                     \
   do {                                                                              \
     if ((ex).on_device())                                                           \
@@ -34,6 +43,8 @@
 #define FLOE_KERNEL(params, ...) [=] params __VA_ARGS__, [=] params __VA_ARGS__
 #define FLOE_SUM(ex, n, i, ...) ::floe::reduce_sum((ex), (n), [=](::floe::Index i) __VA_ARGS__)
 #define FLOE_MAX(ex, n, i, ...) ::floe::reduce_max((ex), (n), [=](::floe::Index i) __VA_ARGS__)
+#define FLOE_SUMS(ex, n, K, out, i, v, ...) \
+  ::floe::reduce_sums<K>((ex), (n), [=](::floe::Index i, double* v) __VA_ARGS__, (out))
 #define FLOE_FOR(ex, n, i, ...)                                                      \
   do {                                                                               \
     if ((ex).on_device())                                                            \

@@ -28,7 +28,7 @@ MultigridSolver::Impl::Impl(const Exec& e, const GridView& view, const SolverSet
                             const Decomposition& d)
     : ex(e), v(view), settings(s), comm(d.comm), dec(d) {
   Index count = v.count();
-  for (Array<double>* a : {&r, &z, &p, &q}) {
+  for (Array<double>* a : {&r, &z, &p, &q, &ap}) {
     *a = Array<double>(ex, count);
     a->zero();
   }
@@ -101,17 +101,6 @@ MultigridSolver::Impl::Impl(const Exec& e, const GridView& view, const SolverSet
 
 namespace {
 
-double dot(const Fine& f, const double* a, const double* b) {
-  CellList own = f.own;
-  double local = FLOE_SUM(f.ex, own.size(), i, {
-        Index l = own(i);
-        return a[l] * b[l];
-      });
-  double global = 0;
-  f.dec->allreduce(&local, &global, 1, MPI_SUM);
-  return global;
-}
-
 /// Takes the mean over the unknowns out of x (the closed system's null space).
 void remove_mean(const Fine& f, double* x) {
   CellList own = f.own;
@@ -137,12 +126,16 @@ void apply_rows(const Exec& ex, const LevelSystem& all, const double* x, double*
 enum class Ghosts { kFaces, kNear, kAll };
 
 /// y = A x on the owned unknowns, x's ghost cells filled first as `ghosts` says.
-/// Across ranks the rows inside the box go while the face round travels.
+/// Across ranks the rows inside the box go while the face round travels; with
+/// `floats` it carries x as floats (x's owned values are floats already).
 void apply(const Fine& f, const LevelSystem& all, Array<double>& xa, double* y, Halo& halo,
-           Ghosts ghosts = Ghosts::kFaces) {
+           Ghosts ghosts = Ghosts::kFaces, bool floats = false) {
   const double* x = xa.data();
   if (ghosts == Ghosts::kFaces && f.dec->size > 1) {
-    halo.start_faces({xa});
+    if (floats)
+      halo.start_faces({HaloField::single(xa)});
+    else
+      halo.start_faces({xa});
     apply_rows(f.ex, all, x, y, f.inner);
     halo.finish();
     apply_rows(f.ex, all, x, y, f.edge);
@@ -253,11 +246,23 @@ LevelSystem set_up(MultigridSolver::Impl& m, const CellSystem& sys, Array<double
 
 /// CG preconditioned by the V-cycle from residual r (norm rnorm) until rnorm
 /// <= goal or max_iterations; returns the iterations taken.
+///
+/// One allreduce an iteration (Chronopoulos & Gear 1989): the product is taken
+/// of the preconditioned residual z (w = A z) instead of the direction p, and
+/// A p = s follows by the recurrence s = w + beta s, so that every dot product
+/// an iteration needs is of vectors known before it, summed in one pass and one
+/// allreduce: (r, z) for beta, (p, A p) = (z, w) + 2 beta (z, s) + beta^2
+/// (p, A p)_old (A symmetric), and the new residual's norm
+/// |r - alpha s|^2 = (r, r) - 2 alpha (r, s) + alpha^2 (s, s), so that the
+/// test needs no second sum. Textbook CG takes three (runs/bench/NOTES.md,
+/// 2026-12-25). Across ranks z goes rounded to floats, so that the product's
+/// round carries floats and every rank's A z is of the same z.
 int iterate(MultigridSolver::Impl& m, const Fine& f, const LevelSystem& all, Array<double>& P,
             Halo& halo, bool closed, double goal, double& rnorm) {
   const Exec& ex = m.ex;
   Level& L0 = m.levels[0];
-  double *x = P.data(), *rp = m.r.data(), *zp = m.z.data(), *pp = m.p.data(), *qp = m.q.data();
+  double *x = P.data(), *rp = m.r.data(), *zp = m.z.data(), *pp = m.p.data(), *wp = m.q.data(),
+         *sp = m.ap.data();
   L0.x = zp;
   L0.b = rp;
   // The V-cycle's launches are the same every iteration of this solve: on the
@@ -270,31 +275,45 @@ int iterate(MultigridSolver::Impl& m, const Fine& f, const LevelSystem& all, Arr
       vcycle_across(ex, m.levels, m.gather, m.whole, m.g, m.dec);
   };
   Replay precondition(ex, cycle, !L0.refresh);
-  double rz = 0;
+  bool floats = f.dec->size > 1;
+  CellList cells = f.own;
+  double rz_old = 0, pAp_old = 0;
   int it = 0;
   for (; rnorm > goal && it < m.settings.max_iterations; ++it) {
     precondition.run();
     if (closed) remove_mean(f, zp);
-    double rz_new = dot(f, rp, zp);
-    double beta = it == 0 ? 0.0 : rz_new / rz;
-    rz = rz_new;
-    bool first = it == 0;  // p holds nothing yet (0 * garbage may be NaN)
-    CellList cells = f.own;
+    if (floats) FLOE_FOR(ex, cells.size(), i, {
+        Index l = cells(i);
+        zp[l] = double(float(zp[l]));
+      });
+    apply(f, all, m.z, wp, halo, Ghosts::kFaces, floats);
+    bool first = it == 0;  // p and s hold nothing yet (0 * garbage may be NaN)
+    enum { kRZ, kZW, kZS, kRR, kRW, kRS, kWW, kWS, kSS, kDots };
+    double local[kDots], d[kDots];
+    FLOE_SUMS(ex, cells.size(), kDots, local, i, v, {
+      Index l = cells(i);
+      double r = rp[l], z = zp[l], w = wp[l], s = first ? 0.0 : sp[l];
+      v[kRZ] = r * z, v[kZW] = z * w, v[kZS] = z * s;
+      v[kRR] = r * r, v[kRW] = r * w, v[kRS] = r * s;
+      v[kWW] = w * w, v[kWS] = w * s, v[kSS] = s * s;
+    });
+    m.dec.allreduce(local, d, kDots, MPI_SUM);
+    double beta = first ? 0.0 : d[kRZ] / rz_old;
+    double pAp = d[kZW] + beta * (2 * d[kZS] + beta * pAp_old);
+    double alpha = d[kRZ] / pAp;
+    double rs = d[kRW] + beta * d[kRS];
+    double ss = d[kWW] + beta * (2 * d[kWS] + beta * d[kSS]);
+    rz_old = d[kRZ], pAp_old = pAp;
     FLOE_FOR(ex, cells.size(), i, {
-          Index l = cells(i);
-          pp[l] = first ? zp[l] : zp[l] + beta * pp[l];
-        });
-    apply(f, all, m.p, qp, halo);
-    double alpha = rz / dot(f, pp, qp);
-    double local = FLOE_SUM(ex, cells.size(), i, {
-          Index l = cells(i);
-          x[l] += alpha * pp[l];
-          rp[l] -= alpha * qp[l];
-          return rp[l] * rp[l];
-        });
-    double global = 0;
-    m.dec.allreduce(&local, &global, 1, MPI_SUM);
-    rnorm = std::sqrt(global);
+      Index l = cells(i);
+      pp[l] = first ? zp[l] : zp[l] + beta * pp[l];
+      sp[l] = first ? wp[l] : wp[l] + beta * sp[l];
+      x[l] += alpha * pp[l];
+      rp[l] -= alpha * sp[l];
+    });
+    // The recurrence's norm, not a sum of the new r: on the order of round-off
+    // of (r, r) apart from it, far below any tolerance the test is put to.
+    rnorm = std::sqrt(std::max(0.0, d[kRR] - alpha * (2 * rs - alpha * ss)));
   }
   return it;
 }
@@ -318,10 +337,24 @@ SolveReport MultigridSolver::solve(const CellSystem& sys, const Array<double>& r
          m.levels[0].edge_cells()};
   double *x = P.data(), *r = m.r.data(), *z = m.z.data(), *q = m.q.data();
   const double* b = rhs.data();
-  true_residual(f, all, b, P, q, r, closed, halo, Ghosts::kFaces);
+  if (sys.zero_start) {
+    CellList cells = f.own;
+    FLOE_FOR(ex, cells.size(), i, { r[cells(i)] = b[cells(i)]; });
+    if (closed) remove_mean(f, r);
+  } else {
+    true_residual(f, all, b, P, q, r, closed, halo, Ghosts::kFaces);
+  }
   FLOE_FOR(ex, v.count(), l, { z[l] = own[l] ? b[l] : 0.0; });
   if (closed) remove_mean(f, z);
-  double bnorm = std::sqrt(dot(f, z, z));
+  // |b| (projected) and |r| in one allreduce.
+  double norms[2], local[2];
+  CellList cells = f.own;
+  FLOE_SUMS(ex, cells.size(), 2, local, i, n, {
+    Index l = cells(i);
+    n[0] = z[l] * z[l], n[1] = r[l] * r[l];
+  });
+  m.dec.allreduce(local, norms, 2, MPI_SUM);
+  double bnorm = std::sqrt(norms[0]);
   SolveReport rep;
   if (bnorm == 0) {
     FLOE_FOR(ex, v.count(), l, { x[l] = own[l] ? 0.0 : x[l]; });
@@ -330,15 +363,16 @@ SolveReport MultigridSolver::solve(const CellSystem& sys, const Array<double>& r
     rep.reason = "zero right-hand side";
     return rep;
   }
-  double goal = (sys.rtol > 0 ? sys.rtol : m.settings.rtol) * bnorm, rnorm = std::sqrt(dot(f, r, r));
+  double goal = (sys.rtol > 0 ? sys.rtol : m.settings.rtol) * bnorm, rnorm = std::sqrt(norms[1]);
   rep.iterations = iterate(m, f, all, P, halo, closed, goal, rnorm);
   if (closed) remove_mean(f, x);
-  true_residual(f, all, b, P, q, r, closed, halo,
-                sys.near_ghosts ? Ghosts::kNear : Ghosts::kAll);  // as the PETSc path reports it
-  rep.residual = std::sqrt(dot(f, r, r)) / bnorm;
+  fill_solution_ghosts(sys, P, halo);
+  // CG's own residual (its recurrence's, as PETSc's KSP tests it): a true
+  // residual would want P's ghosts in doubles, a round of twice the bytes.
+  rep.residual = rnorm / bnorm;
   rep.converged = rnorm <= goal;
   rep.reason = rep.converged ? "CONVERGED_RTOL" : "DIVERGED_ITS";
-  return rep;  // apply() left P's ghost cells filled
+  return rep;
 }
 
 }  // namespace floe

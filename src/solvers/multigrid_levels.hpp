@@ -224,7 +224,7 @@ struct MultigridSolver::Impl {
   size_t gather = 0;
   multigrid::Gathered g;
   Array<int> unk;  // the unknowns, ghost cells included
-  Array<double> r, z, p, q;
+  Array<double> r, z, p, q, ap;  // CG: residual, preconditioned, direction, A z, A p
 
   Impl(const Exec& e, const GridView& view, const SolverSettings& s, const Decomposition& d);
 };

@@ -44,7 +44,7 @@ class PetscPressureSolver : public PressureSolver {
 
 void fill_solution_ghosts(const CellSystem& sys, Array<double>& P, Halo& halo) {
   if (sys.near_ghosts)
-    halo.gather_near({P});
+    halo.gather_near({HaloField::single(P)});
   else
     halo.gather({HaloField::at_centres(P)});
 }

@@ -29,8 +29,11 @@ struct CellSystem {
   double rtol = 0;  // > 0: this solve's tolerance in place of the scene's
   // P's ghost cells come back filled in the layer beside the box alone
   // (Halo::gather_near: what a sample at a particle in an owned cell reads),
-  // not in all kGhost layers.
+  // as floats, not in all kGhost layers (fill_solution_ghosts).
   bool near_ghosts = false;
+  // P is 0 on entry, ghost cells included: the first residual is rhs, with no
+  // product (nor its halo round) to take.
+  bool zero_start = false;
 };
 
 class PressureSolver {
@@ -47,7 +50,12 @@ class PressureSolver {
 };
 
 /// \brief P's ghost cells as the stages read them, in one round: the layer
-/// beside the box (sys.near_ghosts) or all kGhost layers.
+/// beside the box as floats (sys.near_ghosts: the density shift's potential,
+/// which moves particles by a hundredth of a cell a step, and a float's
+/// rounding of it by 1e-9 cells), or all kGhost layers as doubles (the
+/// pressure: its ghosts set the faces beside the box, where a float's rounding
+/// of rho g depth is a push a liquid at rest feels, 2.3e-4 m/s in
+/// TwoPhase.StackOfTwoDensitiesStaysAtRest on 2 ranks).
 void fill_solution_ghosts(const CellSystem& sys, Array<double>& P, Halo& halo);
 
 /// \brief The scene's pressure solver (`pressure.solver`) on this rank's box.
