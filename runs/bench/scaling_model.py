@@ -14,12 +14,16 @@ N = 128  # cells a side of a rank's box (4.2M particles a rank)
 COMPUTE_MS = 9.0  # a step's compute: 8.55 ms measured on one H200 at 128^3, taken as 9
 GATHER_CELLS = 8192  # pressure.gather_cells: the V-cycle's first level gathered onto every rank
 ITERATIONS = 11.8  # CG iterations a step, pressure and density solves together
-ALLREDUCES = 56  # a step's allreduces (the run summary's count)
+# A step's allreduces (the run summary's count, 64^3 dam break on 2 x 2 x 2): one an
+# iteration for CG's dots and one for the gathered level's allgather, and a few a step.
+ALLREDUCES = 29
 
 # Bytes a rank sends a step, in units of n^2 (docs/scaling.md lists each round).
-LARGE_ROUNDS = 1155  # p2g in and out, the level set, the potential, the pressure, the extrapolation
-SOLVER_PER_ITERATION = 112  # the product's face layer in doubles and the levels' rounds in floats
-SOLVER_PER_SOLVE = 100  # the once-a-solve rounds, two solves a step
+LARGE_ROUNDS = 1131  # p2g in and out, the level set, the potential, the pressure, the extrapolation
+SOLVER_PER_ITERATION = 88  # the product's face layer and the levels' rounds, in floats
+# The once-a-solve rounds: the coarse levels' marks and couplings (both solves) and
+# the first residual's face round (the pressure's: the density solve starts from 0).
+SOLVER_ONCE_A_STEP = 152
 
 # A round's cost on the GPU side, 1 KB each way, one process alone on an H200
 # (results/round_parts_triggered_NVIDIA_H200.md), and an HDR message's latency.
@@ -48,14 +52,16 @@ def levels_across(gpus):
 
 
 def rounds(d, per_level=2):
-    """A step's rounds: 5 large ones, the solves' 2 (2 + d), and 1 + 2 d an
-    iteration (the product's, and a V-cycle level's two: the residual's
-    ghosts on the way down, the prolonged correction's on the way up)."""
-    return 5 + 2 * (2 + d) + ITERATIONS * (1 + per_level * d)
+    """A step's rounds: 5 large ones, the pressure solve's 2 + d and the
+    density solve's 1 + d once a solve (it starts from 0: no first residual's
+    round), and 1 + 2 d an iteration (the product's, and a V-cycle level's two:
+    the residual's ghosts on the way down, the prolonged correction's on the
+    way up)."""
+    return 5 + (2 + d) + (1 + d) + ITERATIONS * (1 + per_level * d)
 
 
 def step_bytes():
-    return (LARGE_ROUNDS + SOLVER_PER_ITERATION * ITERATIONS + 2 * SOLVER_PER_SOLVE) * N * N
+    return (LARGE_ROUNDS + SOLVER_PER_ITERATION * ITERATIONS + SOLVER_ONCE_A_STEP) * N * N
 
 
 def communication_ms(link, d, overlap_large=False, per_level=2):

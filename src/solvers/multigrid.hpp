@@ -1,7 +1,8 @@
 // The pressure solver that stays where the grid is (device memory on cuda):
 // conjugate gradients preconditioned by one geometric multigrid V-cycle
 // (McAdams, Sifakis & Teran 2010), matrix-free on the rank's box. CG spans the
-// ranks through the grid's halo and an allreduce per dot product. The V-cycle
+// ranks through the grid's halo and one allreduce an iteration (Chronopoulos &
+// Gear's recurrences: every dot product of an iteration summed at once). The V-cycle
 // spans the ranks too: each level on the ranks' boxes is smoothed box by box
 // with its ghost layer held (block Jacobi between the boxes, red-black
 // Gauss-Seidel inside), the layer exchanged twice a cycle, and the first coarse
