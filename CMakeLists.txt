@@ -138,7 +138,7 @@ set(FLOE_HOST_SOURCES
 # at run time ("cuda launch from a host-only file"): stop here instead. Every
 # macro and function of src/backend/ that launches one (tests/layout checks
 # that the list is whole).
-set(FLOE_LAUNCHES "parallel_for\\(|stepped_for\\(|sum_by_key<|detail::reduce\\(|reduce_sum\\(|reduce_max\\(|FLOE_LAMBDA|FLOE_KERNEL\\(|FLOE_FOR\\(|FLOE_SUM\\(|FLOE_MAX\\(")
+set(FLOE_LAUNCHES "parallel_for\\(|stepped_for\\(|sum_by_key<|detail::reduce\\(|reduce_sum\\(|reduce_max\\(|reduce_sums<|FLOE_SUMS\\(|FLOE_LAMBDA|FLOE_KERNEL\\(|FLOE_FOR\\(|FLOE_SUM\\(|FLOE_MAX\\(")
 foreach(_src ${FLOE_HOST_SOURCES} src/main.cpp)
   file(READ ${_src} _text)
   string(REGEX MATCH "${FLOE_LAUNCHES}" _launch "${_text}")
