@@ -120,18 +120,13 @@ void apply_rows(const Exec& ex, const LevelSystem& all, const double* x, double*
   });
 }
 
-/// Which of x's ghost cells a product fills first: the face layer A reads,
-/// the layer beside the box with its edges and corners (what the stages read
-/// of the density solve's potential), or all kGhost layers (the pressure).
-enum class Ghosts { kFaces, kNear, kAll };
-
-/// y = A x on the owned unknowns, x's ghost cells filled first as `ghosts` says.
+/// y = A x on the owned unknowns, x's face layer of ghost cells filled first.
 /// Across ranks the rows inside the box go while the face round travels; with
 /// `floats` it carries x as floats (x's owned values are floats already).
 void apply(const Fine& f, const LevelSystem& all, Array<double>& xa, double* y, Halo& halo,
-           Ghosts ghosts = Ghosts::kFaces, bool floats = false) {
+           bool floats = false) {
   const double* x = xa.data();
-  if (ghosts == Ghosts::kFaces && f.dec->size > 1) {
+  if (f.dec->size > 1) {
     if (floats)
       halo.start_faces({HaloField::single(xa)});
     else
@@ -141,21 +136,15 @@ void apply(const Fine& f, const LevelSystem& all, Array<double>& xa, double* y, 
     apply_rows(f.ex, all, x, y, f.edge);
     return;
   }
-  if (ghosts == Ghosts::kAll)
-    halo.gather({HaloField::at_centres(xa)});
-  else if (ghosts == Ghosts::kNear)
-    halo.gather_near({xa});
-  else
-    halo.gather_faces({xa});
+  halo.gather_faces({xa});
   apply_rows(f.ex, all, x, y, f.own);
 }
 
 /// r = b - A x on the owned unknowns (q is scratch), without the null space
 /// of the closed box (A's columns sum to zero there, so this projects b).
-/// `ghosts` as apply's (the solve's last leaves what the stages read).
 void true_residual(const Fine& f, const LevelSystem& all, const double* b, Array<double>& x,
-                   double* q, double* r, bool closed, Halo& halo, Ghosts ghosts) {
-  apply(f, all, x, q, halo, ghosts);
+                   double* q, double* r, bool closed, Halo& halo) {
+  apply(f, all, x, q, halo);
   CellList own = f.own;
   FLOE_FOR(f.ex, own.size(), i, {
         Index l = own(i);
@@ -286,7 +275,7 @@ int iterate(MultigridSolver::Impl& m, const Fine& f, const LevelSystem& all, Arr
         Index l = cells(i);
         zp[l] = double(float(zp[l]));
       });
-    apply(f, all, m.z, wp, halo, Ghosts::kFaces, floats);
+    apply(f, all, m.z, wp, halo, floats);
     bool first = it == 0;  // p and s hold nothing yet (0 * garbage may be NaN)
     enum { kRZ, kZW, kZS, kRR, kRW, kRS, kWW, kWS, kSS, kDots };
     double local[kDots], d[kDots];
@@ -342,7 +331,7 @@ SolveReport MultigridSolver::solve(const CellSystem& sys, const Array<double>& r
     FLOE_FOR(ex, cells.size(), i, { r[cells(i)] = b[cells(i)]; });
     if (closed) remove_mean(f, r);
   } else {
-    true_residual(f, all, b, P, q, r, closed, halo, Ghosts::kFaces);
+    true_residual(f, all, b, P, q, r, closed, halo);
   }
   FLOE_FOR(ex, v.count(), l, { z[l] = own[l] ? b[l] : 0.0; });
   if (closed) remove_mean(f, z);
