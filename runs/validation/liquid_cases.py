@@ -21,10 +21,9 @@ class Sloshing(Case):
     note = ("A quasi-2-D tank (2 cells thick between free-slip walls), the surface started as "
             "d + A cos(pi x / L) with A/d = 0.08, read at the left wall from a column of probes "
             "(the height: h times the fractions, each capped at 1). The frequency from the zero "
-            "crossings over three periods; the 32-cell run's 0.0 % is closer than its grid "
-            "deserves (the 64-cell run's 0.7 % is the honest size of the error), so no order is "
-            "read from it. Linear theory has no damping; floe's run at 16 and 32 cells loses "
-            "amplitude at 0.04 1/s, at 64 none measurable.")
+            "crossings over three periods. Linear theory has no damping; floe's runs lose "
+            "amplitude at 0.07, 0.06 and 0.02 1/s at 16, 32 and 64 cells (the decay rates of "
+            "the three runs above).")
     def h(self, n):
         return self.L / n
 
@@ -173,8 +172,8 @@ class Torricelli(Case):
     note = ("A quasi-2-D tank drains through a slot 0.05 m high in its 0.04 m wall; the jet "
             "speed is read by a probe half a slot past the wall at the slot's middle, the level "
             "by a column of probes inside the tank, from 0.15 s (the jet formed) to 0.5 s. A "
-            "real orifice's velocity coefficient is 0.97-0.99; floe reaches 1.01 at 320 cells "
-            "per metre (16 across the slot), 0.84 with 4 across it.")
+            "real orifice's velocity coefficient is 0.97-0.99; floe reaches 0.99 at 320 cells "
+            "per metre (16 across the slot), 0.83 with 4 across it.")
     def h(self, n):
         return 1.0 / n
 

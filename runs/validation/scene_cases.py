@@ -227,7 +227,9 @@ def cases(v):
                 "crest-to-trough height of the level, from a column of probes 1.2 m down the "
                 "flume, between 2.5 and 4.5 s: after the waves arrive, before the far wall's "
                 "reflection returns. Linear theory gives H / S = 1.015 here (kd = 1.04, "
-                "H/L = 0.017); floe's H/S is 1.010 at 80 cells per metre and 1.068 at 160.")
+                "H/L = 0.017); floe's H/S is 1.036 at 80 cells per metre and 1.075 at 160, a "
+                "height that round-off alone has moved by 1 % at 160 (runs/bench/NOTES.md, "
+                "2026-12-25).")
 
         def h(self, n):
             return 1.0 / n
