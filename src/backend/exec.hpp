@@ -155,26 +155,37 @@ double host_sum(Index n, F f) {
   return v;
 }
 
-/// \brief The CPU backend's sums of reduce_sums: each thread's sums, added in
-/// thread order (the same result at a given thread count).
+/// \brief The CPU backend's keyed sums (sum_by_key's, and reduce_sums' with one
+/// key): out[key(i) * K + k] += the k-th value f(i, v) fills (a negative key
+/// skips i), each thread's sums added in thread order (the same result at a
+/// given thread count); one thread where `parallel` is off.
+template <int K, class Key, class F>
+void host_sums_by_key(Index n, int keys, Key key, F f, double* out, bool parallel) {
+  Index width = Index(keys) * K;
+  std::vector<double> part;
+#pragma omp parallel if (parallel)
+  {
+#pragma omp single
+    part.assign(width * omp_get_num_threads(), 0.0);
+    double* mine = part.data() + width * omp_get_thread_num();
+#pragma omp for schedule(static)
+    for (Index i = 0; i < n; ++i) {
+      int b = key(i);
+      if (b < 0) continue;
+      double v[K];
+      f(i, v);
+      for (int k = 0; k < K; ++k) mine[Index(b) * K + k] += v[k];
+    }
+  }
+  for (Index t = 0; t < Index(part.size()); t += width)
+    for (Index j = 0; j < width; ++j) out[j] += part[t + j];
+}
+
+/// \brief The CPU backend's sums of reduce_sums.
 template <int K, class F>
 void host_sums(Index n, F f, double* out) {
   for (int k = 0; k < K; ++k) out[k] = 0.0;
-  std::vector<double> part;
-#pragma omp parallel if (n >= kParallelFrom)
-  {
-#pragma omp single
-    part.assign(Index(K) * omp_get_num_threads(), 0.0);
-    double* mine = part.data() + Index(K) * omp_get_thread_num();
-#pragma omp for schedule(static)
-    for (Index i = 0; i < n; ++i) {
-      double t[K];
-      f(i, t);
-      for (int k = 0; k < K; ++k) mine[k] += t[k];
-    }
-  }
-  for (size_t t = 0; t < part.size(); t += K)
-    for (int k = 0; k < K; ++k) out[k] += part[t + k];
+  host_sums_by_key<K>(n, 1, [](Index) { return 0; }, f, out, n >= kParallelFrom);
 }
 
 /// \brief The CPU backend's max of reduce_max (-1e300 when n == 0).
@@ -378,24 +389,7 @@ void sum_by_key(const Exec& ex, Index n, int keys, Key key, F f, double* out) {
         });
     return;
   }
-  Index width = Index(keys) * K;
-  std::vector<double> part;
-#pragma omp parallel
-  {
-#pragma omp single
-    part.assign(width * omp_get_num_threads(), 0.0);
-    double* mine = part.data() + width * omp_get_thread_num();
-#pragma omp for schedule(static)
-    for (Index i = 0; i < n; ++i) {
-      int b = key(i);
-      if (b < 0) continue;
-      double v[K];
-      f(i, v);
-      for (int k = 0; k < K; ++k) mine[Index(b) * K + k] += v[k];
-    }
-  }
-  for (Index t = 0; t < Index(part.size()); t += width)
-    for (Index j = 0; j < width; ++j) out[j] += part[t + j];
+  host_sums_by_key<K>(n, keys, key, f, out, true);
 }
 
 }  // namespace floe

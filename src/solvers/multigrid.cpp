@@ -326,8 +326,8 @@ SolveReport MultigridSolver::solve(const CellSystem& sys, const Array<double>& r
          m.levels[0].edge_cells()};
   double *x = P.data(), *r = m.r.data(), *z = m.z.data(), *q = m.q.data();
   const double* b = rhs.data();
+  CellList cells = f.own;
   if (sys.zero_start) {
-    CellList cells = f.own;
     FLOE_FOR(ex, cells.size(), i, { r[cells(i)] = b[cells(i)]; });
     if (closed) remove_mean(f, r);
   } else {
@@ -337,7 +337,6 @@ SolveReport MultigridSolver::solve(const CellSystem& sys, const Array<double>& r
   if (closed) remove_mean(f, z);
   // |b| (projected) and |r| in one allreduce.
   double norms[2], local[2];
-  CellList cells = f.own;
   FLOE_SUMS(ex, cells.size(), 2, local, i, n, {
     Index l = cells(i);
     n[0] = z[l] * z[l], n[1] = r[l] * r[l];

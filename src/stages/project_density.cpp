@@ -117,8 +117,10 @@ void project_density_by(Simulation& sim, double share, double rtol) {
   g.potential.zero();  // from 0 every step: nothing carries over to a restart
   // The shift is sampled at the particles, all in owned cells (migrated at
   // the step's start): Q's ghosts beside the box are all it reads.
-  SolveReport r = sim.pressure->solve({&g.cell, &g.weight[0], &op, closed, rtol, true, true},
-                                      g.rhs, g.potential, sim.halo);
+  CellSystem sys{&g.cell, &g.weight[0], &op, closed, rtol};
+  sys.near_ghosts = true;
+  sys.zero_start = true;
+  SolveReport r = sim.pressure->solve(sys, g.rhs, g.potential, sim.halo);
   sim.report.density_iterations = r.iterations;
   // Unlike the pressure's, this solve is a correction the step can do
   // without: where it fails the particles stay where they are.
