@@ -233,30 +233,51 @@ TEST(Pressure, ATurningColumnKeepsItsSpinToItsSurfaceWithThePressurePredicted) {
 
 namespace {
 
-/// A ball of water turning once a second about y, alone in zero gravity, pure
-/// FLIP without the density projection at a sixteenth of the CFL number, ten
-/// steps: its angular momentum about the particles' centre over its first.
-double ball_spin_kept(const std::vector<std::string>& sets) {
+/// The particles' angular momentum about y through their centre, over all
+/// ranks; with `affine` (APIC) the affine part each particle splats too
+/// (Jiang et al. 2015: the sum over its faces of w (x_i - x_p) x e_a (c_a .
+/// (x_i - x_p)), D_a c_a x e_a, with D_a's diagonal f (1 - f) h^2 for the
+/// trilinear weights at its offsets f on face grid a).
+double momentum_about_y(floe::Simulation& sim, bool affine) {
+  floe::HostParticles hp = floe::to_host(sim.particles);
+  double m[4] = {0, 0, 0, double(hp.x.size())}, c[4];
+  for (const floe::Vec3f& q : hp.x) m[0] += q.x, m[1] += q.y, m[2] += q.z;
+  MPI_Allreduce(m, c, 4, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
+  const double h = sim.grid.view.h;
+  auto spread = [&](double x, double offset) {  // f (1 - f) h^2
+    double g = x / h - offset, f = g - std::floor(g);
+    return f * (1 - f) * h * h;
+  };
+  double l = 0, all = 0;
+  for (size_t p = 0; p < hp.x.size(); ++p) {
+    const floe::Vec3f& q = hp.x[p];
+    l += (q.z - c[2] / c[3]) * hp.v[p].x - (q.x - c[0] / c[3]) * hp.v[p].z;
+    if (affine) l += spread(q.z, 0.5) * hp.c[0][p].z - spread(q.x, 0.5) * hp.c[2][p].x;
+  }
+  MPI_Allreduce(&l, &all, 1, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
+  return all;
+}
+
+/// A ball of water of radius 0.2 m turning once a second about y, alone in
+/// zero gravity, ten steps with `sets`: its angular momentum over its first.
+double ball_spin_kept(double side, const std::vector<std::string>& sets) {
+  char ball[96];
+  std::snprintf(ball, sizeof ball, "shape: sphere, center: [%g, %g, %g], radius: 0.2", side / 2,
+                side / 2, side / 2);
+  floe::Scene s = turning_water(side, ball, 1, sets);
+  floe::test::Stepped run(s);
+  bool affine = run.sim.particles.columns.affine;
+  double before = momentum_about_y(run.sim, affine);
+  for (int step = 0; step < 10; ++step) run.step_cfl(10.0);
+  return momentum_about_y(run.sim, affine) / before;
+}
+
+/// Pure FLIP without the density projection at a sixteenth of the CFL number.
+double flip_ball_spin_kept(const std::vector<std::string>& sets) {
   std::vector<std::string> all = {"flip.transfer=flip", "flip.ratio=1", "flip.density_projection=0",
                                   "time.cfl=0.0625"};
   all.insert(all.end(), sets.begin(), sets.end());
-  floe::Scene s = turning_water(2, "shape: sphere, center: [1, 1, 1], radius: 0.2", 1, all);
-  floe::test::Stepped run(s);
-  floe::Simulation& sim = run.sim;
-  auto momentum = [&] {
-    std::vector<floe::Vec3f> x = sim.particles.x.to_host(), v = sim.particles.v.to_host();
-    double m[4] = {0, 0, 0, double(x.size())}, c[4];
-    for (const floe::Vec3f& q : x) m[0] += q.x, m[1] += q.y, m[2] += q.z;
-    MPI_Allreduce(m, c, 4, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
-    double l = 0, all_l = 0;
-    for (size_t p = 0; p < x.size(); ++p)
-      l += (x[p].z - c[2] / c[3]) * v[p].x - (x[p].x - c[0] / c[3]) * v[p].z;
-    MPI_Allreduce(&l, &all_l, 1, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
-    return all_l;
-  };
-  double before = momentum();
-  for (int step = 0; step < 10; ++step) run.step_cfl(1.0);
-  return momentum() / before;
+  return ball_spin_kept(2, all);
 }
 
 }  // namespace
@@ -268,12 +289,32 @@ TEST(Pressure, ATurningBallKeepsItsSpinAtSmallStepsWithTheIncrementConsistent) {
   // the projection by the extrapolation) takes 0.1-1 % a step whatever dt
   // (measured 2.2 % in ten steps); taken as the increment extrapolated, the
   // spin is kept (measured 0.9998).
-  double off = ball_spin_kept({});
-  double on = ball_spin_kept({"flip.consistent_increment=true"});
+  double off = flip_ball_spin_kept({});
+  double on = flip_ball_spin_kept({"flip.consistent_increment=true"});
   EXPECT_LT(off, 0.99) << "the surface's increment no longer loses spin: is this test still needed?";
   EXPECT_NEAR(on, 1.0, 2e-3);
   std::printf("a turning ball, ten small steps: L kept %.5f, %.5f with the increment consistent\n",
               off, on);
+}
+
+TEST(Pressure, ApicKeepsATurningBallsAngularMomentumThroughTheStep) {
+  FLOE_REQUIRE_BACKEND();
+  // APIC's p2g and g2p keep angular momentum, the pressure's push is central,
+  // the faces the particles reached keep their momentum and the move along
+  // the new velocity leaves x x v as it was: without the density projection
+  // nothing in the step changes the ball's L but round-off. RK2's move took
+  // (w dt)^2 / 2 a step (1.2 % at this CFL number) and the extrapolation's
+  // overwrite of the faces beside the surface 0.1-0.8 % more. Asked: under a
+  // tenth of one step's RK2 loss in the ten steps.
+  // At the default CFL number, a quarter turn: the rim reaches 0.27 m from the
+  // axis, clear of the 1 m box's walls.
+  double kept = ball_spin_kept(1, {"flip.transfer=apic", "flip.density_projection=0"});
+  EXPECT_NEAR(kept, 1.0, 1e-3);
+  // The density projection's shift moves positions, not velocities: x x v
+  // changes by d x v (not asserted: what it gives is the shift's).
+  double shifted = ball_spin_kept(1, {"flip.transfer=apic"});
+  std::printf("a turning ball with APIC, ten steps at CFL 1: L kept %.6f, %.6f with the density "
+              "projection\n", kept, shifted);
 }
 
 TEST(Pressure, AFailingSolveIsRetriedWithSmallerStepsThenReported) {

@@ -24,6 +24,9 @@ void g2p_advect(Simulation& sim, double dt) {
   double a = sim.scene.flip.ratio;
   const bool apic = sim.particles.columns.affine;
   double g0 = sim.scene.gravity[0], g1 = sim.scene.gravity[1], g2 = sim.scene.gravity[2];
+  // APIC: where the density projection moved the free particles this step,
+  // each one's shift is in its velocity (project_density).
+  const bool shifted = apic && sim.report.density_shifted;
   FLOE_FOR(sim.exec, sim.particles.size(), p, {
     bool air = mt.air[P.material[p]] != 0;
     ConstFaceFields f = air ? ua : u;
@@ -37,6 +40,15 @@ void g2p_advect(Simulation& sim, double dt) {
       // APIC: the grid's velocity and its gradient (no FLIP increment).
       double grad[3][3];
       sample_velocity_affine(v, f, q[0], q[1], q[2], un, grad);
+      // The density projection moves positions, not velocities: a shifted
+      // particle takes the velocity of the place p2g splatted it from, u - C d
+      // (the grid's, less its gradient along the shift d), so g2p gives back
+      // the grid's momentum and angular momentum as p2g took them. Read where
+      // it lands, a turning ball lost twice as much (4.5 % of L in a turn at
+      // 64 cells, against 2.4 %: runs/bench/NOTES.md, 2026-12-25).
+      if (shifted && P.body[p] < 0)
+        for (int c = 0; c < 3; ++c)
+          un[c] -= grad[c][0] * vp[0] + grad[c][1] * vp[1] + grad[c][2] * vp[2];
       for (int c = 0; c < 3; ++c) {
         out[c] = float(un[c] - lift * grav[c]);
         P.c[c][p] = Vec3f{float(grad[c][0]), float(grad[c][1]), float(grad[c][2])};
@@ -48,12 +60,17 @@ void g2p_advect(Simulation& sim, double dt) {
     P.v[p] = Vec3f{out[0], out[1], out[2]};
     if (P.x0) P.x0[p] = P.x[p];  // start of the step: the shape-matching velocity (Eq. 16) needs it
     double k2[3], mid[3];
-    if (P.body[p] >= 0) {
+    if (P.body[p] >= 0 || apic) {
       // Eq. 12: a solid particle predicts x0 + u_p dt with its own velocity,
       // so shape matching (Eqs. 15-16) moves the body without changing its
-      // momentum: the goals are centred on its centre of mass.
+      // momentum: the goals are centred on its centre of mass. APIC moves the
+      // free liquid so too (Jiang et al. 2015: x + dt v with the new v): a
+      // move along v leaves x x v as it was, so with APIC's transfers and the
+      // pressure's push (central) a turning liquid keeps its spin. RK2's
+      // midpoint bent each path by (w dt)^2 / 2 that nothing turned the
+      // velocity by: 12.7 % of a turning ball's L in a turn at 64 cells.
       for (int c = 0; c < 3; ++c) k2[c] = out[c];
-    } else {  // RK2 through the grid velocity; its first stage is un
+    } else {  // FLIP: RK2 through the grid velocity; its first stage is un
       for (int c = 0; c < 3; ++c) mid[c] = q[c] + 0.5 * dt * un[c];
       sample_velocity(v, f, mid[0], mid[1], mid[2], k2);
     }

@@ -48,8 +48,10 @@ void shift_faces(const Exec& ex, MacGrid& g, const std::array<Array<double>, 3>&
 }
 
 /// Moves the particles outside bodies by the shift on the faces (in weight);
-/// bodies keep the positions shape matching gives them.
-void shift_particles(Simulation& sim) {
+/// bodies keep the positions shape matching gives them. With `shift_in_v`
+/// (APIC, in a step: p2g has taken the velocities and g2p overwrites them)
+/// each moved particle's shift is left in its velocity for g2p.
+void shift_particles(Simulation& sim, bool shift_in_v) {
   GridView v = sim.grid.view;
   ConstFaceFields d{{sim.grid.weight[0].data(), sim.grid.weight[1].data(),
                      sim.grid.weight[2].data()}};
@@ -61,7 +63,9 @@ void shift_particles(Simulation& sim) {
     sample_velocity(v, d, q[0], q[1], q[2], moved);
     for (int c = 0; c < 3; ++c) q[c] += moved[c];
     box.keep(q, true);
-    P.x[p] = Vec3f{float(q[0]), float(q[1]), float(q[2])};
+    Vec3f x{float(q[0]), float(q[1]), float(q[2])};
+    if (shift_in_v) P.v[p] = Vec3f{x.x - P.x[p].x, x.y - P.x[p].y, x.z - P.x[p].z};
+    P.x[p] = x;
   });
 }
 
@@ -75,11 +79,12 @@ void project_density(Simulation& sim, double) {
   // that asks more of the pressure (pressure.rtol below 1e-6) asks as much
   // more of this solve.
   project_density_by(sim, sim.scene.flip.density_projection,
-                     std::min(1e-3, 1e3 * sim.scene.pressure.rtol));
+                     std::min(1e-3, 1e3 * sim.scene.pressure.rtol), true);
 }
 
-void project_density_by(Simulation& sim, double share, double rtol) {
+void project_density_by(Simulation& sim, double share, double rtol, bool in_step) {
   MacGrid& g = sim.grid;
+  sim.report.density_shifted = false;
   // The implicit density projection (Kugelstadt et al. 2021): with the
   // projection's own operator A (its faces' coefficients, its free surface),
   // A Q = s h (f - 1) in the liquid's cells off their rest fraction 1 (FLIP
@@ -133,7 +138,9 @@ void project_density_by(Simulation& sim, double share, double rtol) {
     return;
   }
   shift_faces(sim.exec, g, coef, closed);
-  shift_particles(sim);
+  bool shift_in_v = in_step && sim.particles.columns.affine;
+  shift_particles(sim, shift_in_v);
+  sim.report.density_shifted = shift_in_v;
   build_level_set(sim, 0.0);
 }
 

@@ -60,11 +60,14 @@ void project_pressure(Simulation& sim, double dt);
 void project_density(Simulation& sim, double dt);
 /// \brief project_density with the share and the solve's tolerance given (0:
 /// the scene's; the seeding's settling takes share 1 at the scene's tolerance).
-void project_density_by(Simulation& sim, double share, double rtol);
+/// `in_step`: between p2g and g2p, where APIC's g2p reads each particle's shift
+/// from its velocity (the settling keeps the seeded velocities).
+void project_density_by(Simulation& sim, double share, double rtol, bool in_step = false);
 /// \brief Extends the velocity a few cells past the liquid, into air and walls.
 void extrapolate_velocity(Simulation& sim, double dt);
-/// \brief MAC faces → particles, PIC/FLIP blend (Eq. 3), then the move through
-/// the grid velocity, RK2 (Alg. 1 line 1, Eq. 12), kept in the domain.
+/// \brief MAC faces → particles, PIC/FLIP blend (Eq. 3) or APIC, then the move
+/// (Alg. 1 line 1, Eq. 12), kept in the domain: FLIP's free liquid by RK2
+/// through the grid velocity, APIC's and the bodies' by their own new velocity.
 void g2p_advect(Simulation& sim, double dt);
 
 /// \brief Shape matching of every body: sums, one allreduce, R and goals, then

@@ -28,6 +28,7 @@ struct StepReport {
   bool pressure_converged = true;
   int density_iterations = 0;  // the density projection's solve (0 without it)
   long long density_failures = 0;  // its solves that did not converge, so far
+  bool density_shifted = false;    // it moved the particles this step (APIC's g2p reads it)
   Index migrated = 0;
   long long melted = 0;        // particles melted so far (Sec. 5.3)
   long long released = 0;      // immiscible particles released so far (Sec. 6, Alg. 2)
