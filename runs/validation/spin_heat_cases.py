@@ -90,16 +90,23 @@ class LiquidSpin(Case):
             "3 x 1 x 3 m box, alone. Without surface tension the spin flattens it (its poles "
             "fall in, its equator flies out) into a disc under 2 cells thick by 0.5 s at 64 "
             "cells, which reaches 1.0-1.15 m from the axis in the turn, short of the walls (a 2 m "
-            "box's were reached at 0.9 s). Most of the loss comes as it flattens, in the first "
-            "0.4 s; with the defaults L then rises again by 0.03 of the start's after 0.7 s, "
-            "which nothing acts to give. FLIP's increment on the air faces beside the liquid "
-            "(flip.consistent_increment) and the step's split (flip.predict_pressure) each take "
-            "a share; with both, pure FLIP and no density projection the ball keeps 0.910 at "
-            "the default CFL number, 0.960 at half of it and 0.985 at a quarter (64 cells), "
-            "while a column turning rigidly (a steady flow, its free surface a circle) keeps "
-            "0.996 over 12 steps at CFL 2 so: what is left is a time error of the flattening "
-            "flow, first order in dt, not traced further (runs/bench/NOTES.md, 2026-12-24). "
-            "Far from conserved at these grids with the defaults: this case does not pass 5 %.")
+            "box's were reached at 0.9 s). Where it goes, stage by stage over the turn (the "
+            "particles' L with APIC's affine part, which the frames read here do not carry): "
+            "APIC's p2g and g2p and the pressure's push keep it; APIC moves the free liquid by "
+            "its own new velocity (x + dt v, which leaves x x v as it was; RK2's midpoint took "
+            "12.9 % at 64 cells); the extrapolation's overwrite of the air faces beside the "
+            "surface takes 2.7 / 1.1 % at 64 / 128 cells and the density projection's shift "
+            "(positions, not velocities: x x v changes by d x v) 2.6 / 1.4 %. Keeping those "
+            "faces' own velocity kept the ball's L to 0.9999 without the density projection, "
+            "but let the particles over a column at rest move (0.16 m/s after 8 s against "
+            "0.007), and with RK2 beside the walls set it off. The defaults' FLIP moves the "
+            "free liquid by RK2 through the grid's velocity, whose midpoint bends each path by "
+            "(w dt)^2 / 2 that nothing turns the velocity by (12 % of L in the turn at 64 "
+            "cells); moved by its own velocity, the mesh gap and the coarse dam breaks came "
+            "further from theory, and APIC for every scene puts the sloshing wave at 32 cells "
+            "(1.3 against 0.5 %) and the dam break's front at 4 and 8 cells (29.7 / 4.0 against "
+            "16.7 / 1.7 %) further too (runs/bench/NOTES.md, 2026-12-25). With the defaults "
+            "this case does not pass 5 %; with APIC it does.")
 
     def h(self, n):
         return 2.0 / n

@@ -10,6 +10,27 @@
 
 namespace floe {
 
+namespace {
+/// True where a wall, a box or a mesh lies within about a cell of p: a solid
+/// cell in the 3 x 3 x 3 block about its cell, or the meshes' distance under
+/// 1.5 h there.
+FLOE_HD inline bool near_solid(const GridView& v, const int* solid, const ColliderField& mesh,
+                               const double p[3]) {
+  int c[3];
+  for (int a = 0; a < 3; ++a) {
+    int lo = v.lo[a] - kGhost + 1, hi = v.lo[a] - kGhost + v.ex[a] - 2;
+    c[a] = int(floor(p[a] / v.h));
+    c[a] = c[a] < lo ? lo : (c[a] > hi ? hi : c[a]);
+  }
+  for (int dk = -1; dk <= 1; ++dk)
+    for (int dj = -1; dj <= 1; ++dj)
+      for (int di = -1; di <= 1; ++di)
+        if (solid[v.idx(c[0] + di, c[1] + dj, c[2] + dk)]) return true;
+  double grad[3];
+  return mesh.phi && mesh.at(p, grad) < 1.5 * v.h;
+}
+}  // namespace
+
 void g2p_advect(Simulation& sim, double dt) {
   MacGrid& g = sim.grid;
   GridView v = g.view;
@@ -27,6 +48,7 @@ void g2p_advect(Simulation& sim, double dt) {
   // APIC: where the density projection moved the free particles this step,
   // each one's shift is in its velocity (project_density).
   const bool shifted = apic && sim.report.density_shifted;
+  const int* solid = g.solid.data();
   FLOE_FOR(sim.exec, sim.particles.size(), p, {
     bool air = mt.air[P.material[p]] != 0;
     ConstFaceFields f = air ? ua : u;
@@ -60,15 +82,22 @@ void g2p_advect(Simulation& sim, double dt) {
     P.v[p] = Vec3f{out[0], out[1], out[2]};
     if (P.x0) P.x0[p] = P.x[p];  // start of the step: the shape-matching velocity (Eq. 16) needs it
     double k2[3], mid[3];
-    if (P.body[p] >= 0 || apic) {
+    if (P.body[p] >= 0 || (apic && !near_solid(v, solid, box.col, q))) {
       // Eq. 12: a solid particle predicts x0 + u_p dt with its own velocity,
       // so shape matching (Eqs. 15-16) moves the body without changing its
       // momentum: the goals are centred on its centre of mass. APIC moves the
       // free liquid so too (Jiang et al. 2015: x + dt v with the new v): a
-      // move along v leaves x x v as it was, so with APIC's transfers and the
-      // pressure's push (central) a turning liquid keeps its spin. RK2's
-      // midpoint bent each path by (w dt)^2 / 2 that nothing turned the
-      // velocity by: 12.7 % of a turning ball's L in a turn at 64 cells.
+      // move along v leaves x x v as it was, as APIC's transfers and the
+      // pressure's push (central) leave the angular momentum. RK2's midpoint
+      // bent each path by (w dt)^2 / 2 that nothing turned the velocity by:
+      // 12.7 % of a turning ball's L in a turn at 64 cells.
+      // Within about a cell of a wall, a box or a mesh, APIC's liquid moves by
+      // RK2 as FLIP's: there the wall's push turns the flow (the liquid's
+      // angular momentum is not its own to keep) and RK2 follows the curved
+      // path along it. Moved by its own velocity there too, the liquid crossed
+      // a gap a mesh narrows 3.6 % too fast at 16 cells (0.0 % so; the dam
+      // break's front 28.2 / 2.4 / 4.4 % off at 4 / 8 / 16 cells against
+      // 29.7 / 4.0 / 4.7 so; runs/bench/NOTES.md, 2026-12-25).
       for (int c = 0; c < 3; ++c) k2[c] = out[c];
     } else {  // FLIP: RK2 through the grid velocity; its first stage is un
       for (int c = 0; c < 3; ++c) mid[c] = q[c] + 0.5 * dt * un[c];

@@ -174,30 +174,10 @@ void hold_liquid(Simulation& sim, double dt) {
   }
 }
 
-// The marks subtract_gradient gives the faces under APIC before it sets them
-// to 1 (a value) or 0 (to be extrapolated).
-constexpr int kPushed = 1;  // beside a liquid cell: the pressure acted on it
-constexpr int kHeld = 2;    // a wall's or a shut face: its velocity is set
-constexpr int kNear = 3;    // between air cells beside the liquid, particles reached it
-constexpr int kFar = 4;     // the same away from the liquid's cells: no pressure reaches it
-
 /// u -= grad P on faces next to liquid; marks which faces now hold a value.
 /// With `walls_kept` (bodies: hold_liquid has set every wall face) the wall
 /// faces keep what they hold.
-///
-/// APIC (`affine`): every face the particles reached keeps the momentum
-/// they gave it, so the step changes the grid's angular momentum only by the
-/// pressure's push (which is central: each cell's pressure pushes its six faces
-/// out alike). A face between two air cells feels no pressure (both sides' are
-/// 0); away from the liquid's cells it keeps its velocity as it is, and beside
-/// them (where the particles above a surface are the liquid's) it takes the
-/// push of the liquid's faces next to it too, their mean: overwriting those
-/// faces with the extrapolated velocity took a turning ball's spin (2.7 % of
-/// it in a turn at 64 cells) and keeping them without the push let the
-/// particles over a column at rest fall freely onto it. FLIP keeps the
-/// overwrite, which its tests and scenes were tuned with (its increment's base
-/// is flip.consistent_increment's).
-void subtract_gradient(const Exec& ex, MacGrid& g, bool affine, bool walls_kept) {
+void subtract_gradient(const Exec& ex, MacGrid& g, bool keep_air_faces, bool walls_kept) {
   GridView v = g.view;
   const int* cell = g.cell.data();
   const int* body = g.body.size() > 0 ? g.body.data() : nullptr;
@@ -208,51 +188,29 @@ void subtract_gradient(const Exec& ex, MacGrid& g, bool affine, bool walls_kept)
     double* u = g.u[a].data();
     const double* coef = g.coef[a].data();
     int* valid = g.valid[a].data();
-    // APIC: the velocity before the push, in weight (free after the solve).
-    double* before = affine ? g.weight[a].data() : nullptr;
     const double* wall = g.wall_u[a].size() > 0 ? g.wall_u[a].data() : nullptr;
     // A face a mesh closes between two open cells is a wall's: no pressure
     // acts across it (the operator weighs it 0), so it takes the obstacle's
     // velocity, not what gravity and an unbalanced gradient would give it.
     const double* shut = g.open[a].size() > 0 ? g.open[a].data() : nullptr;
+    // APIC: a face between two air cells feels no pressure (both sides' are
+    // 0), so where particles gave it a velocity (valid 1 from p2g) it keeps
+    // that one and only the faces no particle reached are extrapolated.
+    // Overwriting them from the projected faces took a turning body's spin
+    // (10 % in 20 steps at 32 cells); FLIP keeps the overwrite, which its
+    // tests and scenes were tuned with. Not beside a fluid's own cells: there
+    // the particles above the surface are the liquid's, and a kept face let
+    // them fall freely onto it (0.56 m/s within 2 s over a column at rest, its
+    // pressure 1.7 % off rho g d).
     FLOE_FOR(ex, v.count(), l, {
-      double u0 = u[l];
       bool projected =
           projected_face(v, solid, cell, frac, P, coef[l], a, l, u[l], wall ? wall[l] : 0.0,
                          walls_kept);
-      bool closed = projected && shut && shut[l] == 0;
-      if (closed) u[l] = wall ? wall[l] : 0.0;
-      if (!before) {
-        valid[l] = projected ? 1 : 0;
-        return;
-      }
-      before[l] = u0;
-      int mark = 0;
-      if (projected)
-        mark = closed || boundary_face(v, solid, a, l) ? kHeld : kPushed;
-      else if (valid[l] == 1 && has_low_cell(v, a, l))
-        mark = beside_fluid(v, cell, body, a, l) ? kNear : kFar;
-      valid[l] = mark;
-    });
-    if (!before) continue;
-    Index sy = v.stride(1), sz = v.stride(2), n = v.count();
-    // The push a face beside the liquid takes: its pushed neighbours' mean
-    // (into `before`, which those neighbours' marks keep apart from it).
-    FLOE_FOR(ex, n, l, {
-      if (valid[l] != kNear || l < sz || l + sz >= n) return;
-      const Index step[3] = {1, sy, sz};
-      double push = 0;
-      int count = 0;
-      for (int b = 0; b < 3; ++b)
-        for (int d = -1; d <= 1; d += 2) {
-          Index m = l + d * step[b];
-          if (valid[m] == kPushed) push += u[m] - before[m], ++count;
-        }
-      before[l] = u[l] + (count > 0 ? push / count : 0.0);
-    });
-    FLOE_FOR(ex, n, l, {
-      if (valid[l] == kNear) u[l] = before[l];
-      valid[l] = valid[l] != 0 ? 1 : 0;
+      if (projected && shut && shut[l] == 0) u[l] = wall ? wall[l] : 0.0;
+      valid[l] = projected || (keep_air_faces && valid[l] == 1 && has_low_cell(v, a, l) &&
+                               !beside_fluid(v, cell, body, a, l))
+                     ? 1
+                     : 0;
     });
   }
 }
