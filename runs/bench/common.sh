@@ -44,3 +44,18 @@ halo_step() {
     "$4/step_$1_$2.log"
   rm -rf "$4/run_$1_$2"
 }
+
+# suites_first OUT: a GPU call's first part, the CUDA suite on 1 rank and suite by
+# suite on 2 (gpu_suites.sh, without flow.sh), into $OUT (OUT when unset; exported
+# for what follows); then t0 (its start), base and new (the packed build before,
+# floe_base, and this one) for the A/B after it.
+suites_first() {
+  local here
+  here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+  out=${OUT:-$1}
+  mkdir -p "$out"
+  export OUT=$out
+  t0=$(date +%s)
+  FLOW=0 bash "$here/gpu_suites.sh"
+  base=$(command -v floe_base) new=$(command -v floe)
+}

@@ -8,13 +8,8 @@
 #   bash .device/run.sh bash runs/bench/gpu_apic_step.sh
 set -u
 here=$(cd "$(dirname "$0")" && pwd)
-out=${OUT:-/tmp/gpu_apic_step}
-mkdir -p "$out"
-export OUT=$out
-t0=$(date +%s)
-FLOW=0 bash "$here/gpu_suites.sh"
 source "$here/common.sh"
-base=$(command -v floe_base) new=$(command -v floe)
+suites_first /tmp/gpu_apic_step
 sed "s/flip: {ratio: 0.95,/flip: {transfer: apic, ratio: 0.95,/" "$here/dam_break_64.yaml" \
   > "$out/dam_break_64_apic.yaml"
 for scene in "$out/dam_break_64_apic.yaml" "$here/dam_break_64.yaml"; do

@@ -8,13 +8,8 @@
 #   bash .device/run.sh bash runs/bench/gpu_one_allreduce.sh
 set -u
 here=$(cd "$(dirname "$0")" && pwd)
-out=${OUT:-/tmp/gpu_one_allreduce}
-mkdir -p "$out"
-export OUT=$out
-t0=$(date +%s)
-FLOW=0 bash "$here/gpu_suites.sh"
 source "$here/common.sh"
-base=$(command -v floe_base) new=$(command -v floe)
+suites_first /tmp/gpu_one_allreduce
 echo "== ab: $base against $new, t = $(( $(date +%s) - t0 )) s"
 OMP_NUM_THREADS=4 timeout 100 bash "$here/ab.sh" 3 cuda "$base" "$new" > "$out/ab_64.log" 2>&1
 echo "64^3 dam break, rc $?"; tail -n 20 "$out/ab_64.log"
