@@ -67,7 +67,7 @@ void g2p_advect(Simulation& sim, double dt) {
       // (the grid's, less its gradient along the shift d), so g2p gives back
       // the grid's momentum and angular momentum as p2g took them. Read where
       // it lands, a turning ball lost twice as much (4.5 % of L in a turn at
-      // 64 cells, against 2.4 %: runs/bench/NOTES.md, 2026-12-25).
+      // 64 cells, against 2.6 %: runs/bench/NOTES.md, 2026-12-25).
       if (shifted && P.body[p] < 0)
         for (int c = 0; c < 3; ++c)
           un[c] -= grad[c][0] * vp[0] + grad[c][1] * vp[1] + grad[c][2] * vp[2];
@@ -90,7 +90,7 @@ void g2p_advect(Simulation& sim, double dt) {
       // move along v leaves x x v as it was, as APIC's transfers and the
       // pressure's push (central) leave the angular momentum. RK2's midpoint
       // bent each path by (w dt)^2 / 2 that nothing turned the velocity by:
-      // 12.7 % of a turning ball's L in a turn at 64 cells.
+      // 12.9 % of a turning ball's L in a turn at 64 cells.
       // Within about a cell of a wall, a box or a mesh, APIC's liquid moves by
       // RK2 as FLIP's: there the wall's push turns the flow (the liquid's
       // angular momentum is not its own to keep) and RK2 follows the curved
