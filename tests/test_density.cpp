@@ -1,7 +1,8 @@
 // The density projection (flip.density_projection, Kugelstadt et al. 2021): a
 // block of particles squeezed to 1.6 times its rest density spreads back to
 // rest density by moving its particles, with no velocity given to them; the
-// seeding starts at rest density; a column at rest stays at rest.
+// seeding starts at rest density; a column at rest stays at rest; a turning
+// block that spreads keeps its angular momentum.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -166,4 +167,43 @@ TEST(Density, ALiquidAThinMeshPlateSealsIsSolvedAsSealed) {
   EXPECT_EQ(past, 0) << "particles went through the plate";
   std::printf("water a thin plate seals: the density solve's most iterations in 10 steps %d\n",
               worst);
+}
+
+TEST(Density, ASqueezedTurningBlockSpreadsKeepingItsAngularMomentum) {
+  FLOE_REQUIRE_BACKEND();
+  // The squeezed block turning at 1 rad/s about y through its centre, pure
+  // FLIP: as it spreads back, each particle's velocity turns with its shift
+  // (v - G d), so the block keeps its angular momentum L and turns slower, as
+  // a spinning skater opening her arms. Kept v (x x v changing by d x v),
+  // L would grow with the block's size, as the square root of its moment of
+  // inertia I about the axis (measured 1.1466 where I grew 1.3190 times).
+  // The turn is first order and p2g's field is smeared at the block's
+  // surface, where it spreads most: a quarter of that gain may be left
+  // (measured 0.13 of it).
+  floe::test::Stepped run(squeezed_block(1.0, 0.85));
+  floe::Simulation& sim = run.sim;
+  floe::HostParticles hp = floe::to_host(sim.particles);
+  for (size_t p = 0; p < hp.x.size(); ++p)
+    hp.v[p] = floe::Vec3f{float(hp.x[p].z - 0.5), 0.0f, float(0.5 - hp.x[p].x)};
+  sim.particles.v.from_host(hp.v);
+  auto turn = [&] {  // {L_y, I_y} over every rank
+    std::vector<floe::Vec3f> x = sim.particles.x.to_host(), v = sim.particles.v.to_host();
+    double local[2] = {0, 0}, all[2];
+    for (size_t p = 0; p < x.size(); ++p) {
+      double dx = x[p].x - 0.5, dz = x[p].z - 0.5;
+      local[0] += dz * v[p].x - dx * v[p].z;
+      local[1] += dx * dx + dz * dz;
+    }
+    MPI_Allreduce(local, all, 2, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
+    return std::make_pair(all[0], all[1]);
+  };
+  std::pair<double, double> start = turn();
+  for (int n = 0; n < 20; ++n) run.step(1.0 / 300);
+  std::pair<double, double> end = turn();
+  double kept = end.first / start.first, grew = end.second / start.second;
+  EXPECT_GT(grew, 1.15) << "the block did not spread";
+  EXPECT_LT(std::abs(kept - 1), 0.25 * (std::sqrt(grew) - 1));
+  if (floe::test::world_rank() == 0)
+    std::printf("a squeezed turning block spreading: I grew %.4f times, L kept %.5f (v kept "
+                "would give about %.4f)\n", grew, kept, std::sqrt(grew));
 }

@@ -201,8 +201,8 @@ TEST(Pressure, ATurningColumnKeepsItsSpinWithThePressurePredicted) {
   // (measured 0.92 of it); with it, the push's turn along each move is given
   // back (measured 0.14 of it, most of that in the first two steps, before
   // a pressure is there to predict from).
-  TurnKept off = turning_column({});
-  TurnKept on = turning_column({"flip.predict_pressure=true"});
+  TurnKept off = turning_column({"flip.move=rk2", "flip.predict_pressure=false"});
+  TurnKept on = turning_column({"flip.move=rk2", "flip.predict_pressure=true"});
   EXPECT_GT(1 - off.kept, 0.7 * off.predicted) << "the split's loss is not what (w dt)^2 / 2 says";
   EXPECT_LT(1 - on.kept, 0.4 * on.predicted);
   std::printf("a turning column over 0.2 s: the split predicts %.4f lost; kept %.4f without the "
@@ -219,10 +219,11 @@ TEST(Pressure, ATurningColumnKeepsItsSpinToItsSurfaceWithThePressurePredicted) {
   // last push only one face past the surface, the particles at the surface
   // read faces without one and kept only the projection (measured 0.9877,
   // past that bound; 0.9928 with the push grown as far as the velocity).
-  std::vector<std::string> pure = {"flip.transfer=flip", "flip.ratio=1",
-                                   "flip.density_projection=0", "flip.consistent_increment=true"};
+  std::vector<std::string> pure = {"flip.transfer=flip", "flip.move=rk2", "flip.ratio=1",
+                                   "flip.density_projection=0", "flip.consistent_increment=true",
+                                   "flip.predict_pressure=false"};
   TurnKept off = turning_column(pure);
-  pure.push_back("flip.predict_pressure=true");
+  pure.back() = "flip.predict_pressure=true";
   TurnKept on = turning_column(pure);
   EXPECT_GT(1 - off.whole, 0.7 * off.predicted) << "the split's loss is not what (w dt)^2 / 2 says";
   EXPECT_LT(1 - on.whole, on.first + 0.1 * (on.predicted - on.first));
@@ -275,7 +276,7 @@ double ball_spin_kept(double side, const std::vector<std::string>& sets) {
 /// Pure FLIP without the density projection at a sixteenth of the CFL number.
 double flip_ball_spin_kept(const std::vector<std::string>& sets) {
   std::vector<std::string> all = {"flip.transfer=flip", "flip.ratio=1", "flip.density_projection=0",
-                                  "time.cfl=0.0625"};
+                                  "flip.predict_pressure=false", "time.cfl=0.0625"};
   all.insert(all.end(), sets.begin(), sets.end());
   return ball_spin_kept(2, all);
 }
@@ -289,7 +290,7 @@ TEST(Pressure, ATurningBallKeepsItsSpinAtSmallStepsWithTheIncrementConsistent) {
   // the projection by the extrapolation) takes 0.1-1 % a step whatever dt
   // (measured 2.2 % in ten steps); taken as the increment extrapolated, the
   // spin is kept (measured 0.9998).
-  double off = flip_ball_spin_kept({});
+  double off = flip_ball_spin_kept({"flip.consistent_increment=false"});
   double on = flip_ball_spin_kept({"flip.consistent_increment=true"});
   EXPECT_LT(off, 0.99) << "the surface's increment no longer loses spin: is this test still needed?";
   EXPECT_NEAR(on, 1.0, 2e-3);
@@ -305,7 +306,8 @@ TEST(Pressure, ApicMovesATurningBallWithoutLosingItsSpin) {
   // surface. RK2's move took (w dt)^2 / 2 more a step (1.2 % at this CFL
   // number, 12 % in ten steps). At the default CFL number, a quarter turn: the
   // rim reaches 0.27 m from the axis, clear of the 1 m box's walls.
-  double kept = ball_spin_kept(1, {"flip.transfer=apic", "flip.density_projection=0"});
+  double kept = ball_spin_kept(1, {"flip.transfer=apic", "flip.density_projection=0",
+                                    "flip.predict_pressure=false"});
   double rk2 = 10 * 0.5 * std::pow(2 * M_PI * 0.025, 2);  // ten steps' (w dt)^2 / 2 at dt 0.025
   EXPECT_GT(kept, 1.0 - 0.5 * rk2) << "the move no longer keeps x x v";
   EXPECT_LT(kept, 1.0 + 1e-3);

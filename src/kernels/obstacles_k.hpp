@@ -104,6 +104,32 @@ struct ColliderField {
   }
 };
 
+/// \brief True where a wall, a box or a mesh lies within about a cell of p: a solid
+/// cell in the 3 x 3 x 3 block about its cell, or the meshes' distance under
+/// 1.5 h there.
+FLOE_HD inline bool near_solid(const GridView& v, const int* solid, const ColliderField& mesh,
+                               const double p[3]) {
+  int c[3];
+  for (int a = 0; a < 3; ++a) {
+    int lo = v.lo[a] - kGhost + 1, hi = v.lo[a] - kGhost + v.ex[a] - 2;
+    c[a] = int(floor(p[a] / v.h));
+    c[a] = c[a] < lo ? lo : (c[a] > hi ? hi : c[a]);
+  }
+  for (int dk = -1; dk <= 1; ++dk)
+    for (int dj = -1; dj <= 1; ++dj)
+      for (int di = -1; di <= 1; ++di)
+        if (solid[v.idx(c[0] + di, c[1] + dj, c[2] + dk)]) return true;
+  double grad[3];
+  return mesh.phi && mesh.at(p, grad) < 1.5 * v.h;
+}
+
+/// \brief Whether a free liquid particle at p moves by its own velocity
+/// (x + dt v) rather than by RK2 (FlipSettings::move).
+FLOE_HD inline bool moves_by_velocity(Move m, const GridView& v, const int* solid,
+                                      const ColliderField& mesh, const double p[3]) {
+  return m == Move::velocity || (m == Move::automatic && !near_solid(v, solid, mesh, p));
+}
+
 /// \brief The mesh obstacles' velocity over a step, where a particle meets
 /// them: the nearest one's to each cell (MacGrid::mover), its poses at the
 /// step's start and end (T[2k], T[2k + 1]; move_obstacles put it at the end).

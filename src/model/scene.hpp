@@ -213,8 +213,21 @@ struct TimeSettings {
 // lost 19 % of a thrown sphere's momentum in 0.2 s).
 enum class Transfer { flip, apic, automatic };
 
+// How the free liquid's particles move (g2p_advect). rk2: RK2 through the grid
+// velocity. velocity: x + dt v by each one's own new velocity (Jiang et al.
+// 2015: a move along v leaves x x v as it was, where RK2's midpoint bends each
+// path by (w dt)^2 / 2 that nothing turns the velocity by, 12 % of a turning
+// ball's spin in a turn at 64 cells). automatic (`auto`, the default): by the
+// particle's own velocity, but by RK2 within about a cell of a wall, a box or
+// a mesh (near_solid), where the wall's push turns the flow and RK2 follows
+// the curved path along it (moved by its own velocity there too, the liquid
+// crossed a gap a mesh narrows 3.6-4.5 % too fast at 16 cells; runs/bench/NOTES.md,
+// 2026-12-25).
+enum class Move { rk2, velocity, automatic };
+
 struct FlipSettings {
   Transfer transfer = Transfer::automatic;
+  Move move = Move::automatic;
   double ratio = 0.95;  // a in Eq. 3 (flip)
   int particles_per_cell = 8;
   double jitter = 1.0;  // fraction of the sub-cell a particle may move
@@ -227,22 +240,25 @@ struct FlipSettings {
   double density_projection = 0.75;
   // The change of the last step's pressure push along each free liquid
   // particle's move added to its velocity (predict_pressure): a second-order
-  // split, so a turning liquid keeps its spin (one-phase runs only). Off by
-  // default, measured (runs/bench/NOTES.md, 2026-12-24): closer to theory in
-  // Torricelli (11.3 / 3.4 / 0.8 % against 16.7 / 5.0 / 1.3), the open
-  // drain, the turning ball and the finer dam breaks, but the 4-cell dam
-  // break's front 16.7 -> 20.0 % off Ritter and the finer wavemaker 4.8 ->
-  // 5.9 %, and its push's round sends a tenth more a step (2.775 MB against
-  // 2.534 on the 64^3 dam break's 1 x 1 x 2).
+  // split for the particles RK2 moves (flip.move; one-phase runs only). A
+  // particle moved by its own velocity takes the push where it was, as
+  // symplectic Euler does, and is left alone. Off by default, measured
+  // (runs/bench/NOTES.md, 2026-12-24): closer to theory in Torricelli, the
+  // open drain and the finer dam breaks, but the 4-cell dam break's front
+  // 16.7 -> 20.0 % off Ritter and the finer wavemaker 4.8 -> 5.9 %, and its
+  // push's round sends a tenth more a step (2.775 MB against 2.534 on the
+  // 64^3 dam break's 1 x 1 x 2).
   bool predict_pressure = false;
   // FLIP's increment beside the surface taken as the increment extrapolated
-  // (extrapolate_velocity: the base grows from the faces the projection set):
-  // a turning ball no longer loses spin at every step whatever dt (8 steps at
-  // a sixteenth of the CFL number: 0.9998 of L kept against 0.978). Off by
-  // default, measured (runs/bench/NOTES.md, 2026-12-24): Ritter's front and
-  // the ball closer, Torricelli's jet 5.0 -> 6.5 % and sloshing at 32 cells
-  // 0.5 -> 0.7 % further; the extrapolation's round carries u_old too.
-  bool consistent_increment = false;
+  // (extrapolate_velocity: the base grows from the faces the projection set;
+  // one-phase FLIP): a turning ball no longer loses spin at every step
+  // whatever dt (8 steps at a sixteenth of the CFL number: 0.9998 of L kept
+  // against 0.978). On by default, measured with the move by the particle's
+  // own velocity (runs/bench/NOTES.md, 2026-12-25): the turning ball 7.4 ->
+  // 3.4 % at 64 cells, Ritter's front closer at every grid, Torricelli's jet
+  // at 320 cells 1.2 -> 2.5 % further; the extrapolation's round carries
+  // u_old too.
+  bool consistent_increment = true;
 };
 
 struct OutputSettings {

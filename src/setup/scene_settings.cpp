@@ -17,13 +17,19 @@ void read_time(const Reader& r, Scene& s) {
 }
 
 void read_flip(const Reader& r, Scene& s) {
-  r.allow({"transfer", "ratio", "particles_per_cell", "jitter", "seed", "volume_correction",
+  r.allow({"transfer", "move", "ratio", "particles_per_cell", "jitter", "seed", "volume_correction",
            "density_projection", "predict_pressure", "consistent_increment"});
   if (r.has("transfer")) {
     std::string t = r["transfer"].text();
     if (t != "flip" && t != "apic" && t != "auto")
       r["transfer"].fail("is auto, apic or flip, not '" + t + "'");
     s.flip.transfer = t == "apic" ? Transfer::apic : t == "flip" ? Transfer::flip : Transfer::automatic;
+  }
+  if (r.has("move")) {
+    std::string m = r["move"].text();
+    if (m != "auto" && m != "rk2" && m != "velocity")
+      r["move"].fail("is auto, rk2 or velocity, not '" + m + "'");
+    s.flip.move = m == "rk2" ? Move::rk2 : m == "velocity" ? Move::velocity : Move::automatic;
   }
   if (r.has("ratio")) s.flip.ratio = r["ratio"].number(0, 1);
   if (r.has("particles_per_cell")) {

@@ -10,27 +10,6 @@
 
 namespace floe {
 
-namespace {
-/// True where a wall, a box or a mesh lies within about a cell of p: a solid
-/// cell in the 3 x 3 x 3 block about its cell, or the meshes' distance under
-/// 1.5 h there.
-FLOE_HD inline bool near_solid(const GridView& v, const int* solid, const ColliderField& mesh,
-                               const double p[3]) {
-  int c[3];
-  for (int a = 0; a < 3; ++a) {
-    int lo = v.lo[a] - kGhost + 1, hi = v.lo[a] - kGhost + v.ex[a] - 2;
-    c[a] = int(floor(p[a] / v.h));
-    c[a] = c[a] < lo ? lo : (c[a] > hi ? hi : c[a]);
-  }
-  for (int dk = -1; dk <= 1; ++dk)
-    for (int dj = -1; dj <= 1; ++dj)
-      for (int di = -1; di <= 1; ++di)
-        if (solid[v.idx(c[0] + di, c[1] + dj, c[2] + dk)]) return true;
-  double grad[3];
-  return mesh.phi && mesh.at(p, grad) < 1.5 * v.h;
-}
-}  // namespace
-
 void g2p_advect(Simulation& sim, double dt) {
   MacGrid& g = sim.grid;
   GridView v = g.view;
@@ -49,6 +28,7 @@ void g2p_advect(Simulation& sim, double dt) {
   // each one's shift is in its velocity (project_density).
   const bool shifted = apic && sim.report.density_shifted;
   const int* solid = g.solid.data();
+  const Move move = sim.scene.flip.move;
   FLOE_FOR(sim.exec, sim.particles.size(), p, {
     bool air = mt.air[P.material[p]] != 0;
     ConstFaceFields f = air ? ua : u;
@@ -62,15 +42,17 @@ void g2p_advect(Simulation& sim, double dt) {
       // APIC: the grid's velocity and its gradient (no FLIP increment).
       double grad[3][3];
       sample_velocity_affine(v, f, q[0], q[1], q[2], un, grad);
-      // The density projection moves positions, not velocities: a shifted
-      // particle takes the velocity of the place p2g splatted it from, u - C d
-      // (the grid's, less its gradient along the shift d), so g2p gives back
-      // the grid's momentum and angular momentum as p2g took them. Read where
-      // it lands, a turning ball lost twice as much (4.5 % of L in a turn at
-      // 64 cells, against 2.6 %: runs/bench/NOTES.md, 2026-12-25).
+      // The density projection moved a shifted particle by d from where p2g
+      // splatted it: it takes the velocity of the place as far behind that
+      // as d took it on, u - 2 C d read where it landed (FLIP's is v - G d:
+      // shift_particles says why). (x + d) x u(x - d) is x x u(x) to first
+      // order in a rigid turn, so a liquid drawn together spins faster as it
+      // should. A turning ball lost 4.5 % of L in a turn at 64 cells read
+      // where it landed, 2.6 % read where it was (u - C d), 1.4 % so
+      // (runs/bench/NOTES.md, 2026-12-25).
       if (shifted && P.body[p] < 0)
         for (int c = 0; c < 3; ++c)
-          un[c] -= grad[c][0] * vp[0] + grad[c][1] * vp[1] + grad[c][2] * vp[2];
+          un[c] -= 2 * (grad[c][0] * vp[0] + grad[c][1] * vp[1] + grad[c][2] * vp[2]);
       for (int c = 0; c < 3; ++c) {
         out[c] = float(un[c] - lift * grav[c]);
         P.c[c][p] = Vec3f{float(grad[c][0]), float(grad[c][1]), float(grad[c][2])};
@@ -82,24 +64,24 @@ void g2p_advect(Simulation& sim, double dt) {
     P.v[p] = Vec3f{out[0], out[1], out[2]};
     if (P.x0) P.x0[p] = P.x[p];  // start of the step: the shape-matching velocity (Eq. 16) needs it
     double k2[3], mid[3];
-    if (P.body[p] >= 0 || (apic && !near_solid(v, solid, box.col, q))) {
+    if (P.body[p] >= 0 || moves_by_velocity(move, v, solid, box.col, q)) {
       // Eq. 12: a solid particle predicts x0 + u_p dt with its own velocity,
       // so shape matching (Eqs. 15-16) moves the body without changing its
-      // momentum: the goals are centred on its centre of mass. APIC moves the
-      // free liquid so too (Jiang et al. 2015: x + dt v with the new v): a
-      // move along v leaves x x v as it was, as APIC's transfers and the
-      // pressure's push (central) leave the angular momentum. RK2's midpoint
-      // bent each path by (w dt)^2 / 2 that nothing turned the velocity by:
-      // 12.9 % of a turning ball's L in a turn at 64 cells.
-      // Within about a cell of a wall, a box or a mesh, APIC's liquid moves by
-      // RK2 as FLIP's: there the wall's push turns the flow (the liquid's
-      // angular momentum is not its own to keep) and RK2 follows the curved
-      // path along it. Moved by its own velocity there too, the liquid crossed
-      // a gap a mesh narrows 3.6 % too fast at 16 cells (0.0 % so; the dam
-      // break's front 28.2 / 2.4 / 4.4 % off at 4 / 8 / 16 cells against
-      // 29.7 / 4.0 / 4.7 so; runs/bench/NOTES.md, 2026-12-25).
+      // momentum: the goals are centred on its centre of mass. The free
+      // liquid moves so too, with either transfer (flip.move auto, away from
+      // the walls; Jiang et al. 2015: x + dt v with the new v): a move along
+      // v leaves x x v as it was, as the pressure's push (central) and APIC's
+      // transfers leave the angular momentum. RK2's midpoint bent each path
+      // by (w dt)^2 / 2 that nothing turned the velocity by: 12.9 / 12.4 % of
+      // a turning ball's L in a turn at 64 cells (APIC / FLIP). Within about
+      // a cell of a wall, a box or a mesh the liquid moves by RK2: there the
+      // wall's push turns the flow (the liquid's angular momentum is not its
+      // own to keep) and RK2 follows the curved path along it. Moved by its
+      // own velocity there too, the liquid crossed a gap a mesh narrows 3.6 %
+      // (APIC) and 4.5 % (FLIP) too fast at 16 cells, against 0.0 %
+      // (runs/bench/NOTES.md, 2026-12-25; FlipSettings::move).
       for (int c = 0; c < 3; ++c) k2[c] = out[c];
-    } else {  // FLIP: RK2 through the grid velocity; its first stage is un
+    } else {  // RK2 through the grid velocity; its first stage is un
       for (int c = 0; c < 3; ++c) mid[c] = q[c] + 0.5 * dt * un[c];
       sample_velocity(v, f, mid[0], mid[1], mid[2], k2);
     }

@@ -50,21 +50,42 @@ void shift_faces(const Exec& ex, MacGrid& g, const std::array<Array<double>, 3>&
 /// Moves the particles outside bodies by the shift on the faces (in weight);
 /// bodies keep the positions shape matching gives them. With `shift_in_v`
 /// (APIC, in a step: p2g has taken the velocities and g2p overwrites them)
-/// each moved particle's shift is left in its velocity for g2p.
-void shift_particles(Simulation& sim, bool shift_in_v) {
-  GridView v = sim.grid.view;
-  ConstFaceFields d{{sim.grid.weight[0].data(), sim.grid.weight[1].data(),
-                     sim.grid.weight[2].data()}};
+/// each moved particle's shift is left in its velocity for g2p. With `turn_v`
+/// (FLIP, in a step) each moved particle's velocity becomes v - G d, G the
+/// gradient of p2g's field where it was: the velocity of the place as far
+/// behind it as the shift d took it on. (x + d) x (v - G d) is x x v to first
+/// order in a rigid turn (G d = w x d, and d x (w x x) = x x (w x d) about w),
+/// and in any linear flow whose shift is a uniform squeeze (d = -k x), so a
+/// liquid drawn together spins faster as it should. Keeping v (x x v changing
+/// by d x v), a ball turning once a second lost 1.9 % more of its spin in the
+/// turn at 64 cells (runs/bench/NOTES.md, 2026-12-25).
+void shift_particles(Simulation& sim, bool shift_in_v, bool turn_v) {
+  MacGrid& g = sim.grid;
+  GridView v = g.view;
+  ConstFaceFields d{{g.weight[0].data(), g.weight[1].data(), g.weight[2].data()}};
+  ConstFaceFields u{{g.u[0].data(), g.u[1].data(), g.u[2].data()}};
+  ConstFaceFields ua{{g.ua[0].data(), g.ua[1].data(), g.ua[2].data()}};
   const ParticleView P = sim.particles.view();
+  const MaterialTable mt = sim.materials;
   DomainBox box = domain_box(sim.scene, sim.grid);
   FLOE_FOR(sim.exec, sim.particles.size(), p, {
     if (P.body[p] >= 0) return;
     double q[3] = {P.x[p].x, P.x[p].y, P.x[p].z}, moved[3];
     sample_velocity(v, d, q[0], q[1], q[2], moved);
+    double un[3], grad[3][3];
+    if (turn_v)  // the air of a two-phase run reads its own field
+      sample_velocity_affine(v, mt.air[P.material[p]] ? ua : u, q[0], q[1], q[2], un, grad);
     for (int c = 0; c < 3; ++c) q[c] += moved[c];
     box.keep(q, true);
     Vec3f x{float(q[0]), float(q[1]), float(q[2])};
-    if (shift_in_v) P.v[p] = Vec3f{x.x - P.x[p].x, x.y - P.x[p].y, x.z - P.x[p].z};
+    double s[3] = {x.x - P.x[p].x, x.y - P.x[p].y, x.z - P.x[p].z};
+    if (shift_in_v) P.v[p] = Vec3f{float(s[0]), float(s[1]), float(s[2])};
+    if (turn_v) {
+      double w[3], vp[3] = {P.v[p].x, P.v[p].y, P.v[p].z};
+      for (int c = 0; c < 3; ++c)
+        w[c] = vp[c] - (grad[c][0] * s[0] + grad[c][1] * s[1] + grad[c][2] * s[2]);
+      P.v[p] = Vec3f{float(w[0]), float(w[1]), float(w[2])};
+    }
     P.x[p] = x;
   });
 }
@@ -139,7 +160,7 @@ void project_density_by(Simulation& sim, double share, double rtol, bool in_step
   }
   shift_faces(sim.exec, g, coef, closed);
   bool shift_in_v = in_step && sim.particles.columns.affine;
-  shift_particles(sim, shift_in_v);
+  shift_particles(sim, shift_in_v, in_step && !shift_in_v);
   sim.report.density_shifted = shift_in_v;
   build_level_set(sim, 0.0);
 }
