@@ -311,11 +311,29 @@ TEST(Pressure, ApicMovesATurningBallWithoutLosingItsSpin) {
   double rk2 = 10 * 0.5 * std::pow(2 * M_PI * 0.025, 2);  // ten steps' (w dt)^2 / 2 at dt 0.025
   EXPECT_GT(kept, 1.0 - 0.5 * rk2) << "the move no longer keeps x x v";
   EXPECT_LT(kept, 1.0 + 1e-3);
-  // The density projection's shift moves positions, not velocities: x x v
-  // changes by d x v.
+  // The density projection's shift turns each shifted particle's velocity
+  // with it (u - 2 C d): a small change either way.
   double shifted = ball_spin_kept(1, {"flip.transfer=apic"});
   std::printf("a turning ball with APIC, ten steps at CFL 1: L kept %.6f, %.6f with the density "
               "projection (RK2's move would take %.3f more)\n", kept, shifted, rk2);
+}
+
+TEST(Pressure, FlipMovesATurningBallStraightWithoutLosingItsSpin) {
+  FLOE_REQUIRE_BACKEND();
+  // Pure FLIP (the increment consistent, no density projection), moved by
+  // the grid's new velocity (flip.move auto, away from the walls) against RK2
+  // everywhere: RK2's midpoint takes (w dt)^2 / 2 a step that the straight
+  // move does not.
+  std::vector<std::string> pure = {"flip.transfer=flip", "flip.ratio=1", "flip.density_projection=0",
+                                   "flip.predict_pressure=false"};
+  double straight = ball_spin_kept(1, pure);
+  pure.push_back("flip.move=rk2");
+  double rk2_kept = ball_spin_kept(1, pure);
+  double rk2 = 10 * 0.5 * std::pow(2 * M_PI * 0.025, 2);
+  EXPECT_GT(straight, 1.0 - 0.5 * rk2) << "the straight move no longer keeps x x u";
+  EXPECT_LT(rk2_kept, 1.0 - 0.5 * rk2) << "RK2 no longer loses what (w dt)^2 / 2 says";
+  std::printf("a turning ball, pure FLIP, ten steps at CFL 1: L kept %.6f moved straight, %.6f "
+              "by RK2 (its (w dt)^2 / 2: %.3f)\n", straight, rk2_kept, rk2);
 }
 
 TEST(Pressure, AFailingSolveIsRetriedWithSmallerStepsThenReported) {

@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
-# One device call (under 10 minutes) for APIC's conserving step: the CUDA suite
-# on 1 rank and, suite by suite, on 2 ranks (gpu_suites.sh); then the step of
-# the build before against this one, alternated (ab.sh, one rank), on the 64^3
-# dam break with APIC (the faces the particles reached kept, the move by the
-# particle's own velocity) and with the default FLIP (which the change leaves).
+# One device call (under 10 minutes) for a change to the step under either
+# transfer (first made for APIC's conserving step; since 2026-12-25 also for
+# the move by the particle's own velocity under FLIP): the CUDA suite on 1 rank
+# and, suite by suite, on 2 ranks (gpu_suites.sh); then the step of the build
+# before against this one, alternated (ab.sh, one rank), on the 64^3 dam break
+# with APIC and with the default FLIP.
 #   ../shared/device/pack.sh build/floe build/tests/floe_tests BEFORE/floe_base
 #   bash .device/run.sh bash runs/bench/gpu_apic_step.sh
 set -u

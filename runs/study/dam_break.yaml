@@ -1,7 +1,8 @@
 # What accuracy costs on the default dam break: cell size, particles per cell,
 # the PIC/FLIP ratio, the CFL number, the pressure tolerance and solver, the
 # transfer (FLIP or APIC), the density projection's share, the pressure predicted along
-# the move, one at a time from the first values. front_error is against the finest point.
+# the move, the move itself and FLIP's increment beside the surface, one at a time from
+# the first values. front_error is against the finest point.
 scene: ../default.yaml
 set: [time.frames=25]
 sweep:
@@ -14,4 +15,6 @@ sweep:
   flip.transfer: [flip, apic]
   flip.density_projection: [0.75, 0, 0.5, 1]
   flip.predict_pressure: [false, true]
+  flip.move: [auto, rk2]
+  flip.consistent_increment: [true, false]
 metrics: [front_error, volume_drift, energy_drift]

@@ -84,29 +84,25 @@ class LiquidSpin(Case):
     quantity = ("|L / L_0 - 1| after one turn, L about the particles' centre of mass "
                 "(the defaults' FLIP, the scene having no bodies; APIC below)")
     resolutions = [64, 128]  # cells per 2 m: 6.4 and 12.8 across the ball's radius
-    threshold = 0.25
+    threshold = 0.05
     radius, turns = 0.2, 1
     note = ("A ball of water of radius 0.2 m turning once a second about y in the middle of a "
             "3 x 1 x 3 m box, alone. Without surface tension the spin flattens it (its poles "
             "fall in, its equator flies out) into a disc under 2 cells thick by 0.5 s at 64 "
             "cells, which reaches 1.0-1.15 m from the axis in the turn, short of the walls (a 2 m "
-            "box's were reached at 0.9 s). Where it goes, stage by stage over the turn (the "
-            "particles' L with APIC's affine part, which the frames read here do not carry): "
-            "APIC's p2g and g2p and the pressure's push keep it; APIC moves the free liquid by "
-            "its own new velocity (x + dt v, which leaves x x v as it was; RK2's midpoint took "
-            "12.9 % at 64 cells); the extrapolation's overwrite of the air faces beside the "
-            "surface takes 2.7 / 1.1 % at 64 / 128 cells and the density projection's shift "
-            "(positions, not velocities: x x v changes by d x v) 2.6 / 1.4 %. Keeping those "
-            "faces' own velocity kept the ball's L to 0.9999 without the density projection, "
-            "but let the particles over a column at rest move (0.16 m/s after 8 s against "
-            "0.007), and with RK2 beside the walls set it off. The defaults' FLIP moves the "
-            "free liquid by RK2 through the grid's velocity, whose midpoint bends each path by "
-            "(w dt)^2 / 2 that nothing turns the velocity by (12 % of L in the turn at 64 "
-            "cells); moved by its own velocity, the mesh gap and the coarse dam breaks came "
-            "further from theory, and APIC for every scene puts the sloshing wave at 32 cells "
-            "(1.3 against 0.5 %) and the dam break's front at 4 and 8 cells (29.7 / 4.0 against "
-            "16.7 / 1.7 %) further too (runs/bench/NOTES.md, 2026-12-25). With the defaults "
-            "this case does not pass 5 %; with APIC it does.")
+            "box's were reached at 0.9 s). Where it went, stage by stage (the particles' L with "
+            "APIC's affine part, which the frames read here do not carry), and what keeps it "
+            "now: the free liquid moves by its own new velocity away from the walls (x + dt v, "
+            "which leaves x x v as it was; RK2's midpoint took 12.9 / 12.4 % of L over the turn "
+            "at 64 cells with APIC / FLIP); FLIP's increment beside the surface is the "
+            "increment extrapolated (flip.consistent_increment; without it 7.4 % at 64 cells); "
+            "the density projection turns each shifted particle's velocity with its shift "
+            "(keeping it, x x v changed by d x v: 1.9 % more). What the defaults' FLIP still "
+            "loses is mostly its blend with PIC (flip.ratio 0.95: with 1 the ball kept 0.996 of "
+            "L at 64 cells, but 0.99 put the 16-cell dam break's front 20.8 % off Ritter); "
+            "APIC, which has no blend, loses the extrapolation's overwrite of the air faces "
+            "beside the surface. APIC for every scene puts the sloshing wave at 32 cells and "
+            "the coarse dam breaks further from theory (runs/bench/NOTES.md, 2026-12-25).")
 
     def h(self, n):
         return 2.0 / n

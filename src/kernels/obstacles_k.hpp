@@ -123,11 +123,11 @@ FLOE_HD inline bool near_solid(const GridView& v, const int* solid, const Collid
   return mesh.phi && mesh.at(p, grad) < 1.5 * v.h;
 }
 
-/// \brief Whether a free liquid particle at p moves by its own velocity
-/// (x + dt v) rather than by RK2 (FlipSettings::move).
-FLOE_HD inline bool moves_by_velocity(Move m, const GridView& v, const int* solid,
-                                      const ColliderField& mesh, const double p[3]) {
-  return m == Move::velocity || (m == Move::automatic && !near_solid(v, solid, mesh, p));
+/// \brief Whether a free liquid particle at p moves straight by the velocity
+/// g2p read (x + dt u) rather than by RK2 (FlipSettings::move).
+FLOE_HD inline bool moves_straight(Move m, const GridView& v, const int* solid,
+                                   const ColliderField& mesh, const double p[3]) {
+  return m == Move::euler || (m == Move::automatic && !near_solid(v, solid, mesh, p));
 }
 
 /// \brief The mesh obstacles' velocity over a step, where a particle meets

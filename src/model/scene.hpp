@@ -214,16 +214,21 @@ struct TimeSettings {
 enum class Transfer { flip, apic, automatic };
 
 // How the free liquid's particles move (g2p_advect). rk2: RK2 through the grid
-// velocity. velocity: x + dt v by each one's own new velocity (Jiang et al.
-// 2015: a move along v leaves x x v as it was, where RK2's midpoint bends each
-// path by (w dt)^2 / 2 that nothing turns the velocity by, 12 % of a turning
-// ball's spin in a turn at 64 cells). automatic (`auto`, the default): by the
-// particle's own velocity, but by RK2 within about a cell of a wall, a box or
-// a mesh (near_solid), where the wall's push turns the flow and RK2 follows
-// the curved path along it (moved by its own velocity there too, the liquid
-// crossed a gap a mesh narrows 3.6-4.5 % too fast at 16 cells; runs/bench/NOTES.md,
-// 2026-12-25).
-enum class Move { rk2, velocity, automatic };
+// velocity. euler: x + dt u by the new velocity g2p read (APIC: the particle's
+// own; FLIP: the grid's at the particle, without FLIP's noise), after the
+// pressure's push: symplectic Euler, so a liquid turning alone keeps x x u,
+// where RK2's midpoint bends each path by (w dt)^2 / 2 that nothing turns the
+// velocity by (12 % of a turning ball's spin in a turn at 64 cells). automatic
+// (`auto`, the default): euler, but rk2 within about a cell of a wall, a box
+// or a mesh (near_solid), where the wall's push turns the flow and RK2 follows
+// the curved path along it (moved straight there too, the liquid crossed a gap
+// a mesh narrows 3.6 % too fast at 16 cells with APIC, 4.5 % with FLIP by its
+// own velocity, against 0.0 %). The quasi-2-D cases of docs/validation.md
+// (sloshing, Ritter, Torricelli: 2 cells between walls) move by RK2 all
+// through. FLIP moved by its own
+// velocity instead: the default scene's filled volume strayed 1.12 % from its
+// first value against 0.95 % (runs/bench/NOTES.md, 2026-12-25).
+enum class Move { rk2, euler, automatic };
 
 struct FlipSettings {
   Transfer transfer = Transfer::automatic;

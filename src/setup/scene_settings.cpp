@@ -27,9 +27,9 @@ void read_flip(const Reader& r, Scene& s) {
   }
   if (r.has("move")) {
     std::string m = r["move"].text();
-    if (m != "auto" && m != "rk2" && m != "velocity")
-      r["move"].fail("is auto, rk2 or velocity, not '" + m + "'");
-    s.flip.move = m == "rk2" ? Move::rk2 : m == "velocity" ? Move::velocity : Move::automatic;
+    if (m != "auto" && m != "rk2" && m != "euler")
+      r["move"].fail("is auto, rk2 or euler, not '" + m + "'");
+    s.flip.move = m == "rk2" ? Move::rk2 : m == "euler" ? Move::euler : Move::automatic;
   }
   if (r.has("ratio")) s.flip.ratio = r["ratio"].number(0, 1);
   if (r.has("particles_per_cell")) {

@@ -64,23 +64,28 @@ void g2p_advect(Simulation& sim, double dt) {
     P.v[p] = Vec3f{out[0], out[1], out[2]};
     if (P.x0) P.x0[p] = P.x[p];  // start of the step: the shape-matching velocity (Eq. 16) needs it
     double k2[3], mid[3];
-    if (P.body[p] >= 0 || moves_by_velocity(move, v, solid, box.col, q)) {
+    if (P.body[p] >= 0) {
       // Eq. 12: a solid particle predicts x0 + u_p dt with its own velocity,
       // so shape matching (Eqs. 15-16) moves the body without changing its
-      // momentum: the goals are centred on its centre of mass. The free
-      // liquid moves so too, with either transfer (flip.move auto, away from
-      // the walls; Jiang et al. 2015: x + dt v with the new v): a move along
-      // v leaves x x v as it was, as the pressure's push (central) and APIC's
-      // transfers leave the angular momentum. RK2's midpoint bent each path
-      // by (w dt)^2 / 2 that nothing turned the velocity by: 12.9 / 12.4 % of
-      // a turning ball's L in a turn at 64 cells (APIC / FLIP). Within about
-      // a cell of a wall, a box or a mesh the liquid moves by RK2: there the
-      // wall's push turns the flow (the liquid's angular momentum is not its
-      // own to keep) and RK2 follows the curved path along it. Moved by its
-      // own velocity there too, the liquid crossed a gap a mesh narrows 3.6 %
-      // (APIC) and 4.5 % (FLIP) too fast at 16 cells, against 0.0 %
-      // (runs/bench/NOTES.md, 2026-12-25; FlipSettings::move).
+      // momentum: the goals are centred on its centre of mass.
       for (int c = 0; c < 3; ++c) k2[c] = out[c];
+    } else if (moves_straight(move, v, solid, box.col, q)) {
+      // The free liquid away from the walls (flip.move auto): x + dt u with
+      // the new velocity, after the pressure's push (symplectic Euler; Jiang
+      // et al. 2015), which leaves x x u as it was, as the push (central) and
+      // APIC's transfers leave the angular momentum. RK2's midpoint bent each
+      // path by (w dt)^2 / 2 that nothing turned the velocity by: 12.9 / 12.4 %
+      // of a turning ball's L in a turn at 64 cells (APIC / FLIP). APIC moves
+      // by its own velocity; FLIP by the grid's here, without its noise (by
+      // its own, the default scene's filled volume strayed 1.12 % from its
+      // first value against 0.95 %). Within about a cell of a wall, a box or
+      // a mesh the liquid moves by RK2: the wall's push turns the flow there
+      // (the liquid's angular momentum is not its own to keep) and RK2 follows
+      // the curved path along it; moved straight there too, the liquid
+      // crossed a gap a mesh narrows 3.6 % too fast at 16 cells with APIC
+      // (4.5 % with FLIP by its own velocity), against 0.0 %
+      // (runs/bench/NOTES.md, 2026-12-25).
+      for (int c = 0; c < 3; ++c) k2[c] = apic ? out[c] : un[c];
     } else {  // RK2 through the grid velocity; its first stage is un
       for (int c = 0; c < 3; ++c) mid[c] = q[c] + 0.5 * dt * un[c];
       sample_velocity(v, f, mid[0], mid[1], mid[2], k2);

@@ -62,11 +62,11 @@ void predict_pressure(Simulation& sim, double dt) {
     // the air of a two-phase run has its own pressure (not predicted).
     if (Q.body[p] >= 0 || mt.air[m] != 0) return;
     double x[3] = {Q.x[p].x, Q.x[p].y, Q.x[p].z}, vp[3] = {Q.v[p].x, Q.v[p].y, Q.v[p].z};
-    // A particle that moved by its own velocity (flip.move; where it is now
-    // tells) took the projection's push where it was, as symplectic Euler
-    // does: it keeps x x v and has no turn to be given back (given one, a
-    // turning ball gained 2.5 % of its spin in a turn at 64 cells).
-    if (moves_by_velocity(move, v, solid, box.col, x)) return;
+    // A particle that moved straight (flip.move; where it is now tells) took
+    // the projection's push where it was, as symplectic Euler does: it keeps
+    // x x v and has no turn to be given back (given one, a turning ball
+    // gained 2.5 % of its spin in a turn at 64 cells).
+    if (moves_straight(move, v, solid, box.col, x)) return;
     Stencil mid[3], end[3];
     face_stencils(v, x[0] - 0.5 * dt * vp[0], x[1] - 0.5 * dt * vp[1], x[2] - 0.5 * dt * vp[2], mid);
     face_stencils(v, x[0], x[1], x[2], end);

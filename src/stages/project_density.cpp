@@ -113,8 +113,9 @@ void project_density_by(Simulation& sim, double share, double rtol, bool in_step
   // cells are left to be partly empty, density_target), and the particles
   // move by d = -coef grad Q, whose outflow s h (f - 1) per cell (in cell
   // widths, as the divergence) carries the share s of each cell's deviation
-  // across its faces. It moves positions, not velocities: the flow gains no
-  // energy and its divergence stays the projection's. It runs on the level
+  // across its faces. It moves positions; a velocity only turns with its
+  // particle's shift (shift_particles), so a liquid at rest (G = 0) gains no
+  // speed and the divergence stays the projection's. It runs on the level
   // set of the step's start, before the pressure solve, and rebuilds it: the
   // solve sees the corrected liquid (after the pressure solve, with the shift
   // added to g2p's move, the default scene's filled volume strayed 1.27 % from
