@@ -225,9 +225,11 @@ enum class Transfer { flip, apic, automatic };
 // a mesh narrows 3.6 % too fast at 16 cells with APIC, 4.5 % with FLIP by its
 // own velocity, against 0.0 %). The quasi-2-D cases of docs/validation.md
 // (sloshing, Ritter, Torricelli: 2 cells between walls) move by RK2 all
-// through. FLIP moved by its own
-// velocity instead: the default scene's filled volume strayed 1.12 % from its
-// first value against 0.95 % (runs/bench/NOTES.md, 2026-12-25).
+// through. FLIP moved by its own velocity instead: the default scene's filled
+// volume strayed 1.12 % from its first value against 0.95 %. Without the
+// density projection the straight move lets a splash's filled volume drift
+// more than RK2 (6.6 % against 2.0 % in the default scene's first second),
+// which the projection takes back (runs/bench/NOTES.md, 2026-12-25).
 enum class Move { rk2, euler, automatic };
 
 struct FlipSettings {
@@ -246,13 +248,13 @@ struct FlipSettings {
   // The change of the last step's pressure push along each free liquid
   // particle's move added to its velocity (predict_pressure): a second-order
   // split for the particles RK2 moves (flip.move; one-phase runs only). A
-  // particle moved by its own velocity takes the push where it was, as
-  // symplectic Euler does, and is left alone. Off by default, measured
-  // (runs/bench/NOTES.md, 2026-12-24): closer to theory in Torricelli, the
-  // open drain and the finer dam breaks, but the 4-cell dam break's front
-  // 16.7 -> 20.0 % off Ritter and the finer wavemaker 4.8 -> 5.9 %, and its
-  // push's round sends a tenth more a step (2.775 MB against 2.534 on the
-  // 64^3 dam break's 1 x 1 x 2).
+  // particle moved straight took the push where it was, as symplectic Euler
+  // does, and is left alone. Off by default, measured (runs/bench/NOTES.md,
+  // 2026-12-25, with the straight move): closer to theory in Torricelli and
+  // the open drain, but Ritter's front at 8 and 16 cells 0.8 / 2.3 -> 1.6 /
+  // 3.7 % and the finer wavemaker 3.6 -> 4.3 %, and its push's round sends a
+  // tenth more a step (2.775 MB against 2.534 on the 64^3 dam break's
+  // 1 x 1 x 2, 2026-12-24).
   bool predict_pressure = false;
   // FLIP's increment beside the surface taken as the increment extrapolated
   // (extrapolate_velocity: the base grows from the faces the projection set;
