@@ -66,9 +66,10 @@ void project_density_by(Simulation& sim, double share, double rtol, bool in_step
 /// \brief Extends the velocity a few cells past the liquid, into air and walls.
 void extrapolate_velocity(Simulation& sim, double dt);
 /// \brief MAC faces → particles, PIC/FLIP blend (Eq. 3) or APIC, then the move
-/// (Alg. 1 line 1, Eq. 12), kept in the domain: FLIP's free liquid by RK2
-/// through the grid velocity, the bodies' by their own new velocity, APIC's
-/// free liquid so too but by RK2 within about a cell of a wall or a mesh.
+/// (Alg. 1 line 1, Eq. 12), kept in the domain: the bodies' by their own new
+/// velocity, the free liquid straight by the new velocity read (APIC's own,
+/// FLIP's the grid's at the particle) but by RK2 through the grid velocity
+/// within about a cell of a wall or a mesh (flip.move).
 void g2p_advect(Simulation& sim, double dt);
 
 /// \brief Shape matching of every body: sums, one allreduce, R and goals, then
