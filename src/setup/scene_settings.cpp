@@ -20,16 +20,12 @@ void read_flip(const Reader& r, Scene& s) {
   r.allow({"transfer", "move", "ratio", "particles_per_cell", "jitter", "seed", "volume_correction",
            "density_projection", "predict_pressure", "consistent_increment"});
   if (r.has("transfer")) {
-    std::string t = r["transfer"].text();
-    if (t != "flip" && t != "apic" && t != "auto")
-      r["transfer"].fail("is auto, apic or flip, not '" + t + "'");
-    s.flip.transfer = t == "apic" ? Transfer::apic : t == "flip" ? Transfer::flip : Transfer::automatic;
+    const Transfer transfers[] = {Transfer::automatic, Transfer::apic, Transfer::flip};
+    s.flip.transfer = transfers[choice(r["transfer"], {"auto", "apic", "flip"}, "transfer")];
   }
   if (r.has("move")) {
-    std::string m = r["move"].text();
-    if (m != "auto" && m != "rk2" && m != "euler")
-      r["move"].fail("is auto, rk2 or euler, not '" + m + "'");
-    s.flip.move = m == "rk2" ? Move::rk2 : m == "euler" ? Move::euler : Move::automatic;
+    const Move moves[] = {Move::automatic, Move::rk2, Move::euler};
+    s.flip.move = moves[choice(r["move"], {"auto", "rk2", "euler"}, "move")];
   }
   if (r.has("ratio")) s.flip.ratio = r["ratio"].number(0, 1);
   if (r.has("particles_per_cell")) {

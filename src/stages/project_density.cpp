@@ -48,18 +48,20 @@ void shift_faces(const Exec& ex, MacGrid& g, const std::array<Array<double>, 3>&
 }
 
 /// Moves the particles outside bodies by the shift on the faces (in weight);
-/// bodies keep the positions shape matching gives them. With `shift_in_v`
-/// (APIC, in a step: p2g has taken the velocities and g2p overwrites them)
-/// each moved particle's shift is left in its velocity for g2p. With `turn_v`
-/// (FLIP, in a step) each moved particle's velocity becomes v - G d, G the
-/// gradient of p2g's field where it was: the velocity of the place as far
-/// behind it as the shift d took it on. (x + d) x (v - G d) is x x v to first
+/// bodies keep the positions shape matching gives them. In a step (`in_step`)
+/// under APIC (p2g has taken the velocities and g2p overwrites them) each
+/// moved particle's shift is left in its velocity for g2p; under FLIP each
+/// moved particle's velocity becomes v - G d, G the gradient of p2g's field
+/// where it was: the velocity of the place as far behind it as the shift d
+/// took it on. (x + d) x (v - G d) is x x v to first
 /// order in a rigid turn (G d = w x d, and d x (w x x) = x x (w x d) about w),
 /// and in any linear flow whose shift is a uniform squeeze (d = -k x), so a
 /// liquid drawn together spins faster as it should. Keeping v (x x v changing
 /// by d x v), a ball turning once a second lost 1.9 % more of its spin in the
 /// turn at 64 cells (runs/bench/NOTES.md, 2026-12-25).
-void shift_particles(Simulation& sim, bool shift_in_v, bool turn_v) {
+void shift_particles(Simulation& sim, bool in_step) {
+  const bool shift_in_v = in_step && sim.particles.columns.affine;
+  const bool turn_v = in_step && !sim.particles.columns.affine;
   MacGrid& g = sim.grid;
   GridView v = g.view;
   ConstFaceFields d{{g.weight[0].data(), g.weight[1].data(), g.weight[2].data()}};
@@ -160,9 +162,8 @@ void project_density_by(Simulation& sim, double share, double rtol, bool in_step
     return;
   }
   shift_faces(sim.exec, g, coef, closed);
-  bool shift_in_v = in_step && sim.particles.columns.affine;
-  shift_particles(sim, shift_in_v, in_step && !shift_in_v);
-  sim.report.density_shifted = shift_in_v;
+  shift_particles(sim, in_step);
+  sim.report.density_shifted = in_step && sim.particles.columns.affine;  // g2p reads the shifts
   build_level_set(sim, 0.0);
 }
 
