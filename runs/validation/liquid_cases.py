@@ -278,3 +278,105 @@ class Floating(Case):
         ax.axhline(runs[-1][1]["reference"], color="k", ls="--", lw=1, label="Archimedes")
         ax.set_xlabel("time [s]")
         ax.set_ylabel("block centre height [m]")
+
+
+class RayleighTaylor(Case):
+    name = "rayleigh_taylor"
+    title = "Rayleigh-Taylor: water over air, the first mode's growth"
+    reference = ("linear theory, s^2 = k g (rho_w - rho_a) / (rho_w coth(k d) + rho_a coth(k d)), "
+                 "a(t) = a0 cosh(s t) from rest")
+    quantity = "growth rate s of the interface's first mode [1/s]"
+    resolutions = [16, 32, 64]  # cells across the tank
+    threshold = 0.10
+    W, d, ka0, rho_w, rho_a, t_end, fps = 0.5, 0.5, 0.1, 1000.0, 1.2, 0.4, 100
+    thick = 8  # cells between the front and back walls
+    grow = 3.0  # the fit's window: until the mode is this many times its start
+
+    note = ("A closed tank 8 cells thick between free-slip walls, water d = 0.5 m "
+            "deep over as much air (the MultiFLIP air phase, 1.2 kg/m^3), the interface started "
+            "at rest as d + a0 cos(pi x / W) in steps of one column of cells, k a0 = 0.1. The "
+            "interface height of each column from the frames' particles (the water's depth: d "
+            "times the column's share of the water particles), its first mode by projection on "
+            "cos(pi x / W), and s from a least-squares fit of a0 cosh(s t) (a0 fitted too) while "
+            "the mode is under three times its start (k a under 0.3, where linear theory "
+            "holds to a few per cent). The seeding's jitter starts every other mode too: four "
+            "seeds' rates span 3.3, 1.7 and 2.0 % of theory at 16, 32 and 64 cells (seed 1 in "
+            "the table, the others below), so a difference under that between two builds is "
+            "not a change (runs/bench/seeds.sh compares the seeds' means). In a tank 2 cells "
+            "thick, the other quasi-2-D cases' walls, where RK2 moves every particle, they "
+            "spread about twice as far.")
+
+    def h(self, n):
+        return self.W / n
+
+    def k(self):
+        return math.pi / self.W
+
+    def rate(self):
+        k, c = self.k(), 1 / math.tanh(self.k() * self.d)
+        return math.sqrt(k * G * (self.rho_w - self.rho_a) / ((self.rho_w + self.rho_a) * c))
+
+    def variants(self):
+        # The seeding's jitter starts every mode; other seeds show the spread it gives.
+        return [("seed=%d" % s,) for s in (2, 3, 4)]
+
+    def scene(self, n, variant=()):
+        h = self.h(n)
+        a0 = self.ka0 / self.k()
+        lines = ["# Quasi-2-D closed tank: water over air, the interface d + a0 cos(pi x / W)",
+                 "# in steps of one column of cells; air fills what the water leaves.",
+                 "domain: {size: [%g, %g, %.17g], cell_size: %.17g}" % (self.W, 2 * self.d, self.thick * h, h),
+                 "materials: {water: {density: %g}}" % self.rho_w,
+                 "air: {density: %g}" % self.rho_a, "fluids:"]
+        for i in range(n):
+            y = self.d + a0 * math.cos(self.k() * (i + 0.5) * h)
+            lines.append("  - {shape: box, material: water, min: [%.17g, %.17g, 0], max: [%.17g, %g, 1]}"
+                         % (i * h, y, (i + 1) * h, 2 * self.d))
+        lines.append("time: {frames: %d, fps: %d}" % (round(self.t_end * self.fps), self.fps))
+        if variant:
+            lines.append("flip: {seed: %s}" % variant[0].split("=")[1])
+        return "\n".join(lines) + "\n"
+
+    def modes(self, out, n):
+        """(time, first mode) of every frame: each column's water depth from its
+        share of the water's particles (d times count over the mean count), the
+        interface 2 d minus that, projected on cos(k x): (2/n) sum (y_i - mean) cos(k x_i)."""
+        import h5py
+        h, t, a, water = self.h(n), [], [], None
+        for name in sorted(os.listdir(os.path.join(out, "frames"))):
+            with h5py.File(os.path.join(out, "frames", name), "r") as f:
+                x = np.array(f["particles/position"])
+                m = np.array(f["particles/material"])
+                t.append(float(f.attrs["time"]))
+            if water is None:  # the phase on top at the start
+                water = max(np.unique(m), key=lambda k: x[m == k, 1].mean())
+            col = np.minimum((x[m == water, 0] / h).astype(int), n - 1)
+            count = np.bincount(col, minlength=n)
+            y = -self.d * (count / count.mean() - 1)
+            a.append(2 * np.mean(y * np.cos(self.k() * (np.arange(n) + 0.5) * h)))
+        return np.array(t), np.array(a)
+
+    def analyse(self, out, n):
+        t, a = self.modes(out, n)
+        past = np.where(a > self.grow * a[0])[0]
+        m = np.arange(len(t)) < (past[0] if len(past) else len(t))
+        # ln a = ln a0 + ln cosh(s t): for each s the best ln a0 is the mean residual.
+        s_try = np.linspace(0.01, 3 * self.rate(), 30000)
+        lc = np.log(np.cosh(np.outer(s_try, t[m])))
+        res = np.log(a[m])[None, :] - lc
+        cost = ((res - res.mean(axis=1, keepdims=True)) ** 2).sum(axis=1)
+        s = s_try[np.argmin(cost)]
+        ref = self.rate()
+        return dict(value=s, reference=ref, error=abs(s - ref) / ref, t=t, a=a,
+                    extra="fitted over %.2f s, k a from %.3f to %.3f"
+                    % (t[m][-1], self.k() * a[0], self.k() * a[m][-1]))
+
+    def plot(self, ax, runs):
+        for n, r in runs:
+            ax.plot(r["t"], r["a"] * 1e3, label="%d cells" % n, lw=1)
+        t = runs[-1][1]["t"]
+        a0 = self.ka0 / self.k()
+        ax.plot(t, a0 * 1e3 * np.cosh(self.rate() * t), "k--", lw=1, label="linear theory")
+        ax.set_yscale("log")
+        ax.set_xlabel("time [s]")
+        ax.set_ylabel("first mode of the interface [mm]")

@@ -8,6 +8,7 @@ three resolutions, its error against the formula, the observed order and a plot.
 --coarse   each case at its coarsest resolution only; exits 1 when a case's
            error passes its threshold (what CI runs, `ctest -R validation`).
 --reuse    analyse the runs already under --work instead of running them again.
+--main-only  each case's own scene, not its variants (runs/bench/seeds.sh).
 Without it every resolution runs, and docs/validation.md and its plots
 (docs/validation/*.png) are rewritten from the results.
 
@@ -25,12 +26,12 @@ import time
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 # The cases' modules (and scene_cases, which builds on this module's names).
 from case_base import G, Case, column_heights, read_csv  # noqa: E402,F401
-from liquid_cases import DamBreak, Floating, Sloshing, Torricelli  # noqa: E402
+from liquid_cases import DamBreak, Floating, RayleighTaylor, Sloshing, Torricelli  # noqa: E402
 from spin_heat_cases import DropAtRest, HeatSlab, HeatSphere, LiquidSpin, Spin  # noqa: E402
 import scene_cases  # noqa: E402  (sources, sinks, open faces, mesh obstacles: built on this module's Case)
 
-CASES = [Sloshing(), DamBreak(), Torricelli(), Floating(), Spin(), LiquidSpin(), HeatSlab(),
-         HeatSphere(), DropAtRest()]
+CASES = [Sloshing(), DamBreak(), Torricelli(), RayleighTaylor(), Floating(), Spin(), LiquidSpin(),
+         HeatSlab(), HeatSphere(), DropAtRest()]
 CASES += scene_cases.cases(sys.modules[__name__])
 
 
@@ -151,6 +152,7 @@ def main():
     ap.add_argument("--doc", default=os.path.join(os.path.dirname(__file__), "..", "..", "docs", "validation.md"))
     ap.add_argument("--device", default="")
     ap.add_argument("--reuse", action="store_true", help="analyse the runs already in --work")
+    ap.add_argument("--main-only", action="store_true", help="each case's own scene, not its variants")
     args = ap.parse_args()
     args.floe = os.path.abspath(args.floe)
     if not args.device:
@@ -172,12 +174,13 @@ def main():
             if not ok:
                 failed.append(case.name)
         variants = []
-        if hasattr(case, "variants") and not args.coarse:
+        if hasattr(case, "variants") and not args.coarse and not args.main_only:
             for variant in case.variants():
                 vr = [(n, run_case(args, case, n, variant)) for n in res]
                 for n, r in vr:
-                    print("%-15s %4d  %s: error %s  %s" % (case.name, n, "/".join(variant),
-                                                           fmt_err(case, r["error"]), r["extra"]))
+                    print("%-15s %4d  %s: value %-10.5g error %s  %s" % (
+                        case.name, n, "/".join(variant), r["value"], fmt_err(case, r["error"]),
+                        r["extra"]))
                 variants.append((variant, vr))
         results.append((case, runs, variants))
     if not args.coarse:
