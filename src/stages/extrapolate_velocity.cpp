@@ -109,14 +109,12 @@ void extrapolate_faces(Simulation& sim, std::array<Array<double>, 3>& u,
     else
       grow_layers_by_row(v, u[a].data(), w, ok, layers);
   }
-  if (!refresh) return;
-  if (!with) {
+  // `with` (FLIP's base) is not refreshed: its ghost faces keep what this rank
+  // grew there from the faces p2g's round filled and the marks the projection
+  // set, as p2g's own layers do (p2g says what that gives); g2p reads it at
+  // particles in owned cells, within a face of the box.
+  if (refresh)
     sim.halo.gather({HaloField::single(u[0]), HaloField::single(u[1]), HaloField::single(u[2])});
-    return;
-  }
-  std::array<Array<double>, 3>& o = *with;
-  sim.halo.gather({HaloField::single(u[0]), HaloField::single(u[1]), HaloField::single(u[2]),
-                   HaloField::single(o[0]), HaloField::single(o[1]), HaloField::single(o[2])});
 }
 
 void extrapolate_velocity(Simulation& sim, double) {

@@ -93,9 +93,9 @@ void release_immiscible(Simulation& sim, double dt);
 
 /// \brief Extrapolates face velocities u from their valid faces (valid 1),
 /// `layers` cells deep; layer s's faces are left marked 2 + s. `with`, where
-/// given, is extrapolated from the same faces alike. A round then refreshes the
-/// ghosts from their owners (`refresh`; without it a ghost face keeps what this
-/// rank grew there from the ghost layers it holds).
+/// given, is extrapolated from the same faces alike. A round then refreshes u's
+/// ghosts from their owners (`refresh`; without it, and for `with` always, a
+/// ghost face keeps what this rank grew there from the ghost layers it holds).
 void extrapolate_faces(Simulation& sim, std::array<Array<double>, 3>& u,
                        std::array<Array<int>, 3>& valid, int layers,
                        std::array<Array<double>, 3>* with = nullptr, bool refresh = true);
