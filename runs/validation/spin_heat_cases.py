@@ -102,7 +102,8 @@ class LiquidSpin(Case):
             "consistent increment, 1.9 % more without the shift's turn. What the defaults' "
             "FLIP still loses is mostly its blend with PIC (flip.ratio 0.95: with 1 the ball "
             "kept 0.996 of L at 64 cells, but 0.99 put the 16-cell dam break's front 20.8 % "
-            "off Ritter); "
+            "off Ritter; FLIP with APIC's affine splat lost 1.8 %, but put the sloshing wave "
+            "2.0 % off at 32 cells and Ritter's front 25.3 % at 16); "
             "APIC, which has no blend, loses the extrapolation's overwrite of the air faces "
             "beside the surface. APIC for every scene puts the sloshing wave at 32 cells and "
             "the coarse dam breaks further from theory (runs/bench/NOTES.md, 2026-12-25).")
