@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# One validation case, two builds side by side, each with seeds 1-4: the seeding's
+# One validation case, two builds side by side, each with seeds 1-4 (or SEEDS): the seeding's
 # jitter scatters one run's result (the Rayleigh-Taylor rate by 1-2 %, the sloshing
 # frequency by about 0.5 %), so a build is judged by the mean of its seeds.
 # validate.py's case at every resolution, --main-only with --set flip.seed=S.

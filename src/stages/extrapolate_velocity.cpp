@@ -111,8 +111,10 @@ void extrapolate_faces(Simulation& sim, std::array<Array<double>, 3>& u,
   }
   // `with` (FLIP's base) is not refreshed: its ghost faces keep what this rank
   // grew there from the faces p2g's round filled and the marks the projection
-  // set, as p2g's own layers do (p2g says what that gives); g2p reads it at
-  // particles in owned cells, within a face of the box.
+  // set, as p2g's own layers are grown. g2p reads it at the particles, in owned
+  // cells or a density shift past them. Sent, it was 12-13 % of the 64^3 dam
+  // break's halo bytes; not sent, 1 against 2 and 4 ranks the same to the
+  // digits compared (runs/bench/NOTES.md, 2026-12-25, thirty-seventh session).
   if (refresh)
     sim.halo.gather({HaloField::single(u[0]), HaloField::single(u[1]), HaloField::single(u[2])});
 }
