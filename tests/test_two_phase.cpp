@@ -138,11 +138,10 @@ TEST(TwoPhase, AirBubbleRises) {
 
 TEST(TwoPhase, OilDropFloatsAndSeparatesFromWater) {
   FLOE_REQUIRE_BACKEND();
-  // With either transfer. Alg. 2's release itself is asserted below
-  // (ConservativeReleaseLeavesParticlesWhereTheyAre): here the drop rarely
-  // strays past its release distance (with FLIP's free liquid moved by its
-  // own velocity away from the walls, none does; runs/bench/NOTES.md,
-  // 2026-12-25).
+  // With either transfer. FLIP's noise strays oil particles past the release
+  // distance, which Alg. 2 brings back: the release is asserted there (45
+  // released, 1 and 2 ranks). APIC keeps the drop whole (none released,
+  // measured), so it asserts the rest.
   for (const char* transfer : {"apic", "flip"}) {
     floe::Scene s = validation("oil_drop.yaml", {std::string("flip.transfer=") + transfer});
     floe::Simulation sim = floe::make_simulation(s, MPI_COMM_WORLD, floe::test::backend());
@@ -158,6 +157,7 @@ TEST(TwoPhase, OilDropFloatsAndSeparatesFromWater) {
     if (floe::test::world_rank() == 0)
       std::printf("%s: oil centre %.4f m, water %.4f m, oil under water %.4f, released %lld\n",
                   transfer, oil_y, water_y, under, sim.report.released);
+    if (std::string(transfer) == "flip") EXPECT_GT(sim.report.released, 0);
     // Alg. 2 moves particles but never creates or removes them.
     EXPECT_EQ(end.count, start.count) << transfer;
   }
