@@ -1,6 +1,6 @@
 """What every validation case of validate.py is built on: the Case it
 subclasses and the readers of what a run writes (CSV columns, the frames'
-fraction field, probe columns' heights, zero crossings)."""
+fraction field and particles, probe columns' heights, zero crossings)."""
 import os
 
 import numpy as np
@@ -28,6 +28,15 @@ def frame_fields(out):
             if "fields" in f:
                 res.append((float(f.attrs["time"]), np.array(f["fields/fraction"])))
     return res
+
+
+def frame_particles(out, *names):
+    """(time, [particles/<name> of each name]) of every frame in order, one frame
+    read at a time (a generator: the frames of a fine run need not fit at once)."""
+    import h5py
+    for frame in sorted(os.listdir(os.path.join(out, "frames"))):
+        with h5py.File(os.path.join(out, "frames", frame), "r") as f:
+            yield float(f.attrs["time"]), [np.array(f["particles/" + n]) for n in names]
 
 
 def column_heights(probe, name, count, h):

@@ -6,7 +6,7 @@ import os
 
 import numpy as np
 
-from case_base import Case, G, read_csv, frame_fields, column_heights, zero_crossings
+from case_base import Case, G, read_csv, frame_fields, frame_particles, column_heights, zero_crossings
 
 
 class Sloshing(Case):
@@ -323,8 +323,9 @@ class RayleighTaylor(Case):
     def scene(self, n, variant=()):
         h = self.h(n)
         a0 = self.ka0 / self.k()
-        lines = ["# Quasi-2-D closed tank: water over air, the interface d + a0 cos(pi x / W)",
-                 "# in steps of one column of cells; air fills what the water leaves.",
+        lines = ["# A closed tank, a 2-D flow between free-slip walls: water over air, the",
+                 "# interface d + a0 cos(pi x / W) in steps of one column of cells; air fills",
+                 "# what the water leaves.",
                  "domain: {size: [%g, %g, %.17g], cell_size: %.17g}" % (self.W, 2 * self.d, self.thick * h, h),
                  "materials: {water: {density: %g}}" % self.rho_w,
                  "air: {density: %g}" % self.rho_a, "fluids:"]
@@ -341,13 +342,9 @@ class RayleighTaylor(Case):
         """(time, first mode) of every frame: each column's water depth from its
         share of the water's particles (d times count over the mean count), the
         interface 2 d minus that, projected on cos(k x): (2/n) sum (y_i - mean) cos(k x_i)."""
-        import h5py
         h, t, a, water = self.h(n), [], [], None
-        for name in sorted(os.listdir(os.path.join(out, "frames"))):
-            with h5py.File(os.path.join(out, "frames", name), "r") as f:
-                x = np.array(f["particles/position"])
-                m = np.array(f["particles/material"])
-                t.append(float(f.attrs["time"]))
+        for time, (x, m) in frame_particles(out, "position", "material"):
+            t.append(time)
             if water is None:  # the phase on top at the start
                 water = max(np.unique(m), key=lambda k: x[m == k, 1].mean())
             col = np.minimum((x[m == water, 0] / h).astype(int), n - 1)

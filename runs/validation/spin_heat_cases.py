@@ -7,7 +7,7 @@ import os
 
 import numpy as np
 
-from case_base import Case, read_csv
+from case_base import Case, frame_particles, read_csv
 
 
 class Spin(Case):
@@ -127,13 +127,10 @@ class LiquidSpin(Case):
         return [("apic",)]
 
     def analyse(self, out, n):
-        import h5py
         t, L = [], []
-        for name in sorted(os.listdir(os.path.join(out, "frames"))):
-            with h5py.File(os.path.join(out, "frames", name), "r") as f:
-                x = np.array(f["particles/position"], dtype=float)
-                v = np.array(f["particles/velocity"], dtype=float)
-                t.append(float(f.attrs["time"]))
+        for time, (x, v) in frame_particles(out, "position", "velocity"):
+            x, v = x.astype(float), v.astype(float)
+            t.append(time)
             L.append(np.cross(x - x.mean(axis=0), v).sum(axis=0)[1])  # one material: mass cancels
         t, L = np.array(t), np.array(L) / L[0]
         return dict(value=L[-1], reference=1.0, error=abs(L[-1] - 1), t=t, L=L,
