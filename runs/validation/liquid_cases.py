@@ -22,8 +22,12 @@ class Sloshing(Case):
             "d + A cos(pi x / L) with A/d = 0.08, read at the left wall from a column of probes "
             "(the height: h times the fractions, each capped at 1). The frequency from the zero "
             "crossings over three periods. Linear theory has no damping; floe's runs lose "
-            "amplitude at 0.07, 0.06 and 0.02 1/s at 16, 32 and 64 cells (the decay rates of "
-            "the three runs above).")
+            "amplitude at the decay rates above. The seeding's jitter scatters one run's "
+            "frequency by about 0.4 % (the standard deviation of 40 seeds at 32 cells), so a "
+            "build or a setting is judged by the seeds' mean (runs/bench/seeds.sh). The density "
+            "projection lowers it at 32 cells: 40 seeds' mean -0.70 ± 0.06 % off theory with "
+            "it, -0.29 ± 0.07 % without; at 64 cells it goes the other way (seeds 1-4: -0.39 "
+            "against -0.73 %; runs/bench/NOTES.md, 2026-12-25).")
     def h(self, n):
         return self.L / n
 

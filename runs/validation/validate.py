@@ -9,6 +9,9 @@ three resolutions, its error against the formula, the observed order and a plot.
            error passes its threshold (what CI runs, `ctest -R validation`).
 --reuse    analyse the runs already under --work instead of running them again.
 --main-only  each case's own scene, not its variants (runs/bench/seeds.sh).
+--resolutions N,M  only those of each case's resolutions.
+--scenes-only  writes each run's scene under --work and stops: another machine runs
+           them (runs/bench/gpu_cases.sh), and --reuse then analyses what came back.
 Without it every resolution runs, and docs/validation.md and its plots
 (docs/validation/*.png) are rewritten from the results.
 
@@ -45,6 +48,8 @@ def run_case(args, case, n, variant=None):
     with open(scene, "w") as f:
         f.write(case.scene(n, variant) if variant else case.scene(n))
     out = os.path.join(work, "out")
+    if args.scenes_only:
+        return None
     cmd = [args.floe, "run", scene, "--quiet", "--out", out]
     if args.backend:
         cmd += ["--backend", args.backend]
@@ -153,6 +158,10 @@ def main():
     ap.add_argument("--device", default="")
     ap.add_argument("--reuse", action="store_true", help="analyse the runs already in --work")
     ap.add_argument("--main-only", action="store_true", help="each case's own scene, not its variants")
+    ap.add_argument("--scenes-only", action="store_true",
+                    help="write each run's scene.yaml under --work and stop (runs/bench/gpu_cases.sh)")
+    ap.add_argument("--resolutions", default="",
+                    help="N,M: only these of each case's resolutions (runs/bench/seeds.sh)")
     args = ap.parse_args()
     args.floe = os.path.abspath(args.floe)
     if not args.device:
@@ -162,9 +171,14 @@ def main():
     failed, results = [], []
     for case in chosen:
         res = case.resolutions[:1] if args.coarse else case.resolutions
+        if args.resolutions:
+            res = [n for n in res if str(n) in args.resolutions.split(",")]
         runs = []
         for n in res:
             r = run_case(args, case, n)
+            if r is None:  # --scenes-only
+                print("%s: %s" % (case.name, os.path.join(args.work, "%s_%d" % (case.name, n))))
+                continue
             runs.append((n, r))
             ok = r["error"] <= case.threshold or n != case.resolutions[0]
             print("%-15s %4d  value %-10.5g reference %-10.5g error %-9s %5.1f s  %s%s" % (
@@ -173,6 +187,8 @@ def main():
                 flush=True)
             if not ok:
                 failed.append(case.name)
+        if args.scenes_only:
+            continue
         variants = []
         if hasattr(case, "variants") and not args.coarse and not args.main_only:
             for variant in case.variants():
@@ -183,6 +199,8 @@ def main():
                         r["extra"]))
                 variants.append((variant, vr))
         results.append((case, runs, variants))
+    if args.scenes_only:
+        return 0
     if not args.coarse:
         write_doc(args, results)
     if failed:
