@@ -263,8 +263,9 @@ struct FlipSettings {
   // against 0.978). On by default, measured with the move by the particle's
   // own velocity (runs/bench/NOTES.md, 2026-12-25): the turning ball 7.4 ->
   // 3.4 % at 64 cells, Ritter's front closer at every grid, Torricelli's jet
-  // at 320 cells 1.2 -> 2.5 % further; each rank grows u_old over its ghost
-  // faces too (it is not sent).
+  // at 320 cells 1.2 -> 2.5 % further (at 80 / 160 cells 16.1 / 4.3 -> 17.6 /
+  // 4.9 % slow, seeds 1-4's mean, 2026-12-25); each rank grows u_old over its
+  // ghost faces too (it is not sent).
   bool consistent_increment = true;
 };
 
