@@ -22,22 +22,23 @@ rows="$work/rows.txt"
 if [ -n "${ROWS:-}" ]; then
   awk '/^```/ {f = !f; next} f' "$ROWS" > "$rows"
   seeds=$(awk '{print $2}' "$rows" | sort -un | tr '\n' ' ' | sed 's/ $//')
-fi
-for s in $([ -n "${ROWS:-}" ] || echo "$seeds"); do
-  for which in base new; do
-    spec=$base; [ "$which" = new ] && spec=$new
-    IFS=@ read -r -a parts <<< "$spec"
-    bin=${parts[0]} sets=()
-    for kv in "${parts[@]:1}"; do sets+=(--set "$kv"); done
-    OMP_NUM_THREADS=${OMP_NUM_THREADS:-2} "$python" "$root/runs/validation/validate.py" "$bin" \
-      --cases "$case" --main-only --set flip.seed="$s" "${sets[@]}" --backend "$backend" \
-      ${RES:+--resolutions "$RES"} \
-      --work "$work/$which/$s" --doc "$work/$which/$s/page.md" | tee "$work/log"
-    # Its lines: "CASE N  value V reference R error ...".
-    awk -v w="$which" -v s="$s" -v c="$case" '$1 == c && $3 == "value" {print w, s, $2, $4, $6}' \
-      "$work/log" >> "$rows"
+else
+  for s in $seeds; do
+    for which in base new; do
+      spec=$base; [ "$which" = new ] && spec=$new
+      IFS=@ read -r -a parts <<< "$spec"
+      bin=${parts[0]} sets=()
+      for kv in "${parts[@]:1}"; do sets+=(--set "$kv"); done
+      OMP_NUM_THREADS=${OMP_NUM_THREADS:-2} "$python" "$root/runs/validation/validate.py" "$bin" \
+        --cases "$case" --main-only --set flip.seed="$s" "${sets[@]}" --backend "$backend" \
+        ${RES:+--resolutions "$RES"} \
+        --work "$work/$which/$s" --doc "$work/$which/$s/page.md" | tee "$work/log"
+      # Its lines: "CASE N  value V reference R error ...".
+      awk -v w="$which" -v s="$s" -v c="$case" '$1 == c && $3 == "value" {print w, s, $2, $4, $6}' \
+        "$work/log" >> "$rows"
+    done
   done
-done
+fi
 {
   echo "# $case, two builds (or settings), seeds $seeds ($device, $backend backend, $(date -u +%F))"
   echo

@@ -49,6 +49,7 @@ def run_case(args, case, n, variant=None):
         f.write(case.scene(n, variant) if variant else case.scene(n))
     out = os.path.join(work, "out")
     if args.scenes_only:
+        print("%s: %s" % (case.name, work))
         return None
     cmd = [args.floe, "run", scene, "--quiet", "--out", out]
     if args.backend:
@@ -177,7 +178,6 @@ def main():
         for n in res:
             r = run_case(args, case, n)
             if r is None:  # --scenes-only
-                print("%s: %s" % (case.name, os.path.join(args.work, "%s_%d" % (case.name, n))))
                 continue
             runs.append((n, r))
             ok = r["error"] <= case.threshold or n != case.resolutions[0]
