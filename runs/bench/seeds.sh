@@ -7,8 +7,8 @@
 # results/seeds_<case>_<device>_<backend>[_SUFFIX].md.
 #   runs/bench/seeds.sh BACKEND CASE BASE NEW [SEEDS]
 # BASE and NEW: a binary, or one binary with settings, BIN@KEY=VALUE[@KEY=VALUE...]
-# (two settings of one build). RES=N,M runs only those resolutions. ROWS=FILE
-# tabulates the runs listed in an earlier table's file instead of running them.
+# (two settings of one build). RES=N,M runs those resolutions (the case's own or a finer
+# one). ROWS=FILE tabulates the runs listed in an earlier table's file instead of running them.
 set -euo pipefail
 backend=$1 case=$2 base=$3 new=$4 seeds=${5:-"1 2 3 4"}
 here=$(cd "$(dirname "$0")" && pwd)

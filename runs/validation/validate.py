@@ -9,7 +9,8 @@ three resolutions, its error against the formula, the observed order and a plot.
            error passes its threshold (what CI runs, `ctest -R validation`).
 --reuse    analyse the runs already under --work instead of running them again.
 --main-only  each case's own scene, not its variants (runs/bench/seeds.sh).
---resolutions N,M  only those of each case's resolutions.
+--resolutions N,M  these resolutions in place of each case's own (a finer one checks
+           a case's convergence: one case at a time then).
 --scenes-only  writes each run's scene under --work and stops: another machine runs
            them (runs/bench/gpu_cases.sh), and --reuse then analyses what came back.
 Without it every resolution runs, and docs/validation.md and its plots
@@ -162,7 +163,7 @@ def main():
     ap.add_argument("--scenes-only", action="store_true",
                     help="write each run's scene.yaml under --work and stop (runs/bench/gpu_cases.sh)")
     ap.add_argument("--resolutions", default="",
-                    help="N,M: only these of each case's resolutions (runs/bench/seeds.sh)")
+                    help="N,M: these in place of each case's resolutions (runs/bench/seeds.sh)")
     args = ap.parse_args()
     args.floe = os.path.abspath(args.floe)
     if not args.device:
@@ -173,7 +174,7 @@ def main():
     for case in chosen:
         res = case.resolutions[:1] if args.coarse else case.resolutions
         if args.resolutions:
-            res = [n for n in res if str(n) in args.resolutions.split(",")]
+            res = [int(n) for n in args.resolutions.split(",")]
         runs = []
         for n in res:
             r = run_case(args, case, n)
