@@ -27,7 +27,8 @@ class Sloshing(Case):
             "build or a setting is judged by the seeds' mean (runs/bench/seeds.sh). The density "
             "projection lowers it at 32 cells: 40 seeds' mean -0.70 ± 0.06 % off theory with "
             "it, -0.29 ± 0.07 % without; at 64 cells it brings it closer, -0.42 ± 0.02 % against "
-            "-0.88 ± 0.04 %, and halves the seeds' scatter (runs/bench/NOTES.md, 2026-12-25).")
+            "-0.88 ± 0.04 %, and halves the seeds' scatter. At 128 cells (8 seeds) -0.11 ± 0.05 %: "
+            "the error falls at every refinement (runs/bench/NOTES.md, 2026-12-25).")
     def h(self, n):
         return self.L / n
 
