@@ -6,6 +6,7 @@
 # obstacles (flow.sh), while time is left.
 #   bash .device/run.sh bash runs/bench/gpu_suites.sh
 #   SUITES="Motion Contact" FLOW=0 bash .device/run.sh bash runs/bench/gpu_suites.sh
+#   FLOW=0 SUITES_BUDGET=450 ... leaves the call's last 150 s to another script
 set -u
 here=$(cd "$(dirname "$0")" && pwd)
 out=${OUT:-/tmp/gpu_suites}
@@ -14,7 +15,7 @@ nvidia-smi -L
 source "$here/common.sh"
 export FLOE_SOURCE_DIR=$(cd "$here/../.." && pwd) FLOE_TEST_BACKEND=cuda
 t0=$(date +%s)
-left() { echo $(( 580 - $(date +%s) + t0 )); }
+left() { echo $(( ${SUITES_BUDGET:-580} - $(date +%s) + t0 )); }  # SUITES_BUDGET: seconds of the call it may take
 summary() { grep -E "FAILED|PASSED|SKIPPED|^rc" "$1" | tail -n 15; echo "t = $(( $(date +%s) - t0 )) s"; }
 timeout 170 floe_tests --gtest_brief=1 --gtest_color=no > "$out/cuda_1rank.log" 2>&1
 echo "rc $?" >> "$out/cuda_1rank.log"; summary "$out/cuda_1rank.log"
