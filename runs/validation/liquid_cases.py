@@ -307,7 +307,9 @@ class RayleighTaylor(Case):
             "holds to a few per cent). The seeding's jitter starts every other mode too: four "
             "seeds' rates span 3.3, 1.7 and 2.0 % of theory at 16, 32 and 64 cells (seed 1 in "
             "the table, the others below), so a difference under that between two builds is "
-            "not a change (runs/bench/seeds.sh compares the seeds' means). In a tank 2 cells "
+            "not a change (runs/bench/seeds.sh compares the seeds' means): 24 seeds' means "
+            "-2.45 ± 0.33, -0.82 ± 0.21 and +0.29 ± 0.30 % at 16, 32 and 64 cells (the mean's "
+            "standard error; runs/bench/NOTES.md, 2026-12-25). In a tank 2 cells "
             "thick, the other quasi-2-D cases' walls, where RK2 moves every particle, they "
             "spread about twice as far.")
 
