@@ -119,6 +119,14 @@ if(EXISTS /usr/bin/python3)
     ENVIRONMENT "${FLOE_TEST_ENV};OMP_NUM_THREADS=2")
 endif()
 
+# The sloshing case's estimator of a mode's frequency and decay on records whose
+# answer is known (numpy only).
+if(EXISTS /usr/bin/python3)
+  add_test(NAME validation_fit COMMAND /usr/bin/python3
+    ${CMAKE_CURRENT_SOURCE_DIR}/validation/check_fit_oscillation.py ${PROJECT_SOURCE_DIR})
+  set_tests_properties(validation_fit PROPERTIES PASS_REGULAR_EXPRESSION "fit: ok")
+endif()
+
 # Every header the build compiled against and every library floe links comes from a
 # Debian package that scripts/setup.sh (without --tests) installs or pulls in: a package
 # that is here for another reason (one of --tests' packages) would hide a fresh

@@ -1,6 +1,6 @@
 """What every validation case of validate.py is built on: the Case it
 subclasses and the readers of what a run writes (CSV columns, the frames'
-fraction field and particles, probe columns' heights, zero crossings)."""
+fraction field and particles, probe columns' heights, a mode's fitted frequency)."""
 import os
 
 import numpy as np
@@ -46,11 +46,35 @@ def column_heights(probe, name, count, h):
     return h * np.minimum(f, 1.0).sum(axis=1)
 
 
-def zero_crossings(t, y):
-    """Times where y changes sign, linearly interpolated."""
-    s = np.sign(y)
-    i = np.where(s[:-1] * s[1:] < 0)[0]
-    return t[i] - y[i] * (t[i + 1] - t[i]) / (y[i + 1] - y[i])
+def fit_oscillation(t, y, w0):
+    """Least-squares fit of one mode's record: y = a + b t + e^(-beta t) (C cos w t +
+    S sin w t) + e^(-2 beta t) (C2 cos 2 w t + S2 sin 2 w t), the level's drift and the
+    bound second harmonic of a finite wave beside the mode. All of the record weighs in:
+    its zero crossings would give the period from the first and the last alone (the mean
+    of their differences), each displaced by the noise and the harmonics where the
+    record crosses. w within 30 % of w0 and beta by a grid, then refined; the rest is
+    linear. Returns (w, beta, amplitude |C + i S|, drift b)."""
+    def residual(w, beta):
+        e = np.exp(-beta * t)
+        m = np.stack([np.ones_like(t), t, e * np.cos(w * t), e * np.sin(w * t),
+                      e * e * np.cos(2 * w * t), e * e * np.sin(2 * w * t)], axis=1)
+        q = np.linalg.lstsq(m, y, rcond=None)[0]
+        return float(np.sum((m @ q - y) ** 2)), q
+    # A grid finer than the fit's peak (about a third of w0 wide over three periods).
+    best = min((residual(w, b)[0], w, b) for w in np.linspace(0.7 * w0, 1.3 * w0, 61)
+               for b in np.linspace(-0.3, 0.5, 17))
+    r, w, beta = best
+    dw, db = 0.01 * w0, 0.05
+    while dw > 1e-7 * w0:  # pattern search, halving its steps where no move helps
+        moves = [(residual(w + a, beta + c)[0], w + a, beta + c)
+                 for a, c in ((dw, 0), (-dw, 0), (0, db), (0, -db))]
+        m = min(moves)
+        if m[0] < r:
+            r, w, beta = m
+        else:
+            dw, db = dw / 2, db / 2
+    q = residual(w, beta)[1]
+    return w, beta, float(np.hypot(q[2], q[3])), float(q[1])
 
 
 class Case:

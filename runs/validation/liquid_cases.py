@@ -6,7 +6,7 @@ import os
 
 import numpy as np
 
-from case_base import Case, G, read_csv, frame_fields, frame_particles, column_heights, zero_crossings
+from case_base import Case, G, read_csv, frame_fields, frame_particles, column_heights, fit_oscillation
 
 
 class Sloshing(Case):
@@ -20,15 +20,18 @@ class Sloshing(Case):
 
     note = ("A quasi-2-D tank (2 cells thick between free-slip walls), the surface started as "
             "d + A cos(pi x / L) with A/d = 0.08, read at the left wall from a column of probes "
-            "(the height: h times the fractions, each capped at 1). The frequency from the zero "
-            "crossings over three periods. Linear theory has no damping; floe's runs lose "
-            "amplitude at the decay rates above. The seeding's jitter scatters one run's "
-            "frequency by about 0.4 % (the standard deviation of 40 seeds at 32 cells), so a "
-            "build or a setting is judged by the seeds' mean (runs/bench/seeds.sh). The density "
-            "projection lowers it at 32 cells: 40 seeds' mean -0.70 ± 0.06 % off theory with "
-            "it, -0.29 ± 0.07 % without; at 64 cells it brings it closer, -0.42 ± 0.02 % against "
-            "-0.88 ± 0.04 %, and halves the seeds' scatter. At 128 cells (8 seeds) -0.11 ± 0.05 %: "
-            "the error falls at every refinement (runs/bench/NOTES.md, 2026-12-25).")
+            "(the height: h times the fractions, each capped at 1). The frequency and the decay "
+            "rate from a least-squares fit of the whole record: the mode decaying, the level's "
+            "drift and the mode's second harmonic (fit_oscillation, tested on records of known "
+            "frequency; the record's zero crossings, read before, moved with the tank's higher "
+            "modes by 0.4 %). Linear theory has no damping; floe's runs lose amplitude at the "
+            "decay rates above. The seeding's jitter scatters one run's frequency by 0.14 % at "
+            "32 cells and 0.06 % at 64 (the standard deviation of 40 seeds), so a build or a "
+            "setting is judged by the seeds' mean (runs/bench/seeds.sh): 40 seeds' -7.02 ± 0.17, "
+            "-0.14 ± 0.02 and -0.13 ± 0.01 % at 16, 32 and 64 cells, 8 seeds' -0.10 ± 0.01 % at "
+            "128 (the mean's standard error). Without the density projection -0.11 ± 0.03 and "
+            "-0.40 ± 0.01 % at 32 and 64 cells (runs/bench/NOTES.md, 2026-12-25).")
+
     def h(self, n):
         return self.L / n
 
@@ -58,19 +61,8 @@ class Sloshing(Case):
         t = p["time"]
         eta = column_heights(p, "wall", round(self.ly / h), h)
         eta = eta - eta.mean()
-        z = zero_crossings(t, eta)
-        period = 2 * np.mean(np.diff(z))
-        w = 2 * math.pi / period
-        # Decay: the largest |eta| of each half period, fitted as exp(-beta t).
-        peaks_t, peaks = [], []
-        for a, b in zip(z[:-1], z[1:]):
-            m = (t > a) & (t < b)
-            if m.any():
-                k = np.argmax(np.abs(eta[m]))
-                peaks_t.append(t[m][k])
-                peaks.append(abs(eta[m][k]))
-        beta = -np.polyfit(peaks_t, np.log(peaks), 1)[0] if len(peaks) > 2 else float("nan")
         ref = self.omega()
+        w, beta, _, _ = fit_oscillation(t, eta, ref)  # frequency and decay from the whole record
         return dict(value=w, reference=ref, error=abs(w - ref) / ref, t=t, eta=eta,
                     extra="decay rate %.3f 1/s (inviscid theory: 0)" % beta)
 
