@@ -264,8 +264,9 @@ struct FlipSettings {
   // own velocity (runs/bench/NOTES.md, 2026-12-25): the turning ball 7.4 ->
   // 3.4 % at 64 cells, Ritter's front closer at every grid, Torricelli's jet
   // at 320 cells 1.2 -> 2.5 % further (at 80 / 160 cells 16.1 / 4.3 -> 17.6 /
-  // 4.9 % slow, seeds 1-4's mean, 2026-12-25); each rank grows u_old over its
-  // ghost faces too (it is not sent).
+  // 4.9 % slow, seeds 1-4's mean, 2026-12-25), the sloshing wave at 32 cells
+  // -0.07 -> -0.14 % (40 seeds); each rank grows u_old over its ghost faces
+  // too (it is not sent).
   bool consistent_increment = true;
 };
 
