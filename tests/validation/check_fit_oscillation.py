@@ -14,15 +14,15 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.join(sys.argv[1] if len(sys.argv) > 1 else ".", "runs", "validation"))
-from case_base import fit_oscillation  # noqa: E402
-
-G, L, D = 9.81, 1.0, 0.5
+from case_base import G, fit_oscillation  # noqa: E402
+from liquid_cases import Sloshing  # noqa: E402
 
 
 def mode(m):
-    """The tank's m-th standing mode's angular frequency (linear theory)."""
-    k = m * math.pi / L
-    return math.sqrt(G * k * math.tanh(k * D))
+    """The case's tank's m-th standing mode's angular frequency (linear theory;
+    m = 1 is Sloshing.omega)."""
+    k = m * math.pi / Sloshing.L
+    return math.sqrt(G * k * math.tanh(k * Sloshing.d))
 
 
 def zero_crossing_w(t, y):
@@ -53,9 +53,9 @@ def main():
     print("20 records: the fit's w off by %.3f %% rms (worst %.3f %%), beta by %.4f 1/s rms;"
           " the zero crossings' w by %.3f %% rms" % (100 * rms(ew), 100 * max(np.abs(ew)),
                                                       rms(eb), 100 * rms(ez)))
-    # A seed's run scatters the frequency by about 0.4 % (the case's note): the
-    # estimator may add a quarter of that at most, and must do better than the
-    # crossings it replaced.
+    # Read by the crossings, one seed's run scattered the frequency by about 0.4 %
+    # (runs/bench/NOTES.md, 2026-12-25): the estimator may add a quarter of that at
+    # most, and must do better than the crossings it replaced.
     if rms(ew) > 1e-3 or rms(eb) > 0.01 or rms(ew) > rms(ez) / 2:
         print("fit_oscillation: FAILED (asked: w within 0.1 % rms and half the crossings', "
               "beta within 0.01 1/s rms)")
